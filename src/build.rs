@@ -1,0 +1,254 @@
+//! Assembles everything a design asks for: analysis, files in memory, the
+//! checks of the written files (re-read independently), and the reports.
+//! `check` runs exactly this without writing; `build` then commits.
+
+use crate::analysis::{analyse, Analysis, Check, PairAnalysis};
+use crate::design::{Design, Reference};
+use crate::error::Result;
+use crate::export::dxf::{self, DxfDocument};
+use crate::export::OutputSet;
+use crate::gears::noncircular::pitch::pitch_points;
+use crate::geometry::arcfit::{self, BulgePolyline};
+use crate::report::thesis::{comparisons, Comparison, RadiusClaim, Status};
+use crate::report::{self, Part};
+use std::collections::BTreeMap;
+
+/// The result of assembling a design.
+pub struct Build {
+    /// The computations.
+    pub analysis: Analysis,
+    /// Checks: the analysis' and the written files'.
+    pub checks: Vec<Check>,
+    /// Thesis comparisons (empty unless the design's reference is the thesis).
+    pub comparisons: Vec<Comparison>,
+    /// The 34 % claim, when both modes exist and the reference is the thesis.
+    pub radius_claim: Option<RadiusClaim>,
+    /// Parts for the manifest.
+    pub parts: Vec<Part>,
+    /// Files to write.
+    pub files: OutputSet,
+}
+
+impl Build {
+    /// Checks that failed.
+    pub fn failed_checks(&self) -> Vec<&Check> {
+        self.checks.iter().filter(|c| !c.pass).collect()
+    }
+
+    /// Comparisons that failed (deviations explained by the thesis do not).
+    pub fn failed_comparisons(&self) -> Vec<&Comparison> {
+        self.comparisons
+            .iter()
+            .filter(|c| c.status == Status::Fail)
+            .collect()
+    }
+
+    /// Whether everything passed.
+    pub fn passed(&self) -> bool {
+        self.failed_checks().is_empty() && self.failed_comparisons().is_empty()
+    }
+
+    /// The short machine-readable summary printed by `--json`.
+    pub fn summary(&self, design: &Design, out_dir: Option<&str>) -> serde_json::Value {
+        let count = |s| self.comparisons.iter().filter(|c| c.status == s).count();
+        serde_json::json!({
+            "design": design.name,
+            "passed": self.passed(),
+            "checks": {"total": self.checks.len(), "failed": self.failed_checks().iter().map(|c| &c.id).collect::<Vec<_>>()},
+            "comparisons": {"pass": count(Status::Pass), "deviation": count(Status::Deviation), "fail": count(Status::Fail)},
+            "warnings": self.analysis.warnings,
+            "output_dir": out_dir,
+        })
+    }
+}
+
+/// A pitch curve as a closure over the drive angle.
+fn curve(pair: &PairAnalysis, a: f64, driven: bool) -> impl Fn(f64) -> [f64; 2] + '_ {
+    move |t| {
+        let (p1, p2) = pitch_points(&pair.law, a, t);
+        if driven {
+            p2.0
+        } else {
+            p1.0
+        }
+    }
+}
+
+/// Largest distance from the polyline (sampled along its arcs) to the curve
+/// on [t0, t1]: nearest points found by a forward scan and golden-section
+/// refinement, independent of how the polyline was fitted.
+pub fn max_deviation(
+    poly: &BulgePolyline,
+    curve: &dyn Fn(f64) -> [f64; 2],
+    t0: f64,
+    t1: f64,
+) -> f64 {
+    let n = 20_000;
+    let ts: Vec<f64> = (0..=n)
+        .map(|k| t0 + (t1 - t0) * k as f64 / n as f64)
+        .collect();
+    let pts: Vec<[f64; 2]> = ts.iter().map(|&t| curve(t)).collect();
+    let dist2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
+    let mut k = 0;
+    let mut worst: f64 = 0.0;
+    for p in arcfit::sample(poly, 16) {
+        while k + 1 < pts.len() && dist2(pts[k + 1], p) <= dist2(pts[k], p) {
+            k += 1;
+        }
+        let (mut lo, mut hi) = (ts[k.saturating_sub(1)], ts[(k + 1).min(n)]);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..60 {
+            let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if dist2(curve(m1), p) < dist2(curve(m2), p) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        worst = worst.max(dist2(curve(0.5 * (lo + hi)), p).sqrt());
+    }
+    worst
+}
+
+/// Analyse, build every file in memory and check the files.
+pub fn assemble(design: &Design) -> Result<Build> {
+    let analysis = analyse(design)?;
+    let mut checks = analysis.checks.clone();
+    let (comparisons, radius_claim) = match design.reference {
+        Reference::Thesis => comparisons(design, &analysis),
+        Reference::None => (Vec::new(), None),
+    };
+    let mut files = OutputSet::default();
+    let mut parts = Vec::new();
+    let a = design.noncircular.center_distance;
+    let tol = design.output.dxf_tolerance;
+    for pair in &analysis.pairs {
+        let t_max = pair.law.theta_max();
+        let mut breaks: Vec<f64> = pair.law.breakpoints();
+        breaks.extend(pair.law.breakpoints().iter().map(|b| -b));
+        let mut assembly = DxfDocument::new();
+        for (role, driven) in [("drive", false), ("driven", true)] {
+            let id = format!("{}-{role}", pair.id);
+            let c = curve(pair, a, driven);
+            let poly = arcfit::fit(&c, -t_max, t_max, &breaks, tol);
+            let mut doc = DxfDocument::new();
+            doc.polyline("PITCH", &poly, false);
+            doc.centre_mark("CENTER", [0.0, 0.0], 0.05 * a);
+            let bytes = doc.to_bytes()?;
+            let path = format!("dxf/{id}.dxf");
+            // Re-read what will be written and measure it against the curve.
+            let read = dxf::read(&bytes, &path)?;
+            let pitch: Vec<_> = read
+                .polylines
+                .iter()
+                .filter(|p| p.layer == "PITCH")
+                .collect();
+            let format_problems = [
+                !read.r2000,
+                !read.millimetres,
+                pitch.len() != 1,
+                pitch.iter().any(|p| p.closed),
+                read.lines != 2,
+            ]
+            .iter()
+            .filter(|b| **b)
+            .count();
+            checks.push(Check::at_most(
+                format!("dxf-format-{id}"),
+                format!("{path}: R2000, $INSUNITS = mm, one open LWPOLYLINE on PITCH, centre mark (problems found)"),
+                format_problems as f64,
+                0.0,
+                "",
+            ));
+            let deviation = pitch.first().map_or(f64::INFINITY, |p| {
+                max_deviation(&p.polyline, &c, -t_max, t_max)
+            });
+            checks.push(Check::at_most(
+                format!("dxf-pitch-{id}"),
+                format!(
+                    "{path}: re-read pitch curve within the arc-fit tolerance of the exact curve"
+                ),
+                deviation,
+                tol,
+                "mm",
+            ));
+            files.add(&path, bytes);
+            let offset = if driven { [a, 0.0] } else { [0.0, 0.0] };
+            let moved = BulgePolyline {
+                points: poly
+                    .points
+                    .iter()
+                    .map(|p| [p[0] + offset[0], p[1] + offset[1]])
+                    .collect(),
+                bulges: poly.bulges.clone(),
+            };
+            assembly.polyline("PITCH", &moved, false);
+            assembly.centre_mark("CENTER", offset, 0.05 * a);
+            let s = &pair.pitch.samples;
+            let (r_min, r_max) = s
+                .iter()
+                .map(|x| if driven { x.r2 } else { x.r1 })
+                .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
+                    (lo.min(r), hi.max(r))
+                });
+            parts.push(Part {
+                id: id.clone(),
+                kind: if driven {
+                    "noncircular-driven-gear"
+                } else {
+                    "noncircular-drive-gear"
+                },
+                files: BTreeMap::from([("dxf", path)]),
+                properties: serde_json::json!({
+                    "pair": pair.id,
+                    "pitch_radius_min_mm": r_min,
+                    "pitch_radius_max_mm": r_max,
+                    "pitch_arc_length_mm": pair.pitch.arc_length(),
+                    "arc_segments": poly.points.len() - 1,
+                    "dxf_max_deviation_mm": deviation,
+                    "module_mm": design.noncircular.module,
+                }),
+            });
+        }
+        files.add(format!("dxf/{}-pair.dxf", pair.id), assembly.to_bytes()?);
+        parts.push(Part {
+            id: format!("{}-pair", pair.id),
+            kind: "noncircular-pair-assembly",
+            files: BTreeMap::from([("dxf", format!("dxf/{}-pair.dxf", pair.id))]),
+            properties: serde_json::json!({"center_distance_mm": a, "drawn_at_theta_deg": 0.0}),
+        });
+    }
+    let mut build = Build {
+        analysis,
+        checks,
+        comparisons,
+        radius_claim,
+        parts,
+        files,
+    };
+    let plots = report::plots::all(design, &build);
+    let mut reports = BTreeMap::from([
+        ("json".to_string(), "report.json".to_string()),
+        ("markdown".to_string(), "report.md".to_string()),
+    ]);
+    for (name, svg) in &plots {
+        reports.insert(
+            format!("plot:{}", name.trim_end_matches(".svg")),
+            format!("plots/{name}"),
+        );
+        build
+            .files
+            .add(format!("plots/{name}"), svg.clone().into_bytes());
+    }
+    let json = report::json::report(design, &build);
+    let markdown = report::markdown::report(design, &build, &plots);
+    let manifest = report::manifest(&design.name, &design.source_file, &build.parts, &reports);
+    build
+        .files
+        .add("report.json", report::to_text(&json).into_bytes());
+    build.files.add("report.md", markdown.into_bytes());
+    build
+        .files
+        .add("manifest.json", report::to_text(&manifest).into_bytes());
+    Ok(build)
+}

@@ -1,0 +1,232 @@
+//! The design file: TOML in, a validated model out.
+//!
+//! Lengths are millimetres, angles are stored in radians (written in degrees
+//! in the file). See `docs/design-file.md` for every field and its range.
+
+mod locate;
+mod raw;
+mod validate;
+
+pub use locate::{Locator, Step};
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// Which published figures a design is compared with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reference {
+    /// The thesis terrain vehicle: every thesis figure is compared.
+    Thesis,
+    /// No reference: only the design's own consistency checks run.
+    None,
+}
+
+/// Steering mode of the vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Mode {
+    /// Front wheels steer, rear wheels locked.
+    TwoWheel,
+    /// All four wheels steer, rear counter-steering.
+    FourWheel,
+}
+
+impl Mode {
+    /// Short identifier used in files (`2ws`, `4ws`).
+    pub fn id(self) -> &'static str {
+        match self {
+            Mode::TwoWheel => "2ws",
+            Mode::FourWheel => "4ws",
+        }
+    }
+}
+
+/// The wheel whose angle a steering law prescribes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WheelRef {
+    /// The outer wheel of the turn.
+    Outer,
+    /// The virtual centre wheel, cot(dc) = (cot(do) + cot(di)) / 2.
+    Mean,
+    /// The inner wheel of the turn.
+    Inner,
+}
+
+impl WheelRef {
+    /// Identifier used in files.
+    pub fn id(self) -> &'static str {
+        match self {
+            WheelRef::Outer => "outer",
+            WheelRef::Mean => "mean",
+            WheelRef::Inner => "inner",
+        }
+    }
+}
+
+/// The steering law chosen in the design file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LawSpec {
+    /// The outer wheel's angle proportional to the drive-gear angle.
+    OuterLinear,
+    /// The virtual centre wheel's angle proportional to the drive-gear angle.
+    MeanLinear,
+    /// Eq 7.29 exactly as printed in the thesis (odd; steers both wheels
+    /// alike). Kept to demonstrate the failure; never a real design.
+    ThesisPrinted,
+    /// A user shape: normalised points (u = theta/theta_max, v = delta/delta_max)
+    /// of the reference wheel, interpolated by a natural cubic spline.
+    Table {
+        /// Which wheel the points describe.
+        reference: WheelRef,
+        /// Points (u, v), u strictly increasing from 0 to 1, v from 0 to 1.
+        points: Vec<(f64, f64)>,
+    },
+}
+
+impl LawSpec {
+    /// Identifier used in files and reports.
+    pub fn id(&self) -> &'static str {
+        match self {
+            LawSpec::OuterLinear => "outer-linear",
+            LawSpec::MeanLinear => "mean-linear",
+            LawSpec::ThesisPrinted => "thesis-printed",
+            LawSpec::Table { .. } => "table",
+        }
+    }
+}
+
+/// Vehicle dimensions (Table 1.1), millimetres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    /// Track w (kingpin spacing), mm.
+    pub track: f64,
+    /// Wheelbase l, mm.
+    pub wheelbase: f64,
+    /// Front axle to centre of gravity lF, mm.
+    pub front_axle_to_cg: f64,
+    /// Rear axle to centre of gravity lR, mm.
+    pub rear_axle_to_cg: f64,
+    /// Tyre outer diameter, mm.
+    pub tyre_diameter: f64,
+    /// Tyre width, mm.
+    pub tyre_width: f64,
+    /// Wheel travel, +- mm.
+    pub wheel_travel: f64,
+    /// Smallest wheel-path radius at full lock (Rmin), mm.
+    pub min_turning_radius: f64,
+}
+
+/// Steering requirements.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Steering {
+    /// Steering-wheel angle at full lock, rad (either side).
+    pub wheel_lock: f64,
+    /// Modes the vehicle offers (sorted, unique).
+    pub modes: Vec<Mode>,
+    /// 4WS: distance c from the front axle to the turning centre's line, mm
+    /// (d = l - c to the rear axle).
+    pub turn_centre_behind_front_axle: f64,
+    /// The steering law of the non-circular pairs.
+    pub law: LawSpec,
+}
+
+/// Ratios of the gearbox chain (input speed / output speed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gearbox {
+    /// Planetary stage, sun in, carrier out, ring fixed.
+    pub planetary_ratio: f64,
+    /// Bevel split from the carrier to the two non-circular drive gears.
+    pub bevel_split_ratio: f64,
+    /// Bevel pair at each kingpin.
+    pub kingpin_bevel_ratio: f64,
+    /// Transfer from the front drive-gear shaft to the rear gearbox (4WS).
+    pub rear_transfer_ratio: f64,
+}
+
+/// Non-circular pair parameters (Tables 7.3/7.4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Noncircular {
+    /// Centre distance a12, mm.
+    pub center_distance: f64,
+    /// Module, mm.
+    pub module: f64,
+}
+
+/// Trapezoid linkage to compare against (Fig 7.11).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trapezoid {
+    /// Steering arm length r, mm.
+    pub arm_length: f64,
+    /// Base angles beta to evaluate, rad.
+    pub base_angles: Vec<f64>,
+}
+
+/// Output settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    /// Samples in every angle table (odd, so zero is a sample).
+    pub table_samples: usize,
+    /// Arc-fitting tolerance of DXF curves, mm.
+    pub dxf_tolerance: f64,
+}
+
+/// A validated design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// Path of the design file as given.
+    pub source_file: String,
+    /// The design file's text (kept to locate errors found later).
+    pub source_text: String,
+    /// Name, used for the default output directory.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// Which published figures to compare with.
+    pub reference: Reference,
+    /// Vehicle dimensions.
+    pub vehicle: Vehicle,
+    /// Steering requirements.
+    pub steering: Steering,
+    /// Gearbox ratios.
+    pub gearbox: Gearbox,
+    /// Non-circular pair parameters.
+    pub noncircular: Noncircular,
+    /// Trapezoid linkage, if one is to be compared.
+    pub trapezoid: Option<Trapezoid>,
+    /// Output settings.
+    pub output: Output,
+}
+
+impl Design {
+    /// Read and validate a design file.
+    pub fn load(path: &Path) -> Result<Design> {
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        Self::from_bytes(&path.display().to_string(), &bytes)
+    }
+
+    /// Validate design-file bytes; `file` names them in errors.
+    pub fn from_bytes(file: &str, bytes: &[u8]) -> Result<Design> {
+        validate::from_bytes(file, bytes)
+    }
+
+    /// An input error located at `path` of this design's file.
+    pub fn error_at(
+        &self,
+        path: &[Step<'_>],
+        found: impl Into<String>,
+        allowed: impl Into<String>,
+    ) -> Error {
+        let locator = Locator::new(&self.source_text);
+        Error::input(
+            &self.source_file,
+            locator.position(path),
+            &locate::render(path),
+            found,
+            allowed,
+        )
+    }
+
+    /// Distance d from the turning centre's line to the rear axle (4WS), mm.
+    pub fn turn_centre_ahead_of_rear_axle(&self) -> f64 {
+        self.vehicle.wheelbase - self.steering.turn_centre_behind_front_axle
+    }
+}

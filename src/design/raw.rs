@@ -1,0 +1,97 @@
+//! The design file exactly as written: serde structs that reject unknown keys.
+//! Validation into the model happens in `validate`.
+
+use serde::Deserialize;
+
+/// Top level of a design file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDesign {
+    pub schema_version: i64,
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    #[serde(default)]
+    pub reference: Option<String>,
+    pub vehicle: RawVehicle,
+    pub steering: RawSteering,
+    pub gearbox: RawGearbox,
+    pub noncircular: RawNoncircular,
+    pub trapezoid: Option<RawTrapezoid>,
+    #[serde(default)]
+    pub output: RawOutput,
+    /// Gearbox gear sets: accepted empty until that capability lands.
+    #[serde(rename = "gears")]
+    pub _gears: Option<RawEmpty>,
+    /// Suspension: accepted empty until that capability lands.
+    #[serde(rename = "suspension")]
+    pub _suspension: Option<RawEmpty>,
+    /// Clearance checks: accepted empty until that capability lands.
+    #[serde(rename = "clearance")]
+    pub _clearance: Option<RawEmpty>,
+}
+
+/// A section that later versions fill; it must be empty today.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawEmpty {}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawVehicle {
+    pub track_mm: f64,
+    pub wheelbase_mm: f64,
+    pub front_axle_to_cg_mm: f64,
+    pub rear_axle_to_cg_mm: f64,
+    pub tyre_diameter_mm: f64,
+    pub tyre_width_mm: f64,
+    pub wheel_travel_mm: f64,
+    pub min_turning_radius_mm: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSteering {
+    pub wheel_lock_deg: f64,
+    pub modes: Vec<String>,
+    pub turn_centre_behind_front_axle_mm: Option<f64>,
+    pub law: RawLaw,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawLaw {
+    pub kind: String,
+    pub reference: Option<String>,
+    pub points: Option<Vec<Vec<f64>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawGearbox {
+    pub planetary_ratio: f64,
+    pub bevel_split_ratio: f64,
+    pub kingpin_bevel_ratio: f64,
+    pub rear_transfer_ratio: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawNoncircular {
+    pub center_distance_mm: f64,
+    pub module_mm: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTrapezoid {
+    pub arm_length_mm: f64,
+    pub base_angles_deg: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RawOutput {
+    pub table_samples: Option<i64>,
+    pub dxf_tolerance_mm: Option<f64>,
+}

@@ -1,0 +1,531 @@
+//! Raw design file -> validated model, with every range checked.
+
+use super::locate::{render, Locator, Step};
+use super::raw::{RawDesign, RawLaw};
+use super::*;
+use crate::math::spline::CubicSpline;
+
+/// Checks values against ranges and builds located errors.
+struct Ctx<'a> {
+    file: &'a str,
+    loc: Locator<'a>,
+}
+
+/// An interval of allowed values; bounds are open unless marked closed.
+#[derive(Clone, Copy)]
+struct Range {
+    lo: f64,
+    lo_closed: bool,
+    hi: f64,
+    hi_closed: bool,
+    unit: &'static str,
+}
+
+impl Range {
+    const fn open(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Range {
+            lo,
+            lo_closed: false,
+            hi,
+            hi_closed: true,
+            unit,
+        }
+    }
+    const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Range {
+            lo,
+            lo_closed: true,
+            hi,
+            hi_closed: true,
+            unit,
+        }
+    }
+    fn contains(&self, v: f64) -> bool {
+        v.is_finite()
+            && (if self.lo_closed {
+                v >= self.lo
+            } else {
+                v > self.lo
+            })
+            && (if self.hi_closed {
+                v <= self.hi
+            } else {
+                v < self.hi
+            })
+    }
+    fn describe(&self) -> String {
+        format!(
+            "a number in {}{}, {}{} {}",
+            if self.lo_closed { "[" } else { "(" },
+            self.lo,
+            self.hi,
+            if self.hi_closed { "]" } else { ")" },
+            self.unit
+        )
+        .trim_end()
+        .to_string()
+    }
+}
+
+impl<'a> Ctx<'a> {
+    fn err(
+        &self,
+        path: &[Step<'_>],
+        found: impl Into<String>,
+        allowed: impl Into<String>,
+    ) -> Error {
+        Error::input(
+            self.file,
+            self.loc.position(path),
+            &render(path),
+            found,
+            allowed,
+        )
+    }
+
+    fn num(&self, path: &[Step<'_>], v: f64, range: Range) -> Result<f64> {
+        if range.contains(v) {
+            Ok(v)
+        } else {
+            Err(self.err(path, format!("{v}"), range.describe()))
+        }
+    }
+}
+
+use Step::{Index as I, Key as K};
+
+const LENGTH: Range = Range::open(0.0, 20_000.0, "mm");
+const RATIO: Range = Range::open(0.0, 100.0, "(input/output speed)");
+
+pub(super) fn from_bytes(file: &str, bytes: &[u8]) -> Result<Design> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        Error::input(
+            file,
+            (0, 0),
+            "(file)",
+            format!(
+                "bytes that are not UTF-8 text (at byte {})",
+                e.valid_up_to()
+            ),
+            "a UTF-8 TOML design file",
+        )
+    })?;
+    if text.contains('\0') {
+        return Err(Error::input(
+            file,
+            (0, 0),
+            "(file)",
+            "binary data (NUL bytes)",
+            "a UTF-8 TOML design file",
+        ));
+    }
+    if text.trim().is_empty() {
+        return Err(Error::input(
+            file,
+            (1, 1),
+            "(file)",
+            "an empty file",
+            "a design file with the sections schema_version, name, [vehicle], [steering], [gearbox], [noncircular]",
+        ));
+    }
+    let ctx = Ctx {
+        file,
+        loc: Locator::new(text),
+    };
+    let raw: RawDesign = toml::from_str(text).map_err(|e| toml_error(&ctx, &e))?;
+    build(&ctx, raw, text)
+}
+
+/// Turn a toml/serde error into a located input error.
+fn toml_error(ctx: &Ctx<'_>, e: &toml::de::Error) -> Error {
+    let offset = e.span().map_or(0, |s| s.start);
+    let position = ctx.loc.line_col(offset);
+    let message = e.message().trim().to_string();
+    let field = ctx
+        .loc
+        .path_at(offset)
+        .unwrap_or_else(|| "(document)".to_string());
+    let (found, allowed) = split_serde_message(&message);
+    Error::input(ctx.file, position, &field, found, allowed)
+}
+
+/// Split serde's "invalid type: X, expected Y" style messages.
+fn split_serde_message(message: &str) -> (String, String) {
+    if let Some((found, expected)) = message.split_once(", expected ") {
+        return (found.to_string(), expected.to_string());
+    }
+    if let Some(rest) = message.strip_prefix("missing field ") {
+        return (
+            format!("no field {rest}"),
+            format!("the required field {rest}"),
+        );
+    }
+    (
+        message.to_string(),
+        "valid TOML matching docs/design-file.md".to_string(),
+    )
+}
+
+fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
+    if raw.schema_version != 1 {
+        return Err(ctx.err(
+            &[K("schema_version")],
+            raw.schema_version.to_string(),
+            "1 (the only schema this version reads)",
+        ));
+    }
+    let name_ok = !raw.name.is_empty()
+        && raw.name.len() <= 64
+        && raw
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+    if !name_ok {
+        return Err(ctx.err(
+            &[K("name")],
+            format!("{:?}", raw.name),
+            "1 to 64 characters from a-z, A-Z, 0-9, '-', '_' (it names the output directory)",
+        ));
+    }
+    let reference = match raw.reference.as_deref() {
+        None | Some("none") => Reference::None,
+        Some("thesis") => Reference::Thesis,
+        Some(other) => {
+            return Err(ctx.err(
+                &[K("reference")],
+                format!("{other:?}"),
+                "\"thesis\" or \"none\"",
+            ))
+        }
+    };
+
+    let v = &raw.vehicle;
+    let p = |k| [K("vehicle"), K(k)];
+    let vehicle = Vehicle {
+        track: ctx.num(&p("track_mm"), v.track_mm, LENGTH)?,
+        wheelbase: ctx.num(&p("wheelbase_mm"), v.wheelbase_mm, LENGTH)?,
+        front_axle_to_cg: ctx.num(&p("front_axle_to_cg_mm"), v.front_axle_to_cg_mm, LENGTH)?,
+        rear_axle_to_cg: ctx.num(&p("rear_axle_to_cg_mm"), v.rear_axle_to_cg_mm, LENGTH)?,
+        tyre_diameter: ctx.num(&p("tyre_diameter_mm"), v.tyre_diameter_mm, LENGTH)?,
+        tyre_width: ctx.num(&p("tyre_width_mm"), v.tyre_width_mm, LENGTH)?,
+        wheel_travel: ctx.num(&p("wheel_travel_mm"), v.wheel_travel_mm, LENGTH)?,
+        min_turning_radius: ctx.num(
+            &p("min_turning_radius_mm"),
+            v.min_turning_radius_mm,
+            LENGTH,
+        )?,
+    };
+    let axle_sum = vehicle.front_axle_to_cg + vehicle.rear_axle_to_cg;
+    if (axle_sum - vehicle.wheelbase).abs() > 0.5 {
+        return Err(ctx.err(
+            &p("rear_axle_to_cg_mm"),
+            format!("lF + lR = {axle_sum} mm"),
+            format!(
+                "lF + lR = wheelbase = {} mm (within 0.5 mm)",
+                vehicle.wheelbase
+            ),
+        ));
+    }
+
+    let s = &raw.steering;
+    let sp = |k| [K("steering"), K(k)];
+    let wheel_lock = ctx
+        .num(
+            &sp("wheel_lock_deg"),
+            s.wheel_lock_deg,
+            Range::open(0.0, 3600.0, "deg"),
+        )?
+        .to_radians();
+    let mut modes = Vec::new();
+    for (i, m) in s.modes.iter().enumerate() {
+        let mode = match m.as_str() {
+            "2ws" => Mode::TwoWheel,
+            "4ws" => Mode::FourWheel,
+            other => {
+                return Err(ctx.err(
+                    &[K("steering"), K("modes"), I(i)],
+                    format!("{other:?}"),
+                    "\"2ws\" or \"4ws\"",
+                ))
+            }
+        };
+        if modes.contains(&mode) {
+            return Err(ctx.err(
+                &[K("steering"), K("modes"), I(i)],
+                format!("{m:?} twice"),
+                "each mode once",
+            ));
+        }
+        modes.push(mode);
+    }
+    if modes.is_empty() {
+        return Err(ctx.err(
+            &sp("modes"),
+            "an empty list",
+            "one or both of \"2ws\", \"4ws\"",
+        ));
+    }
+    modes.sort();
+    let c = s
+        .turn_centre_behind_front_axle_mm
+        .unwrap_or(vehicle.front_axle_to_cg);
+    let c = ctx.num(
+        &sp("turn_centre_behind_front_axle_mm"),
+        c,
+        Range {
+            lo: 0.0,
+            lo_closed: false,
+            hi: vehicle.wheelbase,
+            hi_closed: false,
+            unit: "mm (0 < c < wheelbase)",
+        },
+    )?;
+    let min_offset = c.min(vehicle.wheelbase - c);
+    if modes.contains(&Mode::FourWheel) && vehicle.min_turning_radius <= min_offset {
+        return Err(ctx.err(
+            &p("min_turning_radius_mm"),
+            format!("{} mm", vehicle.min_turning_radius),
+            format!("more than min(c, d) = {min_offset} mm, the nearest axle's distance from the turning centre's line in 4WS"),
+        ));
+    }
+    let law = law(ctx, &s.law)?;
+
+    let g = &raw.gearbox;
+    let gp = |k| [K("gearbox"), K(k)];
+    let gearbox = Gearbox {
+        planetary_ratio: ctx.num(
+            &gp("planetary_ratio"),
+            g.planetary_ratio,
+            Range {
+                lo: 2.0,
+                lo_closed: false,
+                hi: 20.0,
+                hi_closed: true,
+                unit: "(sun in, carrier out, ring fixed: 1 + Zr/Zs > 2)",
+            },
+        )?,
+        bevel_split_ratio: ctx.num(&gp("bevel_split_ratio"), g.bevel_split_ratio, RATIO)?,
+        kingpin_bevel_ratio: ctx.num(&gp("kingpin_bevel_ratio"), g.kingpin_bevel_ratio, RATIO)?,
+        rear_transfer_ratio: ctx.num(&gp("rear_transfer_ratio"), g.rear_transfer_ratio, RATIO)?,
+    };
+
+    let n = &raw.noncircular;
+    let np = |k| [K("noncircular"), K(k)];
+    let noncircular = Noncircular {
+        center_distance: ctx.num(
+            &np("center_distance_mm"),
+            n.center_distance_mm,
+            Range::open(0.0, 5000.0, "mm"),
+        )?,
+        module: ctx.num(&np("module_mm"), n.module_mm, Range::open(0.0, 50.0, "mm"))?,
+    };
+
+    let trapezoid = match &raw.trapezoid {
+        None => None,
+        Some(t) => {
+            let tp = |k| [K("trapezoid"), K(k)];
+            let arm_length = ctx.num(
+                &tp("arm_length_mm"),
+                t.arm_length_mm,
+                Range {
+                    lo: 0.0,
+                    lo_closed: false,
+                    hi: vehicle.track / 2.0,
+                    hi_closed: false,
+                    unit: "mm (less than half the track)",
+                },
+            )?;
+            if t.base_angles_deg.is_empty() {
+                return Err(ctx.err(
+                    &tp("base_angles_deg"),
+                    "an empty list",
+                    "one or more angles in (0, 90) deg",
+                ));
+            }
+            let mut base_angles = Vec::new();
+            for (i, b) in t.base_angles_deg.iter().enumerate() {
+                let path = [K("trapezoid"), K("base_angles_deg"), I(i)];
+                let b = ctx.num(
+                    &path,
+                    *b,
+                    Range {
+                        lo: 0.0,
+                        lo_closed: false,
+                        hi: 90.0,
+                        hi_closed: false,
+                        unit: "deg",
+                    },
+                )?;
+                let tie_rod = vehicle.track - 2.0 * arm_length * b.to_radians().sin();
+                if tie_rod <= 0.0 {
+                    return Err(ctx.err(
+                        &path,
+                        format!("{b} deg (tie rod w - 2 r sin(beta) = {tie_rod:.1} mm)"),
+                        "an angle that leaves a positive tie-rod length",
+                    ));
+                }
+                base_angles.push(b.to_radians());
+            }
+            Some(Trapezoid {
+                arm_length,
+                base_angles,
+            })
+        }
+    };
+
+    let o = &raw.output;
+    let table_samples = o.table_samples.unwrap_or(1441);
+    if !(721..=100_001).contains(&table_samples) || table_samples % 2 == 0 {
+        return Err(ctx.err(
+            &[K("output"), K("table_samples")],
+            table_samples.to_string(),
+            "an odd whole number in [721, 100001] (odd so that zero is a sample)",
+        ));
+    }
+    let dxf_tolerance = ctx.num(
+        &[K("output"), K("dxf_tolerance_mm")],
+        o.dxf_tolerance_mm.unwrap_or(0.001),
+        Range::closed(1e-5, 1.0, "mm"),
+    )?;
+
+    Ok(Design {
+        source_file: ctx.file.to_string(),
+        source_text: text.to_string(),
+        name: raw.name,
+        description: raw.description,
+        reference,
+        vehicle,
+        steering: Steering {
+            wheel_lock,
+            modes,
+            turn_centre_behind_front_axle: c,
+            law,
+        },
+        gearbox,
+        noncircular,
+        trapezoid,
+        output: Output {
+            table_samples: table_samples as usize,
+            dxf_tolerance,
+        },
+    })
+}
+
+fn law(ctx: &Ctx<'_>, raw: &RawLaw) -> Result<LawSpec> {
+    let lp = |k| [K("steering"), K("law"), K(k)];
+    let simple = |spec: LawSpec| -> Result<LawSpec> {
+        for (key, present) in [
+            ("reference", raw.reference.is_some()),
+            ("points", raw.points.is_some()),
+        ] {
+            if present {
+                return Err(ctx.err(
+                    &lp(key),
+                    format!("`{key}` with kind {:?}", raw.kind),
+                    "`reference` and `points` only with kind = \"table\"",
+                ));
+            }
+        }
+        Ok(spec)
+    };
+    match raw.kind.as_str() {
+        "outer-linear" => simple(LawSpec::OuterLinear),
+        "mean-linear" => simple(LawSpec::MeanLinear),
+        "thesis-printed" => simple(LawSpec::ThesisPrinted),
+        "table" => {
+            let reference = match raw.reference.as_deref() {
+                Some("outer") => WheelRef::Outer,
+                Some("mean") => WheelRef::Mean,
+                Some("inner") => WheelRef::Inner,
+                Some(other) => {
+                    return Err(ctx.err(
+                        &lp("reference"),
+                        format!("{other:?}"),
+                        "\"outer\", \"mean\" or \"inner\"",
+                    ))
+                }
+                None => {
+                    return Err(ctx.err(
+                        &lp("kind"),
+                        "kind = \"table\" without `reference`",
+                        "a `reference` wheel: \"outer\", \"mean\" or \"inner\"",
+                    ))
+                }
+            };
+            let Some(raw_points) = &raw.points else {
+                return Err(ctx.err(
+                    &lp("kind"),
+                    "kind = \"table\" without `points`",
+                    "`points = [[u, v], ...]` from [0, 0] to [1, 1]",
+                ));
+            };
+            let mut points = Vec::new();
+            for (i, p) in raw_points.iter().enumerate() {
+                let path = [K("steering"), K("law"), K("points"), I(i)];
+                if p.len() != 2 || !p.iter().all(|x| x.is_finite()) {
+                    return Err(ctx.err(
+                        &path,
+                        format!("{p:?}"),
+                        "a pair [u, v] of finite numbers",
+                    ));
+                }
+                points.push((p[0], p[1]));
+            }
+            check_table(ctx, &points)?;
+            Ok(LawSpec::Table { reference, points })
+        }
+        other => Err(ctx.err(
+            &lp("kind"),
+            format!("{other:?}"),
+            "\"outer-linear\", \"mean-linear\", \"table\" or \"thesis-printed\"",
+        )),
+    }
+}
+
+/// A table law must start at (0, 0), end at (1, 1), have u strictly
+/// increasing and an interpolant whose derivative is positive everywhere.
+fn check_table(ctx: &Ctx<'_>, points: &[(f64, f64)]) -> Result<()> {
+    let path = |i| [K("steering"), K("law"), K("points"), I(i)];
+    if points.len() < 3 {
+        return Err(ctx.err(
+            &[K("steering"), K("law"), K("points")],
+            format!("{} points", points.len()),
+            "at least 3 points",
+        ));
+    }
+    let last = points.len() - 1;
+    if points[0] != (0.0, 0.0) {
+        return Err(ctx.err(
+            &path(0),
+            format!("{:?}", points[0]),
+            "the first point [0, 0]",
+        ));
+    }
+    if points[last] != (1.0, 1.0) {
+        return Err(ctx.err(
+            &path(last),
+            format!("{:?}", points[last]),
+            "the last point [1, 1] (the shape is scaled to full lock)",
+        ));
+    }
+    for i in 1..points.len() {
+        if points[i].0 <= points[i - 1].0 {
+            return Err(ctx.err(
+                &path(i),
+                format!("u = {} after u = {}", points[i].0, points[i - 1].0),
+                "u strictly increasing",
+            ));
+        }
+    }
+    let spline = CubicSpline::natural(points);
+    let (u_min, slope_min) = spline.min_derivative();
+    if slope_min <= 1e-6 {
+        let segment = points.iter().rposition(|p| p.0 <= u_min).unwrap_or(0);
+        return Err(ctx.err(
+            &path(segment),
+            format!("an interpolant whose derivative is {slope_min:.4} at u = {u_min:.4}"),
+            "points whose natural cubic spline is strictly increasing (derivative > 0 on [0, 1])",
+        ));
+    }
+    Ok(())
+}

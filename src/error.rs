@@ -1,0 +1,89 @@
+//! Error types and their mapping to process exit codes.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// A problem with user input: names the file, position, field, what was found
+/// and what is allowed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError {
+    /// The file the input came from.
+    pub file: String,
+    /// 1-based line of the offending value (0 when unknown).
+    pub line: usize,
+    /// 1-based column of the offending value (0 when unknown).
+    pub column: usize,
+    /// Dotted path of the field, e.g. `vehicle.track_mm`.
+    pub field: String,
+    /// What was found.
+    pub found: String,
+    /// What is allowed.
+    pub allowed: String,
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.line > 0 {
+            write!(f, "{}:{}:{}: ", self.file, self.line, self.column)?;
+        } else {
+            write!(f, "{}: ", self.file)?;
+        }
+        write!(
+            f,
+            "field `{}`: found {}; allowed: {}",
+            self.field, self.found, self.allowed
+        )
+    }
+}
+
+/// Every error the library reports.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Bad input (design file, command-line value): exit status 2.
+    #[error("{0}")]
+    Input(Box<InputError>),
+    /// A file could not be read or written: exit status 2.
+    #[error("{path}: {message}")]
+    Io {
+        /// The path involved.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+impl Error {
+    /// Build an input error.
+    pub fn input(
+        file: &str,
+        (line, column): (usize, usize),
+        field: &str,
+        found: impl Into<String>,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Error::Input(Box::new(InputError {
+            file: file.to_string(),
+            line,
+            column,
+            field: field.to_string(),
+            found: found.into(),
+            allowed: allowed.into(),
+        }))
+    }
+
+    /// Build an I/O error for a path.
+    pub fn io(path: impl Into<PathBuf>, err: impl fmt::Display) -> Self {
+        Error::Io {
+            path: path.into(),
+            message: err.to_string(),
+        }
+    }
+
+    /// The process exit status for this error (bad input and I/O: 2).
+    pub fn exit_code(&self) -> i32 {
+        2
+    }
+}
+
+/// Result alias for the library.
+pub type Result<T> = std::result::Result<T, Error>;

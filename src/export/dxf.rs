@@ -1,0 +1,155 @@
+//! DXF R2000 writing and reading of bulge polylines (millimetres).
+//!
+//! The `dxf` crate defaults to R12 (which drops LWPOLYLINE) and stamps the
+//! current time and random GUIDs into the header; both are fixed here so the
+//! files are cuttable and byte-identical for the same design.
+
+use crate::error::{Error, Result};
+use crate::geometry::arcfit::BulgePolyline;
+use chrono::TimeZone;
+use dxf::entities::{Entity, EntityType, Line, LwPolyline};
+use dxf::enums::{AcadVersion, DrawingUnits, Units};
+use dxf::tables::Layer;
+use dxf::{Drawing, LwPolylineVertex, Point};
+
+/// A DXF drawing being assembled.
+pub struct DxfDocument {
+    drawing: Drawing,
+}
+
+/// A polyline read back from a DXF file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadPolyline {
+    /// Layer name.
+    pub layer: String,
+    /// Whether it is closed.
+    pub closed: bool,
+    /// Its vertices and bulges.
+    pub polyline: BulgePolyline,
+}
+
+impl Default for DxfDocument {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl DxfDocument {
+    /// An empty R2000 drawing in millimetres with a fixed header.
+    pub fn new() -> Self {
+        let mut drawing = Drawing::new();
+        let h = &mut drawing.header;
+        h.version = AcadVersion::R2000;
+        h.default_drawing_units = Units::Millimeters;
+        h.drawing_units = DrawingUnits::Metric;
+        let fixed = chrono::Local
+            .with_ymd_and_hms(2000, 1, 1, 0, 0, 0)
+            .single()
+            .unwrap_or_else(|| chrono::Local.timestamp_opt(946_684_800, 0).unwrap());
+        let fixed_utc = chrono::Utc.with_ymd_and_hms(2000, 1, 1, 0, 0, 0).unwrap();
+        h.creation_date = fixed;
+        h.update_date = fixed;
+        h.creation_date_universal = fixed_utc;
+        h.update_date_universal = fixed_utc;
+        h.time_in_drawing = std::time::Duration::ZERO;
+        h.user_elapsed_timer = std::time::Duration::ZERO;
+        h.fingerprint_guid = uuid::Uuid::nil();
+        h.version_guid = uuid::Uuid::nil();
+        DxfDocument { drawing }
+    }
+
+    /// Make sure a layer exists.
+    pub fn layer(&mut self, name: &str) {
+        if !self.drawing.layers().any(|l| l.name == name) {
+            self.drawing.add_layer(Layer {
+                name: name.to_string(),
+                ..Default::default()
+            });
+        }
+    }
+
+    /// Add a polyline with bulges on `layer`.
+    pub fn polyline(&mut self, layer: &str, poly: &BulgePolyline, closed: bool) {
+        self.layer(layer);
+        let mut lw = LwPolyline::default();
+        lw.set_is_closed(closed);
+        for (p, b) in poly.points.iter().zip(&poly.bulges) {
+            lw.vertices.push(LwPolylineVertex {
+                x: p[0],
+                y: p[1],
+                bulge: *b,
+                ..Default::default()
+            });
+        }
+        let mut entity = Entity::new(EntityType::LwPolyline(lw));
+        entity.common.layer = layer.to_string();
+        self.drawing.add_entity(entity);
+    }
+
+    /// A centre mark: two crossing lines of half-length `size` at `at`.
+    pub fn centre_mark(&mut self, layer: &str, at: [f64; 2], size: f64) {
+        self.layer(layer);
+        for (dx, dy) in [(size, 0.0), (0.0, size)] {
+            let line = Line::new(
+                Point::new(at[0] - dx, at[1] - dy, 0.0),
+                Point::new(at[0] + dx, at[1] + dy, 0.0),
+            );
+            let mut entity = Entity::new(EntityType::Line(line));
+            entity.common.layer = layer.to_string();
+            self.drawing.add_entity(entity);
+        }
+    }
+
+    /// The file's bytes.
+    pub fn to_bytes(&self) -> Result<Vec<u8>> {
+        let mut out = Vec::new();
+        self.drawing
+            .save(&mut out)
+            .map_err(|e| Error::io("(dxf in memory)", e))?;
+        Ok(out)
+    }
+}
+
+/// What a DXF file holds, as far as our checks need.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DxfContents {
+    /// Whether the header says R2000.
+    pub r2000: bool,
+    /// Whether $INSUNITS is millimetres.
+    pub millimetres: bool,
+    /// Every LWPOLYLINE.
+    pub polylines: Vec<ReadPolyline>,
+    /// Number of LINE entities.
+    pub lines: usize,
+}
+
+/// Read a DXF file back (an independent parse of what was written).
+pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
+    let drawing =
+        Drawing::load(&mut std::io::Cursor::new(bytes)).map_err(|e| Error::io(name, e))?;
+    let mut polylines = Vec::new();
+    let mut lines = 0;
+    for entity in drawing.entities() {
+        match &entity.specific {
+            EntityType::LwPolyline(lw) => {
+                let polyline = BulgePolyline {
+                    points: lw.vertices.iter().map(|v| [v.x, v.y]).collect(),
+                    bulges: lw.vertices.iter().map(|v| v.bulge).collect(),
+                };
+                polylines.push(ReadPolyline {
+                    layer: entity.common.layer.clone(),
+                    closed: lw.is_closed(),
+                    polyline,
+                });
+            }
+            EntityType::Line(_) => lines += 1,
+            _ => {}
+        }
+    }
+    Ok(DxfContents {
+        r2000: drawing.header.version == AcadVersion::R2000,
+        millimetres: drawing.header.default_drawing_units == Units::Millimeters,
+        polylines,
+        lines,
+    })
+}

@@ -1,0 +1,58 @@
+//! File writers. Everything a command writes is first assembled in memory as
+//! an [`OutputSet`], then written to temporary names and renamed into place
+//! only when every file was written, so a failure leaves no half-written
+//! file under a final name.
+
+pub mod dxf;
+
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// Files to write, by path relative to the output directory.
+#[derive(Debug, Default)]
+pub struct OutputSet {
+    files: Vec<(PathBuf, Vec<u8>)>,
+}
+
+impl OutputSet {
+    /// Add a file.
+    pub fn add(&mut self, relative: impl Into<PathBuf>, bytes: Vec<u8>) {
+        self.files.push((relative.into(), bytes));
+    }
+
+    /// The files added so far.
+    pub fn files(&self) -> &[(PathBuf, Vec<u8>)] {
+        &self.files
+    }
+
+    /// Write every file under `dir`: all to temporary names first, then
+    /// renamed; on any failure the temporaries are removed.
+    pub fn commit(&self, dir: &Path) -> Result<()> {
+        let tag = format!(".ackerforge-tmp-{}", std::process::id());
+        let mut written: Vec<(PathBuf, PathBuf)> = Vec::new();
+        let result = (|| {
+            for (relative, bytes) in &self.files {
+                let target = dir.join(relative);
+                let parent = target.parent().unwrap_or(dir);
+                std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+                let name = target
+                    .file_name()
+                    .map(|n| n.to_string_lossy().to_string())
+                    .unwrap_or_default();
+                let temp = parent.join(format!("{name}{tag}"));
+                std::fs::write(&temp, bytes).map_err(|e| Error::io(&temp, e))?;
+                written.push((temp, target));
+            }
+            for (temp, target) in &written {
+                std::fs::rename(temp, target).map_err(|e| Error::io(target, e))?;
+            }
+            Ok(())
+        })();
+        if result.is_err() {
+            for (temp, _) in &written {
+                let _ = std::fs::remove_file(temp);
+            }
+        }
+        result
+    }
+}

@@ -1,0 +1,3 @@
+//! Gear geometry, one module per gear type. Pure math: no I/O.
+
+pub mod noncircular;

@@ -1,0 +1,183 @@
+//! Fitting a smooth plane curve with circular arcs (DXF bulges) to a
+//! tolerance, and sampling such a polyline back.
+//!
+//! Method: adaptive bisection. On each parameter interval the arc through
+//! the curve's start, middle and end points is tried; it is kept when 15
+//! interior curve points lie within half the tolerance of it, else the
+//! interval is halved. The written file is re-read and checked against the
+//! curve independently (see `export::dxf`).
+
+/// A polyline of arcs: vertex i to i+1 bulges by `bulges[i]`
+/// (tan of a quarter of the included angle, positive counter-clockwise).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BulgePolyline {
+    /// Vertices.
+    pub points: Vec<[f64; 2]>,
+    /// One bulge per vertex (the last one unused when open).
+    pub bulges: Vec<f64>,
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// Bulge of the arc from `p0` through `pm` to `p1`.
+pub fn bulge_through(p0: [f64; 2], pm: [f64; 2], p1: [f64; 2]) -> f64 {
+    let (u, v) = (sub(p0, pm), sub(p1, pm));
+    // Inscribed angle at pm is pi - sweep/2, so tan(sweep/4) = tan((pi - alpha)/2).
+    let alpha = cross(u, v).abs().atan2(dot(u, v));
+    let side = cross(sub(p1, p0), sub(pm, p0));
+    -side.signum() * ((std::f64::consts::PI - alpha) / 2.0).tan()
+}
+
+/// Centre and radius of a bulged segment (None when straight).
+pub fn arc_centre(p0: [f64; 2], p1: [f64; 2], bulge: f64) -> Option<([f64; 2], f64)> {
+    if bulge.abs() < 1e-12 {
+        return None;
+    }
+    let chord = sub(p1, p0);
+    let length = chord[0].hypot(chord[1]);
+    let radius = length * (1.0 + bulge * bulge) / (4.0 * bulge.abs());
+    let sagitta = bulge.abs() * length / 2.0;
+    let normal = [-chord[1] / length, chord[0] / length];
+    let offset = (radius - sagitta) * bulge.signum();
+    let mid = [(p0[0] + p1[0]) / 2.0, (p0[1] + p1[1]) / 2.0];
+    Some((
+        [mid[0] + normal[0] * offset, mid[1] + normal[1] * offset],
+        radius,
+    ))
+}
+
+/// Distance from `p` to the bulged segment's circle (or line).
+pub fn distance_to_segment_curve(p0: [f64; 2], p1: [f64; 2], bulge: f64, p: [f64; 2]) -> f64 {
+    match arc_centre(p0, p1, bulge) {
+        Some((c, r)) => (sub(p, c)[0].hypot(sub(p, c)[1]) - r).abs(),
+        None => {
+            let chord = sub(p1, p0);
+            cross(chord, sub(p, p0)).abs() / chord[0].hypot(chord[1])
+        }
+    }
+}
+
+/// Point at fraction `f` in [0, 1] along a bulged segment.
+pub fn point_on_segment(p0: [f64; 2], p1: [f64; 2], bulge: f64, f: f64) -> [f64; 2] {
+    match arc_centre(p0, p1, bulge) {
+        None => [p0[0] + f * (p1[0] - p0[0]), p0[1] + f * (p1[1] - p0[1])],
+        Some((c, r)) => {
+            let start = (p0[1] - c[1]).atan2(p0[0] - c[0]);
+            let angle = start + f * 4.0 * bulge.atan();
+            [c[0] + r * angle.cos(), c[1] + r * angle.sin()]
+        }
+    }
+}
+
+const PROBES: usize = 15;
+
+/// Fit `curve` on [t0, t1] with arcs, splitting first at `breaks` (where the
+/// curve may have a corner), to within `tolerance`.
+pub fn fit(
+    curve: &dyn Fn(f64) -> [f64; 2],
+    t0: f64,
+    t1: f64,
+    breaks: &[f64],
+    tolerance: f64,
+) -> BulgePolyline {
+    let mut cuts = vec![t0];
+    cuts.extend(breaks.iter().copied().filter(|b| *b > t0 && *b < t1));
+    cuts.push(t1);
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    let mut out = BulgePolyline::default();
+    out.points.push(curve(t0));
+    for w in cuts.windows(2) {
+        fit_interval(curve, w[0], w[1], tolerance, 0, &mut out);
+    }
+    out.bulges.push(0.0);
+    out
+}
+
+fn fit_interval(
+    curve: &dyn Fn(f64) -> [f64; 2],
+    t0: f64,
+    t1: f64,
+    tolerance: f64,
+    depth: u32,
+    out: &mut BulgePolyline,
+) {
+    let (p0, pm, p1) = (curve(t0), curve(0.5 * (t0 + t1)), curve(t1));
+    let bulge = bulge_through(p0, pm, p1);
+    let worst = (1..=PROBES)
+        .map(|k| t0 + (t1 - t0) * k as f64 / (PROBES + 1) as f64)
+        .map(|t| distance_to_segment_curve(p0, p1, bulge, curve(t)))
+        .fold(0.0, f64::max);
+    if worst <= 0.5 * tolerance || depth >= 40 {
+        out.bulges.push(bulge);
+        out.points.push(p1);
+    } else {
+        let mid = 0.5 * (t0 + t1);
+        fit_interval(curve, t0, mid, tolerance, depth + 1, out);
+        fit_interval(curve, mid, t1, tolerance, depth + 1, out);
+    }
+}
+
+/// Sample a bulge polyline with `per_segment` points per segment.
+pub fn sample(poly: &BulgePolyline, per_segment: usize) -> Vec<[f64; 2]> {
+    let mut out = Vec::new();
+    for i in 0..poly.points.len().saturating_sub(1) {
+        for k in 0..per_segment {
+            let f = k as f64 / per_segment as f64;
+            out.push(point_on_segment(
+                poly.points[i],
+                poly.points[i + 1],
+                poly.bulges[i],
+                f,
+            ));
+        }
+    }
+    if let Some(last) = poly.points.last() {
+        out.push(*last);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_circle_is_fitted_exactly_and_sampled_back() {
+        let circle = |t: f64| [10.0 * t.cos(), 10.0 * t.sin()];
+        let poly = fit(&circle, 0.0, 3.0, &[], 1e-6);
+        assert!(poly.points.len() <= 3);
+        for p in sample(&poly, 20) {
+            assert!((p[0].hypot(p[1]) - 10.0).abs() < 1e-9);
+        }
+        assert!(poly.bulges[0] > 0.0);
+    }
+
+    #[test]
+    fn an_ellipse_meets_the_tolerance() {
+        let ellipse = |t: f64| [50.0 * t.cos(), 20.0 * t.sin()];
+        let tol = 1e-3;
+        let poly = fit(&ellipse, 0.0, 6.0, &[], tol);
+        // Every curve point near some fitted segment within the tolerance.
+        for k in 0..2000 {
+            let t = 6.0 * k as f64 / 1999.0;
+            let p = ellipse(t);
+            let best = (0..poly.points.len() - 1)
+                .map(|i| {
+                    distance_to_segment_curve(poly.points[i], poly.points[i + 1], poly.bulges[i], p)
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(best < tol);
+        }
+    }
+}

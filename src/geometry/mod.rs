@@ -1,0 +1,3 @@
+//! Plane geometry helpers shared by the exporters.
+
+pub mod arcfit;

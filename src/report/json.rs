@@ -1,0 +1,163 @@
+//! report.json: the machine-readable contract. Field names and meanings
+//! of `gear_pairs` are fixed (later versions only add fields).
+
+use crate::analysis::{drive_travel, ModeAnalysis, PairAnalysis};
+use crate::build::Build;
+use crate::design::Design;
+use crate::steering::chain::StageKind;
+use serde_json::{json, Value};
+
+fn deg(x: f64) -> f64 {
+    x.to_degrees()
+}
+
+fn mode_json(m: &ModeAnalysis) -> Value {
+    let l = &m.lock;
+    let stages: Vec<Value> = m
+        .chain
+        .stages
+        .iter()
+        .map(|s| {
+            let (kind, ratio, sense, pair) = match &s.kind {
+                StageKind::Gear { ratio, sense } => ("gear", Some(*ratio), *sense, None),
+                StageKind::Pair { pair, sense } => (
+                    "noncircular-pair",
+                    None,
+                    *sense,
+                    Some(m.chain.pairs[*pair].id),
+                ),
+            };
+            json!({
+                "id": s.id, "kind": kind,
+                "from": m.chain.members[s.from].id, "to": m.chain.members[s.to].id,
+                "ratio": ratio, "sense": sense, "pair": pair,
+            })
+        })
+        .collect();
+    let mut angles = serde_json::Map::new();
+    for (k, member) in m.chain.members.iter().enumerate() {
+        angles.insert(
+            member.id.clone(),
+            Value::from(m.angles.iter().map(|a| deg(a[k])).collect::<Vec<_>>()),
+        );
+    }
+    json!({
+        "mode": m.mode.id(),
+        "turn_centre_behind_front_axle_mm": m.geometry.c,
+        "turn_centre_ahead_of_rear_axle_mm": m.geometry.d,
+        "full_lock": {
+            "front_inner_deg": deg(l.front_inner),
+            "front_outer_deg": deg(l.front_outer),
+            "rear_inner_deg": l.rear_inner.map(deg),
+            "rear_outer_deg": l.rear_outer.map(deg),
+            "radii_mm": l.radii,
+            "steering_ratio_inner": l.ratio_inner,
+            "steering_ratio_outer": l.ratio_outer,
+        },
+        "ackermann": m.ackermann.iter().map(|a| json!({
+            "axle": a.axle, "track_ratio": a.track_ratio,
+            "max_residual": a.max_residual, "max_inner_error_deg": a.max_inner_error_deg,
+        })).collect::<Vec<_>>(),
+        "common_centre_mismatch_mm": m.centre_mismatch,
+        "chain": {
+            "members": m.chain.members,
+            "stages": stages,
+            "drive_ratio": m.chain.drive_ratio(),
+            "table": {
+                "steering_wheel_deg": m.phi.iter().map(|p| deg(*p)).collect::<Vec<_>>(),
+                "angles_deg": angles,
+            },
+        },
+    })
+}
+
+fn pair_json(p: &PairAnalysis, design: &Design) -> Value {
+    let s = &p.pitch.samples;
+    json!({
+        "id": p.id,
+        "drive": format!("{}-drive", p.id),
+        "driven": format!("{}-driven", p.id),
+        "center_distance_mm": p.pitch.center_distance,
+        "track_over_base": p.track_over_base,
+        "psi_table_deg": s.iter().map(|x| [deg(x.theta), deg(x.psi)]).collect::<Vec<_>>(),
+        "mode": p.mode.id(),
+        "axle": p.axle,
+        "steer_sign": p.steer_sign,
+        "kingpin_ratio": p.law.kingpin_ratio,
+        "law": design.steering.law.id(),
+        "theta_max_deg": deg(p.law.theta_max()),
+        "module_mm": design.noncircular.module,
+        "senses": {
+            "drive": "counter-clockwise for positive theta, centre at (0, 0)",
+            "driven": "clockwise by psi(theta), centre at (a, 0)",
+            "wheels": "left = steer_sign * psi(theta) / kingpin_ratio, right = -steer_sign * psi(-theta) / kingpin_ratio (ISO 8855, positive left)",
+        },
+        "pitch": {
+            "arc_length_mm": p.pitch.arc_length(),
+            "teeth_over_travel": p.pitch.arc_length() / (std::f64::consts::PI * design.noncircular.module),
+            "max_integration_error_rad": p.pitch.max_integration_error,
+            "max_arc_mismatch_mm": p.pitch.max_arc_mismatch,
+            "tangent_jump_at_zero_deg": p.pitch.tangent_jump_at_zero_deg,
+            "convex": p.pitch.convex(),
+            "min_radius_of_curvature_mm": p.pitch.min_rho,
+            "min_ratio": p.min_slope.1,
+            "samples": {
+                "theta_deg": s.iter().map(|x| deg(x.theta)).collect::<Vec<_>>(),
+                "ratio": s.iter().map(|x| x.ratio).collect::<Vec<_>>(),
+                "r1_mm": s.iter().map(|x| x.r1).collect::<Vec<_>>(),
+                "r2_mm": s.iter().map(|x| x.r2).collect::<Vec<_>>(),
+                "arc_drive_mm": s.iter().map(|x| x.arc_drive).collect::<Vec<_>>(),
+                "arc_driven_mm": s.iter().map(|x| x.arc_driven).collect::<Vec<_>>(),
+                "rho_drive_mm": s.iter().map(|x| x.rho_drive).collect::<Vec<_>>(),
+                "rho_driven_mm": s.iter().map(|x| x.rho_driven).collect::<Vec<_>>(),
+            },
+        },
+    })
+}
+
+/// The whole report.json.
+pub fn report(design: &Design, build: &Build) -> Value {
+    let a = &build.analysis;
+    let trapezoid: Vec<Value> = a
+        .trapezoid
+        .iter()
+        .map(|c| {
+            json!({
+                "beta_deg": deg(c.beta),
+                "arm_length_mm": a.trapezoid_arm,
+                "tie_rod_mm": design.vehicle.track - 2.0 * a.trapezoid_arm.unwrap_or(0.0) * c.beta.sin(),
+                "max_route_difference_deg": deg(c.max_route_difference),
+                "left_deg": c.points.iter().map(|p| deg(p.0)).collect::<Vec<_>>(),
+                "right_deg": c.points.iter().map(|p| deg(p.1)).collect::<Vec<_>>(),
+                "error_deg": c.points.iter().map(|p| deg(p.2)).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({
+        "tool": "ackerforge",
+        "version": env!("CARGO_PKG_VERSION"),
+        "design": {
+            "name": design.name,
+            "file": design.source_file,
+            "description": design.description,
+            "reference": match design.reference { crate::design::Reference::Thesis => "thesis", crate::design::Reference::None => "none" },
+            "law": design.steering.law.id(),
+        },
+        "conventions": {
+            "units": "mm and deg",
+            "steer_sign": "ISO 8855: positive = left turn (the thesis uses negative for a left turn; comparisons convert)",
+            "frame": "x forward, y left, z up",
+        },
+        "summary": build.summary(design, None),
+        "checks": build.checks,
+        "comparisons": build.comparisons,
+        "radius_claim": build.radius_claim,
+        "warnings": a.warnings,
+        "steering": {
+            "drive_travel_deg": deg(drive_travel(design)),
+            "modes": a.modes.iter().map(mode_json).collect::<Vec<_>>(),
+        },
+        "trapezoid": trapezoid,
+        "gear_pairs": a.pairs.iter().map(|p| pair_json(p, design)).collect::<Vec<_>>(),
+    })
+}

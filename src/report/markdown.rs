@@ -1,0 +1,204 @@
+//! report.md: the human-readable report.
+
+use crate::analysis::drive_travel;
+use crate::build::Build;
+use crate::design::Design;
+use crate::report::thesis::Status;
+use crate::steering::chain::StageKind;
+use std::fmt::Write;
+
+fn num(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() < 1e-3 || x.abs() >= 1e6 {
+        format!("{x:.3e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+/// Render report.md.
+pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> String {
+    let a = &build.analysis;
+    let mut md = String::new();
+    let w = &mut md;
+    let _ = writeln!(w, "# ackerforge report: {}\n", design.name);
+    if !design.description.is_empty() {
+        let _ = writeln!(w, "{}\n", design.description);
+    }
+    let _ = writeln!(
+        w,
+        "Design file `{}`, steering law `{}`. Units mm and deg; steer angles ISO 8855 (positive = left turn) except in the thesis columns, which keep the thesis sign.\n",
+        design.source_file,
+        design.steering.law.id()
+    );
+    let failed = build.failed_checks().len() + build.failed_comparisons().len();
+    let _ = writeln!(
+        w,
+        "**Result: {}** — {} checks ({} failed), {} thesis comparisons ({} pass, {} explained deviations, {} fail), {} warnings.\n",
+        if failed == 0 { "PASS" } else { "FAIL" },
+        build.checks.len(),
+        build.failed_checks().len(),
+        build.comparisons.len(),
+        build.comparisons.iter().filter(|c| c.status == Status::Pass).count(),
+        build.comparisons.iter().filter(|c| c.status == Status::Deviation).count(),
+        build.failed_comparisons().len(),
+        a.warnings.len()
+    );
+    if !a.warnings.is_empty() {
+        let _ = writeln!(w, "## Warnings\n");
+        for warning in &a.warnings {
+            let _ = writeln!(w, "- {warning}");
+        }
+        let _ = writeln!(w);
+    }
+    if !build.comparisons.is_empty() {
+        let _ = writeln!(w, "## Thesis against computed\n");
+        let _ = writeln!(w, "| source | quantity | thesis | computed | deviation | tolerance | unit | status | note |");
+        let _ = writeln!(w, "|---|---|---:|---:|---:|---:|---|---|---|");
+        for c in &build.comparisons {
+            let status = match c.status {
+                Status::Pass => "pass",
+                Status::Deviation => "**deviation**",
+                Status::Fail => "**FAIL**",
+            };
+            let _ = writeln!(
+                w,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                c.source,
+                c.quantity,
+                num(c.thesis),
+                num(c.computed),
+                num(c.deviation),
+                num(c.tolerance),
+                c.unit,
+                status,
+                c.note
+            );
+        }
+        let _ = writeln!(w);
+    }
+    let _ = writeln!(
+        w,
+        "## Checks\n\n| check | value | limit | unit | result |\n|---|---:|---:|---|---|"
+    );
+    for c in &build.checks {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} {} | {} | {} |",
+            c.description,
+            num(c.value),
+            c.relation,
+            num(c.limit),
+            c.unit,
+            if c.pass { "pass" } else { "**FAIL**" }
+        );
+    }
+    let _ = writeln!(w, "\n## Steering\n");
+    let _ = writeln!(
+        w,
+        "Drive-gear travel at full steering-wheel lock: {:.0} deg / ({} x {}) = {:.3} deg.\n",
+        design.steering.wheel_lock.to_degrees(),
+        design.gearbox.planetary_ratio,
+        design.gearbox.bevel_split_ratio,
+        drive_travel(design).to_degrees()
+    );
+    let _ = writeln!(w, "| mode | c / d (mm) | inner / outer front (deg) | rear inner / outer (deg) | R rear axle / CG / min / max (m) | ratio inner / outer |");
+    let _ = writeln!(w, "|---|---|---|---|---|---|");
+    for m in &a.modes {
+        let l = &m.lock;
+        let rear = match (l.rear_inner, l.rear_outer) {
+            (Some(i), Some(o)) => format!("{:.3} / {:.3}", i.to_degrees(), o.to_degrees()),
+            _ => "locked".into(),
+        };
+        let _ = writeln!(
+            w,
+            "| {} | {:.0} / {:.0} | {:.3} / {:.3} | {} | {:.3} / {:.3} / {:.3} / {:.3} | {:.3} / {:.3} |",
+            m.mode.id(), m.geometry.c, m.geometry.d, l.front_inner.to_degrees(), l.front_outer.to_degrees(), rear,
+            l.radii.rear_axle_centre / 1000.0, l.radii.cg / 1000.0, l.radii.min / 1000.0, l.radii.max / 1000.0,
+            l.ratio_inner, l.ratio_outer
+        );
+    }
+    for m in &a.modes {
+        let _ = writeln!(w, "\n### Gearbox chain, {}\n\n| stage | from | to | ratio | sense |\n|---|---|---|---:|---:|", m.mode.id());
+        for s in &m.chain.stages {
+            let (ratio, sense) = match &s.kind {
+                StageKind::Gear { ratio, sense } => (format!("{ratio}"), *sense),
+                StageKind::Pair { pair, sense } => {
+                    (format!("psi ({})", m.chain.pairs[*pair].id), *sense)
+                }
+            };
+            let _ = writeln!(
+                w,
+                "| {} | {} | {} | {} | {:+} |",
+                s.id, m.chain.members[s.from].id, m.chain.members[s.to].id, ratio, sense
+            );
+        }
+    }
+    let _ = writeln!(w, "\n## Non-circular pairs\n\n| pair | a (mm) | w/base | travel (deg) | r1 min..max (mm) | arc length (mm) | teeth (m = {}) | eq 7.34 error (rad) | convex | corner at 0 (deg) |", design.noncircular.module);
+    let _ = writeln!(w, "|---|---:|---:|---:|---|---:|---:|---:|---|---:|");
+    for p in &a.pairs {
+        let (lo, hi) = p
+            .pitch
+            .samples
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
+                (lo.min(s.r1), hi.max(s.r1))
+            });
+        let _ = writeln!(
+            w,
+            "| {} | {} | {:.4} | +-{:.3} | {:.2}..{:.2} | {:.2} | {:.1} | {} | {} | {:.3} |",
+            p.id,
+            p.pitch.center_distance,
+            p.track_over_base,
+            p.law.theta_max().to_degrees(),
+            lo,
+            hi,
+            p.pitch.arc_length(),
+            p.pitch.arc_length() / (std::f64::consts::PI * design.noncircular.module),
+            num(p.pitch.max_integration_error),
+            if p.pitch.convex() { "yes" } else { "no" },
+            p.pitch.tangent_jump_at_zero_deg
+        );
+    }
+    if !a.trapezoid.is_empty() {
+        let _ = writeln!(w, "\n## Trapezoid linkage (Fig 7.11-7.13)\n\n| beta (deg) | tie rod (mm) | max |e| (deg) | at dL (deg) |\n|---:|---:|---:|---:|");
+        for c in &a.trapezoid {
+            let worst = c
+                .points
+                .iter()
+                .filter(|p| p.0 >= 0.0)
+                .max_by(|x, y| x.2.abs().total_cmp(&y.2.abs()));
+            if let Some(p) = worst {
+                let _ = writeln!(
+                    w,
+                    "| {:.0} | {:.1} | {:.3} | {:.2} |",
+                    c.beta.to_degrees(),
+                    design.vehicle.track - 2.0 * a.trapezoid_arm.unwrap_or(0.0) * c.beta.sin(),
+                    p.2.abs().to_degrees(),
+                    p.0.to_degrees()
+                );
+            }
+        }
+    }
+    if let Some(claim) = &build.radius_claim {
+        let _ = writeln!(w, "\n## The 34 % claim (Fig 7.8)\n\n| radius | 2WS (m) | 4WS (m) | reduction (%) |\n|---|---:|---:|---:|");
+        for c in &claim.candidates {
+            let _ = writeln!(w, "| {} | {:.3} | {:.3} | {:.1} |", c.0, c.1, c.2, c.3);
+        }
+        let _ = writeln!(
+            w,
+            "\nWithin 1 point of 34 %: {}.",
+            if claim.matching.is_empty() {
+                "none".to_string()
+            } else {
+                claim.matching.join(", ")
+            }
+        );
+    }
+    let _ = writeln!(w, "\n## Plots\n");
+    for (name, _) in plots {
+        let _ = writeln!(w, "![{name}](plots/{name})");
+    }
+    md
+}

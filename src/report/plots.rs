@@ -1,0 +1,180 @@
+//! The report's plots, after the thesis figures they reproduce.
+
+use super::svg::{render, Chart, Series};
+use crate::build::Build;
+use crate::design::{Design, Mode};
+use crate::gears::noncircular::pitch::pitch_points;
+
+fn deg(x: f64) -> f64 {
+    x.to_degrees()
+}
+
+/// Every plot as (file name, SVG text).
+pub fn all(design: &Design, build: &Build) -> Vec<(String, String)> {
+    let a = &build.analysis;
+    let mut out = Vec::new();
+    for m in &a.modes {
+        let mut series = Vec::new();
+        for (k, member) in m.chain.members.iter().enumerate() {
+            if member.id.ends_with("_wheel") && member.id != "steering_wheel" {
+                series.push(Series {
+                    name: member.id.replace('_', " "),
+                    points: m
+                        .phi
+                        .iter()
+                        .zip(&m.angles)
+                        .map(|(p, v)| (deg(*p), deg(v[k])))
+                        .collect(),
+                });
+            }
+        }
+        let figure = if m.mode == Mode::TwoWheel {
+            "7.5"
+        } else {
+            "7.7"
+        };
+        out.push((
+            format!("wheel-angles-{}.svg", m.mode.id()),
+            render(&Chart {
+                title: &format!("Wheel angles, {} (Fig {figure})", m.mode.id()),
+                x_label: "steering wheel angle (deg, positive = left)",
+                y_label: "steer angle (deg, ISO 8855)",
+                series,
+                equal_aspect: false,
+                y_clip: None,
+            }),
+        ));
+    }
+    let radius_series: Vec<Series> = a
+        .modes
+        .iter()
+        .map(|m| Series {
+            name: format!("R{}max (outer front wheel)", m.mode.id().to_uppercase()),
+            points: m
+                .radii_curve
+                .iter()
+                .map(|(p, r)| (deg(*p), r.outer_front / 1000.0))
+                .collect(),
+        })
+        .collect();
+    out.push((
+        "turning-radius.svg".into(),
+        render(&Chart {
+            title: "Largest turning radius against steering-wheel angle (Fig 7.9)",
+            x_label: "steering wheel angle (deg)",
+            y_label: "radius (m), clipped at 90",
+            series: radius_series,
+            equal_aspect: false,
+            y_clip: Some((0.0, 90.0)),
+        }),
+    ));
+    if !a.trapezoid.is_empty() {
+        let series = a
+            .trapezoid
+            .iter()
+            .map(|c| Series {
+                name: format!("beta = {:.0} deg", deg(c.beta)),
+                points: c
+                    .points
+                    .iter()
+                    .filter(|p| p.0 >= 0.0)
+                    .map(|p| (deg(p.0), deg(p.2).abs()))
+                    .collect(),
+            })
+            .collect();
+        out.push((
+            "trapezoid-error.svg".into(),
+            render(&Chart {
+                title: "Trapezoid linkage: |e| against the left wheel angle (Fig 7.13)",
+                x_label: "left (inner) wheel angle (deg)",
+                y_label: "|e| = |dR trapezoid - dR Ackermann| (deg)",
+                series,
+                equal_aspect: false,
+                y_clip: None,
+            }),
+        ));
+    }
+    let mut radii = Vec::new();
+    for p in &a.pairs {
+        radii.push(Series {
+            name: format!("{} r1 (drive)", p.id),
+            points: p
+                .pitch
+                .samples
+                .iter()
+                .map(|s| (deg(s.theta), s.r1))
+                .collect(),
+        });
+        radii.push(Series {
+            name: format!("{} r2 (driven)", p.id),
+            points: p
+                .pitch
+                .samples
+                .iter()
+                .map(|s| (deg(s.theta), s.r2))
+                .collect(),
+        });
+    }
+    out.push((
+        "pitch-radii.svg".into(),
+        render(&Chart {
+            title: "Pitch radii against drive angle (Fig 7.17)",
+            x_label: "drive gear angle theta (deg)",
+            y_label: "pitch radius (mm)",
+            series: radii,
+            equal_aspect: false,
+            y_clip: None,
+        }),
+    ));
+    let a12 = design.noncircular.center_distance;
+    for p in &a.pairs {
+        let drive: Vec<(f64, f64)> = p
+            .pitch
+            .samples
+            .iter()
+            .map(|s| {
+                let q = pitch_points(&p.law, a12, s.theta).0 .0;
+                (q[0], q[1])
+            })
+            .collect();
+        let driven: Vec<(f64, f64)> = p
+            .pitch
+            .samples
+            .iter()
+            .map(|s| {
+                let q = pitch_points(&p.law, a12, s.theta).1 .0;
+                (q[0] + a12, q[1])
+            })
+            .collect();
+        let figure = if p.mode == Mode::TwoWheel {
+            "7.19"
+        } else {
+            "7.21"
+        };
+        out.push((
+            format!("pitch-curves-{}.svg", p.id),
+            render(&Chart {
+                title: &format!("Pitch curves {} at theta = 0 (Fig {figure})", p.id),
+                x_label: "x (mm), drive centre (0, 0), driven centre (a, 0)",
+                y_label: "y (mm)",
+                series: vec![
+                    Series {
+                        name: "drive L1".into(),
+                        points: drive,
+                    },
+                    Series {
+                        name: "driven L2".into(),
+                        points: driven,
+                    },
+                    Series {
+                        name: "centres".into(),
+                        points: vec![(0.0, 0.0), (a12, 0.0)],
+                    },
+                ],
+                equal_aspect: true,
+                y_clip: None,
+            }),
+        ));
+    }
+    out
+}
