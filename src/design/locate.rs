@@ -69,23 +69,28 @@ impl<'a> Locator<'a> {
 
     /// Dotted path of the deepest key whose value (or key) contains `offset`.
     pub fn path_at(&self, offset: usize) -> Option<String> {
-        let root = self.root.as_ref()?;
-        let mut names: Vec<String> = Vec::new();
-        let mut table = root.get_ref();
-        loop {
-            let hit = table.iter().find(|(k, v)| {
-                let (ks, vs) = (k.span(), v.span());
-                (ks.start <= offset && offset < ks.end.max(ks.start + 1))
-                    || (vs.start <= offset && offset < vs.end.max(vs.start + 1))
-            });
-            let Some((key, value)) = hit else { break };
-            names.push(key.get_ref().to_string());
-            match value.get_ref() {
-                DeValue::Table(t) => table = t,
-                _ => break,
-            }
+        fn contains(span: std::ops::Range<usize>, offset: usize) -> bool {
+            span.start <= offset && offset < span.end.max(span.start + 1)
         }
-        (!names.is_empty()).then(|| names.join("."))
+        fn search(table: &DeTable<'_>, prefix: &str, offset: usize) -> Option<String> {
+            for (key, value) in table.iter() {
+                let name = if prefix.is_empty() {
+                    key.get_ref().to_string()
+                } else {
+                    format!("{prefix}.{}", key.get_ref())
+                };
+                if let DeValue::Table(inner) = value.get_ref() {
+                    if let Some(found) = search(inner, &name, offset) {
+                        return Some(found);
+                    }
+                }
+                if contains(key.span(), offset) || contains(value.span(), offset) {
+                    return Some(name);
+                }
+            }
+            None
+        }
+        search(self.root.as_ref()?.get_ref(), "", offset)
     }
 }
 

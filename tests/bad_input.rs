@@ -1,0 +1,121 @@
+//! Bad design files: each must exit 2 with a located, named error and write
+//! nothing.
+
+mod common;
+
+use common::*;
+use std::process::Command;
+
+struct Case {
+    name: &'static str,
+    bytes: Vec<u8>,
+    /// Substrings the error must contain (field, position, range).
+    expect: &'static [&'static str],
+}
+
+fn edit(from: &str, to: &str) -> Vec<u8> {
+    template_with(from, to).into_bytes()
+}
+
+fn cases() -> Vec<Case> {
+    vec![
+        Case { name: "missing-field", bytes: edit("wheelbase_mm = 2800            # l\n", ""), expect: &["vehicle", "wheelbase_mm", "missing-field.toml:"] },
+        Case { name: "wrong-type", bytes: edit("track_mm = 2100", "track_mm = \"2100\""), expect: &["vehicle.track_mm", ":11:", "string"] },
+        Case { name: "negative-module", bytes: edit("module_mm = 3", "module_mm = -3"), expect: &["noncircular.module_mm", "found -3", "(0, 50] mm", ":44:"] },
+        Case { name: "unknown-key", bytes: edit("track_mm = 2100", "trak_mm = 2100"), expect: &["trak_mm", "unknown field", ":11:"] },
+        Case { name: "empty", bytes: b"  \n\n".to_vec(), expect: &["empty file", "(file)"] },
+        Case { name: "binary", bytes: vec![0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0xff, 0xfe, 0x00, 0x01], expect: &["not UTF-8", "(file)"] },
+        Case { name: "nul-bytes", bytes: b"schema_version = 1\0\0\0".to_vec(), expect: &["binary data"] },
+        Case {
+            name: "law-not-increasing",
+            bytes: edit("kind = \"mean-linear\"", "kind = \"table\"\nreference = \"mean\"\npoints = [[0, 0], [0.4, 0.7], [0.6, 0.3], [1, 1]]"),
+            expect: &["steering.law.points", "derivative", "strictly increasing"],
+        },
+        Case { name: "syntax", bytes: edit("track_mm = 2100", "track_mm = = 2100"), expect: &[":11:"] },
+        Case { name: "angle-range", bytes: edit("base_angles_deg = [18, 22, 26, 30]", "base_angles_deg = [18, 95]"), expect: &["trapezoid.base_angles_deg[1]", "found 95", "(0, 90) deg"] },
+        Case { name: "unknown-law", bytes: edit("kind = \"mean-linear\"", "kind = \"inner-cubic\""), expect: &["steering.law.kind", "inner-cubic", "mean-linear"] },
+        Case { name: "axle-sum", bytes: edit("rear_axle_to_cg_mm = 1400", "rear_axle_to_cg_mm = 1300"), expect: &["vehicle.rear_axle_to_cg_mm", "lF + lR"] },
+        Case { name: "even-samples", bytes: edit("table_samples = 1441", "table_samples = 1000"), expect: &["output.table_samples", "odd"] },
+        Case { name: "planetary-ratio", bytes: edit("planetary_ratio = 6.0", "planetary_ratio = 1.5"), expect: &["gearbox.planetary_ratio", "1 + Zr/Zs"] },
+        Case { name: "unknown-mode", bytes: edit("modes = [\"2ws\", \"4ws\"]", "modes = [\"2ws\", \"6ws\"]"), expect: &["steering.modes[1]", "6ws"] },
+        Case { name: "unknown-section", bytes: edit("[output]", "[outputs]\nfoo = 1\n[output]"), expect: &["unknown field", "outputs"] },
+        Case { name: "key-in-empty-section", bytes: edit("[suspension]", "[suspension]\ntravel_mm = 250"), expect: &["travel_mm", "unknown field"] },
+        Case {
+            name: "trapezoid-cannot-assemble",
+            bytes: edit("base_angles_deg = [18, 22, 26, 30]", "base_angles_deg = [18, 80]"),
+            expect: &["trapezoid.base_angles_deg", "cannot assemble", "assembles over the whole steering range"],
+        },
+        Case { name: "schema-version", bytes: edit("schema_version = 1", "schema_version = 7"), expect: &["schema_version", "found 7"] },
+        Case { name: "nan", bytes: edit("track_mm = 2100", "track_mm = nan"), expect: &["vehicle.track_mm", "NaN"] },
+    ]
+}
+
+#[test]
+fn every_bad_file_exits_2_with_a_located_error_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let all = cases();
+    assert!(all.len() >= 12);
+    for case in all {
+        let file = dir.path().join(format!("{}.toml", case.name));
+        std::fs::write(&file, &case.bytes).unwrap();
+        let out = dir.path().join(format!("out-{}", case.name));
+        for command in ["build", "check"] {
+            let mut cmd = Command::new(binary());
+            cmd.arg(command).arg(&file);
+            if command == "build" {
+                cmd.arg("--out").arg(&out);
+            }
+            let result = cmd.output().unwrap();
+            let stderr = String::from_utf8_lossy(&result.stderr);
+            assert_eq!(
+                result.status.code(),
+                Some(2),
+                "{}: {command}: {stderr}",
+                case.name
+            );
+            assert!(
+                stderr.contains(&format!("{}.toml", case.name)),
+                "{}: names the file: {stderr}",
+                case.name
+            );
+            for needle in case.expect {
+                assert!(
+                    stderr.contains(needle),
+                    "{}: expected {needle:?} in: {stderr}",
+                    case.name
+                );
+            }
+            assert!(!stderr.contains("panicked"), "{}: {stderr}", case.name);
+            assert!(
+                !out.exists(),
+                "{}: output written despite the error",
+                case.name
+            );
+        }
+    }
+}
+
+#[test]
+fn a_missing_file_is_an_error_not_a_panic() {
+    let result = Command::new(binary())
+        .args(["check", "no/such/design.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(result.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&result.stderr).contains("no/such/design.toml"));
+}
+
+#[test]
+fn errors_name_line_and_column_of_the_value() {
+    let err = design_from(&template_with(
+        "center_distance_mm = 200",
+        "center_distance_mm = 0",
+    ))
+    .unwrap_err();
+    let ackerforge::error::Error::Input(e) = err else {
+        panic!("not an input error")
+    };
+    assert_eq!(e.field, "noncircular.center_distance_mm");
+    assert_eq!((e.line, e.column), (43, 22));
+    assert_eq!(e.found, "0");
+}

@@ -1,0 +1,241 @@
+//! The command line end to end: outputs, manifest, determinism, exit codes.
+
+mod common;
+
+use common::*;
+use std::path::Path;
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(binary())
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn build_into(design: &Path, out: &Path) -> (i32, String, String) {
+    run(&[
+        "build",
+        design.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
+fn files_under(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            out.extend(files_under(&path));
+        } else {
+            out.push(path);
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn build_writes_what_the_manifest_lists_and_is_deterministic() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let (code, stdout, stderr) = build_into(&template(), &a);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert_eq!(build_into(&template(), &b).0, 0);
+    let files_a = files_under(&a);
+    assert!(files_a.len() >= 20);
+    for file in &files_a {
+        let rel = file.strip_prefix(&a).unwrap();
+        let other = std::fs::read(b.join(rel)).unwrap();
+        assert!(
+            std::fs::read(file).unwrap() == other,
+            "{} differs between two builds",
+            rel.display()
+        );
+        assert!(
+            !rel.to_string_lossy().contains("ackerforge-tmp"),
+            "temporary file left: {}",
+            rel.display()
+        );
+    }
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["tool"], "ackerforge");
+    let mut listed = vec!["manifest.json".to_string()];
+    for part in manifest["parts"].as_array().unwrap() {
+        for (_, path) in part["files"].as_object().unwrap() {
+            listed.push(path.as_str().unwrap().to_string());
+        }
+        assert!(
+            part["id"].is_string() && part["kind"].is_string() && part["properties"].is_object()
+        );
+    }
+    for (_, path) in manifest["reports"].as_object().unwrap() {
+        listed.push(path.as_str().unwrap().to_string());
+    }
+    listed.sort();
+    let mut present: Vec<String> = files_a
+        .iter()
+        .map(|f| f.strip_prefix(&a).unwrap().to_string_lossy().into_owned())
+        .collect();
+    present.sort();
+    assert_eq!(listed, present, "manifest and directory disagree");
+}
+
+#[test]
+fn report_json_carries_the_gear_pairs_contract() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_eq!(build_into(&template(), dir.path()).0, 0);
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap()).unwrap();
+    let pairs = report["gear_pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 3);
+    let expected_ratio = [2100.0 / 2800.0, 1.5, 1.5];
+    for (pair, ratio) in pairs.iter().zip(expected_ratio) {
+        for key in [
+            "id",
+            "drive",
+            "driven",
+            "center_distance_mm",
+            "track_over_base",
+            "psi_table_deg",
+        ] {
+            assert!(!pair[key].is_null(), "missing {key}");
+        }
+        assert_eq!(pair["center_distance_mm"], 200.0);
+        assert!((pair["track_over_base"].as_f64().unwrap() - ratio).abs() < 1e-12);
+        let table = pair["psi_table_deg"].as_array().unwrap();
+        assert!(table.len() >= 721);
+        // Increasing in both columns, zero at the centre, full travel at the ends.
+        let first = table.first().unwrap()[0].as_f64().unwrap();
+        assert!((first + 36.0).abs() < 1e-9, "{first}");
+        for w in table.windows(2) {
+            assert!(w[1][0].as_f64() > w[0][0].as_f64() && w[1][1].as_f64() > w[0][1].as_f64());
+        }
+    }
+    // The 2WS table ends at the full-lock inner angle (kingpin ratio 1).
+    let last = pairs[0]["psi_table_deg"]
+        .as_array()
+        .unwrap()
+        .last()
+        .unwrap()[1]
+        .as_f64()
+        .unwrap();
+    assert!((last - 48.2397).abs() < 1e-3, "{last}");
+}
+
+#[test]
+fn dxf_files_are_r2000_in_millimetres_with_an_open_pitch_polyline() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_eq!(build_into(&template(), dir.path()).0, 0);
+    let path = dir.path().join("dxf/front-2ws-drive.dxf");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        text.contains("$ACADVER\r\n  1\r\nAC1015") || text.contains("$ACADVER\n  1\nAC1015"),
+        "not R2000"
+    );
+    assert!(text.contains("$INSUNITS"), "no $INSUNITS");
+    let drawing = dxf::Drawing::load_file(&path).unwrap();
+    assert_eq!(
+        drawing.header.default_drawing_units,
+        dxf::enums::Units::Millimeters
+    );
+    let polylines: Vec<_> = drawing
+        .entities()
+        .filter_map(|e| match &e.specific {
+            dxf::entities::EntityType::LwPolyline(p) => Some((e.common.layer.clone(), p.clone())),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(polylines.len(), 1);
+    assert_eq!(polylines[0].0, "PITCH");
+    assert!(!polylines[0].1.is_closed());
+    assert!(
+        polylines[0].1.vertices.iter().any(|v| v.bulge != 0.0),
+        "arcs expected"
+    );
+    // At theta = 0 the drive pitch point is on the line of centres.
+    let middle_ok = polylines[0]
+        .1
+        .vertices
+        .iter()
+        .any(|v| v.y.abs() < 1e-9 && v.x > 50.0);
+    assert!(middle_ok);
+}
+
+#[test]
+fn check_exit_codes_and_json_summary() {
+    let (code, stdout, _) = run(&["check", template().to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{stdout}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(summary["passed"], true);
+    assert_eq!(summary["comparisons"]["fail"], 0);
+
+    // Eq 7.29 as printed: the Ackermann checks fail, exit 1.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("printed.toml");
+    std::fs::write(
+        &file,
+        template_with("kind = \"mean-linear\"", "kind = \"thesis-printed\""),
+    )
+    .unwrap();
+    let (code, stdout, _) = run(&["check", file.to_str().unwrap()]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("FAIL  ackermann-2ws-front"), "{stdout}");
+    // build still writes everything, and also exits 1.
+    let out = dir.path().join("out");
+    assert_eq!(build_into(&file, &out).0, 1);
+    assert!(out.join("report.json").exists());
+}
+
+#[test]
+fn other_laws_build_and_outer_linear_warns_about_its_corner() {
+    let dir = tempfile::tempdir().unwrap();
+    let outer = dir.path().join("outer.toml");
+    std::fs::write(
+        &outer,
+        template_with("kind = \"mean-linear\"", "kind = \"outer-linear\""),
+    )
+    .unwrap();
+    let (code, stdout, _) = run(&["check", outer.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}");
+    assert!(stdout.contains("corner"), "{stdout}");
+    let table = dir.path().join("table.toml");
+    std::fs::write(
+        &table,
+        template_with("kind = \"mean-linear\"", "kind = \"table\"\nreference = \"mean\"\npoints = [[0, 0], [0.3, 0.25], [0.7, 0.68], [1, 1]]"),
+    )
+    .unwrap();
+    let (code, stdout, _) = run(&["check", table.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}");
+    assert!(!stdout.contains("corner"), "{stdout}");
+}
+
+#[test]
+fn an_unwritable_output_leaves_no_file_under_a_final_name() {
+    let dir = tempfile::tempdir().unwrap();
+    // A regular file where the output's `dxf` directory must go.
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("dxf"), b"in the way").unwrap();
+    let (code, _, stderr) = build_into(&template(), &out);
+    assert_eq!(code, 2, "{stderr}");
+    let left: Vec<_> = files_under(&out);
+    assert_eq!(left, vec![out.join("dxf")], "{left:?}");
+}
+
+#[test]
+fn help_explains_the_commands() {
+    let (code, stdout, _) = run(&["--help"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("build") && stdout.contains("check"));
+    let (_, stdout, _) = run(&["build", "--help"]);
+    assert!(stdout.contains("--out") && stdout.contains("--json"));
+}

@@ -1,0 +1,40 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use ackerforge::build::{assemble, Build};
+use ackerforge::design::Design;
+use std::path::{Path, PathBuf};
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The thesis template's path.
+pub fn template() -> PathBuf {
+    root().join("templates/terrain-vehicle.toml")
+}
+
+/// The template's text with `from` replaced by `to` (must occur).
+pub fn template_with(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(template()).unwrap();
+    assert!(text.contains(from), "template lacks {from:?}");
+    text.replacen(from, to, 1)
+}
+
+/// Load a design from text.
+pub fn design_from(text: &str) -> Result<Design, ackerforge::error::Error> {
+    Design::from_bytes("test.toml", text.as_bytes())
+}
+
+/// Assemble the thesis template.
+pub fn thesis_build() -> (Design, Build) {
+    let design = Design::load(&template()).unwrap();
+    let build = assemble(&design).unwrap();
+    (design, build)
+}
+
+/// The binary under test.
+pub fn binary() -> &'static Path {
+    Path::new(env!("CARGO_BIN_EXE_ackerforge"))
+}
