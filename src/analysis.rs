@@ -98,6 +98,10 @@ pub struct AxleAckermann {
     pub max_residual: f64,
     /// Largest |inner angle - Ackermann inner angle for the outer|, deg.
     pub max_inner_error_deg: f64,
+    /// Residual per steering-wheel sample (0 straight ahead).
+    pub residuals: Vec<f64>,
+    /// Inner-angle error per steering-wheel sample, deg.
+    pub inner_errors_deg: Vec<f64>,
 }
 
 /// One mode through the chain.
@@ -400,10 +404,12 @@ fn analyse_mode(design: &Design, geometry: ModeGeometry, chain: Chain) -> ModeAn
         ) else {
             continue;
         };
-        let mut max_residual: f64 = 0.0;
-        let mut max_inner_error: f64 = 0.0;
+        let mut residuals = Vec::with_capacity(phi.len());
+        let mut inner_errors_deg = Vec::with_capacity(phi.len());
         for (p, a) in phi.iter().zip(&angles) {
             if *p == 0.0 {
+                residuals.push(0.0);
+                inner_errors_deg.push(0.0);
                 continue;
             }
             // Left turn (phi > 0): left wheel inner. Rear angles are
@@ -414,14 +420,17 @@ fn analyse_mode(design: &Design, geometry: ModeGeometry, chain: Chain) -> ModeAn
             } else {
                 (-right, -left)
             };
-            max_residual = max_residual.max(axle.residual(outer, inner).abs());
-            max_inner_error = max_inner_error.max((inner - axle.inner_from_outer(outer)).abs());
+            residuals.push(axle.residual(outer, inner));
+            inner_errors_deg.push((inner - axle.inner_from_outer(outer)).to_degrees());
         }
+        let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         ackermann.push(AxleAckermann {
             axle: axle_name,
             track_ratio: axle.track_ratio(),
-            max_residual,
-            max_inner_error_deg: max_inner_error.to_degrees(),
+            max_residual: max_abs(&residuals),
+            max_inner_error_deg: max_abs(&inner_errors_deg),
+            residuals,
+            inner_errors_deg,
         });
     }
     let (front_inner, front_outer) = geometry.front_lock(design.vehicle.min_turning_radius);

@@ -57,6 +57,7 @@ fn mode_json(m: &ModeAnalysis) -> Value {
         "ackermann": m.ackermann.iter().map(|a| json!({
             "axle": a.axle, "track_ratio": a.track_ratio,
             "max_residual": a.max_residual, "max_inner_error_deg": a.max_inner_error_deg,
+            "residual_table": a.residuals, "inner_error_table_deg": a.inner_errors_deg,
         })).collect::<Vec<_>>(),
         "common_centre_mismatch_mm": m.centre_mismatch,
         "chain": {
