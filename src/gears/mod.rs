@@ -1,3 +1,4 @@
 //! Gear geometry, one module per gear type. Pure math: no I/O.
 
 pub mod noncircular;
+pub mod rack;

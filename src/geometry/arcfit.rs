@@ -181,3 +181,106 @@ mod tests {
         }
     }
 }
+
+impl BulgePolyline {
+    /// Append `piece`, whose first point is this polyline's last point.
+    pub fn append(&mut self, piece: &BulgePolyline) {
+        if self.points.is_empty() {
+            self.points = piece.points.clone();
+            self.bulges = piece.bulges.clone();
+            return;
+        }
+        if let Some(last) = self.bulges.last_mut() {
+            *last = piece.bulges[0];
+        }
+        self.points.extend_from_slice(&piece.points[1..]);
+        self.bulges.extend_from_slice(&piece.bulges[1..]);
+    }
+
+    /// A straight segment.
+    pub fn line(a: [f64; 2], b: [f64; 2]) -> Self {
+        BulgePolyline {
+            points: vec![a, b],
+            bulges: vec![0.0, 0.0],
+        }
+    }
+
+    /// Close a loop whose last point repeats the first: drop the repeat so
+    /// the last bulge becomes the closing segment's.
+    pub fn close(mut self) -> Self {
+        if self.points.len() > 1 {
+            self.points.pop();
+            self.bulges.pop();
+        }
+        self
+    }
+
+    /// Signed area of the closed polyline (arcs included), mm^2; positive
+    /// when counter-clockwise.
+    pub fn signed_area(&self) -> f64 {
+        let n = self.points.len();
+        let mut area = 0.0;
+        for i in 0..n {
+            let (p, q, b) = (self.points[i], self.points[(i + 1) % n], self.bulges[i]);
+            area += 0.5 * cross(p, q);
+            if let Some((_, r)) = arc_centre(p, q, b) {
+                // Circular segment between chord and arc, signed with the bulge.
+                let sweep = 4.0 * b.atan();
+                area += 0.5 * r * r * (sweep - sweep.sin());
+            }
+        }
+        area
+    }
+
+    /// The same closed loop traversed the other way.
+    pub fn reversed(&self) -> Self {
+        let n = self.points.len();
+        let points: Vec<[f64; 2]> = self.points.iter().rev().copied().collect();
+        let bulges = (0..n)
+            .map(|j| if j + 1 < n { -self.bulges[n - 2 - j] } else { -self.bulges[n - 1] })
+            .collect();
+        BulgePolyline { points, bulges }
+    }
+
+    /// Sample a closed loop with chord sagitta at most `sagitta` on arcs.
+    pub fn sample_closed(&self, sagitta: f64) -> Vec<[f64; 2]> {
+        let n = self.points.len();
+        let mut out = Vec::new();
+        for i in 0..n {
+            let (p, q, b) = (self.points[i], self.points[(i + 1) % n], self.bulges[i]);
+            let steps = match arc_centre(p, q, b) {
+                None => 1,
+                Some((_, r)) => {
+                    let sweep = 4.0 * b.atan().abs();
+                    let max_step = 2.0 * (1.0 - (sagitta / r).min(1.0)).acos();
+                    ((sweep / max_step.max(1e-9)).ceil() as usize).max(1)
+                }
+            };
+            for k in 0..steps {
+                out.push(point_on_segment(p, q, b, k as f64 / steps as f64));
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod loop_tests {
+    use super::*;
+
+    #[test]
+    fn area_of_a_circle_from_two_arcs_and_reversal() {
+        let circle = BulgePolyline {
+            points: vec![[1.0, 0.0], [-1.0, 0.0]],
+            bulges: vec![1.0, 1.0],
+        };
+        assert!((circle.signed_area() - std::f64::consts::PI).abs() < 1e-12);
+        assert!((circle.reversed().signed_area() + std::f64::consts::PI).abs() < 1e-12);
+        let square = BulgePolyline {
+            points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            bulges: vec![0.0; 4],
+        };
+        assert!((square.signed_area() - 1.0).abs() < 1e-12);
+        assert!(circle.sample_closed(1e-6).iter().all(|p| (p[0].hypot(p[1]) - 1.0).abs() < 1e-12));
+    }
+}

@@ -13,7 +13,8 @@
 //! that rotation and the driven gear's sense.
 
 use crate::math::quadrature::gauss_legendre;
-use crate::steering::law::{variable, PairLaw};
+use super::Transmission;
+use crate::steering::law::variable;
 use num_dual::{Dual2_64, DualNum};
 
 /// One sample of a pair's pitch curves.
@@ -45,7 +46,7 @@ pub struct PitchSample {
 type Curve2 = ([f64; 2], [f64; 2], [f64; 2]);
 
 /// Drive and driven pitch-curve points with derivatives in theta.
-pub fn pitch_points(law: &PairLaw, a: f64, theta: f64) -> (Curve2, Curve2) {
+pub fn pitch_points(law: &dyn Transmission, a: f64, theta: f64) -> (Curve2, Curve2) {
     let psi = law.psi(variable(theta));
     // psi' as a second-order jet in theta: (psi', psi'', psi''').
     let slope = Dual2_64::new(psi.v1, psi.v2, psi.v3);
@@ -106,8 +107,7 @@ impl PitchCurves {
 }
 
 /// Sample the pitch curves over +-theta_max with `samples` points (odd).
-pub fn pitch_curves(law: &PairLaw, a: f64, samples: usize) -> PitchCurves {
-    let t_max = law.theta_max();
+pub fn pitch_curves(law: &dyn Transmission, a: f64, t_max: f64, samples: usize) -> PitchCurves {
     let thetas: Vec<f64> = (0..samples)
         .map(|i| -t_max + 2.0 * t_max * i as f64 / (samples - 1) as f64)
         .collect();

@@ -1,0 +1,174 @@
+//! The finished outline of a sector gear: generated teeth over the travel
+//! plus extension pitches, the end faces (which act as end stops), the body
+//! arc, and the bore with its keyway. Pure geometry.
+
+use super::teeth::{Generator, ToothFigures};
+use crate::geometry::arcfit::{self, BulgePolyline};
+
+/// Body and bore sizes, mm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodySpec {
+    /// Radius of the body arc on the side away from the teeth.
+    pub body_radius: f64,
+    /// Bore radius.
+    pub bore_radius: f64,
+    /// Keyway width.
+    pub key_width: f64,
+    /// Keyway depth beyond the bore (hub groove t2).
+    pub key_depth: f64,
+    /// Direction of the keyway, rad (gear frame).
+    pub key_angle: f64,
+}
+
+/// A finished sector gear.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectorGear {
+    /// Closed outline, counter-clockwise.
+    pub outline: BulgePolyline,
+    /// Closed bore contour with keyway, clockwise (a hole).
+    pub bore: BulgePolyline,
+    /// Figures of every tooth.
+    pub teeth: Vec<ToothFigures>,
+    /// Tooth spaces generated (first, last index).
+    pub spaces: (i64, i64),
+    /// Polar angles of the two end faces, rad.
+    pub end_faces: (f64, f64),
+    /// Smallest root radius, mm.
+    pub min_root_radius: f64,
+}
+
+fn polar(angle: f64, r: f64) -> [f64; 2] {
+    [r * angle.cos(), r * angle.sin()]
+}
+
+/// The arc from `from` to `to` (both at radius r about the origin) sweeping
+/// `sweep` (signed), as two bulged segments.
+fn arc(r: f64, from: f64, sweep: f64) -> BulgePolyline {
+    let b = (sweep / 8.0).tan();
+    BulgePolyline {
+        points: vec![polar(from, r), polar(from + sweep / 2.0, r), polar(from + sweep, r)],
+        bulges: vec![b, b, 0.0],
+    }
+}
+
+/// Bore with a rectangular keyway, clockwise (a hole in a CCW outline).
+pub fn bore_with_keyway(spec: &BodySpec) -> BulgePolyline {
+    let (r, half) = (spec.bore_radius, spec.key_width / 2.0);
+    let x0 = (r * r - half * half).sqrt();
+    let outer = r + spec.key_depth;
+    let rotate = |p: [f64; 2]| {
+        let (s, c) = spec.key_angle.sin_cos();
+        [c * p[0] - s * p[1], s * p[0] + c * p[1]]
+    };
+    // Counter-clockwise: up the keyway's right side, across, down, then the
+    // long way round the bore; then reversed to clockwise.
+    let gap = (half / r).asin();
+    let sweep = 2.0 * std::f64::consts::PI - 2.0 * gap;
+    let b = (sweep / 8.0).tan();
+    let ccw = BulgePolyline {
+        points: vec![
+            [x0, -half],
+            [outer, -half],
+            [outer, half],
+            [x0, half],
+            polar(gap + sweep / 2.0, r),
+        ]
+        .into_iter()
+        .map(rotate)
+        .collect(),
+        bulges: vec![0.0, 0.0, 0.0, b, b],
+    };
+    ccw.reversed()
+}
+
+/// Build the sector over drive-angle arc lengths [s_lo, s_hi] (the travel,
+/// already extended), fitting every piece with arcs to `tolerance`.
+pub fn sector(generator: &Generator<'_, '_>, s_lo: f64, s_hi: f64, body: &BodySpec, tolerance: f64) -> Result<SectorGear, String> {
+    let pitch = generator.rack().pitch();
+    let space_index = |s: f64| (s - generator.space_centre(0)) / pitch;
+    let first = space_index(s_lo).ceil() as i64;
+    let last = space_index(s_hi).floor() as i64;
+    if last < first {
+        return Err("the travel covers no tooth space".into());
+    }
+    let mut outline = BulgePolyline::default();
+    let tip = |s: f64| generator.tip_point(s);
+    let cutter_breaks: Vec<f64> = generator.cutter().breaks().iter().map(|b| -b).collect();
+    let (_, s_start) = generator.flank_top(first - 1, true);
+    let (_, s_end) = generator.flank_top(last + 1, false);
+    let mut s_prev = s_start;
+    let mut teeth = Vec::new();
+    let mut min_root = f64::INFINITY;
+    for k in first..=last {
+        let (w_left, s_left) = generator.flank_top(k, false);
+        let (w_right, s_right) = generator.flank_top(k, true);
+        outline.append(&arcfit::fit(&tip, s_prev, s_left, &[], tolerance));
+        let space = |t: f64| generator.space_point(k, -t);
+        outline.append(&arcfit::fit(&space, -w_left, -w_right, &cutter_breaks, tolerance));
+        let root = generator.space_point(k, generator.cutter().length() / 2.0);
+        min_root = min_root.min(root[0].hypot(root[1]));
+        s_prev = s_right;
+    }
+    outline.append(&arcfit::fit(&tip, s_prev, s_end, &[], tolerance));
+    for k in first - 1..=last {
+        teeth.push(generator.tooth_figures(k, k - generator_zero_index(generator)));
+    }
+    if body.body_radius >= min_root - generator.rack().module {
+        return Err(format!(
+            "body radius {:.2} mm is not at least one module below the smallest root radius {min_root:.2} mm",
+            body.body_radius
+        ));
+    }
+    // End faces: along the normal to below the root, then radially to the
+    // body arc, which runs round the side away from the teeth.
+    let depth = (generator.rack().dedendum + 1.0) * generator.rack().module;
+    let end_a = outline.points[0];
+    let end_b = *outline.points.last().unwrap_or(&end_a);
+    let below = |s: f64| {
+        let x = tip(s);
+        let (_, foot) = generator.height(x, s);
+        let f = generator.frame(foot);
+        [f.p[0] - depth * f.n[0], f.p[1] - depth * f.n[1]]
+    };
+    let (below_a, below_b) = (below(s_start), below(s_end));
+    let (angle_a, angle_b) = (below_a[1].atan2(below_a[0]), below_b[1].atan2(below_b[0]));
+    outline.append(&BulgePolyline::line(end_b, below_b));
+    outline.append(&BulgePolyline::line(below_b, polar(angle_b, body.body_radius)));
+    // Continue in the teeth' sense of rotation, the long way round.
+    let teeth_sense = (angle_b - angle_a).sin().signum();
+    let tau = 2.0 * std::f64::consts::PI;
+    let mut sweep = (angle_a - angle_b).rem_euclid(tau);
+    if teeth_sense < 0.0 {
+        sweep -= tau;
+    }
+    if sweep.abs() < std::f64::consts::PI {
+        return Err("the sector spans more than half a turn; no room for the body arc".into());
+    }
+    outline.append(&arc(body.body_radius, angle_b, sweep));
+    outline.append(&BulgePolyline::line(polar(angle_a, body.body_radius), below_a));
+    outline.append(&BulgePolyline::line(below_a, end_a));
+    let mut outline = outline.close();
+    if outline.signed_area() < 0.0 {
+        outline = outline.reversed();
+    }
+    if body.bore_radius + body.key_depth >= body.body_radius - generator.rack().module {
+        return Err(format!(
+            "bore radius + keyway depth {:.2} mm leaves less than one module of wall to the body radius {:.2} mm",
+            body.bore_radius + body.key_depth,
+            body.body_radius
+        ));
+    }
+    Ok(SectorGear {
+        outline,
+        bore: bore_with_keyway(body),
+        teeth,
+        spaces: (first, last),
+        end_faces: (angle_a, angle_b),
+        min_root_radius: min_root,
+    })
+}
+
+/// Index offset so that tooth 0 is the one centred nearest s = 0.
+fn generator_zero_index(generator: &Generator<'_, '_>) -> i64 {
+    (-(generator.space_centre(0) + generator.rack().pitch() / 2.0) / generator.rack().pitch()).round() as i64
+}
