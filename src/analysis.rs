@@ -260,7 +260,12 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
                     "a law with psi' > 0 and finite psi'' over the whole travel",
                 ));
             }
-            let pitch = pitch_curves(&pair.law, design.noncircular.center_distance, pair.law.theta_max(), samples);
+            let pitch = pitch_curves(
+                &pair.law,
+                design.noncircular.center_distance,
+                pair.law.theta_max(),
+                samples,
+            );
             pairs.push(PairAnalysis {
                 id: pair.id,
                 mode,

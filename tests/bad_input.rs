@@ -45,6 +45,14 @@ fn cases() -> Vec<Case> {
             bytes: edit("base_angles_deg = [18, 22, 26, 30]", "base_angles_deg = [18, 80]"),
             expect: &["trapezoid.base_angles_deg", "cannot assemble", "assembles over the whole steering range"],
         },
+        Case {
+            name: "concave-pitch-curve",
+            bytes: edit("kind = \"mean-linear\"", "kind = \"table\"\nreference = \"mean\"\npoints = [[0, 0], [0.3, 0.25], [0.7, 0.68], [1, 1]]"),
+            expect: &["steering.law", "concave", "a rack cannot cut it"],
+        },
+        Case { name: "undercut", bytes: edit("module_mm = 3 ", "module_mm = 8 "), expect: &["noncircular.module_mm", "undercuts", "tooth"] },
+        Case { name: "pointed", bytes: edit("module_mm = 3 ", "module_mm = 6 "), expect: &["noncircular.module_mm", "pointed", "tooth"] },
+        Case { name: "outer-linear-corner", bytes: edit("kind = \"mean-linear\"", "kind = \"outer-linear\""), expect: &["steering.law", "corner"] },
         Case { name: "schema-version", bytes: edit("schema_version = 1", "schema_version = 7"), expect: &["schema_version", "found 7"] },
         Case { name: "nan", bytes: edit("track_mm = 2100", "track_mm = nan"), expect: &["vehicle.track_mm", "NaN"] },
     ]

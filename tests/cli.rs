@@ -132,7 +132,7 @@ fn report_json_carries_the_gear_pairs_contract() {
 }
 
 #[test]
-fn dxf_files_are_r2000_in_millimetres_with_an_open_pitch_polyline() {
+fn dxf_files_are_r2000_in_millimetres_with_outline_bore_and_pitch() {
     let dir = tempfile::tempdir().unwrap();
     assert_eq!(build_into(&template(), dir.path()).0, 0);
     let path = dir.path().join("dxf/front-2ws-drive.dxf");
@@ -154,20 +154,37 @@ fn dxf_files_are_r2000_in_millimetres_with_an_open_pitch_polyline() {
             _ => None,
         })
         .collect();
-    assert_eq!(polylines.len(), 1);
-    assert_eq!(polylines[0].0, "PITCH");
-    assert!(!polylines[0].1.is_closed());
-    assert!(
-        polylines[0].1.vertices.iter().any(|v| v.bulge != 0.0),
-        "arcs expected"
+    let layers: Vec<(&str, bool)> = polylines
+        .iter()
+        .map(|(l, p)| (l.as_str(), p.is_closed()))
+        .collect();
+    assert_eq!(
+        layers,
+        [("OUTLINE", true), ("BORE", true), ("PITCH", false)]
     );
-    // At theta = 0 the drive pitch point is on the line of centres.
-    let middle_ok = polylines[0]
+    for (_, p) in &polylines {
+        assert!(p.vertices.iter().any(|v| v.bulge != 0.0), "arcs expected");
+    }
+    // The outline has teeth: its radius swings between root and tip.
+    let radii: Vec<f64> = polylines[0]
         .1
         .vertices
         .iter()
-        .any(|v| v.y.abs() < 1e-9 && v.x > 50.0);
-    assert!(middle_ok);
+        .map(|v| v.x.hypot(v.y))
+        .filter(|r| *r > 60.0)
+        .collect();
+    let (lo, hi) = radii
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(*r), b.max(*r)));
+    assert!(hi - lo > 2.25 * 3.0, "tooth depth {}", hi - lo);
+    // The bore is centred at the origin with a 25 mm diameter.
+    let bore_min = polylines[1]
+        .1
+        .vertices
+        .iter()
+        .map(|v| v.x.hypot(v.y))
+        .fold(f64::INFINITY, f64::min);
+    assert!((bore_min - 12.5).abs() < 1e-6, "{bore_min}");
 }
 
 #[test]
@@ -178,7 +195,7 @@ fn check_exit_codes_and_json_summary() {
     assert_eq!(summary["passed"], true);
     assert_eq!(summary["comparisons"]["fail"], 0);
 
-    // Eq 7.29 as printed: the Ackermann checks fail, exit 1.
+    // Eq 7.29 as printed: its pitch curves have a corner, no teeth: exit 2.
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("printed.toml");
     std::fs::write(
@@ -186,17 +203,36 @@ fn check_exit_codes_and_json_summary() {
         template_with("kind = \"mean-linear\"", "kind = \"thesis-printed\""),
     )
     .unwrap();
+    let (code, _, stderr) = run(&["check", file.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("steering.law") && stderr.contains("corner"),
+        "{stderr}"
+    );
+    // A limit the gears cannot meet: the check fails, exit 1, and build
+    // still writes everything.
+    let file = dir.path().join("tight.toml");
+    std::fs::write(
+        &file,
+        template_with(
+            "max_transmission_error_deg = 0.0001",
+            "max_transmission_error_deg = 0.000001",
+        ),
+    )
+    .unwrap();
     let (code, stdout, _) = run(&["check", file.to_str().unwrap()]);
     assert_eq!(code, 1, "{stdout}");
-    assert!(stdout.contains("FAIL  ackermann-2ws-front"), "{stdout}");
-    // build still writes everything, and also exits 1.
+    assert!(
+        stdout.contains("FAIL  mesh-te-drive-side-front-2ws"),
+        "{stdout}"
+    );
     let out = dir.path().join("out");
     assert_eq!(build_into(&file, &out).0, 1);
     assert!(out.join("report.json").exists());
 }
 
 #[test]
-fn other_laws_build_and_outer_linear_warns_about_its_corner() {
+fn other_laws_build_and_outer_linear_is_rejected_for_its_corner() {
     let dir = tempfile::tempdir().unwrap();
     let outer = dir.path().join("outer.toml");
     std::fs::write(
@@ -204,13 +240,16 @@ fn other_laws_build_and_outer_linear_warns_about_its_corner() {
         template_with("kind = \"mean-linear\"", "kind = \"outer-linear\""),
     )
     .unwrap();
-    let (code, stdout, _) = run(&["check", outer.to_str().unwrap()]);
-    assert_eq!(code, 0, "{stdout}");
-    assert!(stdout.contains("corner"), "{stdout}");
+    let (code, _, stderr) = run(&["check", outer.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("34.91 deg corner"), "{stderr}");
     let table = dir.path().join("table.toml");
     std::fs::write(
         &table,
-        template_with("kind = \"mean-linear\"", "kind = \"table\"\nreference = \"mean\"\npoints = [[0, 0], [0.3, 0.25], [0.7, 0.68], [1, 1]]"),
+        template_with(
+            "kind = \"mean-linear\"",
+            "kind = \"table\"\nreference = \"mean\"\npoints = [[0, 0], [0.5, 0.5], [1, 1]]",
+        ),
     )
     .unwrap();
     let (code, stdout, _) = run(&["check", table.to_str().unwrap()]);

@@ -142,13 +142,48 @@ pub struct Gearbox {
     pub rear_transfer_ratio: f64,
 }
 
-/// Non-circular pair parameters (Tables 7.3/7.4).
+/// Non-circular pair parameters (Tables 7.3/7.4) and the tooth, body and
+/// verification assumptions the thesis does not give.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Noncircular {
     /// Centre distance a12, mm.
     pub center_distance: f64,
     /// Module, mm.
     pub module: f64,
+    /// Basic-rack pressure angle, rad.
+    pub pressure_angle: f64,
+    /// Addendum coefficient ha*.
+    pub addendum: f64,
+    /// Dedendum coefficient hf*.
+    pub dedendum: f64,
+    /// Cutter tip radius coefficient rho*.
+    pub tip_radius: f64,
+    /// Normal backlash of the pair jn, mm (shared by tooth thinning).
+    pub normal_backlash: f64,
+    /// Face width, mm.
+    pub face_width: f64,
+    /// Radius of the body arc behind the teeth, mm.
+    pub body_radius: f64,
+    /// Bore diameter, mm.
+    pub bore_diameter: f64,
+    /// Keyway width, mm.
+    pub keyway_width: f64,
+    /// Keyway depth beyond the bore, mm.
+    pub keyway_depth: f64,
+    /// Pitches of pitch curve beyond each end of travel.
+    pub extension_pitches: f64,
+    /// Arc-fitting tolerance of tooth outlines, mm.
+    pub outline_tolerance: f64,
+    /// Drive angles of the mesh simulation.
+    pub mesh_steps: usize,
+    /// Largest transmission error allowed, deg.
+    pub max_transmission_error_deg: f64,
+    /// Largest working pressure angle allowed, rad.
+    pub max_pressure_angle: f64,
+    /// Smallest contact ratio allowed.
+    pub min_contact_ratio: f64,
+    /// Smallest tip thickness, as a multiple of the module.
+    pub min_tip_thickness: f64,
 }
 
 /// Trapezoid linkage to compare against (Fig 7.11).

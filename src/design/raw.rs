@@ -80,6 +80,23 @@ pub struct RawGearbox {
 pub struct RawNoncircular {
     pub center_distance_mm: f64,
     pub module_mm: f64,
+    pub pressure_angle_deg: Option<f64>,
+    pub addendum_coefficient: Option<f64>,
+    pub dedendum_coefficient: Option<f64>,
+    pub tip_radius_coefficient: Option<f64>,
+    pub normal_backlash_mm: Option<f64>,
+    pub face_width_mm: Option<f64>,
+    pub body_radius_mm: Option<f64>,
+    pub bore_diameter_mm: Option<f64>,
+    pub keyway_width_mm: Option<f64>,
+    pub keyway_depth_mm: Option<f64>,
+    pub extension_pitches: Option<f64>,
+    pub outline_tolerance_mm: Option<f64>,
+    pub mesh_steps: Option<i64>,
+    pub max_transmission_error_deg: Option<f64>,
+    pub max_pressure_angle_deg: Option<f64>,
+    pub min_contact_ratio: Option<f64>,
+    pub min_tip_thickness_coefficient: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

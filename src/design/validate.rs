@@ -311,14 +311,135 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
 
     let n = &raw.noncircular;
     let np = |k| [K("noncircular"), K(k)];
+    let module = ctx.num(&np("module_mm"), n.module_mm, Range::open(0.0, 50.0, "mm"))?;
+    let opt = |key: &'static str, value: Option<f64>, default: f64, range: Range| {
+        ctx.num(&np(key), value.unwrap_or(default), range)
+    };
+    let mesh_steps = n.mesh_steps.unwrap_or(2001);
+    if !(2000..=200_000).contains(&mesh_steps) {
+        return Err(ctx.err(
+            &np("mesh_steps"),
+            mesh_steps.to_string(),
+            "a whole number in [2000, 200000]",
+        ));
+    }
     let noncircular = Noncircular {
         center_distance: ctx.num(
             &np("center_distance_mm"),
             n.center_distance_mm,
             Range::open(0.0, 5000.0, "mm"),
         )?,
-        module: ctx.num(&np("module_mm"), n.module_mm, Range::open(0.0, 50.0, "mm"))?,
+        module,
+        pressure_angle: opt(
+            "pressure_angle_deg",
+            n.pressure_angle_deg,
+            20.0,
+            Range::closed(14.5, 30.0, "deg"),
+        )?
+        .to_radians(),
+        addendum: opt(
+            "addendum_coefficient",
+            n.addendum_coefficient,
+            1.0,
+            Range::closed(0.5, 1.5, ""),
+        )?,
+        dedendum: opt(
+            "dedendum_coefficient",
+            n.dedendum_coefficient,
+            1.25,
+            Range::closed(1.0, 1.6, ""),
+        )?,
+        tip_radius: opt(
+            "tip_radius_coefficient",
+            n.tip_radius_coefficient,
+            0.38,
+            Range::closed(0.0, 0.5, ""),
+        )?,
+        normal_backlash: opt(
+            "normal_backlash_mm",
+            n.normal_backlash_mm,
+            0.1,
+            Range::closed(0.0, 2.0, "mm"),
+        )?,
+        face_width: opt(
+            "face_width_mm",
+            n.face_width_mm,
+            20.0,
+            Range::open(0.0, 1000.0, "mm"),
+        )?,
+        body_radius: opt(
+            "body_radius_mm",
+            n.body_radius_mm,
+            35.0,
+            Range::open(0.0, 5000.0, "mm"),
+        )?,
+        bore_diameter: opt(
+            "bore_diameter_mm",
+            n.bore_diameter_mm,
+            25.0,
+            Range::open(0.0, 5000.0, "mm"),
+        )?,
+        keyway_width: opt(
+            "keyway_width_mm",
+            n.keyway_width_mm,
+            8.0,
+            Range::open(0.0, 500.0, "mm"),
+        )?,
+        keyway_depth: opt(
+            "keyway_depth_mm",
+            n.keyway_depth_mm,
+            3.3,
+            Range::open(0.0, 500.0, "mm"),
+        )?,
+        extension_pitches: opt(
+            "extension_pitches",
+            n.extension_pitches,
+            2.5,
+            Range::closed(2.5, 10.0, "pitches"),
+        )?,
+        outline_tolerance: opt(
+            "outline_tolerance_mm",
+            n.outline_tolerance_mm,
+            1e-4,
+            Range::closed(1e-6, 0.01, "mm"),
+        )?,
+        mesh_steps: mesh_steps as usize,
+        max_transmission_error_deg: opt(
+            "max_transmission_error_deg",
+            n.max_transmission_error_deg,
+            1e-4,
+            Range::open(0.0, 1.0, "deg"),
+        )?,
+        max_pressure_angle: opt(
+            "max_pressure_angle_deg",
+            n.max_pressure_angle_deg,
+            35.0,
+            Range::open(0.0, 60.0, "deg"),
+        )?
+        .to_radians(),
+        min_contact_ratio: opt(
+            "min_contact_ratio",
+            n.min_contact_ratio,
+            1.1,
+            Range::closed(1.0, 3.0, ""),
+        )?,
+        min_tip_thickness: opt(
+            "min_tip_thickness_coefficient",
+            n.min_tip_thickness_coefficient,
+            0.25,
+            Range::closed(0.0, 1.0, "(x module)"),
+        )?,
     };
+    if noncircular.keyway_width >= noncircular.bore_diameter {
+        return Err(ctx.err(
+            &np("keyway_width_mm"),
+            format!("{} mm", noncircular.keyway_width),
+            format!(
+                "less than the bore diameter {} mm",
+                noncircular.bore_diameter
+            ),
+        ));
+    }
 
     let trapezoid = match &raw.trapezoid {
         None => None,

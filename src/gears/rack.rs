@@ -248,7 +248,11 @@ mod tests {
         let rack = BasicRack::iso53a(1.0);
         let tooth = rack.cutter(rack.pitch() / 2.0).unwrap();
         // Flat half-width 0.0643 m for ISO 53 A.
-        assert!((tooth.plus.lengths[2] - 0.0643).abs() < 1e-3, "{}", tooth.plus.lengths[2]);
+        assert!(
+            (tooth.plus.lengths[2] - 0.0643).abs() < 1e-3,
+            "{}",
+            tooth.plus.lengths[2]
+        );
         assert!(rack.cutter(0.5).is_err());
     }
 }

@@ -118,7 +118,9 @@ fn fit_interval(
         .map(|k| t0 + (t1 - t0) * k as f64 / (PROBES + 1) as f64)
         .map(|t| distance_to_segment_curve(p0, p1, bulge, curve(t)))
         .fold(0.0, f64::max);
-    if worst <= 0.5 * tolerance || depth >= 40 {
+    // Past 18 halvings the curve is not smooth there (a cusp): accept and
+    // let the independent re-read check report the deviation.
+    if worst <= 0.5 * tolerance || depth >= 18 {
         out.bulges.push(bulge);
         out.points.push(p1);
     } else {
@@ -237,7 +239,13 @@ impl BulgePolyline {
         let n = self.points.len();
         let points: Vec<[f64; 2]> = self.points.iter().rev().copied().collect();
         let bulges = (0..n)
-            .map(|j| if j + 1 < n { -self.bulges[n - 2 - j] } else { -self.bulges[n - 1] })
+            .map(|j| {
+                if j + 1 < n {
+                    -self.bulges[n - 2 - j]
+                } else {
+                    -self.bulges[n - 1]
+                }
+            })
             .collect();
         BulgePolyline { points, bulges }
     }
@@ -281,6 +289,9 @@ mod loop_tests {
             bulges: vec![0.0; 4],
         };
         assert!((square.signed_area() - 1.0).abs() < 1e-12);
-        assert!(circle.sample_closed(1e-6).iter().all(|p| (p[0].hypot(p[1]) - 1.0).abs() < 1e-12));
+        assert!(circle
+            .sample_closed(1e-6)
+            .iter()
+            .all(|p| (p[0].hypot(p[1]) - 1.0).abs() < 1e-12));
     }
 }

@@ -116,6 +116,36 @@ fn pair_json(p: &PairAnalysis, design: &Design) -> Value {
     })
 }
 
+fn gears_json(g: &crate::build::PairGears) -> Value {
+    let gear = |s: &crate::gears::noncircular::outline::SectorGear| {
+        json!({
+            "teeth": s.teeth,
+            "tooth_spaces": [s.spaces.0, s.spaces.1],
+            "end_faces_deg": [s.end_faces.0.to_degrees(), s.end_faces.1.to_degrees()],
+            "min_root_radius_mm": s.min_root_radius,
+            "outline_arcs": s.outline.points.len(),
+        })
+    };
+    let v = &g.verification;
+    json!({
+        "drive_gear": gear(&g.gears.drive),
+        "driven_gear": gear(&g.gears.driven),
+        "toothed_arc_mm": [g.gears.toothed_arc.0, g.gears.toothed_arc.1],
+        "mesh": {
+            "method": "re-read DXF outlines rolled over the travel; first contact found exactly for the arc contours (vertex-element and arc-arc / arc-line tangency events of the relative rotation); transmission error from variants with the measured flank unthinned",
+            "steps": v.steps,
+            "transmission_error_drive_side_deg": v.te_forward_deg,
+            "transmission_error_coast_side_deg": v.te_back_deg,
+            "free_play_deg": [v.free_play_deg.0, v.free_play_deg.1],
+            "crossings": v.crossings,
+            "contact_ratio_min": v.contact_ratio.0,
+            "contact_ratio_mean": v.contact_ratio.1,
+            "closing_check": {"samples": v.closing_samples, "failures": v.closing_failures},
+            "table_deg": v.table_deg,
+        },
+    })
+}
+
 /// The whole report.json.
 pub fn report(design: &Design, build: &Build) -> Value {
     let a = &build.analysis;
@@ -159,6 +189,12 @@ pub fn report(design: &Design, build: &Build) -> Value {
             "modes": a.modes.iter().map(mode_json).collect::<Vec<_>>(),
         },
         "trapezoid": trapezoid,
-        "gear_pairs": a.pairs.iter().map(|p| pair_json(p, design)).collect::<Vec<_>>(),
+        "gear_pairs": a.pairs.iter().zip(&build.gears).map(|(p, g)| {
+            let mut entry = pair_json(p, design);
+            if let (Value::Object(map), Value::Object(extra)) = (&mut entry, gears_json(g)) {
+                map.extend(extra);
+            }
+            entry
+        }).collect::<Vec<_>>(),
     })
 }

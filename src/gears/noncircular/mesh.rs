@@ -13,6 +13,7 @@
 //!   moves on a circle about c and must reach distance r1 + r2 or |r1 - r2|);
 //! - an arc becoming tangent to a segment (its centre reaching distance r
 //!   from the segment's line).
+//!
 //! The smallest rotation over all events with the touching point inside both
 //! elements is the first contact: exact up to rounding, so the measured
 //! transmission error is that of the contours themselves.
@@ -74,7 +75,8 @@ struct Element {
 
 impl Element {
     fn new(p0: P, p1: P, bulge: f64) -> Self {
-        let arc = arc_centre(p0, p1, bulge).map(|(c, r)| (c, r, (p0[1] - c[1]).atan2(p0[0] - c[0]), 4.0 * bulge.atan()));
+        let arc = arc_centre(p0, p1, bulge)
+            .map(|(c, r)| (c, r, (p0[1] - c[1]).atan2(p0[0] - c[0]), 4.0 * bulge.atan()));
         let mid = [(p0[0] + p1[0]) / 2.0, (p0[1] + p1[1]) / 2.0];
         let half_chord = norm(sub(p1, p0)) / 2.0;
         // The arc lies within its chord's half-length plus sagitta of the
@@ -86,11 +88,18 @@ impl Element {
     /// The element turned by `angle` about the origin and moved by `shift`.
     fn placed(&self, angle: f64, shift: P) -> Element {
         let (s, c) = angle.sin_cos();
-        let place = |p: P| [shift[0] + c * p[0] - s * p[1], shift[1] + s * p[0] + c * p[1]];
+        let place = |p: P| {
+            [
+                shift[0] + c * p[0] - s * p[1],
+                shift[1] + s * p[0] + c * p[1],
+            ]
+        };
         Element {
             p0: place(self.p0),
             p1: place(self.p1),
-            arc: self.arc.map(|(ac, r, a0, sweep)| (place(ac), r, a0 + angle, sweep)),
+            arc: self
+                .arc
+                .map(|(ac, r, a0, sweep)| (place(ac), r, a0 + angle, sweep)),
             bound: (place(self.bound.0), self.bound.1),
         }
     }
@@ -100,20 +109,29 @@ impl Element {
     }
 
     fn on_arc_of(&self, x: P) -> bool {
-        let Some((_, _, _, sweep)) = self.arc else { return false };
+        let Some((_, _, _, sweep)) = self.arc else {
+            return false;
+        };
         if sweep.abs() < PI - 1e-6 {
             // A minor arc is the part of its circle on the bulge side of
             // the chord.
             let chord = sub(self.p1, self.p0);
-            return cross(chord, sub(x, self.p0)) * -sweep.signum() >= -1e-12 * dot(chord, chord).sqrt();
+            return cross(chord, sub(x, self.p0)) * -sweep.signum()
+                >= -1e-12 * dot(chord, chord).sqrt();
         }
         Self::on_arc(self.arc, x)
     }
 
     fn on_arc(arc: Option<(P, f64, f64, f64)>, x: P) -> bool {
-        let Some((c, _, start, sweep)) = arc else { return false };
+        let Some((c, _, start, sweep)) = arc else {
+            return false;
+        };
         let a = (x[1] - c[1]).atan2(x[0] - c[0]);
-        let rel = if sweep >= 0.0 { (a - start).rem_euclid(2.0 * PI) } else { (start - a).rem_euclid(2.0 * PI) };
+        let rel = if sweep >= 0.0 {
+            (a - start).rem_euclid(2.0 * PI)
+        } else {
+            (start - a).rem_euclid(2.0 * PI)
+        };
         rel <= sweep.abs() + 1e-12 || rel >= 2.0 * PI - 1e-12
     }
 
@@ -150,7 +168,10 @@ fn circle_circle(c0: P, r0: f64, c1: P, r1: f64) -> Vec<P> {
     let h = (r0 * r0 - a * a).max(0.0).sqrt();
     let (ux, uy) = (d[0] / dist, d[1] / dist);
     let base = [c0[0] + a * ux, c0[1] + a * uy];
-    vec![[base[0] - h * uy, base[1] + h * ux], [base[0] + h * uy, base[1] - h * ux]]
+    vec![
+        [base[0] - h * uy, base[1] + h * ux],
+        [base[0] + h * uy, base[1] - h * ux],
+    ]
 }
 
 fn circle_line(c: P, r: f64, p: P, dir: P) -> Vec<P> {
@@ -178,7 +199,13 @@ impl Contour {
         let n = contour.points.len();
         Contour {
             elements: (0..n)
-                .map(|i| Element::new(contour.points[i], contour.points[(i + 1) % n], contour.bulges[i]))
+                .map(|i| {
+                    Element::new(
+                        contour.points[i],
+                        contour.points[(i + 1) % n],
+                        contour.bulges[i],
+                    )
+                })
                 .collect(),
         }
     }
@@ -203,7 +230,14 @@ fn rotation(c: P, from: P, to: P, sense: f64) -> f64 {
 
 /// All contact events as the `moving` elements turn about c with `sense`
 /// against the `fixed` ones: (rotation, contact point).
-fn events(moving: &[Element], fixed: &RadialIndex<'_>, c: P, sense: f64, limit: f64, out: &mut Vec<(f64, P)>) {
+fn events(
+    moving: &[Element],
+    fixed: &RadialIndex<'_>,
+    c: P,
+    sense: f64,
+    limit: f64,
+    out: &mut Vec<(f64, P)>,
+) {
     let accept = |delta: f64| (-1e-12..=limit).contains(&delta);
     for m in moving {
         let reach = (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
@@ -242,7 +276,10 @@ fn events(moving: &[Element], fixed: &RadialIndex<'_>, c: P, sense: f64, limit: 
                                 continue;
                             }
                             for side in [1.0, -1.0] {
-                                let t = [fc[0] + side * fr * u[0] / len, fc[1] + side * fr * u[1] / len];
+                                let t = [
+                                    fc[0] + side * fr * u[0] / len,
+                                    fc[1] + side * fr * u[1] / len,
+                                ];
                                 if (norm(sub(t, y)) - mr).abs() > 1e-9 * (1.0 + mr) {
                                     continue;
                                 }
@@ -254,8 +291,12 @@ fn events(moving: &[Element], fixed: &RadialIndex<'_>, c: P, sense: f64, limit: 
                         }
                     }
                 }
-                (Some((mc, mr, _, _)), None) => arc_line(mc, mr, m, f, c, sense, false, &accept, out),
-                (None, Some((fc, fr, _, _))) => arc_line(fc, fr, f, m, c, -sense, true, &accept, out),
+                (Some((mc, mr, _, _)), None) => {
+                    arc_line(mc, mr, m, f, c, sense, false, &accept, out)
+                }
+                (None, Some((fc, fr, _, _))) => {
+                    arc_line(fc, fr, f, m, c, -sense, true, &accept, out)
+                }
                 (None, None) => {}
             }
         }
@@ -267,12 +308,25 @@ fn events(moving: &[Element], fixed: &RadialIndex<'_>, c: P, sense: f64, limit: 
 /// `swapped`, the arc is the fixed one and the rotation is reported for the
 /// moving line's gear.
 #[allow(clippy::too_many_arguments)]
-fn arc_line(ac: P, r: f64, arc: &Element, line: &Element, c: P, sense: f64, swapped: bool, accept: &dyn Fn(f64) -> bool, out: &mut Vec<(f64, P)>) {
+fn arc_line(
+    ac: P,
+    r: f64,
+    arc: &Element,
+    line: &Element,
+    c: P,
+    sense: f64,
+    swapped: bool,
+    accept: &dyn Fn(f64) -> bool,
+    out: &mut Vec<(f64, P)>,
+) {
     let dir = sub(line.p1, line.p0);
     let len = norm(dir);
     let normal = [-dir[1] / len, dir[0] / len];
     for side in [1.0, -1.0] {
-        let p = [line.p0[0] + side * r * normal[0], line.p0[1] + side * r * normal[1]];
+        let p = [
+            line.p0[0] + side * r * normal[0],
+            line.p0[1] + side * r * normal[1],
+        ];
         for y in circle_line(c, norm(sub(ac, c)), p, dir) {
             let d = rotation(c, ac, y, sense);
             if !accept(d) {
@@ -325,12 +379,18 @@ impl<'a> RadialIndex<'a> {
     }
 }
 
-fn first_contact(moving: &[Element], fixed: &RadialIndex<'_>, c: P, forward: bool, s: &MeshSettings) -> (f64, usize) {
+fn first_contact(
+    moving: &[Element],
+    fixed: &RadialIndex<'_>,
+    c: P,
+    forward: bool,
+    s: &MeshSettings,
+) -> (f64, usize) {
     // Forward: the driven gear turns clockwise (sense -1).
     let sense = if forward { -1.0 } else { 1.0 };
     let mut found = Vec::new();
     // Widen the search tenfold until a contact is found.
-    let mut limit = s.search / 100.0;
+    let mut limit = s.search / 25.0;
     let mut best = f64::INFINITY;
     while limit <= s.search * (1.0 + 1e-9) {
         found.clear();
@@ -346,18 +406,22 @@ fn first_contact(moving: &[Element], fixed: &RadialIndex<'_>, c: P, forward: boo
     }
     let mut clusters: Vec<P> = Vec::new();
     for (d, x) in &found {
-        if *d <= best + s.contact_tolerance && clusters.iter().all(|q| norm(sub(*q, *x)) > s.cluster) {
+        if *d <= best + s.contact_tolerance
+            && clusters.iter().all(|q| norm(sub(*q, *x)) > s.cluster)
+        {
             clusters.push(*x);
         }
     }
     (best, clusters.len())
 }
 
-/// Proper crossings between two element sets.
-fn crossings(a: &[Element], b: &[Element]) -> usize {
+/// Proper crossings between two element sets (crossing points have equal
+/// radii about c, so the radial index prunes).
+fn crossings(a: &[Element], b: &RadialIndex<'_>, c: P) -> usize {
     let mut count = 0;
     for e in a {
-        for f in b {
+        let (lo, hi) = radial_range(e, c);
+        for f in b.overlapping(lo, hi) {
             if !e.near(f, 0.0) {
                 continue;
             }
@@ -376,8 +440,13 @@ fn crossings(a: &[Element], b: &[Element]) -> usize {
                     }
                 }
             };
-            let interior = |el: &Element, x: P| el.contains(x) && norm(sub(x, el.p0)) > 1e-9 && norm(sub(x, el.p1)) > 1e-9;
-            count += points.iter().filter(|x| interior(e, **x) && interior(f, **x)).count();
+            let interior = |el: &Element, x: P| {
+                el.contains(x) && norm(sub(x, el.p0)) > 1e-9 && norm(sub(x, el.p1)) > 1e-9
+            };
+            count += points
+                .iter()
+                .filter(|x| interior(e, **x) && interior(f, **x))
+                .count();
         }
     }
     count
@@ -385,7 +454,14 @@ fn crossings(a: &[Element], b: &[Element]) -> usize {
 
 /// The two contours' elements near the pitch point at drive angle theta,
 /// with the driven gear turned `extra` (clockwise) beyond psi.
-fn placed(drive: &Contour, driven: &Contour, law: &dyn Transmission, s: &MeshSettings, theta: f64, extra: f64) -> (f64, Vec<Element>, Vec<Element>) {
+fn placed(
+    drive: &Contour,
+    driven: &Contour,
+    law: &dyn Transmission,
+    s: &MeshSettings,
+    theta: f64,
+    extra: f64,
+) -> (f64, Vec<Element>, Vec<Element>) {
     let a = s.center_distance;
     let jet = law.psi(variable(theta));
     let r1 = a * jet.v1 / (1.0 + jet.v1);
@@ -425,10 +501,18 @@ pub struct Contact {
 /// Roll the pair. Contours are in each gear's own frame at theta = 0
 /// (driven centre at its origin); the driven gear starts each search at
 /// psi(theta) + `start`, which must be a pose free of contact.
-pub fn simulate(drive: &Contour, driven: &Contour, law: &dyn Transmission, s: &MeshSettings, start: f64) -> Vec<Contact> {
+pub fn simulate(
+    drive: &Contour,
+    driven: &Contour,
+    law: &dyn Transmission,
+    s: &MeshSettings,
+    start: f64,
+) -> Vec<Contact> {
+    use rayon::prelude::*;
     let c = [s.center_distance, 0.0];
     let (lo, hi) = s.theta_range;
     (0..s.steps)
+        .into_par_iter()
         .map(|i| {
             let theta = lo + (hi - lo) * i as f64 / (s.steps - 1) as f64;
             let (psi, d, n) = placed(drive, driven, law, s, theta, start);
@@ -442,7 +526,7 @@ pub fn simulate(drive: &Contour, driven: &Contour, law: &dyn Transmission, s: &M
                 back: psi + start - gap_back,
                 contacts_forward,
                 contacts_back,
-                crossings: crossings(&d, &n),
+                crossings: crossings(&n, &index, c),
             }
         })
         .collect()
@@ -450,7 +534,15 @@ pub fn simulate(drive: &Contour, driven: &Contour, law: &dyn Transmission, s: &M
 
 /// Whether the outlines cross when the driven gear is turned `extra` rad
 /// beyond psi(theta) (clockwise when positive).
-pub fn overlaps_at(drive: &Contour, driven: &Contour, law: &dyn Transmission, s: &MeshSettings, theta: f64, extra: f64) -> bool {
+pub fn overlaps_at(
+    drive: &Contour,
+    driven: &Contour,
+    law: &dyn Transmission,
+    s: &MeshSettings,
+    theta: f64,
+    extra: f64,
+) -> bool {
     let (_, d, n) = placed(drive, driven, law, s, theta, extra);
-    crossings(&d, &n) > 0
+    let c = [s.center_distance, 0.0];
+    crossings(&n, &RadialIndex::new(&d, c), c) > 0
 }

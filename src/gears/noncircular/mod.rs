@@ -5,13 +5,15 @@
 pub mod curve;
 pub mod mesh;
 pub mod outline;
+pub mod pair;
 pub mod pitch;
 pub mod teeth;
+pub mod verify;
 
 use crate::steering::law::{Jet, PairLaw};
 
 /// A transmission law: driven angle psi as a function of the drive angle.
-pub trait Transmission {
+pub trait Transmission: Sync {
     /// psi(theta) with derivatives.
     fn psi(&self, theta: Jet) -> Jet;
     /// Drive angles (>= 0; mirrored for < 0) where a derivative may jump.

@@ -46,7 +46,11 @@ fn polar(angle: f64, r: f64) -> [f64; 2] {
 fn arc(r: f64, from: f64, sweep: f64) -> BulgePolyline {
     let b = (sweep / 8.0).tan();
     BulgePolyline {
-        points: vec![polar(from, r), polar(from + sweep / 2.0, r), polar(from + sweep, r)],
+        points: vec![
+            polar(from, r),
+            polar(from + sweep / 2.0, r),
+            polar(from + sweep, r),
+        ],
         bulges: vec![b, b, 0.0],
     }
 }
@@ -81,38 +85,69 @@ pub fn bore_with_keyway(spec: &BodySpec) -> BulgePolyline {
     ccw.reversed()
 }
 
-/// Build the sector over drive-angle arc lengths [s_lo, s_hi] (the travel,
-/// already extended), fitting every piece with arcs to `tolerance`.
-pub fn sector(generator: &Generator<'_, '_>, s_lo: f64, s_hi: f64, body: &BodySpec, tolerance: f64) -> Result<SectorGear, String> {
+/// Tooth spaces whose centres lie in [s_lo, s_hi].
+fn space_range(generator: &Generator<'_, '_>, s_lo: f64, s_hi: f64) -> Result<(i64, i64), String> {
     let pitch = generator.rack().pitch();
     let space_index = |s: f64| (s - generator.space_centre(0)) / pitch;
-    let first = space_index(s_lo).ceil() as i64;
-    let last = space_index(s_hi).floor() as i64;
+    let (first, last) = (
+        space_index(s_lo).ceil() as i64,
+        space_index(s_hi).floor() as i64,
+    );
     if last < first {
         return Err("the travel covers no tooth space".into());
     }
+    Ok((first, last))
+}
+
+/// Figures of every tooth of the sector over [s_lo, s_hi] (cheap: no
+/// outline fitting), so bad teeth are rejected before any fitting.
+pub fn tooth_table(
+    generator: &Generator<'_, '_>,
+    s_lo: f64,
+    s_hi: f64,
+) -> Result<Vec<ToothFigures>, String> {
+    let (first, last) = space_range(generator, s_lo, s_hi)?;
+    let zero = generator_zero_index(generator);
+    Ok((first - 1..=last)
+        .map(|k| generator.tooth_figures(k, k - zero))
+        .collect())
+}
+
+/// Build the sector over drive-angle arc lengths [s_lo, s_hi] (the travel,
+/// already extended), fitting every piece with arcs to `tolerance`.
+pub fn sector(
+    generator: &Generator<'_, '_>,
+    s_lo: f64,
+    s_hi: f64,
+    body: &BodySpec,
+    tolerance: f64,
+) -> Result<SectorGear, String> {
+    let (first, last) = space_range(generator, s_lo, s_hi)?;
     let mut outline = BulgePolyline::default();
     let tip = |s: f64| generator.tip_point(s);
     let cutter_breaks: Vec<f64> = generator.cutter().breaks().iter().map(|b| -b).collect();
     let (_, s_start) = generator.flank_top(first - 1, true);
     let (_, s_end) = generator.flank_top(last + 1, false);
     let mut s_prev = s_start;
-    let mut teeth = Vec::new();
     let mut min_root = f64::INFINITY;
     for k in first..=last {
         let (w_left, s_left) = generator.flank_top(k, false);
         let (w_right, s_right) = generator.flank_top(k, true);
         outline.append(&arcfit::fit(&tip, s_prev, s_left, &[], tolerance));
         let space = |t: f64| generator.space_point(k, -t);
-        outline.append(&arcfit::fit(&space, -w_left, -w_right, &cutter_breaks, tolerance));
+        outline.append(&arcfit::fit(
+            &space,
+            -w_left,
+            -w_right,
+            &cutter_breaks,
+            tolerance,
+        ));
         let root = generator.space_point(k, generator.cutter().length() / 2.0);
         min_root = min_root.min(root[0].hypot(root[1]));
         s_prev = s_right;
     }
     outline.append(&arcfit::fit(&tip, s_prev, s_end, &[], tolerance));
-    for k in first - 1..=last {
-        teeth.push(generator.tooth_figures(k, k - generator_zero_index(generator)));
-    }
+    let teeth = tooth_table(generator, s_lo, s_hi)?;
     if body.body_radius >= min_root - generator.rack().module {
         return Err(format!(
             "body radius {:.2} mm is not at least one module below the smallest root radius {min_root:.2} mm",
@@ -133,7 +168,10 @@ pub fn sector(generator: &Generator<'_, '_>, s_lo: f64, s_hi: f64, body: &BodySp
     let (below_a, below_b) = (below(s_start), below(s_end));
     let (angle_a, angle_b) = (below_a[1].atan2(below_a[0]), below_b[1].atan2(below_b[0]));
     outline.append(&BulgePolyline::line(end_b, below_b));
-    outline.append(&BulgePolyline::line(below_b, polar(angle_b, body.body_radius)));
+    outline.append(&BulgePolyline::line(
+        below_b,
+        polar(angle_b, body.body_radius),
+    ));
     // Continue in the teeth' sense of rotation, the long way round.
     let teeth_sense = (angle_b - angle_a).sin().signum();
     let tau = 2.0 * std::f64::consts::PI;
@@ -145,7 +183,10 @@ pub fn sector(generator: &Generator<'_, '_>, s_lo: f64, s_hi: f64, body: &BodySp
         return Err("the sector spans more than half a turn; no room for the body arc".into());
     }
     outline.append(&arc(body.body_radius, angle_b, sweep));
-    outline.append(&BulgePolyline::line(polar(angle_a, body.body_radius), below_a));
+    outline.append(&BulgePolyline::line(
+        polar(angle_a, body.body_radius),
+        below_a,
+    ));
     outline.append(&BulgePolyline::line(below_a, end_a));
     let mut outline = outline.close();
     if outline.signed_area() < 0.0 {
@@ -170,5 +211,6 @@ pub fn sector(generator: &Generator<'_, '_>, s_lo: f64, s_hi: f64, body: &BodySp
 
 /// Index offset so that tooth 0 is the one centred nearest s = 0.
 fn generator_zero_index(generator: &Generator<'_, '_>) -> i64 {
-    (-(generator.space_centre(0) + generator.rack().pitch() / 2.0) / generator.rack().pitch()).round() as i64
+    (-(generator.space_centre(0) + generator.rack().pitch() / 2.0) / generator.rack().pitch())
+        .round() as i64
 }

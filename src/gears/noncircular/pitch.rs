@@ -12,8 +12,8 @@
 //! instead: x1 = r1 sin(d1), y1 = r1 cos(d1); the curves are the same up to
 //! that rotation and the driven gear's sense.
 
-use crate::math::quadrature::gauss_legendre;
 use super::Transmission;
+use crate::math::quadrature::gauss_legendre;
 use crate::steering::law::variable;
 use num_dual::{Dual2_64, DualNum};
 

@@ -83,13 +83,30 @@ impl<'c, 'l> Generator<'c, 'l> {
     /// A generator; `tooth_at_zero` puts a tooth (else a space) at s = 0;
     /// `thinning` is the tangential thinning of each tooth at the pitch
     /// line, mm, split between the flank facing +s and the one facing -s.
-    pub fn new(curve: &'c ArcLengthCurve<'l>, rack: BasicRack, tooth_at_zero: bool, thinning: Thinning) -> Result<Self, String> {
+    pub fn new(
+        curve: &'c ArcLengthCurve<'l>,
+        rack: BasicRack,
+        tooth_at_zero: bool,
+        thinning: Thinning,
+    ) -> Result<Self, String> {
         let quarter = rack.pitch() / 4.0;
         // Widening the cutter's +u flank thins the tooth after the space
         // on its -s facing flank, and vice versa.
-        let cutter = rack.cutter_asymmetric(quarter + thinning.minus_flank, quarter + thinning.plus_flank)?;
-        let offset = if tooth_at_zero { rack.pitch() / 2.0 } else { 0.0 };
-        Ok(Generator { curve, rack, cutter, offset })
+        let cutter = rack.cutter_asymmetric(
+            quarter + thinning.minus_flank,
+            quarter + thinning.plus_flank,
+        )?;
+        let offset = if tooth_at_zero {
+            rack.pitch() / 2.0
+        } else {
+            0.0
+        };
+        Ok(Generator {
+            curve,
+            rack,
+            cutter,
+            offset,
+        })
     }
 
     /// The cutter.
@@ -155,11 +172,17 @@ impl<'c, 'l> Generator<'c, 'l> {
         let height = |x: f64| {
             let w = to_w(x);
             let q = self.cutter.point(w);
-            self.height(self.space_point(k, w), self.space_centre(k) + q.u).0 - tip
+            self.height(self.space_point(k, w), self.space_centre(k) + q.u)
+                .0
+                - tip
         };
         let (mut f_lo, mut f_hi) = (height(lo), height(hi));
         if f_lo < 0.0 {
-            return (to_w(0.0), self.height(self.space_point(k, to_w(0.0)), self.space_centre(k)).1);
+            return (
+                to_w(0.0),
+                self.height(self.space_point(k, to_w(0.0)), self.space_centre(k))
+                    .1,
+            );
         }
         // Illinois regula falsi: height falls monotonically down the flank.
         let mut x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
@@ -180,7 +203,12 @@ impl<'c, 'l> Generator<'c, 'l> {
             x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
         }
         let w = to_w(x);
-        let s = self.height(self.space_point(k, w), self.space_centre(k) + self.cutter.point(w).u).1;
+        let s = self
+            .height(
+                self.space_point(k, w),
+                self.space_centre(k) + self.cutter.point(w).u,
+            )
+            .1;
         (w, s)
     }
 
@@ -194,6 +222,9 @@ impl<'c, 'l> Generator<'c, 'l> {
         let alpha = self.rack.pressure_angle;
         let (_, s_a) = self.flank_top(k, true);
         let (_, s_b) = self.flank_top(k + 1, false);
+        // Flank tops out of order (or not within a pitch): the flanks meet
+        // below the tip curve, the tooth is pointed.
+        let pointed = !(s_b > s_a && s_b - s_a < self.rack.pitch());
         let n = 16;
         let mut thickness = 0.0;
         let mut prev = self.tip_point(s_a);
@@ -202,8 +233,8 @@ impl<'c, 'l> Generator<'c, 'l> {
             thickness += (p[0] - prev[0]).hypot(p[1] - prev[1]);
             prev = p;
         }
-        if s_b < s_a {
-            thickness = -thickness;
+        if pointed {
+            thickness = 0.0;
         }
         ToothFigures {
             index,

@@ -2,12 +2,14 @@
 //! checks of the written files (re-read independently), and the reports.
 //! `check` runs exactly this without writing; `build` then commits.
 
-use crate::analysis::{analyse, Analysis, Check, PairAnalysis};
+mod noncircular;
+
+pub use noncircular::PairGears;
+
+use crate::analysis::{analyse, Analysis, Check};
 use crate::design::{Design, Reference};
 use crate::error::Result;
-use crate::export::dxf::{self, DxfDocument};
 use crate::export::OutputSet;
-use crate::gears::noncircular::pitch::pitch_points;
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::report::thesis::{comparisons, Comparison, RadiusClaim, Status};
 use crate::report::{self, Part};
@@ -17,6 +19,8 @@ use std::collections::BTreeMap;
 pub struct Build {
     /// The computations.
     pub analysis: Analysis,
+    /// The non-circular gears and their verification.
+    pub gears: Vec<noncircular::PairGears>,
     /// Checks: the analysis' and the written files'.
     pub checks: Vec<Check>,
     /// Thesis comparisons (empty unless the design's reference is the thesis).
@@ -59,18 +63,6 @@ impl Build {
             "warnings": self.analysis.warnings,
             "output_dir": out_dir,
         })
-    }
-}
-
-/// A pitch curve as a closure over the drive angle.
-fn curve(pair: &PairAnalysis, a: f64, driven: bool) -> impl Fn(f64) -> [f64; 2] + '_ {
-    move |t| {
-        let (p1, p2) = pitch_points(&pair.law, a, t);
-        if driven {
-            p2.0
-        } else {
-            p1.0
-        }
     }
 }
 
@@ -120,106 +112,14 @@ pub fn assemble(design: &Design) -> Result<Build> {
     };
     let mut files = OutputSet::default();
     let mut parts = Vec::new();
-    let a = design.noncircular.center_distance;
-    let tol = design.output.dxf_tolerance;
-    for pair in &analysis.pairs {
-        let t_max = pair.law.theta_max();
-        let mut breaks: Vec<f64> = pair.law.breakpoints();
-        breaks.extend(pair.law.breakpoints().iter().map(|b| -b));
-        let mut assembly = DxfDocument::new();
-        for (role, driven) in [("drive", false), ("driven", true)] {
-            let id = format!("{}-{role}", pair.id);
-            let c = curve(pair, a, driven);
-            let poly = arcfit::fit(&c, -t_max, t_max, &breaks, tol);
-            let mut doc = DxfDocument::new();
-            doc.polyline("PITCH", &poly, false);
-            doc.centre_mark("CENTER", [0.0, 0.0], 0.05 * a);
-            let bytes = doc.to_bytes()?;
-            let path = format!("dxf/{id}.dxf");
-            // Re-read what will be written and measure it against the curve.
-            let read = dxf::read(&bytes, &path)?;
-            let pitch: Vec<_> = read
-                .polylines
-                .iter()
-                .filter(|p| p.layer == "PITCH")
-                .collect();
-            let format_problems = [
-                !read.r2000,
-                !read.millimetres,
-                pitch.len() != 1,
-                pitch.iter().any(|p| p.closed),
-                read.lines != 2,
-            ]
-            .iter()
-            .filter(|b| **b)
-            .count();
-            checks.push(Check::at_most(
-                format!("dxf-format-{id}"),
-                format!("{path}: R2000, $INSUNITS = mm, one open LWPOLYLINE on PITCH, centre mark (problems found)"),
-                format_problems as f64,
-                0.0,
-                "",
-            ));
-            let deviation = pitch.first().map_or(f64::INFINITY, |p| {
-                max_deviation(&p.polyline, &c, -t_max, t_max)
-            });
-            checks.push(Check::at_most(
-                format!("dxf-pitch-{id}"),
-                format!(
-                    "{path}: re-read pitch curve within the arc-fit tolerance of the exact curve"
-                ),
-                deviation,
-                tol,
-                "mm",
-            ));
-            files.add(&path, bytes);
-            let offset = if driven { [a, 0.0] } else { [0.0, 0.0] };
-            let moved = BulgePolyline {
-                points: poly
-                    .points
-                    .iter()
-                    .map(|p| [p[0] + offset[0], p[1] + offset[1]])
-                    .collect(),
-                bulges: poly.bulges.clone(),
-            };
-            assembly.polyline("PITCH", &moved, false);
-            assembly.centre_mark("CENTER", offset, 0.05 * a);
-            let s = &pair.pitch.samples;
-            let (r_min, r_max) = s
-                .iter()
-                .map(|x| if driven { x.r2 } else { x.r1 })
-                .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
-                    (lo.min(r), hi.max(r))
-                });
-            parts.push(Part {
-                id: id.clone(),
-                kind: if driven {
-                    "noncircular-driven-gear"
-                } else {
-                    "noncircular-drive-gear"
-                },
-                files: BTreeMap::from([("dxf", path)]),
-                properties: serde_json::json!({
-                    "pair": pair.id,
-                    "pitch_radius_min_mm": r_min,
-                    "pitch_radius_max_mm": r_max,
-                    "pitch_arc_length_mm": pair.pitch.arc_length(),
-                    "arc_segments": poly.points.len() - 1,
-                    "dxf_max_deviation_mm": deviation,
-                    "module_mm": design.noncircular.module,
-                }),
-            });
-        }
-        files.add(format!("dxf/{}-pair.dxf", pair.id), assembly.to_bytes()?);
-        parts.push(Part {
-            id: format!("{}-pair", pair.id),
-            kind: "noncircular-pair-assembly",
-            files: BTreeMap::from([("dxf", format!("dxf/{}-pair.dxf", pair.id))]),
-            properties: serde_json::json!({"center_distance_mm": a, "drawn_at_theta_deg": 0.0}),
-        });
-    }
+    let gears = noncircular::build(design, &analysis.pairs, &mut files, &mut parts, &mut checks)?;
+    let mut analysis = analysis;
+    analysis
+        .warnings
+        .extend(gears.iter().flat_map(noncircular::warnings));
     let mut build = Build {
         analysis,
+        gears,
         checks,
         comparisons,
         radius_claim,

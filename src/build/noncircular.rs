@@ -1,0 +1,305 @@
+//! Files and verification of the non-circular gears: per gear a DXF with
+//! the outline, bore and pitch curve; an assembled DXF per pair; then the
+//! DXF bytes are parsed again and the re-read outlines are rolled.
+
+use super::max_deviation;
+use crate::analysis::{Check, PairAnalysis};
+use crate::design::{Design, Step};
+use crate::error::Result;
+use crate::export::dxf::{self, DxfDocument};
+use crate::export::OutputSet;
+use crate::gears::noncircular::curve::{ArcLengthCurve, Member};
+use crate::gears::noncircular::mesh::{Contour, MeshSettings};
+use crate::gears::noncircular::outline::SectorGear;
+use crate::gears::noncircular::pair::{generate, rack_of, GearPair, PairError};
+use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
+use crate::geometry::arcfit::BulgePolyline;
+use crate::report::Part;
+use std::collections::BTreeMap;
+
+/// What the report needs of one pair's gears.
+#[derive(Debug, Clone)]
+pub struct PairGears {
+    /// Pair id.
+    pub id: &'static str,
+    /// The generated pair.
+    pub gears: GearPair,
+    /// Verification of the re-read outlines.
+    pub verification: Verification,
+}
+
+fn moved(poly: &BulgePolyline, dx: f64) -> BulgePolyline {
+    BulgePolyline {
+        points: poly.points.iter().map(|p| [p[0] + dx, p[1]]).collect(),
+        bulges: poly.bulges.clone(),
+    }
+}
+
+fn gear_document(
+    gear: &SectorGear,
+    pitch: &BulgePolyline,
+    dx: f64,
+    doc: &mut DxfDocument,
+    centre_size: f64,
+) {
+    doc.polyline("OUTLINE", &moved(&gear.outline, dx), true);
+    doc.polyline("BORE", &moved(&gear.bore, dx), true);
+    doc.polyline("PITCH", &moved(pitch, dx), false);
+    doc.centre_mark("CENTER", [dx, 0.0], centre_size);
+}
+
+fn pair_error(design: &Design, id: &str, e: &PairError) -> crate::error::Error {
+    let (path, allowed): (&[Step<'_>], &str) = match e {
+        PairError::Concave { .. } | PairError::Corner { .. } => (
+            &[Step::Key("steering"), Step::Key("law")],
+            "a law whose pitch curves are smooth and convex over the toothed range",
+        ),
+        PairError::Undercut { .. } | PairError::Pointed { .. } => (
+            &[Step::Key("noncircular"), Step::Key("module_mm")],
+            "a module (or tooth proportions) that neither undercuts nor points the teeth",
+        ),
+        PairError::Geometry(_) => (
+            &[Step::Key("noncircular")],
+            "sizes that give a buildable sector gear",
+        ),
+    };
+    design.error_at(path, format!("pair {id}: {e}"), allowed)
+}
+
+/// Generate, write (into `files`), re-read and verify every pair.
+pub fn build(
+    design: &Design,
+    pairs: &[PairAnalysis],
+    files: &mut OutputSet,
+    parts: &mut Vec<Part>,
+    checks: &mut Vec<Check>,
+) -> Result<Vec<PairGears>> {
+    let p = &design.noncircular;
+    let a = p.center_distance;
+    let mut out = Vec::new();
+    for pair in pairs {
+        let t = pair.law.theta_max();
+        let gears = generate(&pair.law, p, -t, t).map_err(|e| pair_error(design, pair.id, &e))?;
+        let mut assembly = DxfDocument::new();
+        let mut reread = Vec::new();
+        for (role, gear, pitch, dx, member) in [
+            ("drive", &gears.drive, &gears.pitch.0, 0.0, Member::Drive),
+            ("driven", &gears.driven, &gears.pitch.1, a, Member::Driven),
+        ] {
+            let id = format!("{}-{role}", pair.id);
+            let path = format!("dxf/{id}.dxf");
+            let mut doc = DxfDocument::new();
+            gear_document(gear, pitch, 0.0, &mut doc, 0.05 * a);
+            gear_document(gear, pitch, dx, &mut assembly, 0.05 * a);
+            let bytes = doc.to_bytes()?;
+            let read = dxf::read(&bytes, &path)?;
+            let on = |layer: &str| {
+                read.polylines
+                    .iter()
+                    .filter(|q| q.layer == layer)
+                    .collect::<Vec<_>>()
+            };
+            let (outline, bore, pitch_read) = (on("OUTLINE"), on("BORE"), on("PITCH"));
+            let problems = [
+                !read.r2000,
+                !read.millimetres,
+                outline.len() != 1 || !outline[0].closed,
+                bore.len() != 1 || !bore[0].closed,
+                pitch_read.len() != 1 || pitch_read[0].closed,
+                read.lines != 2,
+            ]
+            .iter()
+            .filter(|b| **b)
+            .count();
+            checks.push(Check::at_most(
+                format!("dxf-format-{id}"),
+                format!("{path}: R2000, $INSUNITS = mm, closed OUTLINE and BORE, open PITCH, centre mark (problems found)"),
+                problems as f64,
+                0.0,
+                "",
+            ));
+            let curve = ArcLengthCurve::new(&pair.law, a, member, -t - 1.0, t + 1.0);
+            let exact = |s: f64| curve.frame(s).p;
+            let (s_lo, s_hi) = gears.toothed_arc;
+            let deviation = pitch_read.first().map_or(f64::INFINITY, |q| {
+                max_deviation(&q.polyline, &exact, s_lo, s_hi)
+            });
+            checks.push(Check::at_most(
+                format!("dxf-pitch-{id}"),
+                format!(
+                    "{path}: re-read pitch curve within the arc-fit tolerance of the exact curve"
+                ),
+                deviation,
+                p.outline_tolerance,
+                "mm",
+            ));
+            let Some(outline) = outline.first() else {
+                return Err(crate::error::Error::io(
+                    &path,
+                    "no OUTLINE polyline when re-read",
+                ));
+            };
+            reread.push(Contour::new(&outline.polyline));
+            let teeth = &gear.teeth;
+            parts.push(Part {
+                id: id.clone(),
+                kind: if role == "driven" {
+                    "noncircular-driven-gear"
+                } else {
+                    "noncircular-drive-gear"
+                },
+                files: BTreeMap::from([("dxf", path.clone())]),
+                properties: serde_json::json!({
+                    "pair": pair.id,
+                    "teeth": teeth.len(),
+                    "module_mm": p.module,
+                    "face_width_mm": p.face_width,
+                    "bore_diameter_mm": p.bore_diameter,
+                    "min_root_radius_mm": gear.min_root_radius,
+                    "end_faces_deg": [gear.end_faces.0.to_degrees(), gear.end_faces.1.to_degrees()],
+                    "outline_arcs": outline.polyline.points.len(),
+                    "pitch_dxf_max_deviation_mm": deviation,
+                }),
+            });
+            files.add(&path, bytes);
+        }
+        let assembly_path = format!("dxf/{}-pair.dxf", pair.id);
+        files.add(&assembly_path, assembly.to_bytes()?);
+        parts.push(Part {
+            id: format!("{}-pair", pair.id),
+            kind: "noncircular-pair-assembly",
+            files: BTreeMap::from([("dxf", assembly_path)]),
+            properties: serde_json::json!({"center_distance_mm": a, "drawn_at_theta_deg": 0.0}),
+        });
+        let real = (reread.remove(0), reread.remove(0));
+        let forward = (
+            Contour::new(&gears.exact_forward.0),
+            Contour::new(&gears.exact_forward.1),
+        );
+        let back = (
+            Contour::new(&gears.exact_back.0),
+            Contour::new(&gears.exact_back.1),
+        );
+        let rack = rack_of(p);
+        let settings = VerifySettings {
+            mesh: MeshSettings {
+                center_distance: a,
+                theta_range: (-t, t),
+                steps: p.mesh_steps,
+                window: 2.5 * (p.addendum + p.dedendum) * p.module,
+                search: 0.05,
+                cluster: p.module,
+                contact_tolerance: 1e-5,
+            },
+            pitch: rack.pitch(),
+        };
+        let v = verify(&real, &forward, &back, &pair.law, &settings);
+        push_mesh_checks(pair.id, &v, &gears, design, checks);
+        out.push(PairGears {
+            id: pair.id,
+            gears,
+            verification: v,
+        });
+    }
+    Ok(out)
+}
+
+/// Working pressure angle above which a warning is given, deg.
+const PRESSURE_ANGLE_WARNING_DEG: f64 = 40.0;
+
+/// Warnings about a generated pair that do not fail it.
+pub fn warnings(g: &PairGears) -> Vec<String> {
+    let worst = g
+        .gears
+        .drive
+        .teeth
+        .iter()
+        .map(|t| ("drive", t))
+        .chain(g.gears.driven.teeth.iter().map(|t| ("driven", t)))
+        .max_by(|a, b| {
+            a.1.working_pressure_angle_deg
+                .total_cmp(&b.1.working_pressure_angle_deg)
+        });
+    match worst {
+        Some((gear, t)) if t.working_pressure_angle_deg > PRESSURE_ANGLE_WARNING_DEG => vec![format!(
+            "{}: working pressure angle up to {:.1} deg ({gear} tooth {}); the pitch tangent tilts against the radius' normal, so one flank of each tooth carries a large separating force",
+            g.id, t.working_pressure_angle_deg, t.index
+        )],
+        _ => Vec::new(),
+    }
+}
+
+fn push_mesh_checks(
+    id: &str,
+    v: &Verification,
+    gears: &GearPair,
+    design: &Design,
+    checks: &mut Vec<Check>,
+) {
+    let p = &design.noncircular;
+    checks.push(Check::at_most(
+        format!("mesh-te-drive-side-{id}"),
+        format!(
+            "{id}: rolled outlines, drive-side transmission error against psi ({} steps)",
+            v.steps
+        ),
+        v.te_forward_deg,
+        p.max_transmission_error_deg,
+        "deg",
+    ));
+    checks.push(Check::at_most(
+        format!("mesh-te-coast-side-{id}"),
+        format!("{id}: rolled outlines, coast-side transmission error against psi"),
+        v.te_back_deg,
+        p.max_transmission_error_deg,
+        "deg",
+    ));
+    checks.push(Check::at_most(
+        format!("mesh-overlap-{id}"),
+        format!("{id}: re-read outlines never overlap at the nominal pose (crossings over travel)"),
+        v.crossings as f64,
+        0.0,
+        "",
+    ));
+    checks.push(Check::above(
+        format!("mesh-free-play-{id}"),
+        format!(
+            "{id}: driven-gear free play stays positive (smallest, deg; largest {:.4} deg)",
+            v.free_play_deg.1
+        ),
+        v.free_play_deg.0,
+        0.0,
+        "deg",
+    ));
+    checks.push(Check::at_most(
+        format!("mesh-closing-{id}"),
+        format!("{id}: turning 1e-6 rad past first contact makes the outlines cross, 1e-6 rad short does not (failures of {})", v.closing_samples),
+        v.closing_failures as f64,
+        0.0,
+        "",
+    ));
+    checks.push(Check::above(
+        format!("mesh-contact-ratio-{id}"),
+        format!(
+            "{id}: smallest local contact ratio over travel (mean {:.3}), at least {}",
+            v.contact_ratio.1, p.min_contact_ratio
+        ),
+        v.contact_ratio.0 + 1e-12,
+        p.min_contact_ratio,
+        "",
+    ));
+    let worst_pressure = gears
+        .drive
+        .teeth
+        .iter()
+        .chain(&gears.driven.teeth)
+        .map(|t| t.working_pressure_angle_deg)
+        .fold(0.0, f64::max);
+    checks.push(Check::at_most(
+        format!("pressure-angle-{id}"),
+        format!("{id}: largest working pressure angle of any tooth"),
+        worst_pressure,
+        p.max_pressure_angle.to_degrees(),
+        "deg",
+    ));
+}

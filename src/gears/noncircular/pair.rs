@@ -1,0 +1,282 @@
+//! A non-circular pair made real: both sector gears with teeth, body, bore
+//! and keyway, plus the two verification variants used to measure the
+//! transmission error flank by flank. Rejects designs a rack cannot cut.
+
+use super::curve::{ArcLengthCurve, Member};
+use super::outline::{sector, tooth_table, BodySpec, SectorGear};
+use super::pitch::pitch_points;
+use super::teeth::{Generator, Thinning};
+use super::Transmission;
+use crate::design::Noncircular;
+use crate::gears::rack::BasicRack;
+use crate::geometry::arcfit::{self, BulgePolyline};
+use crate::steering::law::variable;
+
+/// Why a pair cannot be made.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PairError {
+    /// The pitch curve is concave: a rack cannot generate it.
+    Concave {
+        /// `drive` or `driven`.
+        gear: &'static str,
+        /// Arc position, mm.
+        arc: f64,
+        /// Radius of curvature there, mm.
+        rho: f64,
+    },
+    /// The cutter undercuts a tooth.
+    Undercut {
+        /// `drive` or `driven`.
+        gear: &'static str,
+        /// Tooth index.
+        tooth: i64,
+        /// Undercut margin, mm (negative).
+        margin: f64,
+    },
+    /// A tooth is pointed.
+    Pointed {
+        /// `drive` or `driven`.
+        gear: &'static str,
+        /// Tooth index.
+        tooth: i64,
+        /// Tip thickness, mm.
+        thickness: f64,
+        /// Required, mm.
+        required: f64,
+    },
+    /// The pitch curve has a corner (psi'' jumps): no rack can roll over it.
+    Corner {
+        /// Drive angle of the corner, deg.
+        theta_deg: f64,
+        /// Angle between the tangents either side, deg.
+        angle_deg: f64,
+    },
+    /// The law fails beyond the travel or the outline cannot be built.
+    Geometry(String),
+}
+
+impl std::fmt::Display for PairError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PairError::Concave { gear, arc, rho } => write!(f, "the {gear} pitch curve is concave at arc {arc:.2} mm (radius of curvature {rho:.1} mm): a rack cannot cut it"),
+            PairError::Undercut { gear, tooth, margin } => write!(f, "the cutter undercuts {gear} tooth {tooth} (margin {margin:.3} mm)"),
+            PairError::Pointed { gear, tooth, thickness, required } => write!(f, "{gear} tooth {tooth} is pointed: tip thickness {thickness:.3} mm < {required:.3} mm"),
+            PairError::Corner { theta_deg, angle_deg } => write!(f, "the pitch curves have a {angle_deg:.2} deg corner at drive angle {theta_deg:.2} deg (psi'' jumps there): a rack cannot cut teeth across it; use law `mean-linear` or a table with reference \"mean\""),
+            PairError::Geometry(message) => write!(f, "{message}"),
+        }
+    }
+}
+
+/// The outlines of one pair variant (drive, driven), closed, in each gear's
+/// own frame at theta = 0.
+pub type Outlines = (BulgePolyline, BulgePolyline);
+
+/// A generated pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearPair {
+    /// The drive gear (thinned for the design backlash).
+    pub drive: SectorGear,
+    /// The driven gear.
+    pub driven: SectorGear,
+    /// Drive and driven pitch curves over the toothed range (open).
+    pub pitch: Outlines,
+    /// Variant with the drive-side flanks unthinned (all backlash on the
+    /// coast side): measures the drive-side transmission error.
+    pub exact_forward: Outlines,
+    /// Variant with the coast-side flanks unthinned.
+    pub exact_back: Outlines,
+    /// Drive travel, rad.
+    pub travel: (f64, f64),
+    /// Toothed arc range of the drive pitch curve, mm.
+    pub toothed_arc: (f64, f64),
+}
+
+/// The basic rack of a design.
+pub fn rack_of(p: &Noncircular) -> BasicRack {
+    BasicRack {
+        module: p.module,
+        pressure_angle: p.pressure_angle,
+        addendum: p.addendum,
+        dedendum: p.dedendum,
+        tip_radius: p.tip_radius,
+    }
+}
+
+/// Generate a pair for drive travel [theta_lo, theta_hi].
+pub fn generate(
+    law: &dyn Transmission,
+    p: &Noncircular,
+    theta_lo: f64,
+    theta_hi: f64,
+) -> Result<GearPair, PairError> {
+    let a = p.center_distance;
+    let rack = rack_of(p);
+    let pitch = rack.pitch();
+    // Extend the curves far enough: arc speed >= r1, so this many radians
+    // cover the extension pitches plus margin.
+    let r1_min = (0..=200)
+        .map(|i| theta_lo + (theta_hi - theta_lo) * i as f64 / 200.0)
+        .map(|t| {
+            let j = law.psi(variable(t));
+            a * j.v1 / (1.0 + j.v1)
+        })
+        .fold(f64::INFINITY, f64::min);
+    let margin = (p.extension_pitches + 2.0) * pitch / r1_min;
+    let (lo, hi) = (theta_lo - margin, theta_hi + margin);
+    for i in 0..=400 {
+        let t = lo + (hi - lo) * i as f64 / 400.0;
+        let j = law.psi(variable(t));
+        if !(j.v1 > 0.0 && j.v1.is_finite() && j.v2.is_finite()) {
+            return Err(PairError::Geometry(format!(
+                "the law has psi' = {:.4} at drive angle {:.2} deg, inside the tooth extension beyond the travel",
+                j.v1,
+                t.to_degrees()
+            )));
+        }
+    }
+    for b in law.breakpoints().iter().flat_map(|b| [*b, -*b]) {
+        let tangent = |t: f64| {
+            let d = pitch_points(law, a, t).0 .1;
+            d[1].atan2(d[0])
+        };
+        let jump = (tangent(b + 1e-9) - tangent(b - 1e-9)).abs().to_degrees();
+        if jump > 1e-4 {
+            return Err(PairError::Corner {
+                theta_deg: b.to_degrees(),
+                angle_deg: jump,
+            });
+        }
+    }
+    let body = |key_angle| BodySpec {
+        body_radius: p.body_radius,
+        bore_radius: p.bore_diameter / 2.0,
+        key_width: p.keyway_width,
+        key_depth: p.keyway_depth,
+        key_angle,
+    };
+    let each = p.normal_backlash / (4.0 * p.pressure_angle.cos());
+    let members = [
+        (Member::Drive, "drive", true, 0.0),
+        (Member::Driven, "driven", false, std::f64::consts::PI),
+    ];
+    let curves: Vec<ArcLengthCurve<'_>> = members
+        .iter()
+        .map(|m| ArcLengthCurve::new(law, a, m.0, lo, hi))
+        .collect();
+    let (s_lo, s_hi) = (
+        curves[0].arc_at(theta_lo) - p.extension_pitches * pitch,
+        curves[0].arc_at(theta_hi) + p.extension_pitches * pitch,
+    );
+    // Convexity over the toothed range (plus a pitch each side).
+    for (curve, m) in curves.iter().zip(&members) {
+        for i in 0..=400 {
+            let s = s_lo - pitch + (s_hi - s_lo + 2.0 * pitch) * i as f64 / 400.0;
+            let k = curve.frame(s).curvature;
+            if k <= 0.0 {
+                return Err(PairError::Concave {
+                    gear: m.1,
+                    arc: s,
+                    rho: 1.0 / k,
+                });
+            }
+        }
+    }
+    let generator = |index: usize, thinning: Thinning| {
+        let m = members[index];
+        Generator::new(&curves[index], rack, m.2, thinning)
+            .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))
+    };
+    let make = |index: usize, thinning: Thinning| -> Result<SectorGear, PairError> {
+        let m = members[index];
+        sector(
+            &generator(index, thinning)?,
+            s_lo,
+            s_hi,
+            &body(m.3),
+            p.outline_tolerance,
+        )
+        .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))
+    };
+    let symmetric = Thinning {
+        plus_flank: each,
+        minus_flank: each,
+    };
+    for (index, name) in [(0, "drive"), (1, "driven")] {
+        let teeth =
+            tooth_table(&generator(index, symmetric)?, s_lo, s_hi).map_err(PairError::Geometry)?;
+        for t in &teeth {
+            if t.undercut_margin_mm < 0.0 {
+                return Err(PairError::Undercut {
+                    gear: name,
+                    tooth: t.index,
+                    margin: t.undercut_margin_mm,
+                });
+            }
+            let required = p.min_tip_thickness * p.module;
+            if t.tip_thickness_mm < required {
+                return Err(PairError::Pointed {
+                    gear: name,
+                    tooth: t.index,
+                    thickness: t.tip_thickness_mm,
+                    required,
+                });
+            }
+        }
+    }
+    let drive = make(0, symmetric)?;
+    let driven = make(1, symmetric)?;
+    // Drive-side contact: the drive's +s flanks against the driven's -s
+    // flanks (see docs/design-notes.md).
+    let forward = (
+        make(
+            0,
+            Thinning {
+                plus_flank: 0.0,
+                minus_flank: 2.0 * each,
+            },
+        )?
+        .outline,
+        make(
+            1,
+            Thinning {
+                plus_flank: 2.0 * each,
+                minus_flank: 0.0,
+            },
+        )?
+        .outline,
+    );
+    let back = (
+        make(
+            0,
+            Thinning {
+                plus_flank: 2.0 * each,
+                minus_flank: 0.0,
+            },
+        )?
+        .outline,
+        make(
+            1,
+            Thinning {
+                plus_flank: 0.0,
+                minus_flank: 2.0 * each,
+            },
+        )?
+        .outline,
+    );
+    let pitch_curves = {
+        let fit = |curve: &ArcLengthCurve<'_>| {
+            let point = |s: f64| curve.frame(s).p;
+            arcfit::fit(&point, s_lo, s_hi, &[0.0], p.outline_tolerance)
+        };
+        (fit(&curves[0]), fit(&curves[1]))
+    };
+    Ok(GearPair {
+        drive,
+        driven,
+        pitch: pitch_curves,
+        exact_forward: forward,
+        exact_back: back,
+        travel: (theta_lo, theta_hi),
+        toothed_arc: (s_lo, s_hi),
+    })
+}

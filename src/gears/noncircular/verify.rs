@@ -1,0 +1,123 @@
+//! The verification figures of a pair from rolling its outlines (see
+//! `mesh`): free play over travel, transmission error flank by flank,
+//! overlap, contact ratio, and the proof that the check can fail (turning
+//! the driven gear past first contact makes the outlines cross).
+
+use super::mesh::{overlaps_at, simulate, Contact, Contour, MeshSettings};
+use super::Transmission;
+use crate::steering::law::variable;
+
+/// Settings of the verification beyond the simulation's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerifySettings {
+    /// The simulation.
+    pub mesh: MeshSettings,
+    /// Circular pitch, mm (sets the contact-ratio averaging window).
+    pub pitch: f64,
+}
+
+/// Verification figures.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Verification {
+    /// Drive angles simulated.
+    pub steps: usize,
+    /// Smallest and largest angular free play of the driven gear, deg.
+    pub free_play_deg: (f64, f64),
+    /// Largest |driven angle - psi| on the drive side (exact-flank
+    /// variant), deg.
+    pub te_forward_deg: f64,
+    /// The same on the coast side, deg.
+    pub te_back_deg: f64,
+    /// Outline crossings at the nominal pose summed over travel (must be 0).
+    pub crossings: usize,
+    /// Smallest local contact ratio (teeth in contact averaged over one
+    /// pitch of travel) and the mean over travel, drive side.
+    pub contact_ratio: (f64, f64),
+    /// Sampled poses where turning 1e-6 rad past first contact did not
+    /// make the outlines cross, or turning 1e-6 rad short of it did.
+    pub closing_failures: usize,
+    /// Sampled poses of that test.
+    pub closing_samples: usize,
+    /// Every 10th pose: [theta, psi, forward contact, back contact] in deg.
+    pub table_deg: Vec<[f64; 4]>,
+}
+
+/// Start offset of the exact-flank searches, rad: the exact flank touches
+/// at psi, so the search starts just short of it.
+const START: f64 = 1e-5;
+
+/// Verify a pair: `real` are the outlines as made (re-read from the files),
+/// `exact_forward` / `exact_back` the variants with the measured flanks
+/// unthinned.
+pub fn verify(
+    real: &(Contour, Contour),
+    exact_forward: &(Contour, Contour),
+    exact_back: &(Contour, Contour),
+    law: &dyn Transmission,
+    settings: &VerifySettings,
+) -> Verification {
+    let s = &settings.mesh;
+    let nominal = simulate(&real.0, &real.1, law, s, 0.0);
+    let forward = simulate(&exact_forward.0, &exact_forward.1, law, s, -START);
+    let back = simulate(&exact_back.0, &exact_back.1, law, s, START);
+    let fold = |v: &mut dyn Iterator<Item = f64>| {
+        v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        })
+    };
+    let free_play = fold(&mut nominal.iter().map(|c| (c.forward - c.back).to_degrees()));
+    let te = |v: &[Contact], pick: fn(&Contact) -> f64| {
+        v.iter()
+            .map(|c| (pick(c) - c.psi).abs().to_degrees())
+            .fold(0.0, f64::max)
+    };
+    let contact_ratio = {
+        let (lo, hi) = s.theta_range;
+        let dtheta = (hi - lo) / (s.steps - 1) as f64;
+        let j = law.psi(variable(0.5 * (lo + hi)));
+        let r1 = s.center_distance * j.v1 / (1.0 + j.v1);
+        let window = ((settings.pitch / r1) / dtheta).round().max(1.0) as usize;
+        let counts: Vec<f64> = forward.iter().map(|c| c.contacts_forward as f64).collect();
+        let mean = counts.iter().sum::<f64>() / counts.len() as f64;
+        let min_local = counts
+            .windows(window.min(counts.len()))
+            .map(|w| w.iter().sum::<f64>() / w.len() as f64)
+            .fold(f64::INFINITY, f64::min);
+        (min_local, mean)
+    };
+    let samples = [0.1, 0.3, 0.5, 0.7, 0.9];
+    let mut closing_failures = 0;
+    for f in samples {
+        let c = &nominal[((s.steps - 1) as f64 * f).round() as usize];
+        let eps = 1e-6;
+        for (edge, sign) in [(c.forward - c.psi, 1.0), (c.back - c.psi, -1.0)] {
+            let past = overlaps_at(&real.0, &real.1, law, s, c.theta, edge + sign * eps);
+            let short = overlaps_at(&real.0, &real.1, law, s, c.theta, edge - sign * eps);
+            if !past || short {
+                closing_failures += 1;
+            }
+        }
+    }
+    Verification {
+        steps: s.steps,
+        free_play_deg: free_play,
+        te_forward_deg: te(&forward, |c| c.forward),
+        te_back_deg: te(&back, |c| c.back),
+        crossings: nominal.iter().map(|c| c.crossings).sum(),
+        contact_ratio,
+        closing_failures,
+        closing_samples: 2 * samples.len(),
+        table_deg: nominal
+            .iter()
+            .step_by(10)
+            .map(|c| {
+                [
+                    c.theta.to_degrees(),
+                    c.psi.to_degrees(),
+                    c.forward.to_degrees(),
+                    c.back.to_degrees(),
+                ]
+            })
+            .collect(),
+    }
+}

@@ -1,0 +1,167 @@
+//! Non-circular gears: the exact involute case, rolling checks that fail
+//! when they must, and the per-tooth figures.
+
+mod common;
+
+use ackerforge::design::Design;
+use ackerforge::gears::noncircular::mesh::{Contour, MeshSettings};
+use ackerforge::gears::noncircular::pair::generate;
+use ackerforge::gears::noncircular::verify::{verify, VerifySettings};
+use ackerforge::gears::noncircular::ConstantRatio;
+use common::*;
+
+fn involute(x: f64) -> f64 {
+    x.tan() - x
+}
+
+fn settings(a: f64, travel: f64, steps: usize) -> VerifySettings {
+    VerifySettings {
+        mesh: MeshSettings {
+            center_distance: a,
+            theta_range: (-travel, travel),
+            steps,
+            window: 15.0,
+            search: 0.05,
+            cluster: 3.0,
+            contact_tolerance: 1e-5,
+        },
+        pitch: 3.0 * std::f64::consts::PI,
+    }
+}
+
+#[test]
+fn a_circular_pair_has_involute_flanks_within_half_a_micrometre() {
+    let design = Design::load(&template()).unwrap();
+    let p = &design.noncircular;
+    let law = ConstantRatio(1.0);
+    let pair = generate(&law, p, -0.3, 0.3).unwrap();
+    let (m, alpha) = (p.module, p.pressure_angle);
+    let r = p.center_distance / 2.0;
+    let pitch = std::f64::consts::PI * m;
+    let thickness = pitch / 2.0 - p.normal_backlash / (2.0 * alpha.cos());
+    // Drive teeth are centred at angles -k p / r (a tooth on +x); driven
+    // teeth at pi + (k + 1/2) p / r (a space on -x).
+    for (outline, base) in [
+        (&pair.drive.outline, 0.0),
+        (
+            &pair.driven.outline,
+            std::f64::consts::PI + pitch / (2.0 * r),
+        ),
+    ] {
+        let mut checked = 0;
+        let mut worst: f64 = 0.0;
+        for q in outline.sample_closed(1e-6) {
+            let rho = q[0].hypot(q[1]);
+            if rho < r - 0.8 * m || rho > r + 0.95 * m {
+                continue;
+            }
+            let step = pitch / r;
+            let phi = (q[1].atan2(q[0]) - base + std::f64::consts::PI)
+                .rem_euclid(2.0 * std::f64::consts::PI)
+                - std::f64::consts::PI;
+            // Keep clear of the sector's end faces.
+            if phi.abs() > 0.25 {
+                continue;
+            }
+            let offset = phi - (phi / step).round() * step;
+            let alpha_rho = (r * alpha.cos() / rho).acos();
+            let flank = thickness / (2.0 * r) + involute(alpha) - involute(alpha_rho);
+            let normal_error = (offset.abs() - flank) * rho * alpha_rho.cos();
+            worst = worst.max(normal_error.abs());
+            checked += 1;
+        }
+        eprintln!("involute check: {checked} points, worst {worst:e} mm");
+        assert!(checked > 1000, "{checked}");
+        assert!(worst < 0.5e-3, "deviation from the involute {worst} mm");
+    }
+}
+
+#[test]
+fn rolling_catches_a_pair_pulled_apart_or_a_wrong_law() {
+    let design = Design::load(&template()).unwrap();
+    let p = &design.noncircular;
+    let law = ConstantRatio(1.0);
+    let pair = generate(&law, p, -0.3, 0.3).unwrap();
+    let contours = |o: &(
+        ackerforge::geometry::arcfit::BulgePolyline,
+        ackerforge::geometry::arcfit::BulgePolyline,
+    )| (Contour::new(&o.0), Contour::new(&o.1));
+    let real = (
+        Contour::new(&pair.drive.outline),
+        Contour::new(&pair.driven.outline),
+    );
+    let (forward, back) = (contours(&pair.exact_forward), contours(&pair.exact_back));
+    let good = verify(&real, &forward, &back, &law, &settings(200.0, 0.3, 400));
+    assert!(
+        good.te_forward_deg < 1e-4 && good.te_back_deg < 1e-4,
+        "{good:?}"
+    );
+    assert_eq!(good.crossings, 0);
+    assert_eq!(good.closing_failures, 0);
+    assert!(good.contact_ratio.0 > 1.5, "{:?}", good.contact_ratio);
+    // Circular gears: the free play is the same everywhere, jn / (r cos a)
+    // to first order.
+    let expected = (p.normal_backlash / (100.0 * p.pressure_angle.cos())).to_degrees();
+    assert!(
+        (good.free_play_deg.0 - expected).abs() < 0.02 * expected,
+        "{:?} vs {expected}",
+        good.free_play_deg
+    );
+    assert!(
+        good.free_play_deg.1 - good.free_play_deg.0 < 2e-4,
+        "{:?}",
+        good.free_play_deg
+    );
+
+    eprintln!(
+        "circular: free play {:?} expected {expected}, te {} {}",
+        good.free_play_deg, good.te_forward_deg, good.te_back_deg
+    );
+    let apart = verify(&real, &forward, &back, &law, &settings(200.3, 0.3, 400));
+    assert!(apart.te_forward_deg > 0.01, "{apart:?}");
+    assert!(apart.free_play_deg.0 > 2.0 * good.free_play_deg.0);
+
+    let closer = verify(&real, &forward, &back, &law, &settings(199.7, 0.3, 400));
+    assert!(closer.crossings > 0, "0.3 mm closer must interfere");
+
+    let wrong_law = ConstantRatio(1.002);
+    let wrong = verify(
+        &real,
+        &forward,
+        &back,
+        &wrong_law,
+        &settings(200.0, 0.3, 400),
+    );
+    assert!(
+        wrong.crossings > 0 || wrong.te_forward_deg > 0.01,
+        "{wrong:?}"
+    );
+}
+
+#[test]
+fn thesis_pairs_report_teeth_and_verification() {
+    let (_, build) = thesis_build();
+    assert_eq!(build.gears.len(), 3);
+    for g in &build.gears {
+        let v = &g.verification;
+        assert!(v.steps >= 2000);
+        assert!(
+            v.te_forward_deg < 1e-4 && v.te_back_deg < 1e-4,
+            "{}: {v:?}",
+            g.id
+        );
+        assert_eq!(v.crossings, 0);
+        assert!(v.free_play_deg.0 > 0.0);
+        assert!(v.contact_ratio.0 >= 1.1);
+        for gear in [&g.gears.drive, &g.gears.driven] {
+            assert!(gear.teeth.len() >= 15);
+            for t in &gear.teeth {
+                assert!(
+                    t.undercut_margin_mm > 0.0 && t.tip_thickness_mm > 0.75,
+                    "{t:?}"
+                );
+            }
+            assert!(gear.outline.signed_area() > 0.0 && gear.bore.signed_area() < 0.0);
+        }
+    }
+}
