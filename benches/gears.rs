@@ -1,0 +1,43 @@
+//! Criterion benchmark: one non-circular sector pair of the thesis template
+//! (front-2ws), generation of all three outline variants plus the rolling
+//! verification over 2001 drive angles (issue target: under 50 ms).
+
+use ackerforge::analysis::analyse;
+use ackerforge::design::Design;
+use ackerforge::gears::noncircular::mesh::{Contour, MeshSettings};
+use ackerforge::gears::noncircular::pair::{generate, rack_of};
+use ackerforge::gears::noncircular::verify::{verify, VerifySettings};
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::path::Path;
+
+fn pair(c: &mut Criterion) {
+    let design = Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/terrain-vehicle.toml")).unwrap();
+    let analysis = analyse(&design).unwrap();
+    let law = &analysis.pairs[0].law;
+    let p = &design.noncircular;
+    let t = law.theta_max();
+    let settings = VerifySettings {
+        mesh: MeshSettings {
+            center_distance: p.center_distance,
+            theta_range: (-t, t),
+            steps: p.mesh_steps,
+            window: 2.5 * (p.addendum + p.dedendum) * p.module,
+            search: 0.05,
+            cluster: p.module,
+            contact_tolerance: 1e-5,
+        },
+        pitch: rack_of(p).pitch(),
+    };
+    let mut group = c.benchmark_group("noncircular");
+    group.sample_size(10);
+    group.bench_function("generate front-2ws pair (3 variants)", |b| b.iter(|| generate(law, p, -t, t).unwrap()));
+    let gears = generate(law, p, -t, t).unwrap();
+    let two = |o: &(ackerforge::geometry::arcfit::BulgePolyline, ackerforge::geometry::arcfit::BulgePolyline)| (Contour::new(&o.0), Contour::new(&o.1));
+    let real = (Contour::new(&gears.drive.outline), Contour::new(&gears.driven.outline));
+    let (forward, back) = (two(&gears.exact_forward), two(&gears.exact_back));
+    group.bench_function("verify front-2ws pair (3 x 2001 poses)", |b| b.iter(|| verify(&real, &forward, &back, law, &settings)));
+    group.finish();
+}
+
+criterion_group!(benches, pair);
+criterion_main!(benches);
