@@ -11,7 +11,9 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
 
 fn pair(c: &mut Criterion) {
-    let design = Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/terrain-vehicle.toml")).unwrap();
+    let design =
+        Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/terrain-vehicle.toml"))
+            .unwrap();
     let analysis = analyse(&design).unwrap();
     let law = &analysis.pairs[0].law;
     let p = &design.noncircular;
@@ -30,12 +32,22 @@ fn pair(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("noncircular");
     group.sample_size(10);
-    group.bench_function("generate front-2ws pair (3 variants)", |b| b.iter(|| generate(law, p, -t, t).unwrap()));
+    group.bench_function("generate front-2ws pair (3 variants)", |b| {
+        b.iter(|| generate(law, p, -t, t).unwrap())
+    });
     let gears = generate(law, p, -t, t).unwrap();
-    let two = |o: &(ackerforge::geometry::arcfit::BulgePolyline, ackerforge::geometry::arcfit::BulgePolyline)| (Contour::new(&o.0), Contour::new(&o.1));
-    let real = (Contour::new(&gears.drive.outline), Contour::new(&gears.driven.outline));
+    let two = |o: &(
+        ackerforge::geometry::arcfit::BulgePolyline,
+        ackerforge::geometry::arcfit::BulgePolyline,
+    )| (Contour::new(&o.0), Contour::new(&o.1));
+    let real = (
+        Contour::new(&gears.drive.outline),
+        Contour::new(&gears.driven.outline),
+    );
     let (forward, back) = (two(&gears.exact_forward), two(&gears.exact_back));
-    group.bench_function("verify front-2ws pair (3 x 2001 poses)", |b| b.iter(|| verify(&real, &forward, &back, law, &settings)));
+    group.bench_function("verify front-2ws pair (3 x 2001 poses)", |b| {
+        b.iter(|| verify(&real, &forward, &back, law, &settings))
+    });
     group.finish();
 }
 

@@ -13,5 +13,6 @@ pub mod export;
 pub mod gears;
 pub mod geometry;
 pub mod math;
+pub mod meshcheck;
 pub mod report;
 pub mod steering;

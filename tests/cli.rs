@@ -278,3 +278,57 @@ fn help_explains_the_commands() {
     let (_, stdout, _) = run(&["build", "--help"]);
     assert!(stdout.contains("--out") && stdout.contains("--json"));
 }
+
+#[test]
+fn mesh_check_passes_our_gears_and_fails_them_pulled_apart_or_on_the_wrong_law() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_eq!(build_into(&template(), dir.path()).0, 0);
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap()).unwrap();
+    let table: Vec<String> = report["gear_pairs"][0]["psi_table_deg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| format!("{}, {}", p[0], p[1]))
+        .collect();
+    let law = dir.path().join("law.csv");
+    std::fs::write(
+        &law,
+        format!("# theta_deg, psi_deg\n{}\n", table.join("\n")),
+    )
+    .unwrap();
+    let drive = dir.path().join("dxf/front-2ws-drive.dxf");
+    let driven = dir.path().join("dxf/front-2ws-driven.dxf");
+    let args = |a: &str, extra: &[&str]| {
+        let mut v = vec![
+            "mesh-check".to_string(),
+            drive.display().to_string(),
+            driven.display().to_string(),
+            "--center-distance".into(),
+            a.to_string(),
+        ];
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let call = |v: Vec<String>| run(&v.iter().map(String::as_str).collect::<Vec<_>>());
+    let (code, stdout, stderr) = call(args(
+        "200",
+        &["--law-table", law.to_str().unwrap(), "--json"],
+    ));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let result: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(result["crossings"], 0);
+    assert!(result["free_play_deg"][0].as_f64().unwrap() > 0.05);
+    let (code, stdout, _) = call(args("200.3", &["--law-table", law.to_str().unwrap()]));
+    assert_eq!(code, 1, "{stdout}");
+    let (code, stdout, _) = call(args("199.7", &["--law-table", law.to_str().unwrap()]));
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("overlap"), "{stdout}");
+    // A constant ratio is not this pair's law.
+    let (code, stdout, _) = call(args("200", &["--law", "theta", "--theta-range", "-30:30"]));
+    assert_eq!(code, 1, "{stdout}");
+    let (code, _, stderr) = call(args("200", &["--law", "sin(theta"]));
+    assert_eq!(code, 2, "{stderr}");
+    let (code, _, stderr) = call(args("-5", &["--law", "theta"]));
+    assert_eq!(code, 2, "{stderr}");
+}

@@ -22,6 +22,17 @@ pub fn variable(x: f64) -> Jet {
     Jet::from_re(x).derivative()
 }
 
+/// f(u(x)) as a jet in x, from f's value and derivatives at u and u's jet
+/// (the chain rule to third order).
+pub fn compose(f: crate::math::spline::Jet3, u: Jet) -> Jet {
+    Jet::new(
+        f.value,
+        f.d1 * u.v1,
+        f.d2 * u.v1 * u.v1 + f.d1 * u.v2,
+        f.d3 * u.v1.powi(3) + 3.0 * f.d2 * u.v1 * u.v2 + f.d1 * u.v3,
+    )
+}
+
 /// Shape of the reference wheel's angle against travel, v(u) on [0, 1].
 #[derive(Debug, Clone, PartialEq)]
 enum Shape {
@@ -33,16 +44,7 @@ impl Shape {
     fn eval(&self, u: Jet) -> Jet {
         match self {
             Shape::Linear => u,
-            Shape::Spline(s) => {
-                // Chain rule for an inner jet u (u'' and u''' kept general).
-                let f = s.eval(u.re);
-                Jet::new(
-                    f.value,
-                    f.d1 * u.v1,
-                    f.d2 * u.v1 * u.v1 + f.d1 * u.v2,
-                    f.d3 * u.v1.powi(3) + 3.0 * f.d2 * u.v1 * u.v2 + f.d1 * u.v3,
-                )
-            }
+            Shape::Spline(s) => compose(s.eval(u.re), u),
         }
     }
 }

@@ -40,3 +40,24 @@ impl Transmission for ConstantRatio {
         theta * self.0
     }
 }
+
+/// A law given as an expression of the drive angle (radians).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExpressionLaw(pub crate::math::expr::Expr);
+
+impl Transmission for ExpressionLaw {
+    fn psi(&self, theta: Jet) -> Jet {
+        self.0.eval(theta)
+    }
+}
+
+/// A law given as points (theta, psi) in radians, interpolated by a
+/// natural cubic spline (C2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableLaw(pub crate::math::spline::CubicSpline);
+
+impl Transmission for TableLaw {
+    fn psi(&self, theta: Jet) -> Jet {
+        crate::steering::law::compose(self.0.eval(theta.re), theta)
+    }
+}

@@ -1,0 +1,215 @@
+//! `mesh-check`: roll any two gear outlines (DXF files from any tool)
+//! against a transmission law and say whether they mesh. The same exact
+//! rolling as the built-in verification (`gears::noncircular::mesh`).
+
+use crate::error::{Error, Result};
+use crate::export::dxf;
+use crate::gears::noncircular::mesh::{simulate, Contour, MeshSettings};
+use crate::gears::noncircular::{TableLaw, Transmission};
+use crate::geometry::arcfit::BulgePolyline;
+use crate::math::spline::CubicSpline;
+use std::path::Path;
+
+/// Limits and settings of a check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Drive angle range, rad.
+    pub theta_range: (f64, f64),
+    /// Poses.
+    pub steps: usize,
+    /// Largest free play allowed, deg.
+    pub max_free_play_deg: f64,
+    /// Largest deviation of the middle of the free play from psi, deg.
+    pub max_error_deg: f64,
+    /// Module-sized clustering distance, mm.
+    pub module: f64,
+}
+
+/// The outcome.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MeshCheck {
+    /// Poses simulated.
+    pub steps: usize,
+    /// Drive angle range, deg.
+    pub theta_range_deg: (f64, f64),
+    /// Free play of the driven gear, deg (smallest, largest).
+    pub free_play_deg: (f64, f64),
+    /// Driven angle at drive-side contact minus psi, deg (smallest, largest).
+    pub drive_side_deg: (f64, f64),
+    /// psi minus driven angle at coast-side contact, deg.
+    pub coast_side_deg: (f64, f64),
+    /// Largest |middle of the free play - psi|, deg.
+    pub max_error_deg: f64,
+    /// Outline crossings at psi(theta), summed over poses.
+    pub crossings: usize,
+    /// Poses where one side found no contact within the search.
+    pub sides_without_contact: usize,
+    /// What failed (empty: pass).
+    pub failures: Vec<String>,
+}
+
+/// The gear outline of a DXF: the closed polyline on layer OUTLINE, else
+/// the closed polyline of largest area.
+pub fn outline_of(bytes: &[u8], name: &str) -> Result<BulgePolyline> {
+    let contents = dxf::read(bytes, name)?;
+    let closed: Vec<_> = contents.polylines.iter().filter(|p| p.closed).collect();
+    let chosen = closed
+        .iter()
+        .find(|p| p.layer == "OUTLINE")
+        .or_else(|| {
+            closed.iter().max_by(|a, b| {
+                a.polyline
+                    .signed_area()
+                    .abs()
+                    .total_cmp(&b.polyline.signed_area().abs())
+            })
+        })
+        .ok_or_else(|| Error::io(name, "no closed LWPOLYLINE (gear outline) in the file"))?;
+    Ok(chosen.polyline.clone())
+}
+
+fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+        (lo.min(x), hi.max(x))
+    })
+}
+
+/// Roll the pair.
+pub fn check(
+    drive: &BulgePolyline,
+    driven: &BulgePolyline,
+    center_distance: f64,
+    law: &dyn Transmission,
+    limits: &Limits,
+) -> MeshCheck {
+    let search = 0.05;
+    let settings = MeshSettings {
+        center_distance,
+        theta_range: limits.theta_range,
+        steps: limits.steps,
+        window: 10.0 * limits.module,
+        search,
+        cluster: limits.module,
+        contact_tolerance: 1e-5,
+    };
+    let contacts = simulate(
+        &Contour::new(drive),
+        &Contour::new(driven),
+        law,
+        &settings,
+        0.0,
+    );
+    let deg = f64::to_degrees;
+    let sides_without_contact = contacts
+        .iter()
+        .map(|c| usize::from(c.contacts_forward == 0) + usize::from(c.contacts_back == 0))
+        .sum();
+    let free_play = range(contacts.iter().map(|c| deg(c.forward - c.back)));
+    let max_error = contacts
+        .iter()
+        .map(|c| deg((0.5 * (c.forward + c.back) - c.psi).abs()))
+        .fold(0.0, f64::max);
+    let crossings: usize = contacts.iter().map(|c| c.crossings).sum();
+    let mut failures = Vec::new();
+    if crossings > 0 {
+        failures.push(format!(
+            "the outlines overlap at the law's position ({crossings} crossings over the travel)"
+        ));
+    }
+    if sides_without_contact > 0 {
+        failures.push(format!("{sides_without_contact} pose sides with no contact within {:.2} deg: the gears do not mesh there", deg(search)));
+    }
+    if free_play.1 > limits.max_free_play_deg {
+        failures.push(format!(
+            "free play up to {:.4} deg exceeds {} deg",
+            free_play.1, limits.max_free_play_deg
+        ));
+    }
+    if max_error > limits.max_error_deg {
+        failures.push(format!("the driven gear's free-play centre misses the law by up to {max_error:.5} deg (limit {} deg)", limits.max_error_deg));
+    }
+    MeshCheck {
+        steps: limits.steps,
+        theta_range_deg: (deg(limits.theta_range.0), deg(limits.theta_range.1)),
+        free_play_deg: free_play,
+        drive_side_deg: range(contacts.iter().map(|c| deg(c.forward - c.psi))),
+        coast_side_deg: range(contacts.iter().map(|c| deg(c.psi - c.back))),
+        max_error_deg: max_error,
+        crossings,
+        sides_without_contact,
+        failures,
+    }
+}
+
+/// Parse a law table: `theta_deg, psi_deg` per line.
+pub fn law_table(path: &Path) -> Result<TableLaw> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let mut points: Vec<(f64, f64)> = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let values: Vec<Option<f64>> = line
+            .split([',', ';', ' ', '\t'])
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse().ok())
+            .collect();
+        match values.as_slice() {
+            [Some(t), Some(p)] if t.is_finite() && p.is_finite() => {
+                if points.last().is_some_and(|q| q.0 >= t.to_radians()) {
+                    return Err(Error::input(
+                        &file,
+                        (n + 1, 1),
+                        "law table",
+                        format!("theta {t} not above the previous line's"),
+                        "theta strictly increasing",
+                    ));
+                }
+                points.push((t.to_radians(), p.to_radians()));
+            }
+            _ => {
+                return Err(Error::input(
+                    &file,
+                    (n + 1, 1),
+                    "law table",
+                    format!("{line:?}"),
+                    "two numbers: theta_deg, psi_deg",
+                ))
+            }
+        }
+    }
+    if points.len() < 3 {
+        return Err(Error::input(
+            &file,
+            (0, 0),
+            "law table",
+            format!("{} points", points.len()),
+            "at least 3 points",
+        ));
+    }
+    Ok(TableLaw(CubicSpline::natural(&points)))
+}
+
+/// Parse a drive-angle range "LO:HI" in degrees into radians.
+pub fn theta_range(text: &str) -> Result<(f64, f64)> {
+    let bad = || {
+        Error::input(
+            "--theta-range",
+            (0, 0),
+            "--theta-range",
+            format!("{text:?}"),
+            "\"LO:HI\" in degrees with LO < HI",
+        )
+    };
+    let (lo, hi) = text.split_once(':').ok_or_else(bad)?;
+    let (lo, hi): (f64, f64) = (
+        lo.trim().parse().map_err(|_| bad())?,
+        hi.trim().parse().map_err(|_| bad())?,
+    );
+    if lo >= hi || !lo.is_finite() || !hi.is_finite() {
+        return Err(bad());
+    }
+    Ok((lo.to_radians(), hi.to_radians()))
+}
