@@ -48,6 +48,20 @@ fn pair(c: &mut Criterion) {
     group.bench_function("verify front-2ws pair (3 x 2001 poses)", |b| {
         b.iter(|| verify(&real, &forward, &back, law, &settings))
     });
+    // The closed two-lobe example (issue target: under 80 ms; ncgears 0.3.1
+    // takes about 8 s): generation, DXF writing and re-reading, rolling.
+    let mut closed = ackerforge::design::Noncircular::with_defaults(0.0, 1.5);
+    (
+        closed.normal_backlash,
+        closed.bore_diameter,
+        closed.keyway_width,
+        closed.keyway_depth,
+        closed.outline_tolerance,
+    ) = (0.05, 8.0, 3.0, 1.4, 2e-6);
+    group.bench_function(
+        "closed two-lobe pair, 24 teeth, m 1.5 (generate + write + verify)",
+        |b| b.iter(|| ackerforge::closedpair::build("phi - 0.08*sin(2*phi)", 24, &closed).unwrap()),
+    );
     group.finish();
 }
 

@@ -7,6 +7,7 @@
 
 pub mod analysis;
 pub mod build;
+pub mod closedpair;
 pub mod design;
 pub mod error;
 pub mod export;

@@ -43,6 +43,43 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Generate a closed non-circular pair from a transmission law with a
+    /// whole number of teeth (centre distance solved), write drive.dxf,
+    /// driven.dxf, pair.dxf and report.json, and verify by rolling the
+    /// re-read outlines over a full turn. Exits 1 when a check fails.
+    ClosedPair {
+        /// The law psi(theta), radians, with psi(theta + 2 pi) = psi(theta)
+        /// + 2 pi, e.g. "phi - 0.08*sin(2*phi)".
+        #[arg(long)]
+        law: String,
+        /// Teeth on each gear.
+        #[arg(long)]
+        teeth: usize,
+        /// Module, mm.
+        #[arg(long, default_value_t = 1.5)]
+        module: f64,
+        /// Normal backlash of the pair, mm.
+        #[arg(long, default_value_t = 0.05)]
+        backlash: f64,
+        /// Bore diameter, mm.
+        #[arg(long, default_value_t = 8.0)]
+        bore: f64,
+        /// Keyway width and depth, mm ("W:D").
+        #[arg(long, default_value = "3:1.4")]
+        keyway: String,
+        /// Arc-fit tolerance of the outlines, mm.
+        #[arg(long, default_value_t = 2e-6)]
+        tolerance: f64,
+        /// Largest transmission error allowed, deg.
+        #[arg(long, default_value_t = 1e-4)]
+        max_te_deg: f64,
+        /// Output directory [default: outputs/closed-pair].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Roll two gear outlines from DXF files (any tool's: the closed
     /// polyline on layer OUTLINE, else the largest closed polyline) against
     /// a transmission law. Drive centred at its origin, driven at (A, 0),
@@ -284,6 +321,94 @@ fn run(cli: Cli) -> Result<bool, Error> {
             (max_free_play_deg, max_error_deg, module),
             json,
         ),
+        Command::ClosedPair {
+            law,
+            teeth,
+            module,
+            backlash,
+            bore,
+            keyway,
+            tolerance,
+            max_te_deg,
+            out,
+            json,
+        } => {
+            let bad = |field: &str, v: String, allowed: &str| {
+                Error::input(field, (0, 0), field, v, allowed)
+            };
+            let (kw, kd) = keyway
+                .split_once(':')
+                .and_then(|(w, d)| {
+                    Some((w.trim().parse::<f64>().ok()?, d.trim().parse::<f64>().ok()?))
+                })
+                .ok_or_else(|| bad("--keyway", keyway.clone(), "\"W:D\" in mm"))?;
+            for (field, v, lo, hi) in [
+                ("--module", module, 0.0, 50.0),
+                ("--backlash", backlash, -1e-12, 2.0),
+                ("--bore", bore, 0.0, 5000.0),
+                ("--tolerance", tolerance, 1e-9, 0.01),
+                ("--max-te-deg", max_te_deg, 0.0, 1.0),
+                ("--keyway", kw, 0.0, bore),
+                ("--keyway", kd, 0.0, 500.0),
+            ] {
+                if !(v.is_finite() && v > lo && v <= hi) {
+                    return Err(bad(
+                        field,
+                        v.to_string(),
+                        &format!("a number in ({lo}, {hi}]"),
+                    ));
+                }
+            }
+            let mut p = ackerforge::design::Noncircular::with_defaults(0.0, module);
+            (
+                p.normal_backlash,
+                p.bore_diameter,
+                p.keyway_width,
+                p.keyway_depth,
+                p.outline_tolerance,
+            ) = (backlash.max(0.0), bore, kw, kd, tolerance);
+            let built = ackerforge::closedpair::build(&law, teeth, &p)?;
+            let dir = out.unwrap_or_else(|| Path::new("outputs").join("closed-pair"));
+            built.files.commit(&dir)?;
+            let v = &built.verification;
+            let mut failures = Vec::new();
+            if v.crossings > 0 || v.closing_failures > 0 {
+                failures.push(format!(
+                    "outlines overlap ({} crossings) or the closing test failed ({})",
+                    v.crossings, v.closing_failures
+                ));
+            }
+            if v.te_forward_deg.max(v.te_back_deg) > max_te_deg {
+                failures.push(format!(
+                    "transmission error {:.3e} deg over {max_te_deg:e}",
+                    v.te_forward_deg.max(v.te_back_deg)
+                ));
+            }
+            if v.free_play_deg.0 <= 0.0 || v.contact_ratio.0 < p.min_contact_ratio {
+                failures.push(format!(
+                    "free play {:.5} deg or contact ratio {:.3} out of range",
+                    v.free_play_deg.0, v.contact_ratio.0
+                ));
+            }
+            let summary = serde_json::json!({
+                "center_distance_mm": built.pair.center_distance, "teeth": teeth, "module_mm": module,
+                "transmission_error_deg": [v.te_forward_deg, v.te_back_deg], "free_play_deg": [v.free_play_deg.0, v.free_play_deg.1],
+                "contact_ratio_min": v.contact_ratio.0, "crossings": v.crossings, "dxf_max_deviation_mm": built.dxf_deviation,
+                "failures": failures, "output_dir": dir.display().to_string(),
+            });
+            if json {
+                println!("{}", ackerforge::report::to_text(&summary).trim_end());
+            } else {
+                println!(
+                    "closed pair: a = {:.6} mm, {teeth} + {teeth} teeth, m = {module}; transmission error {:.2e} / {:.2e} deg; free play {:.4}..{:.4} deg; contact ratio >= {:.3}; written to {}",
+                    built.pair.center_distance, v.te_forward_deg, v.te_back_deg, v.free_play_deg.0, v.free_play_deg.1, v.contact_ratio.0, dir.display()
+                );
+                for f in &failures {
+                    println!("FAIL  {f}");
+                }
+            }
+            Ok(failures.is_empty())
+        }
         Command::Check { design, json } => {
             let design = Design::load(&design)?;
             let build = assemble(&design)?;

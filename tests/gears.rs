@@ -165,3 +165,63 @@ fn thesis_pairs_report_teeth_and_verification() {
         }
     }
 }
+
+/// The two-lobe example: psi = phi - 0.08 sin(2 phi), 24 teeth, module 1.5.
+pub fn two_lobe() -> (
+    ackerforge::gears::noncircular::ExpressionLaw,
+    ackerforge::design::Noncircular,
+) {
+    let design = Design::load(&template()).unwrap();
+    let mut p = design.noncircular.clone();
+    p.module = 1.5;
+    p.bore_diameter = 8.0;
+    p.keyway_width = 3.0;
+    p.keyway_depth = 1.4;
+    p.normal_backlash = 0.05;
+    p.outline_tolerance = 2e-6;
+    let law = ackerforge::gears::noncircular::ExpressionLaw(
+        ackerforge::math::expr::Expr::parse("phi - 0.08*sin(2*phi)").unwrap(),
+    );
+    (law, p)
+}
+
+#[test]
+fn a_closed_two_lobe_pair_meshes_all_round() {
+    use ackerforge::gears::noncircular::pair::closed_pair;
+    let (law, p) = two_lobe();
+    let pair = closed_pair(&law, &p, 24).unwrap();
+    // 24 pitches of 1.5 pi mm around, so a is solved from the law alone.
+    assert!(
+        pair.center_distance > 30.0 && pair.center_distance < 40.0,
+        "{}",
+        pair.center_distance
+    );
+    assert_eq!(pair.drive.teeth.len(), 24);
+    assert_eq!(pair.driven.teeth.len(), 24);
+    let two = |o: &(
+        ackerforge::geometry::arcfit::BulgePolyline,
+        ackerforge::geometry::arcfit::BulgePolyline,
+    )| (Contour::new(&o.0), Contour::new(&o.1));
+    let real = (
+        Contour::new(&pair.drive.outline),
+        Contour::new(&pair.driven.outline),
+    );
+    let mut s = settings(pair.center_distance, std::f64::consts::PI, 2001);
+    s.mesh.theta_range = (0.0, 2.0 * std::f64::consts::PI);
+    s.mesh.window = 8.0;
+    s.mesh.cluster = 1.5;
+    s.pitch = 1.5 * std::f64::consts::PI;
+    let v = verify(
+        &real,
+        &two(&pair.exact_forward),
+        &two(&pair.exact_back),
+        &law,
+        &s,
+    );
+    eprintln!("two-lobe: a = {:.6} mm, {v:?}", pair.center_distance);
+    assert_eq!(v.crossings, 0);
+    assert_eq!(v.closing_failures, 0);
+    assert!(v.te_forward_deg < 1e-4 && v.te_back_deg < 1e-4, "{v:?}");
+    assert!(v.free_play_deg.0 > 0.0);
+    assert!(v.contact_ratio.0 > 1.1, "{:?}", v.contact_ratio);
+}

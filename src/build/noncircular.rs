@@ -156,7 +156,7 @@ pub fn build(
                     "face_width_mm": p.face_width,
                     "bore_diameter_mm": p.bore_diameter,
                     "min_root_radius_mm": gear.min_root_radius,
-                    "end_faces_deg": [gear.end_faces.0.to_degrees(), gear.end_faces.1.to_degrees()],
+                    "end_faces_deg": gear.end_faces.map(|(a, b)| [a.to_degrees(), b.to_degrees()]),
                     "outline_arcs": outline.polyline.points.len(),
                     "pitch_dxf_max_deviation_mm": deviation,
                 }),

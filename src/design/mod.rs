@@ -186,6 +186,34 @@ pub struct Noncircular {
     pub min_tip_thickness: f64,
 }
 
+impl Noncircular {
+    /// The documented defaults (docs/design-file.md) for a centre distance
+    /// and module.
+    pub fn with_defaults(center_distance: f64, module: f64) -> Self {
+        Noncircular {
+            center_distance,
+            module,
+            pressure_angle: 20f64.to_radians(),
+            addendum: 1.0,
+            dedendum: 1.25,
+            tip_radius: 0.38,
+            normal_backlash: 0.1,
+            face_width: 20.0,
+            body_radius: 35.0,
+            bore_diameter: 25.0,
+            keyway_width: 8.0,
+            keyway_depth: 3.3,
+            extension_pitches: 2.5,
+            outline_tolerance: 1e-4,
+            mesh_steps: 2001,
+            max_transmission_error_deg: 1e-4,
+            max_pressure_angle: 35f64.to_radians(),
+            min_contact_ratio: 1.1,
+            min_tip_thickness: 0.25,
+        }
+    }
+}
+
 /// Trapezoid linkage to compare against (Fig 7.11).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trapezoid {

@@ -315,7 +315,8 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
     let opt = |key: &'static str, value: Option<f64>, default: f64, range: Range| {
         ctx.num(&np(key), value.unwrap_or(default), range)
     };
-    let mesh_steps = n.mesh_steps.unwrap_or(2001);
+    let d = Noncircular::with_defaults(0.0, module);
+    let mesh_steps = n.mesh_steps.unwrap_or(d.mesh_steps as i64);
     if !(2000..=200_000).contains(&mesh_steps) {
         return Err(ctx.err(
             &np("mesh_steps"),
@@ -333,100 +334,100 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         pressure_angle: opt(
             "pressure_angle_deg",
             n.pressure_angle_deg,
-            20.0,
+            d.pressure_angle.to_degrees(),
             Range::closed(14.5, 30.0, "deg"),
         )?
         .to_radians(),
         addendum: opt(
             "addendum_coefficient",
             n.addendum_coefficient,
-            1.0,
+            d.addendum,
             Range::closed(0.5, 1.5, ""),
         )?,
         dedendum: opt(
             "dedendum_coefficient",
             n.dedendum_coefficient,
-            1.25,
+            d.dedendum,
             Range::closed(1.0, 1.6, ""),
         )?,
         tip_radius: opt(
             "tip_radius_coefficient",
             n.tip_radius_coefficient,
-            0.38,
+            d.tip_radius,
             Range::closed(0.0, 0.5, ""),
         )?,
         normal_backlash: opt(
             "normal_backlash_mm",
             n.normal_backlash_mm,
-            0.1,
+            d.normal_backlash,
             Range::closed(0.0, 2.0, "mm"),
         )?,
         face_width: opt(
             "face_width_mm",
             n.face_width_mm,
-            20.0,
+            d.face_width,
             Range::open(0.0, 1000.0, "mm"),
         )?,
         body_radius: opt(
             "body_radius_mm",
             n.body_radius_mm,
-            35.0,
+            d.body_radius,
             Range::open(0.0, 5000.0, "mm"),
         )?,
         bore_diameter: opt(
             "bore_diameter_mm",
             n.bore_diameter_mm,
-            25.0,
+            d.bore_diameter,
             Range::open(0.0, 5000.0, "mm"),
         )?,
         keyway_width: opt(
             "keyway_width_mm",
             n.keyway_width_mm,
-            8.0,
+            d.keyway_width,
             Range::open(0.0, 500.0, "mm"),
         )?,
         keyway_depth: opt(
             "keyway_depth_mm",
             n.keyway_depth_mm,
-            3.3,
+            d.keyway_depth,
             Range::open(0.0, 500.0, "mm"),
         )?,
         extension_pitches: opt(
             "extension_pitches",
             n.extension_pitches,
-            2.5,
+            d.extension_pitches,
             Range::closed(2.5, 10.0, "pitches"),
         )?,
         outline_tolerance: opt(
             "outline_tolerance_mm",
             n.outline_tolerance_mm,
-            1e-4,
+            d.outline_tolerance,
             Range::closed(1e-6, 0.01, "mm"),
         )?,
         mesh_steps: mesh_steps as usize,
         max_transmission_error_deg: opt(
             "max_transmission_error_deg",
             n.max_transmission_error_deg,
-            1e-4,
+            d.max_transmission_error_deg,
             Range::open(0.0, 1.0, "deg"),
         )?,
         max_pressure_angle: opt(
             "max_pressure_angle_deg",
             n.max_pressure_angle_deg,
-            35.0,
+            d.max_pressure_angle.to_degrees(),
             Range::open(0.0, 60.0, "deg"),
         )?
         .to_radians(),
         min_contact_ratio: opt(
             "min_contact_ratio",
             n.min_contact_ratio,
-            1.1,
+            d.min_contact_ratio,
             Range::closed(1.0, 3.0, ""),
         )?,
         min_tip_thickness: opt(
             "min_tip_thickness_coefficient",
             n.min_tip_thickness_coefficient,
-            0.25,
+            d.min_tip_thickness,
             Range::closed(0.0, 1.0, "(x module)"),
         )?,
     };

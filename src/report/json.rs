@@ -121,7 +121,7 @@ fn gears_json(g: &crate::build::PairGears) -> Value {
         json!({
             "teeth": s.teeth,
             "tooth_spaces": [s.spaces.0, s.spaces.1],
-            "end_faces_deg": [s.end_faces.0.to_degrees(), s.end_faces.1.to_degrees()],
+            "end_faces_deg": s.end_faces.map(|(a, b)| [a.to_degrees(), b.to_degrees()]),
             "min_root_radius_mm": s.min_root_radius,
             "outline_arcs": s.outline.points.len(),
         })

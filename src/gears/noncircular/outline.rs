@@ -31,8 +31,8 @@ pub struct SectorGear {
     pub teeth: Vec<ToothFigures>,
     /// Tooth spaces generated (first, last index).
     pub spaces: (i64, i64),
-    /// Polar angles of the two end faces, rad.
-    pub end_faces: (f64, f64),
+    /// Polar angles of the two end faces, rad (None for a closed gear).
+    pub end_faces: Option<(f64, f64)>,
     /// Smallest root radius, mm.
     pub min_root_radius: f64,
 }
@@ -123,30 +123,10 @@ pub fn sector(
     tolerance: f64,
 ) -> Result<SectorGear, String> {
     let (first, last) = space_range(generator, s_lo, s_hi)?;
-    let mut outline = BulgePolyline::default();
-    let tip = |s: f64| generator.tip_point(s);
-    let cutter_breaks: Vec<f64> = generator.cutter().breaks().iter().map(|b| -b).collect();
     let (_, s_start) = generator.flank_top(first - 1, true);
     let (_, s_end) = generator.flank_top(last + 1, false);
-    let mut s_prev = s_start;
-    let mut min_root = f64::INFINITY;
-    for k in first..=last {
-        let (w_left, s_left) = generator.flank_top(k, false);
-        let (w_right, s_right) = generator.flank_top(k, true);
-        outline.append(&arcfit::fit(&tip, s_prev, s_left, &[], tolerance));
-        let space = |t: f64| generator.space_point(k, -t);
-        outline.append(&arcfit::fit(
-            &space,
-            -w_left,
-            -w_right,
-            &cutter_breaks,
-            tolerance,
-        ));
-        let root = generator.space_point(k, generator.cutter().length() / 2.0);
-        min_root = min_root.min(root[0].hypot(root[1]));
-        s_prev = s_right;
-    }
-    outline.append(&arcfit::fit(&tip, s_prev, s_end, &[], tolerance));
+    let tip = |s: f64| generator.tip_point(s);
+    let (mut outline, min_root) = toothed_run(generator, first, last, s_start, s_end, tolerance);
     let teeth = tooth_table(generator, s_lo, s_hi)?;
     if body.body_radius >= min_root - generator.rack().module {
         return Err(format!(
@@ -204,7 +184,7 @@ pub fn sector(
         bore: bore_with_keyway(body),
         teeth,
         spaces: (first, last),
-        end_faces: (angle_a, angle_b),
+        end_faces: Some((angle_a, angle_b)),
         min_root_radius: min_root,
     })
 }
@@ -213,4 +193,97 @@ pub fn sector(
 fn generator_zero_index(generator: &Generator<'_, '_>) -> i64 {
     (-(generator.space_centre(0) + generator.rack().pitch() / 2.0) / generator.rack().pitch())
         .round() as i64
+}
+
+/// Tip land from `s_start`, then tooth spaces first..=last with the tip
+/// lands between them, then the tip land to `s_end`; with the smallest
+/// root radius.
+fn toothed_run(
+    generator: &Generator<'_, '_>,
+    first: i64,
+    last: i64,
+    s_start: f64,
+    s_end: f64,
+    tolerance: f64,
+) -> (BulgePolyline, f64) {
+    let tip = |s: f64| generator.tip_point(s);
+    let cutter_breaks: Vec<f64> = generator.cutter().breaks().iter().map(|b| -b).collect();
+    let mut outline = BulgePolyline::default();
+    let land = |outline: &mut BulgePolyline, from: f64, to: f64| {
+        if to - from > 1e-9 {
+            outline.append(&arcfit::fit(&tip, from, to, &[], tolerance));
+        } else if outline.points.is_empty() {
+            outline.points.push(tip(from));
+            outline.bulges.push(0.0);
+        }
+    };
+    let mut s_prev = s_start;
+    let mut min_root = f64::INFINITY;
+    for k in first..=last {
+        let (w_left, s_left) = generator.flank_top(k, false);
+        let (w_right, s_right) = generator.flank_top(k, true);
+        land(&mut outline, s_prev, s_left);
+        let space = |t: f64| generator.space_point(k, -t);
+        outline.append(&arcfit::fit(
+            &space,
+            -w_left,
+            -w_right,
+            &cutter_breaks,
+            tolerance,
+        ));
+        let root = generator.space_point(k, generator.cutter().length() / 2.0);
+        min_root = min_root.min(root[0].hypot(root[1]));
+        s_prev = s_right;
+    }
+    land(&mut outline, s_prev, s_end);
+    (outline, min_root)
+}
+
+/// A closed gear: `teeth` tooth spaces all round a pitch curve of arc
+/// length `period` (= teeth x pitch), with the bore and keyway of `body`.
+pub fn closed(
+    generator: &Generator<'_, '_>,
+    period: f64,
+    teeth: usize,
+    body: &BodySpec,
+    tolerance: f64,
+) -> Result<SectorGear, String> {
+    let pitch = generator.rack().pitch();
+    if ((period / pitch) - teeth as f64).abs() > 1e-9 {
+        return Err(format!(
+            "the pitch curve is {:.6} pitches long, not {teeth}",
+            period / pitch
+        ));
+    }
+    // Start at the left flank top of the space nearest s = -period / 2.
+    let first = ((-period / 2.0 - generator.space_centre(0)) / pitch).ceil() as i64;
+    let last = first + teeth as i64 - 1;
+    let (_, s_start) = generator.flank_top(first, false);
+    let (_, s_end) = generator.flank_top(last + 1, false);
+    let (outline, min_root) = toothed_run(generator, first, last, s_start, s_end, tolerance);
+    let (a, b) = (
+        outline.points[0],
+        *outline.points.last().unwrap_or(&outline.points[0]),
+    );
+    if (a[0] - b[0]).hypot(a[1] - b[1]) > 1e-6 {
+        return Err("the closed outline does not meet itself after one turn".into());
+    }
+    let mut outline = outline.close();
+    if outline.signed_area() < 0.0 {
+        outline = outline.reversed();
+    }
+    if body.bore_radius + body.key_depth >= min_root - generator.rack().module {
+        return Err(format!("bore radius + keyway depth {:.2} mm leaves less than one module of wall to the smallest root radius {min_root:.2} mm", body.bore_radius + body.key_depth));
+    }
+    let zero = generator_zero_index(generator);
+    Ok(SectorGear {
+        outline,
+        bore: bore_with_keyway(body),
+        teeth: (first - 1..last)
+            .map(|k| generator.tooth_figures(k, k - zero))
+            .collect(),
+        spaces: (first, last),
+        end_faces: None,
+        min_root_radius: min_root,
+    })
 }

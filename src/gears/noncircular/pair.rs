@@ -3,7 +3,7 @@
 //! transmission error flank by flank. Rejects designs a rack cannot cut.
 
 use super::curve::{ArcLengthCurve, Member};
-use super::outline::{sector, tooth_table, BodySpec, SectorGear};
+use super::outline::{closed, sector, tooth_table, BodySpec, SectorGear};
 use super::pitch::pitch_points;
 use super::teeth::{Generator, Thinning};
 use super::Transmission;
@@ -278,5 +278,161 @@ pub fn generate(
         exact_back: back,
         travel: (theta_lo, theta_hi),
         toothed_arc: (s_lo, s_hi),
+    })
+}
+
+/// A closed pair: both gears a full turn, `teeth` teeth each (a law with
+/// psi(theta + 2 pi) = psi(theta) + 2 pi), the centre distance solved so
+/// the pitch curves are exactly `teeth` pitches long.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosedPair {
+    /// Solved centre distance, mm.
+    pub center_distance: f64,
+    /// Drive gear.
+    pub drive: SectorGear,
+    /// Driven gear.
+    pub driven: SectorGear,
+    /// Variant with the drive-side flanks unthinned (see `GearPair`).
+    pub exact_forward: Outlines,
+    /// Variant with the coast-side flanks unthinned.
+    pub exact_back: Outlines,
+}
+
+/// Generate a closed pair; `p.center_distance` is replaced by the solved one.
+pub fn closed_pair(
+    law: &dyn Transmission,
+    p: &Noncircular,
+    teeth: usize,
+) -> Result<ClosedPair, PairError> {
+    use std::f64::consts::PI;
+    let turn = law.psi(variable(2.0 * PI)).re - law.psi(variable(0.0)).re;
+    if (turn - 2.0 * PI).abs() > 1e-9 {
+        return Err(PairError::Geometry(format!(
+            "a closed pair needs psi(theta + 2 pi) = psi(theta) + 2 pi; this law turns the driven gear {:.6} rad per drive turn",
+            turn
+        )));
+    }
+    // Pitch-curve length for a = 1 (it scales with a).
+    let (nodes, weights) = crate::math::quadrature::gauss_legendre(6);
+    let panels = 4000;
+    let mut unit_length = 0.0;
+    for k in 0..panels {
+        let (lo, hi) = (
+            2.0 * PI * k as f64 / panels as f64,
+            2.0 * PI * (k + 1) as f64 / panels as f64,
+        );
+        let (m, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        for (x, w) in nodes.iter().zip(&weights) {
+            let d = pitch_points(law, 1.0, m + h * x).0 .1;
+            unit_length += w * h * d[0].hypot(d[1]);
+        }
+    }
+    let rack = rack_of(p);
+    let a = teeth as f64 * rack.pitch() / unit_length;
+    let p = Noncircular {
+        center_distance: a,
+        ..p.clone()
+    };
+    let period = teeth as f64 * rack.pitch();
+    let margin = 1.0;
+    let members = [
+        (Member::Drive, "drive", true, 0.0),
+        (Member::Driven, "driven", false, PI),
+    ];
+    let curves: Vec<ArcLengthCurve<'_>> = members
+        .iter()
+        .map(|m| ArcLengthCurve::new(law, a, m.0, -PI - margin, PI + margin))
+        .collect();
+    for (curve, m) in curves.iter().zip(&members) {
+        for i in 0..=800 {
+            let s = -period / 2.0 + period * i as f64 / 800.0;
+            let k = curve.frame(s).curvature;
+            if k <= 0.0 {
+                return Err(PairError::Concave {
+                    gear: m.1,
+                    arc: s,
+                    rho: 1.0 / k,
+                });
+            }
+        }
+    }
+    let each = p.normal_backlash / (4.0 * p.pressure_angle.cos());
+    let body = |key_angle| BodySpec {
+        body_radius: 0.0,
+        bore_radius: p.bore_diameter / 2.0,
+        key_width: p.keyway_width,
+        key_depth: p.keyway_depth,
+        key_angle,
+    };
+    let make = |index: usize, thinning: Thinning| -> Result<SectorGear, PairError> {
+        let m = members[index];
+        let generator =
+            Generator::new(&curves[index], rack, m.2, thinning).map_err(PairError::Geometry)?;
+        let gear = closed(&generator, period, teeth, &body(m.3), p.outline_tolerance)
+            .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))?;
+        for t in &gear.teeth {
+            if t.undercut_margin_mm < 0.0 {
+                return Err(PairError::Undercut {
+                    gear: m.1,
+                    tooth: t.index,
+                    margin: t.undercut_margin_mm,
+                });
+            }
+            let required = p.min_tip_thickness * p.module;
+            if t.tip_thickness_mm < required {
+                return Err(PairError::Pointed {
+                    gear: m.1,
+                    tooth: t.index,
+                    thickness: t.tip_thickness_mm,
+                    required,
+                });
+            }
+        }
+        Ok(gear)
+    };
+    let symmetric = Thinning {
+        plus_flank: each,
+        minus_flank: each,
+    };
+    Ok(ClosedPair {
+        center_distance: a,
+        drive: make(0, symmetric)?,
+        driven: make(1, symmetric)?,
+        exact_forward: (
+            make(
+                0,
+                Thinning {
+                    plus_flank: 0.0,
+                    minus_flank: 2.0 * each,
+                },
+            )?
+            .outline,
+            make(
+                1,
+                Thinning {
+                    plus_flank: 2.0 * each,
+                    minus_flank: 0.0,
+                },
+            )?
+            .outline,
+        ),
+        exact_back: (
+            make(
+                0,
+                Thinning {
+                    plus_flank: 2.0 * each,
+                    minus_flank: 0.0,
+                },
+            )?
+            .outline,
+            make(
+                1,
+                Thinning {
+                    plus_flank: 0.0,
+                    minus_flank: 2.0 * each,
+                },
+            )?
+            .outline,
+        ),
     })
 }
