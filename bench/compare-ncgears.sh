@@ -39,7 +39,8 @@ for path in glob.glob("out/two_lobe/metadata.json"):
                 yield from find(v, key)
     for k, v in find(m, "transmission_error"):
         if not isinstance(v, (dict, list)):
-            print("  %s = %s" % (k, v))
+            note = " (= %.3g deg if radians)" % (v * 57.29577951308232) if isinstance(v, float) else ""
+            print("  %s = %s%s" % (k, v, note))
     for k, v in find(m, "center_distance"):
         if not isinstance(v, (dict, list)):
             print("  %s = %s" % (k, v))
