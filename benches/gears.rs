@@ -4,8 +4,8 @@
 
 use ackerforge::analysis::analyse;
 use ackerforge::design::Design;
-use ackerforge::gears::noncircular::mesh::{Contour, MeshSettings};
-use ackerforge::gears::noncircular::pair::{generate, rack_of};
+use ackerforge::gears::noncircular::mesh::Contour;
+use ackerforge::gears::noncircular::pair::generate;
 use ackerforge::gears::noncircular::verify::{verify, VerifySettings};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
@@ -18,18 +18,7 @@ fn pair(c: &mut Criterion) {
     let law = &analysis.pairs[0].law;
     let p = &design.noncircular;
     let t = law.theta_max();
-    let settings = VerifySettings {
-        mesh: MeshSettings {
-            center_distance: p.center_distance,
-            theta_range: (-t, t),
-            steps: p.mesh_steps,
-            window: 2.5 * (p.addendum + p.dedendum) * p.module,
-            search: 0.05,
-            cluster: p.module,
-            contact_tolerance: 1e-5,
-        },
-        pitch: rack_of(p).pitch(),
-    };
+    let settings = VerifySettings::for_pair(p, p.center_distance, (-t, t), 0.05);
     let mut group = c.benchmark_group("noncircular");
     group.sample_size(10);
     group.bench_function("generate front-2ws pair (3 variants)", |b| {

@@ -7,8 +7,8 @@ use crate::design::Noncircular;
 use crate::error::{Error, Result};
 use crate::export::dxf::DxfDocument;
 use crate::export::OutputSet;
-use crate::gears::noncircular::mesh::{Contour, MeshSettings};
-use crate::gears::noncircular::pair::{closed_pair, rack_of, ClosedPair};
+use crate::gears::noncircular::mesh::Contour;
+use crate::gears::noncircular::pair::{closed_pair, ClosedPair};
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::gears::noncircular::{ExpressionLaw, Transmission};
 use crate::geometry::arcfit::BulgePolyline;
@@ -111,18 +111,7 @@ pub fn build(law_text: &str, teeth: usize, p: &Noncircular) -> Result<ClosedPair
     }
     files.add("pair.dxf", assembly.to_bytes()?);
     let two = |o: &(BulgePolyline, BulgePolyline)| (Contour::new(&o.0), Contour::new(&o.1));
-    let settings = VerifySettings {
-        mesh: MeshSettings {
-            center_distance: a,
-            theta_range: (0.0, 2.0 * std::f64::consts::PI),
-            steps: p.mesh_steps,
-            window: 2.5 * (p.addendum + p.dedendum) * p.module,
-            search: 0.1,
-            cluster: p.module,
-            contact_tolerance: 1e-5,
-        },
-        pitch: rack_of(p).pitch(),
-    };
+    let settings = VerifySettings::for_pair(p, a, (0.0, 2.0 * std::f64::consts::PI), 0.1);
     let real = (reread.remove(0), reread.remove(0));
     let verification = verify(
         &real,

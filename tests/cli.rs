@@ -337,7 +337,18 @@ fn mesh_check_passes_our_gears_and_fails_them_pulled_apart_or_on_the_wrong_law()
 fn closed_pair_two_lobe_example_and_its_rejections() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("two-lobe");
-    let (code, stdout, stderr) = run(&["closed-pair", "--law", "phi - 0.08*sin(2*phi)", "--teeth", "24", "--module", "1.5", "--out", out.to_str().unwrap(), "--json"]);
+    let (code, stdout, stderr) = run(&[
+        "closed-pair",
+        "--law",
+        "phi - 0.08*sin(2*phi)",
+        "--teeth",
+        "24",
+        "--module",
+        "1.5",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(code, 0, "{stdout}{stderr}");
     let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let a = summary["center_distance_mm"].as_f64().unwrap();
@@ -348,16 +359,43 @@ fn closed_pair_two_lobe_example_and_its_rejections() {
     }
     // The written drive DXF meshes with the driven under mesh-check too.
     let (code, stdout, _) = run(&[
-        "mesh-check", out.join("drive.dxf").to_str().unwrap(), out.join("driven.dxf").to_str().unwrap(),
-        "--center-distance", &format!("{a}"), "--law", "phi - 0.08*sin(2*phi)", "--theta-range", "0:360", "--module", "1.5", "--steps", "400",
+        "mesh-check",
+        out.join("drive.dxf").to_str().unwrap(),
+        out.join("driven.dxf").to_str().unwrap(),
+        "--center-distance",
+        &format!("{a}"),
+        "--law",
+        "phi - 0.08*sin(2*phi)",
+        "--theta-range",
+        "0:360",
+        "--module",
+        "1.5",
+        "--steps",
+        "400",
     ]);
     assert_eq!(code, 0, "{stdout}");
     // A law that does not close, and a broken expression: exit 2, no files.
     let other = dir.path().join("other");
-    let (code, _, stderr) = run(&["closed-pair", "--law", "1.1*theta", "--teeth", "24", "--out", other.to_str().unwrap()]);
+    let (code, _, stderr) = run(&[
+        "closed-pair",
+        "--law",
+        "1.1*theta",
+        "--teeth",
+        "24",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("closed pair needs"), "{stderr}");
-    let (code, _, _) = run(&["closed-pair", "--law", "theta +", "--teeth", "24", "--out", other.to_str().unwrap()]);
+    let (code, _, _) = run(&[
+        "closed-pair",
+        "--law",
+        "theta +",
+        "--teeth",
+        "24",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
     assert_eq!(code, 2);
     assert!(!other.exists());
 }

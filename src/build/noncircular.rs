@@ -9,9 +9,9 @@ use crate::error::Result;
 use crate::export::dxf::{self, DxfDocument};
 use crate::export::OutputSet;
 use crate::gears::noncircular::curve::{ArcLengthCurve, Member};
-use crate::gears::noncircular::mesh::{Contour, MeshSettings};
+use crate::gears::noncircular::mesh::Contour;
 use crate::gears::noncircular::outline::SectorGear;
-use crate::gears::noncircular::pair::{generate, rack_of, GearPair, PairError};
+use crate::gears::noncircular::pair::{generate, GearPair, PairError};
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::geometry::arcfit::BulgePolyline;
 use crate::report::Part;
@@ -180,19 +180,7 @@ pub fn build(
             Contour::new(&gears.exact_back.0),
             Contour::new(&gears.exact_back.1),
         );
-        let rack = rack_of(p);
-        let settings = VerifySettings {
-            mesh: MeshSettings {
-                center_distance: a,
-                theta_range: (-t, t),
-                steps: p.mesh_steps,
-                window: 2.5 * (p.addendum + p.dedendum) * p.module,
-                search: 0.05,
-                cluster: p.module,
-                contact_tolerance: 1e-5,
-            },
-            pitch: rack.pitch(),
-        };
+        let settings = VerifySettings::for_pair(p, a, (-t, t), 0.05);
         let v = verify(&real, &forward, &back, &pair.law, &settings);
         push_mesh_checks(pair.id, &v, &gears, design, checks);
         out.push(PairGears {

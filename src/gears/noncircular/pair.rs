@@ -5,7 +5,7 @@
 use super::curve::{ArcLengthCurve, Member};
 use super::outline::{closed, sector, tooth_table, BodySpec, SectorGear};
 use super::pitch::pitch_points;
-use super::teeth::{Generator, Thinning};
+use super::teeth::{Generator, Thinning, ToothFigures};
 use super::Transmission;
 use crate::design::Noncircular;
 use crate::gears::rack::BasicRack;
@@ -89,6 +89,55 @@ pub struct GearPair {
     pub travel: (f64, f64),
     /// Toothed arc range of the drive pitch curve, mm.
     pub toothed_arc: (f64, f64),
+}
+
+/// The two exact-flank variants (drive side, coast side) from a maker of
+/// thinned gears: the drive's +s flanks meet the driven's -s flanks on the
+/// drive side (see docs/design-notes.md).
+fn exact_variants(
+    make: &dyn Fn(usize, Thinning) -> Result<SectorGear, PairError>,
+    each: f64,
+) -> Result<(Outlines, Outlines), PairError> {
+    let one_sided = |plus: f64, minus: f64| Thinning {
+        plus_flank: plus,
+        minus_flank: minus,
+    };
+    let forward = (
+        make(0, one_sided(0.0, 2.0 * each))?.outline,
+        make(1, one_sided(2.0 * each, 0.0))?.outline,
+    );
+    let back = (
+        make(0, one_sided(2.0 * each, 0.0))?.outline,
+        make(1, one_sided(0.0, 2.0 * each))?.outline,
+    );
+    Ok((forward, back))
+}
+
+/// Reject undercut or pointed teeth.
+fn check_teeth(
+    teeth: &[ToothFigures],
+    gear: &'static str,
+    p: &Noncircular,
+) -> Result<(), PairError> {
+    let required = p.min_tip_thickness * p.module;
+    for t in teeth {
+        if t.undercut_margin_mm < 0.0 {
+            return Err(PairError::Undercut {
+                gear,
+                tooth: t.index,
+                margin: t.undercut_margin_mm,
+            });
+        }
+        if t.tip_thickness_mm < required {
+            return Err(PairError::Pointed {
+                gear,
+                tooth: t.index,
+                thickness: t.tip_thickness_mm,
+                required,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The basic rack of a design.
@@ -204,65 +253,11 @@ pub fn generate(
     for (index, name) in [(0, "drive"), (1, "driven")] {
         let teeth =
             tooth_table(&generator(index, symmetric)?, s_lo, s_hi).map_err(PairError::Geometry)?;
-        for t in &teeth {
-            if t.undercut_margin_mm < 0.0 {
-                return Err(PairError::Undercut {
-                    gear: name,
-                    tooth: t.index,
-                    margin: t.undercut_margin_mm,
-                });
-            }
-            let required = p.min_tip_thickness * p.module;
-            if t.tip_thickness_mm < required {
-                return Err(PairError::Pointed {
-                    gear: name,
-                    tooth: t.index,
-                    thickness: t.tip_thickness_mm,
-                    required,
-                });
-            }
-        }
+        check_teeth(&teeth, name, p)?;
     }
     let drive = make(0, symmetric)?;
     let driven = make(1, symmetric)?;
-    // Drive-side contact: the drive's +s flanks against the driven's -s
-    // flanks (see docs/design-notes.md).
-    let forward = (
-        make(
-            0,
-            Thinning {
-                plus_flank: 0.0,
-                minus_flank: 2.0 * each,
-            },
-        )?
-        .outline,
-        make(
-            1,
-            Thinning {
-                plus_flank: 2.0 * each,
-                minus_flank: 0.0,
-            },
-        )?
-        .outline,
-    );
-    let back = (
-        make(
-            0,
-            Thinning {
-                plus_flank: 2.0 * each,
-                minus_flank: 0.0,
-            },
-        )?
-        .outline,
-        make(
-            1,
-            Thinning {
-                plus_flank: 0.0,
-                minus_flank: 2.0 * each,
-            },
-        )?
-        .outline,
-    );
+    let (forward, back) = exact_variants(&make, each)?;
     let pitch_curves = {
         let fit = |curve: &ArcLengthCurve<'_>| {
             let point = |s: f64| curve.frame(s).p;
@@ -370,69 +365,19 @@ pub fn closed_pair(
             Generator::new(&curves[index], rack, m.2, thinning).map_err(PairError::Geometry)?;
         let gear = closed(&generator, period, teeth, &body(m.3), p.outline_tolerance)
             .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))?;
-        for t in &gear.teeth {
-            if t.undercut_margin_mm < 0.0 {
-                return Err(PairError::Undercut {
-                    gear: m.1,
-                    tooth: t.index,
-                    margin: t.undercut_margin_mm,
-                });
-            }
-            let required = p.min_tip_thickness * p.module;
-            if t.tip_thickness_mm < required {
-                return Err(PairError::Pointed {
-                    gear: m.1,
-                    tooth: t.index,
-                    thickness: t.tip_thickness_mm,
-                    required,
-                });
-            }
-        }
+        check_teeth(&gear.teeth, m.1, &p)?;
         Ok(gear)
     };
     let symmetric = Thinning {
         plus_flank: each,
         minus_flank: each,
     };
+    let (exact_forward, exact_back) = exact_variants(&make, each)?;
     Ok(ClosedPair {
         center_distance: a,
         drive: make(0, symmetric)?,
         driven: make(1, symmetric)?,
-        exact_forward: (
-            make(
-                0,
-                Thinning {
-                    plus_flank: 0.0,
-                    minus_flank: 2.0 * each,
-                },
-            )?
-            .outline,
-            make(
-                1,
-                Thinning {
-                    plus_flank: 2.0 * each,
-                    minus_flank: 0.0,
-                },
-            )?
-            .outline,
-        ),
-        exact_back: (
-            make(
-                0,
-                Thinning {
-                    plus_flank: 2.0 * each,
-                    minus_flank: 0.0,
-                },
-            )?
-            .outline,
-            make(
-                1,
-                Thinning {
-                    plus_flank: 0.0,
-                    minus_flank: 2.0 * each,
-                },
-            )?
-            .outline,
-        ),
+        exact_forward,
+        exact_back,
     })
 }

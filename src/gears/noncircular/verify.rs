@@ -16,6 +16,31 @@ pub struct VerifySettings {
     pub pitch: f64,
 }
 
+impl VerifySettings {
+    /// The settings ackerforge uses for a pair of the given tooth
+    /// proportions: a window of 2.5 tooth depths around the pitch point,
+    /// contacts clustered by the module and counted within 1e-5 rad.
+    pub fn for_pair(
+        p: &crate::design::Noncircular,
+        center_distance: f64,
+        theta_range: (f64, f64),
+        search: f64,
+    ) -> Self {
+        VerifySettings {
+            mesh: MeshSettings {
+                center_distance,
+                theta_range,
+                steps: p.mesh_steps,
+                window: 2.5 * (p.addendum + p.dedendum) * p.module,
+                search,
+                cluster: p.module,
+                contact_tolerance: 1e-5,
+            },
+            pitch: std::f64::consts::PI * p.module,
+        }
+    }
+}
+
 /// Verification figures.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Verification {
