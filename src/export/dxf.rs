@@ -106,7 +106,93 @@ impl DxfDocument {
         self.drawing
             .save(&mut out)
             .map_err(|e| Error::io("(dxf in memory)", e))?;
-        Ok(out)
+        Ok(with_table_handles(&out))
+    }
+}
+
+/// The `dxf` crate writes symbol-table heads (`0 TABLE`) without the handle
+/// and owner R2000 requires (real readers "fix" them). Give each head a new
+/// handle (from $HANDSEED on) and owner 0, and advance $HANDSEED: the one
+/// place this is mended.
+fn with_table_handles(bytes: &[u8]) -> Vec<u8> {
+    let text = String::from_utf8_lossy(bytes);
+    let newline = if text.contains("\r\n") { "\r\n" } else { "\n" };
+    let lines: Vec<&str> = text.split(newline).collect();
+    let seed_at = lines
+        .iter()
+        .position(|l| l.trim() == "$HANDSEED")
+        .map(|i| i + 2);
+    let Some(seed) = seed_at
+        .and_then(|i| lines.get(i))
+        .and_then(|h| u64::from_str_radix(h.trim(), 16).ok())
+    else {
+        return bytes.to_vec();
+    };
+    let mut next = seed;
+    let mut out: Vec<String> = Vec::with_capacity(lines.len() + 64);
+    let mut i = 0;
+    while i < lines.len() {
+        out.push(lines[i].to_string());
+        // Pairs are (code line, value line); a table head is 0/TABLE then 2/name.
+        if i % 2 == 1
+            && lines[i - 1].trim() == "0"
+            && lines[i].trim() == "TABLE"
+            && i + 2 < lines.len()
+            && lines[i + 1].trim() == "2"
+        {
+            out.push(lines[i + 1].to_string());
+            out.push(lines[i + 2].to_string());
+            out.extend([
+                "  5".to_string(),
+                format!("{next:X}"),
+                "330".to_string(),
+                "0".to_string(),
+            ]);
+            next += 1;
+            i += 3;
+            continue;
+        }
+        i += 1;
+    }
+    if let Some(at) = seed_at {
+        out[at] = format!("{next:X}");
+    }
+    out.join(newline).into_bytes()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_table_head_gets_a_fresh_handle_and_the_seed_moves_on() {
+        let mut doc = DxfDocument::new();
+        doc.centre_mark("CENTER", [0.0, 0.0], 1.0);
+        let text = String::from_utf8(doc.to_bytes().unwrap()).unwrap();
+        let lines: Vec<&str> = text.lines().map(str::trim).collect();
+        let mut handles = Vec::new();
+        for i in (0..lines.len() - 1).step_by(2) {
+            let is_seed = i >= 2 && lines[i - 1] == "$HANDSEED";
+            if (lines[i] == "5" || lines[i] == "105") && !is_seed {
+                handles.push(u64::from_str_radix(lines[i + 1], 16).unwrap());
+            }
+            if lines[i] == "0" && lines[i + 1] == "TABLE" {
+                assert_eq!(
+                    (lines[i + 4], lines[i + 6]),
+                    ("5", "330"),
+                    "table head at line {i}"
+                );
+            }
+        }
+        let seed = lines.iter().position(|l| *l == "$HANDSEED").unwrap();
+        let seed = u64::from_str_radix(lines[seed + 2], 16).unwrap();
+        assert!(handles.iter().all(|h| *h < seed), "{handles:?} vs {seed}");
+        let mut unique = handles.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), handles.len(), "duplicate handles");
+        // Still readable by the dxf crate.
+        assert_eq!(read(text.as_bytes(), "t").unwrap().lines, 2);
     }
 }
 

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Interop stage: build every template and check every written file with
+# independent readers (pinned in requirements.txt), then make sure a
+# deliberately broken fixture fails the same checks.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+python3 -m venv "$work/venv"
+"$work/venv/bin/pip" install --quiet --disable-pip-version-check -r tools/interop/requirements.txt
+cargo build --release --quiet
+dirs=()
+for template in templates/*.toml; do
+    name=$(basename "$template" .toml)
+    ./target/release/ackerforge build "$template" --out "$work/$name" > "$work/$name.log"
+    dirs+=("$work/$name")
+done
+"$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken
+"$work/venv/bin/python" tools/interop/check_outputs.py "${dirs[@]}"
