@@ -16,4 +16,5 @@ pub mod geometry;
 pub mod math;
 pub mod meshcheck;
 pub mod report;
+pub mod solid;
 pub mod steering;

@@ -140,6 +140,14 @@ pub fn build(
                 ));
             };
             reread.push(Contour::new(&outline.polyline));
+            let (step_path, stl_path) = super::solids::extruded_part(
+                &id,
+                &gear.outline,
+                &[&gear.bore],
+                p.face_width,
+                files,
+                checks,
+            )?;
             let teeth = &gear.teeth;
             parts.push(Part {
                 id: id.clone(),
@@ -148,7 +156,11 @@ pub fn build(
                 } else {
                     "noncircular-drive-gear"
                 },
-                files: BTreeMap::from([("dxf", path.clone())]),
+                files: BTreeMap::from([
+                    ("dxf", path.clone()),
+                    ("step", step_path),
+                    ("stl", stl_path),
+                ]),
                 properties: serde_json::json!({
                     "pair": pair.id,
                     "teeth": teeth.len(),

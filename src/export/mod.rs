@@ -4,6 +4,8 @@
 //! file under a final name.
 
 pub mod dxf;
+pub mod step;
+pub mod stl;
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};

@@ -2,8 +2,11 @@
 """Check every file an ackerforge build lists in manifest.json with an
 independent reader: DXF with ezdxf (recover + audit: zero errors and no
 fixes, $INSUNITS = 4 (mm), R2000 or later, closed contours, the entity
-counts each part kind must have). STEP and STL readers join when ackerforge
-writes those formats.
+counts each part kind must have); STEP with OpenCascade (STEPControl_Reader:
+no failed entity, every root transferred, BRepCheck_Analyzer valid, one
+solid, a named product); STL with trimesh (watertight, consistent winding,
+positive volume, no degenerate triangle); and a part's STEP and STL must
+agree in volume and bounding box within 0.5 %.
 
 usage: check_outputs.py [--expect-failure] OUTPUT_DIR [OUTPUT_DIR ...]
 Prints one line per check and a closing 'N passed, N failed' line; exits 1
@@ -59,6 +62,82 @@ def check_dxf(path, kind):
     return problems
 
 
+def check_stl(path):
+    import trimesh
+    problems = []
+    mesh = trimesh.load(path, force="mesh")
+    if not mesh.is_watertight:
+        problems.append("not watertight")
+    if not mesh.is_winding_consistent:
+        problems.append("inconsistent winding")
+    if not mesh.volume > 0:
+        problems.append("volume %.6g is not positive" % mesh.volume)
+    degenerate = int((mesh.area_faces <= 1e-12).sum())
+    if degenerate:
+        problems.append("%d degenerate triangles" % degenerate)
+    return problems, {"volume": float(mesh.volume), "bbox": [list(map(float, b)) for b in mesh.bounds]}
+
+
+def check_step(path):
+    from OCP.STEPControl import STEPControl_Reader
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.BRepCheck import BRepCheck_Analyzer
+    from OCP.GProp import GProp_GProps
+    from OCP.BRepGProp import BRepGProp
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopAbs import TopAbs_SOLID
+    import re
+    problems = []
+    reader = STEPControl_Reader()
+    if reader.ReadFile(path) != IFSelect_RetDone:
+        return ["OpenCascade cannot read the file"], None
+    checks = reader.WS().ModelCheckList()
+    if not checks.IsEmpty(True):
+        problems.append("OpenCascade reports failed entities on load")
+    roots = reader.NbRootsForTransfer()
+    transferred = reader.TransferRoots()
+    if transferred != roots or roots == 0:
+        problems.append("%d of %d roots transferred" % (transferred, roots))
+    shape = reader.OneShape()
+    if shape.IsNull():
+        problems.append("no shape transferred")
+        return problems, None
+    if not BRepCheck_Analyzer(shape).IsValid():
+        problems.append("BRepCheck_Analyzer: shape not valid")
+    solids = 0
+    explorer = TopExp_Explorer(shape, TopAbs_SOLID)
+    while explorer.More():
+        solids += 1
+        explorer.Next()
+    if solids != 1:
+        problems.append("%d solids, expected 1" % solids)
+    text = open(path, encoding="ascii", errors="replace").read()
+    if not re.search(r"PRODUCT\('[^']+'", text):
+        problems.append("unnamed PRODUCT")
+    props = GProp_GProps()
+    BRepGProp.VolumeProperties_s(shape, props)
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(shape, box, False, False)
+    lo, hi = box.CornerMin(), box.CornerMax()
+    return problems, {"volume": props.Mass(), "bbox": [[lo.X(), lo.Y(), lo.Z()], [hi.X(), hi.Y(), hi.Z()]]}
+
+
+def compare(step, stl):
+    problems = []
+    if abs(step["volume"] - stl["volume"]) > 0.005 * abs(stl["volume"]):
+        problems.append("STEP volume %.6g vs STL %.6g differ by more than 0.5 %%" % (step["volume"], stl["volume"]))
+    diagonal = sum((a - b) ** 2 for a, b in zip(stl["bbox"][1], stl["bbox"][0])) ** 0.5
+    for corner in range(2):
+        for axis in range(3):
+            # OpenCascade's box is enlarged by its gap; allow 0.5 % of the diagonal.
+            if abs(step["bbox"][corner][axis] - stl["bbox"][corner][axis]) > 0.005 * diagonal:
+                problems.append("bounding boxes differ: STEP %s vs STL %s" % (step["bbox"], stl["bbox"]))
+                return problems
+    return problems
+
+
 def check_dir(root):
     results = []
     manifest_path = os.path.join(root, "manifest.json")
@@ -67,14 +146,23 @@ def check_dir(root):
     except (IOError, ValueError) as e:
         return [(manifest_path, ["cannot read manifest: %s" % e])]
     for part in manifest.get("parts", []):
+        figures = {}
         for fmt, rel in part.get("files", {}).items():
             path = os.path.join(root, rel)
             if not os.path.isfile(path):
                 results.append((path, ["listed in the manifest but missing"]))
             elif fmt == "dxf":
                 results.append((path, check_dxf(path, part.get("kind"))))
+            elif fmt == "stl":
+                problems, figures["stl"] = check_stl(path)
+                results.append((path, problems))
+            elif fmt == "step":
+                problems, figures["step"] = check_step(path)
+                results.append((path, problems))
             else:
-                results.append((path, ["no reader for format %r yet" % fmt]))
+                results.append((path, ["no reader for format %r" % fmt]))
+        if figures.get("step") and figures.get("stl"):
+            results.append(("%s: STEP against STL" % part.get("id"), compare(figures["step"], figures["stl"])))
     for rel in manifest.get("reports", {}).values():
         path = os.path.join(root, rel)
         results.append((path, [] if os.path.isfile(path) else ["listed report missing"]))

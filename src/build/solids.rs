@@ -1,0 +1,84 @@
+//! STEP and STL of an extruded part, each re-read and checked before it is
+//! listed: the STL must be watertight with the volume of the contours, the
+//! STEP one named manifold solid in AP214.
+
+use crate::analysis::Check;
+use crate::error::{Error, Result};
+use crate::export::step::{step_text, SCHEMA};
+use crate::export::stl::{prism, Mesh};
+use crate::export::OutputSet;
+use crate::geometry::arcfit::BulgePolyline;
+use crate::solid::extrude;
+
+/// Chord sagitta of STL meshes, mm.
+pub const STL_SAGITTA: f64 = 0.001;
+
+/// Write `step/<id>.step` and `stl/<id>.stl` for `outline` with `holes`
+/// extruded by `thickness`; push their checks; return the two paths.
+pub fn extruded_part(
+    id: &str,
+    outline: &BulgePolyline,
+    holes: &[&BulgePolyline],
+    thickness: f64,
+    files: &mut OutputSet,
+    checks: &mut Vec<Check>,
+) -> Result<(String, String)> {
+    let solid =
+        extrude(outline, holes, thickness).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
+    let step = step_text(&solid, id);
+    let step_path = format!("step/{id}.step");
+    let step_problems = [
+        !step.contains(&format!("FILE_SCHEMA(('{SCHEMA}'));")),
+        step.matches("MANIFOLD_SOLID_BREP(").count() != 1,
+        step.matches("CLOSED_SHELL(").count() != 1,
+        !step.contains(&format!("PRODUCT('{id}','{id}',")),
+        !step.trim_end().ends_with("END-ISO-10303-21;"),
+    ]
+    .iter()
+    .filter(|b| **b)
+    .count();
+    checks.push(Check::at_most(
+        format!("step-{id}"),
+        format!("{step_path}: AP214 schema, one named closed manifold solid (problems found)"),
+        step_problems as f64,
+        0.0,
+        "",
+    ));
+    let mesh = prism(outline, holes, thickness, STL_SAGITTA);
+    let bytes = mesh.stl_bytes();
+    let stl_path = format!("stl/{id}.stl");
+    // Re-read the bytes (stl_io merges equal vertices) and check that mesh.
+    let read =
+        stl_io::read_stl(&mut std::io::Cursor::new(&bytes)).map_err(|e| Error::io(&stl_path, e))?;
+    let reread = Mesh {
+        positions: read
+            .vertices
+            .iter()
+            .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
+            .collect(),
+        triangles: read.faces.iter().map(|f| f.vertices).collect(),
+    };
+    let findings = reread.check();
+    let expected =
+        (outline.signed_area() + holes.iter().map(|h| h.signed_area()).sum::<f64>()) * thickness;
+    checks.push(Check::at_most(
+        format!("stl-watertight-{id}"),
+        format!("{stl_path}: re-read mesh closed and consistently oriented ({} triangles; bad edges + degenerate)", findings.triangles),
+        (findings.open_or_bad_edges + findings.degenerate) as f64,
+        0.0,
+        "",
+    ));
+    checks.push(Check::at_most(
+        format!("stl-volume-{id}"),
+        format!(
+            "{stl_path}: volume against area x thickness of the exact contours ({:.1} mm^3)",
+            expected
+        ),
+        ((findings.volume - expected) / expected).abs() * 100.0,
+        0.1,
+        "%",
+    ));
+    files.add(&step_path, step.into_bytes());
+    files.add(&stl_path, bytes);
+    Ok((step_path, stl_path))
+}
