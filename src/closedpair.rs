@@ -1,6 +1,6 @@
 //! `closed-pair`: a closed non-circular pair from a transmission law with
-//! a whole number of teeth and the centre distance solved; DXFs written,
-//! re-read and rolled over a full turn.
+//! a whole number of teeth and the centre distance solved; DXF, STEP and
+//! STL written and re-read, the outlines rolled over a full turn.
 
 use crate::build::max_deviation;
 use crate::design::Noncircular;
@@ -23,7 +23,9 @@ pub struct ClosedPairBuild {
     pub verification: Verification,
     /// Largest distance between a written outline and the generated one, mm.
     pub dxf_deviation: f64,
-    /// Files: drive.dxf, driven.dxf, pair.dxf, report.json.
+    /// Checks of the written STEP and STL files.
+    pub file_checks: Vec<crate::analysis::Check>,
+    /// Files: drive.dxf, driven.dxf, pair.dxf, step/, stl/, report.json.
     pub files: OutputSet,
 }
 
@@ -69,6 +71,7 @@ pub fn build(law_text: &str, teeth: usize, p: &Noncircular) -> Result<ClosedPair
     let mut assembly = DxfDocument::new();
     let mut reread = Vec::new();
     let mut dxf_deviation: f64 = 0.0;
+    let mut file_checks = Vec::new();
     for (name, gear, dx) in [("drive", &pair.drive, 0.0), ("driven", &pair.driven, a)] {
         let mut doc = DxfDocument::new();
         doc.polyline("OUTLINE", &gear.outline, true);
@@ -108,6 +111,14 @@ pub fn build(law_text: &str, teeth: usize, p: &Noncircular) -> Result<ClosedPair
         ));
         reread.push(Contour::new(&outline));
         files.add(path, bytes);
+        crate::build::solids::extruded_part(
+            name,
+            &gear.outline,
+            &[&gear.bore],
+            p.face_width,
+            &mut files,
+            &mut file_checks,
+        )?;
     }
     files.add("pair.dxf", assembly.to_bytes()?);
     let two = |o: &(BulgePolyline, BulgePolyline)| (Contour::new(&o.0), Contour::new(&o.1));
@@ -133,12 +144,14 @@ pub fn build(law_text: &str, teeth: usize, p: &Noncircular) -> Result<ClosedPair
         "drive_teeth": pair.drive.teeth,
         "driven_teeth": pair.driven.teeth,
         "mesh": verification,
+        "file_checks": file_checks,
     });
     files.add("report.json", crate::report::to_text(&report).into_bytes());
     Ok(ClosedPairBuild {
         pair,
         verification,
         dxf_deviation,
+        file_checks,
         files,
     })
 }

@@ -45,8 +45,9 @@ enum Command {
     },
     /// Generate a closed non-circular pair from a transmission law with a
     /// whole number of teeth (centre distance solved), write drive.dxf,
-    /// driven.dxf, pair.dxf and report.json, and verify by rolling the
-    /// re-read outlines over a full turn. Exits 1 when a check fails.
+    /// driven.dxf, pair.dxf, step/*.step, stl/*.stl and report.json, and
+    /// verify by rolling the re-read outlines over a full turn. Exits 1
+    /// when a check fails.
     ClosedPair {
         /// The law psi(theta), radians, with psi(theta + 2 pi) = psi(theta)
         /// + 2 pi, e.g. "phi - 0.08*sin(2*phi)".
@@ -383,6 +384,9 @@ fn run(cli: Cli) -> Result<bool, Error> {
                     "transmission error {:.3e} deg over {max_te_deg:e}",
                     v.te_forward_deg.max(v.te_back_deg)
                 ));
+            }
+            for c in built.file_checks.iter().filter(|c| !c.pass) {
+                failures.push(format!("{}: {} = {}", c.id, c.description, c.value));
             }
             if v.free_play_deg.0 <= 0.0 || v.contact_ratio.0 < p.min_contact_ratio {
                 failures.push(format!(

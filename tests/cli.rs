@@ -354,7 +354,14 @@ fn closed_pair_two_lobe_example_and_its_rejections() {
     let a = summary["center_distance_mm"].as_f64().unwrap();
     assert!((a - 35.8809).abs() < 1e-3, "{a}");
     assert!(summary["transmission_error_deg"][0].as_f64().unwrap() < 1e-5);
-    for file in ["drive.dxf", "driven.dxf", "pair.dxf", "report.json"] {
+    for file in [
+        "drive.dxf",
+        "driven.dxf",
+        "pair.dxf",
+        "report.json",
+        "step/drive.step",
+        "stl/driven.stl",
+    ] {
         assert!(out.join(file).exists(), "{file}");
     }
     // The written drive DXF meshes with the driven under mesh-check too.

@@ -3,7 +3,7 @@
 //! `check` runs exactly this without writing; `build` then commits.
 
 mod noncircular;
-mod solids;
+pub(crate) mod solids;
 
 pub use noncircular::PairGears;
 

@@ -51,3 +51,27 @@ pub fn mend_header(text: &str, name: &str) -> String {
         None => text,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::arcfit::BulgePolyline;
+
+    #[test]
+    fn header_schema_names_and_uncertainty_are_mended() {
+        let square = BulgePolyline {
+            points: vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]],
+            bulges: vec![0.0, 0.5, 0.0, 0.0],
+        };
+        let solid = crate::solid::extrude(&square, &[], 2.0).unwrap();
+        let text = step_text(&solid, "part-7");
+        assert!(text.contains("FILE_SCHEMA(('AUTOMOTIVE_DESIGN { 1 0 10303 214 1 1 1 1 }'));"));
+        assert!(!text.contains("ISO-10303-042") && !text.contains("((''))"));
+        assert!(text.contains("PRODUCT('part-7','part-7',"));
+        assert!(text.contains("UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE("));
+        assert!(text.contains("'2000-01-01T00:00:00'"));
+        assert_eq!(text.matches("MANIFOLD_SOLID_BREP(").count(), 1);
+        // Deterministic.
+        assert_eq!(text, step_text(&solid, "part-7"));
+    }
+}
