@@ -85,9 +85,9 @@ impl Element {
         Element { p0, p1, arc, bound }
     }
 
-    /// The element turned by `angle` about the origin and moved by `shift`.
-    fn placed(&self, angle: f64, shift: P) -> Element {
-        let (s, c) = angle.sin_cos();
+    /// The element turned by `angle` (given with its sine and cosine) about
+    /// the origin and moved by `shift`.
+    fn placed(&self, angle: f64, (s, c): (f64, f64), shift: P) -> Element {
         let place = |p: P| {
             [
                 shift[0] + c * p[0] - s * p[1],
@@ -213,10 +213,11 @@ impl Contour {
     /// Elements whose box meets the square of half-size `size` at `at`
     /// (own frame), rotated by `angle` about the origin and moved by `shift`.
     fn placed(&self, at: P, size: f64, angle: f64, shift: P) -> Vec<Element> {
+        let sin_cos = angle.sin_cos();
         self.elements
             .iter()
             .filter(|e| norm(sub(e.bound.0, at)) <= size + e.bound.1)
-            .map(|e| e.placed(angle, shift))
+            .map(|e| e.placed(angle, sin_cos, shift))
             .collect()
     }
 }
@@ -508,6 +509,29 @@ pub fn simulate(
     s: &MeshSettings,
     start: f64,
 ) -> Vec<Contact> {
+    simulate_sides(drive, driven, law, s, start, Sides::All)
+}
+
+/// What a simulation measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sides {
+    /// Both contacts and the crossings at the start pose.
+    All,
+    /// The drive-side (clockwise) contact only; the rest is left NaN / 0.
+    Forward,
+    /// The coast-side contact only.
+    Back,
+}
+
+/// `simulate`, measuring only `sides`.
+pub fn simulate_sides(
+    drive: &Contour,
+    driven: &Contour,
+    law: &dyn Transmission,
+    s: &MeshSettings,
+    start: f64,
+    sides: Sides,
+) -> Vec<Contact> {
     use rayon::prelude::*;
     let c = [s.center_distance, 0.0];
     let (lo, hi) = s.theta_range;
@@ -517,8 +541,17 @@ pub fn simulate(
             let theta = lo + (hi - lo) * i as f64 / (s.steps - 1) as f64;
             let (psi, d, n) = placed(drive, driven, law, s, theta, start);
             let index = RadialIndex::new(&d, c);
-            let (gap_forward, contacts_forward) = first_contact(&n, &index, c, true, s);
-            let (gap_back, contacts_back) = first_contact(&n, &index, c, false, s);
+            let skipped = (f64::NAN, 0);
+            let (gap_forward, contacts_forward) = if sides == Sides::Back {
+                skipped
+            } else {
+                first_contact(&n, &index, c, true, s)
+            };
+            let (gap_back, contacts_back) = if sides == Sides::Forward {
+                skipped
+            } else {
+                first_contact(&n, &index, c, false, s)
+            };
             Contact {
                 theta,
                 psi,
@@ -526,7 +559,11 @@ pub fn simulate(
                 back: psi + start - gap_back,
                 contacts_forward,
                 contacts_back,
-                crossings: crossings(&n, &index, c),
+                crossings: if sides == Sides::All {
+                    crossings(&n, &index, c)
+                } else {
+                    0
+                },
             }
         })
         .collect()

@@ -3,7 +3,7 @@
 //! overlap, contact ratio, and the proof that the check can fail (turning
 //! the driven gear past first contact makes the outlines cross).
 
-use super::mesh::{overlaps_at, simulate, Contact, Contour, MeshSettings};
+use super::mesh::{overlaps_at, simulate, simulate_sides, Contact, Contour, MeshSettings, Sides};
 use super::Transmission;
 use crate::steering::law::variable;
 
@@ -18,8 +18,10 @@ pub struct VerifySettings {
 
 impl VerifySettings {
     /// The settings ackerforge uses for a pair of the given tooth
-    /// proportions: a window of 2.5 tooth depths around the pitch point,
-    /// contacts clustered by the module and counted within 1e-5 rad.
+    /// proportions: a window around the pitch point covering the path of
+    /// contact (tips meet the line of action within ha m / sin a of the
+    /// pitch point) plus one module, contacts clustered by the module and
+    /// counted within 1e-5 rad.
     pub fn for_pair(
         p: &crate::design::Noncircular,
         center_distance: f64,
@@ -31,7 +33,7 @@ impl VerifySettings {
                 center_distance,
                 theta_range,
                 steps: p.mesh_steps,
-                window: 2.5 * (p.addendum + p.dedendum) * p.module,
+                window: p.addendum * p.module / p.pressure_angle.sin() + p.module,
                 search,
                 cluster: p.module,
                 contact_tolerance: 1e-5,
@@ -83,8 +85,15 @@ pub fn verify(
 ) -> Verification {
     let s = &settings.mesh;
     let nominal = simulate(&real.0, &real.1, law, s, 0.0);
-    let forward = simulate(&exact_forward.0, &exact_forward.1, law, s, -START);
-    let back = simulate(&exact_back.0, &exact_back.1, law, s, START);
+    let forward = simulate_sides(
+        &exact_forward.0,
+        &exact_forward.1,
+        law,
+        s,
+        -START,
+        Sides::Forward,
+    );
+    let back = simulate_sides(&exact_back.0, &exact_back.1, law, s, START, Sides::Back);
     let fold = |v: &mut dyn Iterator<Item = f64>| {
         v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
             (lo.min(x), hi.max(x))
