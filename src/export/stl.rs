@@ -71,6 +71,19 @@ pub fn prism(
     }
 }
 
+/// (b - a) x (c - a): the triangle's normal, twice its area long.
+fn area_normal(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
+    let (u, v) = (
+        [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+        [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+    );
+    [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ]
+}
+
 /// Findings of the mesh check.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct MeshFindings {
@@ -92,15 +105,7 @@ impl Mesh {
         let mut volume = 0.0;
         for t in &self.triangles {
             let [a, b, c] = t.map(|i| self.positions[i]);
-            let (u, v) = (
-                [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
-                [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
-            );
-            let n = [
-                u[1] * v[2] - u[2] * v[1],
-                u[2] * v[0] - u[0] * v[2],
-                u[0] * v[1] - u[1] * v[0],
-            ];
+            let n = area_normal(a, b, c);
             if (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() < 1e-12 {
                 degenerate += 1;
             }
@@ -130,15 +135,7 @@ impl Mesh {
             .iter()
             .map(|t| {
                 let [a, b, c] = t.map(|i| self.positions[i]);
-                let (u, v) = (
-                    [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
-                    [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
-                );
-                let n = [
-                    u[1] * v[2] - u[2] * v[1],
-                    u[2] * v[0] - u[0] * v[2],
-                    u[0] * v[1] - u[1] * v[0],
-                ];
+                let n = area_normal(a, b, c);
                 let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(1e-300);
                 let f = |p: [f64; 3]| stl_io::Vector::new([p[0] as f32, p[1] as f32, p[2] as f32]);
                 stl_io::Triangle {
