@@ -177,6 +177,23 @@ fn dxf_files_are_r2000_in_millimetres_with_outline_bore_and_pitch() {
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(*r), b.max(*r)));
     assert!(hi - lo > 2.25 * 3.0, "tooth depth {}", hi - lo);
+    // The R12 copy carries the same contours as POLYLINEs.
+    let old = dxf::Drawing::load_file(dir.path().join("dxf-r12/front-2ws-drive.dxf")).unwrap();
+    assert_eq!(old.header.version, dxf::enums::AcadVersion::R12);
+    let closed: Vec<(String, usize)> = old
+        .entities()
+        .filter_map(|e| match &e.specific {
+            dxf::entities::EntityType::Polyline(p) if p.is_closed() => {
+                Some((e.common.layer.clone(), p.vertices().count()))
+            }
+            _ => None,
+        })
+        .collect();
+    assert_eq!(closed.len(), 2);
+    assert_eq!(
+        closed[0],
+        ("OUTLINE".to_string(), polylines[0].1.vertices.len())
+    );
     // The bore is centred at the origin with a 25 mm diameter.
     let bore_min = polylines[1]
         .1

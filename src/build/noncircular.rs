@@ -48,6 +48,47 @@ fn gear_document(
     doc.centre_mark("CENTER", [dx, 0.0], centre_size);
 }
 
+/// The R12 (POLYLINE) copy of a gear DXF for old CAM, re-read and checked.
+fn r12_copy(
+    id: &str,
+    gear: &SectorGear,
+    pitch: &BulgePolyline,
+    a: f64,
+    files: &mut OutputSet,
+    checks: &mut Vec<Check>,
+) -> Result<String> {
+    let mut old = DxfDocument::r12();
+    gear_document(gear, pitch, 0.0, &mut old, 0.05 * a);
+    let bytes = old.to_bytes()?;
+    let path = format!("dxf-r12/{id}.dxf");
+    let read = dxf::read(&bytes, &path)?;
+    let closed = |layer: &str| {
+        read.polylines
+            .iter()
+            .filter(|q| q.layer == layer && q.closed)
+            .count()
+    };
+    let problems = [
+        !read.r12,
+        closed("OUTLINE") != 1,
+        closed("BORE") != 1,
+        read.polylines.len() != 3,
+        read.lines != 2,
+    ]
+    .iter()
+    .filter(|b| **b)
+    .count();
+    checks.push(Check::at_most(
+        format!("dxf-r12-format-{id}"),
+        format!("{path}: R12, closed OUTLINE and BORE POLYLINEs, open PITCH, centre mark (problems found)"),
+        problems as f64,
+        0.0,
+        "",
+    ));
+    files.add(&path, bytes);
+    Ok(path)
+}
+
 fn pair_error(design: &Design, id: &str, e: &PairError) -> crate::error::Error {
     let (path, allowed): (&[Step<'_>], &str) = match e {
         PairError::Concave { .. } | PairError::Corner { .. } => (
@@ -148,6 +189,11 @@ pub fn build(
                 files,
                 checks,
             )?;
+            let r12_path = if design.output.dxf_r12 {
+                Some(r12_copy(&id, gear, pitch, a, files, checks)?)
+            } else {
+                None
+            };
             let teeth = &gear.teeth;
             parts.push(Part {
                 id: id.clone(),
@@ -156,11 +202,15 @@ pub fn build(
                 } else {
                     "noncircular-drive-gear"
                 },
-                files: BTreeMap::from([
-                    ("dxf", path.clone()),
-                    ("step", step_path),
-                    ("stl", stl_path),
-                ]),
+                files: [
+                    ("dxf", Some(path.clone())),
+                    ("step", Some(step_path)),
+                    ("stl", Some(stl_path)),
+                    ("dxf-r12", r12_path),
+                ]
+                .into_iter()
+                .filter_map(|(k, v)| v.map(|v| (k, v)))
+                .collect(),
                 properties: serde_json::json!({
                     "pair": pair.id,
                     "teeth": teeth.len(),

@@ -230,6 +230,8 @@ pub struct Output {
     pub table_samples: usize,
     /// Arc-fitting tolerance of DXF curves, mm.
     pub dxf_tolerance: f64,
+    /// Also write R12 (POLYLINE) copies of the gear DXFs for old CAM.
+    pub dxf_r12: bool,
 }
 
 /// A validated design.

@@ -111,4 +111,5 @@ pub struct RawTrapezoid {
 pub struct RawOutput {
     pub table_samples: Option<i64>,
     pub dxf_tolerance_mm: Option<f64>,
+    pub dxf_r12: Option<bool>,
 }

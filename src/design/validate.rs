@@ -529,6 +529,7 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         output: Output {
             table_samples: table_samples as usize,
             dxf_tolerance,
+            dxf_r12: o.dxf_r12.unwrap_or(false),
         },
     })
 }

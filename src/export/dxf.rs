@@ -7,7 +7,7 @@
 use crate::error::{Error, Result};
 use crate::geometry::arcfit::BulgePolyline;
 use chrono::TimeZone;
-use dxf::entities::{Entity, EntityType, Line, LwPolyline};
+use dxf::entities::{Entity, EntityType, Line, LwPolyline, Polyline, Vertex};
 use dxf::enums::{AcadVersion, DrawingUnits, Units};
 use dxf::tables::Layer;
 use dxf::{Drawing, LwPolylineVertex, Point};
@@ -15,6 +15,7 @@ use dxf::{Drawing, LwPolylineVertex, Point};
 /// A DXF drawing being assembled.
 pub struct DxfDocument {
     drawing: Drawing,
+    r12: bool,
 }
 
 /// A polyline read back from a DXF file.
@@ -55,7 +56,19 @@ impl DxfDocument {
         h.user_elapsed_timer = std::time::Duration::ZERO;
         h.fingerprint_guid = uuid::Uuid::nil();
         h.version_guid = uuid::Uuid::nil();
-        DxfDocument { drawing }
+        DxfDocument {
+            drawing,
+            r12: false,
+        }
+    }
+
+    /// An R12 drawing for old CAM: contours become POLYLINE/VERTEX entities
+    /// with bulges (R12 has no LWPOLYLINE and no $INSUNITS).
+    pub fn r12() -> Self {
+        let mut doc = Self::new();
+        doc.drawing.header.version = AcadVersion::R12;
+        doc.r12 = true;
+        doc
     }
 
     /// Make sure a layer exists.
@@ -71,6 +84,22 @@ impl DxfDocument {
     /// Add a polyline with bulges on `layer`.
     pub fn polyline(&mut self, layer: &str, poly: &BulgePolyline, closed: bool) {
         self.layer(layer);
+        if self.r12 {
+            let mut pl = Polyline::default();
+            pl.set_is_closed(closed);
+            for (p, b) in poly.points.iter().zip(&poly.bulges) {
+                let vertex = Vertex {
+                    location: Point::new(p[0], p[1], 0.0),
+                    bulge: *b,
+                    ..Default::default()
+                };
+                pl.add_vertex(&mut self.drawing, vertex);
+            }
+            let mut entity = Entity::new(EntityType::Polyline(pl));
+            entity.common.layer = layer.to_string();
+            self.drawing.add_entity(entity);
+            return;
+        }
         let mut lw = LwPolyline::default();
         lw.set_is_closed(closed);
         for (p, b) in poly.points.iter().zip(&poly.bulges) {
@@ -196,11 +225,14 @@ mod tests {
     }
 }
 
-/// What a DXF file holds, as far as our checks need.
+/// What a DXF file holds, as far as our checks need (LWPOLYLINE and R12
+/// POLYLINE contours alike).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DxfContents {
     /// Whether the header says R2000.
     pub r2000: bool,
+    /// Whether the header says R12.
+    pub r12: bool,
     /// Whether $INSUNITS is millimetres.
     pub millimetres: bool,
     /// Every LWPOLYLINE.
@@ -228,12 +260,27 @@ pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
                     polyline,
                 });
             }
+            EntityType::Polyline(pl) => {
+                let vertices: Vec<&Vertex> = pl.vertices().collect();
+                polylines.push(ReadPolyline {
+                    layer: entity.common.layer.clone(),
+                    closed: pl.is_closed(),
+                    polyline: BulgePolyline {
+                        points: vertices
+                            .iter()
+                            .map(|v| [v.location.x, v.location.y])
+                            .collect(),
+                        bulges: vertices.iter().map(|v| v.bulge).collect(),
+                    },
+                });
+            }
             EntityType::Line(_) => lines += 1,
             _ => {}
         }
     }
     Ok(DxfContents {
         r2000: drawing.header.version == AcadVersion::R2000,
+        r12: drawing.header.version == AcadVersion::R12,
         millimetres: drawing.header.default_drawing_units == Units::Millimeters,
         polylines,
         lines,

@@ -2,7 +2,8 @@
 """Check every file an ackerforge build lists in manifest.json with an
 independent reader: DXF with ezdxf (recover + audit: zero errors and no
 fixes, $INSUNITS = 4 (mm), R2000 or later, closed contours, the entity
-counts each part kind must have); STEP with OpenCascade (STEPControl_Reader:
+counts each part kind must have; R12 copies: AC1009, POLYLINE contours);
+STEP with OpenCascade (STEPControl_Reader:
 no failed entity, every root transferred, BRepCheck_Analyzer valid, one
 solid, a named product); STL with trimesh (watertight, consistent winding,
 positive volume, no degenerate triangle); and a part's STEP and STL must
@@ -28,7 +29,7 @@ EXPECTED = {
 }
 
 
-def check_dxf(path, kind):
+def check_dxf(path, kind, r12=False):
     problems = []
     try:
         doc, auditor = recover.readfile(path)
@@ -39,14 +40,23 @@ def check_dxf(path, kind):
     audit = doc.audit()
     problems += ["audit error: %s" % e.message for e in audit.errors]
     problems += ["audit fix: %s" % f.message for f in audit.fixes]
-    if doc.header.get("$INSUNITS") != 4:
-        problems.append("$INSUNITS is %r, not 4 (mm)" % doc.header.get("$INSUNITS"))
-    if doc.dxfversion < "AC1015":
-        problems.append("DXF version %s is older than R2000 (AC1015)" % doc.dxfversion)
+    if r12:
+        if doc.dxfversion != "AC1009":
+            problems.append("DXF version %s, expected R12 (AC1009)" % doc.dxfversion)
+    else:
+        if doc.header.get("$INSUNITS") != 4:
+            problems.append("$INSUNITS is %r, not 4 (mm)" % doc.header.get("$INSUNITS"))
+        if doc.dxfversion < "AC1015":
+            problems.append("DXF version %s is older than R2000 (AC1015)" % doc.dxfversion)
     found = {}
     for e in doc.modelspace():
         key = (e.dxftype(), e.dxf.layer)
         found.setdefault(key, []).append(e)
+        if e.dxftype() == "POLYLINE":
+            key = ("LWPOLYLINE" if r12 else "POLYLINE", e.dxf.layer)
+            found.setdefault(key, []).append(e)
+            if len(e) < 2:
+                problems.append("POLYLINE on %s has %d vertices" % (e.dxf.layer, len(e)))
         if e.dxftype() == "LWPOLYLINE" and len(e) < 2:
             problems.append("%s polyline on %s has %d vertices" % (e.dxftype(), e.dxf.layer, len(e)))
     for key, (count, closed) in EXPECTED.get(kind, {}).items():
@@ -55,8 +65,9 @@ def check_dxf(path, kind):
             problems.append("%d %s on layer %s, expected %d" % (len(entities), key[0], key[1], count))
         if closed is not None:
             for e in entities:
-                if bool(e.closed) != closed:
-                    problems.append("%s on %s is %s, expected %s" % (key[0], key[1], "closed" if e.closed else "open", "closed" if closed else "open"))
+                is_closed = bool(e.is_closed if e.dxftype() == "POLYLINE" else e.closed)
+                if is_closed != closed:
+                    problems.append("%s on %s is %s, expected %s" % (key[0], key[1], "closed" if is_closed else "open", "closed" if closed else "open"))
     if kind not in EXPECTED:
         problems.append("unknown part kind %r: no expected entity counts" % kind)
     return problems
@@ -151,8 +162,8 @@ def check_dir(root):
             path = os.path.join(root, rel)
             if not os.path.isfile(path):
                 results.append((path, ["listed in the manifest but missing"]))
-            elif fmt == "dxf":
-                results.append((path, check_dxf(path, part.get("kind"))))
+            elif fmt in ("dxf", "dxf-r12"):
+                results.append((path, check_dxf(path, part.get("kind"), r12=(fmt == "dxf-r12"))))
             elif fmt == "stl":
                 problems, figures["stl"] = check_stl(path)
                 results.append((path, problems))
