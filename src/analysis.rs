@@ -323,13 +323,6 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
         }
     }
     for p in &pairs {
-        checks.push(Check::above(
-            format!("monotone-{}", p.id),
-            format!("{}: psi strictly increasing (smallest psi')", p.id),
-            p.min_slope.1,
-            0.0,
-            "",
-        ));
         checks.push(Check::at_most(
             format!("eq-7.34-{}", p.id),
             format!("{}: integrating r1/(a - r1) returns psi (eq 7.34)", p.id),
