@@ -113,6 +113,31 @@ fn exact_variants(
     Ok((forward, back))
 }
 
+/// Reject a pitch curve that is concave anywhere on [s_from, s_to]
+/// (sampled at `samples` + 1 points): a rack cannot cut it.
+fn check_convex(
+    curves: &[ArcLengthCurve<'_>],
+    names: [&'static str; 2],
+    s_from: f64,
+    s_to: f64,
+    samples: usize,
+) -> Result<(), PairError> {
+    for (curve, gear) in curves.iter().zip(names) {
+        for i in 0..=samples {
+            let s = s_from + (s_to - s_from) * i as f64 / samples as f64;
+            let k = curve.frame(s).curvature;
+            if k <= 0.0 {
+                return Err(PairError::Concave {
+                    gear,
+                    arc: s,
+                    rho: 1.0 / k,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Reject undercut or pointed teeth.
 fn check_teeth(
     teeth: &[ToothFigures],
@@ -217,19 +242,13 @@ pub fn generate(
         curves[0].arc_at(theta_hi) + p.extension_pitches * pitch,
     );
     // Convexity over the toothed range (plus a pitch each side).
-    for (curve, m) in curves.iter().zip(&members) {
-        for i in 0..=400 {
-            let s = s_lo - pitch + (s_hi - s_lo + 2.0 * pitch) * i as f64 / 400.0;
-            let k = curve.frame(s).curvature;
-            if k <= 0.0 {
-                return Err(PairError::Concave {
-                    gear: m.1,
-                    arc: s,
-                    rho: 1.0 / k,
-                });
-            }
-        }
-    }
+    check_convex(
+        &curves,
+        ["drive", "driven"],
+        s_lo - pitch,
+        s_hi + pitch,
+        400,
+    )?;
     let generator = |index: usize, thinning: Thinning| {
         let m = members[index];
         Generator::new(&curves[index], rack, m.2, thinning)
@@ -338,19 +357,13 @@ pub fn closed_pair(
         .iter()
         .map(|m| ArcLengthCurve::new(law, a, m.0, -PI - margin, PI + margin))
         .collect();
-    for (curve, m) in curves.iter().zip(&members) {
-        for i in 0..=800 {
-            let s = -period / 2.0 + period * i as f64 / 800.0;
-            let k = curve.frame(s).curvature;
-            if k <= 0.0 {
-                return Err(PairError::Concave {
-                    gear: m.1,
-                    arc: s,
-                    rho: 1.0 / k,
-                });
-            }
-        }
-    }
+    check_convex(
+        &curves,
+        ["drive", "driven"],
+        -period / 2.0,
+        period / 2.0,
+        800,
+    )?;
     let each = p.normal_backlash / (4.0 * p.pressure_angle.cos());
     let body = |key_angle| BodySpec {
         body_radius: 0.0,
