@@ -25,15 +25,11 @@ fn pair(c: &mut Criterion) {
         b.iter(|| generate(law, p, -t, t).unwrap())
     });
     let gears = generate(law, p, -t, t).unwrap();
-    let two = |o: &(
-        ackerforge::geometry::arcfit::BulgePolyline,
-        ackerforge::geometry::arcfit::BulgePolyline,
-    )| (Contour::new(&o.0), Contour::new(&o.1));
-    let real = (
-        Contour::new(&gears.drive.outline),
-        Contour::new(&gears.driven.outline),
+    let real = Contour::pair(&gears.drive.outline, &gears.driven.outline);
+    let (forward, back) = (
+        Contour::pair(&gears.exact_forward.0, &gears.exact_forward.1),
+        Contour::pair(&gears.exact_back.0, &gears.exact_back.1),
     );
-    let (forward, back) = (two(&gears.exact_forward), two(&gears.exact_back));
     group.bench_function("verify front-2ws pair (3 x 2001 poses)", |b| {
         b.iter(|| verify(&real, &forward, &back, law, &settings))
     });

@@ -121,13 +121,12 @@ pub fn build(law_text: &str, teeth: usize, p: &Noncircular) -> Result<ClosedPair
         )?;
     }
     files.add("pair.dxf", assembly.to_bytes()?);
-    let two = |o: &(BulgePolyline, BulgePolyline)| (Contour::new(&o.0), Contour::new(&o.1));
     let settings = VerifySettings::for_pair(p, a, (0.0, 2.0 * std::f64::consts::PI), 0.1);
     let real = (reread.remove(0), reread.remove(0));
     let verification = verify(
         &real,
-        &two(&pair.exact_forward),
-        &two(&pair.exact_back),
+        &Contour::pair(&pair.exact_forward.0, &pair.exact_forward.1),
+        &Contour::pair(&pair.exact_back.0, &pair.exact_back.1),
         &law as &dyn Transmission,
         &settings,
     );

@@ -82,15 +82,11 @@ fn rolling_catches_a_pair_pulled_apart_or_a_wrong_law() {
     let p = &design.noncircular;
     let law = ConstantRatio(1.0);
     let pair = generate(&law, p, -0.3, 0.3).unwrap();
-    let contours = |o: &(
-        ackerforge::geometry::arcfit::BulgePolyline,
-        ackerforge::geometry::arcfit::BulgePolyline,
-    )| (Contour::new(&o.0), Contour::new(&o.1));
-    let real = (
-        Contour::new(&pair.drive.outline),
-        Contour::new(&pair.driven.outline),
+    let real = Contour::pair(&pair.drive.outline, &pair.driven.outline);
+    let (forward, back) = (
+        Contour::pair(&pair.exact_forward.0, &pair.exact_forward.1),
+        Contour::pair(&pair.exact_back.0, &pair.exact_back.1),
     );
-    let (forward, back) = (contours(&pair.exact_forward), contours(&pair.exact_back));
     let good = verify(&real, &forward, &back, &law, &settings(200.0, 0.3, 400));
     assert!(
         good.te_forward_deg < 1e-4 && good.te_back_deg < 1e-4,
@@ -198,14 +194,7 @@ fn a_closed_two_lobe_pair_meshes_all_round() {
     );
     assert_eq!(pair.drive.teeth.len(), 24);
     assert_eq!(pair.driven.teeth.len(), 24);
-    let two = |o: &(
-        ackerforge::geometry::arcfit::BulgePolyline,
-        ackerforge::geometry::arcfit::BulgePolyline,
-    )| (Contour::new(&o.0), Contour::new(&o.1));
-    let real = (
-        Contour::new(&pair.drive.outline),
-        Contour::new(&pair.driven.outline),
-    );
+    let real = Contour::pair(&pair.drive.outline, &pair.driven.outline);
     let mut s = settings(pair.center_distance, std::f64::consts::PI, 2001);
     s.mesh.theta_range = (0.0, 2.0 * std::f64::consts::PI);
     s.mesh.window = 8.0;
@@ -213,8 +202,8 @@ fn a_closed_two_lobe_pair_meshes_all_round() {
     s.pitch = 1.5 * std::f64::consts::PI;
     let v = verify(
         &real,
-        &two(&pair.exact_forward),
-        &two(&pair.exact_back),
+        &Contour::pair(&pair.exact_forward.0, &pair.exact_forward.1),
+        &Contour::pair(&pair.exact_back.0, &pair.exact_back.1),
         &law,
         &s,
     );

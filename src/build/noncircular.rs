@@ -234,14 +234,8 @@ pub fn build(
             properties: serde_json::json!({"center_distance_mm": a, "drawn_at_theta_deg": 0.0}),
         });
         let real = (reread.remove(0), reread.remove(0));
-        let forward = (
-            Contour::new(&gears.exact_forward.0),
-            Contour::new(&gears.exact_forward.1),
-        );
-        let back = (
-            Contour::new(&gears.exact_back.0),
-            Contour::new(&gears.exact_back.1),
-        );
+        let forward = Contour::pair(&gears.exact_forward.0, &gears.exact_forward.1);
+        let back = Contour::pair(&gears.exact_back.0, &gears.exact_back.1);
         let settings = VerifySettings::for_pair(p, a, (-t, t), 0.05);
         let v = verify(&real, &forward, &back, &pair.law, &settings);
         push_mesh_checks(pair.id, &v, &gears, design, checks);

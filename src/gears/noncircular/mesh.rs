@@ -194,6 +194,11 @@ pub struct Contour {
 }
 
 impl Contour {
+    /// The drive and driven contours of a pair.
+    pub fn pair(drive: &BulgePolyline, driven: &BulgePolyline) -> (Contour, Contour) {
+        (Contour::new(drive), Contour::new(driven))
+    }
+
     /// From a closed bulge polyline.
     pub fn new(contour: &BulgePolyline) -> Self {
         let n = contour.points.len();
