@@ -18,3 +18,4 @@ pub mod meshcheck;
 pub mod report;
 pub mod solid;
 pub mod steering;
+pub mod suspension;

@@ -39,7 +39,7 @@ fn cases() -> Vec<Case> {
         Case { name: "planetary-ratio", bytes: edit("planetary_ratio = 6.0", "planetary_ratio = 1.5"), expect: &["gearbox.planetary_ratio", "1 + Zr/Zs"] },
         Case { name: "unknown-mode", bytes: edit("modes = [\"2ws\", \"4ws\"]", "modes = [\"2ws\", \"6ws\"]"), expect: &["steering.modes[1]", "6ws"] },
         Case { name: "unknown-section", bytes: edit("[output]", "[outputs]\nfoo = 1\n[output]"), expect: &["unknown field", "outputs"] },
-        Case { name: "key-in-empty-section", bytes: edit("[suspension]", "[suspension]\ntravel_mm = 250"), expect: &["travel_mm", "unknown field"] },
+        Case { name: "key-in-empty-section", bytes: edit("[clearance]", "[clearance]\nmin_gap_mm = 3"), expect: &["min_gap_mm", "unknown field"] },
         Case {
             name: "trapezoid-cannot-assemble",
             bytes: edit("base_angles_deg = [18, 22, 26, 30]", "base_angles_deg = [18, 80]"),

@@ -129,6 +129,8 @@ fn no_comparison_fails_and_deviations_are_the_known_ones() {
     assert_eq!(
         deviations,
         [
+            "eq5.32-sigma-axis",
+            "eq5.33-kingpin-offset",
             "eq7.29-printed",
             "fig7.19-r1-zero",
             "fig7.8-1.90",

@@ -234,6 +234,33 @@ pub struct Output {
     pub dxf_r12: bool,
 }
 
+/// The suspension section: the linkage ready to solve and what to solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuspensionDesign {
+    /// Linkage and roles.
+    pub mechanism: crate::suspension::Suspension,
+    /// Wheel-centre travel, [rebound, bound], mm (z of the hardpoint frame,
+    /// whose origin is the wheel centre at rest).
+    pub travel: [f64; 2],
+    /// Poses of the travel sweep.
+    pub sweep_poses: usize,
+    /// Drive-angle poses also reported, rad.
+    pub drive_poses: Vec<f64>,
+    /// Road input under the tyre over time, if given.
+    pub excitation: Option<Excitation>,
+}
+
+/// A road input zr(t) under the tyre and the instants to report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Excitation {
+    /// zr(t), mm, t in s.
+    pub road: crate::math::expr::Expr,
+    /// Its text as written.
+    pub road_text: String,
+    /// Instants, s.
+    pub times: Vec<f64>,
+}
+
 /// A validated design.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Design {
@@ -257,6 +284,8 @@ pub struct Design {
     pub noncircular: Noncircular,
     /// Trapezoid linkage, if one is to be compared.
     pub trapezoid: Option<Trapezoid>,
+    /// Suspension, if the design has one.
+    pub suspension: Option<SuspensionDesign>,
     /// Output settings.
     pub output: Output,
 }

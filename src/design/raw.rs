@@ -2,6 +2,7 @@
 //! Validation into the model happens in `validate`.
 
 use serde::Deserialize;
+use std::collections::BTreeMap;
 
 /// Top level of a design file.
 #[derive(Debug, Deserialize)]
@@ -23,9 +24,8 @@ pub struct RawDesign {
     /// Gearbox gear sets: accepted empty until that capability lands.
     #[serde(rename = "gears")]
     pub _gears: Option<RawEmpty>,
-    /// Suspension: accepted empty until that capability lands.
-    #[serde(rename = "suspension")]
-    pub _suspension: Option<RawEmpty>,
+    /// Suspension linkage.
+    pub suspension: Option<RawSuspension>,
     /// Clearance checks: accepted empty until that capability lands.
     #[serde(rename = "clearance")]
     pub _clearance: Option<RawEmpty>,
@@ -112,4 +112,50 @@ pub struct RawOutput {
     pub table_samples: Option<i64>,
     pub dxf_tolerance_mm: Option<f64>,
     pub dxf_r12: Option<bool>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSuspension {
+    pub closed_form: Option<String>,
+    pub travel_mm: Vec<f64>,
+    pub sweep_poses: Option<i64>,
+    pub ground: String,
+    pub hardpoints: BTreeMap<String, Vec<f64>>,
+    pub bodies: BTreeMap<String, RawBody>,
+    pub roles: RawRoles,
+    pub angles: BTreeMap<String, Vec<String>>,
+    pub drive: RawDrive,
+    pub excitation: Option<RawExcitation>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBody {
+    pub points: Vec<String>,
+    pub centre_mm: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRoles {
+    pub knuckle: String,
+    pub wheel_centre: String,
+    pub contact: String,
+    pub kingpin: Option<Vec<String>>,
+    pub spring: Option<Vec<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDrive {
+    pub angle: String,
+    pub poses_deg: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawExcitation {
+    pub road_mm: String,
+    pub times_s: Vec<f64>,
 }

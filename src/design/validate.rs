@@ -5,15 +5,17 @@ use super::raw::{RawDesign, RawLaw};
 use super::*;
 use crate::math::spline::CubicSpline;
 
+mod suspension;
+
 /// Checks values against ranges and builds located errors.
-struct Ctx<'a> {
+pub(super) struct Ctx<'a> {
     file: &'a str,
     loc: Locator<'a>,
 }
 
 /// An interval of allowed values; bounds are open unless marked closed.
 #[derive(Clone, Copy)]
-struct Range {
+pub(super) struct Range {
     lo: f64,
     lo_closed: bool,
     hi: f64,
@@ -22,7 +24,7 @@ struct Range {
 }
 
 impl Range {
-    const fn open(lo: f64, hi: f64, unit: &'static str) -> Self {
+    pub(super) const fn open(lo: f64, hi: f64, unit: &'static str) -> Self {
         Range {
             lo,
             lo_closed: false,
@@ -31,7 +33,7 @@ impl Range {
             unit,
         }
     }
-    const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+    pub(super) const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
         Range {
             lo,
             lo_closed: true,
@@ -68,7 +70,7 @@ impl Range {
 }
 
 impl<'a> Ctx<'a> {
-    fn err(
+    pub(super) fn err(
         &self,
         path: &[Step<'_>],
         found: impl Into<String>,
@@ -83,7 +85,7 @@ impl<'a> Ctx<'a> {
         )
     }
 
-    fn num(&self, path: &[Step<'_>], v: f64, range: Range) -> Result<f64> {
+    pub(super) fn num(&self, path: &[Step<'_>], v: f64, range: Range) -> Result<f64> {
         if range.contains(v) {
             Ok(v)
         } else {
@@ -92,7 +94,7 @@ impl<'a> Ctx<'a> {
     }
 }
 
-use Step::{Index as I, Key as K};
+pub(super) use Step::{Index as I, Key as K};
 
 const LENGTH: Range = Range::open(0.0, 20_000.0, "mm");
 const RATIO: Range = Range::open(0.0, 100.0, "(input/output speed)");
@@ -510,7 +512,13 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         Range::closed(1e-5, 1.0, "mm"),
     )?;
 
+    let suspension = match &raw.suspension {
+        None => None,
+        Some(r) => Some(suspension::validate(ctx, r)?),
+    };
+
     Ok(Design {
+        suspension,
         source_file: ctx.file.to_string(),
         source_text: text.to_string(),
         name: raw.name,

@@ -189,6 +189,7 @@ pub fn report(design: &Design, build: &Build) -> Value {
             "modes": a.modes.iter().map(mode_json).collect::<Vec<_>>(),
         },
         "trapezoid": trapezoid,
+        "suspension": design.suspension.as_ref().zip(a.suspension.as_ref()).map(|(s, sa)| super::suspension_json::suspension_json(s, sa)),
         "gear_pairs": a.pairs.iter().zip(&build.gears).map(|(p, g)| {
             let mut entry = pair_json(p, design);
             if let (Value::Object(map), Value::Object(extra)) = (&mut entry, gears_json(g)) {

@@ -196,9 +196,76 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
             }
         );
     }
+    if let (Some(s), Some(sa)) = (&design.suspension, &a.suspension) {
+        suspension_section(w, s, sa);
+    }
     let _ = writeln!(w, "\n## Plots\n");
     for (name, _) in plots {
         let _ = writeln!(w, "![{name}](plots/{name})");
     }
     md
+}
+
+fn suspension_section(
+    w: &mut String,
+    s: &crate::design::SuspensionDesign,
+    a: &crate::analysis::SuspensionAnalysis,
+) {
+    let m = &s.mechanism;
+    let figs = &a.sweep.figures;
+    let range = |f: &dyn Fn(&crate::suspension::sweep::Figures) -> f64| {
+        figs.iter()
+            .map(f)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            })
+    };
+    let camber = range(&|f| f.camber.to_degrees());
+    let ratio = range(&|f| f.motion_ratio);
+    let rc = range(&|f| f.roll_centre_height);
+    let _ = writeln!(
+        w,
+        "\n## Suspension (front view, hardpoint frame)\n\n{} poses over z = {} .. {} mm, solved by Newton with continuation{}.\n",
+        figs.len(),
+        s.travel[0],
+        s.travel[1],
+        match a.route_difference {
+            Some(d) => format!("; the closed form (eqs 5.17, 5.23, 5.30) agrees to {d:.1e} mm"),
+            None => String::new(),
+        }
+    );
+    let _ = writeln!(w, "| figure | value |\n|---|---|");
+    let _ = writeln!(
+        w,
+        "| camber over the travel (deg) | {:.3e} .. {:.3e} |",
+        camber.0, camber.1
+    );
+    let _ = writeln!(
+        w,
+        "| largest lateral wheel-centre motion from rest, rebound / bound (mm) | {:.2} / {:.2} |",
+        a.lateral.0, a.lateral.1
+    );
+    let _ = writeln!(
+        w,
+        "| motion ratio dLs/dz | {:.4} .. {:.4} |",
+        ratio.0, ratio.1
+    );
+    let _ = writeln!(
+        w,
+        "| roll-centre height above ground, symmetric axle (mm) | {:.1} .. {:.1} |",
+        rc.0, rc.1
+    );
+    if let Some(k) = m.kingpin_inclination(&a.sweep.rest) {
+        let _ = writeln!(
+            w,
+            "| kingpin inclination at rest (deg) | {:.3} |",
+            k.to_degrees()
+        );
+    }
+    if let Some(k) = m.kingpin_offset(&a.sweep.rest) {
+        let _ = writeln!(
+            w,
+            "| kingpin offset at rest (mm, + = contact outboard) | {k:.3} |"
+        );
+    }
 }

@@ -4,6 +4,9 @@
 pub mod json;
 pub mod markdown;
 pub mod plots;
+pub mod suspension_json;
+pub mod suspension_plots;
+pub mod suspension_thesis;
 pub mod svg;
 pub mod thesis;
 

@@ -176,5 +176,8 @@ pub fn all(design: &Design, build: &Build) -> Vec<(String, String)> {
             }),
         ));
     }
+    if let (Some(s), Some(sa)) = (&design.suspension, &a.suspension) {
+        out.extend(super::suspension_plots::plots(s, sa));
+    }
     out
 }

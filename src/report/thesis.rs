@@ -48,21 +48,21 @@ pub struct Comparison {
     pub note: String,
 }
 
-struct Row {
-    id: &'static str,
-    source: &'static str,
-    quantity: String,
-    thesis: f64,
-    computed: f64,
-    tolerance: f64,
-    unit: &'static str,
-    note: String,
+pub(super) struct Row {
+    pub(super) id: String,
+    pub(super) source: &'static str,
+    pub(super) quantity: String,
+    pub(super) thesis: f64,
+    pub(super) computed: f64,
+    pub(super) tolerance: f64,
+    pub(super) unit: &'static str,
+    pub(super) note: String,
     /// Set when the thesis is known to be inconsistent here.
-    explained: Option<String>,
+    pub(super) explained: Option<String>,
 }
 
 impl Row {
-    fn finish(self) -> Comparison {
+    pub(super) fn finish(self) -> Comparison {
         let deviation = self.computed - self.thesis;
         let within = deviation.abs() <= self.tolerance;
         let (status, note) = match (within, self.explained) {
@@ -71,7 +71,7 @@ impl Row {
             (false, None) => (Status::Fail, self.note),
         };
         Comparison {
-            id: self.id.to_string(),
+            id: self.id,
             source: self.source,
             quantity: self.quantity,
             thesis: self.thesis,
@@ -86,8 +86,8 @@ impl Row {
 }
 
 #[allow(clippy::too_many_arguments)] // one argument per table column
-fn row(
-    id: &'static str,
+pub(super) fn row(
+    id: &str,
     source: &'static str,
     quantity: &str,
     thesis: f64,
@@ -97,7 +97,7 @@ fn row(
     note: &str,
 ) -> Row {
     Row {
-        id,
+        id: id.to_string(),
         source,
         quantity: quantity.to_string(),
         thesis,
@@ -544,5 +544,8 @@ pub fn comparisons(design: &Design, analysis: &Analysis) -> (Vec<Comparison>, Op
         }
         _ => None,
     };
+    if let (Some(s), Some(sa)) = (&design.suspension, &analysis.suspension) {
+        rows.extend(super::suspension_thesis::rows(s, sa));
+    }
     (rows.into_iter().map(Row::finish).collect(), claim)
 }

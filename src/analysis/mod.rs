@@ -2,6 +2,10 @@
 //! gearbox chain, the pair laws and pitch curves, the trapezoid linkage, and
 //! the design's own consistency checks. No I/O.
 
+pub mod suspension;
+
+pub use suspension::SuspensionAnalysis;
+
 use crate::design::{Design, LawSpec, Mode, Step};
 use crate::error::Result;
 use crate::gears::noncircular::pitch::{pitch_curves, PitchCurves};
@@ -176,6 +180,8 @@ pub struct Analysis {
     pub checks: Vec<Check>,
     /// Warnings that do not fail the design.
     pub warnings: Vec<String>,
+    /// The suspension, if the design has one.
+    pub suspension: Option<SuspensionAnalysis>,
 }
 
 /// Drive-gear travel at full steering-wheel lock, rad.
@@ -371,7 +377,12 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
             "deg",
         ));
     }
+    let suspension = match &design.suspension {
+        None => None,
+        Some(s) => Some(suspension::analyse(design, s, &mut checks)?),
+    };
     Ok(Analysis {
+        suspension,
         modes,
         pairs,
         trapezoid,

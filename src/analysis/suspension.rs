@@ -1,0 +1,118 @@
+//! The suspension's analysis: the travel sweep and the drive-angle poses by
+//! Newton, the same by the thesis' closed form where the design asks for it
+//! (and the largest difference of the two), and the road-input instants.
+
+use super::Check;
+use crate::design::{Design, Step, SuspensionDesign};
+use crate::error::{Error, Result};
+use crate::suspension::motion::{closed_motion, newton_motion, ClosedInstant, Instant};
+use crate::suspension::solver::SolveError;
+use crate::suspension::sweep::{self, lateral_extent, Figures, Sweep};
+use crate::suspension::{Pose, Suspension};
+
+/// Everything computed for the suspension.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuspensionAnalysis {
+    /// The travel sweep (Newton).
+    pub sweep: Sweep,
+    /// Poses at the design's drive angles (Newton), with their figures.
+    pub drive: Vec<(Pose, Figures)>,
+    /// Largest joint-position difference between the Newton and the
+    /// closed-form routes over the sweep and the drive poses, mm.
+    pub route_difference: Option<f64>,
+    /// Road-input instants (Newton).
+    pub instants: Vec<Instant>,
+    /// The same instants by the closed form.
+    pub closed_instants: Option<Vec<ClosedInstant>>,
+    /// Largest lateral wheel-centre motion from rest: (rebound, bound), mm.
+    pub lateral: (f64, f64),
+}
+
+fn travel_error(design: &Design, e: SolveError, what: &str) -> Error {
+    let (kind, at) = match e {
+        SolveError::NoAssembly { at } => {
+            ("the loops cannot close (the linkage does not assemble)", at)
+        }
+        SolveError::Toggle { at } => ("the linkage reaches a toggle (dead-centre) pose", at),
+    };
+    design.error_at(
+        &[Step::Key("suspension"), Step::Key("travel_mm")],
+        format!("{kind} near {what} {at:.3}"),
+        "a travel the mechanism reaches from the design pose without a toggle",
+    )
+}
+
+fn max_point_difference(a: &Pose, b: &Pose) -> f64 {
+    a.points
+        .iter()
+        .zip(&b.points)
+        .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+        .fold(0.0, f64::max)
+}
+
+/// Analyse the suspension section.
+pub fn analyse(
+    design: &Design,
+    s: &SuspensionDesign,
+    checks: &mut Vec<Check>,
+) -> Result<SuspensionAnalysis> {
+    let m: &Suspension = &s.mechanism;
+    let sweep = sweep::sweep(m, s.travel, s.sweep_poses)
+        .map_err(|e| travel_error(design, e, "wheel-centre z (mm)"))?;
+    let drive_poses = m.newton_at_angle(&s.drive_poses).map_err(|e| {
+        let e = match e {
+            SolveError::NoAssembly { at } => SolveError::NoAssembly {
+                at: (at + m.design_drive_angle()).to_degrees(),
+            },
+            SolveError::Toggle { at } => SolveError::Toggle {
+                at: (at + m.design_drive_angle()).to_degrees(),
+            },
+        };
+        travel_error(design, e, "drive angle (deg)")
+    })?;
+    let drive: Vec<(Pose, Figures)> = drive_poses
+        .into_iter()
+        .map(|p| {
+            let f = sweep::figures(m, &p, &sweep.rest);
+            (p, f)
+        })
+        .collect();
+    let route_difference = m.closed.as_ref().map(|_| {
+        let drive_index = m.roles.drive;
+        sweep
+            .poses
+            .iter()
+            .chain(drive.iter().map(|(p, _)| p))
+            .map(|p| {
+                m.closed_at_angle(p.angles[drive_index])
+                    .map_or(f64::INFINITY, |c| max_point_difference(p, &c))
+            })
+            .fold(0.0, f64::max)
+    });
+    if let Some(d) = route_difference {
+        checks.push(Check::at_most(
+            "suspension-routes-agree".into(),
+            "largest joint-position difference, Newton vs closed form (eqs 5.17, 5.23, 5.30), over the sweep and drive poses".into(),
+            d,
+            1e-9,
+            "mm",
+        ));
+    }
+    let (instants, closed_instants) = match &s.excitation {
+        None => (Vec::new(), None),
+        Some(x) => (
+            newton_motion(m, &x.road, &x.times)
+                .map_err(|e| travel_error(design, e, "road height (mm)"))?,
+            closed_motion(m, &x.road, &x.times),
+        ),
+    };
+    let lateral = lateral_extent(&sweep.figures);
+    Ok(SuspensionAnalysis {
+        sweep,
+        drive,
+        route_difference,
+        instants,
+        closed_instants,
+        lateral,
+    })
+}

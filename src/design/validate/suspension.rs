@@ -1,0 +1,296 @@
+//! The `[suspension]` section: hardpoints, bodies and roles into a
+//! solver-ready linkage, with located errors.
+
+use super::{Ctx, Range, I, K};
+use crate::design::raw::RawSuspension;
+use crate::design::{Excitation, SuspensionDesign};
+use crate::error::Result;
+use crate::math::expr::Expr;
+use crate::suspension::linkage::{BodySpec, Hardpoint, Linkage, LinkageError};
+use crate::suspension::{NamedAngle, Roles, SetupError, Suspension};
+
+const COORDINATE: Range = Range::closed(-20_000.0, 20_000.0, "mm");
+
+fn pair(ctx: &Ctx<'_>, path: &[crate::design::Step<'_>], v: &[f64]) -> Result<[f64; 2]> {
+    if v.len() != 2 {
+        return Err(ctx.err(
+            path,
+            format!("{} numbers", v.len()),
+            "two numbers [y, z] in mm",
+        ));
+    }
+    let mut out = [0.0; 2];
+    for (k, x) in v.iter().enumerate() {
+        let mut p = path.to_vec();
+        p.push(I(k));
+        out[k] = ctx.num(&p, *x, COORDINATE)?;
+    }
+    Ok(out)
+}
+
+pub(super) fn validate(ctx: &Ctx<'_>, r: &RawSuspension) -> Result<SuspensionDesign> {
+    let sp = |k| [K("suspension"), K(k)];
+    let mut points = Vec::new();
+    for (name, at) in &r.hardpoints {
+        let path = [K("suspension"), K("hardpoints"), K(name)];
+        points.push(Hardpoint {
+            name: name.clone(),
+            at: pair(ctx, &path, at)?,
+        });
+    }
+    let point_names: Vec<&str> = r.hardpoints.keys().map(String::as_str).collect();
+    let mut bodies = Vec::new();
+    for (name, body) in &r.bodies {
+        let centre = match &body.centre_mm {
+            None => None,
+            Some(c) => Some(pair(
+                ctx,
+                &[K("suspension"), K("bodies"), K(name), K("centre_mm")],
+                c,
+            )?),
+        };
+        bodies.push(BodySpec {
+            name: name.clone(),
+            points: body.points.clone(),
+            centre,
+        });
+    }
+    if !r.bodies.contains_key(&r.ground) {
+        return Err(ctx.err(
+            &sp("ground"),
+            format!("{:?}", r.ground),
+            format!("the name of one of the bodies: {}", names(r.bodies.keys())),
+        ));
+    }
+    let linkage = Linkage::new(points, &bodies, &r.ground).map_err(|e| match &e {
+        LinkageError::UnknownPoint { body, .. } | LinkageError::BadBody { body, .. } => ctx.err(
+            &[K("suspension"), K("bodies"), K(body), K("points")],
+            e.to_string(),
+            format!(
+                "two or more distinct hardpoint names from: {}",
+                point_names.join(", ")
+            ),
+        ),
+        LinkageError::LoosePoint { point } => ctx.err(
+            &[K("suspension"), K("hardpoints"), K(point)],
+            e.to_string(),
+            "every hardpoint carried by at least one body",
+        ),
+        LinkageError::Mobility { .. } => ctx.err(
+            &sp("bodies"),
+            e.to_string(),
+            "bodies and shared points that leave exactly one degree of freedom",
+        ),
+    })?;
+
+    let roles_path = |k| [K("suspension"), K("roles"), K(k)];
+    let knuckle = linkage
+        .body(&r.roles.knuckle)
+        .filter(|&b| b != linkage.ground)
+        .ok_or_else(|| {
+            ctx.err(
+                &roles_path("knuckle"),
+                format!("{:?}", r.roles.knuckle),
+                "the name of a moving body",
+            )
+        })?;
+    let on_knuckle = |key: &'static str, name: &str| -> Result<usize> {
+        linkage
+            .point(name)
+            .filter(|p| linkage.bodies[knuckle].points.contains(p))
+            .ok_or_else(|| {
+                ctx.err(
+                    &roles_path(key),
+                    format!("{name:?}"),
+                    format!("a hardpoint of the knuckle body {:?}", r.roles.knuckle),
+                )
+            })
+    };
+    let wheel_centre = on_knuckle("wheel_centre", &r.roles.wheel_centre)?;
+    let contact = on_knuckle("contact", &r.roles.contact)?;
+    let two = |key: &'static str,
+               list: &Option<Vec<String>>,
+               knuckle_only: bool|
+     -> Result<Option<[usize; 2]>> {
+        let Some(list) = list else { return Ok(None) };
+        let bad = || {
+            ctx.err(
+                &roles_path(key),
+                format!("{list:?}"),
+                if knuckle_only {
+                    "two distinct hardpoints of the knuckle, upper first".to_string()
+                } else {
+                    "two distinct hardpoints, the one on the mechanism first".to_string()
+                },
+            )
+        };
+        if list.len() != 2 || list[0] == list[1] {
+            return Err(bad());
+        }
+        let mut out = [0; 2];
+        for (k, n) in list.iter().enumerate() {
+            out[k] = linkage
+                .point(n)
+                .filter(|p| !knuckle_only || linkage.bodies[knuckle].points.contains(p))
+                .ok_or_else(bad)?;
+        }
+        Ok(Some(out))
+    };
+    let kingpin = two("kingpin", &r.roles.kingpin, true)?;
+    if let Some([j, k]) = kingpin {
+        if linkage.points[j].at[1] <= linkage.points[k].at[1] {
+            return Err(ctx.err(
+                &roles_path("kingpin"),
+                "the first point not above the second",
+                "the upper kingpin point first",
+            ));
+        }
+    }
+    let spring = two("spring", &r.roles.spring, false)?;
+
+    let mut angles = Vec::new();
+    for (name, ends) in &r.angles {
+        let path = [K("suspension"), K("angles"), K(name)];
+        let ids: Vec<Option<usize>> = ends.iter().map(|n| linkage.point(n)).collect();
+        match ids.as_slice() {
+            [Some(a), Some(b)] if a != b => angles.push(NamedAngle {
+                name: name.clone(),
+                from: *a,
+                to: *b,
+            }),
+            _ => {
+                return Err(ctx.err(
+                    &path,
+                    format!("{ends:?}"),
+                    "two distinct hardpoint names [from, to]",
+                ))
+            }
+        }
+    }
+    let drive = angles
+        .iter()
+        .position(|a| a.name == r.drive.angle)
+        .ok_or_else(|| {
+            ctx.err(
+                &[K("suspension"), K("drive"), K("angle")],
+                format!("{:?}", r.drive.angle),
+                format!("one of the angles: {}", names(r.angles.keys())),
+            )
+        })?;
+    let closed_form = match r.closed_form.as_deref() {
+        None | Some("none") => false,
+        Some("thesis") => true,
+        Some(other) => {
+            return Err(ctx.err(
+                &sp("closed_form"),
+                format!("{other:?}"),
+                "\"thesis\" (the final design's Freudenstein route, eqs 5.1-5.48) or \"none\"",
+            ))
+        }
+    };
+    let roles = Roles {
+        knuckle,
+        wheel_centre,
+        contact,
+        kingpin,
+        spring,
+        angles,
+        drive,
+    };
+    let mechanism = Suspension::new(linkage, roles, closed_form).map_err(|e| {
+        let path = match e {
+            SetupError::DriveNotOnBody => vec![K("suspension"), K("drive"), K("angle")],
+            SetupError::NotThesisMechanism => sp("closed_form").to_vec(),
+            SetupError::SingularDesignPose => sp("hardpoints").to_vec(),
+        };
+        ctx.err(
+            &path,
+            e.to_string(),
+            match e {
+                SetupError::DriveNotOnBody => "an angle between two points of one moving body",
+                SetupError::NotThesisMechanism => "\"none\" for any other mechanism",
+                SetupError::SingularDesignPose => "hardpoints away from a dead-centre pose",
+            },
+        )
+    })?;
+
+    if r.travel_mm.len() != 2 {
+        return Err(ctx.err(
+            &sp("travel_mm"),
+            format!("{} numbers", r.travel_mm.len()),
+            "[rebound, bound]: two numbers in mm, rebound < 0 < bound",
+        ));
+    }
+    let rebound = ctx.num(
+        &[K("suspension"), K("travel_mm"), I(0)],
+        r.travel_mm[0],
+        Range::closed(-1000.0, -1.0, "mm (below rest)"),
+    )?;
+    let bound = ctx.num(
+        &[K("suspension"), K("travel_mm"), I(1)],
+        r.travel_mm[1],
+        Range::closed(1.0, 1000.0, "mm (above rest)"),
+    )?;
+    let sweep_poses = r.sweep_poses.unwrap_or(101);
+    if !(11..=100_001).contains(&sweep_poses) {
+        return Err(ctx.err(
+            &sp("sweep_poses"),
+            sweep_poses.to_string(),
+            "a whole number in [11, 100001]",
+        ));
+    }
+    let mut drive_poses = Vec::new();
+    for (i, d) in r.drive.poses_deg.iter().flatten().enumerate() {
+        let d = ctx.num(
+            &[K("suspension"), K("drive"), K("poses_deg"), I(i)],
+            *d,
+            Range::closed(-720.0, 720.0, "deg"),
+        )?;
+        drive_poses.push(d.to_radians());
+    }
+    let excitation = match &r.excitation {
+        None => None,
+        Some(x) => {
+            let road = Expr::parse(&x.road_mm).map_err(|m| {
+                ctx.err(
+                    &[K("suspension"), K("excitation"), K("road_mm")],
+                    format!("{:?}: {m}", x.road_mm),
+                    "an expression in t (s): numbers, t, pi, + - * / ^, sin cos tan atan exp ln sqrt",
+                )
+            })?;
+            let mut times = Vec::new();
+            for (i, t) in x.times_s.iter().enumerate() {
+                times.push(ctx.num(
+                    &[K("suspension"), K("excitation"), K("times_s"), I(i)],
+                    *t,
+                    Range::closed(0.0, 1e4, "s"),
+                )?);
+            }
+            if times.is_empty() {
+                return Err(ctx.err(
+                    &[K("suspension"), K("excitation"), K("times_s")],
+                    "an empty list",
+                    "one or more instants in s",
+                ));
+            }
+            Some(Excitation {
+                road,
+                road_text: x.road_mm.clone(),
+                times,
+            })
+        }
+    };
+    Ok(SuspensionDesign {
+        mechanism,
+        travel: [rebound, bound],
+        sweep_poses: sweep_poses as usize,
+        drive_poses,
+        excitation,
+    })
+}
+
+fn names<'a>(keys: impl Iterator<Item = &'a String>) -> String {
+    keys.map(|k| format!("{k:?}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

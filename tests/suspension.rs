@@ -1,0 +1,246 @@
+//! Suspension kinematics: the thesis tables, the two solution routes
+//! against each other and against finite differences, and bad designs.
+
+mod common;
+
+use ackerforge::design::Design;
+use ackerforge::suspension::sweep;
+
+fn thesis() -> Design {
+    Design::load(&common::template()).unwrap()
+}
+
+#[test]
+fn thesis_tables_reproduce() {
+    let (_, build) = common::thesis_build();
+    let rows: Vec<_> = build
+        .comparisons
+        .iter()
+        .filter(|c| c.source.starts_with("Table 5."))
+        .collect();
+    assert!(rows.len() >= 120, "{} suspension rows", rows.len());
+    for c in &rows {
+        assert_eq!(c.status, ackerforge::report::thesis::Status::Pass, "{c:?}");
+    }
+    for id in [
+        "t5.4-rest-theta1",
+        "t5.7-g-e-omega-1",
+        "t5.8-vls-1",
+        "t5.10-c7-ay-0",
+    ] {
+        assert!(rows.iter().any(|c| c.id == id), "missing {id}");
+    }
+    let sigma = build
+        .comparisons
+        .iter()
+        .find(|c| c.id == "eq5.32-sigma-printed")
+        .unwrap();
+    assert!((sigma.computed - 12.28).abs() < 0.005);
+}
+
+#[test]
+fn newton_and_closed_form_agree_everywhere() {
+    let d = thesis();
+    let s = d.suspension.as_ref().unwrap();
+    let m = &s.mechanism;
+    let thetas: Vec<f64> = (0..=400)
+        .map(|k| (335.3 + 42.9 * k as f64 / 400.0).to_radians())
+        .collect();
+    let newton = m.newton_at_angle(&thetas).unwrap();
+    let mut worst: f64 = 0.0;
+    for (t, n) in thetas.iter().zip(&newton) {
+        let c = m.closed_at_angle(*t).unwrap();
+        for (p, q) in n.points.iter().zip(&c.points) {
+            worst = worst.max((p[0] - q[0]).hypot(p[1] - q[1]));
+        }
+        assert!((n.spring_rate - c.spring_rate).abs() < 1e-9);
+        assert!((n.centre_rate[0] - c.centre_rate[0]).abs() < 1e-9);
+    }
+    assert!(worst < 1e-9, "routes differ by {worst} mm");
+}
+
+#[test]
+fn rates_match_finite_differences() {
+    let d = thesis();
+    let s = d.suspension.as_ref().unwrap();
+    let m = &s.mechanism;
+    let h = 1e-3;
+    let zs = [
+        -200.0,
+        -200.0 - h,
+        -200.0 + h,
+        0.0,
+        -h,
+        h,
+        180.0,
+        180.0 - h,
+        180.0 + h,
+    ];
+    let p = m.newton_at_z(&zs).unwrap();
+    for k in [0, 3, 6] {
+        let (lo, hi) = (&p[k + 1], &p[k + 2]);
+        let c = m.roles.wheel_centre;
+        let dy = (hi.points[c][0] - lo.points[c][0]) / (2.0 * h);
+        assert!(
+            (dy - p[k].centre_rate[0]).abs() < 1e-6,
+            "{dy} vs {}",
+            p[k].centre_rate[0]
+        );
+        let ls = |x: &ackerforge::suspension::Pose| m.spring_length(x).unwrap();
+        let dl = (ls(hi) - ls(lo)) / (2.0 * h);
+        assert!((dl - p[k].spring_rate).abs() < 1e-6);
+    }
+    // Accelerations: the Newton acceleration equations against the closed
+    // form's eqs 5.42-5.45 over the road input.
+    let x = s.excitation.as_ref().unwrap();
+    let times: Vec<f64> = (0..=20).map(|k| k as f64 * 0.3).collect();
+    let newton = ackerforge::suspension::motion::newton_motion(m, &x.road, &times).unwrap();
+    let closed = ackerforge::suspension::motion::closed_motion(m, &x.road, &times).unwrap();
+    let rocker = m.linkage.slot[m.drive_body].unwrap();
+    for (n, c) in newton.iter().zip(&closed) {
+        let r = &n.bodies[rocker];
+        assert!(
+            (r.omega - c.omega[2]).abs() < 1e-9,
+            "omega3 {} vs {}",
+            r.omega,
+            c.omega[2]
+        );
+        assert!(
+            (r.epsilon - c.epsilon[2]).abs() < 1e-8,
+            "eps3 {} vs {}",
+            r.epsilon,
+            c.epsilon[2]
+        );
+        let [_, v, a] = n.spring.unwrap();
+        assert!((v - c.spring[1]).abs() < 1e-8 && (a - c.spring[2]).abs() < 1e-7);
+    }
+}
+
+#[test]
+fn thesis_camber_is_zero_and_a_broken_parallelogram_is_not() {
+    let d = thesis();
+    let s = d.suspension.as_ref().unwrap();
+    let sw = sweep::sweep(&s.mechanism, s.travel, 101).unwrap();
+    let worst = sw
+        .figures
+        .iter()
+        .map(|f| f.camber.abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-12, "camber {worst}");
+    assert_eq!(sw.figures.len(), 101);
+    // Raise I by 10 mm: C-D-I-H is no longer a parallelogram, the knuckle
+    // turns, and the closed form must be refused.
+    let text = common::template_with("I = [-876.0, -351.0]", "I = [-876.0, -341.0]");
+    let err = common::design_from(&text).unwrap_err().to_string();
+    assert!(err.contains("suspension.closed_form"), "{err}");
+    let text = text.replace("closed_form = \"thesis\"", "closed_form = \"none\"");
+    let d = common::design_from(&text).unwrap();
+    let s = d.suspension.as_ref().unwrap();
+    let sw = sweep::sweep(&s.mechanism, s.travel, 101).unwrap();
+    let worst = sw
+        .figures
+        .iter()
+        .map(|f| f.camber.abs())
+        .fold(0.0, f64::max);
+    assert!(worst.to_degrees() > 0.1, "camber {}", worst.to_degrees());
+}
+
+fn input_error(text: &str) -> String {
+    let d = common::design_from(text);
+    let err = match d {
+        Err(e) => e,
+        Ok(d) => ackerforge::build::assemble(&d).err().expect("an error"),
+    };
+    assert_eq!(err.exit_code(), 2);
+    err.to_string()
+}
+
+#[test]
+fn bad_suspensions_are_rejected_with_their_field() {
+    let cases = [
+        (
+            "rocker = { points = [\"G\", \"E\"] }",
+            "rocker = { points = [\"G\", \"Q\"] }",
+            "suspension.bodies.rocker.points",
+        ),
+        (
+            "rocker = { points = [\"G\", \"E\"] }",
+            "",
+            "suspension.bodies",
+        ),
+        (
+            "travel_mm = [-250.0, 250.0]",
+            "travel_mm = [-250.0, 900.0]",
+            "suspension.travel_mm",
+        ),
+        (
+            "angle = \"theta3\"",
+            "angle = \"theta9\"",
+            "suspension.drive.angle",
+        ),
+        (
+            "angle = \"theta3\"",
+            "angle = \"theta4\"",
+            "suspension.drive.angle",
+        ),
+        (
+            "wheel_centre = \"M\"",
+            "wheel_centre = \"E\"",
+            "suspension.roles.wheel_centre",
+        ),
+        (
+            "kingpin = [\"J\", \"K\"]",
+            "kingpin = [\"K\", \"J\"]",
+            "suspension.roles.kingpin",
+        ),
+        (
+            "ground = \"vehicle-body\"",
+            "ground = \"chassis\"",
+            "suspension.ground",
+        ),
+        (
+            "M = [-1017.5, -250.0]",
+            "M = [-1017.5]",
+            "suspension.hardpoints.M",
+        ),
+        (
+            "road_mm = \"-400 - 250*cos(t)\"",
+            "road_mm = \"-400 - 250*cosh(t)\"",
+            "suspension.excitation.road_mm",
+        ),
+        ("sweep_poses = 101", "sweep_pose = 101", "sweep_pose"),
+    ];
+    for (from, to, field) in cases {
+        let err = input_error(&common::template_with(from, to));
+        assert!(err.contains(field), "{from} -> {to}: {err}");
+    }
+}
+
+#[test]
+fn report_carries_the_sweep_contract() {
+    let (design, build) = common::thesis_build();
+    let json = ackerforge::report::json::report(&design, &build);
+    let sweep = json["suspension"]["sweep"].as_array().unwrap();
+    assert!(sweep.len() >= 104);
+    let travel: Vec<_> = sweep.iter().filter(|p| p["source"] == "travel").collect();
+    assert!(travel.len() >= 101);
+    assert!((travel[0]["ZM"].as_f64().unwrap() + 250.0).abs() < 1e-9);
+    assert!((travel.last().unwrap()["ZM"].as_f64().unwrap() - 250.0).abs() < 1e-9);
+    for p in sweep {
+        for key in [
+            "theta1", "theta2", "theta3", "theta9", "Ls", "YM", "ZM", "YE", "ZE", "camber",
+        ] {
+            assert!(p[key].is_number(), "{key} in {p}");
+        }
+        assert_eq!(p["joints"].as_object().unwrap().len(), 14);
+    }
+    let drive: Vec<f64> = sweep
+        .iter()
+        .filter(|p| p["source"] == "drive-angle")
+        .map(|p| p["theta3"].as_f64().unwrap())
+        .collect();
+    assert_eq!(drive.len(), 3);
+    for (got, want) in drive.iter().zip([335.18, 355.40, 378.22]) {
+        assert!((got - want).abs() < 1e-9);
+    }
+}
