@@ -247,21 +247,27 @@ impl<'a> Solver<'a> {
         jac
     }
 
-    /// Newton from `guess` to the pose with driver value `target`.
+    /// Newton from `guess` to the pose with driver value `target`. The
+    /// branch is the determinant sign of the last factorised Jacobian.
     pub fn newton(&self, guess: &[f64], target: f64) -> Result<State, SolveError> {
         let mut q = guess.to_vec();
+        let mut branch = None;
         for _ in 0..MAX_ITERATIONS {
             let r = self.residual(&q, target);
-            let jac = self.jacobian(&q);
             if r.amax() < TOLERANCE {
-                let branch = jac.determinant().signum();
+                let branch = match branch {
+                    Some(b) => b,
+                    None => self.jacobian(&q).determinant().signum(),
+                };
                 return Ok(State {
                     q,
                     driver: target,
                     branch,
                 });
             }
-            let Some(step) = jac.lu().solve(&r) else {
+            let lu = self.jacobian(&q).lu();
+            branch = Some(lu.determinant().signum());
+            let Some(step) = lu.solve(&r) else {
                 return Err(SolveError::Toggle { at: target });
             };
             for (qi, d) in q.iter_mut().zip(step.iter()) {
