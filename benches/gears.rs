@@ -16,7 +16,7 @@ fn pair(c: &mut Criterion) {
             .unwrap();
     let analysis = analyse(&design).unwrap();
     let law = &analysis.pairs[0].law;
-    let p = &design.noncircular;
+    let p = &design.steering.as_ref().unwrap().noncircular;
     let t = law.theta_max();
     let settings = VerifySettings::for_pair(p, p.center_distance, (-t, t), 0.05);
     let mut group = c.benchmark_group("noncircular");

@@ -60,7 +60,7 @@ fn cases() -> Vec<Case> {
 
 #[test]
 fn every_bad_file_exits_2_with_a_located_error_and_writes_nothing() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = design_dir();
     let all = cases();
     assert!(all.len() >= 12);
     for case in all {

@@ -44,7 +44,7 @@ fn files_under(dir: &Path) -> Vec<std::path::PathBuf> {
 
 #[test]
 fn build_writes_what_the_manifest_lists_and_is_deterministic() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = design_dir();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     let (code, stdout, stderr) = build_into(&template(), &a);
     assert_eq!(code, 0, "{stdout}{stderr}");
@@ -91,7 +91,7 @@ fn build_writes_what_the_manifest_lists_and_is_deterministic() {
 
 #[test]
 fn report_json_carries_the_gear_pairs_contract() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = design_dir();
     assert_eq!(build_into(&template(), dir.path()).0, 0);
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap()).unwrap();
@@ -133,7 +133,7 @@ fn report_json_carries_the_gear_pairs_contract() {
 
 #[test]
 fn dxf_files_are_r2000_in_millimetres_with_outline_bore_and_pitch() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = design_dir();
     assert_eq!(build_into(&template(), dir.path()).0, 0);
     let path = dir.path().join("dxf/front-2ws-drive.dxf");
     let text = std::fs::read_to_string(&path).unwrap();
@@ -213,7 +213,7 @@ fn check_exit_codes_and_json_summary() {
     assert_eq!(summary["comparisons"]["fail"], 0);
 
     // Eq 7.29 as printed: its pitch curves have a corner, no teeth: exit 2.
-    let dir = tempfile::tempdir().unwrap();
+    let dir = design_dir();
     let file = dir.path().join("printed.toml");
     std::fs::write(
         &file,
@@ -250,7 +250,7 @@ fn check_exit_codes_and_json_summary() {
 
 #[test]
 fn other_laws_build_and_outer_linear_is_rejected_for_its_corner() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = design_dir();
     let outer = dir.path().join("outer.toml");
     std::fs::write(
         &outer,
@@ -276,7 +276,7 @@ fn other_laws_build_and_outer_linear_is_rejected_for_its_corner() {
 
 #[test]
 fn an_unwritable_output_leaves_no_file_under_a_final_name() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = design_dir();
     // A regular file where the output's `dxf` directory must go.
     let out = dir.path().join("out");
     std::fs::create_dir_all(&out).unwrap();
@@ -298,7 +298,7 @@ fn help_explains_the_commands() {
 
 #[test]
 fn mesh_check_passes_our_gears_and_fails_them_pulled_apart_or_on_the_wrong_law() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = design_dir();
     assert_eq!(build_into(&template(), dir.path()).0, 0);
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap()).unwrap();
@@ -352,7 +352,7 @@ fn mesh_check_passes_our_gears_and_fails_them_pulled_apart_or_on_the_wrong_law()
 
 #[test]
 fn closed_pair_two_lobe_example_and_its_rejections() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = design_dir();
     let out = dir.path().join("two-lobe");
     let (code, stdout, stderr) = run(&[
         "closed-pair",

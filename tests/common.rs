@@ -24,7 +24,8 @@ pub fn template_with(from: &str, to: &str) -> String {
 
 /// Load a design from text.
 pub fn design_from(text: &str) -> Result<Design, ackerforge::error::Error> {
-    Design::from_bytes("test.toml", text.as_bytes())
+    let file = root().join("templates/test.toml");
+    Design::from_bytes(&file.display().to_string(), text.as_bytes())
 }
 
 /// Assemble the thesis template.
@@ -37,4 +38,13 @@ pub fn thesis_build() -> (Design, Build) {
 /// The binary under test.
 pub fn binary() -> &'static Path {
     Path::new(env!("CARGO_BIN_EXE_ackerforge"))
+}
+
+/// A temporary directory holding the files the thesis template names
+/// relative to itself (its suspension baseline), for edited copies of it.
+pub fn design_dir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let name = "concept-equal-arms.toml";
+    std::fs::copy(root().join("templates").join(name), dir.path().join(name)).unwrap();
+    dir
 }

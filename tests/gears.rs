@@ -32,7 +32,7 @@ fn settings(a: f64, travel: f64, steps: usize) -> VerifySettings {
 #[test]
 fn a_circular_pair_has_involute_flanks_within_half_a_micrometre() {
     let design = Design::load(&template()).unwrap();
-    let p = &design.noncircular;
+    let p = &design.steering.as_ref().unwrap().noncircular;
     let law = ConstantRatio(1.0);
     let pair = generate(&law, p, -0.3, 0.3).unwrap();
     let (m, alpha) = (p.module, p.pressure_angle);
@@ -79,7 +79,7 @@ fn a_circular_pair_has_involute_flanks_within_half_a_micrometre() {
 #[test]
 fn rolling_catches_a_pair_pulled_apart_or_a_wrong_law() {
     let design = Design::load(&template()).unwrap();
-    let p = &design.noncircular;
+    let p = &design.steering.as_ref().unwrap().noncircular;
     let law = ConstantRatio(1.0);
     let pair = generate(&law, p, -0.3, 0.3).unwrap();
     let real = Contour::pair(&pair.drive.outline, &pair.driven.outline);
@@ -168,7 +168,7 @@ pub fn two_lobe() -> (
     ackerforge::design::Noncircular,
 ) {
     let design = Design::load(&template()).unwrap();
-    let mut p = design.noncircular.clone();
+    let mut p = design.steering.as_ref().unwrap().noncircular.clone();
     p.module = 1.5;
     p.bore_diameter = 8.0;
     p.keyway_width = 3.0;

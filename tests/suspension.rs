@@ -244,3 +244,83 @@ fn report_carries_the_sweep_contract() {
         assert!((got - want).abs() < 1e-9);
     }
 }
+
+fn concept(name: &str) -> (Design, ackerforge::build::Build) {
+    let d = Design::load(&common::root().join(format!("templates/{name}.toml"))).unwrap();
+    let b = ackerforge::build::assemble(&d).unwrap();
+    (d, b)
+}
+
+fn camber_change_range(b: &ackerforge::build::Build) -> (f64, f64) {
+    let f = &b.analysis.suspension.as_ref().unwrap().sweep.figures;
+    f.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            let c = x.camber_change.to_degrees();
+            (lo.min(c), hi.max(c))
+        })
+}
+
+#[test]
+fn concepts_reproduce_the_camber_and_lateral_curves() {
+    // Figs 4.14 / 4.17 / 4.21: the unequal arms gain negative camber in
+    // bound, more with the shorter arms; the equal arms stay within
+    // +-0.5 deg (Fig 4.21's axis); the final design stays upright.
+    let (_, longer) = concept("concept-longer-unequal-arms");
+    let (_, shorter) = concept("concept-shorter-unequal-arms");
+    let (_, equal) = concept("concept-equal-arms");
+    let (lo_l, hi_l) = camber_change_range(&longer);
+    let (lo_s, hi_s) = camber_change_range(&shorter);
+    let (lo_e, hi_e) = camber_change_range(&equal);
+    assert!(lo_l < -8.0 && hi_l > 5.0, "longer {lo_l} {hi_l}");
+    assert!(lo_s < lo_l - 3.0 && hi_s > hi_l, "shorter {lo_s} {hi_s}");
+    assert!(lo_s > -14.0 && hi_s < 8.0, "Fig 4.14 axis: {lo_s} {hi_s}");
+    assert!(
+        lo_e > -0.5 && hi_e < 0.5 && hi_e - lo_e > 0.1,
+        "equal {lo_e} {hi_e}"
+    );
+    // Fig 4.20 and section 4.4: the final design moves the wheel less.
+    let (_, fin) = common::thesis_build();
+    let lat = |b: &ackerforge::build::Build| b.analysis.suspension.as_ref().unwrap().lateral;
+    let (f, e) = (lat(&fin), lat(&equal));
+    assert!(f.0 < 0.6 * e.0 && f.1 < 0.35 * e.1, "{f:?} vs {e:?}");
+    assert!((e.0 - 57.5).abs() < 0.5 && (f.1 - 16.6).abs() < 0.1);
+    for b in [&longer, &shorter, &equal] {
+        assert!(
+            b.passed(),
+            "{:?} {:?}",
+            b.failed_checks(),
+            b.failed_comparisons()
+        );
+        assert!(b.parts.is_empty() && b.gears.is_empty());
+    }
+    let claim = fin
+        .comparisons
+        .iter()
+        .find(|c| c.id == "s4.4-less-lateral-bound")
+        .unwrap();
+    assert!((claim.computed - 100.0 * (1.0 - f.1 / e.1)).abs() < 1e-9);
+}
+
+#[test]
+fn baseline_and_section_errors_are_located() {
+    let err = input_error(&common::template_with(
+        "baseline = \"concept-equal-arms.toml\"",
+        "baseline = \"no-such-file.toml\"",
+    ));
+    assert!(
+        err.contains("suspension.baseline") && err.contains("no-such-file.toml"),
+        "{err}"
+    );
+    let err = input_error(&common::template_with(
+        "thesis_table = \"4.5\"",
+        "thesis_table = \"4.6\"",
+    ));
+    assert!(err.contains("suspension.thesis_table"), "{err}");
+    // A design with some steering sections but not all.
+    let text = std::fs::read_to_string(common::root().join("templates/concept-equal-arms.toml"))
+        .unwrap()
+        .replace("[suspension]\n", "[gearbox]\nplanetary_ratio = 6\nbevel_split_ratio = 2.5\nkingpin_bevel_ratio = 1\nrear_transfer_ratio = 1\n\n[suspension]\n")
+        .replace("baseline = \"concept-longer-unequal-arms.toml\"", "");
+    let err = input_error(&text);
+    assert!(err.contains("steering"), "{err}");
+}

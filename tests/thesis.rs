@@ -135,6 +135,8 @@ fn no_comparison_fails_and_deviations_are_the_known_ones() {
             "fig7.19-r1-zero",
             "fig7.8-1.90",
             "fig7.8-2.89",
+            "s4.4-less-lateral-bound",
+            "s4.4-less-lateral-rebound",
             "t7.3-drive-range",
             "t7.4-drive-range"
         ]
@@ -153,10 +155,14 @@ fn chain_satisfies_ackermann_in_both_modes() {
         // Steering wheel at full lock gives the full-lock angles (both sides).
         let fl = m.chain.member_index("front_left_wheel").unwrap();
         let fr = m.chain.member_index("front_right_wheel").unwrap();
-        let left_turn = m.chain.evaluate(design.steering.wheel_lock);
+        let left_turn = m
+            .chain
+            .evaluate(design.steering.as_ref().unwrap().requirements.wheel_lock);
         close(left_turn[fl], m.lock.front_inner, 1e-12, "left inner");
         close(left_turn[fr], m.lock.front_outer, 1e-12, "right outer");
-        let right_turn = m.chain.evaluate(-design.steering.wheel_lock);
+        let right_turn = m
+            .chain
+            .evaluate(-design.steering.as_ref().unwrap().requirements.wheel_lock);
         close(right_turn[fl], -m.lock.front_outer, 1e-12, "left outer");
         close(right_turn[fr], -m.lock.front_inner, 1e-12, "right inner");
         if let Some(rl) = m.chain.member_index("rear_left_wheel") {
@@ -187,7 +193,7 @@ fn a_wrong_stage_sense_breaks_ackermann() {
     if let ackerforge::steering::chain::StageKind::Gear { sense, .. } = &mut stage.kind {
         *sense = -*sense;
     }
-    let a = chain.evaluate(design.steering.wheel_lock);
+    let a = chain.evaluate(design.steering.as_ref().unwrap().requirements.wheel_lock);
     let (fl, fr) = (
         chain.member_index("front_left_wheel").unwrap(),
         chain.member_index("front_right_wheel").unwrap(),
@@ -217,7 +223,12 @@ fn gear_pairs_contract_and_eq_7_34() {
         for s in &p.pitch.samples {
             close(
                 s.r1 + s.r2,
-                design.noncircular.center_distance,
+                design
+                    .steering
+                    .as_ref()
+                    .unwrap()
+                    .noncircular
+                    .center_distance,
                 1e-9,
                 "r1 + r2 = a (eq 7.31)",
             );
@@ -238,7 +249,12 @@ fn gear_pairs_contract_and_eq_7_34() {
 #[test]
 fn pitch_arc_length_matches_an_independent_polyline() {
     let (design, build) = thesis_build();
-    let a = design.noncircular.center_distance;
+    let a = design
+        .steering
+        .as_ref()
+        .unwrap()
+        .noncircular
+        .center_distance;
     for p in &build.analysis.pairs {
         let t = p.law.theta_max();
         let n = 200_000;

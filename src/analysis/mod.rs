@@ -6,7 +6,7 @@ pub mod suspension;
 
 pub use suspension::SuspensionAnalysis;
 
-use crate::design::{Design, LawSpec, Mode, Step};
+use crate::design::{Design, LawSpec, Mode, SteeringSystem, Step};
 use crate::error::Result;
 use crate::gears::noncircular::pitch::{pitch_curves, PitchCurves};
 use crate::steering::ackermann::{Axle, ModeGeometry, Radii};
@@ -185,12 +185,12 @@ pub struct Analysis {
 }
 
 /// Drive-gear travel at full steering-wheel lock, rad.
-pub fn drive_travel(design: &Design) -> f64 {
-    design.steering.wheel_lock / (design.gearbox.planetary_ratio * design.gearbox.bevel_split_ratio)
+pub fn drive_travel(sys: &SteeringSystem) -> f64 {
+    sys.requirements.wheel_lock / (sys.gearbox.planetary_ratio * sys.gearbox.bevel_split_ratio)
 }
 
-fn ratios(design: &Design) -> Ratios {
-    let g = &design.gearbox;
+fn ratios(sys: &SteeringSystem) -> Ratios {
+    let g = &sys.gearbox;
     Ratios {
         planetary: g.planetary_ratio,
         bevel_split: g.bevel_split_ratio,
@@ -202,6 +202,7 @@ fn ratios(design: &Design) -> Ratios {
 /// Build the pairs of one mode.
 fn mode_pairs(
     design: &Design,
+    sys: &SteeringSystem,
     geometry: &ModeGeometry,
     law: &LawSpec,
 ) -> (ChainPair, Option<ChainPair>) {
@@ -209,9 +210,9 @@ fn mode_pairs(
         law,
         geometry,
         design.vehicle.min_turning_radius,
-        drive_travel(design),
+        drive_travel(sys),
     );
-    let kingpin_ratio = design.gearbox.kingpin_bevel_ratio;
+    let kingpin_ratio = sys.gearbox.kingpin_bevel_ratio;
     let id = match geometry.mode {
         Mode::TwoWheel => "front-2ws",
         Mode::FourWheel => "front-4ws",
@@ -222,7 +223,7 @@ fn mode_pairs(
             front: front.clone(),
             role: AxleRole::Rear {
                 d_over_c: geometry.d / geometry.c,
-                transfer_ratio: design.gearbox.rear_transfer_ratio,
+                transfer_ratio: sys.gearbox.rear_transfer_ratio,
             },
             kingpin_ratio,
         },
@@ -238,16 +239,27 @@ fn mode_pairs(
     (front, rear)
 }
 
-/// Analyse a validated design.
-pub fn analyse(design: &Design) -> Result<Analysis> {
-    let mut checks = Vec::new();
-    let mut warnings = Vec::new();
+/// What the steering analysis produces.
+type SteeringParts = (
+    Vec<ModeAnalysis>,
+    Vec<PairAnalysis>,
+    Vec<TrapezoidCurve>,
+    Option<f64>,
+);
+
+/// The steering system's analysis: modes, pairs, trapezoid.
+fn analyse_steering(
+    design: &Design,
+    sys: &SteeringSystem,
+    checks: &mut Vec<Check>,
+    warnings: &mut Vec<String>,
+) -> Result<SteeringParts> {
     let mut modes = Vec::new();
     let mut pairs = Vec::new();
     let samples = design.output.table_samples;
-    for &mode in &design.steering.modes {
-        let geometry = ModeGeometry::new(design, mode);
-        let (front, rear) = mode_pairs(design, &geometry, &design.steering.law);
+    for &mode in &sys.requirements.modes {
+        let geometry = ModeGeometry::new(design, sys, mode);
+        let (front, rear) = mode_pairs(design, sys, &geometry, &sys.requirements.law);
         for (pair, axle, sign, base) in [
             (Some(&front), "front", 1.0, geometry.c),
             (rear.as_ref(), "rear", -1.0, geometry.d),
@@ -268,7 +280,7 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
             }
             let pitch = pitch_curves(
                 &pair.law,
-                design.noncircular.center_distance,
+                sys.noncircular.center_distance,
                 pair.law.theta_max(),
                 samples,
             );
@@ -283,8 +295,8 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
                 min_slope: slope,
             });
         }
-        let chain = Chain::new(mode, ratios(design), front, rear);
-        modes.push(analyse_mode(design, geometry, chain));
+        let chain = Chain::new(mode, ratios(sys), front, rear);
+        modes.push(analyse_mode(design, sys, geometry, chain));
     }
     for m in &modes {
         for a in &m.ackermann {
@@ -351,7 +363,7 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
                 "{}: the pitch curves have a corner of {:.2} deg at theta = 0 (law `{}` has a jump in psi'' there); a rack cannot cut teeth across it — use `mean-linear` or a table with reference \"mean\"",
                 p.id,
                 p.pitch.tangent_jump_at_zero_deg,
-                design.steering.law.id()
+                sys.requirements.law.id()
             ));
         }
         if !p.pitch.convex() {
@@ -361,9 +373,9 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
             ));
         }
     }
-    let (trapezoid, trapezoid_arm) = match &design.trapezoid {
+    let (trapezoid, trapezoid_arm) = match &sys.trapezoid {
         None => (Vec::new(), None),
-        Some(t) => (analyse_trapezoid(design, t)?, Some(t.arm_length)),
+        Some(t) => (analyse_trapezoid(design, sys, t)?, Some(t.arm_length)),
     };
     for c in &trapezoid {
         checks.push(Check::at_most(
@@ -377,6 +389,17 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
             "deg",
         ));
     }
+    Ok((modes, pairs, trapezoid, trapezoid_arm))
+}
+
+/// Analyse a validated design.
+pub fn analyse(design: &Design) -> Result<Analysis> {
+    let mut checks = Vec::new();
+    let mut warnings = Vec::new();
+    let (modes, pairs, trapezoid, trapezoid_arm) = match &design.steering {
+        Some(sys) => analyse_steering(design, sys, &mut checks, &mut warnings)?,
+        None => (Vec::new(), Vec::new(), Vec::new(), None),
+    };
     let suspension = match &design.suspension {
         None => None,
         Some(s) => Some(suspension::analyse(design, s, &mut checks)?),
@@ -392,9 +415,14 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
     })
 }
 
-fn analyse_mode(design: &Design, geometry: ModeGeometry, chain: Chain) -> ModeAnalysis {
+fn analyse_mode(
+    design: &Design,
+    sys: &SteeringSystem,
+    geometry: ModeGeometry,
+    chain: Chain,
+) -> ModeAnalysis {
     let samples = design.output.table_samples;
-    let phi_max = design.steering.wheel_lock;
+    let phi_max = sys.requirements.wheel_lock;
     let phi: Vec<f64> = (0..samples)
         .map(|i| -phi_max + 2.0 * phi_max * i as f64 / (samples - 1) as f64)
         .collect();
@@ -489,8 +517,12 @@ fn analyse_mode(design: &Design, geometry: ModeGeometry, chain: Chain) -> ModeAn
     }
 }
 
-fn analyse_trapezoid(design: &Design, t: &crate::design::Trapezoid) -> Result<Vec<TrapezoidCurve>> {
-    let geometry = ModeGeometry::new(design, Mode::TwoWheel);
+fn analyse_trapezoid(
+    design: &Design,
+    sys: &SteeringSystem,
+    t: &crate::design::Trapezoid,
+) -> Result<Vec<TrapezoidCurve>> {
+    let geometry = ModeGeometry::new(design, sys, Mode::TwoWheel);
     let axle = geometry.front();
     // Left turns from straight ahead to the inner wheel's full lock (Figs
     // 7.12/7.13); a right turn is the mirror image of the symmetric linkage.

@@ -26,6 +26,19 @@ pub struct SuspensionAnalysis {
     pub closed_instants: Option<Vec<ClosedInstant>>,
     /// Largest lateral wheel-centre motion from rest: (rebound, bound), mm.
     pub lateral: (f64, f64),
+    /// The baseline design's sweep over the same travel, if one is named.
+    pub baseline: Option<BaselineAnalysis>,
+}
+
+/// A baseline suspension swept for comparison.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaselineAnalysis {
+    /// The baseline design's name.
+    pub name: String,
+    /// Its sweep.
+    pub sweep: Sweep,
+    /// Its largest lateral wheel-centre motion: (rebound, bound), mm.
+    pub lateral: (f64, f64),
 }
 
 fn travel_error(design: &Design, e: SolveError, what: &str) -> Error {
@@ -98,6 +111,26 @@ pub fn analyse(
             "mm",
         ));
     }
+    // An independent check of the velocity equations: central differences
+    // of two Newton poses 1 um either side of rest.
+    let h = 1e-3;
+    let near = m
+        .newton_at_z(&[-h, h])
+        .map_err(|e| travel_error(design, e, "wheel-centre z (mm)"))?;
+    let rest = &sweep.rest;
+    let c = m.roles.wheel_centre;
+    let fd_lateral = (near[1].points[c][0] - near[0].points[c][0]) / (2.0 * h);
+    let mut fd_error = (fd_lateral - rest.centre_rate[0]).abs();
+    if let (Some(l0), Some(l1)) = (m.spring_length(&near[0]), m.spring_length(&near[1])) {
+        fd_error = fd_error.max(((l1 - l0) / (2.0 * h) - rest.spring_rate).abs());
+    }
+    checks.push(Check::at_most(
+        "suspension-rates-finite-difference".into(),
+        "velocity equations at rest against central differences of two Newton poses (dY/dz of the wheel centre, dLs/dz)".into(),
+        fd_error,
+        1e-6,
+        "mm/mm",
+    ));
     let (instants, closed_instants) = match &s.excitation {
         None => (Vec::new(), None),
         Some(x) => (
@@ -107,7 +140,30 @@ pub fn analyse(
         ),
     };
     let lateral = lateral_extent(&sweep.figures);
+    let baseline = match &s.baseline {
+        None => None,
+        Some(b) => {
+            let bs = &b.suspension;
+            let sweep = sweep::sweep(&bs.mechanism, s.travel, s.sweep_poses).map_err(|e| {
+                let at = match e {
+                    SolveError::NoAssembly { at } | SolveError::Toggle { at } => at,
+                };
+                design.error_at(
+                    &[Step::Key("suspension"), Step::Key("baseline")],
+                    format!("{}, which cannot reach wheel-centre z = {at:.3} mm of this design's travel", b.file),
+                    "a baseline that covers this design's travel",
+                )
+            })?;
+            let lateral = lateral_extent(&sweep.figures);
+            Some(BaselineAnalysis {
+                name: b.name.clone(),
+                sweep,
+                lateral,
+            })
+        }
+    };
     Ok(SuspensionAnalysis {
+        baseline,
         sweep,
         drive,
         route_difference,

@@ -4,7 +4,7 @@
 
 use super::max_deviation;
 use crate::analysis::{Check, PairAnalysis};
-use crate::design::{Design, Step};
+use crate::design::{Design, Noncircular, Step};
 use crate::error::Result;
 use crate::export::dxf::{self, DxfDocument};
 use crate::export::OutputSet;
@@ -115,7 +115,10 @@ pub fn build(
     parts: &mut Vec<Part>,
     checks: &mut Vec<Check>,
 ) -> Result<Vec<PairGears>> {
-    let p = &design.noncircular;
+    let Some(sys) = &design.steering else {
+        return Ok(Vec::new());
+    };
+    let p = &sys.noncircular;
     let a = p.center_distance;
     let mut out = Vec::new();
     for pair in pairs {
@@ -238,7 +241,7 @@ pub fn build(
         let back = Contour::pair(&gears.exact_back.0, &gears.exact_back.1);
         let settings = VerifySettings::for_pair(p, a, (-t, t), 0.05);
         let v = verify(&real, &forward, &back, &pair.law, &settings);
-        push_mesh_checks(pair.id, &v, &gears, design, checks);
+        push_mesh_checks(pair.id, &v, &gears, p, checks);
         out.push(PairGears {
             id: pair.id,
             gears,
@@ -277,10 +280,9 @@ fn push_mesh_checks(
     id: &str,
     v: &Verification,
     gears: &GearPair,
-    design: &Design,
+    p: &Noncircular,
     checks: &mut Vec<Check>,
 ) {
-    let p = &design.noncircular;
     checks.push(Check::at_most(
         format!("mesh-te-drive-side-{id}"),
         format!(

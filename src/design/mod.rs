@@ -223,6 +223,20 @@ pub struct Trapezoid {
     pub base_angles: Vec<f64>,
 }
 
+/// The steering system: requirements, the gearbox chain's ratios, the
+/// non-circular pairs and the trapezoid linkage to compare with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteeringSystem {
+    /// Steering requirements.
+    pub requirements: Steering,
+    /// Gearbox ratios.
+    pub gearbox: Gearbox,
+    /// Non-circular pair parameters.
+    pub noncircular: Noncircular,
+    /// Trapezoid linkage, if one is to be compared.
+    pub trapezoid: Option<Trapezoid>,
+}
+
 /// Output settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Output {
@@ -248,6 +262,46 @@ pub struct SuspensionDesign {
     pub drive_poses: Vec<f64>,
     /// Road input under the tyre over time, if given.
     pub excitation: Option<Excitation>,
+    /// The thesis table the hardpoints come from (selects the comparisons).
+    pub thesis_table: Option<ThesisTable>,
+    /// Another design's suspension to compare with (plots and claims).
+    pub baseline: Option<Box<Baseline>>,
+}
+
+/// The thesis tables of suspension hardpoints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ThesisTable {
+    /// Table 4.2: longer unequal arms.
+    LongerUnequal,
+    /// Table 4.3: shorter unequal arms.
+    ShorterUnequal,
+    /// Table 4.4: longer equal arms.
+    Equal,
+    /// Table 4.5: the final design.
+    Final,
+}
+
+impl ThesisTable {
+    /// The table number as written in the design file.
+    pub fn id(self) -> &'static str {
+        match self {
+            ThesisTable::LongerUnequal => "4.2",
+            ThesisTable::ShorterUnequal => "4.3",
+            ThesisTable::Equal => "4.4",
+            ThesisTable::Final => "4.5",
+        }
+    }
+}
+
+/// A baseline suspension read from another design file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Baseline {
+    /// That design's name.
+    pub name: String,
+    /// Its file, as resolved.
+    pub file: String,
+    /// Its suspension (its own baseline is not read).
+    pub suspension: SuspensionDesign,
 }
 
 /// A road input zr(t) under the tyre and the instants to report.
@@ -276,14 +330,8 @@ pub struct Design {
     pub reference: Reference,
     /// Vehicle dimensions.
     pub vehicle: Vehicle,
-    /// Steering requirements.
-    pub steering: Steering,
-    /// Gearbox ratios.
-    pub gearbox: Gearbox,
-    /// Non-circular pair parameters.
-    pub noncircular: Noncircular,
-    /// Trapezoid linkage, if one is to be compared.
-    pub trapezoid: Option<Trapezoid>,
+    /// The steering system, if the design has one.
+    pub steering: Option<SteeringSystem>,
     /// Suspension, if the design has one.
     pub suspension: Option<SuspensionDesign>,
     /// Output settings.
@@ -317,10 +365,5 @@ impl Design {
             found,
             allowed,
         )
-    }
-
-    /// Distance d from the turning centre's line to the rear axle (4WS), mm.
-    pub fn turn_centre_ahead_of_rear_axle(&self) -> f64 {
-        self.vehicle.wheelbase - self.steering.turn_centre_behind_front_axle
     }
 }

@@ -15,9 +15,9 @@ pub struct RawDesign {
     #[serde(default)]
     pub reference: Option<String>,
     pub vehicle: RawVehicle,
-    pub steering: RawSteering,
-    pub gearbox: RawGearbox,
-    pub noncircular: RawNoncircular,
+    pub steering: Option<RawSteering>,
+    pub gearbox: Option<RawGearbox>,
+    pub noncircular: Option<RawNoncircular>,
     pub trapezoid: Option<RawTrapezoid>,
     #[serde(default)]
     pub output: RawOutput,
@@ -127,6 +127,8 @@ pub struct RawSuspension {
     pub angles: BTreeMap<String, Vec<String>>,
     pub drive: RawDrive,
     pub excitation: Option<RawExcitation>,
+    pub thesis_table: Option<String>,
+    pub baseline: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -1,7 +1,7 @@
 //! Raw design file -> validated model, with every range checked.
 
 use super::locate::{render, Locator, Step};
-use super::raw::{RawDesign, RawLaw};
+use super::raw::{RawDesign, RawGearbox, RawLaw, RawNoncircular, RawSteering, RawTrapezoid};
 use super::*;
 use crate::math::spline::CubicSpline;
 
@@ -11,6 +11,7 @@ mod suspension;
 pub(super) struct Ctx<'a> {
     file: &'a str,
     loc: Locator<'a>,
+    follow_baseline: bool,
 }
 
 /// An interval of allowed values; bounds are open unless marked closed.
@@ -100,6 +101,16 @@ const LENGTH: Range = Range::open(0.0, 20_000.0, "mm");
 const RATIO: Range = Range::open(0.0, 100.0, "(input/output speed)");
 
 pub(super) fn from_bytes(file: &str, bytes: &[u8]) -> Result<Design> {
+    from_bytes_following(file, bytes, true)
+}
+
+/// Validate; `follow_baseline` false leaves a suspension baseline unread
+/// (a baseline's own baseline is never followed, so files cannot cycle).
+pub(super) fn from_bytes_following(
+    file: &str,
+    bytes: &[u8],
+    follow_baseline: bool,
+) -> Result<Design> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
         Error::input(
             file,
@@ -133,6 +144,7 @@ pub(super) fn from_bytes(file: &str, bytes: &[u8]) -> Result<Design> {
     let ctx = Ctx {
         file,
         loc: Locator::new(text),
+        follow_baseline,
     };
     let raw: RawDesign = toml::from_str(text).map_err(|e| toml_error(&ctx, &e))?;
     build(&ctx, raw, text)
@@ -229,7 +241,211 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         ));
     }
 
-    let s = &raw.steering;
+    let steering = match (&raw.steering, &raw.gearbox, &raw.noncircular) {
+        (None, None, None) => {
+            if raw.trapezoid.is_some() {
+                return Err(ctx.err(
+                    &[K("trapezoid")],
+                    "a [trapezoid] without [steering]",
+                    "[trapezoid] only with the steering sections",
+                ));
+            }
+            if raw.suspension.is_none() {
+                return Err(ctx.err(
+                    &[K("vehicle")],
+                    "neither steering nor suspension sections",
+                    "[steering], [gearbox] and [noncircular] together, or [suspension], or both",
+                ));
+            }
+            None
+        }
+        (Some(s), Some(g), Some(n)) => {
+            Some(steering_system(ctx, &vehicle, s, g, n, &raw.trapezoid)?)
+        }
+        (s, g, _) => {
+            let missing = if s.is_none() {
+                "steering"
+            } else if g.is_none() {
+                "gearbox"
+            } else {
+                "noncircular"
+            };
+            return Err(ctx.err(
+                &[K(missing)],
+                format!("no [{missing}] section while other steering sections are present"),
+                "[steering], [gearbox] and [noncircular] together, or none of them",
+            ));
+        }
+    };
+
+    let o = &raw.output;
+    let table_samples = o.table_samples.unwrap_or(1441);
+    if !(721..=100_001).contains(&table_samples) || table_samples % 2 == 0 {
+        return Err(ctx.err(
+            &[K("output"), K("table_samples")],
+            table_samples.to_string(),
+            "an odd whole number in [721, 100001] (odd so that zero is a sample)",
+        ));
+    }
+    let dxf_tolerance = ctx.num(
+        &[K("output"), K("dxf_tolerance_mm")],
+        o.dxf_tolerance_mm.unwrap_or(0.001),
+        Range::closed(1e-5, 1.0, "mm"),
+    )?;
+
+    let suspension = match &raw.suspension {
+        None => None,
+        Some(r) => Some(suspension::validate(ctx, r)?),
+    };
+
+    Ok(Design {
+        suspension,
+        source_file: ctx.file.to_string(),
+        source_text: text.to_string(),
+        name: raw.name,
+        description: raw.description,
+        reference,
+        vehicle,
+        steering,
+        output: Output {
+            table_samples: table_samples as usize,
+            dxf_tolerance,
+            dxf_r12: o.dxf_r12.unwrap_or(false),
+        },
+    })
+}
+
+fn law(ctx: &Ctx<'_>, raw: &RawLaw) -> Result<LawSpec> {
+    let lp = |k| [K("steering"), K("law"), K(k)];
+    let simple = |spec: LawSpec| -> Result<LawSpec> {
+        for (key, present) in [
+            ("reference", raw.reference.is_some()),
+            ("points", raw.points.is_some()),
+        ] {
+            if present {
+                return Err(ctx.err(
+                    &lp(key),
+                    format!("`{key}` with kind {:?}", raw.kind),
+                    "`reference` and `points` only with kind = \"table\"",
+                ));
+            }
+        }
+        Ok(spec)
+    };
+    match raw.kind.as_str() {
+        "outer-linear" => simple(LawSpec::OuterLinear),
+        "mean-linear" => simple(LawSpec::MeanLinear),
+        "thesis-printed" => simple(LawSpec::ThesisPrinted),
+        "table" => {
+            let reference = match raw.reference.as_deref() {
+                Some("outer") => WheelRef::Outer,
+                Some("mean") => WheelRef::Mean,
+                Some("inner") => WheelRef::Inner,
+                Some(other) => {
+                    return Err(ctx.err(
+                        &lp("reference"),
+                        format!("{other:?}"),
+                        "\"outer\", \"mean\" or \"inner\"",
+                    ))
+                }
+                None => {
+                    return Err(ctx.err(
+                        &lp("kind"),
+                        "kind = \"table\" without `reference`",
+                        "a `reference` wheel: \"outer\", \"mean\" or \"inner\"",
+                    ))
+                }
+            };
+            let Some(raw_points) = &raw.points else {
+                return Err(ctx.err(
+                    &lp("kind"),
+                    "kind = \"table\" without `points`",
+                    "`points = [[u, v], ...]` from [0, 0] to [1, 1]",
+                ));
+            };
+            let mut points = Vec::new();
+            for (i, p) in raw_points.iter().enumerate() {
+                let path = [K("steering"), K("law"), K("points"), I(i)];
+                if p.len() != 2 || !p.iter().all(|x| x.is_finite()) {
+                    return Err(ctx.err(
+                        &path,
+                        format!("{p:?}"),
+                        "a pair [u, v] of finite numbers",
+                    ));
+                }
+                points.push((p[0], p[1]));
+            }
+            check_table(ctx, &points)?;
+            Ok(LawSpec::Table { reference, points })
+        }
+        other => Err(ctx.err(
+            &lp("kind"),
+            format!("{other:?}"),
+            "\"outer-linear\", \"mean-linear\", \"table\" or \"thesis-printed\"",
+        )),
+    }
+}
+
+/// A table law must start at (0, 0), end at (1, 1), have u strictly
+/// increasing and an interpolant whose derivative is positive everywhere.
+fn check_table(ctx: &Ctx<'_>, points: &[(f64, f64)]) -> Result<()> {
+    let path = |i| [K("steering"), K("law"), K("points"), I(i)];
+    if points.len() < 3 {
+        return Err(ctx.err(
+            &[K("steering"), K("law"), K("points")],
+            format!("{} points", points.len()),
+            "at least 3 points",
+        ));
+    }
+    let last = points.len() - 1;
+    if points[0] != (0.0, 0.0) {
+        return Err(ctx.err(
+            &path(0),
+            format!("{:?}", points[0]),
+            "the first point [0, 0]",
+        ));
+    }
+    if points[last] != (1.0, 1.0) {
+        return Err(ctx.err(
+            &path(last),
+            format!("{:?}", points[last]),
+            "the last point [1, 1] (the shape is scaled to full lock)",
+        ));
+    }
+    for i in 1..points.len() {
+        if points[i].0 <= points[i - 1].0 {
+            return Err(ctx.err(
+                &path(i),
+                format!("u = {} after u = {}", points[i].0, points[i - 1].0),
+                "u strictly increasing",
+            ));
+        }
+    }
+    let spline = CubicSpline::natural(points);
+    let (u_min, slope_min) = spline.min_derivative();
+    if slope_min <= 1e-6 {
+        let segment = points.iter().rposition(|p| p.0 <= u_min).unwrap_or(0);
+        return Err(ctx.err(
+            &path(segment),
+            format!("an interpolant whose derivative is {slope_min:.4} at u = {u_min:.4}"),
+            "points whose natural cubic spline is strictly increasing (derivative > 0 on [0, 1])",
+        ));
+    }
+    Ok(())
+}
+
+/// The steering sections: `[steering]`, `[gearbox]`, `[noncircular]` and
+/// the optional `[trapezoid]`.
+fn steering_system(
+    ctx: &Ctx<'_>,
+    vehicle: &Vehicle,
+    steering: &RawSteering,
+    gearbox: &RawGearbox,
+    noncircular: &RawNoncircular,
+    trapezoid: &Option<RawTrapezoid>,
+) -> Result<SteeringSystem> {
+    let p = |k| [K("vehicle"), K(k)];
+    let s = steering;
     let sp = |k| [K("steering"), K(k)];
     let wheel_lock = ctx
         .num(
@@ -292,7 +508,7 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
     }
     let law = law(ctx, &s.law)?;
 
-    let g = &raw.gearbox;
+    let g = gearbox;
     let gp = |k| [K("gearbox"), K(k)];
     let gearbox = Gearbox {
         planetary_ratio: ctx.num(
@@ -311,7 +527,7 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         rear_transfer_ratio: ctx.num(&gp("rear_transfer_ratio"), g.rear_transfer_ratio, RATIO)?,
     };
 
-    let n = &raw.noncircular;
+    let n = noncircular;
     let np = |k| [K("noncircular"), K(k)];
     let module = ctx.num(&np("module_mm"), n.module_mm, Range::open(0.0, 50.0, "mm"))?;
     let opt = |key: &'static str, value: Option<f64>, default: f64, range: Range| {
@@ -444,7 +660,7 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         ));
     }
 
-    let trapezoid = match &raw.trapezoid {
+    let trapezoid = match trapezoid {
         None => None,
         Some(t) => {
             let tp = |k| [K("trapezoid"), K(k)];
@@ -497,35 +713,8 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         }
     };
 
-    let o = &raw.output;
-    let table_samples = o.table_samples.unwrap_or(1441);
-    if !(721..=100_001).contains(&table_samples) || table_samples % 2 == 0 {
-        return Err(ctx.err(
-            &[K("output"), K("table_samples")],
-            table_samples.to_string(),
-            "an odd whole number in [721, 100001] (odd so that zero is a sample)",
-        ));
-    }
-    let dxf_tolerance = ctx.num(
-        &[K("output"), K("dxf_tolerance_mm")],
-        o.dxf_tolerance_mm.unwrap_or(0.001),
-        Range::closed(1e-5, 1.0, "mm"),
-    )?;
-
-    let suspension = match &raw.suspension {
-        None => None,
-        Some(r) => Some(suspension::validate(ctx, r)?),
-    };
-
-    Ok(Design {
-        suspension,
-        source_file: ctx.file.to_string(),
-        source_text: text.to_string(),
-        name: raw.name,
-        description: raw.description,
-        reference,
-        vehicle,
-        steering: Steering {
+    Ok(SteeringSystem {
+        requirements: Steering {
             wheel_lock,
             modes,
             turn_centre_behind_front_axle: c,
@@ -534,129 +723,5 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         gearbox,
         noncircular,
         trapezoid,
-        output: Output {
-            table_samples: table_samples as usize,
-            dxf_tolerance,
-            dxf_r12: o.dxf_r12.unwrap_or(false),
-        },
     })
-}
-
-fn law(ctx: &Ctx<'_>, raw: &RawLaw) -> Result<LawSpec> {
-    let lp = |k| [K("steering"), K("law"), K(k)];
-    let simple = |spec: LawSpec| -> Result<LawSpec> {
-        for (key, present) in [
-            ("reference", raw.reference.is_some()),
-            ("points", raw.points.is_some()),
-        ] {
-            if present {
-                return Err(ctx.err(
-                    &lp(key),
-                    format!("`{key}` with kind {:?}", raw.kind),
-                    "`reference` and `points` only with kind = \"table\"",
-                ));
-            }
-        }
-        Ok(spec)
-    };
-    match raw.kind.as_str() {
-        "outer-linear" => simple(LawSpec::OuterLinear),
-        "mean-linear" => simple(LawSpec::MeanLinear),
-        "thesis-printed" => simple(LawSpec::ThesisPrinted),
-        "table" => {
-            let reference = match raw.reference.as_deref() {
-                Some("outer") => WheelRef::Outer,
-                Some("mean") => WheelRef::Mean,
-                Some("inner") => WheelRef::Inner,
-                Some(other) => {
-                    return Err(ctx.err(
-                        &lp("reference"),
-                        format!("{other:?}"),
-                        "\"outer\", \"mean\" or \"inner\"",
-                    ))
-                }
-                None => {
-                    return Err(ctx.err(
-                        &lp("kind"),
-                        "kind = \"table\" without `reference`",
-                        "a `reference` wheel: \"outer\", \"mean\" or \"inner\"",
-                    ))
-                }
-            };
-            let Some(raw_points) = &raw.points else {
-                return Err(ctx.err(
-                    &lp("kind"),
-                    "kind = \"table\" without `points`",
-                    "`points = [[u, v], ...]` from [0, 0] to [1, 1]",
-                ));
-            };
-            let mut points = Vec::new();
-            for (i, p) in raw_points.iter().enumerate() {
-                let path = [K("steering"), K("law"), K("points"), I(i)];
-                if p.len() != 2 || !p.iter().all(|x| x.is_finite()) {
-                    return Err(ctx.err(
-                        &path,
-                        format!("{p:?}"),
-                        "a pair [u, v] of finite numbers",
-                    ));
-                }
-                points.push((p[0], p[1]));
-            }
-            check_table(ctx, &points)?;
-            Ok(LawSpec::Table { reference, points })
-        }
-        other => Err(ctx.err(
-            &lp("kind"),
-            format!("{other:?}"),
-            "\"outer-linear\", \"mean-linear\", \"table\" or \"thesis-printed\"",
-        )),
-    }
-}
-
-/// A table law must start at (0, 0), end at (1, 1), have u strictly
-/// increasing and an interpolant whose derivative is positive everywhere.
-fn check_table(ctx: &Ctx<'_>, points: &[(f64, f64)]) -> Result<()> {
-    let path = |i| [K("steering"), K("law"), K("points"), I(i)];
-    if points.len() < 3 {
-        return Err(ctx.err(
-            &[K("steering"), K("law"), K("points")],
-            format!("{} points", points.len()),
-            "at least 3 points",
-        ));
-    }
-    let last = points.len() - 1;
-    if points[0] != (0.0, 0.0) {
-        return Err(ctx.err(
-            &path(0),
-            format!("{:?}", points[0]),
-            "the first point [0, 0]",
-        ));
-    }
-    if points[last] != (1.0, 1.0) {
-        return Err(ctx.err(
-            &path(last),
-            format!("{:?}", points[last]),
-            "the last point [1, 1] (the shape is scaled to full lock)",
-        ));
-    }
-    for i in 1..points.len() {
-        if points[i].0 <= points[i - 1].0 {
-            return Err(ctx.err(
-                &path(i),
-                format!("u = {} after u = {}", points[i].0, points[i - 1].0),
-                "u strictly increasing",
-            ));
-        }
-    }
-    let spline = CubicSpline::natural(points);
-    let (u_min, slope_min) = spline.min_derivative();
-    if slope_min <= 1e-6 {
-        let segment = points.iter().rposition(|p| p.0 <= u_min).unwrap_or(0);
-        return Err(ctx.err(
-            &path(segment),
-            format!("an interpolant whose derivative is {slope_min:.4} at u = {u_min:.4}"),
-            "points whose natural cubic spline is strictly increasing (derivative > 0 on [0, 1])",
-        ));
-    }
-    Ok(())
 }

@@ -3,7 +3,7 @@
 
 use crate::analysis::{drive_travel, ModeAnalysis, PairAnalysis};
 use crate::build::Build;
-use crate::design::Design;
+use crate::design::{Design, SteeringSystem};
 use crate::steering::chain::StageKind;
 use serde_json::{json, Value};
 
@@ -72,7 +72,7 @@ fn mode_json(m: &ModeAnalysis) -> Value {
     })
 }
 
-fn pair_json(p: &PairAnalysis, design: &Design) -> Value {
+fn pair_json(p: &PairAnalysis, sys: &SteeringSystem) -> Value {
     let s = &p.pitch.samples;
     json!({
         "id": p.id,
@@ -85,9 +85,9 @@ fn pair_json(p: &PairAnalysis, design: &Design) -> Value {
         "axle": p.axle,
         "steer_sign": p.steer_sign,
         "kingpin_ratio": p.law.kingpin_ratio,
-        "law": design.steering.law.id(),
+        "law": sys.requirements.law.id(),
         "theta_max_deg": deg(p.law.theta_max()),
-        "module_mm": design.noncircular.module,
+        "module_mm": sys.noncircular.module,
         "senses": {
             "drive": "counter-clockwise for positive theta, centre at (0, 0)",
             "driven": "clockwise by psi(theta), centre at (a, 0)",
@@ -95,7 +95,7 @@ fn pair_json(p: &PairAnalysis, design: &Design) -> Value {
         },
         "pitch": {
             "arc_length_mm": p.pitch.arc_length(),
-            "teeth_over_travel": p.pitch.arc_length() / (std::f64::consts::PI * design.noncircular.module),
+            "teeth_over_travel": p.pitch.arc_length() / (std::f64::consts::PI * sys.noncircular.module),
             "max_integration_error_rad": p.pitch.max_integration_error,
             "max_arc_mismatch_mm": p.pitch.max_arc_mismatch,
             "tangent_jump_at_zero_deg": p.pitch.tangent_jump_at_zero_deg,
@@ -172,7 +172,7 @@ pub fn report(design: &Design, build: &Build) -> Value {
             "file": design.source_file,
             "description": design.description,
             "reference": match design.reference { crate::design::Reference::Thesis => "thesis", crate::design::Reference::None => "none" },
-            "law": design.steering.law.id(),
+            "law": design.steering.as_ref().map(|s| s.requirements.law.id()),
         },
         "conventions": {
             "units": "mm and deg",
@@ -184,18 +184,18 @@ pub fn report(design: &Design, build: &Build) -> Value {
         "comparisons": build.comparisons,
         "radius_claim": build.radius_claim,
         "warnings": a.warnings,
-        "steering": {
-            "drive_travel_deg": deg(drive_travel(design)),
+        "steering": design.steering.as_ref().map(|sys| json!({
+            "drive_travel_deg": deg(drive_travel(sys)),
             "modes": a.modes.iter().map(mode_json).collect::<Vec<_>>(),
-        },
+        })),
         "trapezoid": trapezoid,
         "suspension": design.suspension.as_ref().zip(a.suspension.as_ref()).map(|(s, sa)| super::suspension_json::suspension_json(s, sa)),
-        "gear_pairs": a.pairs.iter().zip(&build.gears).map(|(p, g)| {
-            let mut entry = pair_json(p, design);
+        "gear_pairs": design.steering.as_ref().map_or_else(Vec::new, |sys| a.pairs.iter().zip(&build.gears).map(|(p, g)| {
+            let mut entry = pair_json(p, sys);
             if let (Value::Object(map), Value::Object(extra)) = (&mut entry, gears_json(g)) {
                 map.extend(extra);
             }
             entry
-        }).collect::<Vec<_>>(),
+        }).collect::<Vec<_>>()),
     })
 }

@@ -30,7 +30,10 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
         w,
         "Design file `{}`, steering law `{}`. Units mm and deg; steer angles ISO 8855 (positive = left turn) except in the thesis columns, which keep the thesis sign.\n",
         design.source_file,
-        design.steering.law.id()
+        design
+            .steering
+            .as_ref()
+            .map_or("none (no steering sections)", |s| s.requirements.law.id())
     );
     let failed = build.failed_checks().len() + build.failed_comparisons().len();
     let _ = writeln!(
@@ -94,72 +97,74 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
             if c.pass { "pass" } else { "**FAIL**" }
         );
     }
-    let _ = writeln!(w, "\n## Steering\n");
-    let _ = writeln!(
-        w,
-        "Drive-gear travel at full steering-wheel lock: {:.0} deg / ({} x {}) = {:.3} deg.\n",
-        design.steering.wheel_lock.to_degrees(),
-        design.gearbox.planetary_ratio,
-        design.gearbox.bevel_split_ratio,
-        drive_travel(design).to_degrees()
-    );
-    let _ = writeln!(w, "| mode | c / d (mm) | inner / outer front (deg) | rear inner / outer (deg) | R rear axle / CG / min / max (m) | ratio inner / outer |");
-    let _ = writeln!(w, "|---|---|---|---|---|---|");
-    for m in &a.modes {
-        let l = &m.lock;
-        let rear = match (l.rear_inner, l.rear_outer) {
-            (Some(i), Some(o)) => format!("{:.3} / {:.3}", i.to_degrees(), o.to_degrees()),
-            _ => "locked".into(),
-        };
+    if let Some(sys) = &design.steering {
+        let _ = writeln!(w, "\n## Steering\n");
         let _ = writeln!(
             w,
-            "| {} | {:.0} / {:.0} | {:.3} / {:.3} | {} | {:.3} / {:.3} / {:.3} / {:.3} | {:.3} / {:.3} |",
-            m.mode.id(), m.geometry.c, m.geometry.d, l.front_inner.to_degrees(), l.front_outer.to_degrees(), rear,
-            l.radii.rear_axle_centre / 1000.0, l.radii.cg / 1000.0, l.radii.min / 1000.0, l.radii.max / 1000.0,
-            l.ratio_inner, l.ratio_outer
+            "Drive-gear travel at full steering-wheel lock: {:.0} deg / ({} x {}) = {:.3} deg.\n",
+            sys.requirements.wheel_lock.to_degrees(),
+            sys.gearbox.planetary_ratio,
+            sys.gearbox.bevel_split_ratio,
+            drive_travel(sys).to_degrees()
         );
-    }
-    for m in &a.modes {
-        let _ = writeln!(w, "\n### Gearbox chain, {}\n\n| stage | from | to | ratio | sense |\n|---|---|---|---:|---:|", m.mode.id());
-        for s in &m.chain.stages {
-            let (ratio, sense) = match &s.kind {
-                StageKind::Gear { ratio, sense } => (format!("{ratio}"), *sense),
-                StageKind::Pair { pair, sense } => {
-                    (format!("psi ({})", m.chain.pairs[*pair].id), *sense)
-                }
+        let _ = writeln!(w, "| mode | c / d (mm) | inner / outer front (deg) | rear inner / outer (deg) | R rear axle / CG / min / max (m) | ratio inner / outer |");
+        let _ = writeln!(w, "|---|---|---|---|---|---|");
+        for m in &a.modes {
+            let l = &m.lock;
+            let rear = match (l.rear_inner, l.rear_outer) {
+                (Some(i), Some(o)) => format!("{:.3} / {:.3}", i.to_degrees(), o.to_degrees()),
+                _ => "locked".into(),
             };
             let _ = writeln!(
                 w,
-                "| {} | {} | {} | {} | {:+} |",
-                s.id, m.chain.members[s.from].id, m.chain.members[s.to].id, ratio, sense
+                "| {} | {:.0} / {:.0} | {:.3} / {:.3} | {} | {:.3} / {:.3} / {:.3} / {:.3} | {:.3} / {:.3} |",
+                m.mode.id(), m.geometry.c, m.geometry.d, l.front_inner.to_degrees(), l.front_outer.to_degrees(), rear,
+                l.radii.rear_axle_centre / 1000.0, l.radii.cg / 1000.0, l.radii.min / 1000.0, l.radii.max / 1000.0,
+                l.ratio_inner, l.ratio_outer
             );
         }
-    }
-    let _ = writeln!(w, "\n## Non-circular pairs\n\n| pair | a (mm) | w/base | travel (deg) | r1 min..max (mm) | arc length (mm) | teeth (m = {}) | eq 7.34 error (rad) | convex | corner at 0 (deg) |", design.noncircular.module);
-    let _ = writeln!(w, "|---|---:|---:|---:|---|---:|---:|---:|---|---:|");
-    for p in &a.pairs {
-        let (lo, hi) = p
-            .pitch
-            .samples
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
-                (lo.min(s.r1), hi.max(s.r1))
-            });
-        let _ = writeln!(
-            w,
-            "| {} | {} | {:.4} | +-{:.3} | {:.2}..{:.2} | {:.2} | {:.1} | {} | {} | {:.3} |",
-            p.id,
-            p.pitch.center_distance,
-            p.track_over_base,
-            p.law.theta_max().to_degrees(),
-            lo,
-            hi,
-            p.pitch.arc_length(),
-            p.pitch.arc_length() / (std::f64::consts::PI * design.noncircular.module),
-            num(p.pitch.max_integration_error),
-            if p.pitch.convex() { "yes" } else { "no" },
-            p.pitch.tangent_jump_at_zero_deg
-        );
+        for m in &a.modes {
+            let _ = writeln!(w, "\n### Gearbox chain, {}\n\n| stage | from | to | ratio | sense |\n|---|---|---|---:|---:|", m.mode.id());
+            for s in &m.chain.stages {
+                let (ratio, sense) = match &s.kind {
+                    StageKind::Gear { ratio, sense } => (format!("{ratio}"), *sense),
+                    StageKind::Pair { pair, sense } => {
+                        (format!("psi ({})", m.chain.pairs[*pair].id), *sense)
+                    }
+                };
+                let _ = writeln!(
+                    w,
+                    "| {} | {} | {} | {} | {:+} |",
+                    s.id, m.chain.members[s.from].id, m.chain.members[s.to].id, ratio, sense
+                );
+            }
+        }
+        let _ = writeln!(w, "\n## Non-circular pairs\n\n| pair | a (mm) | w/base | travel (deg) | r1 min..max (mm) | arc length (mm) | teeth (m = {}) | eq 7.34 error (rad) | convex | corner at 0 (deg) |", sys.noncircular.module);
+        let _ = writeln!(w, "|---|---:|---:|---:|---|---:|---:|---:|---|---:|");
+        for p in &a.pairs {
+            let (lo, hi) = p
+                .pitch
+                .samples
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
+                    (lo.min(s.r1), hi.max(s.r1))
+                });
+            let _ = writeln!(
+                w,
+                "| {} | {} | {:.4} | +-{:.3} | {:.2}..{:.2} | {:.2} | {:.1} | {} | {} | {:.3} |",
+                p.id,
+                p.pitch.center_distance,
+                p.track_over_base,
+                p.law.theta_max().to_degrees(),
+                lo,
+                hi,
+                p.pitch.arc_length(),
+                p.pitch.arc_length() / (std::f64::consts::PI * sys.noncircular.module),
+                num(p.pitch.max_integration_error),
+                if p.pitch.convex() { "yes" } else { "no" },
+                p.pitch.tangent_jump_at_zero_deg
+            );
+        }
     }
     if !a.trapezoid.is_empty() {
         let _ = writeln!(w, "\n## Trapezoid linkage (Fig 7.11-7.13)\n\n| beta (deg) | tie rod (mm) | max |e| (deg) | at dL (deg) |\n|---:|---:|---:|---:|");

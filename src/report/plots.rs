@@ -2,7 +2,7 @@
 
 use super::svg::{render, Chart, Series};
 use crate::build::Build;
-use crate::design::{Design, Mode};
+use crate::design::{Design, Mode, SteeringSystem};
 use crate::gears::noncircular::pitch::pitch_points;
 
 fn deg(x: f64) -> f64 {
@@ -11,6 +11,18 @@ fn deg(x: f64) -> f64 {
 
 /// Every plot as (file name, SVG text).
 pub fn all(design: &Design, build: &Build) -> Vec<(String, String)> {
+    let mut out = match &design.steering {
+        Some(sys) => steering_plots(sys, build),
+        None => Vec::new(),
+    };
+    if let (Some(s), Some(sa)) = (&design.suspension, &build.analysis.suspension) {
+        out.extend(super::suspension_plots::plots(s, sa));
+    }
+    out
+}
+
+/// The steering plots (Figs 7.5-7.21).
+fn steering_plots(sys: &SteeringSystem, build: &Build) -> Vec<(String, String)> {
     let a = &build.analysis;
     let mut out = Vec::new();
     for m in &a.modes {
@@ -126,7 +138,7 @@ pub fn all(design: &Design, build: &Build) -> Vec<(String, String)> {
             y_clip: None,
         }),
     ));
-    let a12 = design.noncircular.center_distance;
+    let a12 = sys.noncircular.center_distance;
     for p in &a.pairs {
         let drive: Vec<(f64, f64)> = p
             .pitch
@@ -175,9 +187,6 @@ pub fn all(design: &Design, build: &Build) -> Vec<(String, String)> {
                 y_clip: None,
             }),
         ));
-    }
-    if let (Some(s), Some(sa)) = (&design.suspension, &a.suspension) {
-        out.extend(super::suspension_plots::plots(s, sa));
     }
     out
 }

@@ -23,6 +23,7 @@ fn pose_json(m: &Suspension, pose: &Pose, f: &Figures, source: &str) -> Value {
     }
     o.insert("Ls".into(), json!(f.spring_length));
     o.insert("camber".into(), json!(f.camber.to_degrees()));
+    o.insert("camber_change".into(), json!(f.camber_change.to_degrees()));
     o.insert(
         "kingpin_inclination".into(),
         json!(f.kingpin_inclination.map(f64::to_degrees)),
@@ -89,7 +90,7 @@ pub fn suspension_json(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Value {
         "frame": "hardpoint frame (thesis -yOz): y lateral, z up, origin at the wheel centre at rest; mm, deg",
         "iso_8855_mapping": "x_iso = x, y_iso = -y (this quarter is the left one, at y < 0), z_iso = z",
         "sign_conventions": {
-            "camber": "positive with the wheel top outward (ISO 8855); eq 5.34 as printed has the opposite sign on this quarter",
+            "camber": "positive with the wheel top outward (ISO 8855); eq 5.34 as printed has the opposite sign on this quarter; camber_change is camber minus camber at rest",
             "kingpin_inclination": "positive with the upper kingpin point inboard",
             "kingpin_offset": "at the ground line through the contact point, positive with the contact point outboard of the kingpin axis",
             "lateral": "wheel-centre / contact-point y motion from rest, positive outward",
@@ -99,6 +100,12 @@ pub fn suspension_json(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Value {
         "closed_form": m.closed.is_some(),
         "route_difference_mm": a.route_difference,
         "lateral_extent_mm": {"rebound": a.lateral.0, "bound": a.lateral.1},
+        "thesis_table": s.thesis_table.map(|t| t.id()),
+        "baseline": a.baseline.as_ref().map(|b| json!({
+            "name": b.name,
+            "file": s.baseline.as_ref().map(|x| x.file.clone()),
+            "lateral_extent_mm": {"rebound": b.lateral.0, "bound": b.lateral.1},
+        })),
         "sweep": sweep,
         "excitation": s.excitation.as_ref().map(|x| json!({
             "road_mm": x.road_text,

@@ -25,35 +25,85 @@ pub fn plots(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<(String, Strin
             }),
         )
     };
+    let mut path = vec![Series {
+        name: "wheel centre".into(),
+        points: sw
+            .poses
+            .iter()
+            .map(|p| (p.points[centre][0], p.points[centre][1]))
+            .collect(),
+    }];
+    let mut camber = vec![Series {
+        name: "camber change from rest".into(),
+        points: sw
+            .figures
+            .iter()
+            .map(|f| (f.camber_change.to_degrees(), f.z))
+            .collect(),
+    }];
+    let mut lateral = vec![
+        Series {
+            name: "wheel centre".into(),
+            points: zm
+                .iter()
+                .zip(&sw.figures)
+                .map(|(z, f)| (*z, f.lateral_centre))
+                .collect(),
+        },
+        Series {
+            name: "contact point".into(),
+            points: zm
+                .iter()
+                .zip(&sw.figures)
+                .map(|(z, f)| (*z, f.lateral_contact))
+                .collect(),
+        },
+    ];
+    if let (Some(b), Some(bd)) = (&a.baseline, &s.baseline) {
+        let bc = bd.suspension.mechanism.roles.wheel_centre;
+        path.push(Series {
+            name: format!("{} (baseline)", b.name),
+            points: b
+                .sweep
+                .poses
+                .iter()
+                .map(|p| (p.points[bc][0], p.points[bc][1]))
+                .collect(),
+        });
+        camber.push(Series {
+            name: format!("{} (baseline)", b.name),
+            points: b
+                .sweep
+                .figures
+                .iter()
+                .map(|f| (f.camber_change.to_degrees(), f.z))
+                .collect(),
+        });
+        lateral.push(Series {
+            name: format!("{} wheel centre (baseline)", b.name),
+            points: b
+                .sweep
+                .figures
+                .iter()
+                .map(|f| (f.z, f.lateral_centre))
+                .collect(),
+        });
+    }
     let mut out = vec![
         chart(
             "suspension-wheel-path.svg",
-            "Path of the wheel centre (Figs 4.20, 5.11)",
+            "Path of the wheel centre (Figs 4.13, 4.16, 4.20, 5.11)",
             "lateral position of the wheel centre YM (mm)",
             "vertical position ZM (mm)",
-            vec![Series {
-                name: "wheel centre M".into(),
-                points: sw
-                    .poses
-                    .iter()
-                    .map(|p| (p.points[centre][0], p.points[centre][1]))
-                    .collect(),
-            }],
+            path,
             false,
         ),
         chart(
             "suspension-camber.svg",
-            "Camber against wheel travel (Fig 4.21)",
-            "camber (deg, ISO 8855: positive = top outward)",
+            "Camber change from rest against wheel travel (Figs 4.14, 4.17, 4.21)",
+            "camber change (deg, ISO 8855: positive = top outward)",
             "wheel travel ZM (mm)",
-            vec![Series {
-                name: "camber".into(),
-                points: sw
-                    .figures
-                    .iter()
-                    .map(|f| (f.camber.to_degrees(), f.z))
-                    .collect(),
-            }],
+            camber,
             false,
         ),
         chart(
@@ -61,24 +111,7 @@ pub fn plots(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<(String, Strin
             "Lateral wheel motion from rest against travel",
             "wheel travel ZM (mm)",
             "lateral motion, positive outward (mm)",
-            vec![
-                Series {
-                    name: "wheel centre".into(),
-                    points: zm
-                        .iter()
-                        .zip(&sw.figures)
-                        .map(|(z, f)| (*z, f.lateral_centre))
-                        .collect(),
-                },
-                Series {
-                    name: "contact point".into(),
-                    points: zm
-                        .iter()
-                        .zip(&sw.figures)
-                        .map(|(z, f)| (*z, f.lateral_contact))
-                        .collect(),
-                },
-            ],
+            lateral,
             false,
         ),
     ];

@@ -11,7 +11,7 @@
 
 use super::thesis::{row, Row};
 use crate::analysis::SuspensionAnalysis;
-use crate::design::SuspensionDesign;
+use crate::design::{SuspensionDesign, ThesisTable};
 use crate::suspension::closed_form::CarriageRocker;
 
 const ANGLE_TOL: f64 = 0.2;
@@ -131,8 +131,125 @@ fn body_by_points(s: &SuspensionDesign, key: &str) -> Option<usize> {
     })
 }
 
-/// Rows for the thesis mechanism; empty when the design is not it.
+/// Rows for the thesis table the design names (none without one).
 pub(super) fn rows(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<Row> {
+    let mut rows = match s.thesis_table {
+        Some(ThesisTable::Final) => final_rows(s, a),
+        Some(t) => concept_rows(s, a, t),
+        None => Vec::new(),
+    };
+    rows.extend(claim_rows(s, a));
+    rows
+}
+
+/// The "main lengths" row of Tables 4.2-4.4 against the hardpoints, and
+/// the second concept's lateral motion (section 4.3.2: "around 58 mm").
+fn concept_rows(s: &SuspensionDesign, a: &SuspensionAnalysis, table: ThesisTable) -> Vec<Row> {
+    let l = &s.mechanism.linkage;
+    let printed = match table {
+        ThesisTable::LongerUnequal => [500.0, 650.0, 270.0, 325.0],
+        ThesisTable::ShorterUnequal => [350.0, 500.0, 270.0, 250.0],
+        ThesisTable::Equal => [600.0, 600.0, 175.0, 300.0],
+        ThesisTable::Final => return Vec::new(),
+    };
+    let mut rows = Vec::new();
+    for ((from, to), want) in [("A", "C"), ("B", "D"), ("C", "D"), ("B", "E")]
+        .into_iter()
+        .zip(printed)
+    {
+        let (Some(p), Some(q)) = (l.point(from), l.point(to)) else {
+            continue;
+        };
+        let (p, q) = (l.points[p].at, l.points[q].at);
+        let got = (p[0] - q[0]).hypot(p[1] - q[1]);
+        let mut r = row(
+            &format!(
+                "t{}-length-{}{}",
+                table.id(),
+                from.to_lowercase(),
+                to.to_lowercase()
+            ),
+            match table {
+                ThesisTable::LongerUnequal => "Table 4.2",
+                ThesisTable::ShorterUnequal => "Table 4.3",
+                _ => "Table 4.4",
+            },
+            &format!("main length {from}{to} against the hardpoints"),
+            want,
+            got,
+            1.0,
+            "mm",
+            "hardpoints rounded to 1 mm",
+        );
+        if table == ThesisTable::LongerUnequal && from == "C" {
+            r.explained = Some(format!(
+                "Table 4.2 prints C at y = -767, which makes AC 491.6 and CD 272.6 mm ({from}{to} = {got:.1}); y = -776.3 would give AC = 500.0 and CD = 270.0 mm, both as printed, so -767 looks like transposed digits. The design keeps the printed point"
+            ));
+        }
+        if table == ThesisTable::LongerUnequal && from == "A" && to == "C" {
+            r.explained = Some(format!(
+                "Table 4.2 prints C at y = -767, which makes AC {got:.1} mm; y = -776.3 would give AC = 500.0 and CD = 270.0 mm (both printed), so -767 looks like transposed digits. The design keeps the printed point"
+            ));
+        }
+        rows.push(r);
+    }
+    if table == ThesisTable::Equal {
+        for (side, got) in [("rebound", a.lateral.0), ("bound", a.lateral.1)] {
+            let mut r = row(
+                &format!("s4.3.2-lateral-{side}"),
+                "section 4.3.2",
+                &format!("largest lateral wheel-centre motion, rest to {side} (\"around 58 mm\")"),
+                58.0,
+                got,
+                3.0,
+                "mm",
+                "read by the thesis from Fig 4.16",
+            );
+            r.explained = Some(format!(
+                "Table 4.4 puts the arms below level at rest (C rises 250 mm from z = -171 to 79, A is at 85), so the wheel moves {:.1} mm out in rebound but {:.1} mm in bound; the thesis quotes one rounded figure for both",
+                a.lateral.0, a.lateral.1
+            ));
+            rows.push(r);
+        }
+    }
+    rows
+}
+
+/// Section 4.4: the final design's lateral motion against the equal-arm
+/// concept's (45 % less in rebound, 72.6 % less in bound).
+fn claim_rows(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<Row> {
+    let (Some(b), Some(bd)) = (&a.baseline, &s.baseline) else {
+        return Vec::new();
+    };
+    if s.thesis_table != Some(ThesisTable::Final)
+        || bd.suspension.thesis_table != Some(ThesisTable::Equal)
+    {
+        return Vec::new();
+    }
+    [("rebound", 45.0, a.lateral.0, b.lateral.0), ("bound", 72.6, a.lateral.1, b.lateral.1)]
+        .into_iter()
+        .map(|(side, want, ours, theirs)| {
+            let mut r = row(
+                &format!("s4.4-less-lateral-{side}"),
+                "section 4.4",
+                &format!("lateral wheel-centre motion, rest to {side}: reduction against the equal-arm concept ({ours:.1} mm against {theirs:.1} mm)"),
+                want,
+                100.0 * (1.0 - ours / theirs),
+                2.0,
+                "%",
+                "the thesis read both curves from Fig 4.20",
+            );
+            r.explained = Some(format!(
+                "the thesis' {want} % implies {:.1} mm for the equal-arm concept; its Table 4.4 hardpoints give {theirs:.1} mm (our final design: {ours:.1} mm)",
+                ours / (1.0 - want / 100.0)
+            ));
+            r
+        })
+        .collect()
+}
+
+/// Rows for the final design (Table 4.5 hardpoints).
+fn final_rows(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<Row> {
     let m = &s.mechanism;
     let mut rows = Vec::new();
     let Some(mech) = &m.closed else { return rows };

@@ -7,7 +7,7 @@
 //! positive, so computed angles are negated before comparing.
 
 use crate::analysis::{drive_travel, Analysis, ModeAnalysis};
-use crate::design::{Design, LawSpec, Mode};
+use crate::design::{Design, LawSpec, Mode, SteeringSystem};
 use crate::steering::ackermann::Radii;
 use crate::steering::law::FrontLaw;
 
@@ -174,9 +174,26 @@ pub fn radius_claim(two: &ModeAnalysis, four: &ModeAnalysis) -> RadiusClaim {
 /// All thesis comparisons for a design whose reference is the thesis.
 pub fn comparisons(design: &Design, analysis: &Analysis) -> (Vec<Comparison>, Option<RadiusClaim>) {
     let mut rows: Vec<Row> = Vec::new();
+    let claim = match &design.steering {
+        Some(sys) => steering_rows(design, sys, analysis, &mut rows),
+        None => None,
+    };
+    if let (Some(s), Some(sa)) = (&design.suspension, &analysis.suspension) {
+        rows.extend(super::suspension_thesis::rows(s, sa));
+    }
+    (rows.into_iter().map(Row::finish).collect(), claim)
+}
+
+/// The steering comparisons (chapter 7); returns the 34 % claim.
+fn steering_rows(
+    design: &Design,
+    sys: &SteeringSystem,
+    analysis: &Analysis,
+    rows: &mut Vec<Row>,
+) -> Option<RadiusClaim> {
     let deg = f64::to_degrees;
     let find = |mode| analysis.modes.iter().find(|m| m.mode == mode);
-    let phi_max = deg(design.steering.wheel_lock);
+    let phi_max = deg(sys.requirements.wheel_lock);
     let angle_tol = 0.005;
     if let Some(m) = find(Mode::TwoWheel) {
         let l = &m.lock;
@@ -265,10 +282,10 @@ pub fn comparisons(design: &Design, analysis: &Analysis) -> (Vec<Comparison>, Op
             );
             r.explained = Some(format!(
                 "THESIS-NOTES item 2: the thesis sets delta1 = dR (identity) but its chain has planetary {} x bevel {} = {}:1, so {phi_max:.0} deg at the steering wheel is {:.2} deg at the drive gear; ackerforge derives the travel from the ratios and scales the law to full lock",
-                design.gearbox.planetary_ratio,
-                design.gearbox.bevel_split_ratio,
-                design.gearbox.planetary_ratio * design.gearbox.bevel_split_ratio,
-                deg(drive_travel(design))
+                sys.gearbox.planetary_ratio,
+                sys.gearbox.bevel_split_ratio,
+                sys.gearbox.planetary_ratio * sys.gearbox.bevel_split_ratio,
+                deg(drive_travel(sys))
             ));
             rows.push(r);
             let centre = &p.pitch.samples[p.pitch.samples.len() / 2];
@@ -294,7 +311,7 @@ pub fn comparisons(design: &Design, analysis: &Analysis) -> (Vec<Comparison>, Op
             &LawSpec::ThesisPrinted,
             &m.geometry,
             design.vehicle.min_turning_radius,
-            drive_travel(design),
+            drive_travel(sys),
         );
         let theta = printed.theta_max;
         let left = printed.wheel(crate::steering::law::Jet::from_re(theta)).re;
@@ -313,7 +330,7 @@ pub fn comparisons(design: &Design, analysis: &Analysis) -> (Vec<Comparison>, Op
         r.explained = Some(format!(
             "THESIS-NOTES item 1: eq 7.29 as printed is odd, so the mirrored pairs steer both wheels alike (dL = dR = {:.2} deg at full lock); ackerforge uses a non-odd psi (law `{}`) that satisfies Ackermann exactly",
             deg(left),
-            design.steering.law.id()
+            sys.requirements.law.id()
         ));
         rows.push(r);
     }
@@ -544,8 +561,5 @@ pub fn comparisons(design: &Design, analysis: &Analysis) -> (Vec<Comparison>, Op
         }
         _ => None,
     };
-    if let (Some(s), Some(sa)) = (&design.suspension, &analysis.suspension) {
-        rows.extend(super::suspension_thesis::rows(s, sa));
-    }
-    (rows.into_iter().map(Row::finish).collect(), claim)
+    claim
 }

@@ -1,6 +1,6 @@
 //! Ackermann relations (eqs 7.1-7.18), full-lock angles and turning radii.
 
-use crate::design::{Design, Mode};
+use crate::design::{Design, Mode, SteeringSystem};
 
 /// A steered axle seen from the turning centre's line.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,11 +79,11 @@ pub struct ModeGeometry {
 
 impl ModeGeometry {
     /// The geometry of `mode` for a design.
-    pub fn new(design: &Design, mode: Mode) -> Self {
+    pub fn new(design: &Design, sys: &SteeringSystem, mode: Mode) -> Self {
         let v = &design.vehicle;
         let c = match mode {
             Mode::TwoWheel => v.wheelbase,
-            Mode::FourWheel => design.steering.turn_centre_behind_front_axle,
+            Mode::FourWheel => sys.requirements.turn_centre_behind_front_axle,
         };
         ModeGeometry {
             mode,

@@ -9,8 +9,10 @@ use super::{Pose, Suspension};
 pub struct Figures {
     /// Wheel-centre z, mm.
     pub z: f64,
-    /// Camber, rad (ISO 8855 sign).
+    /// Camber, rad (ISO 8855 sign), of the wheel plane the hardpoints give.
     pub camber: f64,
+    /// Camber change from rest, rad (what the thesis' Figs 4.14/4.17 plot).
+    pub camber_change: f64,
     /// Kingpin inclination, rad.
     pub kingpin_inclination: Option<f64>,
     /// Kingpin offset at the ground, mm.
@@ -34,6 +36,7 @@ pub fn figures(s: &Suspension, pose: &Pose, rest: &Pose) -> Figures {
     Figures {
         z: pose.points[m][1],
         camber: s.camber(pose),
+        camber_change: s.camber(pose) - s.camber(rest),
         kingpin_inclination: s.kingpin_inclination(pose),
         kingpin_offset: s.kingpin_offset(pose),
         spring_length: s.spring_length(pose),

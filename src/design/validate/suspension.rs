@@ -3,7 +3,7 @@
 
 use super::{Ctx, Range, I, K};
 use crate::design::raw::RawSuspension;
-use crate::design::{Excitation, SuspensionDesign};
+use crate::design::{Baseline, Excitation, SuspensionDesign, ThesisTable};
 use crate::error::Result;
 use crate::math::expr::Expr;
 use crate::suspension::linkage::{BodySpec, Hardpoint, Linkage, LinkageError};
@@ -280,12 +280,61 @@ pub(super) fn validate(ctx: &Ctx<'_>, r: &RawSuspension) -> Result<SuspensionDes
             })
         }
     };
+    let thesis_table = match r.thesis_table.as_deref() {
+        None => None,
+        Some("4.2") => Some(ThesisTable::LongerUnequal),
+        Some("4.3") => Some(ThesisTable::ShorterUnequal),
+        Some("4.4") => Some(ThesisTable::Equal),
+        Some("4.5") => Some(ThesisTable::Final),
+        Some(other) => {
+            return Err(ctx.err(
+                &sp("thesis_table"),
+                format!("{other:?}"),
+                "\"4.2\", \"4.3\", \"4.4\" (the concepts) or \"4.5\" (the final design)",
+            ))
+        }
+    };
+    let baseline = match (&r.baseline, ctx.follow_baseline) {
+        (Some(name), true) => Some(Box::new(baseline(ctx, name)?)),
+        _ => None,
+    };
     Ok(SuspensionDesign {
+        thesis_table,
+        baseline,
         mechanism,
         travel: [rebound, bound],
         sweep_poses: sweep_poses as usize,
         drive_poses,
         excitation,
+    })
+}
+
+/// Read the baseline design named relative to this design's file.
+fn baseline(ctx: &Ctx<'_>, name: &str) -> Result<Baseline> {
+    let path = std::path::Path::new(ctx.file)
+        .parent()
+        .unwrap_or(std::path::Path::new(""))
+        .join(name);
+    let shown = path.display().to_string();
+    let bytes = std::fs::read(&path).map_err(|e| {
+        ctx.err(
+            &[K("suspension"), K("baseline")],
+            format!("{name:?}, which cannot be read as {shown}: {e}"),
+            "a design file with a [suspension] section, named relative to this file",
+        )
+    })?;
+    let design = super::from_bytes_following(&shown, &bytes, false)?;
+    let Some(suspension) = design.suspension else {
+        return Err(ctx.err(
+            &[K("suspension"), K("baseline")],
+            format!("{shown}, which has no [suspension] section"),
+            "a design file with a [suspension] section",
+        ));
+    };
+    Ok(Baseline {
+        name: design.name,
+        file: shown,
+        suspension,
     })
 }
 
