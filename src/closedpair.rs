@@ -116,6 +116,7 @@ pub fn build(law_text: &str, teeth: usize, p: &Noncircular) -> Result<ClosedPair
             &gear.outline,
             &[&gear.bore],
             p.face_width,
+            None,
             &mut files,
             &mut file_checks,
         )?;

@@ -291,7 +291,10 @@ fn concepts_reproduce_the_camber_and_lateral_curves() {
             b.failed_checks(),
             b.failed_comparisons()
         );
-        assert!(b.parts.is_empty() && b.gears.is_empty());
+        // Suspension only: no gears, only the layout drawing (no solids asked).
+        assert!(b.gears.is_empty());
+        let kinds: Vec<&str> = b.parts.iter().map(|p| p.kind).collect();
+        assert_eq!(kinds, ["suspension-layout"]);
     }
     let claim = fin
         .comparisons
@@ -323,4 +326,125 @@ fn baseline_and_section_errors_are_located() {
         .replace("baseline = \"concept-longer-unequal-arms.toml\"", "");
     let err = input_error(&text);
     assert!(err.contains("steering"), "{err}");
+}
+
+#[test]
+fn solids_are_placed_on_the_solved_pose_and_checked() {
+    let (_, build) = common::thesis_build();
+    let part = |id: &str| {
+        build
+            .parts
+            .iter()
+            .find(|p| p.id == id)
+            .unwrap_or_else(|| panic!("{id}"))
+    };
+    // The tyre at rest: its axis through the wheel centre M (ISO y = -y).
+    let tyre = part("tyre");
+    let s = &tyre.properties;
+    let (a, b) = (&s["axis_start_mm"], &s["axis_end_mm"]);
+    let mid: Vec<f64> = (0..3)
+        .map(|i| 0.5 * (a[i].as_f64().unwrap() + b[i].as_f64().unwrap()))
+        .collect();
+    let design = thesis();
+    let mech = &design.suspension.as_ref().unwrap().mechanism;
+    let sweep = &build.analysis.suspension.as_ref().unwrap().sweep;
+    let m = sweep.rest.points[mech.linkage.point("M").unwrap()];
+    assert!(
+        (mid[0] - 1230.0).abs() < 1e-9
+            && (mid[1] + m[0]).abs() < 1e-9
+            && (mid[2] - m[1]).abs() < 1e-9,
+        "{mid:?} {m:?}"
+    );
+    assert!((s["outer_diameter_mm"].as_f64().unwrap() - 800.0).abs() < 1e-12);
+    // Every STEP and STL of the suspension was re-read and passed.
+    for p in build
+        .parts
+        .iter()
+        .filter(|p| p.kind.starts_with("suspension-") && p.kind != "suspension-layout")
+    {
+        for prefix in ["step-", "stl-watertight-", "stl-volume-"] {
+            let id = format!("{prefix}{}", p.id);
+            let c = build
+                .checks
+                .iter()
+                .find(|c| c.id == id)
+                .unwrap_or_else(|| panic!("{id}"));
+            assert!(c.pass, "{c:?}");
+        }
+    }
+    assert!(
+        build
+            .parts
+            .iter()
+            .filter(|p| p.kind == "suspension-tube")
+            .count()
+            >= 12
+    );
+    let layout = build
+        .checks
+        .iter()
+        .find(|c| c.id == "suspension-layout-dxf")
+        .unwrap();
+    assert!(layout.pass && layout.value < 1e-9, "{layout:?}");
+    // A tube ends inside its eye: the upper link's tube starts within the
+    // eye at A (radius 28 about the x axis through A).
+    let tube = &part("carriage-link-upper-tube-x1515").properties["axis_start_mm"];
+    let (y, z) = (tube[1].as_f64().unwrap(), tube[2].as_f64().unwrap());
+    let dist = (y - 273.0).hypot(z - 317.0);
+    assert!(dist < 28.0 && dist > 10.0, "{dist}");
+}
+
+#[test]
+fn solids_at_a_requested_pose_and_sizes_that_do_not_fit() {
+    let text = common::template_with("pose_mm = 0.0 ", "pose_mm = 250.0 ");
+    let d = common::design_from(&text).unwrap();
+    let b = ackerforge::build::assemble(&d).unwrap();
+    let tyre = b.parts.iter().find(|p| p.id == "tyre").unwrap();
+    let z = tyre.properties["axis_start_mm"][2].as_f64().unwrap();
+    assert!((z - 250.0).abs() < 1e-6, "{z}");
+    let cases = [
+        (
+            "eye_diameter_mm = 56.0",
+            "eye_diameter_mm = 150.0",
+            "suspension.solids.tube_diameter_mm",
+            "shorter than one tube diameter",
+        ),
+        (
+            "eye_length_mm = 60.0",
+            "eye_length_mm = 50.0",
+            "suspension.solids.eye_length_mm",
+            "overhangs its eye",
+        ),
+        (
+            "damper_body_length_mm = 250.0",
+            "damper_body_length_mm = 100.0",
+            "suspension.solids.damper_body_length_mm",
+            "must be",
+        ),
+        (
+            "pose_mm = 0.0 ",
+            "pose_mm = 300.0 ",
+            "suspension.solids.pose_mm",
+            "inside suspension.travel_mm",
+        ),
+        (
+            "tube_wall_mm = 3.0",
+            "tube_wall_mm = 20.0",
+            "suspension.solids.tube_wall_mm",
+            "half the tube diameter",
+        ),
+        (
+            "E = [1326.0]",
+            "Q = [1326.0]",
+            "suspension.solids.x_mm.Q",
+            "hardpoint",
+        ),
+    ];
+    for (from, to, field, words) in cases {
+        let err = input_error(&common::template_with(from, to));
+        assert!(
+            err.contains(field) && err.contains(words),
+            "{from} -> {to}: {err}"
+        );
+    }
 }

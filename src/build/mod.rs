@@ -4,6 +4,7 @@
 
 mod noncircular;
 pub(crate) mod solids;
+mod suspension;
 
 pub use noncircular::PairGears;
 
@@ -114,6 +115,7 @@ pub fn assemble(design: &Design) -> Result<Build> {
     let mut files = OutputSet::default();
     let mut parts = Vec::new();
     let gears = noncircular::build(design, &analysis.pairs, &mut files, &mut parts, &mut checks)?;
+    suspension::build(design, &analysis, &mut files, &mut parts, &mut checks)?;
     let mut analysis = analysis;
     analysis
         .warnings

@@ -189,6 +189,7 @@ pub fn build(
                 &gear.outline,
                 &[&gear.bore],
                 p.face_width,
+                None,
                 files,
                 checks,
             )?;

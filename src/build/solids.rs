@@ -13,18 +13,49 @@ use crate::solid::extrude;
 /// Chord sagitta of STL meshes, mm.
 pub const STL_SAGITTA: f64 = 0.001;
 
+/// A rigid placement of a part's local frame: the local x, y, z axes and
+/// origin in the output frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    /// Local x, y, z axes (unit, right-handed).
+    pub axes: [[f64; 3]; 3],
+    /// Local origin.
+    pub origin: [f64; 3],
+}
+
+impl Placement {
+    fn apply(&self, p: [f64; 3]) -> [f64; 3] {
+        let [a, b, c] = self.axes;
+        std::array::from_fn(|i| self.origin[i] + a[i] * p[0] + b[i] * p[1] + c[i] * p[2])
+    }
+    fn matrix(&self) -> truck_modeling::Matrix4 {
+        let [a, b, c] = self.axes;
+        let o = self.origin;
+        truck_modeling::Matrix4::new(
+            a[0], a[1], a[2], 0.0, b[0], b[1], b[2], 0.0, c[0], c[1], c[2], 0.0, o[0], o[1], o[2],
+            1.0,
+        )
+    }
+}
+
 /// Write `step/<id>.step` and `stl/<id>.stl` for `outline` with `holes`
-/// extruded by `thickness`; push their checks; return the two paths.
+/// extruded by `thickness` (and moved by `placement`, if given); push
+/// their checks; return the two paths.
 pub fn extruded_part(
     id: &str,
     outline: &BulgePolyline,
     holes: &[&BulgePolyline],
     thickness: f64,
+    placement: Option<&Placement>,
     files: &mut OutputSet,
     checks: &mut Vec<Check>,
 ) -> Result<(String, String)> {
     let solid =
         extrude(outline, holes, thickness).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
+    let solid = match placement {
+        Some(p) => truck_modeling::builder::transformed(&solid, p.matrix()),
+        None => solid,
+    };
     let step = step_text(&solid, id);
     let step_path = format!("step/{id}.step");
     let step_problems = [
@@ -44,7 +75,12 @@ pub fn extruded_part(
         0.0,
         "",
     ));
-    let mesh = prism(outline, holes, thickness, STL_SAGITTA);
+    let mut mesh = prism(outline, holes, thickness, STL_SAGITTA);
+    if let Some(p) = placement {
+        for v in &mut mesh.positions {
+            *v = p.apply(*v);
+        }
+    }
     let bytes = mesh.stl_bytes();
     let stl_path = format!("stl/{id}.stl");
     // Re-read the bytes (stl_io merges equal vertices) and check that mesh.

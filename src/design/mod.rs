@@ -266,6 +266,17 @@ pub struct SuspensionDesign {
     pub thesis_table: Option<ThesisTable>,
     /// Another design's suspension to compare with (plots and claims).
     pub baseline: Option<Box<Baseline>>,
+    /// Part sizes and the pose to build the solids at, if solids are asked for.
+    pub solids: Option<SuspensionSolids>,
+}
+
+/// The `[suspension.solids]` section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuspensionSolids {
+    /// Wheel-centre z of the pose the solids are built at, mm.
+    pub pose: f64,
+    /// Sizes and longitudinal positions.
+    pub sizes: crate::suspension::layout::PartSizes,
 }
 
 /// The thesis tables of suspension hardpoints.

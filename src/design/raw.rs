@@ -129,6 +129,27 @@ pub struct RawSuspension {
     pub excitation: Option<RawExcitation>,
     pub thesis_table: Option<String>,
     pub baseline: Option<String>,
+    pub solids: Option<RawSolids>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSolids {
+    pub pose_mm: Option<f64>,
+    pub wheel_x_mm: f64,
+    pub x_mm: Option<BTreeMap<String, Vec<f64>>>,
+    pub tube_diameter_mm: f64,
+    pub tube_wall_mm: f64,
+    pub eye_diameter_mm: f64,
+    pub eye_bore_mm: f64,
+    pub eye_length_mm: f64,
+    pub axle_diameter_mm: f64,
+    pub damper_body_diameter_mm: f64,
+    pub damper_body_length_mm: f64,
+    pub damper_rod_diameter_mm: f64,
+    pub damper_min_insertion_mm: f64,
+    pub rim_diameter_mm: f64,
+    pub rim_thickness_mm: f64,
 }
 
 #[derive(Debug, Deserialize)]

@@ -34,6 +34,16 @@ impl Range {
             unit,
         }
     }
+    /// Both bounds open.
+    pub(super) const fn between(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Range {
+            lo,
+            lo_closed: false,
+            hi,
+            hi_closed: false,
+            unit,
+        }
+    }
     pub(super) const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
         Range {
             lo,
@@ -295,7 +305,7 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
 
     let suspension = match &raw.suspension {
         None => None,
-        Some(r) => Some(suspension::validate(ctx, r)?),
+        Some(r) => Some(suspension::validate(ctx, r, &vehicle)?),
     };
 
     Ok(Design {

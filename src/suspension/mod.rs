@@ -8,6 +8,7 @@
 //! at the wheel centre at rest). Wheel travel z is the wheel centre's z.
 
 pub mod closed_form;
+pub mod layout;
 pub mod linkage;
 pub mod motion;
 pub mod solver;

@@ -26,7 +26,43 @@ EXPECTED = {
     "noncircular-drive-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
     "noncircular-driven-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
     "noncircular-pair-assembly": {("LWPOLYLINE", "OUTLINE"): (2, True), ("LWPOLYLINE", "BORE"): (2, True), ("LWPOLYLINE", "PITCH"): (2, False), ("LINE", "CENTER"): (4, None)},
+    # The layout's counts depend on the linkage: check_layout compares it
+    # with report.json instead; here only the tyre outlines are fixed.
+    "suspension-layout": {("LWPOLYLINE", "REBOUND-TYRE"): (1, True), ("LWPOLYLINE", "REST-TYRE"): (1, True), ("LWPOLYLINE", "BOUND-TYRE"): (1, True)},
 }
+
+
+def check_layout(path, root):
+    """The layout drawing against report.json: on each pose's JOINTS layer,
+    one closed two-arc circle per joint, centred on a joint of the sweep
+    pose at that wheel-centre height (rebound, rest, bound)."""
+    problems = []
+    doc = ezdxf.readfile(path)
+    report = json.load(open(os.path.join(root, "report.json")))
+    sweep = [p for p in report["suspension"]["sweep"] if p["source"] == "travel"]
+    lo, hi = report["suspension"]["travel_mm"]
+    for layer, z in (("REBOUND", lo), ("REST", 0.0), ("BOUND", hi)):
+        pose = min(sweep, key=lambda p: abs(p["ZM"] - z))
+        if abs(pose["ZM"] - z) > 1e-9:
+            problems.append("report.json has no sweep pose at ZM = %g" % z)
+            continue
+        joints = list(pose["joints"].values())
+        circles = [e for e in doc.modelspace().query("LWPOLYLINE[layer=='%s-JOINTS']" % layer)]
+        links = doc.modelspace().query("LWPOLYLINE[layer=='%s-LINKS']" % layer)
+        if not links:
+            problems.append("no links drawn on %s-LINKS" % layer)
+        if not circles:
+            problems.append("no joint circles on %s-JOINTS" % layer)
+        for c in circles:
+            pts = c.get_points("xyb")
+            if not c.closed or len(pts) != 2 or any(abs(abs(b) - 1.0) > 1e-12 for _, _, b in pts):
+                problems.append("%s-JOINTS: an entity that is not a closed two-arc circle" % layer)
+                continue
+            centre = ((pts[0][0] + pts[1][0]) / 2, (pts[0][1] + pts[1][1]) / 2)
+            nearest = min(((centre[0] - j[0]) ** 2 + (centre[1] - j[1]) ** 2) ** 0.5 for j in joints)
+            if nearest > 1e-6:
+                problems.append("%s-JOINTS: circle at (%.4f, %.4f) is %.3g mm from every joint of the pose" % (layer, centre[0], centre[1], nearest))
+    return problems
 
 
 def check_dxf(path, kind, r12=False):
@@ -164,6 +200,8 @@ def check_dir(root):
                 results.append((path, ["listed in the manifest but missing"]))
             elif fmt in ("dxf", "dxf-r12"):
                 results.append((path, check_dxf(path, part.get("kind"), r12=(fmt == "dxf-r12"))))
+                if part.get("kind") == "suspension-layout":
+                    results.append(("%s against report.json" % path, check_layout(path, root)))
             elif fmt == "stl":
                 problems, figures["stl"] = check_stl(path)
                 results.append((path, problems))

@@ -16,4 +16,6 @@ for template in templates/*.toml; do
     dirs+=("$work/$name")
 done
 "$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken
+# A layout drawing with one joint circle moved 1 mm: the layout check alone must catch it.
+"$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken-layout
 "$work/venv/bin/python" tools/interop/check_outputs.py "${dirs[@]}"

@@ -2,10 +2,14 @@
 //! solver-ready linkage, with located errors.
 
 use super::{Ctx, Range, I, K};
+use crate::design::raw::RawSolids;
 use crate::design::raw::RawSuspension;
-use crate::design::{Baseline, Excitation, SuspensionDesign, ThesisTable};
+use crate::design::{
+    Baseline, Excitation, SuspensionDesign, SuspensionSolids, ThesisTable, Vehicle,
+};
 use crate::error::Result;
 use crate::math::expr::Expr;
+use crate::suspension::layout::PartSizes;
 use crate::suspension::linkage::{BodySpec, Hardpoint, Linkage, LinkageError};
 use crate::suspension::{NamedAngle, Roles, SetupError, Suspension};
 
@@ -28,7 +32,11 @@ fn pair(ctx: &Ctx<'_>, path: &[crate::design::Step<'_>], v: &[f64]) -> Result<[f
     Ok(out)
 }
 
-pub(super) fn validate(ctx: &Ctx<'_>, r: &RawSuspension) -> Result<SuspensionDesign> {
+pub(super) fn validate(
+    ctx: &Ctx<'_>,
+    r: &RawSuspension,
+    vehicle: &Vehicle,
+) -> Result<SuspensionDesign> {
     let sp = |k| [K("suspension"), K(k)];
     let mut points = Vec::new();
     for (name, at) in &r.hardpoints {
@@ -298,7 +306,12 @@ pub(super) fn validate(ctx: &Ctx<'_>, r: &RawSuspension) -> Result<SuspensionDes
         (Some(name), true) => Some(Box::new(baseline(ctx, name)?)),
         _ => None,
     };
+    let solids = match &r.solids {
+        None => None,
+        Some(raw) => Some(solids(ctx, raw, &mechanism, [rebound, bound], vehicle)?),
+    };
     Ok(SuspensionDesign {
+        solids,
         thesis_table,
         baseline,
         mechanism,
@@ -306,6 +319,115 @@ pub(super) fn validate(ctx: &Ctx<'_>, r: &RawSuspension) -> Result<SuspensionDes
         sweep_poses: sweep_poses as usize,
         drive_poses,
         excitation,
+    })
+}
+
+/// The `[suspension.solids]` section: sizes (each checked against the
+/// others it must fit) and the pose, inside the travel.
+fn solids(
+    ctx: &Ctx<'_>,
+    raw: &RawSolids,
+    mechanism: &Suspension,
+    travel: [f64; 2],
+    vehicle: &Vehicle,
+) -> Result<SuspensionSolids> {
+    let path = |k: &'static str| [K("suspension"), K("solids"), K(k)];
+    let len = |k: &'static str, v: f64| ctx.num(&path(k), v, Range::open(0.0, 5000.0, "mm"));
+    let pose = ctx.num(
+        &path("pose_mm"),
+        raw.pose_mm.unwrap_or(0.0),
+        Range::closed(travel[0], travel[1], "mm (inside suspension.travel_mm)"),
+    )?;
+    let mut x = std::collections::BTreeMap::new();
+    for (name, values) in raw.x_mm.iter().flatten() {
+        let p = [K("suspension"), K("solids"), K("x_mm"), K(name)];
+        let Some(point) = mechanism.linkage.point(name) else {
+            return Err(ctx.err(&p, format!("{name:?}"), "the name of a hardpoint"));
+        };
+        if values.is_empty() || values.len() > 2 {
+            return Err(ctx.err(
+                &p,
+                format!("{} values", values.len()),
+                "one x, or two (front and rear pivots), in mm",
+            ));
+        }
+        let mut xs = Vec::new();
+        for (i, v) in values.iter().enumerate() {
+            let mut q = p.to_vec();
+            q.push(I(i));
+            xs.push(ctx.num(&q, *v, COORDINATE)?);
+        }
+        x.insert(point, xs);
+    }
+    let tube_diameter = len("tube_diameter_mm", raw.tube_diameter_mm)?;
+    let tube_wall = ctx.num(
+        &path("tube_wall_mm"),
+        raw.tube_wall_mm,
+        Range::between(
+            0.0,
+            0.5 * tube_diameter,
+            "mm (less than half the tube diameter)",
+        ),
+    )?;
+    let eye_diameter = ctx.num(
+        &path("eye_diameter_mm"),
+        raw.eye_diameter_mm,
+        Range::open(
+            tube_diameter,
+            5000.0,
+            "mm (more than the tube diameter, so the tube lands on the eye)",
+        ),
+    )?;
+    let eye_bore = ctx.num(
+        &path("eye_bore_mm"),
+        raw.eye_bore_mm,
+        Range::between(0.0, eye_diameter, "mm (less than the eye diameter)"),
+    )?;
+    let tyre_diameter = vehicle.tyre_diameter;
+    let rim_diameter = ctx.num(
+        &path("rim_diameter_mm"),
+        raw.rim_diameter_mm,
+        Range::between(
+            0.0,
+            tyre_diameter,
+            "mm (less than vehicle.tyre_diameter_mm)",
+        ),
+    )?;
+    let rim_thickness = ctx.num(
+        &path("rim_thickness_mm"),
+        raw.rim_thickness_mm,
+        Range::between(0.0, 0.5 * rim_diameter, "mm (less than the rim radius)"),
+    )?;
+    let damper_body_diameter = len("damper_body_diameter_mm", raw.damper_body_diameter_mm)?;
+    let damper_rod_diameter = ctx.num(
+        &path("damper_rod_diameter_mm"),
+        raw.damper_rod_diameter_mm,
+        Range::between(
+            0.0,
+            damper_body_diameter,
+            "mm (less than the body diameter)",
+        ),
+    )?;
+    Ok(SuspensionSolids {
+        pose,
+        sizes: PartSizes {
+            x,
+            wheel_x: ctx.num(&path("wheel_x_mm"), raw.wheel_x_mm, COORDINATE)?,
+            tube_diameter,
+            tube_wall,
+            eye_diameter,
+            eye_bore,
+            eye_length: len("eye_length_mm", raw.eye_length_mm)?,
+            axle_diameter: len("axle_diameter_mm", raw.axle_diameter_mm)?,
+            damper_body_diameter,
+            damper_body_length: len("damper_body_length_mm", raw.damper_body_length_mm)?,
+            damper_rod_diameter,
+            damper_min_insertion: len("damper_min_insertion_mm", raw.damper_min_insertion_mm)?,
+            tyre_diameter,
+            tyre_width: vehicle.tyre_width,
+            rim_diameter,
+            rim_thickness,
+        },
     })
 }
 

@@ -1,0 +1,471 @@
+//! The suspension's parts in 3D at one pose, as cylinders (pure geometry;
+//! the B-rep and mesh builders turn each into a solid): link and arm tubes
+//! between bushing eyes, the knuckle's upright, kingpin and stub axle, the
+//! spring-damper's body and rod, the tyre and the rim.
+//!
+//! Frame: ISO 8855 (x forward, y left, z up) from the hardpoint frame by
+//! x = x, y = -y, z = z (the thesis quarter at y < 0 is the left one).
+//! Bodies whose joint points carry two x positions (front and rear pivots,
+//! Table 5.11) are built twice, once in each plane; an arm from two x
+//! positions to one is a wishbone of two legs. Eyes of the bodies pinned at
+//! one joint are stacked side by side along x, centred on the joint.
+
+use super::{Pose, Suspension};
+use std::collections::BTreeMap;
+
+/// Sizes of the parts and the longitudinal positions of the hardpoints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PartSizes {
+    /// x of each hardpoint (one or two values), mm; others take `wheel_x`.
+    pub x: BTreeMap<usize, Vec<f64>>,
+    /// x of the wheel centre plane, mm.
+    pub wheel_x: f64,
+    /// Tube outer diameter and wall, mm.
+    pub tube_diameter: f64,
+    /// Tube wall, mm.
+    pub tube_wall: f64,
+    /// Eye (bushing housing) outer diameter, bore and length, mm.
+    pub eye_diameter: f64,
+    /// Eye bore, mm.
+    pub eye_bore: f64,
+    /// Eye length along x, mm.
+    pub eye_length: f64,
+    /// Kingpin and stub-axle diameter, mm.
+    pub axle_diameter: f64,
+    /// Spring-damper body diameter and length, rod diameter, mm.
+    pub damper_body_diameter: f64,
+    /// Body length, mm.
+    pub damper_body_length: f64,
+    /// Rod diameter, mm.
+    pub damper_rod_diameter: f64,
+    /// Rod length left inside the body at full extension, mm.
+    pub damper_min_insertion: f64,
+    /// Tyre outer diameter and width, rim diameter, mm.
+    pub tyre_diameter: f64,
+    /// Tyre width, mm.
+    pub tyre_width: f64,
+    /// Rim (bead seat) diameter, mm.
+    pub rim_diameter: f64,
+    /// Rim shell thickness, mm.
+    pub rim_thickness: f64,
+}
+
+/// What a cylinder is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PartKind {
+    /// A link or arm tube.
+    Tube,
+    /// A bushing eye.
+    Eye,
+    /// The kingpin (solid).
+    Kingpin,
+    /// The stub axle (solid).
+    StubAxle,
+    /// Spring-damper body (solid).
+    DamperBody,
+    /// Spring-damper rod (solid).
+    DamperRod,
+    /// The tyre.
+    Tyre,
+    /// The rim.
+    Rim,
+}
+
+impl PartKind {
+    /// Manifest kind.
+    pub fn id(self) -> &'static str {
+        match self {
+            PartKind::Tube => "suspension-tube",
+            PartKind::Eye => "suspension-eye",
+            PartKind::Kingpin => "suspension-kingpin",
+            PartKind::StubAxle => "suspension-stub-axle",
+            PartKind::DamperBody => "suspension-damper-body",
+            PartKind::DamperRod => "suspension-damper-rod",
+            PartKind::Tyre => "suspension-tyre",
+            PartKind::Rim => "suspension-rim",
+        }
+    }
+}
+
+/// A hollow (or solid, inner radius 0) cylinder from `start` to `end`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cylinder {
+    /// Part identifier.
+    pub id: String,
+    /// What it is.
+    pub kind: PartKind,
+    /// Axis start, ISO frame, mm.
+    pub start: [f64; 3],
+    /// Axis end, mm.
+    pub end: [f64; 3],
+    /// Outer radius, mm.
+    pub outer_radius: f64,
+    /// Inner radius (0: solid), mm.
+    pub inner_radius: f64,
+}
+
+impl Cylinder {
+    /// Axis length, mm.
+    pub fn length(&self) -> f64 {
+        norm(sub3(self.end, self.start))
+    }
+}
+
+/// A layout that cannot be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LayoutError {
+    /// A tube is shorter than one tube diameter between its eyes.
+    TubeTooShort {
+        /// Body.
+        body: String,
+        /// End points.
+        ends: (String, String),
+        /// Tube length between the eyes, mm.
+        length: f64,
+        /// Length needed, mm.
+        needed: f64,
+    },
+    /// A tube's end overhangs its eye along the eye's axis.
+    TubeOffEye {
+        /// Body.
+        body: String,
+        /// The joint.
+        point: String,
+        /// Eye length the tube end needs, mm.
+        needed: f64,
+    },
+    /// The damper body length does not fit the spring's travel.
+    DamperDoesNotFit {
+        /// Allowed body length range, mm (empty when lo > hi).
+        range: (f64, f64),
+    },
+}
+
+impl std::fmt::Display for LayoutError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LayoutError::TubeTooShort { body, ends, length, needed } => write!(
+                f,
+                "body `{body}`: the tube from {} to {} is {length:.1} mm between its eyes, shorter than one tube diameter ({needed:.1} mm)",
+                ends.0, ends.1
+            ),
+            LayoutError::TubeOffEye { body, point, needed } => write!(
+                f,
+                "body `{body}`: at {point} the tube's end overhangs its eye along x; the eye must be at least {needed:.1} mm long"
+            ),
+            LayoutError::DamperDoesNotFit { range } => write!(
+                f,
+                "a damper body that keeps the rod inserted at full extension and clear of the top at full compression must be {:.1} .. {:.1} mm long",
+                range.0, range.1
+            ),
+        }
+    }
+}
+
+fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+fn along(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
+    let d = sub3(b, a);
+    let l = norm(d);
+    [
+        a[0] + d[0] * t / l,
+        a[1] + d[1] * t / l,
+        a[2] + d[2] * t / l,
+    ]
+}
+
+/// ISO point of a hardpoint-frame (y, z) at longitudinal position x.
+fn iso(x: f64, p: [f64; 2]) -> [f64; 3] {
+    [x, -p[0], p[1]]
+}
+
+/// How far along a tube of radius `r` and direction `u` (unit) from an eye
+/// centre the tube's end circle stays inside the eye's outer cylinder
+/// (radius `eye_r`, axis x): the largest such distance, by bisection over
+/// the end circle's farthest point from the eye axis.
+fn buried_length(u: [f64; 3], r: f64, eye_r: f64) -> f64 {
+    // Two unit vectors perpendicular to u.
+    let helper = if u[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let a = {
+        let c = [
+            u[1] * helper[2] - u[2] * helper[1],
+            u[2] * helper[0] - u[0] * helper[2],
+            u[0] * helper[1] - u[1] * helper[0],
+        ];
+        let n = norm(c);
+        [c[0] / n, c[1] / n, c[2] / n]
+    };
+    let b = [
+        u[1] * a[2] - u[2] * a[1],
+        u[2] * a[0] - u[0] * a[2],
+        u[0] * a[1] - u[1] * a[0],
+    ];
+    let farthest = |t: f64| {
+        (0..256)
+            .map(|k| {
+                let phi = std::f64::consts::TAU * k as f64 / 256.0;
+                let (s, c) = phi.sin_cos();
+                let p = [
+                    t * u[0] + r * (c * a[0] + s * b[0]),
+                    t * u[1] + r * (c * a[1] + s * b[1]),
+                    t * u[2] + r * (c * a[2] + s * b[2]),
+                ];
+                p[1].hypot(p[2])
+            })
+            .fold(0.0, f64::max)
+    };
+    let (mut lo, mut hi) = (0.0, eye_r);
+    if farthest(0.0) >= eye_r {
+        return 0.0;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if farthest(mid) <= eye_r {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// Every part at `pose`.
+pub fn layout(
+    s: &Suspension,
+    pose: &Pose,
+    sizes: &PartSizes,
+    spring_range: (f64, f64),
+) -> Result<Vec<Cylinder>, LayoutError> {
+    let l = &s.linkage;
+    let xs = |p: usize| {
+        sizes
+            .x
+            .get(&p)
+            .cloned()
+            .unwrap_or_else(|| vec![sizes.wheel_x])
+    };
+    let name = |p: usize| l.points[p].name.clone();
+    let tag = |x: f64| format!("x{:.0}", x);
+    // Eye positions: per (body, point, x) the stacked x.
+    let mut eye_x: BTreeMap<(usize, usize, usize), f64> = BTreeMap::new();
+    for j in &l.joints {
+        let moving: Vec<usize> = j
+            .bodies
+            .iter()
+            .copied()
+            .filter(|&b| b != l.ground)
+            .collect();
+        for (k, &x0) in xs(j.point).iter().enumerate() {
+            let n = moving.len() as f64;
+            for (i, &b) in moving.iter().enumerate() {
+                let offset = (i as f64 - (n - 1.0) / 2.0) * (sizes.eye_length + 2.0);
+                eye_x.insert((b, j.point, k), x0 + offset);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    let eye_r = 0.5 * sizes.eye_diameter;
+    for (&(b, p, k), &x) in &eye_x {
+        let c = iso(x, pose.points[p]);
+        out.push(Cylinder {
+            id: format!("{}-eye-{}-{}", l.bodies[b].name, name(p), tag(xs(p)[k])),
+            kind: PartKind::Eye,
+            start: [c[0] - 0.5 * sizes.eye_length, c[1], c[2]],
+            end: [c[0] + 0.5 * sizes.eye_length, c[1], c[2]],
+            outer_radius: eye_r,
+            inner_radius: 0.5 * sizes.eye_bore,
+        });
+    }
+    let tube_r = 0.5 * sizes.tube_diameter;
+    for (b, body) in l.bodies.iter().enumerate() {
+        if b == l.ground {
+            continue;
+        }
+        let from = body.points[0];
+        // The main member: to the second point on the knuckle (its
+        // upright), else to the farthest joint point of the body.
+        let joint_points: Vec<usize> = body
+            .points
+            .iter()
+            .copied()
+            .filter(|&p| eye_x.contains_key(&(b, p, 0)))
+            .collect();
+        let to = if b == s.roles.knuckle {
+            body.points[1]
+        } else {
+            let d = |p: usize| {
+                let (u, v) = (pose.points[from], pose.points[p]);
+                (u[0] - v[0]).hypot(u[1] - v[1])
+            };
+            joint_points
+                .iter()
+                .copied()
+                .filter(|&p| p != from)
+                .max_by(|&x, &y| d(x).total_cmp(&d(y)))
+                .unwrap_or(body.points[1])
+        };
+        let (nf, nt) = (xs(from).len(), xs(to).len());
+        let pairs: Vec<(usize, usize)> = if nf == nt {
+            (0..nf).map(|k| (k, k)).collect()
+        } else if nt == 1 {
+            (0..nf).map(|k| (k, 0)).collect()
+        } else if nf == 1 {
+            (0..nt).map(|k| (0, k)).collect()
+        } else {
+            (0..nf.min(nt)).map(|k| (k, k)).collect()
+        };
+        for (kf, kt) in pairs {
+            let xf = eye_x.get(&(b, from, kf)).copied().unwrap_or(xs(from)[kf]);
+            let xt = eye_x.get(&(b, to, kt)).copied().unwrap_or(xs(to)[kt]);
+            let (pa, pb) = (iso(xf, pose.points[from]), iso(xt, pose.points[to]));
+            let d = sub3(pb, pa);
+            let len = norm(d);
+            let u = [d[0] / len, d[1] / len, d[2] / len];
+            let ta = if eye_x.contains_key(&(b, from, kf)) {
+                buried_length(u, tube_r, eye_r)
+            } else {
+                0.0
+            };
+            let tb = if eye_x.contains_key(&(b, to, kt)) {
+                buried_length([-u[0], -u[1], -u[2]], tube_r, eye_r)
+            } else {
+                0.0
+            };
+            // The tube's end must also stay within the eye's length.
+            let overhang = |t: f64| 2.0 * ((t * u[0]).abs() + tube_r * (1.0 - u[0] * u[0]).sqrt());
+            for (t, p, has) in [(ta, from, ta > 0.0), (tb, to, tb > 0.0)] {
+                let needed = overhang(t);
+                if has && needed > sizes.eye_length + 1e-9 {
+                    return Err(LayoutError::TubeOffEye {
+                        body: body.name.clone(),
+                        point: name(p),
+                        needed,
+                    });
+                }
+            }
+            let length = len - ta - tb;
+            if length < sizes.tube_diameter {
+                return Err(LayoutError::TubeTooShort {
+                    body: body.name.clone(),
+                    ends: (name(from), name(to)),
+                    length,
+                    needed: sizes.tube_diameter,
+                });
+            }
+            let suffix = if nf.max(nt) > 1 {
+                let (p, k) = if nf > 1 { (from, kf) } else { (to, kt) };
+                format!("-{}", tag(xs(p)[k]))
+            } else {
+                String::new()
+            };
+            out.push(Cylinder {
+                id: format!("{}-tube{suffix}", body.name),
+                kind: PartKind::Tube,
+                start: along(pa, pb, ta),
+                end: along(pb, pa, tb),
+                outer_radius: tube_r,
+                inner_radius: tube_r - sizes.tube_wall,
+            });
+        }
+    }
+    let knuckle = &l.bodies[s.roles.knuckle].name;
+    let m = pose.points[s.roles.wheel_centre];
+    let wx = sizes.wheel_x;
+    if let Some([j, k]) = s.roles.kingpin {
+        let (pj, pk) = (pose.points[j], pose.points[k]);
+        out.push(Cylinder {
+            id: format!("{knuckle}-kingpin"),
+            kind: PartKind::Kingpin,
+            start: iso(wx, pk),
+            end: iso(wx, pj),
+            outer_radius: 0.5 * sizes.axle_diameter,
+            inner_radius: 0.0,
+        });
+        // The stub axle from the kingpin axis at hub height to the centre.
+        let t = (m[1] - pk[1]) / (pj[1] - pk[1]);
+        let on_axis = [pk[0] + t * (pj[0] - pk[0]), m[1]];
+        out.push(Cylinder {
+            id: format!("{knuckle}-stub-axle"),
+            kind: PartKind::StubAxle,
+            start: iso(wx, on_axis),
+            end: iso(wx, m),
+            outer_radius: 0.5 * sizes.axle_diameter,
+            inner_radius: 0.0,
+        });
+    }
+    if let Some([e, f]) = s.roles.spring {
+        let (lo, hi) = spring_range;
+        let body_range = (hi - lo + sizes.damper_min_insertion, lo);
+        if sizes.damper_body_length < body_range.0 || sizes.damper_body_length > body_range.1 {
+            return Err(LayoutError::DamperDoesNotFit { range: body_range });
+        }
+        let pe = iso(xs(e).first().copied().unwrap_or(wx), pose.points[e]);
+        let pf = iso(xs(f).first().copied().unwrap_or(wx), pose.points[f]);
+        let rod = hi - sizes.damper_body_length + sizes.damper_min_insertion;
+        out.push(Cylinder {
+            id: "damper-body".into(),
+            kind: PartKind::DamperBody,
+            start: pf,
+            end: along(pf, pe, sizes.damper_body_length),
+            outer_radius: 0.5 * sizes.damper_body_diameter,
+            inner_radius: 0.0,
+        });
+        out.push(Cylinder {
+            id: "damper-rod".into(),
+            kind: PartKind::DamperRod,
+            start: pe,
+            end: along(pe, pf, rod),
+            outer_radius: 0.5 * sizes.damper_rod_diameter,
+            inner_radius: 0.0,
+        });
+    }
+    // Tyre and rim about the wheel axis: perpendicular, in the front view,
+    // to the wheel plane through the contact point and the centre.
+    let n = pose.points[s.roles.contact];
+    let w = [m[0] - n[0], m[1] - n[1]];
+    let wl = w[0].hypot(w[1]);
+    let axis = [w[1] / wl, -w[0] / wl];
+    let dir = [0.0, -axis[0], axis[1]];
+    let centre = iso(wx, m);
+    let half = 0.5 * sizes.tyre_width;
+    let ends = (
+        [
+            centre[0],
+            centre[1] - half * dir[1],
+            centre[2] - half * dir[2],
+        ],
+        [
+            centre[0],
+            centre[1] + half * dir[1],
+            centre[2] + half * dir[2],
+        ],
+    );
+    let rim_r = 0.5 * sizes.rim_diameter;
+    out.push(Cylinder {
+        id: "tyre".into(),
+        kind: PartKind::Tyre,
+        start: ends.0,
+        end: ends.1,
+        outer_radius: 0.5 * sizes.tyre_diameter,
+        inner_radius: rim_r,
+    });
+    out.push(Cylinder {
+        id: "rim".into(),
+        kind: PartKind::Rim,
+        start: ends.0,
+        end: ends.1,
+        outer_radius: rim_r,
+        inner_radius: rim_r - sizes.rim_thickness,
+    });
+    Ok(out)
+}
