@@ -30,6 +30,10 @@ enum Command {
         /// Output directory [default: outputs/<design name>/].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Build the suspension solids at this wheel-centre z, mm, instead
+        /// of `suspension.solids.pose_mm` (must lie inside the travel).
+        #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+        solids_pose: Option<f64>,
         /// Print a machine-readable JSON summary instead of text.
         #[arg(long)]
         json: bool,
@@ -281,8 +285,16 @@ fn print_text(build: &ackerforge::build::Build, design: &Design, out: Option<&Pa
 
 fn run(cli: Cli) -> Result<bool, Error> {
     match cli.command {
-        Command::Build { design, out, json } => {
-            let design = Design::load(&design)?;
+        Command::Build {
+            design,
+            out,
+            solids_pose,
+            json,
+        } => {
+            let mut design = Design::load(&design)?;
+            if let Some(z) = solids_pose {
+                design.set_solids_pose(z)?;
+            }
             let build = assemble(&design)?;
             let dir = out.unwrap_or_else(|| Path::new("outputs").join(&design.name));
             build.files.commit(&dir)?;

@@ -448,3 +448,32 @@ fn solids_at_a_requested_pose_and_sizes_that_do_not_fit() {
         );
     }
 }
+
+#[test]
+fn a_design_pose_at_a_toggle_is_rejected() {
+    // A and B moved (keeping the parallelogram) so that A, C and E are
+    // collinear: the rocker theta3 cannot drive the four-bar there.
+    let text = common::template_with(
+        "A = [-273.0, 317.0]",
+        "A = [-158.3377491032567, 217.77666917168906]",
+    )
+    .replace(
+        "B = [-273.0, 147.0]",
+        "B = [-158.3377491032567, 47.776669171689065]",
+    );
+    let err = input_error(&text);
+    assert!(
+        err.contains("suspension.hardpoints") && err.contains("toggle"),
+        "{err}"
+    );
+    // The template itself is far from the limit.
+    let d = thesis();
+    let m = &d.suspension.as_ref().unwrap().mechanism;
+    for solver in [m.solver_z(), m.solver_angle()] {
+        let c = solver.conditioning(&solver.design_state().q);
+        assert!(
+            c > 100.0 * ackerforge::suspension::TOGGLE_CONDITIONING,
+            "{c}"
+        );
+    }
+}

@@ -361,6 +361,42 @@ impl Design {
         validate::from_bytes(file, bytes)
     }
 
+    /// Build the suspension solids at wheel-centre `z` (the `--solids-pose`
+    /// option): the design must have `[suspension.solids]` and `z` must lie
+    /// inside the travel.
+    pub fn set_solids_pose(&mut self, z: f64) -> Result<()> {
+        let bad = |allowed: String| {
+            Error::input(
+                "(command line)",
+                (0, 0),
+                "--solids-pose",
+                format!("{z}"),
+                allowed,
+            )
+        };
+        let Some(s) = self.suspension.as_mut() else {
+            return Err(bad(format!(
+                "nothing: {} has no [suspension] section",
+                self.source_file
+            )));
+        };
+        let travel = s.travel;
+        let Some(solids) = s.solids.as_mut() else {
+            return Err(bad(format!(
+                "nothing: {} has no [suspension.solids] section",
+                self.source_file
+            )));
+        };
+        if !(z.is_finite() && travel[0] <= z && z <= travel[1]) {
+            return Err(bad(format!(
+                "a wheel-centre z in [{}, {}] mm (suspension.travel_mm)",
+                travel[0], travel[1]
+            )));
+        }
+        solids.pose = z;
+        Ok(())
+    }
+
     /// An input error located at `path` of this design's file.
     pub fn error_at(
         &self,

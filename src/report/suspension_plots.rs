@@ -140,6 +140,23 @@ pub fn plots(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<(String, Strin
         series,
         false,
     ));
+    for (axis, name, label, figure) in [(1, "zm", "ZM", "5.9"), (0, "ym", "YM", "5.10")] {
+        out.push(chart(
+            &format!("suspension-{name}-vs-drive.svg"),
+            &format!("Wheel centre {label} against {drive_name} (Fig {figure})"),
+            &format!("{drive_name} (deg)"),
+            &format!("{label} (mm)"),
+            vec![Series {
+                name: format!("wheel centre {label}"),
+                points: sw
+                    .poses
+                    .iter()
+                    .map(|p| (p.angles[drive].to_degrees(), p.points[centre][axis]))
+                    .collect(),
+            }],
+            false,
+        ));
+    }
     if m.roles.spring.is_some() {
         out.push(chart(
             "suspension-spring.svg",

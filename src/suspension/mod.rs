@@ -18,6 +18,10 @@ use closed_form::{wrap, CarriageRocker};
 use linkage::{Driver, Linkage};
 use solver::{SolveError, Solver, State};
 
+/// Conditioning (see `Solver::conditioning`) below which a pose counts as
+/// a toggle.
+pub const TOGGLE_CONDITIONING: f64 = 1e-6;
+
 /// A named angle: the direction of the vector between two hardpoints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedAngle {
@@ -157,8 +161,11 @@ impl Suspension {
             outward,
             design_angles,
         };
-        if s.solver_z().design_state().branch == 0.0 {
-            return Err(SetupError::SingularDesignPose);
+        for solver in [s.solver_z(), s.solver_angle()] {
+            let design = solver.design_state();
+            if design.branch == 0.0 || solver.conditioning(&design.q) < TOGGLE_CONDITIONING {
+                return Err(SetupError::SingularDesignPose);
+            }
         }
         Ok(s)
     }

@@ -247,6 +247,32 @@ impl<'a> Solver<'a> {
         jac
     }
 
+    /// Smallest over largest singular value of the Jacobian with each
+    /// rotation column scaled by its body's size (so every column is in
+    /// mm): near zero at a toggle (dead-centre) pose.
+    pub fn conditioning(&self, q: &[f64]) -> f64 {
+        let mut jac = self.jacobian(q);
+        for b in 0..self.linkage.bodies.len() {
+            let Some(k) = self.linkage.slot[b] else {
+                continue;
+            };
+            let size = self.local[b]
+                .iter()
+                .map(|(_, s)| s[0].hypot(s[1]))
+                .fold(1.0, f64::max);
+            jac.column_mut(3 * k + 2).scale_mut(1.0 / size);
+        }
+        let sv = jac.singular_values();
+        let (lo, hi) = sv.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+        if hi > 0.0 {
+            lo / hi
+        } else {
+            0.0
+        }
+    }
+
     /// Newton from `guess` to the pose with driver value `target`. The
     /// branch is the determinant sign of the last factorised Jacobian.
     pub fn newton(&self, guess: &[f64], target: f64) -> Result<State, SolveError> {
