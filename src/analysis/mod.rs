@@ -2,6 +2,7 @@
 //! gearbox chain, the pair laws and pitch curves, the trapezoid linkage, and
 //! the design's own consistency checks. No I/O.
 
+pub mod planetary;
 pub mod suspension;
 
 pub use suspension::SuspensionAnalysis;
@@ -182,6 +183,8 @@ pub struct Analysis {
     pub warnings: Vec<String>,
     /// The suspension, if the design has one.
     pub suspension: Option<SuspensionAnalysis>,
+    /// The planetary stage, if the design has one.
+    pub planetary: Option<planetary::PlanetaryAnalysis>,
 }
 
 /// Drive-gear travel at full steering-wheel lock, rad.
@@ -404,7 +407,12 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
         None => None,
         Some(s) => Some(suspension::analyse(design, s, &mut checks)?),
     };
+    let planetary = match &design.planetary {
+        None => None,
+        Some(p) => Some(planetary::analyse(design, p, &mut checks)?),
+    };
     Ok(Analysis {
+        planetary,
         suspension,
         modes,
         pairs,

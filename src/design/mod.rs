@@ -248,6 +248,15 @@ pub struct Output {
     pub dxf_r12: bool,
 }
 
+/// `[gears.planetary]`: the synthesis request and forced counts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanetaryDesign {
+    /// What to search.
+    pub spec: crate::gears::planetary::PlanetarySpec,
+    /// Forced sun, planet, ring counts and planet number, if given.
+    pub forced: Option<([u32; 3], u32)>,
+}
+
 /// The suspension section: the linkage ready to solve and what to solve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SuspensionDesign {
@@ -345,6 +354,8 @@ pub struct Design {
     pub steering: Option<SteeringSystem>,
     /// Suspension, if the design has one.
     pub suspension: Option<SuspensionDesign>,
+    /// The planetary stage's synthesis, if `[gears.planetary]` is given.
+    pub planetary: Option<PlanetaryDesign>,
     /// Output settings.
     pub output: Output,
 }

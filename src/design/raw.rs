@@ -21,9 +21,8 @@ pub struct RawDesign {
     pub trapezoid: Option<RawTrapezoid>,
     #[serde(default)]
     pub output: RawOutput,
-    /// Gearbox gear sets: accepted empty until that capability lands.
-    #[serde(rename = "gears")]
-    pub _gears: Option<RawEmpty>,
+    /// Gearbox gear sets.
+    pub gears: Option<RawGears>,
     /// Suspension linkage.
     pub suspension: Option<RawSuspension>,
     /// Clearance checks: accepted empty until that capability lands.
@@ -35,6 +34,27 @@ pub struct RawDesign {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawEmpty {}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawGears {
+    pub planetary: Option<RawPlanetary>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPlanetary {
+    pub module_mm: f64,
+    pub pressure_angle_deg: Option<f64>,
+    pub ratio_tolerance: Option<f64>,
+    pub sun_teeth_range: Option<Vec<i64>>,
+    pub planet_counts: Option<Vec<i64>>,
+    pub neighbour_margin_mm: Option<f64>,
+    pub min_contact_ratio: Option<f64>,
+    pub allow_profile_shift: Option<bool>,
+    pub teeth: Option<Vec<i64>>,
+    pub planets: Option<i64>,
+}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

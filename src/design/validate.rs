@@ -5,6 +5,7 @@ use super::raw::{RawDesign, RawGearbox, RawLaw, RawNoncircular, RawSteering, Raw
 use super::*;
 use crate::math::spline::CubicSpline;
 
+mod planetary;
 mod suspension;
 
 /// Checks values against ranges and builds located errors.
@@ -308,7 +309,13 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         Some(r) => Some(suspension::validate(ctx, r, &vehicle)?),
     };
 
+    let planetary = match raw.gears.as_ref().and_then(|g| g.planetary.as_ref()) {
+        None => None,
+        Some(p) => Some(planetary::validate(ctx, p, steering.as_ref())?),
+    };
+
     Ok(Design {
+        planetary,
         suspension,
         source_file: ctx.file.to_string(),
         source_text: text.to_string(),

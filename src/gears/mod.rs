@@ -1,4 +1,5 @@
 //! Gear geometry, one module per gear type. Pure math: no I/O.
 
 pub mod noncircular;
+pub mod planetary;
 pub mod rack;

@@ -189,6 +189,7 @@ pub fn report(design: &Design, build: &Build) -> Value {
             "modes": a.modes.iter().map(mode_json).collect::<Vec<_>>(),
         })),
         "trapezoid": trapezoid,
+        "planetary": design.planetary.as_ref().zip(a.planetary.as_ref()).map(|(p, pa)| super::planetary_json::planetary_json(p, pa)),
         "suspension": design.suspension.as_ref().zip(a.suspension.as_ref()).map(|(s, sa)| super::suspension_json::suspension_json(s, sa)),
         "gear_pairs": design.steering.as_ref().map_or_else(Vec::new, |sys| a.pairs.iter().zip(&build.gears).map(|(p, g)| {
             let mut entry = pair_json(p, sys);

@@ -204,6 +204,9 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
     if let (Some(s), Some(sa)) = (&design.suspension, &a.suspension) {
         suspension_section(w, s, sa);
     }
+    if let Some(pa) = &a.planetary {
+        planetary_section(w, pa);
+    }
     let _ = writeln!(w, "\n## Plots\n");
     for (name, _) in plots {
         let _ = writeln!(w, "![{name}](plots/{name})");
@@ -271,6 +274,36 @@ fn suspension_section(
         let _ = writeln!(
             w,
             "| kingpin offset at rest (mm, + = contact outboard) | {k:.3} |"
+        );
+    }
+}
+
+fn planetary_section(w: &mut String, a: &crate::analysis::planetary::PlanetaryAnalysis) {
+    let c = a.chosen();
+    let _ = writeln!(
+        w,
+        "\n## Planetary stage\n\n{}: sun {} / planet {} / ring {} teeth, {} planets, ratio {:.6}, profile shifts {:+.3} / {:+.3} / {:+.3}, centre distance {:.3} mm, contact ratios {:.3} (sun-planet) / {:.3} (planet-ring), planet tip clearance {:.3} mm.\n",
+        if a.forced { "Forced by the design" } else { "Chosen" },
+        c.teeth[0], c.teeth[1], c.teeth[2], c.planets, c.ratio,
+        c.shifts[0], c.shifts[1], c.shifts[2], c.centre_distance,
+        c.contact_ratios[0], c.contact_ratios[1], c.neighbour_clearance
+    );
+    let feasible: Vec<&crate::gears::planetary::Candidate> =
+        a.candidates.iter().filter(|c| c.feasible()).collect();
+    let _ = writeln!(w, "{} sets examined, {} pass every rule. The first feasible ones:\n\n| sun / planet / ring | planets | ratio | shift (sun) | contact ratios | tip clearance (mm) |\n|---|---:|---:|---:|---|---:|", a.candidates.len(), feasible.len());
+    for c in feasible.iter().take(12) {
+        let _ = writeln!(
+            w,
+            "| {} / {} / {} | {} | {:.4} | {:+.3} | {:.3} / {:.3} | {:.2} |",
+            c.teeth[0],
+            c.teeth[1],
+            c.teeth[2],
+            c.planets,
+            c.ratio,
+            c.shifts[0],
+            c.contact_ratios[0],
+            c.contact_ratios[1],
+            c.neighbour_clearance
         );
     }
 }

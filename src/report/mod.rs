@@ -3,6 +3,7 @@
 
 pub mod json;
 pub mod markdown;
+pub mod planetary_json;
 pub mod plots;
 pub mod suspension_json;
 pub mod suspension_plots;
