@@ -98,3 +98,114 @@ fn contact_ratio_matches_the_textbook_20_20_pair() {
     assert!(ackerforge::gears::planetary::min_shift(17, s.pressure_angle) > 0.0);
     assert!(ackerforge::gears::planetary::min_shift(18, s.pressure_angle) < 0.0);
 }
+
+#[test]
+fn sun_and_planet_are_written_and_mesh_by_an_independent_roll() {
+    let dir = common::design_dir();
+    let out = dir.path().join("out");
+    let status = std::process::Command::new(common::binary())
+        .args([
+            "build",
+            common::template().to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        status.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&status.stdout)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let pair = &report["spur_pairs"][0];
+    assert_eq!(pair["gear1"], "planetary-sun");
+    assert_eq!(pair["ratio"].as_f64().unwrap(), -0.5);
+    assert!(
+        pair["mesh"]["transmission_error_deg"]["drive_side"]
+            .as_f64()
+            .unwrap()
+            < 1e-5
+    );
+    for d in pair["involute_deviation_mm"].as_array().unwrap() {
+        assert!(d.as_f64().unwrap() < 0.5e-3);
+    }
+    // The free play is the backlash over the planet's base radius.
+    let play = pair["mesh"]["free_play_deg"][0]
+        .as_f64()
+        .unwrap()
+        .to_radians();
+    let rb_planet = 0.5 * 1.25 * 36.0 * 20f64.to_radians().cos();
+    assert!(
+        (play * rb_planet - 0.05).abs() < 1e-4,
+        "{}",
+        play * rb_planet
+    );
+    // Roll the written files with mesh-check: the placement of spur_pairs
+    // (phase 0, gear 2 at (a, 0)) must be in mesh under the constant ratio.
+    let a = pair["center_distance_mm"].as_f64().unwrap().to_string();
+    let check = std::process::Command::new(common::binary())
+        .args([
+            "mesh-check",
+            out.join("dxf/planetary-sun.dxf").to_str().unwrap(),
+            out.join("dxf/planetary-planet.dxf").to_str().unwrap(),
+            "--center-distance",
+            &a,
+            "--law",
+            "0.5*theta",
+            "--theta-range",
+            "-20:20",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&check.stdout)
+    );
+}
+
+#[test]
+fn over_pins_figure_matches_a_pin_placed_in_the_written_outline() {
+    let (_, build) = common::thesis_build();
+    let bytes = build
+        .files
+        .get("dxf/planetary-planet.dxf")
+        .expect("planet DXF");
+    let read = ackerforge::export::dxf::read(bytes, "planet").unwrap();
+    let outline = &read
+        .polylines
+        .iter()
+        .find(|p| p.layer == "OUTLINE")
+        .unwrap()
+        .polyline;
+    let points = ackerforge::geometry::arcfit::sample(outline, 64);
+    let sheet: serde_json::Value =
+        serde_json::from_slice(build.files.get("datasheets/planetary-planet.json").unwrap())
+            .unwrap();
+    let dp = sheet["inspection"]["pin_diameter_mm"].as_f64().unwrap();
+    let want = sheet["inspection"]["over_pins_mm"].as_f64().unwrap();
+    // The planet is drawn with a tooth space centred on -x: lower a pin
+    // of diameter dp along -x until it touches the flanks.
+    let clearance = |r: f64| {
+        points
+            .iter()
+            .map(|p| (p[0] + r).hypot(p[1]))
+            .fold(f64::INFINITY, f64::min)
+            - dp / 2.0
+    };
+    let (mut lo, mut hi) = (15.0, 30.0);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if clearance(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let measured = 2.0 * hi + dp; // 36 teeth: pins in opposite spaces
+    assert!((measured - want).abs() < 2e-4, "{measured} vs {want}");
+}

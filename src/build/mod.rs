@@ -3,6 +3,7 @@
 //! `check` runs exactly this without writing; `build` then commits.
 
 mod noncircular;
+pub mod planetary;
 pub(crate) mod solids;
 mod suspension;
 
@@ -23,6 +24,8 @@ pub struct Build {
     pub analysis: Analysis,
     /// The non-circular gears and their verification.
     pub gears: Vec<noncircular::PairGears>,
+    /// The spur meshes built (sun-planet), for `spur_pairs`.
+    pub spur: Vec<planetary::SpurMesh>,
     /// Checks: the analysis' and the written files'.
     pub checks: Vec<Check>,
     /// Thesis comparisons (empty unless the design's reference is the thesis).
@@ -117,11 +120,25 @@ pub fn assemble(design: &Design) -> Result<Build> {
     let gears = noncircular::build(design, &analysis.pairs, &mut files, &mut parts, &mut checks)?;
     suspension::build(design, &analysis, &mut files, &mut parts, &mut checks)?;
     let mut analysis = analysis;
+    let mut spur = Vec::new();
+    if let (Some(pd), Some(pa)) = (&design.planetary, &analysis.planetary) {
+        let built = planetary::build(
+            design,
+            pd,
+            pa,
+            &mut files,
+            &mut parts,
+            &mut checks,
+            &mut analysis.warnings,
+        )?;
+        spur.extend(built);
+    }
     analysis
         .warnings
         .extend(gears.iter().flat_map(noncircular::warnings));
     let mut build = Build {
         analysis,
+        spur,
         gears,
         checks,
         comparisons,

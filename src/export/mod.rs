@@ -27,6 +27,14 @@ impl OutputSet {
         &self.files
     }
 
+    /// The bytes of the file at `relative`, if it is in the set.
+    pub fn get(&self, relative: &str) -> Option<&[u8]> {
+        self.files
+            .iter()
+            .find(|(p, _)| p == Path::new(relative))
+            .map(|(_, b)| b.as_slice())
+    }
+
     /// Write every file under `dir`: all to temporary names first, then
     /// renamed; on any failure the temporaries are removed.
     pub fn commit(&self, dir: &Path) -> Result<()> {

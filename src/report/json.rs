@@ -191,6 +191,25 @@ pub fn report(design: &Design, build: &Build) -> Value {
         "trapezoid": trapezoid,
         "planetary": design.planetary.as_ref().zip(a.planetary.as_ref()).map(|(p, pa)| super::planetary_json::planetary_json(p, pa)),
         "suspension": design.suspension.as_ref().zip(a.suspension.as_ref()).map(|(s, sa)| super::suspension_json::suspension_json(s, sa)),
+        "spur_pairs": build.spur.iter().map(|m| json!({
+            "id": m.id,
+            "gear1": m.gears[0],
+            "gear2": m.gears[1],
+            "center_distance_mm": m.center_distance,
+            "ratio": m.ratio,
+            "internal": false,
+            "phase2_deg": 0.0,
+            "placement": "gear1 as drawn at the origin; gear2 as drawn, turned by phase2_deg about its centre, at (center_distance_mm, 0)",
+            "involute_deviation_mm": m.involute_deviation,
+            "mesh": {
+                "steps": m.verification.steps,
+                "transmission_error_deg": {"drive_side": m.verification.te_forward_deg, "coast_side": m.verification.te_back_deg},
+                "free_play_deg": [m.verification.free_play_deg.0, m.verification.free_play_deg.1],
+                "crossings": m.verification.crossings,
+                "contact_ratio_min": m.verification.contact_ratio.0,
+                "contact_ratio_mean": m.verification.contact_ratio.1,
+            },
+        })).collect::<Vec<_>>(),
         "gear_pairs": design.steering.as_ref().map_or_else(Vec::new, |sys| a.pairs.iter().zip(&build.gears).map(|(p, g)| {
             let mut entry = pair_json(p, sys);
             if let (Value::Object(map), Value::Object(extra)) = (&mut entry, gears_json(g)) {

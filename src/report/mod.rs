@@ -1,6 +1,7 @@
 //! Reports: report.json (the machine contract), report.md and SVG plots,
 //! and manifest.json listing every written file.
 
+pub mod datasheet;
 pub mod json;
 pub mod markdown;
 pub mod planetary_json;

@@ -26,6 +26,7 @@ EXPECTED = {
     "noncircular-drive-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
     "noncircular-driven-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
     "noncircular-pair-assembly": {("LWPOLYLINE", "OUTLINE"): (2, True), ("LWPOLYLINE", "BORE"): (2, True), ("LWPOLYLINE", "PITCH"): (2, False), ("LINE", "CENTER"): (4, None)},
+    "spur-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
     # The layout's counts depend on the linkage: check_layout compares it
     # with report.json instead; here only the tyre outlines are fixed.
     "suspension-layout": {("LWPOLYLINE", "REBOUND-TYRE"): (1, True), ("LWPOLYLINE", "REST-TYRE"): (1, True), ("LWPOLYLINE", "BOUND-TYRE"): (1, True)},
@@ -208,6 +209,15 @@ def check_dir(root):
             elif fmt == "step":
                 problems, figures["step"] = check_step(path)
                 results.append((path, problems))
+            elif fmt == "datasheet-json":
+                try:
+                    sheet = json.load(open(path))
+                    results.append((path, [] if sheet.get("id") == part.get("id") else ["data sheet names %r, not the part" % sheet.get("id")]))
+                except ValueError as e:
+                    results.append((path, ["not JSON: %s" % e]))
+            elif fmt == "datasheet-md":
+                text = open(path).read()
+                results.append((path, [] if text.startswith("# Data sheet: %s" % part.get("id")) else ["not the part's data sheet"]))
             else:
                 results.append((path, ["no reader for format %r" % fmt]))
         if figures.get("step") and figures.get("stl"):

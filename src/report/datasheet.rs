@@ -1,0 +1,135 @@
+//! Data sheets of spur gears (JSON and Markdown): dimensions, inspection
+//! figures (span over k teeth, measurement over two pins) and checks.
+
+use crate::analysis::Check;
+use serde_json::{json, Value};
+use std::f64::consts::PI;
+
+/// A spur gear's figures for its data sheet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpurSheet {
+    /// Part id.
+    pub id: String,
+    /// Teeth.
+    pub teeth: usize,
+    /// Module, mm.
+    pub module: f64,
+    /// Pressure angle, rad.
+    pub pressure_angle: f64,
+    /// Profile shift coefficient.
+    pub shift: f64,
+    /// Tooth thickness on the pitch circle as made (thinned), mm.
+    pub thickness: f64,
+    /// Tip, root diameters, mm.
+    pub tip_diameter: f64,
+    /// Root diameter, mm.
+    pub root_diameter: f64,
+    /// Face width, mm.
+    pub face_width: f64,
+    /// Bore diameter, mm.
+    pub bore_diameter: f64,
+}
+
+fn inv(a: f64) -> f64 {
+    a.tan() - a
+}
+
+/// The angle whose involute is `v` (Newton from a cube-root start).
+fn inv_inverse(v: f64) -> f64 {
+    let mut a = (3.0 * v).cbrt();
+    for _ in 0..50 {
+        let f = inv(a) - v;
+        a -= f / a.tan().powi(2);
+    }
+    a
+}
+
+impl SpurSheet {
+    /// Span over k teeth (k = round(z alpha / pi + 0.5)) for the thinned
+    /// tooth: W = m cos(a) [pi (k - 1) + z inv(a)] + s cos(a), mm.
+    pub fn span(&self) -> (usize, f64) {
+        let (z, m, a) = (self.teeth as f64, self.module, self.pressure_angle);
+        let k = ((z * a / PI) + 0.5).round().max(2.0);
+        let w = m * a.cos() * (PI * (k - 1.0) + z * inv(a)) + self.thickness * a.cos();
+        (k as usize, w)
+    }
+
+    /// Measurement over two pins of diameter 1.728 m in opposite spaces
+    /// (odd z: the nearest), mm: inv(phi) = inv(a) + dp/db - (pi/z - s/d).
+    pub fn over_pins(&self) -> (f64, f64) {
+        let (z, m, a) = (self.teeth as f64, self.module, self.pressure_angle);
+        let dp = 1.728 * m;
+        let d = m * z;
+        let db = d * a.cos();
+        let phi = inv_inverse(inv(a) + dp / db - (PI / z - self.thickness / d));
+        let r = 0.5 * db / phi.cos();
+        let mdk = if self.teeth % 2 == 0 {
+            2.0 * r + dp
+        } else {
+            2.0 * r * (PI / (2.0 * z)).cos() + dp
+        };
+        (dp, mdk)
+    }
+
+    /// The JSON data sheet.
+    pub fn json(&self, checks: &[&Check]) -> Value {
+        let (k, w) = self.span();
+        let (dp, mdk) = self.over_pins();
+        let d = self.module * self.teeth as f64;
+        json!({
+            "id": self.id,
+            "teeth": self.teeth,
+            "module_mm": self.module,
+            "pressure_angle_deg": self.pressure_angle.to_degrees(),
+            "profile_shift": self.shift,
+            "pitch_diameter_mm": d,
+            "base_diameter_mm": d * self.pressure_angle.cos(),
+            "tip_diameter_mm": self.tip_diameter,
+            "root_diameter_mm": self.root_diameter,
+            "tooth_thickness_at_pitch_mm": self.thickness,
+            "face_width_mm": self.face_width,
+            "bore_diameter_mm": self.bore_diameter,
+            "inspection": {
+                "span_teeth": k,
+                "span_mm": w,
+                "pin_diameter_mm": dp,
+                "over_pins_mm": mdk,
+            },
+            "checks": checks,
+        })
+    }
+
+    /// The Markdown data sheet.
+    pub fn markdown(&self, checks: &[&Check]) -> String {
+        let (k, w) = self.span();
+        let (dp, mdk) = self.over_pins();
+        let d = self.module * self.teeth as f64;
+        let mut s = format!(
+            "# Data sheet: {}\n\n| figure | value |\n|---|---|\n| teeth | {} |\n| module | {} mm |\n| pressure angle | {:.2} deg |\n| profile shift | {:+.4} |\n| pitch diameter | {:.4} mm |\n| base diameter | {:.4} mm |\n| tip diameter | {:.4} mm |\n| root diameter | {:.4} mm |\n| tooth thickness at pitch (as made) | {:.4} mm |\n| face width | {} mm |\n| bore | {:.2} mm |\n| span over {k} teeth | {w:.4} mm |\n| over two pins of {dp:.4} mm | {mdk:.4} mm |\n\n## Checks\n\n| check | value | limit | result |\n|---|---:|---:|---|\n",
+            self.id,
+            self.teeth,
+            self.module,
+            self.pressure_angle.to_degrees(),
+            self.shift,
+            d,
+            d * self.pressure_angle.cos(),
+            self.tip_diameter,
+            self.root_diameter,
+            self.thickness,
+            self.face_width,
+            self.bore_diameter
+        );
+        for c in checks {
+            s.push_str(&format!(
+                "| {} | {:.4e} | {} {:.1e} {} | {} |\n",
+                c.id,
+                c.value,
+                c.relation,
+                c.limit,
+                c.unit,
+                if c.pass { "pass" } else { "FAIL" }
+            ));
+        }
+        s
+    }
+}
