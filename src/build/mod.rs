@@ -2,6 +2,7 @@
 //! checks of the written files (re-read independently), and the reports.
 //! `check` runs exactly this without writing; `build` then commits.
 
+pub mod bevel;
 mod noncircular;
 pub mod planetary;
 pub(crate) mod solids;
@@ -119,6 +120,7 @@ pub fn assemble(design: &Design) -> Result<Build> {
     let mut parts = Vec::new();
     let gears = noncircular::build(design, &analysis.pairs, &mut files, &mut parts, &mut checks)?;
     suspension::build(design, &analysis, &mut files, &mut parts, &mut checks)?;
+    bevel::build(design, &mut files, &mut parts, &mut checks)?;
     let mut analysis = analysis;
     let mut spur = Vec::new();
     if let (Some(pd), Some(pa)) = (&design.planetary, &analysis.planetary) {

@@ -248,6 +248,19 @@ pub struct Output {
     pub dxf_r12: bool,
 }
 
+/// One `[[gears.bevel]]` pair, designed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BevelDesign {
+    /// Identifier (part ids are `<id>-pinion`, `<id>-gear`).
+    pub id: String,
+    /// The gearbox ratio it realises (`bevel_split_ratio`, ...).
+    pub ratio_of: String,
+    /// The request.
+    pub spec: crate::gears::bevel::BevelSpec,
+    /// The designed pair.
+    pub pair: crate::gears::bevel::BevelPair,
+}
+
 /// `[gears.planetary]`: the synthesis request and forced counts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanetaryDesign {
@@ -356,6 +369,8 @@ pub struct Design {
     pub suspension: Option<SuspensionDesign>,
     /// The planetary stage's synthesis, if `[gears.planetary]` is given.
     pub planetary: Option<PlanetaryDesign>,
+    /// Straight bevel pairs (`[[gears.bevel]]`), designed and validated.
+    pub bevels: Vec<BevelDesign>,
     /// Output settings.
     pub output: Output,
 }

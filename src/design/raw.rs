@@ -39,6 +39,19 @@ pub struct RawEmpty {}
 #[serde(deny_unknown_fields)]
 pub struct RawGears {
     pub planetary: Option<RawPlanetary>,
+    pub bevel: Option<Vec<RawBevel>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBevel {
+    pub id: String,
+    pub ratio_of: String,
+    pub teeth: Vec<i64>,
+    pub module_mm: f64,
+    pub pressure_angle_deg: Option<f64>,
+    pub shaft_angle_deg: Option<f64>,
+    pub face_width_mm: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

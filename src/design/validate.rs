@@ -5,6 +5,7 @@ use super::raw::{RawDesign, RawGearbox, RawLaw, RawNoncircular, RawSteering, Raw
 use super::*;
 use crate::math::spline::CubicSpline;
 
+mod bevel;
 mod planetary;
 mod suspension;
 
@@ -314,7 +315,13 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         Some(p) => Some(planetary::validate(ctx, p, steering.as_ref())?),
     };
 
+    let bevels = match raw.gears.as_ref().and_then(|g| g.bevel.as_ref()) {
+        None => Vec::new(),
+        Some(list) => bevel::validate(ctx, list, steering.as_ref())?,
+    };
+
     Ok(Design {
+        bevels,
         planetary,
         suspension,
         source_file: ctx.file.to_string(),

@@ -7,7 +7,7 @@
 use crate::error::{Error, Result};
 use crate::geometry::arcfit::BulgePolyline;
 use chrono::TimeZone;
-use dxf::entities::{Entity, EntityType, Line, LwPolyline, Polyline, Vertex};
+use dxf::entities::{Entity, EntityType, Line, LwPolyline, Polyline, Text, Vertex};
 use dxf::enums::{AcadVersion, DrawingUnits, Units};
 use dxf::tables::Layer;
 use dxf::{Drawing, LwPolylineVertex, Point};
@@ -111,6 +111,20 @@ impl DxfDocument {
             });
         }
         let mut entity = Entity::new(EntityType::LwPolyline(lw));
+        entity.common.layer = layer.to_string();
+        self.drawing.add_entity(entity);
+    }
+
+    /// A single-line text of height `height` at `at`.
+    pub fn text(&mut self, layer: &str, at: [f64; 2], height: f64, value: &str) {
+        self.layer(layer);
+        let text = Text {
+            location: Point::new(at[0], at[1], 0.0),
+            text_height: height,
+            value: value.to_string(),
+            ..Default::default()
+        };
+        let mut entity = Entity::new(EntityType::Text(text));
         entity.common.layer = layer.to_string();
         self.drawing.add_entity(entity);
     }

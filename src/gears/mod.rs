@@ -1,5 +1,6 @@
 //! Gear geometry, one module per gear type. Pure math: no I/O.
 
+pub mod bevel;
 pub mod noncircular;
 pub mod planetary;
 pub mod rack;

@@ -26,6 +26,7 @@ EXPECTED = {
     "noncircular-drive-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
     "noncircular-driven-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
     "noncircular-pair-assembly": {("LWPOLYLINE", "OUTLINE"): (2, True), ("LWPOLYLINE", "BORE"): (2, True), ("LWPOLYLINE", "PITCH"): (2, False), ("LINE", "CENTER"): (4, None)},
+    "bevel-blank-section": {("LWPOLYLINE", "SECTION"): (1, True), ("LWPOLYLINE", "AXIS"): (1, False), ("LWPOLYLINE", "PITCH"): (1, False), ("TEXT", "DIMS"): (6, None)},
     "spur-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
     # The layout's counts depend on the linkage: check_layout compares it
     # with report.json instead; here only the tyre outlines are fixed.

@@ -1,0 +1,212 @@
+//! Straight bevel pairs: the blank of each gear for turning as a DXF
+//! half-section (face cone, back cone, front cone, bore, back face) with
+//! its dimensions, re-read and checked closed. Blank solids and toothed
+//! flanks are not written yet.
+
+use crate::analysis::Check;
+use crate::design::{BevelDesign, Design, Step};
+use crate::error::Result;
+use crate::export::dxf::{self, DxfDocument};
+use crate::export::OutputSet;
+use crate::gears::bevel::BevelGear;
+use crate::geometry::arcfit::BulgePolyline;
+use crate::report::Part;
+use std::collections::BTreeMap;
+
+/// The blank's half-section in (axial z, radius r), z from the crown plane
+/// towards the pitch apex: crown, toe (face cone), front-cone foot, bore
+/// front, bore back, back face, back-cone foot. Depths below the root are
+/// 1.5 whole depths; the back face sits half a face width behind the
+/// back-cone foot; the bore is a quarter of the pitch diameter (at least
+/// 5 mm): stated assumptions for a turned blank.
+pub fn section(
+    g: &BevelGear,
+    face_width: f64,
+    whole_depth: f64,
+    cone_distance: f64,
+) -> Vec<[f64; 2]> {
+    let (d, da) = (g.pitch_angle, g.face_angle);
+    let crown = [0.0, 0.5 * g.outside_diameter];
+    let along = face_width / g.addendum_angle.cos();
+    let toe = [along * da.cos(), crown[1] - along * da.sin()];
+    let inward = [-d.sin(), -d.cos()];
+    let toe_depth = 1.5 * whole_depth * (cone_distance - face_width) / cone_distance;
+    let front = [
+        toe[0] + toe_depth * inward[0],
+        toe[1] + toe_depth * inward[1],
+    ];
+    let heel_depth = 1.5 * whole_depth;
+    let back_cone = [
+        crown[0] + heel_depth * inward[0],
+        crown[1] + heel_depth * inward[1],
+    ];
+    let back = back_cone[0] - 0.5 * face_width;
+    let bore = (0.25 * g.pitch_diameter).max(5.0);
+    vec![
+        crown,
+        toe,
+        front,
+        [front[0], bore],
+        [back, bore],
+        [back, back_cone[1]],
+        back_cone,
+    ]
+}
+
+fn signed_area(p: &[[f64; 2]]) -> f64 {
+    (0..p.len())
+        .map(|i| {
+            let (a, b) = (p[i], p[(i + 1) % p.len()]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+/// Write every pair's blank sections; push checks and parts.
+pub fn build(
+    design: &Design,
+    files: &mut OutputSet,
+    parts: &mut Vec<Part>,
+    checks: &mut Vec<Check>,
+) -> Result<()> {
+    for (i, b) in design.bevels.iter().enumerate() {
+        for (k, g) in b.pair.gears.iter().enumerate() {
+            let id = format!("{}-{}", b.id, ["pinion", "gear"][k]);
+            let path = format!("dxf/{id}-blank.dxf");
+            let mut points = section(
+                g,
+                b.pair.face_width,
+                b.pair.whole_depth,
+                b.pair.cone_distance,
+            );
+            if points.iter().any(|p| p[1] <= 0.0) || signed_area(&points).abs() < 1e-6 {
+                return Err(design.error_at(
+                    &[
+                        Step::Key("gears"),
+                        Step::Key("bevel"),
+                        Step::Index(i),
+                        Step::Key("teeth"),
+                    ],
+                    format!("{id}: a blank section that crosses the axis"),
+                    "a pair whose blank leaves room for the bore",
+                ));
+            }
+            if signed_area(&points) < 0.0 {
+                points.reverse();
+            }
+            let mut doc = DxfDocument::new();
+            doc.polyline(
+                "SECTION",
+                &BulgePolyline {
+                    bulges: vec![0.0; points.len()],
+                    points: points.clone(),
+                },
+                true,
+            );
+            let x = g.apex_to_crown;
+            let extent = x.max(points.iter().map(|p| p[0].abs()).fold(0.0, f64::max));
+            doc.polyline(
+                "AXIS",
+                &BulgePolyline::line([-extent, 0.0], [x + 5.0, 0.0]),
+                false,
+            );
+            let heel = [-g.addendum * g.pitch_angle.sin(), 0.5 * g.pitch_diameter];
+            doc.polyline("PITCH", &BulgePolyline::line(heel, [x, 0.0]), false);
+            let h = 0.04 * g.outside_diameter.max(20.0);
+            let labels = [
+                format!("da = {:.3}", g.outside_diameter),
+                format!("delta = {:.4} deg", g.pitch_angle.to_degrees()),
+                format!(
+                    "delta_a = {:.4} deg, delta_f = {:.4} deg",
+                    g.face_angle.to_degrees(),
+                    g.root_angle.to_degrees()
+                ),
+                format!(
+                    "Re = {:.3}, b = {:.3}",
+                    b.pair.cone_distance, b.pair.face_width
+                ),
+                format!("apex to crown X = {:.3}", g.apex_to_crown),
+                format!("z = {}, m = {}", g.teeth, b.spec.module),
+            ];
+            for (j, text) in labels.iter().enumerate() {
+                doc.text("DIMS", [-extent, -(j as f64 + 1.5) * 1.6 * h], h, text);
+            }
+            let bytes = doc.to_bytes()?;
+            let read = dxf::read(&bytes, &path)?;
+            let sections: Vec<_> = read
+                .polylines
+                .iter()
+                .filter(|p| p.layer == "SECTION")
+                .collect();
+            let worst = match sections.as_slice() {
+                [s] if s.closed && s.polyline.points.len() == points.len() => s
+                    .polyline
+                    .points
+                    .iter()
+                    .zip(&points)
+                    .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+                    .fold(0.0, f64::max),
+                _ => f64::INFINITY,
+            };
+            checks.push(Check::at_most(
+                format!("bevel-section-{id}"),
+                format!("{path}: re-read closed half-section against the computed blank"),
+                worst,
+                1e-9,
+                "mm",
+            ));
+            files.add(&path, bytes);
+            parts.push(Part {
+                id: format!("{id}-blank"),
+                kind: "bevel-blank-section",
+                files: BTreeMap::from([("dxf", path)]),
+                properties: serde_json::json!({
+                    "frame": "half-section: x along the gear axis from the crown plane towards the pitch apex, y radius, mm",
+                    "outside_diameter_mm": g.outside_diameter,
+                    "apex_to_crown_mm": g.apex_to_crown,
+                }),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The `bevel_pairs` array of report.json (angles in degrees).
+pub fn bevel_json(b: &BevelDesign) -> serde_json::Value {
+    let gear = |g: &BevelGear| {
+        serde_json::json!({
+            "teeth": g.teeth,
+            "pitch_diameter_mm": g.pitch_diameter,
+            "pitch_angle_deg": g.pitch_angle.to_degrees(),
+            "addendum_mm": g.addendum,
+            "dedendum_mm": g.dedendum,
+            "dedendum_angle_deg": g.dedendum_angle.to_degrees(),
+            "addendum_angle_deg": g.addendum_angle.to_degrees(),
+            "face_angle_deg": g.face_angle.to_degrees(),
+            "root_angle_deg": g.root_angle.to_degrees(),
+            "outside_diameter_mm": g.outside_diameter,
+            "apex_to_crown_mm": g.apex_to_crown,
+            "axial_face_width_mm": g.axial_face_width,
+            "inner_outside_diameter_mm": g.inner_outside_diameter,
+            "virtual_teeth": g.virtual_teeth,
+            "undercut_margin": g.undercut_margin,
+        })
+    };
+    serde_json::json!({
+        "id": b.id,
+        "ratio_of": b.ratio_of,
+        "ratio": b.pair.ratio,
+        "module_mm": b.spec.module,
+        "pressure_angle_deg": b.spec.pressure_angle.to_degrees(),
+        "shaft_angle_deg": b.spec.shaft_angle.to_degrees(),
+        "cone_distance_mm": b.pair.cone_distance,
+        "face_width_mm": b.pair.face_width,
+        "max_face_width_mm": b.pair.max_face_width,
+        "whole_depth_mm": b.pair.whole_depth,
+        "contact_ratio_virtual": b.pair.contact_ratio,
+        "system": "Gleason straight bevel (long/short addendum, constant clearance), KHK notation",
+        "pinion": gear(&b.pair.gears[0]),
+        "gear": gear(&b.pair.gears[1]),
+    })
+}

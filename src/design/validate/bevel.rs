@@ -1,0 +1,114 @@
+//! `[[gears.bevel]]`: straight bevel pairs, each tied to a gearbox ratio and
+//! designed here so that a face width or an undercut is a located error.
+
+use super::{Ctx, Range, I, K};
+use crate::design::raw::RawBevel;
+use crate::design::{BevelDesign, SteeringSystem};
+use crate::error::Result;
+use crate::gears::bevel::{design, BevelSpec};
+
+pub(super) fn validate(
+    ctx: &Ctx<'_>,
+    list: &[RawBevel],
+    steering: Option<&SteeringSystem>,
+) -> Result<Vec<BevelDesign>> {
+    let mut out: Vec<BevelDesign> = Vec::new();
+    for (i, r) in list.iter().enumerate() {
+        let path = |k: &'static str| [K("gears"), K("bevel"), I(i), K(k)];
+        let Some(sys) = steering else {
+            return Err(ctx.err(
+                &path("ratio_of"),
+                "a bevel pair without [gearbox]",
+                "[[gears.bevel]] with the steering sections",
+            ));
+        };
+        let id_ok = !r.id.is_empty()
+            && r.id.len() <= 40
+            && r.id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-');
+        if !id_ok || out.iter().any(|b| b.id == r.id) {
+            return Err(ctx.err(
+                &path("id"),
+                format!("{:?}", r.id),
+                "a unique name of 1-40 characters from a-z, A-Z, 0-9, '-'",
+            ));
+        }
+        let g = &sys.gearbox;
+        let ratio = match r.ratio_of.as_str() {
+            "bevel_split_ratio" => g.bevel_split_ratio,
+            "kingpin_bevel_ratio" => g.kingpin_bevel_ratio,
+            "rear_transfer_ratio" => g.rear_transfer_ratio,
+            other => {
+                return Err(ctx.err(
+                    &path("ratio_of"),
+                    format!("{other:?}"),
+                    "\"bevel_split_ratio\", \"kingpin_bevel_ratio\" or \"rear_transfer_ratio\"",
+                ))
+            }
+        };
+        if r.teeth.len() != 2 || r.teeth.iter().any(|&z| !(5..=400).contains(&z)) {
+            return Err(ctx.err(
+                &path("teeth"),
+                format!("{:?}", r.teeth),
+                "[pinion, gear] tooth counts, each in [5, 400]",
+            ));
+        }
+        let teeth = [r.teeth[0] as u32, r.teeth[1] as u32];
+        let got = teeth[1] as f64 / teeth[0] as f64;
+        if (got - ratio).abs() > 1e-9 * ratio {
+            return Err(ctx.err(
+                &path("teeth"),
+                format!("{teeth:?}: ratio {got:.6}"),
+                format!(
+                    "counts whose ratio gear / pinion is gearbox.{} = {ratio}",
+                    r.ratio_of
+                ),
+            ));
+        }
+        let spec = BevelSpec {
+            teeth,
+            module: ctx.num(
+                &path("module_mm"),
+                r.module_mm,
+                Range::open(0.0, 50.0, "mm"),
+            )?,
+            pressure_angle: ctx
+                .num(
+                    &path("pressure_angle_deg"),
+                    r.pressure_angle_deg.unwrap_or(20.0),
+                    Range::closed(14.5, 30.0, "deg"),
+                )?
+                .to_radians(),
+            shaft_angle: ctx
+                .num(
+                    &path("shaft_angle_deg"),
+                    r.shaft_angle_deg.unwrap_or(90.0),
+                    Range::closed(30.0, 150.0, "deg"),
+                )?
+                .to_radians(),
+            face_width: match r.face_width_mm {
+                None => None,
+                Some(b) => {
+                    Some(ctx.num(&path("face_width_mm"), b, Range::open(0.0, 1000.0, "mm"))?)
+                }
+            },
+        };
+        let pair = design(&spec).map_err(|e| {
+            let key = match e {
+                crate::gears::bevel::BevelError::FaceWidth { .. } => "face_width_mm",
+                crate::gears::bevel::BevelError::Undercut { .. } => "teeth",
+            };
+            ctx.err(
+                &path(key),
+                e.to_string(),
+                "a pair within min(Re/3, 10 m) face width and without undercut",
+            )
+        })?;
+        out.push(BevelDesign {
+            id: r.id.clone(),
+            ratio_of: r.ratio_of.clone(),
+            spec,
+            pair,
+        });
+    }
+    Ok(out)
+}
