@@ -112,6 +112,97 @@ fn involute_deviation(outline: &BulgePolyline, tooth: &ExactTooth, zone: (f64, f
     worst
 }
 
+/// Carrier plate thickness, mm (assumption).
+pub const CARRIER_THICKNESS: f64 = 8.0;
+
+fn circle(centre: [f64; 2], r: f64) -> BulgePolyline {
+    BulgePolyline {
+        points: vec![[centre[0] + r, centre[1]], [centre[0] - r, centre[1]]],
+        bulges: vec![1.0, 1.0],
+    }
+}
+
+/// The carrier plate: a disc with the planet pin holes (the planets' bore
+/// diameter) on the centre-distance circle at the equally spaced assembly
+/// positions, and a central bore; wall of 6 mm around the pins, central
+/// bore 0.4 x the centre distance (stated assumptions).
+fn carrier(
+    planets: u32,
+    a: f64,
+    pin_radius: f64,
+    files: &mut OutputSet,
+    parts: &mut Vec<Part>,
+    checks: &mut Vec<Check>,
+) -> Result<()> {
+    let id = "planetary-carrier";
+    let path = format!("dxf/{id}.dxf");
+    let outer = a + pin_radius + 6.0;
+    let bore = 0.2 * a;
+    let outline = circle([0.0, 0.0], outer);
+    let centre = circle([0.0, 0.0], bore).reversed();
+    let pins: Vec<BulgePolyline> = (0..planets)
+        .map(|k| {
+            let t = 2.0 * PI * k as f64 / planets as f64;
+            circle([a * t.cos(), a * t.sin()], pin_radius).reversed()
+        })
+        .collect();
+    let mut doc = DxfDocument::new();
+    doc.polyline("OUTLINE", &outline, true);
+    doc.polyline("BORE", &centre, true);
+    for p in &pins {
+        doc.polyline("PINS", p, true);
+    }
+    doc.centre_mark("CENTER", [0.0, 0.0], 0.1 * a);
+    let bytes = doc.to_bytes()?;
+    let read = dxf::read(&bytes, &path)?;
+    let found: Vec<[f64; 2]> = read
+        .polylines
+        .iter()
+        .filter(|q| q.layer == "PINS" && q.closed && q.polyline.points.len() == 2)
+        .map(|q| {
+            let (u, v) = (q.polyline.points[0], q.polyline.points[1]);
+            [0.5 * (u[0] + v[0]), 0.5 * (u[1] + v[1])]
+        })
+        .collect();
+    let worst = if found.len() == planets as usize {
+        found
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let t = 2.0 * PI * k as f64 / planets as f64;
+                (c[0] - a * t.cos()).hypot(c[1] - a * t.sin())
+            })
+            .fold(0.0, f64::max)
+    } else {
+        f64::INFINITY
+    };
+    checks.push(Check::at_most(
+        format!("carrier-pins-{id}"),
+        format!("{path}: re-read pin holes ({} found) at the {planets} assembly positions on the centre-distance circle", found.len()),
+        worst,
+        1e-9,
+        "mm",
+    ));
+    let mut holes: Vec<&BulgePolyline> = vec![&centre];
+    holes.extend(pins.iter());
+    let (step, stl) = extruded_part(id, &outline, &holes, CARRIER_THICKNESS, None, files, checks)?;
+    files.add(&path, bytes);
+    parts.push(Part {
+        id: id.into(),
+        kind: "planet-carrier",
+        files: BTreeMap::from([("dxf", path), ("step", step), ("stl", stl)]),
+        properties: serde_json::json!({
+            "planets": planets,
+            "pin_circle_radius_mm": a,
+            "pin_hole_diameter_mm": 2.0 * pin_radius,
+            "outer_diameter_mm": 2.0 * outer,
+            "bore_diameter_mm": 2.0 * bore,
+            "thickness_mm": CARRIER_THICKNESS,
+        }),
+    });
+    Ok(())
+}
+
 /// Build the sun and planet (when the chosen set has no profile shift).
 pub fn build(
     design: &Design,
@@ -271,6 +362,7 @@ pub fn build(
             }),
         });
     }
+    carrier(c.planets, a, bores[1], files, parts, checks)?;
     let law = ConstantRatio(zs as f64 / zp as f64);
     let two_pitches = 2.0 * 2.0 * PI / zs as f64;
     let settings = VerifySettings::for_pair(&p, a, (-two_pitches / 2.0, two_pitches / 2.0), 0.05);

@@ -27,11 +27,39 @@ EXPECTED = {
     "noncircular-driven-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
     "noncircular-pair-assembly": {("LWPOLYLINE", "OUTLINE"): (2, True), ("LWPOLYLINE", "BORE"): (2, True), ("LWPOLYLINE", "PITCH"): (2, False), ("LINE", "CENTER"): (4, None)},
     "bevel-blank-section": {("LWPOLYLINE", "SECTION"): (1, True), ("LWPOLYLINE", "AXIS"): (1, False), ("LWPOLYLINE", "PITCH"): (1, False), ("TEXT", "DIMS"): (6, None)},
+    # The pin count follows the design: check_carrier compares it with the manifest.
+    "planet-carrier": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LINE", "CENTER"): (2, None)},
     "spur-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
     # The layout's counts depend on the linkage: check_layout compares it
     # with report.json instead; here only the tyre outlines are fixed.
     "suspension-layout": {("LWPOLYLINE", "REBOUND-TYRE"): (1, True), ("LWPOLYLINE", "REST-TYRE"): (1, True), ("LWPOLYLINE", "BOUND-TYRE"): (1, True)},
 }
+
+
+def check_carrier(path, part):
+    """Pin holes: as many closed circles on PINS as the manifest's planets,
+    centred on the pin circle at equal spacing."""
+    import math
+    problems = []
+    props = part.get("properties", {})
+    n, radius = props.get("planets"), props.get("pin_circle_radius_mm")
+    doc = ezdxf.readfile(path)
+    pins = list(doc.modelspace().query("LWPOLYLINE[layer=='PINS']"))
+    if len(pins) != n:
+        return ["%d pin holes, the manifest says %s planets" % (len(pins), n)]
+    angles = []
+    for p in pins:
+        pts = p.get_points("xy")
+        c = ((pts[0][0] + pts[1][0]) / 2, (pts[0][1] + pts[1][1]) / 2)
+        if not p.closed or abs(math.hypot(*c) - radius) > 1e-6:
+            problems.append("pin hole at (%.4f, %.4f) off the %.4f mm pin circle" % (c[0], c[1], radius))
+        angles.append(math.atan2(c[1], c[0]) % (2 * math.pi))
+    angles.sort()
+    for a, b in zip(angles, angles[1:] + [angles[0] + 2 * math.pi]):
+        if abs((b - a) - 2 * math.pi / n) > 1e-9:
+            problems.append("pin holes not equally spaced")
+            break
+    return problems
 
 
 def check_layout(path, root):
@@ -202,6 +230,8 @@ def check_dir(root):
                 results.append((path, ["listed in the manifest but missing"]))
             elif fmt in ("dxf", "dxf-r12"):
                 results.append((path, check_dxf(path, part.get("kind"), r12=(fmt == "dxf-r12"))))
+                if part.get("kind") == "planet-carrier":
+                    results.append(("%s pins" % path, check_carrier(path, part)))
                 if part.get("kind") == "suspension-layout":
                     results.append(("%s against report.json" % path, check_layout(path, root)))
             elif fmt == "stl":
