@@ -1,7 +1,7 @@
 //! Straight bevel pairs: the blank of each gear for turning as a DXF
 //! half-section (face cone, back cone, front cone, bore, back face) with
-//! its dimensions, re-read and checked closed. Blank solids and toothed
-//! flanks are not written yet.
+//! its dimensions, re-read and checked closed, and the blank as a solid of
+//! revolution (STEP exact, STL meshed). Toothed flanks are not written yet.
 
 use crate::analysis::Check;
 use crate::design::{BevelDesign, Design, Step};
@@ -157,10 +157,18 @@ pub fn build(
                 "mm",
             ));
             files.add(&path, bytes);
+            // The blank solid: the section revolved about the gear axis
+            // (z along the axis, towards the apex).
+            let mut profile: Vec<[f64; 2]> = points.iter().map(|p| [p[1], p[0]]).collect();
+            if signed_area(&profile) < 0.0 {
+                profile.reverse();
+            }
+            let (step, stl) =
+                super::solids::revolved_part(&format!("{id}-blank"), &profile, files, checks)?;
             parts.push(Part {
                 id: format!("{id}-blank"),
                 kind: "bevel-blank-section",
-                files: BTreeMap::from([("dxf", path)]),
+                files: BTreeMap::from([("dxf", path), ("step", step), ("stl", stl)]),
                 properties: serde_json::json!({
                     "frame": "half-section: x along the gear axis from the crown plane towards the pitch apex, y radius, mm",
                     "outside_diameter_mm": g.outside_diameter,

@@ -38,6 +38,79 @@ impl Placement {
     }
 }
 
+/// Write `step/<id>.step` and `stl/<id>.stl` for the solid of revolution
+/// of `profile` ((r, z) points, counter-clockwise) about z; push checks
+/// (STEP structure, STL watertight, STL volume against Pappus' exact one).
+pub fn revolved_part(
+    id: &str,
+    profile: &[[f64; 2]],
+    files: &mut OutputSet,
+    checks: &mut Vec<Check>,
+) -> Result<(String, String)> {
+    let solid =
+        crate::solid::revolve(profile).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
+    let step = step_text(&solid, id);
+    let step_path = format!("step/{id}.step");
+    let step_problems = [
+        !step.contains(&format!("FILE_SCHEMA(('{SCHEMA}'));")),
+        step.matches("MANIFOLD_SOLID_BREP(").count() != 1,
+        !step.contains(&format!("PRODUCT('{id}','{id}',")),
+    ]
+    .iter()
+    .filter(|b| **b)
+    .count();
+    checks.push(Check::at_most(
+        format!("step-{id}"),
+        format!("{step_path}: AP214 schema, one named manifold solid (problems found)"),
+        step_problems as f64,
+        0.0,
+        "",
+    ));
+    let mesh = crate::export::stl::revolve(profile, 720);
+    let bytes = mesh.stl_bytes();
+    let stl_path = format!("stl/{id}.stl");
+    let read =
+        stl_io::read_stl(&mut std::io::Cursor::new(&bytes)).map_err(|e| Error::io(&stl_path, e))?;
+    let reread = Mesh {
+        positions: read
+            .vertices
+            .iter()
+            .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
+            .collect(),
+        triangles: read.faces.iter().map(|f| f.vertices).collect(),
+    };
+    let findings = reread.check();
+    // Pappus: volume = 2 pi * (first moment of the profile area about z).
+    let n = profile.len();
+    let moment: f64 = (0..n)
+        .map(|i| {
+            let (a, b) = (profile[i], profile[(i + 1) % n]);
+            (a[0] * b[1] - b[0] * a[1]) * (a[0] + b[0])
+        })
+        .sum::<f64>()
+        / 6.0;
+    let exact = 2.0 * std::f64::consts::PI * moment;
+    checks.push(Check::at_most(
+        format!("stl-watertight-{id}"),
+        format!("{stl_path}: re-read mesh closed and consistently oriented ({} triangles; bad edges + degenerate)", findings.triangles),
+        (findings.open_or_bad_edges + findings.degenerate) as f64,
+        0.0,
+        "",
+    ));
+    checks.push(Check::at_most(
+        format!("stl-volume-{id}"),
+        format!(
+            "{stl_path}: volume against the exact solid of revolution ({exact:.1} mm^3, Pappus)"
+        ),
+        ((findings.volume - exact) / exact).abs() * 100.0,
+        0.1,
+        "%",
+    ));
+    files.add(&step_path, step.into_bytes());
+    files.add(&stl_path, bytes);
+    Ok((step_path, stl_path))
+}
+
 /// Write `step/<id>.step` and `stl/<id>.stl` for `outline` with `holes`
 /// extruded by `thickness` (and moved by `placement`, if given); push
 /// their checks; return the two paths.

@@ -71,6 +71,34 @@ pub fn prism(
     }
 }
 
+/// Mesh the solid of revolution of a closed polygon `profile` of (r, z)
+/// points (counter-clockwise in the (r, z) plane, r > 0) about the z axis,
+/// in `segments` angular steps.
+pub fn revolve(profile: &[[f64; 2]], segments: usize) -> Mesh {
+    let n = profile.len();
+    let mut positions = Vec::with_capacity(n * segments);
+    for k in 0..segments {
+        let t = 2.0 * std::f64::consts::PI * k as f64 / segments as f64;
+        let (s, c) = t.sin_cos();
+        positions.extend(profile.iter().map(|p| [p[0] * c, p[0] * s, p[1]]));
+    }
+    let at = |k: usize, i: usize| (k % segments) * n + (i % n);
+    let mut triangles = Vec::with_capacity(2 * n * segments);
+    for k in 0..segments {
+        for i in 0..n {
+            let (a, b, c, d) = (at(k, i), at(k, i + 1), at(k + 1, i + 1), at(k + 1, i));
+            // Counter-clockwise profile, turned counter-clockwise about z:
+            // (a, d, c) and (a, c, b) face outward.
+            triangles.push([a, d, c]);
+            triangles.push([a, c, b]);
+        }
+    }
+    Mesh {
+        positions,
+        triangles,
+    }
+}
+
 /// (b - a) x (c - a): the triangle's normal, twice its area long.
 fn area_normal(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
     let (u, v) = (

@@ -29,6 +29,28 @@ fn wire(contour: &BulgePolyline) -> Wire {
     edges.into()
 }
 
+/// The solid of revolution of a closed polygon of (r, z) points about the
+/// z axis (exact: planes, cones and cylinders).
+pub fn revolve(profile: &[[f64; 2]]) -> Result<Solid, String> {
+    let vertices: Vec<Vertex> = profile
+        .iter()
+        .map(|p| builder::vertex(Point3::new(p[0], 0.0, p[1])))
+        .collect();
+    let n = vertices.len();
+    let edges: Vec<Edge> = (0..n)
+        .map(|i| builder::line(&vertices[i], &vertices[(i + 1) % n]))
+        .collect();
+    let wire: Wire = edges.into();
+    let face = builder::try_attach_plane(&[wire])
+        .map_err(|e| format!("cannot make the profile face: {e:?}"))?;
+    Ok(builder::rsweep(
+        &face,
+        Point3::new(0.0, 0.0, 0.0),
+        Vector3::new(0.0, 0.0, 1.0),
+        truck_modeling::Rad(7.0),
+    ))
+}
+
 /// Extrude `outline` (counter-clockwise) with `holes` (clockwise) along +z
 /// by `thickness`.
 pub fn extrude(
