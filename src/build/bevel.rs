@@ -163,12 +163,19 @@ pub fn build(
             if signed_area(&profile) < 0.0 {
                 profile.reverse();
             }
-            let (step, stl) =
-                super::solids::revolved_part(&format!("{id}-blank"), &profile, files, checks)?;
+            let part_id = format!("{id}-blank");
+            let (step, stl) = super::solids::revolved_part(&part_id, &profile, files, checks)?;
+            let (sheet_json, sheet_md) = datasheet(b, k, g, &part_id, checks, files);
             parts.push(Part {
-                id: format!("{id}-blank"),
+                id: part_id.clone(),
                 kind: "bevel-blank-section",
-                files: BTreeMap::from([("dxf", path), ("step", step), ("stl", stl)]),
+                files: BTreeMap::from([
+                    ("dxf", path),
+                    ("step", step),
+                    ("stl", stl),
+                    ("datasheet-json", sheet_json),
+                    ("datasheet-md", sheet_md),
+                ]),
                 properties: serde_json::json!({
                     "frame": "half-section: x along the gear axis from the crown plane towards the pitch apex, y radius, mm",
                     "outside_diameter_mm": g.outside_diameter,
@@ -180,27 +187,76 @@ pub fn build(
     Ok(())
 }
 
+/// The data sheet of gear `k` of a pair (JSON and Markdown); returns the
+/// two paths.
+fn datasheet(
+    b: &BevelDesign,
+    k: usize,
+    g: &BevelGear,
+    part_id: &str,
+    checks: &[Check],
+    files: &mut OutputSet,
+) -> (String, String) {
+    let own: Vec<&Check> = checks.iter().filter(|c| c.id.ends_with(part_id)).collect();
+    let member = ["pinion", "gear"][k];
+    let sheet = serde_json::json!({
+        "id": part_id,
+        "pair": b.id,
+        "member": member,
+        "figures": gear_json(g),
+        "pair_figures": {
+            "ratio": b.pair.ratio,
+            "module_mm": b.spec.module,
+            "cone_distance_mm": b.pair.cone_distance,
+            "face_width_mm": b.pair.face_width,
+            "whole_depth_mm": b.pair.whole_depth,
+            "contact_ratio_virtual": b.pair.contact_ratio,
+        },
+        "checks": own,
+    });
+    let mut md = format!(
+        "# Data sheet: {part_id}\n\nStraight bevel {member} of pair `{}` (Gleason), module {} mm, ratio {}, cone distance {:.4} mm, face width {:.4} mm.\n\n| figure | value |\n|---|---|\n",
+        b.id, b.spec.module, b.pair.ratio, b.pair.cone_distance, b.pair.face_width
+    );
+    if let serde_json::Value::Object(map) = gear_json(g) {
+        for (key, value) in map {
+            md.push_str(&format!("| {key} | {value} |\n"));
+        }
+    }
+    md.push_str("\n## Checks\n\n");
+    md.push_str(&crate::report::datasheet::check_rows(&own));
+    let paths = (
+        format!("datasheets/{part_id}.json"),
+        format!("datasheets/{part_id}.md"),
+    );
+    files.add(&paths.0, crate::report::to_text(&sheet).into_bytes());
+    files.add(&paths.1, md.into_bytes());
+    paths
+}
+
+/// One bevel gear's figures (angles in degrees).
+fn gear_json(g: &BevelGear) -> serde_json::Value {
+    serde_json::json!({
+        "teeth": g.teeth,
+        "pitch_diameter_mm": g.pitch_diameter,
+        "pitch_angle_deg": g.pitch_angle.to_degrees(),
+        "addendum_mm": g.addendum,
+        "dedendum_mm": g.dedendum,
+        "dedendum_angle_deg": g.dedendum_angle.to_degrees(),
+        "addendum_angle_deg": g.addendum_angle.to_degrees(),
+        "face_angle_deg": g.face_angle.to_degrees(),
+        "root_angle_deg": g.root_angle.to_degrees(),
+        "outside_diameter_mm": g.outside_diameter,
+        "apex_to_crown_mm": g.apex_to_crown,
+        "axial_face_width_mm": g.axial_face_width,
+        "inner_outside_diameter_mm": g.inner_outside_diameter,
+        "virtual_teeth": g.virtual_teeth,
+        "undercut_margin": g.undercut_margin,
+    })
+}
+
 /// The `bevel_pairs` array of report.json (angles in degrees).
 pub fn bevel_json(b: &BevelDesign) -> serde_json::Value {
-    let gear = |g: &BevelGear| {
-        serde_json::json!({
-            "teeth": g.teeth,
-            "pitch_diameter_mm": g.pitch_diameter,
-            "pitch_angle_deg": g.pitch_angle.to_degrees(),
-            "addendum_mm": g.addendum,
-            "dedendum_mm": g.dedendum,
-            "dedendum_angle_deg": g.dedendum_angle.to_degrees(),
-            "addendum_angle_deg": g.addendum_angle.to_degrees(),
-            "face_angle_deg": g.face_angle.to_degrees(),
-            "root_angle_deg": g.root_angle.to_degrees(),
-            "outside_diameter_mm": g.outside_diameter,
-            "apex_to_crown_mm": g.apex_to_crown,
-            "axial_face_width_mm": g.axial_face_width,
-            "inner_outside_diameter_mm": g.inner_outside_diameter,
-            "virtual_teeth": g.virtual_teeth,
-            "undercut_margin": g.undercut_margin,
-        })
-    };
     serde_json::json!({
         "id": b.id,
         "ratio_of": b.ratio_of,
@@ -214,7 +270,7 @@ pub fn bevel_json(b: &BevelDesign) -> serde_json::Value {
         "whole_depth_mm": b.pair.whole_depth,
         "contact_ratio_virtual": b.pair.contact_ratio,
         "system": "Gleason straight bevel (long/short addendum, constant clearance), KHK notation",
-        "pinion": gear(&b.pair.gears[0]),
-        "gear": gear(&b.pair.gears[1]),
+        "pinion": gear_json(&b.pair.gears[0]),
+        "gear": gear_json(&b.pair.gears[1]),
     })
 }

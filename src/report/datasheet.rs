@@ -30,6 +30,23 @@ pub struct SpurSheet {
     pub bore_diameter: f64,
 }
 
+/// A data sheet's checks as a Markdown table.
+pub fn check_rows(checks: &[&Check]) -> String {
+    let mut s = String::from("| check | value | limit | result |\n|---|---:|---:|---|\n");
+    for c in checks {
+        s.push_str(&format!(
+            "| {} | {:.4e} | {} {:.1e} {} | {} |\n",
+            c.id,
+            c.value,
+            c.relation,
+            c.limit,
+            c.unit,
+            if c.pass { "pass" } else { "FAIL" }
+        ));
+    }
+    s
+}
+
 fn inv(a: f64) -> f64 {
     a.tan() - a
 }
@@ -105,7 +122,7 @@ impl SpurSheet {
         let (dp, mdk) = self.over_pins();
         let d = self.module * self.teeth as f64;
         let mut s = format!(
-            "# Data sheet: {}\n\n| figure | value |\n|---|---|\n| teeth | {} |\n| module | {} mm |\n| pressure angle | {:.2} deg |\n| profile shift | {:+.4} |\n| pitch diameter | {:.4} mm |\n| base diameter | {:.4} mm |\n| tip diameter | {:.4} mm |\n| root diameter | {:.4} mm |\n| tooth thickness at pitch (as made) | {:.4} mm |\n| face width | {} mm |\n| bore | {:.2} mm |\n| span over {k} teeth | {w:.4} mm |\n| over two pins of {dp:.4} mm | {mdk:.4} mm |\n\n## Checks\n\n| check | value | limit | result |\n|---|---:|---:|---|\n",
+            "# Data sheet: {}\n\n| figure | value |\n|---|---|\n| teeth | {} |\n| module | {} mm |\n| pressure angle | {:.2} deg |\n| profile shift | {:+.4} |\n| pitch diameter | {:.4} mm |\n| base diameter | {:.4} mm |\n| tip diameter | {:.4} mm |\n| root diameter | {:.4} mm |\n| tooth thickness at pitch (as made) | {:.4} mm |\n| face width | {} mm |\n| bore | {:.2} mm |\n| span over {k} teeth | {w:.4} mm |\n| over two pins of {dp:.4} mm | {mdk:.4} mm |\n\n## Checks\n\n",
             self.id,
             self.teeth,
             self.module,
@@ -119,17 +136,7 @@ impl SpurSheet {
             self.face_width,
             self.bore_diameter
         );
-        for c in checks {
-            s.push_str(&format!(
-                "| {} | {:.4e} | {} {:.1e} {} | {} |\n",
-                c.id,
-                c.value,
-                c.relation,
-                c.limit,
-                c.unit,
-                if c.pass { "pass" } else { "FAIL" }
-            ));
-        }
+        s.push_str(&check_rows(checks));
         s
     }
 }
