@@ -38,98 +38,20 @@ impl Placement {
     }
 }
 
-/// Write `step/<id>.step` and `stl/<id>.stl` for the solid of revolution
-/// of `profile` ((r, z) points, counter-clockwise) about z; push checks
-/// (STEP structure, STL watertight, STL volume against Pappus' exact one).
-pub fn revolved_part(
+/// Write `step/<id>.step` for `solid` and `stl/<id>.stl` for `mesh`, each
+/// checked as written: the STEP one named closed manifold solid in AP214,
+/// the re-read STL (stl_io merges equal vertices) closed and consistently
+/// oriented, with the volume `exact` (mm^3, from `basis`) within 0.1 %.
+fn write_part(
     id: &str,
-    profile: &[[f64; 2]],
+    solid: &truck_modeling::Solid,
+    mesh: &Mesh,
+    exact: f64,
+    basis: &str,
     files: &mut OutputSet,
     checks: &mut Vec<Check>,
 ) -> Result<(String, String)> {
-    let solid =
-        crate::solid::revolve(profile).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
-    let step = step_text(&solid, id);
-    let step_path = format!("step/{id}.step");
-    let step_problems = [
-        !step.contains(&format!("FILE_SCHEMA(('{SCHEMA}'));")),
-        step.matches("MANIFOLD_SOLID_BREP(").count() != 1,
-        !step.contains(&format!("PRODUCT('{id}','{id}',")),
-    ]
-    .iter()
-    .filter(|b| **b)
-    .count();
-    checks.push(Check::at_most(
-        format!("step-{id}"),
-        format!("{step_path}: AP214 schema, one named manifold solid (problems found)"),
-        step_problems as f64,
-        0.0,
-        "",
-    ));
-    let mesh = crate::export::stl::revolve(profile, 720);
-    let bytes = mesh.stl_bytes();
-    let stl_path = format!("stl/{id}.stl");
-    let read =
-        stl_io::read_stl(&mut std::io::Cursor::new(&bytes)).map_err(|e| Error::io(&stl_path, e))?;
-    let reread = Mesh {
-        positions: read
-            .vertices
-            .iter()
-            .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
-            .collect(),
-        triangles: read.faces.iter().map(|f| f.vertices).collect(),
-    };
-    let findings = reread.check();
-    // Pappus: volume = 2 pi * (first moment of the profile area about z).
-    let n = profile.len();
-    let moment: f64 = (0..n)
-        .map(|i| {
-            let (a, b) = (profile[i], profile[(i + 1) % n]);
-            (a[0] * b[1] - b[0] * a[1]) * (a[0] + b[0])
-        })
-        .sum::<f64>()
-        / 6.0;
-    let exact = 2.0 * std::f64::consts::PI * moment;
-    checks.push(Check::at_most(
-        format!("stl-watertight-{id}"),
-        format!("{stl_path}: re-read mesh closed and consistently oriented ({} triangles; bad edges + degenerate)", findings.triangles),
-        (findings.open_or_bad_edges + findings.degenerate) as f64,
-        0.0,
-        "",
-    ));
-    checks.push(Check::at_most(
-        format!("stl-volume-{id}"),
-        format!(
-            "{stl_path}: volume against the exact solid of revolution ({exact:.1} mm^3, Pappus)"
-        ),
-        ((findings.volume - exact) / exact).abs() * 100.0,
-        0.1,
-        "%",
-    ));
-    files.add(&step_path, step.into_bytes());
-    files.add(&stl_path, bytes);
-    Ok((step_path, stl_path))
-}
-
-/// Write `step/<id>.step` and `stl/<id>.stl` for `outline` with `holes`
-/// extruded by `thickness` (and moved by `placement`, if given); push
-/// their checks; return the two paths.
-pub fn extruded_part(
-    id: &str,
-    outline: &BulgePolyline,
-    holes: &[&BulgePolyline],
-    thickness: f64,
-    placement: Option<&Placement>,
-    files: &mut OutputSet,
-    checks: &mut Vec<Check>,
-) -> Result<(String, String)> {
-    let solid =
-        extrude(outline, holes, thickness).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
-    let solid = match placement {
-        Some(p) => truck_modeling::builder::transformed(&solid, p.matrix()),
-        None => solid,
-    };
-    let step = step_text(&solid, id);
+    let step = step_text(solid, id);
     let step_path = format!("step/{id}.step");
     let step_problems = [
         !step.contains(&format!("FILE_SCHEMA(('{SCHEMA}'));")),
@@ -148,15 +70,8 @@ pub fn extruded_part(
         0.0,
         "",
     ));
-    let mut mesh = prism(outline, holes, thickness, STL_SAGITTA);
-    if let Some(p) = placement {
-        for v in &mut mesh.positions {
-            *v = p.apply(*v);
-        }
-    }
     let bytes = mesh.stl_bytes();
     let stl_path = format!("stl/{id}.stl");
-    // Re-read the bytes (stl_io merges equal vertices) and check that mesh.
     let read =
         stl_io::read_stl(&mut std::io::Cursor::new(&bytes)).map_err(|e| Error::io(&stl_path, e))?;
     let reread = Mesh {
@@ -168,8 +83,6 @@ pub fn extruded_part(
         triangles: read.faces.iter().map(|f| f.vertices).collect(),
     };
     let findings = reread.check();
-    let expected =
-        (outline.signed_area() + holes.iter().map(|h| h.signed_area()).sum::<f64>()) * thickness;
     checks.push(Check::at_most(
         format!("stl-watertight-{id}"),
         format!("{stl_path}: re-read mesh closed and consistently oriented ({} triangles; bad edges + degenerate)", findings.triangles),
@@ -179,15 +92,82 @@ pub fn extruded_part(
     ));
     checks.push(Check::at_most(
         format!("stl-volume-{id}"),
-        format!(
-            "{stl_path}: volume against area x thickness of the exact contours ({:.1} mm^3)",
-            expected
-        ),
-        ((findings.volume - expected) / expected).abs() * 100.0,
+        format!("{stl_path}: volume against {basis} ({exact:.1} mm^3)"),
+        ((findings.volume - exact) / exact).abs() * 100.0,
         0.1,
         "%",
     ));
     files.add(&step_path, step.into_bytes());
     files.add(&stl_path, bytes);
     Ok((step_path, stl_path))
+}
+
+/// Write `step/<id>.step` and `stl/<id>.stl` for the solid of revolution
+/// of `profile` ((r, z) points, counter-clockwise) about z, the STL's
+/// volume checked against Pappus' exact one; return the two paths.
+pub fn revolved_part(
+    id: &str,
+    profile: &[[f64; 2]],
+    files: &mut OutputSet,
+    checks: &mut Vec<Check>,
+) -> Result<(String, String)> {
+    let solid =
+        crate::solid::revolve(profile).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
+    let mesh = crate::export::stl::revolve(profile, 720);
+    // Pappus: volume = 2 pi * (first moment of the profile area about z).
+    let n = profile.len();
+    let moment: f64 = (0..n)
+        .map(|i| {
+            let (a, b) = (profile[i], profile[(i + 1) % n]);
+            (a[0] * b[1] - b[0] * a[1]) * (a[0] + b[0])
+        })
+        .sum::<f64>()
+        / 6.0;
+    let exact = 2.0 * std::f64::consts::PI * moment;
+    write_part(
+        id,
+        &solid,
+        &mesh,
+        exact,
+        "the exact solid of revolution (Pappus)",
+        files,
+        checks,
+    )
+}
+
+/// Write `step/<id>.step` and `stl/<id>.stl` for `outline` with `holes`
+/// extruded by `thickness` (and moved by `placement`, if given), the STL's
+/// volume checked against area x thickness; return the two paths.
+pub fn extruded_part(
+    id: &str,
+    outline: &BulgePolyline,
+    holes: &[&BulgePolyline],
+    thickness: f64,
+    placement: Option<&Placement>,
+    files: &mut OutputSet,
+    checks: &mut Vec<Check>,
+) -> Result<(String, String)> {
+    let solid =
+        extrude(outline, holes, thickness).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
+    let solid = match placement {
+        Some(p) => truck_modeling::builder::transformed(&solid, p.matrix()),
+        None => solid,
+    };
+    let mut mesh = prism(outline, holes, thickness, STL_SAGITTA);
+    if let Some(p) = placement {
+        for v in &mut mesh.positions {
+            *v = p.apply(*v);
+        }
+    }
+    let exact =
+        (outline.signed_area() + holes.iter().map(|h| h.signed_area()).sum::<f64>()) * thickness;
+    write_part(
+        id,
+        &solid,
+        &mesh,
+        exact,
+        "area x thickness of the exact contours",
+        files,
+        checks,
+    )
 }
