@@ -16,6 +16,7 @@ use crate::gears::noncircular::outline::BodySpec;
 use crate::gears::noncircular::pair::spur_pair;
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::gears::noncircular::ConstantRatio;
+use crate::gears::planetary::inv;
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::report::datasheet::SpurSheet;
 use crate::report::Part;
@@ -61,10 +62,6 @@ fn body(root: f64, key_angle: f64) -> BodySpec {
         key_depth: 0.2 * bore,
         key_angle,
     }
-}
-
-fn inv(a: f64) -> f64 {
-    a.tan() - a
 }
 
 /// The exact involute tooth a profile is compared with.
@@ -115,13 +112,6 @@ fn involute_deviation(outline: &BulgePolyline, tooth: &ExactTooth, zone: (f64, f
 /// Carrier plate thickness, mm (assumption).
 pub const CARRIER_THICKNESS: f64 = 8.0;
 
-fn circle(centre: [f64; 2], r: f64) -> BulgePolyline {
-    BulgePolyline {
-        points: vec![[centre[0] + r, centre[1]], [centre[0] - r, centre[1]]],
-        bulges: vec![1.0, 1.0],
-    }
-}
-
 /// The carrier plate: a disc with the planet pin holes (the planets' bore
 /// diameter) on the centre-distance circle at the equally spaced assembly
 /// positions, and a central bore; wall of 6 mm around the pins, central
@@ -138,12 +128,12 @@ fn carrier(
     let path = format!("dxf/{id}.dxf");
     let outer = a + pin_radius + 6.0;
     let bore = 0.2 * a;
-    let outline = circle([0.0, 0.0], outer);
-    let centre = circle([0.0, 0.0], bore).reversed();
+    let outline = BulgePolyline::circle([0.0, 0.0], outer);
+    let centre = BulgePolyline::circle([0.0, 0.0], bore).reversed();
     let pins: Vec<BulgePolyline> = (0..planets)
         .map(|k| {
             let t = 2.0 * PI * k as f64 / planets as f64;
-            circle([a * t.cos(), a * t.sin()], pin_radius).reversed()
+            BulgePolyline::circle([a * t.cos(), a * t.sin()], pin_radius).reversed()
         })
         .collect();
     let mut doc = DxfDocument::new();
@@ -257,14 +247,7 @@ pub fn build(
         let mut doc = DxfDocument::new();
         doc.polyline("OUTLINE", &gear.outline, true);
         doc.polyline("BORE", &gear.bore, true);
-        doc.polyline(
-            "PITCH",
-            &BulgePolyline {
-                points: vec![[r, 0.0], [-r, 0.0]],
-                bulges: vec![1.0, 1.0],
-            },
-            true,
-        );
+        doc.polyline("PITCH", &BulgePolyline::circle([0.0, 0.0], r), true);
         doc.centre_mark("CENTER", [0.0, 0.0], 0.1 * a);
         let bytes = doc.to_bytes()?;
         let read = dxf::read(&bytes, &path)?;

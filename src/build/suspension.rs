@@ -17,14 +17,6 @@ use std::collections::BTreeMap;
 /// Path of the layout drawing.
 pub const LAYOUT_DXF: &str = "dxf/suspension-layout.dxf";
 
-/// A full circle as two semicircular arcs (counter-clockwise).
-fn circle(centre: [f64; 2], r: f64) -> BulgePolyline {
-    BulgePolyline {
-        points: vec![[centre[0] + r, centre[1]], [centre[0] - r, centre[1]]],
-        bulges: vec![1.0, 1.0],
-    }
-}
-
 /// The three poses drawn: (layer prefix, wheel-centre z).
 fn drawn_poses(s: &SuspensionDesign) -> [(&'static str, f64); 3] {
     [
@@ -59,7 +51,7 @@ fn draw_pose(
     for j in &l.joints {
         doc.polyline(
             &format!("{prefix}-JOINTS"),
-            &circle(pose.points[j.point], eye_r),
+            &BulgePolyline::circle(pose.points[j.point], eye_r),
             true,
         );
     }
@@ -248,8 +240,8 @@ fn solid_part(
         axes: [x, y, z],
         origin: c.start,
     };
-    let outline = circle([0.0, 0.0], c.outer_radius);
-    let hole = circle([0.0, 0.0], c.inner_radius).reversed();
+    let outline = BulgePolyline::circle([0.0, 0.0], c.outer_radius);
+    let hole = BulgePolyline::circle([0.0, 0.0], c.inner_radius).reversed();
     let holes: Vec<&BulgePolyline> = if c.inner_radius > 0.0 {
         vec![&hole]
     } else {

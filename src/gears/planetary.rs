@@ -148,7 +148,8 @@ impl Candidate {
     }
 }
 
-fn inv(a: f64) -> f64 {
+/// The involute function inv(a) = tan(a) - a.
+pub fn inv(a: f64) -> f64 {
     a.tan() - a
 }
 

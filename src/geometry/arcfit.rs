@@ -199,7 +199,15 @@ impl BulgePolyline {
         self.bulges.extend_from_slice(&piece.bulges[1..]);
     }
 
-    /// A straight segment.
+    /// A full circle as two counter-clockwise semicircular arcs (closed).
+    pub fn circle(centre: [f64; 2], r: f64) -> Self {
+        BulgePolyline {
+            points: vec![[centre[0] + r, centre[1]], [centre[0] - r, centre[1]]],
+            bulges: vec![1.0, 1.0],
+        }
+    }
+
+    /// A straight segment from `a` to `b` (open).
     pub fn line(a: [f64; 2], b: [f64; 2]) -> Self {
         BulgePolyline {
             points: vec![a, b],

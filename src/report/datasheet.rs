@@ -2,6 +2,7 @@
 //! figures (span over k teeth, measurement over two pins) and checks.
 
 use crate::analysis::Check;
+use crate::gears::planetary::inv;
 use serde_json::{json, Value};
 use std::f64::consts::PI;
 
@@ -45,10 +46,6 @@ pub fn check_rows(checks: &[&Check]) -> String {
         ));
     }
     s
-}
-
-fn inv(a: f64) -> f64 {
-    a.tan() - a
 }
 
 /// The angle whose involute is `v` (Newton from a cube-root start).

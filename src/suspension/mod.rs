@@ -250,11 +250,6 @@ impl Suspension {
         })
     }
 
-    /// The design-pose state of a solver.
-    pub fn design_state(&self, solver: &Solver<'_>) -> State {
-        solver.design_state()
-    }
-
     /// Solve poses at wheel-centre heights `zs` (mm) by Newton, marching
     /// from the design pose; each error carries the failing z.
     pub fn newton_at_z(&self, zs: &[f64]) -> Result<Vec<Pose>, SolveError> {
