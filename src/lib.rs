@@ -7,6 +7,7 @@
 
 pub mod analysis;
 pub mod build;
+pub mod clearance;
 pub mod closedpair;
 pub mod design;
 pub mod error;

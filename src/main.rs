@@ -1,10 +1,11 @@
 //! The ackerforge command line: parses, calls the library, maps outcomes to
 //! exit codes (0 pass, 1 a check failed, 2 bad input or I/O).
 
-use ackerforge::build::assemble;
+use ackerforge::build::{assemble, assemble_with};
 use ackerforge::design::Design;
 use ackerforge::error::Error;
 use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -38,12 +39,23 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Run every validation without writing files. Exits 0 when all pass,
-    /// 1 when one fails, 2 on bad input.
+    /// Run every validation (clearance over travel x steer, the spec's
+    /// limits, gear meshes, the design's consistency) and print a table;
+    /// no design outputs are written. Exits 0 when all pass, 1 when one
+    /// fails, 2 on bad input.
     Check {
         /// The design file (TOML).
         design: PathBuf,
-        /// Print a machine-readable JSON summary instead of text.
+        /// Spec file replacing the design's `[clearance.spec]`.
+        #[arg(long, value_name = "FILE")]
+        spec: Option<PathBuf>,
+        /// Also write the results as JUnit XML (one test case per check).
+        #[arg(long, value_name = "FILE")]
+        junit: Option<PathBuf>,
+        /// Also write the results as JSON.
+        #[arg(long, value_name = "FILE")]
+        report: Option<PathBuf>,
+        /// Print the results as JSON instead of the table.
         #[arg(long)]
         json: bool,
     },
@@ -425,15 +437,45 @@ fn run(cli: Cli) -> Result<bool, Error> {
             }
             Ok(failures.is_empty())
         }
-        Command::Check { design, json } => {
-            let design = Design::load(&design)?;
-            let build = assemble(&design)?;
+        Command::Check {
+            design,
+            spec,
+            junit,
+            report,
+            json,
+        } => {
+            let mut design = Design::load(&design)?;
+            if let Some(path) = spec {
+                design.set_spec_file(&path)?;
+            }
+            let bar = std::io::stdout().is_terminal().then(|| {
+                let bar = indicatif::ProgressBar::new_spinner();
+                bar.set_message("clearance search: cells evaluated");
+                bar
+            });
+            let progress = |n: usize| {
+                if let Some(b) = &bar {
+                    b.set_position(n as u64);
+                }
+            };
+            let build = assemble_with(&design, &progress)?;
+            if let Some(b) = bar {
+                b.finish_and_clear();
+            }
+            let results = ackerforge::report::check::results(&design, &build);
+            let mut files = ackerforge::export::OutputSet::default();
+            if let Some(path) = &junit {
+                let xml = ackerforge::report::junit::document(&design.name, &build.checks);
+                files.add(path, xml.into_bytes());
+            }
+            if let Some(path) = &report {
+                files.add(path, ackerforge::report::to_text(&results).into_bytes());
+            }
+            files.commit(Path::new(""))?;
             if json {
-                println!(
-                    "{}",
-                    ackerforge::report::to_text(&build.summary(&design, None)).trim_end()
-                );
+                println!("{}", ackerforge::report::to_text(&results).trim_end());
             } else {
+                print!("{}", ackerforge::report::check::table(&build));
                 print_text(&build, &design, None);
             }
             Ok(build.passed())

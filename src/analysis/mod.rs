@@ -2,6 +2,7 @@
 //! gearbox chain, the pair laws and pitch curves, the trapezoid linkage, and
 //! the design's own consistency checks. No I/O.
 
+pub mod clearance;
 pub mod planetary;
 pub mod suspension;
 
@@ -50,6 +51,24 @@ impl Check {
             value,
             limit,
             relation: "<=",
+            unit,
+        }
+    }
+    /// value >= limit.
+    pub fn at_least(
+        id: String,
+        description: String,
+        value: f64,
+        limit: f64,
+        unit: &'static str,
+    ) -> Self {
+        Check {
+            pass: value >= limit,
+            id,
+            description,
+            value,
+            limit,
+            relation: ">=",
             unit,
         }
     }
@@ -185,6 +204,8 @@ pub struct Analysis {
     pub suspension: Option<SuspensionAnalysis>,
     /// The planetary stage, if the design has one.
     pub planetary: Option<planetary::PlanetaryAnalysis>,
+    /// The clearance checks, if the design has `[clearance]`.
+    pub clearance: Option<clearance::ClearanceAnalysis>,
 }
 
 /// Drive-gear travel at full steering-wheel lock, rad.
@@ -397,6 +418,12 @@ fn analyse_steering(
 
 /// Analyse a validated design.
 pub fn analyse(design: &Design) -> Result<Analysis> {
+    analyse_with(design, &|_| {})
+}
+
+/// [`analyse`], telling `progress` how many cells the clearance search has
+/// evaluated.
+pub fn analyse_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<Analysis> {
     let mut checks = Vec::new();
     let mut warnings = Vec::new();
     let (modes, pairs, trapezoid, trapezoid_arm) = match &design.steering {
@@ -411,7 +438,12 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
         None => None,
         Some(p) => Some(planetary::analyse(design, p, &mut checks)?),
     };
+    let clearance = match (&design.clearance, &design.suspension, &suspension) {
+        (Some(c), Some(s), Some(sa)) => clearance::analyse(design, c, s, sa, &modes, progress)?,
+        _ => None,
+    };
     Ok(Analysis {
+        clearance,
         planetary,
         suspension,
         modes,

@@ -172,3 +172,27 @@ pub fn analyse(
         lateral,
     })
 }
+
+/// The input error of a layout that cannot be built, at the
+/// `[suspension.solids]` field to change.
+pub fn layout_error(design: &Design, e: &crate::suspension::layout::LayoutError) -> Error {
+    use crate::suspension::layout::LayoutError;
+    let (key, allowed) = match e {
+        LayoutError::TubeTooShort { .. } => (
+            "tube_diameter_mm",
+            "hardpoints far enough apart, or smaller eyes, for a tube of at least one diameter",
+        ),
+        LayoutError::TubeOffEye { .. } => {
+            ("eye_length_mm", "eyes long enough to carry the tube's end")
+        }
+        LayoutError::DamperDoesNotFit { .. } => (
+            "damper_body_length_mm",
+            "a body length inside the range named",
+        ),
+    };
+    design.error_at(
+        &[Step::Key("suspension"), Step::Key("solids"), Step::Key(key)],
+        e.to_string(),
+        allowed,
+    )
+}

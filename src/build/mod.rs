@@ -6,11 +6,12 @@ pub mod bevel;
 mod noncircular;
 pub mod planetary;
 pub(crate) mod solids;
+mod spec;
 mod suspension;
 
 pub use noncircular::PairGears;
 
-use crate::analysis::{analyse, Analysis, Check};
+use crate::analysis::{analyse_with, Analysis, Check};
 use crate::design::{Design, Reference};
 use crate::error::Result;
 use crate::export::OutputSet;
@@ -110,7 +111,13 @@ pub fn max_deviation(
 
 /// Analyse, build every file in memory and check the files.
 pub fn assemble(design: &Design) -> Result<Build> {
-    let analysis = analyse(design)?;
+    assemble_with(design, &|_| {})
+}
+
+/// [`assemble`], telling `progress` how many cells the clearance search has
+/// evaluated (for a progress bar).
+pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<Build> {
+    let analysis = analyse_with(design, progress)?;
     let mut checks = analysis.checks.clone();
     let (comparisons, radius_claim) = match design.reference {
         Reference::Thesis => comparisons(design, &analysis),
@@ -138,6 +145,7 @@ pub fn assemble(design: &Design) -> Result<Build> {
     analysis
         .warnings
         .extend(gears.iter().flat_map(noncircular::warnings));
+    checks.extend(spec::checks(design, &analysis, &gears, &spur));
     let mut build = Build {
         analysis,
         spur,

@@ -12,7 +12,9 @@ use crate::gears::noncircular::curve::{ArcLengthCurve, Member};
 use crate::gears::noncircular::mesh::Contour;
 use crate::gears::noncircular::outline::SectorGear;
 use crate::gears::noncircular::pair::{generate, GearPair, PairError};
-use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
+use crate::gears::noncircular::verify::{
+    roll_offset, verify, OffsetRoll, Verification, VerifySettings,
+};
 use crate::geometry::arcfit::BulgePolyline;
 use crate::report::Part;
 use std::collections::BTreeMap;
@@ -26,6 +28,8 @@ pub struct PairGears {
     pub gears: GearPair,
     /// Verification of the re-read outlines.
     pub verification: Verification,
+    /// The same outlines rolled at the housing's centre-distance limits.
+    pub offset_rolls: Vec<OffsetRoll>,
 }
 
 fn moved(poly: &BulgePolyline, dx: f64) -> BulgePolyline {
@@ -243,13 +247,37 @@ pub fn build(
         let settings = VerifySettings::for_pair(p, a, (-t, t), 0.05);
         let v = verify(&real, &forward, &back, &pair.law, &settings);
         push_mesh_checks(pair.id, &v, &gears, p, checks);
+        let offset_rolls = offset_rolls(design, &real, &pair.law, &settings);
         out.push(PairGears {
             id: pair.id,
             gears,
             verification: v,
+            offset_rolls,
         });
     }
     Ok(out)
+}
+
+/// Poses of each roll at a centre-distance limit.
+const OFFSET_ROLL_STEPS: usize = 401;
+
+/// Roll `real` at each non-zero limit of the design's
+/// `clearance.center_distance_tolerance_mm`.
+pub(crate) fn offset_rolls(
+    design: &Design,
+    real: &(Contour, Contour),
+    law: &dyn crate::gears::noncircular::Transmission,
+    settings: &VerifySettings,
+) -> Vec<OffsetRoll> {
+    let limits = design
+        .clearance
+        .as_ref()
+        .map_or([0.0, 0.0], |c| c.center_distance_tolerance);
+    limits
+        .iter()
+        .filter(|e| **e != 0.0)
+        .map(|&e| roll_offset(real, law, settings, e, OFFSET_ROLL_STEPS))
+        .collect()
 }
 
 /// Working pressure angle above which a warning is given, deg.

@@ -14,7 +14,7 @@ use crate::export::OutputSet;
 use crate::gears::noncircular::mesh::Contour;
 use crate::gears::noncircular::outline::BodySpec;
 use crate::gears::noncircular::pair::spur_pair;
-use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
+use crate::gears::noncircular::verify::{verify, OffsetRoll, Verification, VerifySettings};
 use crate::gears::noncircular::ConstantRatio;
 use crate::gears::planetary::inv;
 use crate::geometry::arcfit::{self, BulgePolyline};
@@ -48,6 +48,12 @@ pub struct SpurMesh {
     pub involute_deviation: [f64; 2],
     /// The rolling verification.
     pub verification: Verification,
+    /// The same outlines rolled at the housing's centre-distance limits.
+    pub offset_rolls: Vec<OffsetRoll>,
+    /// Smallest tooth tip thickness of either gear, mm.
+    pub min_tip_thickness: f64,
+    /// Module, mm.
+    pub module: f64,
 }
 
 /// Bore and keyway of a gear with root radius `root`: bore radius 0.45 x
@@ -353,6 +359,14 @@ pub fn build(
     let forward = Contour::pair(&gears.exact_forward.0, &gears.exact_forward.1);
     let back = Contour::pair(&gears.exact_back.0, &gears.exact_back.1);
     let v = verify(&real, &forward, &back, &law, &settings);
+    let offset_rolls = super::noncircular::offset_rolls(design, &real, &law, &settings);
+    let min_tip_thickness = gears
+        .drive
+        .teeth
+        .iter()
+        .chain(&gears.driven.teeth)
+        .map(|t| t.tip_thickness_mm)
+        .fold(f64::INFINITY, f64::min);
     for (id, value, limit, unit, what) in [
         (
             "spur-te-drive-side-sun-planet",
@@ -408,5 +422,8 @@ pub fn build(
         ratio: -(zs as f64) / zp as f64,
         involute_deviation: deviation,
         verification: v,
+        offset_rolls,
+        min_tip_thickness,
+        module: s.module,
     }))
 }

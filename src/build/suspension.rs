@@ -10,7 +10,7 @@ use crate::export::dxf::{self, DxfDocument};
 use crate::export::OutputSet;
 use crate::geometry::arcfit::BulgePolyline;
 use crate::report::Part;
-use crate::suspension::layout::{layout, Cylinder, LayoutError};
+use crate::suspension::layout::{layout, Cylinder};
 use crate::suspension::{Pose, Suspension};
 use std::collections::BTreeMap;
 
@@ -176,26 +176,8 @@ pub fn build(
         lengths.iter().copied().fold(f64::INFINITY, f64::min),
         lengths.iter().copied().fold(f64::NEG_INFINITY, f64::max),
     );
-    let cylinders = layout(m, &pose, &solids.sizes, range).map_err(|e| {
-        let (key, allowed) = match &e {
-            LayoutError::TubeTooShort { .. } => (
-                "tube_diameter_mm",
-                "hardpoints far enough apart, or smaller eyes, for a tube of at least one diameter",
-            ),
-            LayoutError::TubeOffEye { .. } => {
-                ("eye_length_mm", "eyes long enough to carry the tube's end")
-            }
-            LayoutError::DamperDoesNotFit { .. } => (
-                "damper_body_length_mm",
-                "a body length inside the range named",
-            ),
-        };
-        design.error_at(
-            &[Step::Key("suspension"), Step::Key("solids"), Step::Key(key)],
-            e.to_string(),
-            allowed,
-        )
-    })?;
+    let cylinders = layout(m, &pose, &solids.sizes, range)
+        .map_err(|e| crate::analysis::suspension::layout_error(design, &e))?;
     for c in &cylinders {
         solid_part(c, files, parts, checks)?;
     }

@@ -292,6 +292,102 @@ pub struct SuspensionDesign {
     pub solids: Option<SuspensionSolids>,
 }
 
+/// The `[clearance]` section: what the clearance checks cover, and the
+/// spec (required clearances and limits) every check is held to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClearanceDesign {
+    /// Body keep-out solids, ISO 8855 frame of the suspension solids, mm.
+    pub keep_outs: Vec<KeepOutSpec>,
+    /// Steer range of the wheel, rad, [right, left]; None: the steering
+    /// chain's full lock over every mode ([-outer, +inner]).
+    pub steer: Option<[f64; 2]>,
+    /// Motion bound below which the search stops splitting a cell, mm.
+    pub tolerance: f64,
+    /// Most cells examined per pair.
+    pub max_cells: usize,
+    /// Housing tolerance on every gear pair's centre distance, [lo, hi] mm:
+    /// each pair is also rolled at a + lo and a + hi.
+    pub center_distance_tolerance: [f64; 2],
+    /// Required clearances and limits.
+    pub spec: Spec,
+}
+
+/// A body keep-out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeepOutSpec {
+    /// Name (reported as `body:<name>`).
+    pub name: String,
+    /// Its solid.
+    pub shape: KeepOutShape,
+}
+
+/// Solids a keep-out can be.
+#[derive(Debug, Clone, PartialEq)]
+pub enum KeepOutShape {
+    /// Axis-aligned box between two corners, mm.
+    Box {
+        /// Smallest x, y, z.
+        min: [f64; 3],
+        /// Largest x, y, z.
+        max: [f64; 3],
+    },
+    /// Solid cylinder between two axis points, mm.
+    Cylinder {
+        /// Axis start.
+        start: [f64; 3],
+        /// Axis end.
+        end: [f64; 3],
+        /// Radius.
+        radius: f64,
+    },
+    /// Convex hull of points (prisms, wedges), mm.
+    Hull(Vec<[f64; 3]>),
+    /// A closed triangle mesh read from an STL file (path as written).
+    Mesh {
+        /// The file, relative to the design file.
+        file: String,
+        /// Its triangles, mm.
+        triangles: Vec<[[f64; 3]; 3]>,
+    },
+}
+
+/// The spec: required clearances per pair category and per pair, and the
+/// limits checked on the suspension, steering and gear figures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spec {
+    /// Where it came from (`[clearance.spec]` of the design, or a file).
+    pub source: String,
+    /// Required clearance per category (`wheel-suspension`, ...), mm.
+    pub categories: std::collections::BTreeMap<String, f64>,
+    /// Required clearance of single pairs (`wheel/lower-arm`), mm.
+    pub pairs: std::collections::BTreeMap<String, f64>,
+    /// Limits; None: not checked.
+    pub limits: SpecLimits,
+}
+
+/// Limits of a spec (None: not checked).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SpecLimits {
+    /// Camber over the travel, [lo, hi] deg.
+    pub camber_deg: Option<[f64; 2]>,
+    /// Largest track change (twice the contact point's lateral motion), mm.
+    pub track_change_mm: Option<f64>,
+    /// Kingpin offset at the ground over the travel, [lo, hi] mm.
+    pub kingpin_offset_mm: Option<[f64; 2]>,
+    /// Largest Ackermann error of the inner wheel, deg.
+    pub ackermann_error_deg: Option<f64>,
+    /// Largest transmission error of a gear pair, deg.
+    pub transmission_error_deg: Option<f64>,
+    /// Angular free play of every gear pair, [lo, hi] deg.
+    pub backlash_deg: Option<[f64; 2]>,
+    /// Smallest contact ratio of a gear pair.
+    pub contact_ratio_min: Option<f64>,
+    /// Smallest undercut margin of a non-circular tooth, mm.
+    pub undercut_margin_min_mm: Option<f64>,
+    /// Smallest tooth tip thickness, in modules.
+    pub tip_thickness_min_module: Option<f64>,
+}
+
 /// The `[suspension.solids]` section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SuspensionSolids {
@@ -371,6 +467,8 @@ pub struct Design {
     pub planetary: Option<PlanetaryDesign>,
     /// Straight bevel pairs (`[[gears.bevel]]`), designed and validated.
     pub bevels: Vec<BevelDesign>,
+    /// Clearance checks and the spec they are held to (`[clearance]`).
+    pub clearance: Option<ClearanceDesign>,
     /// Output settings.
     pub output: Output,
 }
@@ -385,6 +483,27 @@ impl Design {
     /// Validate design-file bytes; `file` names them in errors.
     pub fn from_bytes(file: &str, bytes: &[u8]) -> Result<Design> {
         validate::from_bytes(file, bytes)
+    }
+
+    /// Replace the design's spec (`[clearance.spec]`) by a spec file's
+    /// (the `--spec` option). The design must have a `[clearance]` section.
+    pub fn set_spec_file(&mut self, path: &Path) -> Result<()> {
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let spec = validate::spec_from_bytes(&path.display().to_string(), &bytes)?;
+        let Some(c) = self.clearance.as_mut() else {
+            return Err(Error::input(
+                "(command line)",
+                (0, 0),
+                "--spec",
+                format!("{} for a design without [clearance]", path.display()),
+                format!(
+                    "a design with a [clearance] section ({} has none)",
+                    self.source_file
+                ),
+            ));
+        };
+        c.spec = spec;
+        Ok(())
     }
 
     /// Build the suspension solids at wheel-centre `z` (the `--solids-pose`

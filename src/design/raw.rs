@@ -25,15 +25,70 @@ pub struct RawDesign {
     pub gears: Option<RawGears>,
     /// Suspension linkage.
     pub suspension: Option<RawSuspension>,
-    /// Clearance checks: accepted empty until that capability lands.
-    #[serde(rename = "clearance")]
-    pub _clearance: Option<RawEmpty>,
+    /// Clearance checks and their spec.
+    pub clearance: Option<RawClearance>,
 }
 
-/// A section that later versions fill; it must be empty today.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct RawEmpty {}
+pub struct RawClearance {
+    pub steer_deg: Option<Vec<f64>>,
+    pub tolerance_mm: Option<f64>,
+    pub max_cells: Option<i64>,
+    pub center_distance_tolerance_mm: Option<Vec<f64>>,
+    pub keep_out: Option<Vec<RawKeepOut>>,
+    pub spec: Option<RawSpec>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawKeepOut {
+    pub name: String,
+    #[serde(rename = "box")]
+    pub cuboid: Option<RawBox>,
+    pub cylinder: Option<RawKeepOutCylinder>,
+    pub hull: Option<Vec<Vec<f64>>>,
+    pub stl: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBox {
+    pub min: Vec<f64>,
+    pub max: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawKeepOutCylinder {
+    pub start: Vec<f64>,
+    pub end: Vec<f64>,
+    pub diameter: f64,
+}
+
+/// A spec: inline as `[clearance.spec]`, or a whole spec file (`--spec`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpec {
+    pub schema_version: Option<i64>,
+    pub clearance_mm: Option<BTreeMap<String, f64>>,
+    pub pair_clearance_mm: Option<BTreeMap<String, f64>>,
+    pub limits: Option<RawLimits>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawLimits {
+    pub camber_deg: Option<Vec<f64>>,
+    pub track_change_mm: Option<f64>,
+    pub kingpin_offset_mm: Option<Vec<f64>>,
+    pub ackermann_error_deg: Option<f64>,
+    pub transmission_error_deg: Option<f64>,
+    pub backlash_deg: Option<Vec<f64>>,
+    pub contact_ratio_min: Option<f64>,
+    pub undercut_margin_min_mm: Option<f64>,
+    pub tip_thickness_min_module: Option<f64>,
+}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

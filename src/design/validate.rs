@@ -6,6 +6,7 @@ use super::*;
 use crate::math::spline::CubicSpline;
 
 mod bevel;
+mod clearance;
 mod planetary;
 mod suspension;
 
@@ -160,6 +161,37 @@ pub(super) fn from_bytes_following(
     };
     let raw: RawDesign = toml::from_str(text).map_err(|e| toml_error(&ctx, &e))?;
     build(&ctx, raw, text)
+}
+
+/// Validate a spec file (`--spec`): the keys of `[clearance.spec]` at the
+/// top level, `schema_version = 1` first.
+pub(super) fn spec_from_bytes(file: &str, bytes: &[u8]) -> Result<Spec> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        Error::input(
+            file,
+            (0, 0),
+            "(file)",
+            format!(
+                "bytes that are not UTF-8 text (at byte {})",
+                e.valid_up_to()
+            ),
+            "a UTF-8 TOML spec file",
+        )
+    })?;
+    let ctx = Ctx {
+        file,
+        loc: Locator::new(text),
+        follow_baseline: false,
+    };
+    let raw: super::raw::RawSpec = toml::from_str(text).map_err(|e| toml_error(&ctx, &e))?;
+    if raw.schema_version.is_none() {
+        return Err(ctx.err(
+            &[K("schema_version")],
+            "no schema_version",
+            "schema_version = 1 at the top of the spec file",
+        ));
+    }
+    clearance::spec(&ctx, &[], &raw, file.to_string())
 }
 
 /// Turn a toml/serde error into a located input error.
@@ -320,7 +352,16 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         Some(list) => bevel::validate(ctx, list, steering.as_ref())?,
     };
 
+    let clearance = match &raw.clearance {
+        None => None,
+        Some(c) => {
+            let solids = suspension.as_ref().is_some_and(|s| s.solids.is_some());
+            Some(clearance::validate(ctx, c, solids)?)
+        }
+    };
+
     Ok(Design {
+        clearance,
         bevels,
         planetary,
         suspension,

@@ -192,6 +192,7 @@ pub fn report(design: &Design, build: &Build) -> Value {
         "planetary": design.planetary.as_ref().zip(a.planetary.as_ref()).map(|(p, pa)| super::planetary_json::planetary_json(p, pa)),
         "suspension": design.suspension.as_ref().zip(a.suspension.as_ref()).map(|(s, sa)| super::suspension_json::suspension_json(s, sa)),
         "bevel_pairs": design.bevels.iter().map(crate::build::bevel::bevel_json).collect::<Vec<_>>(),
+        "clearance": a.clearance.as_ref().map(super::check::clearance_json),
         "spur_pairs": build.spur.iter().map(|m| json!({
             "id": m.id,
             "gear1": m.gears[0],

@@ -207,6 +207,9 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
     if let Some(pa) = &a.planetary {
         planetary_section(w, pa);
     }
+    if let Some(ca) = &a.clearance {
+        clearance_section(w, ca);
+    }
     let _ = writeln!(w, "\n## Plots\n");
     for (name, _) in plots {
         let _ = writeln!(w, "![{name}](plots/{name})");
@@ -304,6 +307,38 @@ fn planetary_section(w: &mut String, a: &crate::analysis::planetary::PlanetaryAn
             c.contact_ratios[0],
             c.contact_ratios[1],
             c.neighbour_clearance
+        );
+    }
+}
+
+fn clearance_section(w: &mut String, ca: &crate::analysis::clearance::ClearanceAnalysis) {
+    let _ = writeln!(
+        w,
+        "\n## Clearance over travel x steer\n\nTravel {:.0} .. {:.0} mm, steer {:.2} .. {:.2} deg ({}); tolerance {} mm. Method: {}. The wheel is the tyre and rim as one annulus of {} convex sectors enclosing it (clearances to it under-stated by at most {:.3} mm). {} distance queries.\n\n| pair | minimum (mm) | at z (mm) | at steer (deg) | closest parts | required (mm) | guaranteed (mm) | result |\n|---|---:|---:|---:|---|---:|---:|---|",
+        ca.travel[0],
+        ca.travel[1],
+        ca.steer[0].to_degrees(),
+        ca.steer[1].to_degrees(),
+        ca.steer_source,
+        ca.tolerance,
+        crate::report::check::METHOD,
+        crate::clearance::shapes::WHEEL_SECTORS,
+        ca.wheel_oversize,
+        ca.queries()
+    );
+    for p in &ca.pairs {
+        let _ = writeln!(
+            w,
+            "| {} | {:.3} | {:.2} | {:.2} | {} ~ {} | {:.1} | {:.3} | {} |",
+            p.spec.id,
+            p.minimum,
+            p.at[0],
+            p.at[1].to_degrees(),
+            p.parts.0,
+            p.parts.1,
+            p.spec.required,
+            p.guaranteed,
+            if p.pass() { "pass" } else { "**FAIL**" }
         );
     }
 }

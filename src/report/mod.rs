@@ -1,8 +1,11 @@
 //! Reports: report.json (the machine contract), report.md and SVG plots,
 //! and manifest.json listing every written file.
 
+pub mod check;
+pub mod clearance_plots;
 pub mod datasheet;
 pub mod json;
+pub mod junit;
 pub mod markdown;
 pub mod planetary_json;
 pub mod plots;

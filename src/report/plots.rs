@@ -18,6 +18,9 @@ pub fn all(design: &Design, build: &Build) -> Vec<(String, String)> {
     if let (Some(s), Some(sa)) = (&design.suspension, &build.analysis.suspension) {
         out.extend(super::suspension_plots::plots(s, sa));
     }
+    if let Some(ca) = &build.analysis.clearance {
+        out.extend(super::clearance_plots::plots(ca));
+    }
     out
 }
 

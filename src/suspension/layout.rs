@@ -13,6 +13,11 @@
 use super::{Pose, Suspension};
 use std::collections::BTreeMap;
 
+/// Owner of the tyre, rim and stub axle.
+pub const WHEEL: &str = "wheel";
+/// Owner of the spring-damper's body and rod.
+pub const SPRING_DAMPER: &str = "spring-damper";
+
 /// Sizes of the parts and the longitudinal positions of the hardpoints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PartSizes {
@@ -102,6 +107,11 @@ pub struct Cylinder {
     pub outer_radius: f64,
     /// Inner radius (0: solid), mm.
     pub inner_radius: f64,
+    /// What carries it: a body's name, `wheel` (tyre, rim, stub axle) or
+    /// `spring-damper`.
+    pub owner: String,
+    /// Whether it turns with the wheel about the kingpin when steered.
+    pub steered: bool,
 }
 
 impl Cylinder {
@@ -187,56 +197,22 @@ fn iso(x: f64, p: [f64; 2]) -> [f64; 3] {
 
 /// How far along a tube of radius `r` and direction `u` (unit) from an eye
 /// centre the tube's end circle stays inside the eye's outer cylinder
-/// (radius `eye_r`, axis x): the largest such distance, by bisection over
-/// the end circle's farthest point from the eye axis.
+/// (radius `eye_r`, axis x). The end circle at distance t has its farthest
+/// point from the x axis at sqrt(t^2 + r^2) while t |u_x| <= r s, and at
+/// t s + r |u_x| beyond (s = sqrt(1 - u_x^2)); both grow with t, so the
+/// answer solves one of them for `eye_r`.
 fn buried_length(u: [f64; 3], r: f64, eye_r: f64) -> f64 {
-    // Two unit vectors perpendicular to u.
-    let helper = if u[0].abs() < 0.9 {
-        [1.0, 0.0, 0.0]
-    } else {
-        [0.0, 1.0, 0.0]
-    };
-    let a = {
-        let c = [
-            u[1] * helper[2] - u[2] * helper[1],
-            u[2] * helper[0] - u[0] * helper[2],
-            u[0] * helper[1] - u[1] * helper[0],
-        ];
-        let n = norm(c);
-        [c[0] / n, c[1] / n, c[2] / n]
-    };
-    let b = [
-        u[1] * a[2] - u[2] * a[1],
-        u[2] * a[0] - u[0] * a[2],
-        u[0] * a[1] - u[1] * a[0],
-    ];
-    let farthest = |t: f64| {
-        (0..256)
-            .map(|k| {
-                let phi = std::f64::consts::TAU * k as f64 / 256.0;
-                let (s, c) = phi.sin_cos();
-                let p = [
-                    t * u[0] + r * (c * a[0] + s * b[0]),
-                    t * u[1] + r * (c * a[1] + s * b[1]),
-                    t * u[2] + r * (c * a[2] + s * b[2]),
-                ];
-                p[1].hypot(p[2])
-            })
-            .fold(0.0, f64::max)
-    };
-    let (mut lo, mut hi) = (0.0, eye_r);
-    if farthest(0.0) >= eye_r {
+    if r >= eye_r {
         return 0.0;
     }
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if farthest(mid) <= eye_r {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
+    let ux = u[0].abs().min(1.0);
+    let s = (1.0 - ux * ux).sqrt();
+    let t = (eye_r * eye_r - r * r).sqrt();
+    if t * ux <= r * s || s < 1e-12 {
+        t
+    } else {
+        (eye_r - r * ux) / s
     }
-    lo
 }
 
 /// Every part at `pose`.
@@ -284,6 +260,8 @@ pub fn layout(
             end: [c[0] + 0.5 * sizes.eye_length, c[1], c[2]],
             outer_radius: eye_r,
             inner_radius: 0.5 * sizes.eye_bore,
+            owner: l.bodies[b].name.clone(),
+            steered: false,
         });
     }
     let tube_r = 0.5 * sizes.tube_diameter;
@@ -375,6 +353,8 @@ pub fn layout(
                 end: along(pb, pa, tb),
                 outer_radius: tube_r,
                 inner_radius: tube_r - sizes.tube_wall,
+                owner: body.name.clone(),
+                steered: false,
             });
         }
     }
@@ -390,6 +370,8 @@ pub fn layout(
             end: iso(wx, pj),
             outer_radius: 0.5 * sizes.axle_diameter,
             inner_radius: 0.0,
+            owner: knuckle.clone(),
+            steered: false,
         });
         // The stub axle from the kingpin axis at hub height to the centre.
         let t = (m[1] - pk[1]) / (pj[1] - pk[1]);
@@ -401,6 +383,8 @@ pub fn layout(
             end: iso(wx, m),
             outer_radius: 0.5 * sizes.axle_diameter,
             inner_radius: 0.0,
+            owner: WHEEL.into(),
+            steered: true,
         });
     }
     if let Some([e, f]) = s.roles.spring {
@@ -419,6 +403,8 @@ pub fn layout(
             end: along(pf, pe, sizes.damper_body_length),
             outer_radius: 0.5 * sizes.damper_body_diameter,
             inner_radius: 0.0,
+            owner: SPRING_DAMPER.into(),
+            steered: false,
         });
         out.push(Cylinder {
             id: "damper-rod".into(),
@@ -427,6 +413,8 @@ pub fn layout(
             end: along(pe, pf, rod),
             outer_radius: 0.5 * sizes.damper_rod_diameter,
             inner_radius: 0.0,
+            owner: SPRING_DAMPER.into(),
+            steered: false,
         });
     }
     // Tyre and rim about the wheel axis: perpendicular, in the front view,
@@ -458,6 +446,8 @@ pub fn layout(
         end: ends.1,
         outer_radius: 0.5 * sizes.tyre_diameter,
         inner_radius: rim_r,
+        owner: WHEEL.into(),
+        steered: true,
     });
     out.push(Cylinder {
         id: "rim".into(),
@@ -466,6 +456,8 @@ pub fn layout(
         end: ends.1,
         outer_radius: rim_r,
         inner_radius: rim_r - sizes.rim_thickness,
+        owner: WHEEL.into(),
+        steered: true,
     });
     Ok(out)
 }

@@ -19,3 +19,14 @@ done
 # A layout drawing with one joint circle moved 1 mm: the layout check alone must catch it.
 "$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken-layout
 "$work/venv/bin/python" tools/interop/check_outputs.py "${dirs[@]}"
+# JUnit output of `check` (passing and failing runs) against the JUnit
+# schema; a broken file must be rejected.
+./target/release/ackerforge check templates/terrain-vehicle.toml --junit "$work/pass.xml" > /dev/null
+sed 's/center_distance_tolerance_mm = \[-0.025, 0.025\]/center_distance_tolerance_mm = [-0.3, 0.025]/' templates/terrain-vehicle.toml > "$work/failing.toml"
+cp templates/concept-equal-arms.toml "$work/"
+status=0
+./target/release/ackerforge check "$work/failing.toml" --junit "$work/fail.xml" > /dev/null || status=$?
+[ "$status" -eq 1 ] || { echo "check of a failing design exited $status, not 1"; exit 1; }
+"$work/venv/bin/python" tools/interop/check_junit.py "$work/pass.xml" "$work/fail.xml"
+"$work/venv/bin/python" tools/interop/check_junit.py --expect-invalid tests/fixtures/junit-broken.xml
+grep -q "<failure" "$work/fail.xml"

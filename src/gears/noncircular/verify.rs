@@ -155,3 +155,38 @@ pub fn verify(
             .collect(),
     }
 }
+
+/// A pair rolled at a centre distance off its design value (a housing's
+/// bore tolerance).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct OffsetRoll {
+    /// Centre-distance offset from the design value, mm.
+    pub offset_mm: f64,
+    /// Smallest angular free play over the travel, deg (<= 0: the teeth jam).
+    pub free_play_min_deg: f64,
+    /// Outline crossings at the law's position summed over the travel.
+    pub crossings: usize,
+}
+
+/// Roll the re-read outlines `real` at centre distance a + `offset` over
+/// `steps` poses of the settings' travel.
+pub fn roll_offset(
+    real: &(Contour, Contour),
+    law: &dyn Transmission,
+    settings: &VerifySettings,
+    offset: f64,
+    steps: usize,
+) -> OffsetRoll {
+    let mut s = settings.mesh;
+    s.center_distance += offset;
+    s.steps = steps;
+    let contacts = simulate(&real.0, &real.1, law, &s, 0.0);
+    OffsetRoll {
+        offset_mm: offset,
+        free_play_min_deg: contacts
+            .iter()
+            .map(|c| (c.forward - c.back).to_degrees())
+            .fold(f64::INFINITY, f64::min),
+        crossings: contacts.iter().map(|c| c.crossings).sum(),
+    }
+}

@@ -1,0 +1,67 @@
+//! Clearance benchmarks (issue 6): one pose-pair distance query and the
+//! thesis quarter's whole search.
+
+use ackerforge::analysis::analyse;
+use ackerforge::clearance::{pairs, search, shapes, Quarter, Settings};
+use ackerforge::design::Design;
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::path::Path;
+
+fn bench(c: &mut Criterion) {
+    let mut design = Design::load(Path::new("templates/terrain-vehicle.toml")).unwrap();
+    let clearance = design.clearance.take().unwrap();
+    let analysis = analyse(&design).unwrap();
+    let s = design.suspension.as_ref().unwrap();
+    let sa = analysis.suspension.as_ref().unwrap();
+    let lengths: Vec<f64> = sa
+        .sweep
+        .figures
+        .iter()
+        .filter_map(|f| f.spring_length)
+        .collect();
+    let range = (
+        lengths.iter().copied().fold(f64::INFINITY, f64::min),
+        lengths.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let steer = ackerforge::analysis::clearance::lock_range(&analysis.modes);
+    let sizes = &s.solids.as_ref().unwrap().sizes;
+    let q = Quarter::new(&s.mechanism, sizes, range, s.travel, steer, Vec::new()).unwrap();
+    let frames = q.frames(&[100.0]).unwrap();
+    let wheel = q.parts.iter().position(|p| p.id == "wheel").unwrap();
+    let tube = q
+        .parts
+        .iter()
+        .position(|p| p.id == "lower-arm-tube-x1515")
+        .unwrap();
+    c.bench_function(
+        "clearance/pose-pair distance (wheel vs lower-arm tube)",
+        |b| {
+            b.iter(|| {
+                let (pa, pb) = (
+                    q.place(&frames[0], wheel, -0.5),
+                    q.place(&frames[0], tube, -0.5),
+                );
+                shapes::gap(&q.parts[wheel].solid, &pa, &q.parts[tube].solid, &pb)
+            })
+        },
+    );
+    let required = |_: &str, _: &str| 5.0;
+    let list = pairs(
+        &q,
+        &["upper-arm".into(), "rocker".into(), "vehicle-body".into()],
+        &required,
+    );
+    let settings = Settings {
+        tolerance: clearance.tolerance,
+        max_cells: clearance.max_cells,
+    };
+    let mut group = c.benchmark_group("clearance");
+    group.sample_size(10);
+    group.bench_function("thesis quarter search (all pairs, no keep-outs)", |b| {
+        b.iter(|| search(&q, &list, settings, &|_| {}).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

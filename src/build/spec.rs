@@ -1,0 +1,267 @@
+//! The spec's checks (`[clearance.spec]` or `--spec`): every clearance
+//! pair against its required clearance, the limits on the suspension,
+//! steering and gear figures, and every gear pair rolled at the housing's
+//! centre-distance limits. They join the build's checks, so `check` and
+//! `build` exit 1 when one fails.
+
+use super::planetary::SpurMesh;
+use super::PairGears;
+use crate::analysis::{Analysis, Check};
+use crate::design::{Design, Spec};
+use crate::gears::noncircular::verify::OffsetRoll;
+
+/// One gear pair's figures, whatever made it.
+struct GearFigures<'a> {
+    id: &'a str,
+    transmission_error_deg: f64,
+    free_play_deg: (f64, f64),
+    contact_ratio: f64,
+    undercut_margin_mm: Option<f64>,
+    tip_thickness_modules: f64,
+    offset_rolls: &'a [OffsetRoll],
+}
+
+fn noncircular(g: &PairGears, module: f64) -> GearFigures<'_> {
+    let teeth = || g.gears.drive.teeth.iter().chain(&g.gears.driven.teeth);
+    let v = &g.verification;
+    GearFigures {
+        id: g.id,
+        transmission_error_deg: v.te_forward_deg.max(v.te_back_deg),
+        free_play_deg: v.free_play_deg,
+        contact_ratio: v.contact_ratio.0,
+        undercut_margin_mm: Some(
+            teeth()
+                .map(|t| t.undercut_margin_mm)
+                .fold(f64::INFINITY, f64::min),
+        ),
+        tip_thickness_modules: teeth()
+            .map(|t| t.tip_thickness_mm)
+            .fold(f64::INFINITY, f64::min)
+            / module,
+        offset_rolls: &g.offset_rolls,
+    }
+}
+
+fn spur<'a>(m: &'a SpurMesh, contact_ratio: f64) -> GearFigures<'a> {
+    let v = &m.verification;
+    GearFigures {
+        id: &m.id,
+        transmission_error_deg: v.te_forward_deg.max(v.te_back_deg),
+        free_play_deg: v.free_play_deg,
+        contact_ratio,
+        undercut_margin_mm: None,
+        tip_thickness_modules: m.min_tip_thickness / m.module,
+        offset_rolls: &m.offset_rolls,
+    }
+}
+
+fn gear_checks(g: &GearFigures<'_>, spec: &Spec, out: &mut Vec<Check>) {
+    let l = &spec.limits;
+    let id = g.id;
+    if let Some(te) = l.transmission_error_deg {
+        out.push(Check::at_most(
+            format!("limits.transmission-error.{id}"),
+            format!("{id}: largest transmission error over the travel"),
+            g.transmission_error_deg,
+            te,
+            "deg",
+        ));
+    }
+    if let Some([lo, hi]) = l.backlash_deg {
+        out.push(Check::at_least(
+            format!("limits.backlash-min.{id}"),
+            format!("{id}: smallest angular free play of the driven gear"),
+            g.free_play_deg.0,
+            lo,
+            "deg",
+        ));
+        out.push(Check::at_most(
+            format!("limits.backlash-max.{id}"),
+            format!("{id}: largest angular free play of the driven gear"),
+            g.free_play_deg.1,
+            hi,
+            "deg",
+        ));
+    }
+    if let Some(cr) = l.contact_ratio_min {
+        out.push(Check::at_least(
+            format!("limits.contact-ratio.{id}"),
+            format!("{id}: smallest contact ratio"),
+            g.contact_ratio,
+            cr,
+            "",
+        ));
+    }
+    if let (Some(u), Some(margin)) = (l.undercut_margin_min_mm, g.undercut_margin_mm) {
+        out.push(Check::at_least(
+            format!("limits.undercut-margin.{id}"),
+            format!("{id}: smallest undercut margin of any tooth"),
+            margin,
+            u,
+            "mm",
+        ));
+    }
+    if let Some(t) = l.tip_thickness_min_module {
+        out.push(Check::at_least(
+            format!("limits.tip-thickness.{id}"),
+            format!("{id}: smallest tooth tip thickness, in modules"),
+            g.tip_thickness_modules,
+            t,
+            "module",
+        ));
+    }
+    for r in g.offset_rolls {
+        let mut c = Check::above(
+            format!("mesh.{id}.center-distance{:+.3}", r.offset_mm),
+            format!("{id} rolled at the design centre distance {:+.3} mm: smallest free play (the outlines must not cross: {} crossings)", r.offset_mm, r.crossings),
+            r.free_play_min_deg,
+            0.0,
+            "deg",
+        );
+        c.pass &= r.crossings == 0;
+        out.push(c);
+    }
+}
+
+/// The spec's checks.
+pub fn checks(
+    design: &Design,
+    analysis: &Analysis,
+    gears: &[PairGears],
+    spurs: &[SpurMesh],
+) -> Vec<Check> {
+    let Some(c) = &design.clearance else {
+        return Vec::new();
+    };
+    let spec = &c.spec;
+    let l = &spec.limits;
+    let mut out = Vec::new();
+    if let Some(ca) = &analysis.clearance {
+        for p in &ca.pairs {
+            let mut check = Check::at_least(
+                format!("clearance.{}", p.spec.id),
+                format!(
+                    "{}: smallest clearance over travel {:.0}..{:.0} mm{} ({} to {}; guaranteed >= {:.3} mm anywhere)",
+                    p.spec.id,
+                    ca.travel[0],
+                    ca.travel[1],
+                    if p.steered { format!(" x steer {:.2}..{:.2} deg", ca.steer[0].to_degrees(), ca.steer[1].to_degrees()) } else { String::new() },
+                    p.parts.0,
+                    p.parts.1,
+                    p.guaranteed
+                ),
+                p.minimum,
+                p.spec.required,
+                "mm",
+            );
+            check.pass = p.pass();
+            out.push(check);
+        }
+    }
+    if let Some(sa) = &analysis.suspension {
+        let f = &sa.sweep.figures;
+        let range = |v: &mut dyn Iterator<Item = f64>| {
+            v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            })
+        };
+        if let Some([lo, hi]) = l.camber_deg {
+            let (a, b) = range(&mut f.iter().map(|x| x.camber.to_degrees()));
+            out.push(Check::at_least(
+                "limits.camber-min".into(),
+                "smallest camber over the travel".into(),
+                a,
+                lo,
+                "deg",
+            ));
+            out.push(Check::at_most(
+                "limits.camber-max".into(),
+                "largest camber over the travel".into(),
+                b,
+                hi,
+                "deg",
+            ));
+        }
+        if let Some(t) = l.track_change_mm {
+            let (a, b) = range(&mut f.iter().map(|x| 2.0 * x.lateral_contact));
+            out.push(Check::at_most(
+                "limits.track-change".into(),
+                "largest track change over the travel (twice the contact point's lateral motion)"
+                    .into(),
+                a.abs().max(b.abs()),
+                t,
+                "mm",
+            ));
+        }
+        if let Some([lo, hi]) = l.kingpin_offset_mm {
+            let (a, b) = range(&mut f.iter().filter_map(|x| x.kingpin_offset));
+            if a.is_finite() {
+                out.push(Check::at_least(
+                    "limits.kingpin-offset-min".into(),
+                    "smallest kingpin offset at the ground over the travel".into(),
+                    a,
+                    lo,
+                    "mm",
+                ));
+                out.push(Check::at_most(
+                    "limits.kingpin-offset-max".into(),
+                    "largest kingpin offset at the ground over the travel".into(),
+                    b,
+                    hi,
+                    "mm",
+                ));
+            }
+        }
+    }
+    if let Some(e) = l.ackermann_error_deg {
+        for m in &analysis.modes {
+            for a in &m.ackermann {
+                out.push(Check::at_most(
+                    format!("limits.ackermann-error.{}-{}", m.mode.id(), a.axle),
+                    format!(
+                        "{} {} axle: largest inner-wheel angle error against Ackermann",
+                        m.mode.id(),
+                        a.axle
+                    ),
+                    a.max_inner_error_deg,
+                    e,
+                    "deg",
+                ));
+            }
+        }
+    }
+    let module = design
+        .steering
+        .as_ref()
+        .map_or(1.0, |s| s.noncircular.module);
+    for g in gears {
+        gear_checks(&noncircular(g, module), spec, &mut out);
+    }
+    if let Some(pa) = &analysis.planetary {
+        let cr = pa.chosen().contact_ratios;
+        for m in spurs {
+            gear_checks(&spur(m, cr[0]), spec, &mut out);
+        }
+        if let Some(min) = l.contact_ratio_min {
+            out.push(Check::at_least(
+                "limits.contact-ratio.planet-ring".into(),
+                "planet-ring: contact ratio".into(),
+                cr[1],
+                min,
+                "",
+            ));
+        }
+    }
+    if let Some(min) = l.contact_ratio_min {
+        for b in &design.bevels {
+            out.push(Check::at_least(
+                format!("limits.contact-ratio.{}", b.id),
+                format!("{}: contact ratio of the virtual spur gears", b.id),
+                b.pair.contact_ratio,
+                min,
+                "",
+            ));
+        }
+    }
+    out
+}

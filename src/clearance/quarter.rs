@@ -1,0 +1,326 @@
+//! One suspension quarter as solids at any pose (wheel-centre z, steer
+//! angle), with bounds on how fast each part moves.
+//!
+//! Parts are the suspension layout's cylinders (ISO 8855 frame) at the
+//! linkage pose solved for z; the wheel (tyre and rim) and the stub axle
+//! also turn by the steer angle about the kingpin axis J-K. The stub axle
+//! is the hub joining knuckle and wheel, so it is not checked. Body
+//! keep-outs are fixed.
+//!
+//! Motion bounds: a part's points move at most `per_mm` mm per mm of z and
+//! `per_rad` mm per radian of steer. `per_rad` is exact (the largest
+//! distance of the part's hull from the kingpin axis); `per_mm` is the
+//! largest speed of the hull points between neighbouring poses of a sweep
+//! with [`MOTION_SAMPLES`] poses at five steer angles, times
+//! [`MOTION_MARGIN`].
+
+use super::shapes::{self, Solid};
+use crate::suspension::layout::{layout, Cylinder, LayoutError, PartKind, PartSizes, WHEEL};
+use crate::suspension::Suspension;
+use parry3d_f64::math::{Pose, Rot3, Vector};
+use rayon::prelude::*;
+
+/// Poses of the sweep that measures the parts' speeds.
+pub const MOTION_SAMPLES: usize = 201;
+/// Safety factor on the sampled speeds.
+pub const MOTION_MARGIN: f64 = 1.25;
+
+/// Where a part is.
+#[derive(Clone)]
+enum Mount {
+    /// The layout cylinder of this index.
+    Layout(usize),
+    /// Fixed in the body frame.
+    Fixed(Pose),
+}
+
+/// A part of the quarter or the body.
+#[derive(Clone)]
+pub struct Part {
+    /// Part id (the solid's id, or `body:<name>`).
+    pub id: String,
+    /// Group the part belongs to: a body name, `wheel`, `spring-damper` or
+    /// `body:<keep-out>`.
+    pub group: String,
+    /// Turns with the steer angle.
+    pub steered: bool,
+    /// The solid.
+    pub solid: Solid,
+    /// Largest speed per mm of wheel travel, mm/mm.
+    pub per_mm: f64,
+    /// Largest speed per radian of steer, mm/rad.
+    pub per_rad: f64,
+    mount: Mount,
+}
+
+/// A fixed solid of the vehicle body.
+pub struct KeepOut {
+    /// Name.
+    pub name: String,
+    /// The solid, in its own frame.
+    pub solid: Solid,
+    /// Its placement in the ISO frame.
+    pub pose: Pose,
+}
+
+/// The parts' placements at one wheel-centre z, before steering.
+pub struct Frame {
+    /// Wheel-centre z, mm.
+    pub z: f64,
+    poses: Vec<Pose>,
+    /// A point on the kingpin axis and its unit direction (upwards).
+    axis: (Vector, Vector),
+}
+
+/// Why a quarter cannot be modelled.
+#[derive(Debug, Clone, PartialEq)]
+pub enum QuarterError {
+    /// The linkage does not reach this z.
+    Pose(f64),
+    /// The layout cannot be built at this z.
+    Layout(LayoutError),
+    /// The wheel has no volume.
+    NoWheel,
+    /// The design has no kingpin axis (needed to steer).
+    NoKingpin,
+    /// A layout cylinder changed length with the pose (not rigid).
+    NotRigid(String),
+}
+
+impl std::fmt::Display for QuarterError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            QuarterError::Pose(z) => {
+                write!(f, "the linkage cannot reach wheel-centre z = {z:.3} mm")
+            }
+            QuarterError::Layout(e) => write!(f, "{e}"),
+            QuarterError::NoWheel => write!(f, "the wheel (tyre and rim) has no volume"),
+            QuarterError::NoKingpin => write!(
+                f,
+                "no kingpin axis (suspension.roles.kingpin) to steer about"
+            ),
+            QuarterError::NotRigid(id) => write!(f, "part {id} changes length with the pose"),
+        }
+    }
+}
+
+/// A quarter ready for queries.
+pub struct Quarter<'a> {
+    suspension: &'a Suspension,
+    sizes: &'a PartSizes,
+    spring_range: (f64, f64),
+    /// Wheel-centre travel, mm.
+    pub travel: [f64; 2],
+    /// Steer range, rad (positive: the wheel's front to the left).
+    pub steer: [f64; 2],
+    /// Every part, keep-outs last.
+    pub parts: Vec<Part>,
+    wheel_oversize: f64,
+}
+
+fn vector(p: [f64; 3]) -> Vector {
+    Vector::new(p[0], p[1], p[2])
+}
+
+/// The pose placing a solid's local y axis along the cylinder's axis.
+fn cylinder_pose(c: &Cylinder) -> Pose {
+    let (a, b) = (vector(c.start), vector(c.end));
+    let dir = (b - a).normalize();
+    Pose::from_parts(0.5 * (a + b), Rot3::from_rotation_arc(Vector::Y, dir))
+}
+
+impl<'a> Quarter<'a> {
+    /// Model the quarter of `suspension` with `sizes` over `travel` (mm)
+    /// and `steer` (rad), with the body's `keep_outs`.
+    pub fn new(
+        suspension: &'a Suspension,
+        sizes: &'a PartSizes,
+        spring_range: (f64, f64),
+        travel: [f64; 2],
+        steer: [f64; 2],
+        keep_outs: Vec<KeepOut>,
+    ) -> Result<Self, QuarterError> {
+        if suspension.roles.kingpin.is_none() {
+            return Err(QuarterError::NoKingpin);
+        }
+        let mut quarter = Quarter {
+            suspension,
+            sizes,
+            spring_range,
+            travel,
+            steer,
+            parts: Vec::new(),
+            wheel_oversize: 0.0,
+        };
+        let rest = quarter.cylinders(0.0_f64.clamp(travel[0], travel[1]))?;
+        for (i, c) in rest.iter().enumerate() {
+            let solid = match (c.kind, c.owner.as_str()) {
+                (PartKind::Tyre, _) => {
+                    let inner = sizes.rim_diameter * 0.5 - sizes.rim_thickness;
+                    quarter.wheel_oversize = shapes::wheel_oversize(c.outer_radius, inner);
+                    shapes::wheel(c.outer_radius, inner, c.length()).ok_or(QuarterError::NoWheel)?
+                }
+                // The rim is inside the wheel annulus; the stub axle is the hub.
+                (PartKind::Rim | PartKind::StubAxle, _) => continue,
+                _ => shapes::cylinder(c.outer_radius, c.length()),
+            };
+            let (id, group) = if c.kind == PartKind::Tyre {
+                (WHEEL.to_string(), WHEEL.to_string())
+            } else {
+                (c.id.clone(), c.owner.clone())
+            };
+            quarter.parts.push(Part {
+                id,
+                group,
+                steered: c.steered,
+                solid,
+                per_mm: 0.0,
+                per_rad: 0.0,
+                mount: Mount::Layout(i),
+            });
+        }
+        for k in keep_outs {
+            quarter.parts.push(Part {
+                id: format!("body:{}", k.name),
+                group: format!("body:{}", k.name),
+                steered: false,
+                solid: k.solid,
+                per_mm: 0.0,
+                per_rad: 0.0,
+                mount: Mount::Fixed(k.pose),
+            });
+        }
+        quarter.measure_motion(&rest)?;
+        Ok(quarter)
+    }
+
+    /// How much the wheel's convex sectors exceed the annulus, mm.
+    pub fn wheel_oversize(&self) -> f64 {
+        self.wheel_oversize
+    }
+
+    fn cylinders(&self, z: f64) -> Result<Vec<Cylinder>, QuarterError> {
+        let pose = self
+            .suspension
+            .newton_at_z(&[z])
+            .map_err(|_| QuarterError::Pose(z))?
+            .remove(0);
+        layout(self.suspension, &pose, self.sizes, self.spring_range).map_err(QuarterError::Layout)
+    }
+
+    /// Frames at every z of `zs` (any order), solved by one Newton march
+    /// and laid out in parallel.
+    pub fn frames(&self, zs: &[f64]) -> Result<Vec<Frame>, QuarterError> {
+        let poses = self.suspension.newton_at_z(zs).map_err(|e| {
+            use crate::suspension::solver::SolveError;
+            QuarterError::Pose(match e {
+                SolveError::Toggle { at } | SolveError::NoAssembly { at } => at,
+            })
+        })?;
+        let [j, k] = self
+            .suspension
+            .roles
+            .kingpin
+            .ok_or(QuarterError::NoKingpin)?;
+        zs.par_iter()
+            .zip(poses.par_iter())
+            .map(|(&z, pose)| {
+                let cyl = layout(self.suspension, pose, self.sizes, self.spring_range)
+                    .map_err(QuarterError::Layout)?;
+                let poses = self
+                    .parts
+                    .iter()
+                    .map(|p| match &p.mount {
+                        Mount::Layout(i) => cylinder_pose(&cyl[*i]),
+                        Mount::Fixed(pose) => *pose,
+                    })
+                    .collect();
+                let x = self.sizes.wheel_x;
+                let (pj, pk) = (pose.points[j], pose.points[k]);
+                let (upper, lower) = (Vector::new(x, -pj[0], pj[1]), Vector::new(x, -pk[0], pk[1]));
+                Ok(Frame {
+                    z,
+                    poses,
+                    axis: (lower, (upper - lower).normalize()),
+                })
+            })
+            .collect()
+    }
+
+    /// The world placement of part `i` in `frame` steered by `steer` rad.
+    pub fn place(&self, frame: &Frame, i: usize, steer: f64) -> Pose {
+        let pose = frame.poses[i];
+        if !self.parts[i].steered || steer == 0.0 {
+            return pose;
+        }
+        let (c, a) = frame.axis;
+        let turn = Pose::from_translation(c)
+            * Pose::from_rotation(Rot3::from_axis_angle(a, steer))
+            * Pose::from_translation(-c);
+        turn * pose
+    }
+
+    /// Measure per-mm and per-rad speeds of every part, and check that the
+    /// layout's cylinders are rigid.
+    fn measure_motion(&mut self, rest: &[Cylinder]) -> Result<(), QuarterError> {
+        let n = MOTION_SAMPLES;
+        let (lo, hi) = (self.travel[0], self.travel[1]);
+        let zs: Vec<f64> = (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect();
+        for (z, cyl) in zs.iter().map(|&z| (z, self.cylinders(z))).step_by(50) {
+            for (c, r) in cyl?.iter().zip(rest) {
+                if (c.length() - r.length()).abs() > 1e-6 * (1.0 + r.length()) {
+                    return Err(QuarterError::NotRigid(format!(
+                        "{} (at z = {z:.1} mm)",
+                        c.id
+                    )));
+                }
+            }
+        }
+        let frames = self.frames(&zs)?;
+        let steers: Vec<f64> = (0..5)
+            .map(|k| self.steer[0] + (self.steer[1] - self.steer[0]) * k as f64 / 4.0)
+            .collect();
+        let dz = (hi - lo) / (n - 1) as f64;
+        let speeds: Vec<(f64, f64)> = (0..self.parts.len())
+            .into_par_iter()
+            .map(|i| {
+                let hull = &self.parts[i].solid.hull;
+                let angles: &[f64] = if self.parts[i].steered {
+                    &steers
+                } else {
+                    &[0.0]
+                };
+                let mut per_mm: f64 = 0.0;
+                let mut per_rad: f64 = 0.0;
+                for &s in angles {
+                    let mut prev: Option<Vec<Vector>> = None;
+                    for f in &frames {
+                        let pose = self.place(f, i, s);
+                        let pts: Vec<Vector> = hull.iter().map(|&p| pose * p).collect();
+                        if let Some(q) = &prev {
+                            for (a, b) in pts.iter().zip(q) {
+                                per_mm = per_mm.max((*a - *b).length() / dz);
+                            }
+                        }
+                        if self.parts[i].steered {
+                            let (c, a) = f.axis;
+                            for p in &pts {
+                                let r = *p - c;
+                                per_rad = per_rad.max((r - a * r.dot(a)).length());
+                            }
+                        }
+                        prev = Some(pts);
+                    }
+                }
+                (per_mm * MOTION_MARGIN, per_rad)
+            })
+            .collect();
+        for (p, (m, r)) in self.parts.iter_mut().zip(speeds) {
+            p.per_mm = m;
+            p.per_rad = r;
+        }
+        Ok(())
+    }
+}

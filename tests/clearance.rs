@@ -1,0 +1,221 @@
+//! Clearance checks (issue 6): designs that must fail and pass, the spec
+//! file, JUnit output and exit codes.
+
+#[path = "common.rs"]
+mod common;
+
+use common::{binary, design_dir, template_with};
+use std::path::Path;
+use std::process::Command;
+
+/// Run `check` on a template edited by (from, to) replacements; returns
+/// (exit code, stdout, the --report JSON).
+fn check_edited(edits: &[(&str, &str)], extra: &[&str]) -> (i32, String, serde_json::Value) {
+    let dir = design_dir();
+    let mut text = template_with(edits[0].0, edits[0].1);
+    for (from, to) in &edits[1..] {
+        assert!(text.contains(from), "template lacks {from:?}");
+        text = text.replacen(from, to, 1);
+    }
+    let design = dir.path().join("design.toml");
+    std::fs::write(&design, text).unwrap();
+    run(&design, dir.path(), extra)
+}
+
+fn run(design: &Path, dir: &Path, extra: &[&str]) -> (i32, String, serde_json::Value) {
+    let report = dir.join("check.json");
+    let out = Command::new(binary())
+        .arg("check")
+        .arg(design)
+        .arg("--report")
+        .arg(&report)
+        .args(extra)
+        .output()
+        .unwrap();
+    let json = std::fs::read(&report)
+        .ok()
+        .and_then(|b| serde_json::from_slice(&b).ok())
+        .unwrap_or(serde_json::Value::Null);
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr),
+        json,
+    )
+}
+
+fn pair<'a>(json: &'a serde_json::Value, id: &str) -> &'a serde_json::Value {
+    json["clearance"]["pairs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["id"] == id)
+        .unwrap_or_else(|| panic!("no pair {id}"))
+}
+
+#[test]
+fn thesis_template_passes_and_writes_junit() {
+    let dir = tempfile::tempdir().unwrap();
+    let junit = dir.path().join("junit.xml");
+    let (code, stdout, json) = run(
+        &common::template(),
+        dir.path(),
+        &["--junit", junit.to_str().unwrap()],
+    );
+    assert_eq!(code, 0, "{stdout}");
+    let pairs = json["clearance"]["pairs"].as_array().unwrap();
+    assert!(pairs.len() >= 30);
+    assert!(pairs.iter().all(|p| p["pass"] == true));
+    // The tightest pair of the thesis layout: the tyre at full bound and
+    // full outer lock against the lower arm's front leg.
+    let lower = pair(&json, "wheel/lower-arm");
+    let min = lower["minimum_mm"].as_f64().unwrap();
+    assert!((10.0..25.0).contains(&min), "{min}");
+    assert!(lower["guaranteed_mm"].as_f64().unwrap() <= min);
+    let xml = std::fs::read_to_string(&junit).unwrap();
+    let checks = json["checks_detail"].as_array().unwrap().len();
+    assert_eq!(xml.matches("<testcase ").count(), checks);
+    assert!(xml.contains("name=\"clearance.wheel/lower-arm\""));
+    assert!(!xml.contains("<failure"));
+    assert!(stdout.contains("wheel/lower-arm"));
+}
+
+#[test]
+fn arm_in_the_tyre_path_at_full_lock_fails() {
+    // The lower arm's front pivot moved 185 mm forward: its front leg
+    // lies in the tyre's path at full bound and full outer lock.
+    let (code, stdout, json) = check_edited(&[("D = [1515.0, 945.0]", "D = [1700.0, 945.0]")], &[]);
+    assert_eq!(code, 1, "{stdout}");
+    let p = pair(&json, "wheel/lower-arm");
+    assert_eq!(p["pass"], false);
+    assert!(p["minimum_mm"].as_f64().unwrap() < 5.0);
+    assert!(p["at"]["steer_deg"].as_f64().unwrap().abs() > 20.0, "{p}");
+    assert!(stdout.contains("FAIL"));
+}
+
+#[test]
+fn keep_out_hit_by_the_tyre_at_bound_fails_and_the_pose_is_found() {
+    // A panel 30 mm above the tyre's top at rest: the tyre reaches it in bound.
+    let (code, stdout, json) = check_edited(
+        &[(
+            "box = { min = [580.0, 780.0, 690.0], max = [1880.0, 1250.0, 720.0] }",
+            "box = { min = [580.0, 780.0, 430.0], max = [1880.0, 1250.0, 460.0] }",
+        )],
+        &[],
+    );
+    assert_eq!(code, 1, "{stdout}");
+    let p = pair(&json, "wheel/body:wheel-arch");
+    assert_eq!(p["pass"], false);
+    assert!(p["minimum_mm"].as_f64().unwrap() < 0.0, "{p}");
+    assert!(p["at"]["z_mm"].as_f64().unwrap() > 30.0, "{p}");
+}
+
+#[test]
+fn a_part_inside_a_keep_out_is_an_interference() {
+    // A box swallowing the whole spring-damper: no surface is close, but
+    // the damper is inside it.
+    let (code, _, json) = check_edited(
+        &[(
+            "box = { min = [1180.0, 480.0, 545.0], max = [1400.0, 640.0, 720.0] }",
+            "box = { min = [1100.0, 300.0, -200.0], max = [1500.0, 800.0, 800.0] }",
+        )],
+        &[],
+    );
+    assert_eq!(code, 1);
+    let p = pair(&json, "spring-damper/body:spring-tower");
+    assert_eq!(p["pass"], false);
+    assert!(p["minimum_mm"].as_f64().unwrap() < -10.0, "{p}");
+}
+
+#[test]
+fn gear_pairs_with_centre_distance_0_3_mm_short_fail() {
+    let (code, stdout, json) = check_edited(
+        &[(
+            "center_distance_tolerance_mm = [-0.025, 0.025]",
+            "center_distance_tolerance_mm = [-0.3, 0.025]",
+        )],
+        &[],
+    );
+    assert_eq!(code, 1, "{stdout}");
+    let failed: Vec<&str> = json["failed_checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    for id in ["front-2ws", "front-4ws", "rear-4ws", "sun-planet"] {
+        assert!(
+            failed.contains(&format!("mesh.{id}.center-distance-0.300").as_str()),
+            "{failed:?}"
+        );
+    }
+    // The +0.025 mm rolls still pass: the failure is the shortened distance.
+    assert!(!failed.iter().any(|f| f.ends_with("+0.025")));
+}
+
+#[test]
+fn spec_file_replaces_the_default_and_can_fail_a_pair() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("strict.toml");
+    std::fs::write(
+        &spec,
+        "schema_version = 1\n[clearance_mm]\nwheel-suspension = 5.0\n[pair_clearance_mm]\n\"wheel/lower-arm\" = 30.0\n[limits]\ncamber_deg = [-0.5, 0.5]\n",
+    )
+    .unwrap();
+    let (code, stdout, json) = run(
+        &common::template(),
+        dir.path(),
+        &["--spec", spec.to_str().unwrap()],
+    );
+    assert_eq!(code, 1, "{stdout}");
+    assert_eq!(json["spec"], spec.display().to_string());
+    assert_eq!(pair(&json, "wheel/lower-arm")["required_mm"], 30.0);
+    assert_eq!(pair(&json, "wheel/upper-arm")["pass"], true);
+    let ids: Vec<&str> = json["checks_detail"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    assert!(ids.contains(&"limits.camber-min"));
+    assert!(
+        !ids.contains(&"limits.track-change"),
+        "limits not in the spec are not checked"
+    );
+}
+
+#[test]
+fn bad_spec_and_keep_out_input_exit_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("bad.toml");
+    std::fs::write(
+        &spec,
+        "schema_version = 1\n[clearance_mm]\nwheel-tire = 5.0\n",
+    )
+    .unwrap();
+    let (code, out, json) = run(
+        &common::template(),
+        dir.path(),
+        &["--spec", spec.to_str().unwrap()],
+    );
+    assert_eq!(code, 2, "{out}");
+    assert!(
+        out.contains("clearance_mm") && out.contains("wheel-suspension"),
+        "{out}"
+    );
+    assert!(json.is_null(), "no partial output");
+    let (code, out, _) = check_edited(
+        &[(
+            "name = \"chassis-frame\"\n",
+            "name = \"chassis-frame\"\nhull = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]\n",
+        )],
+        &[],
+    );
+    assert_eq!(code, 2, "{out}");
+    assert!(
+        out.contains("clearance.keep_out[0]") && out.contains("exactly one of"),
+        "{out}"
+    );
+    let (code, out, _) = check_edited(&[("tolerance_mm = 0.25", "tolerance_mm = -3")], &[]);
+    assert_eq!(code, 2, "{out}");
+    assert!(out.contains("clearance.tolerance_mm"), "{out}");
+}
