@@ -13,16 +13,7 @@ fn bench(c: &mut Criterion) {
     let analysis = analyse(&design).unwrap();
     let s = design.suspension.as_ref().unwrap();
     let sa = analysis.suspension.as_ref().unwrap();
-    let lengths: Vec<f64> = sa
-        .sweep
-        .figures
-        .iter()
-        .filter_map(|f| f.spring_length)
-        .collect();
-    let range = (
-        lengths.iter().copied().fold(f64::INFINITY, f64::min),
-        lengths.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    );
+    let range = sa.spring_range();
     let steer = ackerforge::analysis::clearance::lock_range(&analysis.modes);
     let sizes = &s.solids.as_ref().unwrap().sizes;
     let q = Quarter::new(&s.mechanism, sizes, range, s.travel, steer, Vec::new()).unwrap();

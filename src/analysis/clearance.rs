@@ -121,16 +121,7 @@ pub fn analyse(
             "the steering chain's full lock over every mode",
         ),
     };
-    let lengths: Vec<f64> = sa
-        .sweep
-        .figures
-        .iter()
-        .filter_map(|f| f.spring_length)
-        .collect();
-    let spring_range = (
-        lengths.iter().copied().fold(f64::INFINITY, f64::min),
-        lengths.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    );
+    let spring_range = sa.spring_range();
     let keep_outs: Vec<KeepOut> = c.keep_outs.iter().filter_map(keep_out).collect();
     let m = &s.mechanism;
     let quarter = Quarter::new(m, &solids.sizes, spring_range, s.travel, steer, keep_outs)

@@ -173,6 +173,19 @@ pub fn analyse(
     })
 }
 
+impl SuspensionAnalysis {
+    /// Shortest and longest spring-damper length over the travel sweep, mm.
+    pub fn spring_range(&self) -> (f64, f64) {
+        self.sweep
+            .figures
+            .iter()
+            .filter_map(|f| f.spring_length)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), l| {
+                (lo.min(l), hi.max(l))
+            })
+    }
+}
+
 /// The input error of a layout that cannot be built, at the
 /// `[suspension.solids]` field to change.
 pub fn layout_error(design: &Design, e: &crate::suspension::layout::LayoutError) -> Error {

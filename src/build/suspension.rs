@@ -166,16 +166,7 @@ pub fn build(
         .newton_at_z(&[solids.pose])
         .map_err(|_| solve_error(design, "solids", solids.pose))?
         .remove(0);
-    let lengths: Vec<f64> = sa
-        .sweep
-        .figures
-        .iter()
-        .filter_map(|f| f.spring_length)
-        .collect();
-    let range = (
-        lengths.iter().copied().fold(f64::INFINITY, f64::min),
-        lengths.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    );
+    let range = sa.spring_range();
     let cylinders = layout(m, &pose, &solids.sizes, range)
         .map_err(|e| crate::analysis::suspension::layout_error(design, &e))?;
     for c in &cylinders {
