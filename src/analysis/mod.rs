@@ -27,7 +27,7 @@ pub struct Check {
     pub value: f64,
     /// Limit the value is held to.
     pub limit: f64,
-    /// `<=` or `>`.
+    /// `<=`, `>=` or `>`.
     pub relation: &'static str,
     /// Unit of value and limit.
     pub unit: &'static str,
@@ -36,6 +36,29 @@ pub struct Check {
 }
 
 impl Check {
+    /// `value relation limit`, with `relation` one of `<=`, `>=`, `>`.
+    fn compare(
+        id: String,
+        description: String,
+        value: f64,
+        (relation, limit): (&'static str, f64),
+        unit: &'static str,
+    ) -> Self {
+        let pass = match relation {
+            "<=" => value <= limit,
+            ">=" => value >= limit,
+            _ => value > limit,
+        };
+        Check {
+            pass,
+            id,
+            description,
+            value,
+            limit,
+            relation,
+            unit,
+        }
+    }
     /// value <= limit.
     pub fn at_most(
         id: String,
@@ -44,15 +67,7 @@ impl Check {
         limit: f64,
         unit: &'static str,
     ) -> Self {
-        Check {
-            pass: value <= limit,
-            id,
-            description,
-            value,
-            limit,
-            relation: "<=",
-            unit,
-        }
+        Self::compare(id, description, value, ("<=", limit), unit)
     }
     /// value >= limit.
     pub fn at_least(
@@ -62,15 +77,7 @@ impl Check {
         limit: f64,
         unit: &'static str,
     ) -> Self {
-        Check {
-            pass: value >= limit,
-            id,
-            description,
-            value,
-            limit,
-            relation: ">=",
-            unit,
-        }
+        Self::compare(id, description, value, (">=", limit), unit)
     }
     /// value > limit.
     pub fn above(
@@ -80,15 +87,7 @@ impl Check {
         limit: f64,
         unit: &'static str,
     ) -> Self {
-        Check {
-            pass: value > limit,
-            id,
-            description,
-            value,
-            limit,
-            relation: ">",
-            unit,
-        }
+        Self::compare(id, description, value, (">", limit), unit)
     }
 }
 

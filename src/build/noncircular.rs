@@ -363,13 +363,10 @@ fn push_mesh_checks(
         p.min_contact_ratio,
         "",
     ));
-    let worst_pressure = gears
-        .drive
-        .teeth
-        .iter()
-        .chain(&gears.driven.teeth)
-        .map(|t| t.working_pressure_angle_deg)
-        .fold(0.0, f64::max);
+    let worst_pressure =
+        crate::gears::noncircular::outline::pair_teeth(&gears.drive, &gears.driven)
+            .map(|t| t.working_pressure_angle_deg)
+            .fold(0.0, f64::max);
     checks.push(Check::at_most(
         format!("pressure-angle-{id}"),
         format!("{id}: largest working pressure angle of any tooth"),

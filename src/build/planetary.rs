@@ -360,13 +360,10 @@ pub fn build(
     let back = Contour::pair(&gears.exact_back.0, &gears.exact_back.1);
     let v = verify(&real, &forward, &back, &law, &settings);
     let offset_rolls = super::noncircular::offset_rolls(design, &real, &law, &settings);
-    let min_tip_thickness = gears
-        .drive
-        .teeth
-        .iter()
-        .chain(&gears.driven.teeth)
-        .map(|t| t.tip_thickness_mm)
-        .fold(f64::INFINITY, f64::min);
+    let min_tip_thickness =
+        crate::gears::noncircular::outline::pair_teeth(&gears.drive, &gears.driven)
+            .map(|t| t.tip_thickness_mm)
+            .fold(f64::INFINITY, f64::min);
     for (id, value, limit, unit, what) in [
         (
             "spur-te-drive-side-sun-planet",

@@ -8,6 +8,7 @@ use super::planetary::SpurMesh;
 use super::PairGears;
 use crate::analysis::{Analysis, Check};
 use crate::design::{Design, Spec};
+use crate::gears::noncircular::outline::pair_teeth;
 use crate::gears::noncircular::verify::OffsetRoll;
 
 /// One gear pair's figures, whatever made it.
@@ -22,8 +23,8 @@ struct GearFigures<'a> {
 }
 
 fn noncircular(g: &PairGears, module: f64) -> GearFigures<'_> {
-    let teeth = || g.gears.drive.teeth.iter().chain(&g.gears.driven.teeth);
     let v = &g.verification;
+    let teeth = || pair_teeth(&g.gears.drive, &g.gears.driven);
     GearFigures {
         id: g.id,
         transmission_error_deg: v.te_forward_deg.max(v.te_back_deg),

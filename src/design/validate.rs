@@ -117,13 +117,9 @@ pub(super) fn from_bytes(file: &str, bytes: &[u8]) -> Result<Design> {
     from_bytes_following(file, bytes, true)
 }
 
-/// Validate; `follow_baseline` false leaves a suspension baseline unread
-/// (a baseline's own baseline is never followed, so files cannot cycle).
-pub(super) fn from_bytes_following(
-    file: &str,
-    bytes: &[u8],
-    follow_baseline: bool,
-) -> Result<Design> {
+/// The bytes of a TOML file as text: UTF-8 without NUL bytes, else an
+/// input error naming `file` and what was `expected`.
+fn text_of<'b>(file: &str, bytes: &'b [u8], expected: &str) -> Result<&'b str> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
         Error::input(
             file,
@@ -133,7 +129,7 @@ pub(super) fn from_bytes_following(
                 "bytes that are not UTF-8 text (at byte {})",
                 e.valid_up_to()
             ),
-            "a UTF-8 TOML design file",
+            expected,
         )
     })?;
     if text.contains('\0') {
@@ -142,9 +138,20 @@ pub(super) fn from_bytes_following(
             (0, 0),
             "(file)",
             "binary data (NUL bytes)",
-            "a UTF-8 TOML design file",
+            expected,
         ));
     }
+    Ok(text)
+}
+
+/// Validate; `follow_baseline` false leaves a suspension baseline unread
+/// (a baseline's own baseline is never followed, so files cannot cycle).
+pub(super) fn from_bytes_following(
+    file: &str,
+    bytes: &[u8],
+    follow_baseline: bool,
+) -> Result<Design> {
+    let text = text_of(file, bytes, "a UTF-8 TOML design file")?;
     if text.trim().is_empty() {
         return Err(Error::input(
             file,
@@ -166,18 +173,7 @@ pub(super) fn from_bytes_following(
 /// Validate a spec file (`--spec`): the keys of `[clearance.spec]` at the
 /// top level, `schema_version = 1` first.
 pub(super) fn spec_from_bytes(file: &str, bytes: &[u8]) -> Result<Spec> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        Error::input(
-            file,
-            (0, 0),
-            "(file)",
-            format!(
-                "bytes that are not UTF-8 text (at byte {})",
-                e.valid_up_to()
-            ),
-            "a UTF-8 TOML spec file",
-        )
-    })?;
+    let text = text_of(file, bytes, "a UTF-8 TOML spec file")?;
     let ctx = Ctx {
         file,
         loc: Locator::new(text),

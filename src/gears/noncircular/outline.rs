@@ -37,6 +37,14 @@ pub struct SectorGear {
     pub min_root_radius: f64,
 }
 
+/// The figures of every tooth of a meshing pair, drive gear first.
+pub fn pair_teeth<'a>(
+    drive: &'a SectorGear,
+    driven: &'a SectorGear,
+) -> impl Iterator<Item = &'a ToothFigures> + 'a {
+    drive.teeth.iter().chain(&driven.teeth)
+}
+
 fn polar(angle: f64, r: f64) -> [f64; 2] {
     [r * angle.cos(), r * angle.sin()]
 }
