@@ -20,6 +20,25 @@ use crate::report::thesis::{comparisons, Comparison, RadiusClaim, Status};
 use crate::report::{self, Part};
 use std::collections::BTreeMap;
 
+/// What a build stage adds: files, manifest parts, checks and warnings.
+#[derive(Default)]
+pub(crate) struct Stage {
+    pub(crate) files: OutputSet,
+    pub(crate) parts: Vec<Part>,
+    pub(crate) checks: Vec<Check>,
+    pub(crate) warnings: Vec<String>,
+}
+
+impl Stage {
+    /// Append `other`'s additions after this stage's.
+    pub(crate) fn merge(&mut self, other: Stage) {
+        self.files.append(other.files);
+        self.parts.extend(other.parts);
+        self.checks.extend(other.checks);
+        self.warnings.extend(other.warnings);
+    }
+}
+
 /// The result of assembling a design.
 pub struct Build {
     /// The computations.
@@ -123,25 +142,47 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
         Reference::Thesis => comparisons(design, &analysis),
         Reference::None => (Vec::new(), None),
     };
-    let mut files = OutputSet::default();
-    let mut parts = Vec::new();
-    let gears = noncircular::build(design, &analysis.pairs, &mut files, &mut parts, &mut checks)?;
-    suspension::build(design, &analysis, &mut files, &mut parts, &mut checks)?;
-    bevel::build(design, &mut files, &mut parts, &mut checks)?;
+    // The planetary stage is independent of the rest: built alongside it,
+    // merged after it (the same order as built one after the other).
+    let (rest, planetary_built) = rayon::join(
+        || -> Result<(Vec<PairGears>, Stage)> {
+            let mut st = Stage::default();
+            let gears = noncircular::build(design, &analysis.pairs, &mut st)?;
+            suspension::build(
+                design,
+                &analysis,
+                &mut st.files,
+                &mut st.parts,
+                &mut st.checks,
+            )?;
+            bevel::build(design, &mut st.files, &mut st.parts, &mut st.checks)?;
+            Ok((gears, st))
+        },
+        || -> Result<(Option<planetary::SpurMesh>, Stage)> {
+            let mut st = Stage::default();
+            let spur = match (&design.planetary, &analysis.planetary) {
+                (Some(pd), Some(pa)) => planetary::build(
+                    design,
+                    pd,
+                    pa,
+                    &mut st.files,
+                    &mut st.parts,
+                    &mut st.checks,
+                    &mut st.warnings,
+                )?,
+                _ => None,
+            };
+            Ok((spur, st))
+        },
+    );
+    let (gears, mut all) = rest?;
+    let (spur, planetary_stage) = planetary_built?;
+    all.merge(planetary_stage);
+    checks.extend(all.checks);
+    let (files, parts) = (all.files, all.parts);
+    let spur: Vec<planetary::SpurMesh> = spur.into_iter().collect();
     let mut analysis = analysis;
-    let mut spur = Vec::new();
-    if let (Some(pd), Some(pa)) = (&design.planetary, &analysis.planetary) {
-        let built = planetary::build(
-            design,
-            pd,
-            pa,
-            &mut files,
-            &mut parts,
-            &mut checks,
-            &mut analysis.warnings,
-        )?;
-        spur.extend(built);
-    }
+    analysis.warnings.extend(all.warnings);
     analysis
         .warnings
         .extend(gears.iter().flat_map(noncircular::warnings));

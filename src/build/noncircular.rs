@@ -17,6 +17,7 @@ use crate::gears::noncircular::verify::{
 };
 use crate::geometry::arcfit::BulgePolyline;
 use crate::report::Part;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 /// What the report needs of one pair's gears.
@@ -115,17 +116,35 @@ fn pair_error(design: &Design, id: &str, e: &PairError) -> crate::error::Error {
 pub fn build(
     design: &Design,
     pairs: &[PairAnalysis],
-    files: &mut OutputSet,
-    parts: &mut Vec<Part>,
-    checks: &mut Vec<Check>,
+    stage: &mut super::Stage,
 ) -> Result<Vec<PairGears>> {
     let Some(sys) = &design.steering else {
         return Ok(Vec::new());
     };
-    let p = &sys.noncircular;
-    let a = p.center_distance;
+    // The pairs are independent: built in parallel, merged in order.
+    let built: Vec<Result<(super::Stage, PairGears)>> = pairs
+        .par_iter()
+        .map(|pair| build_pair(design, &sys.noncircular, pair))
+        .collect();
     let mut out = Vec::new();
-    for pair in pairs {
+    for b in built {
+        let (pair_stage, gears) = b?;
+        stage.merge(pair_stage);
+        out.push(gears);
+    }
+    Ok(out)
+}
+
+/// Generate, write, re-read and verify one pair.
+fn build_pair(
+    design: &Design,
+    p: &Noncircular,
+    pair: &PairAnalysis,
+) -> Result<(super::Stage, PairGears)> {
+    let a = p.center_distance;
+    let mut stage = super::Stage::default();
+    {
+        let (files, parts, checks) = (&mut stage.files, &mut stage.parts, &mut stage.checks);
         let t = pair.law.theta_max();
         let gears = generate(&pair.law, p, -t, t).map_err(|e| pair_error(design, pair.id, &e))?;
         let mut assembly = DxfDocument::new();
@@ -248,14 +267,14 @@ pub fn build(
         let v = verify(&real, &forward, &back, &pair.law, &settings);
         push_mesh_checks(pair.id, &v, &gears, p, checks);
         let offset_rolls = offset_rolls(design, &real, &pair.law, &settings);
-        out.push(PairGears {
+        let gears = PairGears {
             id: pair.id,
             gears,
             verification: v,
             offset_rolls,
-        });
+        };
+        Ok((stage, gears))
     }
-    Ok(out)
 }
 
 /// Poses of each roll at a centre-distance limit.

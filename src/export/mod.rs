@@ -35,6 +35,11 @@ impl OutputSet {
             .map(|(_, b)| b.as_slice())
     }
 
+    /// Move every file of `other` here, after the ones already added.
+    pub fn append(&mut self, other: OutputSet) {
+        self.files.extend(other.files);
+    }
+
     /// Write every file under `dir`: all to temporary names first, then
     /// renamed; on any failure the temporaries are removed.
     pub fn commit(&self, dir: &Path) -> Result<()> {
