@@ -219,3 +219,206 @@ fn bad_spec_and_keep_out_input_exit_2_naming_the_field() {
     assert_eq!(code, 2, "{out}");
     assert!(out.contains("clearance.tolerance_mm"), "{out}");
 }
+
+/// A closed box as a binary STL (outward normals, counter-clockwise).
+fn box_stl(path: &Path, min: [f32; 3], max: [f32; 3]) {
+    let c = |i: usize| {
+        [
+            if i & 1 == 0 { min[0] } else { max[0] },
+            if i & 2 == 0 { min[1] } else { max[1] },
+            if i & 4 == 0 { min[2] } else { max[2] },
+        ]
+    };
+    // Faces as corner indices, counter-clockwise seen from outside.
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let mut tris = Vec::new();
+    for q in quads {
+        for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+            let v = t.map(|i| stl_io::Vector::new(c(i)));
+            tris.push(stl_io::Triangle {
+                normal: stl_io::Vector::new([0.0, 0.0, 0.0]),
+                vertices: v,
+            });
+        }
+    }
+    let mut f = std::fs::File::create(path).unwrap();
+    stl_io::write_stl(&mut f, tris.iter()).unwrap();
+}
+
+#[test]
+fn cylinder_hull_and_stl_keep_outs_are_checked() {
+    let dir = design_dir();
+    // An STL block above the tyre at bound, and one swallowing the damper.
+    box_stl(
+        &dir.path().join("hood.stl"),
+        [1000.0, 850.0, 600.0],
+        [1460.0, 1200.0, 680.0],
+    );
+    box_stl(
+        &dir.path().join("tower.stl"),
+        [1100.0, 300.0, -200.0],
+        [1500.0, 800.0, 800.0],
+    );
+    let extra = "
+[[clearance.keep_out]]
+name = \"tube\"
+cylinder = { start = [900.0, 1017.5, 560.0], end = [1560.0, 1017.5, 560.0], diameter = 40.0 }
+
+[[clearance.keep_out]]
+name = \"wedge\"
+hull = [[1000.0, 1300.0, -420.0], [1460.0, 1300.0, -420.0], [1000.0, 1300.0, 300.0], [1460.0, 1300.0, 300.0], [1000.0, 1170.0, -420.0], [1460.0, 1170.0, -420.0]]
+
+[[clearance.keep_out]]
+name = \"hood\"
+stl = \"hood.stl\"
+
+[[clearance.keep_out]]
+name = \"tower\"
+stl = \"tower.stl\"
+
+# The default spec";
+    let text = template_with("# The default spec", extra);
+    let design = dir.path().join("design.toml");
+    std::fs::write(&design, text).unwrap();
+    let (code, stdout, json) = run(&design, dir.path(), &[]);
+    assert_eq!(code, 1, "{stdout}");
+    // The tube runs over the wheel at z = 560: the tyre (top at z = 650 in
+    // full bound) reaches it; it clears the tyre at rest by 140 mm.
+    let tube = pair(&json, "wheel/body:tube");
+    assert_eq!(tube["pass"], false);
+    assert!(tube["minimum_mm"].as_f64().unwrap() < 0.0);
+    assert!(tube["at"]["z_mm"].as_f64().unwrap() > 140.0, "{tube}");
+    // The wedge stands 27.5 mm (and more) outboard of the tyre's outer
+    // face (y = 1142.5): the tyre reaches into it only when steered (its
+    // corners swing outwards about the kingpin).
+    let wedge = pair(&json, "wheel/body:wedge");
+    assert_eq!(wedge["pass"], false);
+    assert!(
+        wedge["at"]["steer_deg"].as_f64().unwrap().abs() > 5.0,
+        "{wedge}"
+    );
+    let hood = pair(&json, "wheel/body:hood");
+    assert_eq!(hood["pass"], false);
+    assert!(hood["minimum_mm"].as_f64().unwrap() <= 0.0, "{hood}");
+    // Inside the closed STL: an interference although no surface is near.
+    let tower = pair(&json, "spring-damper/body:tower");
+    assert_eq!(tower["pass"], false);
+    assert!(tower["minimum_mm"].as_f64().unwrap() < -10.0, "{tower}");
+    // Parts clear of every new keep-out still pass.
+    assert_eq!(pair(&json, "rocker/body:hood")["pass"], true);
+}
+
+/// The search against brute force: a dense grid of poses, evaluated
+/// without the search, never finds less than the guaranteed bound, and
+/// the parts never move faster than their stated motion bounds.
+#[test]
+fn branch_and_bound_agrees_with_a_dense_grid() {
+    use ackerforge::clearance::{pairs, search, shapes, Quarter, Settings};
+    let design = ackerforge::design::Design::load(&common::template()).unwrap();
+    let analysis = ackerforge::analysis::analyse(&design).unwrap();
+    let s = design.suspension.as_ref().unwrap();
+    let sa = analysis.suspension.as_ref().unwrap();
+    let steer = ackerforge::analysis::clearance::lock_range(&analysis.modes);
+    let sizes = &s.solids.as_ref().unwrap().sizes;
+    let q = Quarter::new(
+        &s.mechanism,
+        sizes,
+        sa.spring_range(),
+        s.travel,
+        steer,
+        Vec::new(),
+    )
+    .unwrap();
+    let required = |_: &str, _: &str| 5.0;
+    let list: Vec<_> = pairs(&q, &[], &required)
+        .into_iter()
+        .filter(|p| {
+            ["wheel/lower-arm", "wheel/upper-arm", "wheel/knuckle"].contains(&p.id.as_str())
+        })
+        .collect();
+    assert_eq!(list.len(), 3);
+    let settings = Settings {
+        tolerance: 0.25,
+        max_cells: 200_000,
+    };
+    let results = search(&q, &list, settings, &|_| {}).unwrap();
+    let (nz, ns) = (41, 33);
+    let zs: Vec<f64> = (0..nz)
+        .map(|i| s.travel[0] + (s.travel[1] - s.travel[0]) * i as f64 / (nz - 1) as f64)
+        .collect();
+    let frames = q.frames(&zs).unwrap();
+    for (spec, r) in list.iter().zip(&results) {
+        let mut dense = f64::INFINITY;
+        for f in &frames {
+            for k in 0..ns {
+                let d = steer[0] + (steer[1] - steer[0]) * k as f64 / (ns - 1) as f64;
+                for &i in &spec.a {
+                    for &j in &spec.b {
+                        let g = shapes::gap(
+                            &q.parts[i].solid,
+                            &q.place(f, i, d),
+                            &q.parts[j].solid,
+                            &q.place(f, j, d),
+                        );
+                        dense = dense.min(g);
+                    }
+                }
+            }
+        }
+        assert!(
+            dense >= r.guaranteed - 1e-9,
+            "{}: dense {dense} < guaranteed {}",
+            spec.id,
+            r.guaranteed
+        );
+        // The search located its minimum within its slack (half the margin).
+        let slack = 0.5 * (r.minimum - spec.required) + 0.25;
+        assert!(
+            r.minimum - dense <= slack,
+            "{}: search {} dense {dense}",
+            spec.id,
+            r.minimum
+        );
+    }
+    // Motion bounds: 0.5 mm steps and 0.2 deg steps never move a hull point
+    // farther than the bound says.
+    let fine: Vec<f64> = (0..=1000).map(|i| s.travel[0] + 0.5 * i as f64).collect();
+    let fine_frames = q.frames(&fine).unwrap();
+    for (i, part) in q.parts.iter().enumerate() {
+        for w in fine_frames.windows(2).step_by(7) {
+            for d in [steer[0], 0.0, 0.5 * steer[1], steer[1]] {
+                let (a, b) = (q.place(&w[0], i, d), q.place(&w[1], i, d));
+                let moved = part
+                    .solid
+                    .hull
+                    .iter()
+                    .map(|&p| (a * p - b * p).length())
+                    .fold(0.0, f64::max);
+                assert!(
+                    moved <= part.per_mm * 0.5 + 1e-9,
+                    "{}: {moved} mm over 0.5 mm of travel",
+                    part.id
+                );
+                let c = q.place(&w[0], i, d + 0.2f64.to_radians());
+                let turned = part
+                    .solid
+                    .hull
+                    .iter()
+                    .map(|&p| (a * p - c * p).length())
+                    .fold(0.0, f64::max);
+                assert!(
+                    turned <= part.per_rad * 0.2f64.to_radians() + 1e-9,
+                    "{}: {turned} mm over 0.2 deg",
+                    part.id
+                );
+            }
+        }
+    }
+}
