@@ -209,3 +209,93 @@ fn over_pins_figure_matches_a_pin_placed_in_the_written_outline() {
     let measured = 2.0 * hi + dp; // 36 teeth: pins in opposite spaces
     assert!((measured - want).abs() < 2e-4, "{measured} vs {want}");
 }
+
+#[test]
+fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
+    use ackerforge::gears::internal::{generate, InternalSpec};
+    use ackerforge::gears::noncircular::ConstantRatio;
+    use ackerforge::meshcheck::{self, Limits};
+    use std::f64::consts::PI;
+    let (_, build) = common::thesis_build();
+    let ring = &build.rings[0];
+    assert_eq!(
+        ring.gears,
+        ["planetary-ring".to_string(), "planetary-planet".to_string()]
+    );
+    assert!((ring.ratio - 2.5).abs() < 1e-12);
+    assert!(
+        ring.involute_deviation < 0.5e-3,
+        "{}",
+        ring.involute_deviation
+    );
+    assert_eq!(ring.mesh.crossings, 0);
+    assert!(
+        ring.mesh.max_error_deg < 1e-5,
+        "{}",
+        ring.mesh.max_error_deg
+    );
+    // Free play = jn / rb of the planet, constant over the roll.
+    let rbp = 22.5 * 20f64.to_radians().cos();
+    let expected = (0.05 / rbp).to_degrees();
+    for fp in [ring.mesh.free_play_deg.0, ring.mesh.free_play_deg.1] {
+        assert!((fp - expected).abs() < 1e-4, "{fp} vs {expected}");
+    }
+    for f in [
+        "dxf/planetary-ring.dxf",
+        "step/planetary-ring.step",
+        "stl/planetary-ring.stl",
+        "datasheets/planetary-ring.json",
+        "datasheets/planetary-ring.md",
+    ] {
+        assert!(build.files.get(f).is_some(), "{f}");
+    }
+    // The independent roll can fail: the ring with the synthesis's tip
+    // (d - 2m, not raised) works on the planet's fillet, and the free play
+    // shrinks there.
+    let planet = meshcheck::outline_of(
+        build.files.get("dxf/planetary-planet.dxf").unwrap(),
+        "planet",
+    )
+    .unwrap();
+    let (s, c) = ring.phase.sin_cos();
+    let planet = ackerforge::geometry::arcfit::BulgePolyline {
+        points: planet
+            .points
+            .iter()
+            .map(|p| [c * p[0] - s * p[1], s * p[0] + c * p[1]])
+            .collect(),
+        bulges: planet.bulges.clone(),
+    };
+    let spec = |tip: f64| InternalSpec {
+        teeth: 90,
+        module: 1.25,
+        pressure_angle: 20f64.to_radians(),
+        addendum: (56.25 - tip) / 1.25,
+        dedendum: 1.25,
+        tip_radius: 0.25,
+        cutter_teeth: 24,
+        space_width: PI * 1.25 / 2.0 + 0.05 / (2.0 * 20f64.to_radians().cos()),
+        tolerance: 2e-6,
+    };
+    let limits = Limits {
+        theta_range: (-2.0 * PI / 90.0, 2.0 * PI / 90.0),
+        steps: 501,
+        max_free_play_deg: 1.0,
+        max_error_deg: 1e-5,
+        module: 1.25,
+    };
+    let roll = |tip: f64| {
+        let g = generate(&spec(tip)).unwrap();
+        meshcheck::check(&g.toothed, &planet, 33.75, &ConstantRatio(-2.5), &limits)
+    };
+    let nominal = roll(55.0);
+    assert!(nominal.max_error_deg > 1e-4, "{}", nominal.max_error_deg);
+    assert!(
+        nominal.free_play_deg.0 < expected - 0.01,
+        "{:?}",
+        nominal.free_play_deg
+    );
+    let raised = roll(0.5 * ring.tip_diameters.1);
+    assert!(raised.max_error_deg < 1e-5, "{}", raised.max_error_deg);
+    assert!(ring.tip_diameters.1 > ring.tip_diameters.0);
+}

@@ -423,6 +423,29 @@ pub fn analyse(design: &Design) -> Result<Analysis> {
 /// [`analyse`], telling `progress` how many cells the clearance search has
 /// evaluated.
 pub fn analyse_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<Analysis> {
+    let mut analysis = analyse_before_clearance(design)?;
+    analysis.clearance = clearance_of(design, &analysis, progress)?;
+    Ok(analysis)
+}
+
+/// The clearance checks of an analysis made by [`analyse_before_clearance`]
+/// (None without `[clearance]`).
+pub fn clearance_of(
+    design: &Design,
+    analysis: &Analysis,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Option<clearance::ClearanceAnalysis>> {
+    match (&design.clearance, &design.suspension, &analysis.suspension) {
+        (Some(c), Some(s), Some(sa)) => {
+            clearance::analyse(design, c, s, sa, &analysis.modes, progress)
+        }
+        _ => Ok(None),
+    }
+}
+
+/// Everything but the clearance checks (which `build` runs alongside the
+/// gear files).
+pub fn analyse_before_clearance(design: &Design) -> Result<Analysis> {
     let mut checks = Vec::new();
     let mut warnings = Vec::new();
     let (modes, pairs, trapezoid, trapezoid_arm) = match &design.steering {
@@ -437,12 +460,8 @@ pub fn analyse_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resul
         None => None,
         Some(p) => Some(planetary::analyse(design, p, &mut checks)?),
     };
-    let clearance = match (&design.clearance, &design.suspension, &suspension) {
-        (Some(c), Some(s), Some(sa)) => clearance::analyse(design, c, s, sa, &modes, progress)?,
-        _ => None,
-    };
     Ok(Analysis {
-        clearance,
+        clearance: None,
         planetary,
         suspension,
         modes,

@@ -5,13 +5,14 @@
 pub mod bevel;
 mod noncircular;
 pub mod planetary;
+pub mod ring;
 pub(crate) mod solids;
 mod spec;
 mod suspension;
 
 pub use noncircular::PairGears;
 
-use crate::analysis::{analyse_with, Analysis, Check};
+use crate::analysis::{analyse_before_clearance, clearance_of, Analysis, Check};
 use crate::design::{Design, Reference};
 use crate::error::Result;
 use crate::export::OutputSet;
@@ -47,6 +48,8 @@ pub struct Build {
     pub gears: Vec<noncircular::PairGears>,
     /// The spur meshes built (sun-planet), for `spur_pairs`.
     pub spur: Vec<planetary::SpurMesh>,
+    /// The internal meshes built (ring-planet), also in `spur_pairs`.
+    pub rings: Vec<ring::RingMesh>,
     /// Checks: the analysis' and the written files'.
     pub checks: Vec<Check>,
     /// Thesis comparisons (empty unless the design's reference is the thesis).
@@ -136,7 +139,7 @@ pub fn assemble(design: &Design) -> Result<Build> {
 /// [`assemble`], telling `progress` how many cells the clearance search has
 /// evaluated (for a progress bar).
 pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<Build> {
-    let analysis = analyse_with(design, progress)?;
+    let mut analysis = analyse_before_clearance(design)?;
     let mut checks = analysis.checks.clone();
     let (comparisons, radius_claim) = match design.reference {
         Reference::Thesis => comparisons(design, &analysis),
@@ -144,52 +147,59 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
     };
     // The planetary stage is independent of the rest: built alongside it,
     // merged after it (the same order as built one after the other).
-    let (rest, planetary_built) = rayon::join(
-        || -> Result<(Vec<PairGears>, Stage)> {
-            let mut st = Stage::default();
-            let gears = noncircular::build(design, &analysis.pairs, &mut st)?;
-            suspension::build(
-                design,
-                &analysis,
-                &mut st.files,
-                &mut st.parts,
-                &mut st.checks,
-            )?;
-            bevel::build(design, &mut st.files, &mut st.parts, &mut st.checks)?;
-            Ok((gears, st))
-        },
-        || -> Result<(Option<planetary::SpurMesh>, Stage)> {
-            let mut st = Stage::default();
-            let spur = match (&design.planetary, &analysis.planetary) {
-                (Some(pd), Some(pa)) => planetary::build(
-                    design,
-                    pd,
-                    pa,
-                    &mut st.files,
-                    &mut st.parts,
-                    &mut st.checks,
-                    &mut st.warnings,
-                )?,
-                _ => None,
-            };
-            Ok((spur, st))
+    // The clearance search needs only the analysis: it runs alongside.
+    let (clearance, (rest, planetary_built)) = rayon::join(
+        || clearance_of(design, &analysis, progress),
+        || {
+            rayon::join(
+                || -> Result<(Vec<PairGears>, Stage)> {
+                    let mut st = Stage::default();
+                    let gears = noncircular::build(design, &analysis.pairs, &mut st)?;
+                    suspension::build(
+                        design,
+                        &analysis,
+                        &mut st.files,
+                        &mut st.parts,
+                        &mut st.checks,
+                    )?;
+                    bevel::build(design, &mut st.files, &mut st.parts, &mut st.checks)?;
+                    Ok((gears, st))
+                },
+                || -> Result<(Option<(planetary::SpurMesh, ring::RingMesh)>, Stage)> {
+                    let mut st = Stage::default();
+                    let spur = match (&design.planetary, &analysis.planetary) {
+                        (Some(pd), Some(pa)) => planetary::build(
+                            design,
+                            pd,
+                            pa,
+                            &mut st.files,
+                            &mut st.parts,
+                            &mut st.checks,
+                            &mut st.warnings,
+                        )?,
+                        _ => None,
+                    };
+                    Ok((spur, st))
+                },
+            )
         },
     );
+    analysis.clearance = clearance?;
     let (gears, mut all) = rest?;
     let (spur, planetary_stage) = planetary_built?;
     all.merge(planetary_stage);
     checks.extend(all.checks);
     let (files, parts) = (all.files, all.parts);
-    let spur: Vec<planetary::SpurMesh> = spur.into_iter().collect();
-    let mut analysis = analysis;
+    let (spur, rings): (Vec<planetary::SpurMesh>, Vec<ring::RingMesh>) = spur.into_iter().unzip();
     analysis.warnings.extend(all.warnings);
     analysis
         .warnings
         .extend(gears.iter().flat_map(noncircular::warnings));
-    checks.extend(spec::checks(design, &analysis, &gears, &spur));
+    checks.extend(spec::checks(design, &analysis, &gears, &spur, &rings));
     let mut build = Build {
         analysis,
         spur,
+        rings,
         gears,
         checks,
         comparisons,

@@ -2,7 +2,7 @@
 //! rack (the non-circular machinery with a constant ratio), written as DXF,
 //! re-read, compared point by point with the analytic involute, rolled
 //! against each other over two sun pitches, and extruded to STEP/STL.
-//! The ring (a shaper-cut internal gear) is not generated yet.
+//! The ring (a shaper-cut internal gear) is built by `ring`.
 
 use super::solids::extruded_part;
 use crate::analysis::planetary::PlanetaryAnalysis;
@@ -71,22 +71,26 @@ fn body(root: f64, key_angle: f64) -> BodySpec {
 }
 
 /// The exact involute tooth a profile is compared with.
-struct ExactTooth {
+pub(crate) struct ExactTooth {
     /// Teeth.
-    z: usize,
+    pub(crate) z: usize,
     /// Angle of tooth 0's centre, rad (tooth k at first + 2 pi k / z).
-    first: f64,
+    pub(crate) first: f64,
     /// Tooth thickness on the pitch circle, mm.
-    thickness: f64,
+    pub(crate) thickness: f64,
     /// Pitch radius, mm.
-    r: f64,
+    pub(crate) r: f64,
     /// Base radius, mm.
-    rb: f64,
+    pub(crate) rb: f64,
 }
 
 /// Largest normal distance of the outline's points between radii `zone`
 /// from the nearest flank of the exact involute tooth.
-fn involute_deviation(outline: &BulgePolyline, tooth: &ExactTooth, zone: (f64, f64)) -> f64 {
+pub(crate) fn involute_deviation(
+    outline: &BulgePolyline,
+    tooth: &ExactTooth,
+    zone: (f64, f64),
+) -> f64 {
     let ExactTooth {
         z,
         first,
@@ -208,7 +212,7 @@ pub fn build(
     parts: &mut Vec<Part>,
     checks: &mut Vec<Check>,
     warnings: &mut Vec<String>,
-) -> Result<Option<SpurMesh>> {
+) -> Result<Option<(SpurMesh, super::ring::RingMesh)>> {
     let c = pa.chosen();
     if c.shifts.iter().any(|x| *x != 0.0) {
         warnings.push(format!(
@@ -242,6 +246,7 @@ pub fn build(
     let a = gears.center_distance;
     let names = ["planetary-sun", "planetary-planet"];
     let mut reread = Vec::new();
+    let mut planet_read = BulgePolyline::default();
     let mut deviation = [0.0; 2];
     for (k, (gear, z)) in [(&gears.drive, zs), (&gears.driven, zp)]
         .into_iter()
@@ -293,6 +298,9 @@ pub fn build(
             "mm",
         ));
         reread.push(Contour::new(&outline.polyline));
+        if k == 1 {
+            planet_read = outline.polyline.clone();
+        }
         let (step_path, stl_path) = extruded_part(
             id,
             &gear.outline,
@@ -358,7 +366,27 @@ pub fn build(
     let real = (reread.remove(0), reread.remove(0));
     let forward = Contour::pair(&gears.exact_forward.0, &gears.exact_forward.1);
     let back = Contour::pair(&gears.exact_back.0, &gears.exact_back.1);
-    let v = verify(&real, &forward, &back, &law, &settings);
+    // The ring (which needs only the re-read planet) is built alongside
+    // the sun-planet roll; its additions follow the roll's, as before.
+    let (v, ring) = rayon::join(
+        || verify(&real, &forward, &back, &law, &settings),
+        || {
+            let mut st = super::Stage::default();
+            super::ring::build(
+                design,
+                s.module,
+                s.pressure_angle,
+                [c.teeth[2] as usize, zp],
+                c.tip_diameters[2],
+                a,
+                &planet_read,
+                &mut st.files,
+                &mut st.parts,
+                &mut st.checks,
+            )
+            .map(|r| (r, st))
+        },
+    );
     let offset_rolls = super::noncircular::offset_rolls(design, &real, &law, &settings);
     let min_tip_thickness =
         crate::gears::noncircular::outline::pair_teeth(&gears.drive, &gears.driven)
@@ -412,7 +440,17 @@ pub fn build(
         0.0,
         "deg",
     ));
-    Ok(Some(SpurMesh {
+    let (ring, ring_stage) = ring?;
+    files.append(ring_stage.files);
+    parts.extend(ring_stage.parts);
+    checks.extend(ring_stage.checks);
+    if ring.tip_diameters.1 > ring.tip_diameters.0 {
+        warnings.push(format!(
+            "planetary ring: tip diameter raised from {:.3} to {:.3} mm so its tip meets the planet only on the planet's involute (above its form circle); contact ratio with the planet {:.3} as cut ({:.3} with the synthesis's tip)",
+            ring.tip_diameters.0, ring.tip_diameters.1, ring.contact_ratio, c.contact_ratios[1]
+        ));
+    }
+    let spur = SpurMesh {
         id: "sun-planet".into(),
         gears: [names[0].into(), names[1].into()],
         center_distance: a,
@@ -422,5 +460,6 @@ pub fn build(
         offset_rolls,
         min_tip_thickness,
         module: s.module,
-    }))
+    };
+    Ok(Some((spur, ring)))
 }

@@ -5,6 +5,7 @@
 //! `build` exit 1 when one fails.
 
 use super::planetary::SpurMesh;
+use super::ring::RingMesh;
 use super::PairGears;
 use crate::analysis::{Analysis, Check};
 use crate::design::{Design, Spec};
@@ -53,6 +54,18 @@ fn spur<'a>(m: &'a SpurMesh, contact_ratio: f64) -> GearFigures<'a> {
         undercut_margin_mm: None,
         tip_thickness_modules: m.min_tip_thickness / m.module,
         offset_rolls: &m.offset_rolls,
+    }
+}
+
+fn ring(r: &RingMesh) -> GearFigures<'_> {
+    GearFigures {
+        id: &r.id,
+        transmission_error_deg: r.mesh.max_error_deg,
+        free_play_deg: r.mesh.free_play_deg,
+        contact_ratio: r.contact_ratio,
+        undercut_margin_mm: None,
+        tip_thickness_modules: r.tip_thickness / r.module,
+        offset_rolls: &r.offset_rolls,
     }
 }
 
@@ -130,6 +143,7 @@ pub fn checks(
     analysis: &Analysis,
     gears: &[PairGears],
     spurs: &[SpurMesh],
+    rings: &[RingMesh],
 ) -> Vec<Check> {
     let Some(c) = &design.clearance else {
         return Vec::new();
@@ -243,14 +257,8 @@ pub fn checks(
         for m in spurs {
             gear_checks(&spur(m, cr[0]), spec, &mut out);
         }
-        if let Some(min) = l.contact_ratio_min {
-            out.push(Check::at_least(
-                "limits.contact-ratio.planet-ring".into(),
-                "planet-ring: contact ratio".into(),
-                cr[1],
-                min,
-                "",
-            ));
+        for r in rings {
+            gear_checks(&ring(r), spec, &mut out);
         }
     }
     if let Some(min) = l.contact_ratio_min {

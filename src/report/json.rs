@@ -211,7 +211,25 @@ pub fn report(design: &Design, build: &Build) -> Value {
                 "contact_ratio_min": m.verification.contact_ratio.0,
                 "contact_ratio_mean": m.verification.contact_ratio.1,
             },
-        })).collect::<Vec<_>>(),
+        })).chain(build.rings.iter().map(|m| json!({
+            "id": m.id,
+            "gear1": m.gears[0],
+            "gear2": m.gears[1],
+            "center_distance_mm": m.center_distance,
+            "ratio": m.ratio,
+            "internal": true,
+            "phase2_deg": m.phase.to_degrees(),
+            "placement": "gear1 (the ring) as drawn at the origin; gear2 as drawn, turned by phase2_deg about its centre, at (center_distance_mm, 0), inside the ring",
+            "involute_deviation_mm": [m.involute_deviation],
+            "mesh": {
+                "steps": m.mesh.steps,
+                "transmission_error_deg": m.mesh.max_error_deg,
+                "free_play_deg": [m.mesh.free_play_deg.0, m.mesh.free_play_deg.1],
+                "crossings": m.mesh.crossings,
+                "sides_without_contact": m.mesh.sides_without_contact,
+                "method": "meshcheck roll of the re-read outlines (free-play centre against the ratio)",
+            },
+        }))).collect::<Vec<_>>(),
         "gear_pairs": design.steering.as_ref().map_or_else(Vec::new, |sys| a.pairs.iter().zip(&build.gears).map(|(p, g)| {
             let mut entry = pair_json(p, sys);
             if let (Value::Object(map), Value::Object(extra)) = (&mut entry, gears_json(g)) {

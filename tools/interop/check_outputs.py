@@ -29,6 +29,7 @@ EXPECTED = {
     "bevel-blank-section": {("LWPOLYLINE", "SECTION"): (1, True), ("LWPOLYLINE", "AXIS"): (1, False), ("LWPOLYLINE", "PITCH"): (1, False), ("TEXT", "DIMS"): (6, None)},
     # The pin count follows the design: check_carrier compares it with the manifest.
     "planet-carrier": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LINE", "CENTER"): (2, None)},
+    "internal-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "RIM"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
     "spur-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
     # The layout's counts depend on the linkage: check_layout compares it
     # with report.json instead; here only the tyre outlines are fixed.

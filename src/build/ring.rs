@@ -1,0 +1,380 @@
+//! The planetary ring: the internal gear a shaper cutter generates
+//! (`gears::internal`), written as DXF (OUTLINE: the toothed contour, the
+//! ring's hole, so `mesh-check` finds it; RIM: the outside), re-read, compared point by point with
+//! the analytic involute, rolled against the re-read planet by
+//! `meshcheck` (the same roller `mesh-check` uses on any tool's files), and
+//! extruded to STEP/STL with a data sheet.
+
+use super::planetary::{involute_deviation, ExactTooth, BACKLASH, FACE_WIDTH};
+use super::solids::extruded_part;
+use crate::analysis::Check;
+use crate::design::{Design, Step};
+use crate::error::{Error, Result};
+use crate::export::dxf::{self, DxfDocument};
+use crate::export::OutputSet;
+use crate::gears::internal::{generate, InternalGear, InternalSpec};
+use crate::gears::noncircular::verify::OffsetRoll;
+use crate::gears::noncircular::ConstantRatio;
+use crate::geometry::arcfit::BulgePolyline;
+use crate::meshcheck::{self, Limits, MeshCheck};
+use crate::report::Part;
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+/// Teeth of the shaper cutter (an assumption; the thesis gives none).
+pub const CUTTER_TEETH: usize = 24;
+/// Tip rounding of the shaper cutter, in modules (0.38 would leave a
+/// 24-tooth cutter's tip pointed).
+pub const CUTTER_TIP_RADIUS: f64 = 0.25;
+/// Rim outside the root circle, in modules (an assumption).
+pub const RIM_MODULES: f64 = 5.0;
+/// Radial margin of the ring's tip over the radius whose contact meets the
+/// planet's form circle, in modules.
+const TIP_MARGIN: f64 = 0.01;
+/// Arc-fit tolerance of the ring's contour, mm (10 nm: the ring's larger
+/// radii keep the transmission error below 1e-5 deg with it).
+pub const RING_TOLERANCE: f64 = 1e-5;
+/// Poses of the planet-ring roll.
+const STEPS: usize = 501;
+/// Largest transmission error allowed, deg.
+const MAX_TE_DEG: f64 = 1e-5;
+
+/// The ring and its mesh with a planet, for the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RingMesh {
+    /// Pair id.
+    pub id: String,
+    /// Part ids: the ring (gear 1) and the planet (gear 2).
+    pub gears: [String; 2],
+    /// Centre distance, mm.
+    pub center_distance: f64,
+    /// omega2 / omega1 (positive: internal mesh).
+    pub ratio: f64,
+    /// Planet turn that meshes it with the ring as drawn, rad.
+    pub phase: f64,
+    /// The ring's geometry.
+    pub ring: InternalGear,
+    /// Largest normal deviation of the re-read ring flanks from the involute, mm.
+    pub involute_deviation: f64,
+    /// The roll of the re-read outlines.
+    pub mesh: MeshCheck,
+    /// The same at the housing's centre-distance limits.
+    pub offset_rolls: Vec<OffsetRoll>,
+    /// Tooth tip thickness of the ring, mm.
+    pub tip_thickness: f64,
+    /// Module, mm.
+    pub module: f64,
+    /// Ring tip diameter of the synthesis, and as cut (raised so the ring's
+    /// tip meets the planet's involute only), mm.
+    pub tip_diameters: (f64, f64),
+    /// Contact ratio with the ring as cut.
+    pub contact_ratio: f64,
+}
+
+fn rotated(poly: &BulgePolyline, angle: f64) -> BulgePolyline {
+    let (s, c) = angle.sin_cos();
+    BulgePolyline {
+        points: poly
+            .points
+            .iter()
+            .map(|p| [c * p[0] - s * p[1], s * p[0] + c * p[1]])
+            .collect(),
+        bulges: poly.bulges.clone(),
+    }
+}
+
+/// Build the ring of `teeth` (tip diameter `tip_diameter`) meshing with the
+/// re-read `planet` outline of `planet_teeth` at centre distance `a`.
+#[allow(clippy::too_many_arguments)]
+pub fn build(
+    design: &Design,
+    module: f64,
+    pressure_angle: f64,
+    teeth: [usize; 2],
+    tip_diameter: f64,
+    a: f64,
+    planet: &BulgePolyline,
+    files: &mut OutputSet,
+    parts: &mut Vec<Part>,
+    checks: &mut Vec<Check>,
+) -> Result<RingMesh> {
+    let (zr, zp) = (teeth[0], teeth[1]);
+    let r = 0.5 * module * zr as f64;
+    let alpha = pressure_angle;
+    let rb = r * alpha.cos();
+    let (rp, rbp) = (
+        0.5 * module * zp as f64,
+        0.5 * module * zp as f64 * alpha.cos(),
+    );
+    // The planet's involute starts at its form circle (where the rack's
+    // straight flank stops generating, addendum 1). The ring's tip must
+    // meet the planet on or above it, else it works on the planet's fillet
+    // (the free play shrinks there): its contact on the line of action
+    // lies a sin(alpha) beyond the planet's.
+    let planet_form = (rbp * rbp + (rp * alpha.sin() - module / alpha.sin()).powi(2)).sqrt();
+    let tip_needed = (rb * rb
+        + ((planet_form * planet_form - rbp * rbp).sqrt() + a * alpha.sin()).powi(2))
+    .sqrt();
+    let nominal_tip = 0.5 * tip_diameter;
+    let ring_tip = nominal_tip.max(tip_needed + TIP_MARGIN * module);
+    let space_width = PI * module / 2.0 + BACKLASH / (2.0 * pressure_angle.cos());
+    let spec = InternalSpec {
+        teeth: zr,
+        module,
+        pressure_angle,
+        addendum: (r - ring_tip) / module,
+        dedendum: 1.25,
+        tip_radius: CUTTER_TIP_RADIUS,
+        cutter_teeth: CUTTER_TEETH,
+        space_width,
+        tolerance: RING_TOLERANCE,
+    };
+    let ring = generate(&spec).map_err(|e| {
+        design.error_at(
+            &[Step::Key("gears"), Step::Key("planetary")],
+            format!("ring of {zr} teeth: {e}"),
+            "a ring a shaper cutter can generate",
+        )
+    })?;
+    let id = "planetary-ring";
+    let path = format!("dxf/{id}.dxf");
+    let rim = BulgePolyline::circle([0.0, 0.0], ring.root_radius + RIM_MODULES * module);
+    let mut doc = DxfDocument::new();
+    doc.polyline("OUTLINE", &ring.toothed, true);
+    doc.polyline("RIM", &rim, true);
+    doc.polyline("PITCH", &BulgePolyline::circle([0.0, 0.0], r), true);
+    doc.centre_mark("CENTER", [0.0, 0.0], 0.1 * a);
+    let bytes = doc.to_bytes()?;
+    let read = dxf::read(&bytes, &path)?;
+    let Some(teeth_read) = read
+        .polylines
+        .iter()
+        .find(|q| q.layer == "OUTLINE" && q.closed)
+    else {
+        return Err(Error::io(&path, "no closed OUTLINE polyline when re-read"));
+    };
+    let exact = ExactTooth {
+        z: zr,
+        first: 0.0,
+        thickness: space_width,
+        r,
+        rb: ring.base_radius,
+    };
+    let zone = (
+        ring.tip_radius + 0.05 * module,
+        ring.form_radius - 0.05 * module,
+    );
+    let deviation = involute_deviation(&teeth_read.polyline, &exact, zone);
+    checks.push(Check::at_most(
+        format!("involute-{id}"),
+        format!("{path}: re-read flanks of the tooth spaces against the analytic involute (base radius {:.4} mm), from the tip to the form circle ({:.4} mm)", ring.base_radius, ring.form_radius),
+        deviation,
+        0.5e-3,
+        "mm",
+    ));
+    // The planet's tip must work on the involute only: its tip circle
+    // reaches ring radius a + r_tip at most along the line of action.
+    let planet_tip = planet
+        .points
+        .iter()
+        .map(|p| p[0].hypot(p[1]))
+        .fold(0.0, f64::max);
+    // Ring radius of the contact where the planet's tip meets the line of action.
+    let active = {
+        let along = (planet_tip * planet_tip - rbp * rbp).sqrt() + a * alpha.sin();
+        (rb * rb + along * along).sqrt()
+    };
+    checks.push(Check::at_most(
+        format!("form-circle-{id}"),
+        format!("{id}: ring radius where the planet's tip meets it ({active:.4} mm) inside the ring's form circle"),
+        active,
+        ring.form_radius,
+        "mm",
+    ));
+    // Contact ratio as cut: the path of contact from the ring's tip to the
+    // planet's tip along the line of action, over the base pitch.
+    let u_ring_tip = (ring.tip_radius.powi(2) - rb * rb).sqrt();
+    let u_planet_tip = (planet_tip * planet_tip - rbp * rbp).sqrt() + a * alpha.sin();
+    let contact_ratio = (u_planet_tip - u_ring_tip) / (PI * module * alpha.cos());
+    let on_planet = ((u_ring_tip - a * alpha.sin()).powi(2) + rbp * rbp).sqrt();
+    checks.push(Check::at_least(
+        format!("planet-form-{id}"),
+        format!("{id}: planet radius where the ring's tip meets it, at or above the planet's form circle ({planet_form:.4} mm)"),
+        on_planet,
+        planet_form,
+        "mm",
+    ));
+    // Roll: the ring as drawn at the origin, the planet (a space on +x as
+    // drawn) turned half a pitch so a tooth faces the ring's space, at (a, 0).
+    let phase = PI / zp as f64;
+    let planet_placed = rotated(planet, phase);
+    let law = ConstantRatio(-(zr as f64) / zp as f64);
+    let limits = Limits {
+        theta_range: (-2.0 * PI / zr as f64, 2.0 * PI / zr as f64),
+        steps: STEPS,
+        max_free_play_deg: 1.0,
+        max_error_deg: MAX_TE_DEG,
+        module,
+    };
+    let mesh = meshcheck::check(&teeth_read.polyline, &planet_placed, a, &law, &limits);
+    for (what, value, limit, pass) in [
+        (
+            "outline crossings at the law's position",
+            mesh.crossings as f64,
+            0.0,
+            mesh.crossings == 0,
+        ),
+        (
+            "pose sides without a contact",
+            mesh.sides_without_contact as f64,
+            0.0,
+            mesh.sides_without_contact == 0,
+        ),
+        (
+            "transmission error (free-play centre against the ratio)",
+            mesh.max_error_deg,
+            MAX_TE_DEG,
+            mesh.max_error_deg <= MAX_TE_DEG,
+        ),
+        (
+            "smallest free play",
+            mesh.free_play_deg.0,
+            0.0,
+            mesh.free_play_deg.0 > 0.0,
+        ),
+    ] {
+        let mut c = Check::at_most(
+            format!("ring-mesh-{}-{id}", what.split(' ').next().unwrap_or("mesh")),
+            format!("planet in ring rolled over two ring pitches ({STEPS} poses, re-read outlines): {what}"),
+            value,
+            limit,
+            if what.contains("error") || what.contains("play") { "deg" } else { "" },
+        );
+        c.relation = if what.contains("play") { ">" } else { "<=" };
+        c.pass = pass;
+        checks.push(c);
+    }
+    let offsets = design
+        .clearance
+        .as_ref()
+        .map_or([0.0, 0.0], |c| c.center_distance_tolerance);
+    let offset_rolls = offsets
+        .iter()
+        .filter(|e| **e != 0.0)
+        .map(|&e| {
+            let m = meshcheck::check(
+                &teeth_read.polyline,
+                &planet_placed,
+                a + e,
+                &law,
+                &Limits {
+                    steps: 401,
+                    ..limits
+                },
+            );
+            OffsetRoll {
+                offset_mm: e,
+                free_play_min_deg: m.free_play_deg.0,
+                crossings: m.crossings,
+            }
+        })
+        .collect();
+    let (step_path, stl_path) = extruded_part(
+        id,
+        &rim,
+        &[&ring.toothed.reversed()],
+        FACE_WIDTH,
+        None,
+        files,
+        checks,
+    )?;
+    files.add(&path, bytes);
+    let h_tip = space_width / (2.0 * r) + crate::gears::planetary::inv(pressure_angle)
+        - crate::gears::planetary::inv((ring.base_radius / ring.tip_radius).acos());
+    let tip_thickness = ring.tip_radius * (2.0 * PI / zr as f64 - 2.0 * h_tip);
+    let sheet = serde_json::json!({
+        "id": id,
+        "kind": "internal spur gear, shaper cut",
+        "teeth": zr,
+        "module_mm": module,
+        "pressure_angle_deg": pressure_angle.to_degrees(),
+        "pitch_diameter_mm": 2.0 * r,
+        "base_diameter_mm": 2.0 * ring.base_radius,
+        "tip_diameter_mm": 2.0 * ring.tip_radius,
+        "tip_diameter_of_synthesis_mm": tip_diameter,
+        "contact_ratio_with_planet": contact_ratio,
+        "root_diameter_mm": 2.0 * ring.root_radius,
+        "form_diameter_mm": 2.0 * ring.form_radius,
+        "space_width_at_pitch_mm": space_width,
+        "tooth_tip_thickness_mm": tip_thickness,
+        "rim_diameter_mm": 2.0 * (ring.root_radius + RIM_MODULES * module),
+        "face_width_mm": FACE_WIDTH,
+        "cutter": {"teeth": CUTTER_TEETH, "tip_radius_mm": CUTTER_TIP_RADIUS * module, "addendum_mm": 1.25 * module},
+        "drawn": "tooth space centred on +x",
+        "checks": checks.iter().filter(|c| c.id.ends_with(id)).collect::<Vec<_>>(),
+    });
+    let (sheet_json, sheet_md) = (
+        format!("datasheets/{id}.json"),
+        format!("datasheets/{id}.md"),
+    );
+    let mut md = format!(
+        "# {id}: internal spur gear, {zr} teeth, m = {module} mm\n\n| figure | value |\n|---|---:|\n"
+    );
+    for key in [
+        "pitch_diameter_mm",
+        "base_diameter_mm",
+        "tip_diameter_mm",
+        "root_diameter_mm",
+        "form_diameter_mm",
+        "space_width_at_pitch_mm",
+        "tooth_tip_thickness_mm",
+        "rim_diameter_mm",
+        "face_width_mm",
+    ] {
+        md.push_str(&format!(
+            "| {key} | {:.4} |\n",
+            sheet[key].as_f64().unwrap_or(f64::NAN)
+        ));
+    }
+    md.push_str(&format!("\nCut by a shaper of {CUTTER_TEETH} teeth, tip rounding {:.4} mm.\n\n| check | value | limit | result |\n|---|---:|---:|---|\n", CUTTER_TIP_RADIUS * module));
+    for c in checks.iter().filter(|c| c.id.ends_with(id)) {
+        md.push_str(&format!(
+            "| {} | {:.3e} | {} {:.3e} | {} |\n",
+            c.id,
+            c.value,
+            c.relation,
+            c.limit,
+            if c.pass { "pass" } else { "FAIL" }
+        ));
+    }
+    files.add(&sheet_json, crate::report::to_text(&sheet).into_bytes());
+    files.add(&sheet_md, md.into_bytes());
+    parts.push(Part {
+        id: id.into(),
+        kind: "internal-gear",
+        files: BTreeMap::from([
+            ("dxf", path),
+            ("step", step_path),
+            ("stl", stl_path),
+            ("datasheet-json", sheet_json),
+            ("datasheet-md", sheet_md),
+        ]),
+        properties: sheet,
+    });
+    let tip_as_cut = 2.0 * ring.tip_radius;
+    Ok(RingMesh {
+        id: "ring-planet".into(),
+        gears: [id.into(), "planetary-planet".into()],
+        center_distance: a,
+        ratio: zr as f64 / zp as f64,
+        phase,
+        ring,
+        involute_deviation: deviation,
+        mesh,
+        offset_rolls,
+        tip_thickness,
+        module,
+        tip_diameters: (tip_diameter, tip_as_cut),
+        contact_ratio,
+    })
+}

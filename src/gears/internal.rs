@@ -1,0 +1,403 @@
+//! An internal spur gear (the planetary ring) as a pinion-type shaper
+//! cutter generates it (pure geometry).
+//!
+//! The cutter is an external involute gear of `cutter_teeth` teeth whose
+//! tooth fills the ring's tooth space; its tip circle (r0 + hf m) cuts the
+//! ring's root and its tip roundings (radius rho m) the root fillets. The
+//! cutter's pitch circle rolls inside the ring's: the flanks it generates
+//! are the exact involutes of the ring's base circle (conjugate action), so
+//! they are taken analytically; the fillet is the envelope of the tip
+//! rounding, the curve at distance rho from the path of the rounding's
+//! centre, between the two points where the contact on the rounding leaves
+//! it (for the tip circle and for the flank). Where the fillet meets the
+//! involute, their positions must agree (checked to 1e-6 mm): a test of the
+//! construction itself.
+//!
+//! Frame: ring centre at the origin, a tooth space centred on +x.
+
+use super::planetary::inv;
+use crate::geometry::arcfit::{self, BulgePolyline};
+use std::f64::consts::PI;
+
+/// What to cut.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InternalSpec {
+    /// Ring teeth.
+    pub teeth: usize,
+    /// Module, mm.
+    pub module: f64,
+    /// Pressure angle, rad.
+    pub pressure_angle: f64,
+    /// Addendum coefficient (tip circle r - ha m, inside the pitch circle).
+    pub addendum: f64,
+    /// Dedendum coefficient (root circle r + hf m; the cutter's addendum).
+    pub dedendum: f64,
+    /// Cutter tip rounding radius coefficient.
+    pub tip_radius: f64,
+    /// Cutter teeth.
+    pub cutter_teeth: usize,
+    /// Tooth-space width on the pitch circle, mm (pi m / 2 plus thinning).
+    pub space_width: f64,
+    /// Arc-fit tolerance, mm.
+    pub tolerance: f64,
+}
+
+/// The generated ring.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InternalGear {
+    /// The toothed contour, closed, counter-clockwise (the ring's hole).
+    pub toothed: BulgePolyline,
+    /// Pitch radius, mm.
+    pub pitch_radius: f64,
+    /// Base radius, mm.
+    pub base_radius: f64,
+    /// Tip radius (inner), mm.
+    pub tip_radius: f64,
+    /// Root radius (outer), mm.
+    pub root_radius: f64,
+    /// Where the involute flank ends and the fillet begins, mm.
+    pub form_radius: f64,
+    /// Root-arc half-angle of a space, rad.
+    pub root_half_angle: f64,
+}
+
+/// Why a ring cannot be cut.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InternalError {
+    /// The ring's tip circle lies inside its base circle (no involute there).
+    TipInsideBase {
+        /// Tip radius, mm.
+        tip: f64,
+        /// Base radius, mm.
+        base: f64,
+    },
+    /// The cutter's tooth tip is pointed: its roundings overlap.
+    CutterPointed,
+    /// The generated fillet does not meet the involute (construction error).
+    FilletMismatch {
+        /// Distance between the fillet's end and the involute, mm.
+        gap: f64,
+    },
+}
+
+impl std::fmt::Display for InternalError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            InternalError::TipInsideBase { tip, base } => write!(
+                f,
+                "the ring's tip circle ({tip:.3} mm) lies inside its base circle ({base:.3} mm)"
+            ),
+            InternalError::CutterPointed => {
+                write!(
+                    f,
+                    "the shaper cutter's tooth tip is pointed: its tip roundings overlap"
+                )
+            }
+            InternalError::FilletMismatch { gap } => write!(
+                f,
+                "the generated root fillet misses the involute flank by {gap:.2e} mm"
+            ),
+        }
+    }
+}
+
+type P = [f64; 2];
+
+fn rot(p: P, a: f64) -> P {
+    let (s, c) = a.sin_cos();
+    [c * p[0] - s * p[1], s * p[0] + c * p[1]]
+}
+
+fn norm(p: P) -> f64 {
+    p[0].hypot(p[1])
+}
+
+/// Angle from `a` to `b`, in (-pi, pi].
+fn turn(a: f64, b: f64) -> f64 {
+    (b - a + PI).rem_euclid(2.0 * PI) - PI
+}
+
+/// Half-angle of an involute tooth (or space) of width `s` on pitch
+/// radius `r`, base radius `rb`, at radius `rho`.
+fn half_angle(s: f64, r: f64, rb: f64, rho: f64) -> f64 {
+    let alpha = (rb / r).acos();
+    s / (2.0 * r) + inv(alpha) - inv((rb / rho).min(1.0).acos())
+}
+
+/// Bisection for a sign change of `f` on [lo, hi].
+fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let flo = f(lo);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if (f(mid) > 0.0) == (flo > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-15 {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The cutter's upper tip rounding: its centre (cutter frame) and the
+/// directions of its contact with the tip circle and with the flank.
+struct Rounding {
+    centre: P,
+    radius: f64,
+    tip_direction: f64,
+    flank_direction: f64,
+}
+
+fn rounding(s: &InternalSpec) -> Result<Rounding, InternalError> {
+    let m = s.module;
+    let r0 = m * s.cutter_teeth as f64 / 2.0;
+    let rb0 = r0 * s.pressure_angle.cos();
+    let ra0 = r0 + s.dedendum * m;
+    let rho = s.tip_radius * m;
+    let flank = |r: f64| -> P {
+        let h = half_angle(s.space_width, r0, rb0, r);
+        [r * h.cos(), r * h.sin()]
+    };
+    // Outward normal of the upper flank (towards larger polar angles).
+    let normal = |r: f64| -> P {
+        let d = 1e-6 * r;
+        let (a, b) = (flank(r - d), flank(r + d));
+        let t = [b[0] - a[0], b[1] - a[1]];
+        let l = norm(t);
+        let n = [-t[1] / l, t[0] / l];
+        let p = flank(r);
+        if n[0] * -p[1] + n[1] * p[0] > 0.0 {
+            n
+        } else {
+            [-n[0], -n[1]]
+        }
+    };
+    let centre_at = |r: f64| {
+        let (p, n) = (flank(r), normal(r));
+        [p[0] - rho * n[0], p[1] - rho * n[1]]
+    };
+    let f = |r: f64| norm(centre_at(r)) - (ra0 - rho);
+    let lo = rb0.max(ra0 - 3.0 * rho - m);
+    if f(lo) > 0.0 || f(ra0) < 0.0 {
+        return Err(InternalError::CutterPointed);
+    }
+    let r_tangent = bisect(&f, lo, ra0);
+    let centre = centre_at(r_tangent);
+    if centre[1] <= 0.0 {
+        return Err(InternalError::CutterPointed);
+    }
+    let n = normal(r_tangent);
+    Ok(Rounding {
+        centre,
+        radius: rho,
+        tip_direction: centre[1].atan2(centre[0]),
+        flank_direction: n[1].atan2(n[0]),
+    })
+}
+
+/// Generate the ring.
+pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
+    let m = s.module;
+    let z = s.teeth as f64;
+    let r2 = m * z / 2.0;
+    let rb2 = r2 * s.pressure_angle.cos();
+    let ra2 = r2 - s.addendum * m;
+    let rf2 = r2 + s.dedendum * m;
+    if ra2 <= rb2 {
+        return Err(InternalError::TipInsideBase {
+            tip: ra2,
+            base: rb2,
+        });
+    }
+    let r0 = m * s.cutter_teeth as f64 / 2.0;
+    let a0 = r2 - r0;
+    let rd = rounding(s)?;
+    let rate = -a0 / r0; // cutter rotation per radian of the line of centres
+    let centre = |tau: f64| -> P {
+        let c = rot(rd.centre, rate * tau);
+        [a0 * tau.cos() + c[0], a0 * tau.sin() + c[1]]
+    };
+    let velocity = |tau: f64| -> P {
+        let c = rot(rd.centre, rate * tau + PI / 2.0);
+        [-a0 * tau.sin() + rate * c[0], a0 * tau.cos() + rate * c[1]]
+    };
+    // Envelope normal: perpendicular to the centre's path, away from the
+    // cutter's centre.
+    let envelope_normal = |tau: f64| -> P {
+        let v = velocity(tau);
+        let l = norm(v);
+        let n = [-v[1] / l, v[0] / l];
+        let c = centre(tau);
+        let o = [a0 * tau.cos(), a0 * tau.sin()];
+        if n[0] * (c[0] - o[0]) + n[1] * (c[1] - o[1]) > 0.0 {
+            n
+        } else {
+            [-n[0], -n[1]]
+        }
+    };
+    let point = |tau: f64| -> P {
+        let (c, n) = (centre(tau), envelope_normal(tau));
+        [c[0] + rd.radius * n[0], c[1] + rd.radius * n[1]]
+    };
+    // Contact direction on the rounding, in the cutter's frame.
+    let contact = |tau: f64| {
+        let n = rot(envelope_normal(tau), -rate * tau);
+        n[1].atan2(n[0])
+    };
+    // The contact sits on the tip circle when the tooth is centred on the
+    // line of centres (tau near 0), and moves towards the flank as the
+    // cutter rolls on one way; find the tip contact nearest 0, then the
+    // first flank contact from there in the direction the contact moves.
+    let step = PI / z / 2000.0;
+    let crossing = |target: f64, from: f64, dir: f64| -> Option<f64> {
+        let g = |t: f64| turn(target, contact(t));
+        let mut t = from;
+        for _ in 0..40_000 {
+            let next = t + dir * step;
+            let (a, b) = (g(t), g(next));
+            if (a <= 0.0) != (b <= 0.0) && (a - b).abs() < PI {
+                return Some(bisect(&g, t.min(next), t.max(next)));
+            }
+            t = next;
+        }
+        None
+    };
+    let t_root = [1.0, -1.0]
+        .iter()
+        .filter_map(|&d| crossing(rd.tip_direction, 0.0, d))
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+    let Some(t_root) = t_root else {
+        return Err(InternalError::CutterPointed);
+    };
+    let towards = {
+        let (ahead, behind) = (contact(t_root + step), contact(t_root - step));
+        if turn(ahead, rd.flank_direction).abs() < turn(behind, rd.flank_direction).abs() {
+            1.0
+        } else {
+            -1.0
+        }
+    };
+    let Some(t_flank) = crossing(rd.flank_direction, t_root + towards * step, towards) else {
+        return Err(InternalError::CutterPointed);
+    };
+    let root_point = point(t_root);
+    let root_half_angle = root_point[1].atan2(root_point[0]);
+    if root_half_angle < 0.0 || (norm(root_point) - rf2).abs() > 1e-6 {
+        return Err(InternalError::FilletMismatch {
+            gap: (norm(root_point) - rf2).abs(),
+        });
+    }
+    let form = point(t_flank);
+    let form_radius = norm(form);
+    let h_form = half_angle(s.space_width, r2, rb2, form_radius);
+    let gap = form_radius * turn(h_form, form[1].atan2(form[0])).abs();
+    if gap > 1e-6 {
+        return Err(InternalError::FilletMismatch { gap });
+    }
+    // One space's upper half, from the root to the tip: root arc half,
+    // fillet, involute.
+    let tol = s.tolerance;
+    // Root to form, whichever way tau runs.
+    let along = |u: f64| point(t_root + u * (t_flank - t_root));
+    let fillet = arcfit::fit(&along, 0.0, 1.0, &[], tol);
+    let flank = |r: f64| -> P {
+        let h = half_angle(s.space_width, r2, rb2, r);
+        [r * h.cos(), r * h.sin()]
+    };
+    // Parameterise the involute by its roll angle (smooth at every radius).
+    let roll = |r: f64| ((r / rb2).powi(2) - 1.0).max(0.0).sqrt();
+    let by_roll = |u: f64| flank(rb2 * (1.0 + u * u).sqrt());
+    // Tip to form (arcfit runs with the parameter growing).
+    let involute = arcfit::fit(&by_roll, roll(ra2), roll(form_radius), &[], tol);
+    let reflect = |poly: &BulgePolyline| BulgePolyline {
+        points: poly.points.iter().map(|p| [p[0], -p[1]]).collect(),
+        bulges: poly.bulges.iter().map(|b| -b).collect(),
+    };
+    let reverse = |poly: &BulgePolyline| {
+        let n = poly.points.len();
+        BulgePolyline {
+            points: poly.points.iter().rev().copied().collect(),
+            bulges: (0..n)
+                .map(|j| {
+                    if j + 1 < n {
+                        -poly.bulges[n - 2 - j]
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        }
+    };
+    let arc = |r: f64, from: f64, to: f64| BulgePolyline {
+        points: vec![
+            [r * from.cos(), r * from.sin()],
+            [r * to.cos(), r * to.sin()],
+        ],
+        bulges: vec![((to - from) / 4.0).tan(), 0.0],
+    };
+    // The space as polar angle grows: lower flank (tip -> form), lower
+    // fillet (form -> root), root arc, upper fillet, upper flank (form ->
+    // tip).
+    let mut space = reflect(&involute);
+    space.append(&reverse(&reflect(&fillet)));
+    space.append(&arc(rf2, -root_half_angle, root_half_angle));
+    space.append(&fillet);
+    space.append(&reverse(&involute));
+    let h_tip = half_angle(s.space_width, r2, rb2, ra2);
+    let step = 2.0 * PI / z;
+    let mut toothed = BulgePolyline::default();
+    for k in 0..s.teeth {
+        let phi = step * k as f64;
+        let placed = BulgePolyline {
+            points: space.points.iter().map(|&p| rot(p, phi)).collect(),
+            bulges: space.bulges.clone(),
+        };
+        toothed.append(&placed);
+        // The tooth tip land to the next space.
+        toothed.append(&arc(ra2, phi + h_tip, phi + step - h_tip));
+    }
+    Ok(InternalGear {
+        toothed: toothed.close(),
+        pitch_radius: r2,
+        base_radius: rb2,
+        tip_radius: ra2,
+        root_radius: rf2,
+        form_radius,
+        root_half_angle,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ring() -> InternalSpec {
+        InternalSpec {
+            teeth: 90,
+            module: 1.25,
+            pressure_angle: 20f64.to_radians(),
+            addendum: 1.0,
+            dedendum: 1.25,
+            tip_radius: 0.25,
+            cutter_teeth: 24,
+            space_width: PI * 1.25 / 2.0,
+            tolerance: 1e-4,
+        }
+    }
+
+    #[test]
+    fn ring_radii_and_closed_contour() {
+        let g = generate(&ring()).unwrap();
+        assert!((g.pitch_radius - 56.25).abs() < 1e-12);
+        assert!((g.root_radius - 57.8125).abs() < 1e-12);
+        assert!(g.form_radius > g.pitch_radius && g.form_radius < g.root_radius);
+        assert!(g.toothed.signed_area() > 0.0);
+        // Every point between the tip and the root circles.
+        for p in arcfit::sample(&g.toothed, 8) {
+            let r = norm(p);
+            assert!(r > g.tip_radius - 1e-6 && r < g.root_radius + 1e-6, "{r}");
+        }
+    }
+}
