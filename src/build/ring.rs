@@ -318,7 +318,7 @@ pub fn build(
         format!("datasheets/{id}.md"),
     );
     let mut md = format!(
-        "# {id}: internal spur gear, {zr} teeth, m = {module} mm\n\n| figure | value |\n|---|---:|\n"
+        "# Data sheet: {id}\n\nInternal spur gear, {zr} teeth, m = {module} mm.\n\n| figure | value |\n|---|---:|\n"
     );
     for key in [
         "pitch_diameter_mm",

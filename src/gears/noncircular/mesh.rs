@@ -234,6 +234,21 @@ fn rotation(c: P, from: P, to: P, sense: f64) -> f64 {
     sense * cross(u, v).atan2(dot(u, v))
 }
 
+/// [`rotation`], or None when it certainly lies outside [-1e-11, limit]
+/// (`tan_limit` = tan(limit), infinite for no pre-test): a cheap test on
+/// the cross and dot products before the arctangent. The caller still
+/// applies its exact window to what is returned.
+fn rotation_within(c: P, from: P, to: P, sense: f64, tan_limit: f64) -> Option<f64> {
+    let (u, v) = (sub(from, c), sub(to, c));
+    let (y, x) = (sense * cross(u, v), dot(u, v));
+    if tan_limit.is_finite()
+        && (x <= 0.0 || y > x * tan_limit * (1.0 + 1e-9) + 1e-300 || y < -x * 1e-11)
+    {
+        return None;
+    }
+    Some(rotation(c, from, to, sense))
+}
+
 /// All contact events as the `moving` elements turn about c with `sense`
 /// against the `fixed` ones: (rotation, contact point).
 fn events(
@@ -245,6 +260,11 @@ fn events(
     out: &mut Vec<(f64, P)>,
 ) {
     let accept = |delta: f64| (-1e-12..=limit).contains(&delta);
+    let tan_limit = if limit < 1.0 {
+        limit.tan()
+    } else {
+        f64::INFINITY
+    };
     for m in moving {
         let reach = (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
         let (lo, hi) = radial_range(m, c);
@@ -255,24 +275,28 @@ fn events(
             // Vertex p0 of the moving element reaching the fixed element
             // (p1 is the next element's p0).
             for x in f.meet_circle(c, norm(sub(m.p0, c))) {
-                let d = rotation(c, m.p0, x, sense);
-                if accept(d) {
-                    out.push((d, x));
+                if let Some(d) = rotation_within(c, m.p0, x, sense, tan_limit) {
+                    if accept(d) {
+                        out.push((d, x));
+                    }
                 }
             }
             // Vertex p0 of the fixed element reached by the moving element
             // (relative motion: the vertex turns the other way).
             for x in m.meet_circle(c, norm(sub(f.p0, c))) {
-                let d = rotation(c, x, f.p0, sense);
-                if accept(d) {
-                    out.push((d, f.p0));
+                if let Some(d) = rotation_within(c, x, f.p0, sense, tan_limit) {
+                    if accept(d) {
+                        out.push((d, f.p0));
+                    }
                 }
             }
             match (m.arc, f.arc) {
                 (Some((mc, mr, _, _)), Some((fc, fr, _, _))) => {
                     for target in [mr + fr, (mr - fr).abs()] {
                         for y in circle_circle(c, norm(sub(mc, c)), fc, target) {
-                            let d = rotation(c, mc, y, sense);
+                            let Some(d) = rotation_within(c, mc, y, sense, tan_limit) else {
+                                continue;
+                            };
                             if !accept(d) {
                                 continue;
                             }
@@ -298,10 +322,10 @@ fn events(
                     }
                 }
                 (Some((mc, mr, _, _)), None) => {
-                    arc_line(mc, mr, m, f, c, sense, false, &accept, out)
+                    arc_line(mc, mr, m, f, c, sense, false, (&accept, tan_limit), out)
                 }
                 (None, Some((fc, fr, _, _))) => {
-                    arc_line(fc, fr, f, m, c, -sense, true, &accept, out)
+                    arc_line(fc, fr, f, m, c, -sense, true, (&accept, tan_limit), out)
                 }
                 (None, None) => {}
             }
@@ -322,7 +346,7 @@ fn arc_line(
     c: P,
     sense: f64,
     swapped: bool,
-    accept: &dyn Fn(f64) -> bool,
+    (accept, tan_limit): (&dyn Fn(f64) -> bool, f64),
     out: &mut Vec<(f64, P)>,
 ) {
     let dir = sub(line.p1, line.p0);
@@ -334,7 +358,9 @@ fn arc_line(
             line.p0[1] + side * r * normal[1],
         ];
         for y in circle_line(c, norm(sub(ac, c)), p, dir) {
-            let d = rotation(c, ac, y, sense);
+            let Some(d) = rotation_within(c, ac, y, sense, tan_limit) else {
+                continue;
+            };
             if !accept(d) {
                 continue;
             }
