@@ -119,6 +119,37 @@ pub(crate) fn involute_deviation(
     worst
 }
 
+/// The DXF of a round gear: its toothed contour on OUTLINE, a second
+/// contour (`BORE`, or the ring's `RIM`), the pitch circle on PITCH and a
+/// centre mark; with the OUTLINE polyline re-read from the bytes.
+pub(crate) fn round_gear_dxf(
+    path: &str,
+    toothed: &BulgePolyline,
+    (layer, other): (&str, &BulgePolyline),
+    pitch_radius: f64,
+    centre_size: f64,
+) -> Result<(Vec<u8>, BulgePolyline)> {
+    let mut doc = DxfDocument::new();
+    doc.polyline("OUTLINE", toothed, true);
+    doc.polyline(layer, other, true);
+    doc.polyline(
+        "PITCH",
+        &BulgePolyline::circle([0.0, 0.0], pitch_radius),
+        true,
+    );
+    doc.centre_mark("CENTER", [0.0, 0.0], centre_size);
+    let bytes = doc.to_bytes()?;
+    let read = dxf::read(&bytes, path)?;
+    let Some(outline) = read
+        .polylines
+        .into_iter()
+        .find(|q| q.layer == "OUTLINE" && q.closed)
+    else {
+        return Err(Error::io(path, "no closed OUTLINE polyline when re-read"));
+    };
+    Ok((bytes, outline.polyline))
+}
+
 /// Carrier plate thickness, mm (assumption).
 pub const CARRIER_THICKNESS: f64 = 8.0;
 
@@ -255,20 +286,8 @@ pub fn build(
         let id = names[k];
         let path = format!("dxf/{id}.dxf");
         let r = 0.5 * s.module * z as f64;
-        let mut doc = DxfDocument::new();
-        doc.polyline("OUTLINE", &gear.outline, true);
-        doc.polyline("BORE", &gear.bore, true);
-        doc.polyline("PITCH", &BulgePolyline::circle([0.0, 0.0], r), true);
-        doc.centre_mark("CENTER", [0.0, 0.0], 0.1 * a);
-        let bytes = doc.to_bytes()?;
-        let read = dxf::read(&bytes, &path)?;
-        let Some(outline) = read
-            .polylines
-            .iter()
-            .find(|q| q.layer == "OUTLINE" && q.closed)
-        else {
-            return Err(Error::io(&path, "no closed OUTLINE polyline when re-read"));
-        };
+        let (bytes, outline) =
+            round_gear_dxf(&path, &gear.outline, ("BORE", &gear.bore), r, 0.1 * a)?;
         // The drive has a tooth centred on +x, the driven a space on -x,
         // so a tooth centre of the driven lies at pi + pi / z.
         let first = if k == 0 { 0.0 } else { PI + PI / z as f64 };
@@ -289,7 +308,7 @@ pub fn build(
             rb,
         };
         let zone = (form + 0.05 * s.module, tip - 0.05 * s.module);
-        deviation[k] = involute_deviation(&outline.polyline, &exact, zone);
+        deviation[k] = involute_deviation(&outline, &exact, zone);
         checks.push(Check::at_most(
             format!("involute-{id}"),
             format!("{path}: re-read flanks against the analytic involute (base radius {rb:.4} mm), from the form circle to the tip"),
@@ -297,9 +316,9 @@ pub fn build(
             0.5e-3,
             "mm",
         ));
-        reread.push(Contour::new(&outline.polyline));
+        reread.push(Contour::new(&outline));
         if k == 1 {
-            planet_read = outline.polyline.clone();
+            planet_read = outline.clone();
         }
         let (step_path, stl_path) = extruded_part(
             id,

@@ -5,12 +5,11 @@
 //! `meshcheck` (the same roller `mesh-check` uses on any tool's files), and
 //! extruded to STEP/STL with a data sheet.
 
-use super::planetary::{involute_deviation, ExactTooth, BACKLASH, FACE_WIDTH};
+use super::planetary::{involute_deviation, round_gear_dxf, ExactTooth, BACKLASH, FACE_WIDTH};
 use super::solids::extruded_part;
 use crate::analysis::Check;
 use crate::design::{Design, Step};
-use crate::error::{Error, Result};
-use crate::export::dxf::{self, DxfDocument};
+use crate::error::Result;
 use crate::export::OutputSet;
 use crate::gears::internal::{generate, InternalGear, InternalSpec};
 use crate::gears::noncircular::verify::OffsetRoll;
@@ -139,20 +138,7 @@ pub fn build(
     let id = "planetary-ring";
     let path = format!("dxf/{id}.dxf");
     let rim = BulgePolyline::circle([0.0, 0.0], ring.root_radius + RIM_MODULES * module);
-    let mut doc = DxfDocument::new();
-    doc.polyline("OUTLINE", &ring.toothed, true);
-    doc.polyline("RIM", &rim, true);
-    doc.polyline("PITCH", &BulgePolyline::circle([0.0, 0.0], r), true);
-    doc.centre_mark("CENTER", [0.0, 0.0], 0.1 * a);
-    let bytes = doc.to_bytes()?;
-    let read = dxf::read(&bytes, &path)?;
-    let Some(teeth_read) = read
-        .polylines
-        .iter()
-        .find(|q| q.layer == "OUTLINE" && q.closed)
-    else {
-        return Err(Error::io(&path, "no closed OUTLINE polyline when re-read"));
-    };
+    let (bytes, teeth_read) = round_gear_dxf(&path, &ring.toothed, ("RIM", &rim), r, 0.1 * a)?;
     let exact = ExactTooth {
         z: zr,
         first: 0.0,
@@ -164,7 +150,7 @@ pub fn build(
         ring.tip_radius + 0.05 * module,
         ring.form_radius - 0.05 * module,
     );
-    let deviation = involute_deviation(&teeth_read.polyline, &exact, zone);
+    let deviation = involute_deviation(&teeth_read, &exact, zone);
     checks.push(Check::at_most(
         format!("involute-{id}"),
         format!("{path}: re-read flanks of the tooth spaces against the analytic involute (base radius {:.4} mm), from the tip to the form circle ({:.4} mm)", ring.base_radius, ring.form_radius),
@@ -216,7 +202,7 @@ pub fn build(
         max_error_deg: MAX_TE_DEG,
         module,
     };
-    let mesh = meshcheck::check(&teeth_read.polyline, &planet_placed, a, &law, &limits);
+    let mesh = meshcheck::check(&teeth_read, &planet_placed, a, &law, &limits);
     for (what, value, limit, pass) in [
         (
             "outline crossings at the law's position",
@@ -263,7 +249,7 @@ pub fn build(
         .filter(|e| **e != 0.0)
         .map(|&e| {
             let m = meshcheck::check(
-                &teeth_read.polyline,
+                &teeth_read,
                 &planet_placed,
                 a + e,
                 &law,
