@@ -5,7 +5,7 @@
 use ackerforge::analysis::analyse;
 use ackerforge::design::Design;
 use ackerforge::gears::noncircular::mesh::Contour;
-use ackerforge::gears::noncircular::pair::generate;
+use ackerforge::gears::noncircular::pair::{closed_pair, generate};
 use ackerforge::gears::noncircular::verify::{verify, VerifySettings};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
@@ -34,7 +34,7 @@ fn pair(c: &mut Criterion) {
         b.iter(|| verify(&real, &forward, &back, law, &settings))
     });
     // The closed two-lobe example (issue target: under 80 ms; ncgears 0.3.1
-    // takes about 8 s): generation, DXF writing and re-reading, rolling.
+    // takes about 8 s): generation and rolling, then the whole job.
     let mut closed = ackerforge::design::Noncircular::with_defaults(0.0, 1.5);
     (
         closed.normal_backlash,
@@ -43,8 +43,32 @@ fn pair(c: &mut Criterion) {
         closed.keyway_depth,
         closed.outline_tolerance,
     ) = (0.05, 8.0, 3.0, 1.4, 2e-6);
+    let two_lobe = ackerforge::gears::noncircular::ExpressionLaw(
+        ackerforge::math::expr::Expr::parse("phi - 0.08*sin(2*phi)").unwrap(),
+    );
     group.bench_function(
-        "closed two-lobe pair, 24 teeth, m 1.5 (generate + write + verify)",
+        "closed two-lobe pair, 24 teeth, m 1.5 (generate 3 variants + verify 3 x 2001 poses)",
+        |b| {
+            b.iter(|| {
+                let pair = closed_pair(&two_lobe, &closed, 24).unwrap();
+                let settings = VerifySettings::for_pair(
+                    &closed,
+                    pair.center_distance,
+                    (0.0, 2.0 * std::f64::consts::PI),
+                    0.1,
+                );
+                verify(
+                    &Contour::pair(&pair.drive.outline, &pair.driven.outline),
+                    &Contour::pair(&pair.exact_forward.0, &pair.exact_forward.1),
+                    &Contour::pair(&pair.exact_back.0, &pair.exact_back.1),
+                    &two_lobe,
+                    &settings,
+                )
+            })
+        },
+    );
+    group.bench_function(
+        "closed two-lobe pair, the whole closed-pair job (generate, DXF write + re-read, STEP, STL, verify)",
         |b| b.iter(|| ackerforge::closedpair::build("phi - 0.08*sin(2*phi)", 24, &closed).unwrap()),
     );
     group.finish();

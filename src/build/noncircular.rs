@@ -186,7 +186,7 @@ fn build_pair(
                 "",
             ));
             let curve = ArcLengthCurve::new(&pair.law, a, member, -t - 1.0, t + 1.0);
-            let exact = |s: f64| curve.frame(s).p;
+            let exact = |s: f64| curve.frame_exact(s).p;
             let (s_lo, s_hi) = gears.toothed_arc;
             let deviation = pitch_read.first().map_or(f64::INFINITY, |q| {
                 max_deviation(&q.polyline, &exact, s_lo, s_hi)

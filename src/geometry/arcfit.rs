@@ -79,7 +79,9 @@ pub fn point_on_segment(p0: [f64; 2], p1: [f64; 2], bulge: f64, f: f64) -> [f64;
     }
 }
 
-const PROBES: usize = 15;
+/// Curve points per interval tried: both ends, the midpoint the arc goes
+/// through, and six probes at eighths between them.
+const POINTS: usize = 9;
 
 /// Fit `curve` on [t0, t1] with arcs, splitting first at `breaks` (where the
 /// curve may have a corner), to within `tolerance`.
@@ -98,35 +100,52 @@ pub fn fit(
     let mut out = BulgePolyline::default();
     out.points.push(curve(t0));
     for w in cuts.windows(2) {
-        fit_interval(curve, w[0], w[1], tolerance, 0, &mut out);
+        let at = |k: usize| w[0] + (w[1] - w[0]) * k as f64 / (POINTS - 1) as f64;
+        let points: [[f64; 2]; POINTS] = std::array::from_fn(|k| curve(at(k)));
+        fit_interval(curve, (w[0], w[1]), points, tolerance, 0, &mut out);
     }
     out.bulges.push(0.0);
     out
 }
 
+/// Fit one interval given the curve at its nine eighths; a rejected
+/// interval is halved, each half reusing the five points it shares.
 fn fit_interval(
     curve: &dyn Fn(f64) -> [f64; 2],
-    t0: f64,
-    t1: f64,
+    (t0, t1): (f64, f64),
+    points: [[f64; 2]; POINTS],
     tolerance: f64,
     depth: u32,
     out: &mut BulgePolyline,
 ) {
-    let (p0, pm, p1) = (curve(t0), curve(0.5 * (t0 + t1)), curve(t1));
+    let half = POINTS / 2;
+    let (p0, pm, p1) = (points[0], points[half], points[POINTS - 1]);
     let bulge = bulge_through(p0, pm, p1);
-    let worst = (1..=PROBES)
-        .map(|k| t0 + (t1 - t0) * k as f64 / (PROBES + 1) as f64)
-        .map(|t| distance_to_segment_curve(p0, p1, bulge, curve(t)))
-        .fold(0.0, f64::max);
+    let centre = arc_centre(p0, p1, bulge);
+    let chord = sub(p1, p0);
+    let chord_length = dot(chord, chord).sqrt();
+    let distance = |p: [f64; 2]| match centre {
+        Some((c, r)) => (dot(sub(p, c), sub(p, c)).sqrt() - r).abs(),
+        None => cross(chord, sub(p, p0)).abs() / chord_length,
+    };
+    let worst = points.iter().map(|p| distance(*p)).fold(0.0, f64::max);
     // Past 18 halvings the curve is not smooth there (a cusp): accept and
     // let the independent re-read check report the deviation.
     if worst <= 0.5 * tolerance || depth >= 18 {
         out.bulges.push(bulge);
         out.points.push(p1);
-    } else {
-        let mid = 0.5 * (t0 + t1);
-        fit_interval(curve, t0, mid, tolerance, depth + 1, out);
-        fit_interval(curve, mid, t1, tolerance, depth + 1, out);
+        return;
+    }
+    let mid = 0.5 * (t0 + t1);
+    for (lo, hi, offset) in [(t0, mid, 0), (mid, t1, half)] {
+        let child: [[f64; 2]; POINTS] = std::array::from_fn(|k| {
+            if k % 2 == 0 {
+                points[offset + k / 2]
+            } else {
+                curve(lo + (hi - lo) * k as f64 / (POINTS - 1) as f64)
+            }
+        });
+        fit_interval(curve, (lo, hi), child, tolerance, depth + 1, out);
     }
 }
 

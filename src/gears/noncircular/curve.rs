@@ -41,8 +41,40 @@ pub struct ArcLengthCurve<'a> {
     thetas: Vec<f64>,
     arcs: Vec<f64>,
     speeds: Vec<f64>,
+    /// Arc length of each table interval (entry i: nodes i - 1 to i),
+    /// integrated on its own so frames do not difference large arcs.
+    gaps: Vec<f64>,
+    /// Uniform buckets over the arc range: the first node of each bucket
+    /// (finds a frame's interval without a binary search).
+    buckets: Vec<usize>,
+    jets: Vec<NodeJet>,
     nodes: Vec<f64>,
     weights: Vec<f64>,
+}
+
+/// Exact values at one table node, derivatives in arc length: point, dp/ds,
+/// d2p/ds2, dtheta/ds, d2theta/ds2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct NodeJet {
+    p: [f64; 2],
+    ps: [f64; 2],
+    pss: [f64; 2],
+    theta_s: f64,
+    theta_ss: f64,
+}
+
+/// Quintic Hermite basis on [0, 1] for f0, f0', f0'', f1, f1', f1''.
+fn quintic_basis(x: f64) -> [f64; 6] {
+    let (x2, x3) = (x * x, x * x * x);
+    let (x4, x5) = (x3 * x, x3 * x2);
+    [
+        1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5,
+        x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5,
+        0.5 * (x2 - 3.0 * x3 + 3.0 * x4 - x5),
+        10.0 * x3 - 15.0 * x4 + 6.0 * x5,
+        -4.0 * x3 + 7.0 * x4 - 3.0 * x5,
+        0.5 * (x3 - 2.0 * x4 + x5),
+    ]
 }
 
 impl<'a> ArcLengthCurve<'a> {
@@ -55,7 +87,9 @@ impl<'a> ArcLengthCurve<'a> {
         theta_hi: f64,
     ) -> Self {
         let n = 4000;
-        let (nodes, weights) = gauss_legendre(6);
+        // Three Gauss points per table interval: the error, ~h^7 |s^(6)|,
+        // is below rounding at 4000 intervals.
+        let (nodes, weights) = gauss_legendre(3);
         let mut curve = ArcLengthCurve {
             law,
             center_distance,
@@ -63,20 +97,27 @@ impl<'a> ArcLengthCurve<'a> {
             thetas: Vec::new(),
             arcs: Vec::new(),
             speeds: Vec::new(),
+            gaps: Vec::new(),
+            buckets: Vec::new(),
+            jets: Vec::new(),
             nodes: nodes.clone(),
             weights: weights.clone(),
         };
         let mut breaks = law.breakpoints();
         breaks.extend(law.breakpoints().iter().map(|b| -b));
-        let mut grid: Vec<f64> = (0..=n)
-            .map(|k| theta_lo + (theta_hi - theta_lo) * k as f64 / n as f64)
+        let mut fixed: Vec<f64> = breaks
+            .into_iter()
+            .filter(|b| *b > theta_lo && *b < theta_hi)
             .collect();
-        grid.push(0.0);
-        grid.extend(
-            breaks
-                .into_iter()
-                .filter(|b| *b > theta_lo && *b < theta_hi),
-        );
+        fixed.push(0.0);
+        // Uniform nodes, less those crowding a fixed one (a tiny interval
+        // would amplify rounding in the interpolated derivatives).
+        let spacing = (theta_hi - theta_lo) / n as f64;
+        let mut grid: Vec<f64> = (0..=n)
+            .map(|k| theta_lo + spacing * k as f64)
+            .filter(|t| fixed.iter().all(|f| (t - f).abs() > 0.25 * spacing))
+            .collect();
+        grid.extend(fixed);
         grid.sort_by(f64::total_cmp);
         grid.dedup();
         let zero = grid.iter().position(|t| *t == 0.0).unwrap_or(0);
@@ -89,16 +130,45 @@ impl<'a> ArcLengthCurve<'a> {
                 .map(|(x, w)| w * h * curve.speed(m + h * x))
                 .sum::<f64>()
         };
+        let mut gaps = vec![0.0; grid.len()];
+        for i in 1..grid.len() {
+            gaps[i] = integrate(grid[i - 1], grid[i]);
+        }
         for i in zero + 1..grid.len() {
-            arcs[i] = arcs[i - 1] + integrate(grid[i - 1], grid[i]);
+            arcs[i] = arcs[i - 1] + gaps[i];
         }
         for i in (0..zero).rev() {
-            arcs[i] = arcs[i + 1] - integrate(grid[i], grid[i + 1]);
+            arcs[i] = arcs[i + 1] - gaps[i + 1];
         }
-        curve.speeds = grid.iter().map(|t| curve.speed(*t)).collect();
+        curve.gaps = gaps;
+        curve.jets = grid.iter().map(|t| curve.node_jet(*t)).collect();
+        curve.speeds = curve.jets.iter().map(|j| 1.0 / j.theta_s).collect();
         curve.thetas = grid;
+        let (first, span) = (arcs[0], arcs[arcs.len() - 1] - arcs[0]);
+        curve.buckets = (0..arcs.len())
+            .map(|k| {
+                let at = first + span * k as f64 / arcs.len() as f64;
+                arcs.partition_point(|a| *a <= at).max(1)
+            })
+            .collect();
         curve.arcs = arcs;
         curve
+    }
+
+    /// The table interval [i - 1, i] holding arc length `s` (clamped to
+    /// the table).
+    fn interval(&self, s: f64) -> usize {
+        let last = self.arcs.len() - 1;
+        let (first, span) = (self.arcs[0], self.arcs[last] - self.arcs[0]);
+        let k = ((s - first) / span * self.buckets.len() as f64).floor();
+        if !(k >= 0.0 && k < self.buckets.len() as f64) {
+            return if s < first { 1 } else { last };
+        }
+        let mut i = self.buckets[k as usize];
+        while i < last && self.arcs[i] <= s {
+            i += 1;
+        }
+        i
     }
 
     fn derivatives(&self, theta: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
@@ -109,9 +179,28 @@ impl<'a> ArcLengthCurve<'a> {
         }
     }
 
+    fn node_jet(&self, theta: f64) -> NodeJet {
+        let (p, d1, d2) = self.derivatives(theta);
+        let speed = (d1[0] * d1[0] + d1[1] * d1[1]).sqrt();
+        let t = [d1[0] / speed, d1[1] / speed];
+        // d/ds = (1 / speed) d/dtheta; d(speed)/dtheta = t . d2.
+        let speed_dot = t[0] * d2[0] + t[1] * d2[1];
+        let s2 = speed * speed;
+        NodeJet {
+            p,
+            ps: t,
+            pss: [
+                (d2[0] - t[0] * speed_dot) / s2,
+                (d2[1] - t[1] * speed_dot) / s2,
+            ],
+            theta_s: 1.0 / speed,
+            theta_ss: -speed_dot / (s2 * speed),
+        }
+    }
+
     fn speed(&self, theta: f64) -> f64 {
         let d = self.derivatives(theta).1;
-        d[0].hypot(d[1])
+        (d[0] * d[0] + d[1] * d[1]).sqrt()
     }
 
     /// Arc-length range covered.
@@ -171,11 +260,64 @@ impl<'a> ArcLengthCurve<'a> {
         theta
     }
 
-    /// The frame at arc length `s`.
+    /// The frame at arc length `s`: quintic Hermite interpolation of the
+    /// point (and of theta) on the table, from the exact point, tangent and
+    /// d2p/ds2 at its nodes. The nodes include every breakpoint of the law,
+    /// so each interval is smooth; a test bounds the deviation from
+    /// [`Self::frame_exact`] (1e-11 mm, curvature 1e-8 relative).
     pub fn frame(&self, s: f64) -> Frame {
+        let i = self.interval(s);
+        let (s0, h) = (self.arcs[i - 1], self.gaps[i]);
+        let (j0, j1) = (&self.jets[i - 1], &self.jets[i]);
+        let x = (s - s0) / h;
+        let b = quintic_basis(x);
+        // The point: quintic Hermite, in differences from node 0 (the
+        // basis' H0 + H3 = 1).
+        let p = [0, 1].map(|c| {
+            j0.p[c]
+                + b[1] * h * j0.ps[c]
+                + b[2] * h * h * j0.pss[c]
+                + b[3] * (j1.p[c] - j0.p[c])
+                + b[4] * h * j1.ps[c]
+                + b[5] * h * h * j1.pss[c]
+        });
+        // Tangent and its derivative: cubic Hermite of dp/ds from dp/ds and
+        // d2p/ds2 (no point differences, whose rounding the quintic's
+        // second derivative would amplify by 1 / h^2).
+        let (x2, x3) = (x * x, x * x * x);
+        let (h01, h10, h11) = (-2.0 * x3 + 3.0 * x2, x3 - 2.0 * x2 + x, x3 - x2);
+        let (d01, d10, d11) = (
+            6.0 * x - 6.0 * x2,
+            3.0 * x2 - 4.0 * x + 1.0,
+            3.0 * x2 - 2.0 * x,
+        );
+        let d1 = [0, 1].map(|c| {
+            j0.ps[c] + h01 * (j1.ps[c] - j0.ps[c]) + h * (h10 * j0.pss[c] + h11 * j1.pss[c])
+        });
+        let d2 =
+            [0, 1].map(|c| d01 * (j1.ps[c] - j0.ps[c]) / h + d10 * j0.pss[c] + d11 * j1.pss[c]);
+        let (t0, t1) = (self.thetas[i - 1], self.thetas[i]);
+        let theta = t0
+            + b[1] * h * j0.theta_s
+            + b[2] * h * h * j0.theta_ss
+            + b[3] * (t1 - t0)
+            + b[4] * h * j1.theta_s
+            + b[5] * h * h * j1.theta_ss;
+        self.frame_from(p, d1, d2, theta)
+    }
+
+    /// The frame at arc length `s` from the law itself (theta by the
+    /// Hermite inverse, then the pitch point's derivatives): the slow
+    /// reference for [`Self::frame`], and the independent route of the
+    /// pitch-curve file checks.
+    pub fn frame_exact(&self, s: f64) -> Frame {
         let theta = self.theta_at(s);
         let (p, d1, d2) = self.derivatives(theta);
-        let speed = d1[0].hypot(d1[1]);
+        self.frame_from(p, d1, d2, theta)
+    }
+
+    fn frame_from(&self, p: [f64; 2], d1: [f64; 2], d2: [f64; 2], theta: f64) -> Frame {
+        let speed = (d1[0] * d1[0] + d1[1] * d1[1]).sqrt();
         let t = [d1[0] / speed, d1[1] / speed];
         let (n, orientation) = match self.member {
             // Drive: clockwise, interior on the right, outward on the left.
@@ -207,7 +349,31 @@ mod tests {
             assert!((curve.theta_at(s) - s / 70.0).abs() < 1e-13);
             assert!((curve.theta_at(s) - curve.theta_at_newton(s)).abs() < 1e-14);
             let f = curve.frame(s);
-            assert!((f.curvature - 1.0 / 70.0).abs() < 1e-12);
+            assert!(
+                (f.curvature - 1.0 / 70.0).abs() < 1e-12,
+                "{:e}",
+                f.curvature - 1.0 / 70.0
+            );
+        }
+    }
+
+    #[test]
+    fn tabulated_frame_matches_the_law() {
+        let law = crate::gears::noncircular::ExpressionLaw(
+            crate::math::expr::Expr::parse("theta - 0.08*sin(2*theta)").unwrap(),
+        );
+        for member in [Member::Drive, Member::Driven] {
+            let curve = ArcLengthCurve::new(&law, 36.0, member, -4.0, 4.0);
+            let (lo, hi) = curve.range();
+            for k in 0..=5000 {
+                let s = lo + (hi - lo) * (k as f64 + 0.37) / 5001.0;
+                let (a, b) = (curve.frame(s), curve.frame_exact(s));
+                let d = (a.p[0] - b.p[0]).hypot(a.p[1] - b.p[1]);
+                let dt = (a.t[0] - b.t[0]).hypot(a.t[1] - b.t[1]);
+                assert!(d < 1e-11 && dt < 1e-11, "s {s}: {d:e} {dt:e}");
+                assert!((a.curvature / b.curvature - 1.0).abs() < 1e-8);
+                assert!((a.theta - b.theta).abs() < 1e-12);
+            }
         }
     }
 }

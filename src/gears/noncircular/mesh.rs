@@ -71,6 +71,39 @@ struct Element {
     arc: Option<(P, f64, f64, f64)>,
     /// Bounding circle (centre, radius).
     bound: (P, f64),
+    /// For a line or an arc of at most half a turn, its sagitta: the
+    /// element lies within this distance of its chord (a capsule, far
+    /// tighter than the circle for the short, flat arcs of a flank).
+    sagitta: Option<f64>,
+}
+
+/// Squared distance from p to the segment a-b.
+fn point_segment2(p: P, a: P, b: P) -> f64 {
+    let d = sub(b, a);
+    let len2 = dot(d, d);
+    let t = if len2 > 0.0 {
+        (dot(sub(p, a), d) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let e = sub(p, [a[0] + t * d[0], a[1] + t * d[1]]);
+    dot(e, e)
+}
+
+/// Whether the segments a0-a1 and b0-b1 come within `r` of each other.
+fn segments_within(a0: P, a1: P, b0: P, b1: P, r: f64) -> bool {
+    let (da, db) = (sub(a1, a0), sub(b1, b0));
+    let side = |d: P, o: P, p: P| cross(d, sub(p, o));
+    let (s0, s1) = (side(da, a0, b0), side(da, a0, b1));
+    let (t0, t1) = (side(db, b0, a0), side(db, b0, a1));
+    if s0 * s1 < 0.0 && t0 * t1 < 0.0 {
+        return true;
+    }
+    let r2 = r * r;
+    point_segment2(a0, b0, b1) <= r2
+        || point_segment2(a1, b0, b1) <= r2
+        || point_segment2(b0, a0, a1) <= r2
+        || point_segment2(b1, a0, a1) <= r2
 }
 
 impl Element {
@@ -82,7 +115,14 @@ impl Element {
         // The arc lies within its chord's half-length plus sagitta of the
         // chord midpoint.
         let bound = (mid, half_chord * (1.0 + bulge.abs()) + 1e-12);
-        Element { p0, p1, arc, bound }
+        let sagitta = (bulge.abs() <= 1.0).then(|| bulge.abs() * half_chord + 1e-12);
+        Element {
+            p0,
+            p1,
+            arc,
+            bound,
+            sagitta,
+        }
     }
 
     /// The element turned by `angle` (given with its sine and cosine) about
@@ -101,11 +141,25 @@ impl Element {
                 .arc
                 .map(|(ac, r, a0, sweep)| (place(ac), r, a0 + angle, sweep)),
             bound: (place(self.bound.0), self.bound.1),
+            sagitta: self.sagitta,
         }
     }
 
+    /// Whether the two elements come within `margin` of each other
+    /// (conservative: bounding circles, then capsules where both have one).
+    #[inline]
     fn near(&self, other: &Element, margin: f64) -> bool {
-        norm(sub(self.bound.0, other.bound.0)) <= self.bound.1 + other.bound.1 + margin
+        let d = sub(self.bound.0, other.bound.0);
+        let reach = self.bound.1 + other.bound.1 + margin;
+        if dot(d, d) > reach * reach {
+            return false;
+        }
+        match (self.sagitta, other.sagitta) {
+            (Some(a), Some(b)) => {
+                segments_within(self.p0, self.p1, other.p0, other.p1, a + b + margin)
+            }
+            _ => true,
+        }
     }
 
     fn on_arc_of(&self, x: P) -> bool {
@@ -149,48 +203,239 @@ impl Element {
     }
 
     /// Intersections of the element with the circle (centre, radius).
-    fn meet_circle(&self, centre: P, radius: f64) -> Vec<P> {
+    fn meet_circle(&self, centre: P, radius: f64) -> Points {
         let points = match self.arc {
             Some((c, r, _, _)) => circle_circle(centre, radius, c, r),
             None => circle_line(centre, radius, self.p0, sub(self.p1, self.p0)),
         };
-        points.into_iter().filter(|x| self.contains(*x)).collect()
+        points.filter(|x| self.contains(x))
     }
 }
 
-fn circle_circle(c0: P, r0: f64, c1: P, r1: f64) -> Vec<P> {
+/// Up to two intersection points (no allocation: this is the inner loop).
+#[derive(Debug, Clone, Copy)]
+struct Points {
+    p: [P; 2],
+    n: usize,
+}
+
+impl Points {
+    const NONE: Points = Points {
+        p: [[0.0; 2]; 2],
+        n: 0,
+    };
+
+    fn two(a: P, b: P) -> Points {
+        Points { p: [a, b], n: 2 }
+    }
+
+    fn one(a: P) -> Points {
+        Points { p: [a, a], n: 1 }
+    }
+
+    fn iter(&self) -> impl Iterator<Item = P> + '_ {
+        self.p[..self.n].iter().copied()
+    }
+
+    fn filter(self, keep: impl Fn(P) -> bool) -> Points {
+        let mut out = Points::NONE;
+        for x in self.iter() {
+            if keep(x) {
+                out.p[out.n] = x;
+                out.n += 1;
+            }
+        }
+        out
+    }
+}
+
+fn circle_circle(c0: P, r0: f64, c1: P, r1: f64) -> Points {
     let d = sub(c1, c0);
     let dist = norm(d);
     if dist == 0.0 || dist > r0 + r1 || dist < (r0 - r1).abs() {
-        return Vec::new();
+        return Points::NONE;
     }
     let a = (r0 * r0 - r1 * r1 + dist * dist) / (2.0 * dist);
     let h = (r0 * r0 - a * a).max(0.0).sqrt();
     let (ux, uy) = (d[0] / dist, d[1] / dist);
     let base = [c0[0] + a * ux, c0[1] + a * uy];
-    vec![
+    Points::two(
         [base[0] - h * uy, base[1] + h * ux],
         [base[0] + h * uy, base[1] - h * ux],
-    ]
+    )
 }
 
-fn circle_line(c: P, r: f64, p: P, dir: P) -> Vec<P> {
+fn circle_line(c: P, r: f64, p: P, dir: P) -> Points {
     let o = sub(p, c);
     let (a, b, cc) = (dot(dir, dir), 2.0 * dot(o, dir), dot(o, o) - r * r);
     let disc = b * b - 4.0 * a * cc;
     if a == 0.0 || disc < 0.0 {
-        return Vec::new();
+        return Points::NONE;
     }
     let s = disc.sqrt();
-    [(-b - s) / (2.0 * a), (-b + s) / (2.0 * a)]
-        .iter()
-        .map(|t| [p[0] + t * dir[0], p[1] + t * dir[1]])
-        .collect()
+    let at = |t: f64| [p[0] + t * dir[0], p[1] + t * dir[1]];
+    Points::two(at((-b - s) / (2.0 * a)), at((-b + s) / (2.0 * a)))
 }
 
-/// A closed contour as elements in its own frame.
+/// A closed contour as elements in its own frame, with a uniform grid of
+/// their bounding boxes for neighbour queries.
 pub struct Contour {
     elements: Vec<Element>,
+    grid: Grid,
+    /// Largest radius about the origin reached by the elements over each
+    /// of `RADIAL_BINS` equal sectors.
+    radial: Vec<f64>,
+}
+
+/// Sectors of the radial profile of a contour.
+const RADIAL_BINS: usize = 720;
+
+fn bin_of(angle: f64) -> i64 {
+    (angle / (2.0 * PI) * RADIAL_BINS as f64).floor() as i64
+}
+
+/// The radial profile: the largest radius of any element over each sector.
+fn radial_profile(elements: &[Element]) -> Vec<f64> {
+    let mut radial = vec![0.0f64; RADIAL_BINS];
+    for e in elements {
+        let (d, r) = (norm(e.bound.0), e.bound.1);
+        let outer = d + r;
+        if d <= r {
+            radial.iter_mut().for_each(|m| *m = m.max(outer));
+            continue;
+        }
+        let (mid, half) = (e.bound.0[1].atan2(e.bound.0[0]), (r / d).asin());
+        for k in bin_of(mid - half)..=bin_of(mid + half) {
+            let m = &mut radial[k.rem_euclid(RADIAL_BINS as i64) as usize];
+            *m = m.max(outer);
+        }
+    }
+    radial
+}
+
+/// Elements by grid cell (compressed rows); elements spanning many cells
+/// (body arcs, bores) are kept apart and always visited.
+struct Grid {
+    origin: P,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+    large: Vec<u32>,
+}
+
+/// An element covering more cells than this is a large one.
+const LARGE_CELLS: usize = 1024;
+
+impl Grid {
+    fn new(elements: &[Element]) -> Self {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for e in elements {
+            for k in 0..2 {
+                lo[k] = lo[k].min(e.bound.0[k] - e.bound.1);
+                hi[k] = hi[k].max(e.bound.0[k] + e.bound.1);
+            }
+        }
+        let mut radii: Vec<f64> = elements.iter().map(|e| e.bound.1).collect();
+        radii.sort_by(f64::total_cmp);
+        let median = radii.get(radii.len() / 2).copied().unwrap_or(1.0);
+        let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
+        let cell = (4.0 * median).max(extent / 2048.0);
+        let mut grid = Grid {
+            origin: lo,
+            cell,
+            nx: ((hi[0] - lo[0]) / cell) as usize + 1,
+            ny: ((hi[1] - lo[1]) / cell) as usize + 1,
+            start: Vec::new(),
+            items: Vec::new(),
+            large: Vec::new(),
+        };
+        let ranges: Vec<Option<[usize; 4]>> = elements
+            .iter()
+            .map(|e| grid.cells(e.bound.0, e.bound.1))
+            .collect();
+        let mut counts = vec![0u32; grid.nx * grid.ny + 1];
+        let cells_of = |r: &[usize; 4]| (r[1] - r[0] + 1) * (r[3] - r[2] + 1);
+        for (i, r) in ranges.iter().enumerate() {
+            match r {
+                Some(r) if cells_of(r) <= LARGE_CELLS => {
+                    for y in r[2]..=r[3] {
+                        for x in r[0]..=r[1] {
+                            counts[y * grid.nx + x + 1] += 1;
+                        }
+                    }
+                }
+                _ => grid.large.push(i as u32),
+            }
+        }
+        for k in 1..counts.len() {
+            counts[k] += counts[k - 1];
+        }
+        let mut fill = counts.clone();
+        grid.items = vec![0; counts[counts.len() - 1] as usize];
+        for (i, r) in ranges.iter().enumerate() {
+            if let Some(r) = r.filter(|r| cells_of(r) <= LARGE_CELLS) {
+                for y in r[2]..=r[3] {
+                    for x in r[0]..=r[1] {
+                        let at = &mut fill[y * grid.nx + x];
+                        grid.items[*at as usize] = i as u32;
+                        *at += 1;
+                    }
+                }
+            }
+        }
+        grid.start = counts;
+        grid
+    }
+
+    /// Cell range [x0, x1, y0, y1] of the box around a circle, clamped to
+    /// the grid; None when the box misses the grid.
+    fn cells(&self, centre: P, radius: f64) -> Option<[usize; 4]> {
+        // Truncation is the floor for the non-negative values kept.
+        let index = |v: f64, k: usize, n: usize| -> Option<(usize, usize)> {
+            let lo = (v - radius - self.origin[k]) / self.cell;
+            let hi = (v + radius - self.origin[k]) / self.cell;
+            if !(hi >= 0.0 && lo < n as f64) {
+                return None;
+            }
+            Some((lo.max(0.0) as usize, (hi as usize).min(n - 1)))
+        };
+        let (x0, x1) = index(centre[0], 0, self.nx)?;
+        let (y0, y1) = index(centre[1], 1, self.ny)?;
+        Some([x0, x1, y0, y1])
+    }
+}
+
+/// Which elements a query has visited (stamps, so an element in several
+/// cells is visited once).
+struct Seen {
+    stamp: Vec<u32>,
+    generation: u32,
+}
+
+impl Seen {
+    fn new(n: usize) -> Self {
+        Seen {
+            stamp: vec![0; n],
+            generation: 0,
+        }
+    }
+
+    fn next(&mut self) {
+        if self.generation == u32::MAX {
+            self.stamp.fill(0);
+            self.generation = 0;
+        }
+        self.generation += 1;
+    }
+
+    fn first_visit(&mut self, i: u32) -> bool {
+        let s = &mut self.stamp[i as usize];
+        let first = *s != self.generation;
+        *s = self.generation;
+        first
+    }
 }
 
 impl Contour {
@@ -202,28 +447,106 @@ impl Contour {
     /// From a closed bulge polyline.
     pub fn new(contour: &BulgePolyline) -> Self {
         let n = contour.points.len();
+        let elements: Vec<Element> = (0..n)
+            .map(|i| {
+                Element::new(
+                    contour.points[i],
+                    contour.points[(i + 1) % n],
+                    contour.bulges[i],
+                )
+            })
+            .collect();
+        let grid = Grid::new(&elements);
+        let radial = radial_profile(&elements);
         Contour {
-            elements: (0..n)
-                .map(|i| {
-                    Element::new(
-                        contour.points[i],
-                        contour.points[(i + 1) % n],
-                        contour.bulges[i],
-                    )
-                })
-                .collect(),
+            elements,
+            grid,
+            radial,
         }
     }
 
-    /// Elements whose box meets the square of half-size `size` at `at`
-    /// (own frame), rotated by `angle` about the origin and moved by `shift`.
-    fn placed(&self, at: P, size: f64, angle: f64, shift: P) -> Vec<Element> {
+    /// The largest radius about the origin of any element point inside the
+    /// circle (centre, radius) (an upper bound).
+    fn max_radius_within(&self, centre: P, radius: f64) -> f64 {
+        let d = norm(centre);
+        if d <= radius {
+            return self.radial.iter().copied().fold(0.0, f64::max);
+        }
+        let (mid, half) = (centre[1].atan2(centre[0]), (radius / d).asin());
+        (bin_of(mid - half)..=bin_of(mid + half))
+            .map(|k| self.radial[k.rem_euclid(RADIAL_BINS as i64) as usize])
+            .fold(0.0, f64::max)
+    }
+
+    /// Visit (once each) every element whose bounding box meets the box
+    /// around the circle (centre, radius), own frame.
+    fn visit(&self, centre: P, radius: f64, seen: &mut Seen, mut f: impl FnMut(&Element)) {
+        seen.next();
+        for &i in &self.grid.large {
+            if seen.first_visit(i) {
+                f(&self.elements[i as usize]);
+            }
+        }
+        let Some([x0, x1, y0, y1]) = self.grid.cells(centre, radius) else {
+            return;
+        };
+        let g = &self.grid;
+        for y in y0..=y1 {
+            let row = y * g.nx;
+            let items = &g.items[g.start[row + x0] as usize..g.start[row + x1 + 1] as usize];
+            for &i in items {
+                if seen.first_visit(i) {
+                    f(&self.elements[i as usize]);
+                }
+            }
+        }
+    }
+
+    /// Elements within `size` of `at` (own frame), rotated by `angle` about
+    /// the origin and moved by `shift`, into `out`.
+    fn placed(
+        &self,
+        at: P,
+        size: f64,
+        angle: f64,
+        shift: P,
+        seen: &mut Seen,
+        out: &mut Vec<Element>,
+    ) {
         let sin_cos = angle.sin_cos();
-        self.elements
-            .iter()
-            .filter(|e| norm(sub(e.bound.0, at)) <= size + e.bound.1)
-            .map(|e| e.placed(angle, sin_cos, shift))
-            .collect()
+        out.clear();
+        self.visit(at, size, seen, |e| {
+            if norm(sub(e.bound.0, at)) <= size + e.bound.1 {
+                out.push(e.placed(angle, sin_cos, shift));
+            }
+        });
+    }
+}
+
+/// Per-thread buffers of a simulation.
+struct Scratch {
+    seen_drive: Seen,
+    seen_driven: Seen,
+    moving: Vec<Element>,
+    found: Vec<(f64, P)>,
+    /// The last first-contact rotation found each way (forward, back): the
+    /// next pose's search starts just beyond it (poses of one thread are
+    /// consecutive; the result does not depend on where a search starts).
+    last_gap: [f64; 2],
+    /// Largest radius of the drive gear near this pose's window.
+    drive_reach: f64,
+}
+
+impl Scratch {
+    fn new(drive: &Contour, driven: &Contour) -> Self {
+        Scratch {
+            seen_drive: Seen::new(drive.elements.len()),
+            seen_driven: Seen::new(driven.elements.len()),
+            moving: Vec::new(),
+            found: Vec::new(),
+            last_gap: [f64::NAN; 2],
+            drive_reach: f64::INFINITY,
+        }
     }
 }
 
@@ -253,13 +576,11 @@ fn rotation_within(c: P, from: P, to: P, sense: f64, tan_limit: f64) -> Option<f
 /// against the `fixed` ones: (rotation, contact point).
 fn events(
     moving: &[Element],
-    fixed: &RadialIndex<'_>,
-    c: P,
-    sense: f64,
-    limit: f64,
+    fixed: &Contour,
+    seen: &mut Seen,
+    (c, sense, limit, fixed_reach): (P, f64, f64, f64),
     out: &mut Vec<(f64, P)>,
 ) {
-    let accept = |delta: f64| (-1e-12..=limit).contains(&delta);
     let tan_limit = if limit < 1.0 {
         limit.tan()
     } else {
@@ -267,69 +588,85 @@ fn events(
     };
     for m in moving {
         let reach = (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
-        let (lo, hi) = radial_range(m, c);
-        for f in fixed.overlapping(lo, hi) {
-            if !m.near(f, reach) {
-                continue;
+        // Beyond every fixed element's radius (the fixed gear's centre is
+        // the origin): nothing to touch.
+        if norm(m.bound.0) - m.bound.1 - reach > fixed_reach {
+            continue;
+        }
+        fixed.visit(m.bound.0, m.bound.1 + reach, seen, |f| {
+            if m.near(f, reach) {
+                pair_events(m, f, (c, sense, limit, tan_limit), out);
             }
-            // Vertex p0 of the moving element reaching the fixed element
-            // (p1 is the next element's p0).
-            for x in f.meet_circle(c, norm(sub(m.p0, c))) {
-                if let Some(d) = rotation_within(c, m.p0, x, sense, tan_limit) {
-                    if accept(d) {
-                        out.push((d, x));
+        });
+    }
+}
+
+/// The contact events of one moving element against one fixed element
+/// (kept out of line: the visit loop calling it must stay small).
+#[inline(never)]
+fn pair_events(
+    m: &Element,
+    f: &Element,
+    (c, sense, limit, tan_limit): (P, f64, f64, f64),
+    out: &mut Vec<(f64, P)>,
+) {
+    let accept = |delta: f64| (-1e-12..=limit).contains(&delta);
+    // Vertex p0 of the moving element reaching the fixed element
+    // (p1 is the next element's p0).
+    for x in f.meet_circle(c, norm(sub(m.p0, c))).iter() {
+        if let Some(d) = rotation_within(c, m.p0, x, sense, tan_limit) {
+            if accept(d) {
+                out.push((d, x));
+            }
+        }
+    }
+    // Vertex p0 of the fixed element reached by the moving element
+    // (relative motion: the vertex turns the other way).
+    for x in m.meet_circle(c, norm(sub(f.p0, c))).iter() {
+        if let Some(d) = rotation_within(c, x, f.p0, sense, tan_limit) {
+            if accept(d) {
+                out.push((d, f.p0));
+            }
+        }
+    }
+    match (m.arc, f.arc) {
+        (Some((mc, mr, _, _)), Some((fc, fr, _, _))) => {
+            for target in [mr + fr, (mr - fr).abs()] {
+                for y in circle_circle(c, norm(sub(mc, c)), fc, target).iter() {
+                    let Some(d) = rotation_within(c, mc, y, sense, tan_limit) else {
+                        continue;
+                    };
+                    if !accept(d) {
+                        continue;
                     }
-                }
-            }
-            // Vertex p0 of the fixed element reached by the moving element
-            // (relative motion: the vertex turns the other way).
-            for x in m.meet_circle(c, norm(sub(f.p0, c))) {
-                if let Some(d) = rotation_within(c, x, f.p0, sense, tan_limit) {
-                    if accept(d) {
-                        out.push((d, f.p0));
+                    let u = sub(y, fc);
+                    let len = norm(u);
+                    if len == 0.0 {
+                        continue;
                     }
-                }
-            }
-            match (m.arc, f.arc) {
-                (Some((mc, mr, _, _)), Some((fc, fr, _, _))) => {
-                    for target in [mr + fr, (mr - fr).abs()] {
-                        for y in circle_circle(c, norm(sub(mc, c)), fc, target) {
-                            let Some(d) = rotation_within(c, mc, y, sense, tan_limit) else {
-                                continue;
-                            };
-                            if !accept(d) {
-                                continue;
-                            }
-                            let u = sub(y, fc);
-                            let len = norm(u);
-                            if len == 0.0 {
-                                continue;
-                            }
-                            for side in [1.0, -1.0] {
-                                let t = [
-                                    fc[0] + side * fr * u[0] / len,
-                                    fc[1] + side * fr * u[1] / len,
-                                ];
-                                if (norm(sub(t, y)) - mr).abs() > 1e-9 * (1.0 + mr) {
-                                    continue;
-                                }
-                                let back = rotate_about(t, c, -sense * d);
-                                if f.contains(t) && m.contains(back) {
-                                    out.push((d, t));
-                                }
-                            }
+                    for side in [1.0, -1.0] {
+                        let t = [
+                            fc[0] + side * fr * u[0] / len,
+                            fc[1] + side * fr * u[1] / len,
+                        ];
+                        if (norm(sub(t, y)) - mr).abs() > 1e-9 * (1.0 + mr) {
+                            continue;
+                        }
+                        let back = rotate_about(t, c, -sense * d);
+                        if f.contains(t) && m.contains(back) {
+                            out.push((d, t));
                         }
                     }
                 }
-                (Some((mc, mr, _, _)), None) => {
-                    arc_line(mc, mr, m, f, c, sense, false, (&accept, tan_limit), out)
-                }
-                (None, Some((fc, fr, _, _))) => {
-                    arc_line(fc, fr, f, m, c, -sense, true, (&accept, tan_limit), out)
-                }
-                (None, None) => {}
             }
         }
+        (Some((mc, mr, _, _)), None) => {
+            arc_line(mc, mr, m, f, c, sense, false, (&accept, tan_limit), out)
+        }
+        (None, Some((fc, fr, _, _))) => {
+            arc_line(fc, fr, f, m, c, -sense, true, (&accept, tan_limit), out)
+        }
+        (None, None) => {}
     }
 }
 
@@ -357,7 +694,7 @@ fn arc_line(
             line.p0[0] + side * r * normal[0],
             line.p0[1] + side * r * normal[1],
         ];
-        for y in circle_line(c, norm(sub(ac, c)), p, dir) {
+        for y in circle_line(c, norm(sub(ac, c)), p, dir).iter() {
             let Some(d) = rotation_within(c, ac, y, sense, tan_limit) else {
                 continue;
             };
@@ -373,71 +710,57 @@ fn arc_line(
     }
 }
 
-/// Radii about c spanned by an element (from its bounding circle).
-fn radial_range(e: &Element, c: P) -> (f64, f64) {
-    let d = norm(sub(e.bound.0, c));
-    ((d - e.bound.1).max(0.0), d + e.bound.1)
-}
-
-/// Elements sorted by the smallest radius they reach about c: a rotation
-/// about c keeps radii, so only elements with overlapping radial ranges can
-/// ever touch.
-struct RadialIndex<'a> {
-    sorted: Vec<(f64, f64, &'a Element)>,
-    widest: f64,
-}
-
-impl<'a> RadialIndex<'a> {
-    fn new(elements: &'a [Element], c: P) -> Self {
-        let mut sorted: Vec<(f64, f64, &Element)> = elements
-            .iter()
-            .map(|e| {
-                let (lo, hi) = radial_range(e, c);
-                (lo, hi, e)
-            })
-            .collect();
-        sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let widest = sorted.iter().map(|s| s.1 - s.0).fold(0.0, f64::max);
-        RadialIndex { sorted, widest }
-    }
-
-    fn overlapping(&self, lo: f64, hi: f64) -> impl Iterator<Item = &'a Element> + '_ {
-        let from = self.sorted.partition_point(|s| s.0 < lo - self.widest);
-        self.sorted[from..]
-            .iter()
-            .take_while(move |s| s.0 <= hi)
-            .filter(move |s| s.1 >= lo)
-            .map(|s| s.2)
-    }
-}
-
 fn first_contact(
     moving: &[Element],
-    fixed: &RadialIndex<'_>,
+    fixed: &Contour,
+    scratch: &mut Scratch,
     c: P,
     forward: bool,
     s: &MeshSettings,
 ) -> (f64, usize) {
     // Forward: the driven gear turns clockwise (sense -1).
     let sense = if forward { -1.0 } else { 1.0 };
-    let mut found = Vec::new();
-    // Widen the search tenfold until a contact is found.
-    let mut limit = s.search / 25.0;
-    let mut best = f64::INFINITY;
-    while limit <= s.search * (1.0 + 1e-9) {
+    let side = usize::from(!forward);
+    let reach = scratch.drive_reach;
+    let (seen, found) = (&mut scratch.seen_drive, &mut scratch.found);
+    // Start a little beyond the last pose's contact, or small, and widen
+    // the search tenfold until a contact is found (a small limit keeps the
+    // candidate pairs few), up to the full search; then make sure every
+    // contact within the tolerance of the first is inside the searched
+    // rotation.
+    let floor = (s.search / 2500.0).max(4.0 * s.contact_tolerance);
+    let last = scratch.last_gap[side];
+    let mut limit = if last.is_finite() {
+        (1.5 * last + 2.0 * s.contact_tolerance).clamp(floor, s.search)
+    } else {
+        floor
+    };
+    let mut best;
+    loop {
         found.clear();
-        events(moving, fixed, c, sense, limit, &mut found);
+        events(moving, fixed, seen, (c, sense, limit, reach), found);
         best = found.iter().map(|e| e.0).fold(f64::INFINITY, f64::min);
-        if best.is_finite() {
+        if best.is_finite() || limit >= s.search {
             break;
         }
-        limit *= 10.0;
+        limit = (limit * 10.0).min(s.search);
     }
+    scratch.last_gap[side] = best;
     if !best.is_finite() {
         return (s.search, 0);
     }
+    if best + s.contact_tolerance > limit {
+        found.clear();
+        events(
+            moving,
+            fixed,
+            seen,
+            (c, sense, best + s.contact_tolerance, reach),
+            found,
+        );
+    }
     let mut clusters: Vec<P> = Vec::new();
-    for (d, x) in &found {
+    for (d, x) in found.iter() {
         if *d <= best + s.contact_tolerance
             && clusters.iter().all(|q| norm(sub(*q, *x)) > s.cluster)
         {
@@ -447,15 +770,13 @@ fn first_contact(
     (best, clusters.len())
 }
 
-/// Proper crossings between two element sets (crossing points have equal
-/// radii about c, so the radial index prunes).
-fn crossings(a: &[Element], b: &RadialIndex<'_>, c: P) -> usize {
+/// Proper crossings between the placed elements `a` and the contour `b`.
+fn crossings(a: &[Element], b: &Contour, seen: &mut Seen) -> usize {
     let mut count = 0;
     for e in a {
-        let (lo, hi) = radial_range(e, c);
-        for f in b.overlapping(lo, hi) {
+        b.visit(e.bound.0, e.bound.1, seen, |f| {
             if !e.near(f, 0.0) {
-                continue;
+                return;
             }
             let points = match (e.arc, f.arc) {
                 (Some((c0, r0, _, _)), Some((c1, r1, _, _))) => circle_circle(c0, r0, c1, r1),
@@ -465,10 +786,10 @@ fn crossings(a: &[Element], b: &RadialIndex<'_>, c: P) -> usize {
                     let (d1, d2) = (sub(e.p1, e.p0), sub(f.p1, f.p0));
                     let den = cross(d1, d2);
                     if den == 0.0 {
-                        Vec::new()
+                        Points::NONE
                     } else {
                         let t = cross(sub(f.p0, e.p0), d2) / den;
-                        vec![[e.p0[0] + t * d1[0], e.p0[1] + t * d1[1]]]
+                        Points::one([e.p0[0] + t * d1[0], e.p0[1] + t * d1[1]])
                     }
                 }
             };
@@ -477,37 +798,47 @@ fn crossings(a: &[Element], b: &RadialIndex<'_>, c: P) -> usize {
             };
             count += points
                 .iter()
-                .filter(|x| interior(e, **x) && interior(f, **x))
+                .filter(|x| interior(e, *x) && interior(f, *x))
                 .count();
-        }
+        });
     }
     count
 }
 
-/// The two contours' elements near the pitch point at drive angle theta,
-/// with the driven gear turned `extra` (clockwise) beyond psi.
+/// The driven gear's elements near the pitch point at drive angle theta,
+/// turned `extra` (clockwise) beyond psi, placed in the drive gear's own
+/// frame (all that matters is the relative pose), into `scratch.moving`;
+/// returns psi and the driven centre in that frame.
 fn placed(
     drive: &Contour,
     driven: &Contour,
     law: &dyn Transmission,
     s: &MeshSettings,
-    theta: f64,
-    extra: f64,
-) -> (f64, Vec<Element>, Vec<Element>) {
+    (theta, extra): (f64, f64),
+    scratch: &mut Scratch,
+) -> (f64, P) {
     let a = s.center_distance;
     let jet = law.psi(variable(theta));
     let r1 = a * jet.v1 / (1.0 + jet.v1);
     let turn = -(jet.re + extra);
-    // The pitch point (r1, 0) in each gear's own frame; the window is
-    // padded by the search rotation's sweep.
-    let drive_at = [r1 * theta.cos(), -r1 * theta.sin()];
+    // The pitch point (r1, 0) of the assembly in the driven gear's frame.
     let driven_at = [-(a - r1) * turn.cos(), (a - r1) * turn.sin()];
-    let size = s.window;
-    (
-        jet.re,
-        drive.placed(drive_at, size, theta, [0.0, 0.0]),
-        driven.placed(driven_at, size, turn, [a, 0.0]),
-    )
+    // Assembly to drive frame: turn by -theta.
+    let centre = [a * theta.cos(), -a * theta.sin()];
+    driven.placed(
+        driven_at,
+        s.window,
+        turn - theta,
+        centre,
+        &mut scratch.seen_driven,
+        &mut scratch.moving,
+    );
+    // Drive material a moving element can reach lies within twice the
+    // window plus the largest sweep of the pitch point's surroundings.
+    let drive_at = [r1 * theta.cos(), -r1 * theta.sin()];
+    let around = 2.0 * s.window + (a + s.window) * s.search;
+    scratch.drive_reach = drive.max_radius_within(drive_at, around);
+    (jet.re, centre)
 }
 
 /// Contact angles of the driven gear at one drive angle, searched from
@@ -564,39 +895,43 @@ pub fn simulate_sides(
     sides: Sides,
 ) -> Vec<Contact> {
     use rayon::prelude::*;
-    let c = [s.center_distance, 0.0];
     let (lo, hi) = s.theta_range;
     (0..s.steps)
         .into_par_iter()
-        .map(|i| {
-            let theta = lo + (hi - lo) * i as f64 / (s.steps - 1) as f64;
-            let (psi, d, n) = placed(drive, driven, law, s, theta, start);
-            let index = RadialIndex::new(&d, c);
-            let skipped = (f64::NAN, 0);
-            let (gap_forward, contacts_forward) = if sides == Sides::Back {
-                skipped
-            } else {
-                first_contact(&n, &index, c, true, s)
-            };
-            let (gap_back, contacts_back) = if sides == Sides::Forward {
-                skipped
-            } else {
-                first_contact(&n, &index, c, false, s)
-            };
-            Contact {
-                theta,
-                psi,
-                forward: psi + start + gap_forward,
-                back: psi + start - gap_back,
-                contacts_forward,
-                contacts_back,
-                crossings: if sides == Sides::All {
-                    crossings(&n, &index, c)
+        .map_init(
+            || Scratch::new(drive, driven),
+            |scratch, i| {
+                let theta = lo + (hi - lo) * i as f64 / (s.steps - 1) as f64;
+                let (psi, c) = placed(drive, driven, law, s, (theta, start), scratch);
+                let moving = std::mem::take(&mut scratch.moving);
+                let skipped = (f64::NAN, 0);
+                let (gap_forward, contacts_forward) = if sides == Sides::Back {
+                    skipped
+                } else {
+                    first_contact(&moving, drive, scratch, c, true, s)
+                };
+                let (gap_back, contacts_back) = if sides == Sides::Forward {
+                    skipped
+                } else {
+                    first_contact(&moving, drive, scratch, c, false, s)
+                };
+                let crossings = if sides == Sides::All {
+                    crossings(&moving, drive, &mut scratch.seen_drive)
                 } else {
                     0
-                },
-            }
-        })
+                };
+                scratch.moving = moving;
+                Contact {
+                    theta,
+                    psi,
+                    forward: psi + start + gap_forward,
+                    back: psi + start - gap_back,
+                    contacts_forward,
+                    contacts_back,
+                    crossings,
+                }
+            },
+        )
         .collect()
 }
 
@@ -610,7 +945,7 @@ pub fn overlaps_at(
     theta: f64,
     extra: f64,
 ) -> bool {
-    let (_, d, n) = placed(drive, driven, law, s, theta, extra);
-    let c = [s.center_distance, 0.0];
-    crossings(&n, &RadialIndex::new(&d, c), c) > 0
+    let mut scratch = Scratch::new(drive, driven);
+    placed(drive, driven, law, s, (theta, extra), &mut scratch);
+    crossings(&scratch.moving, drive, &mut scratch.seen_drive) > 0
 }

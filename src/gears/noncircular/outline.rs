@@ -27,7 +27,8 @@ pub struct SectorGear {
     pub outline: BulgePolyline,
     /// Closed bore contour with keyway, clockwise (a hole).
     pub bore: BulgePolyline,
-    /// Figures of every tooth.
+    /// Figures of every tooth (empty for a verification variant, built
+    /// without them).
     pub teeth: Vec<ToothFigures>,
     /// Tooth spaces generated (first, last index).
     pub spaces: (i64, i64),
@@ -122,20 +123,26 @@ pub fn tooth_table(
 }
 
 /// Build the sector over drive-angle arc lengths [s_lo, s_hi] (the travel,
-/// already extended), fitting every piece with arcs to `tolerance`.
+/// already extended), fitting every piece with arcs to `tolerance`; with
+/// the tooth table when `figures`.
 pub fn sector(
     generator: &Generator<'_, '_>,
     s_lo: f64,
     s_hi: f64,
     body: &BodySpec,
     tolerance: f64,
+    figures: bool,
 ) -> Result<SectorGear, String> {
     let (first, last) = space_range(generator, s_lo, s_hi)?;
     let (_, s_start) = generator.flank_top(first - 1, true);
     let (_, s_end) = generator.flank_top(last + 1, false);
     let tip = |s: f64| generator.tip_point(s);
     let (mut outline, min_root) = toothed_run(generator, first, last, s_start, s_end, tolerance);
-    let teeth = tooth_table(generator, s_lo, s_hi)?;
+    let teeth = if figures {
+        tooth_table(generator, s_lo, s_hi)?
+    } else {
+        Vec::new()
+    };
     if body.body_radius >= min_root - generator.rack().module {
         return Err(format!(
             "body radius {:.2} mm is not at least one module below the smallest root radius {min_root:.2} mm",
@@ -248,13 +255,15 @@ fn toothed_run(
 }
 
 /// A closed gear: `teeth` tooth spaces all round a pitch curve of arc
-/// length `period` (= teeth x pitch), with the bore and keyway of `body`.
+/// length `period` (= teeth x pitch), with the bore and keyway of `body`;
+/// with the tooth table when `figures`.
 pub fn closed(
     generator: &Generator<'_, '_>,
     period: f64,
     teeth: usize,
     body: &BodySpec,
     tolerance: f64,
+    figures: bool,
 ) -> Result<SectorGear, String> {
     let pitch = generator.rack().pitch();
     if ((period / pitch) - teeth as f64).abs() > 1e-9 {
@@ -287,9 +296,13 @@ pub fn closed(
     Ok(SectorGear {
         outline,
         bore: bore_with_keyway(body),
-        teeth: (first - 1..last)
-            .map(|k| generator.tooth_figures(k, k - zero))
-            .collect(),
+        teeth: if figures {
+            (first - 1..last)
+                .map(|k| generator.tooth_figures(k, k - zero))
+                .collect()
+        } else {
+            Vec::new()
+        },
         spaces: (first, last),
         end_faces: None,
         min_root_radius: min_root,

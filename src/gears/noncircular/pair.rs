@@ -11,6 +11,7 @@ use crate::design::Noncircular;
 use crate::gears::rack::BasicRack;
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::steering::law::variable;
+use rayon::prelude::*;
 
 /// Why a pair cannot be made.
 #[derive(Debug, Clone, PartialEq)]
@@ -91,26 +92,39 @@ pub struct GearPair {
     pub toothed_arc: (f64, f64),
 }
 
-/// The two exact-flank variants (drive side, coast side) from a maker of
-/// thinned gears: the drive's +s flanks meet the driven's -s flanks on the
-/// drive side (see docs/design-notes.md).
-fn exact_variants(
-    make: &dyn Fn(usize, Thinning) -> Result<SectorGear, PairError>,
+/// The pair as made (both gears thinned by `each` per flank) and its two
+/// exact-flank variants (drive side, coast side), generated in parallel
+/// from a maker of thinned gears: the drive's +s flanks meet the driven's
+/// -s flanks on the drive side (see docs/design-notes.md).
+fn variants(
+    make: &(dyn Fn(usize, Thinning, bool) -> Result<SectorGear, PairError> + Sync),
     each: f64,
-) -> Result<(Outlines, Outlines), PairError> {
-    let one_sided = |plus: f64, minus: f64| Thinning {
+) -> Result<((SectorGear, SectorGear), Outlines, Outlines), PairError> {
+    let thinning = |plus: f64, minus: f64| Thinning {
         plus_flank: plus,
         minus_flank: minus,
     };
-    let forward = (
-        make(0, one_sided(0.0, 2.0 * each))?.outline,
-        make(1, one_sided(2.0 * each, 0.0))?.outline,
-    );
-    let back = (
-        make(0, one_sided(2.0 * each, 0.0))?.outline,
-        make(1, one_sided(0.0, 2.0 * each))?.outline,
-    );
-    Ok((forward, back))
+    let jobs = [
+        (0, thinning(each, each)),
+        (1, thinning(each, each)),
+        (0, thinning(0.0, 2.0 * each)),
+        (1, thinning(2.0 * each, 0.0)),
+        (0, thinning(2.0 * each, 0.0)),
+        (1, thinning(0.0, 2.0 * each)),
+    ];
+    // Collected in order first, so the error reported is the first job's.
+    let made: Vec<Result<SectorGear, PairError>> = jobs
+        .par_iter()
+        .enumerate()
+        .map(|(job, (index, thinning))| make(*index, *thinning, job < 2))
+        .collect();
+    let made: Vec<SectorGear> = made.into_iter().collect::<Result<_, _>>()?;
+    let mut made = made.into_iter();
+    let mut next = || made.next().expect("six variants");
+    let real = (next(), next());
+    let forward = (next().outline, next().outline);
+    let back = (next().outline, next().outline);
+    Ok((real, forward, back))
 }
 
 /// Reject a pitch curve that is concave anywhere on [s_from, s_to]
@@ -234,7 +248,7 @@ pub fn generate(
         (Member::Driven, "driven", false, std::f64::consts::PI),
     ];
     let curves: Vec<ArcLengthCurve<'_>> = members
-        .iter()
+        .par_iter()
         .map(|m| ArcLengthCurve::new(law, a, m.0, lo, hi))
         .collect();
     let (s_lo, s_hi) = (
@@ -254,7 +268,7 @@ pub fn generate(
         Generator::new(&curves[index], rack, m.2, thinning)
             .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))
     };
-    let make = |index: usize, thinning: Thinning| -> Result<SectorGear, PairError> {
+    let make = |index: usize, thinning: Thinning, figures: bool| {
         let m = members[index];
         sector(
             &generator(index, thinning)?,
@@ -262,6 +276,7 @@ pub fn generate(
             s_hi,
             &body(m.3),
             p.outline_tolerance,
+            figures,
         )
         .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))
     };
@@ -274,9 +289,7 @@ pub fn generate(
             tooth_table(&generator(index, symmetric)?, s_lo, s_hi).map_err(PairError::Geometry)?;
         check_teeth(&teeth, name, p)?;
     }
-    let drive = make(0, symmetric)?;
-    let driven = make(1, symmetric)?;
-    let (forward, back) = exact_variants(&make, each)?;
+    let ((drive, driven), forward, back) = variants(&make, each)?;
     let pitch_curves = {
         let fit = |curve: &ArcLengthCurve<'_>| {
             let point = |s: f64| curve.frame(s).p;
@@ -393,7 +406,7 @@ fn closed_gears(
         (Member::Driven, "driven", false),
     ];
     let curves: Vec<ArcLengthCurve<'_>> = members
-        .iter()
+        .par_iter()
         .zip(spans)
         .map(|(m, span)| ArcLengthCurve::new(law, a, m.0, -span - margin, span + margin))
         .collect();
@@ -401,7 +414,7 @@ fn closed_gears(
     let half = periods[0].min(periods[1]) / 2.0;
     check_convex(&curves, ["drive", "driven"], -half, half, 800)?;
     let each = p.normal_backlash / (4.0 * p.pressure_angle.cos());
-    let make = |index: usize, thinning: Thinning| -> Result<SectorGear, PairError> {
+    let make = |index: usize, thinning: Thinning, figures: bool| {
         let m = members[index];
         let generator =
             Generator::new(&curves[index], rack, m.2, thinning).map_err(PairError::Geometry)?;
@@ -411,20 +424,17 @@ fn closed_gears(
             teeth[index],
             &bodies[index],
             p.outline_tolerance,
+            figures,
         )
         .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))?;
         check_teeth(&gear.teeth, m.1, p)?;
         Ok(gear)
     };
-    let symmetric = Thinning {
-        plus_flank: each,
-        minus_flank: each,
-    };
-    let (exact_forward, exact_back) = exact_variants(&make, each)?;
+    let ((drive, driven), exact_forward, exact_back) = variants(&make, each)?;
     Ok(ClosedPair {
         center_distance: a,
-        drive: make(0, symmetric)?,
-        driven: make(1, symmetric)?,
+        drive,
+        driven,
         exact_forward,
         exact_back,
     })
