@@ -67,9 +67,11 @@ fn pair(c: &mut Criterion) {
             })
         },
     );
+    let law_text =
+        ackerforge::closedpair::ClosedLaw::Expression("phi - 0.08*sin(2*phi)".to_string());
     group.bench_function(
         "closed two-lobe pair, the whole closed-pair job (generate, DXF write + re-read, STEP, STL, verify)",
-        |b| b.iter(|| ackerforge::closedpair::build("phi - 0.08*sin(2*phi)", 24, &closed).unwrap()),
+        |b| b.iter(|| ackerforge::closedpair::build(&law_text, 24, &closed).unwrap()),
     );
     group.finish();
 }

@@ -10,9 +10,10 @@ use crate::export::OutputSet;
 use crate::gears::noncircular::mesh::Contour;
 use crate::gears::noncircular::pair::{closed_pair, ClosedPair};
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
-use crate::gears::noncircular::{ExpressionLaw, Transmission};
+use crate::gears::noncircular::{ExpressionLaw, PeriodicTableLaw, Transmission};
 use crate::geometry::arcfit::BulgePolyline;
 use crate::math::expr::Expr;
+use crate::math::spline::CubicSpline;
 use crate::meshcheck::outline_of;
 
 /// A generated, written and verified closed pair.
@@ -36,17 +37,94 @@ fn moved(poly: &BulgePolyline, dx: f64) -> BulgePolyline {
     }
 }
 
-/// Build a closed pair for the law text (radians, variable theta/phi).
-pub fn build(law_text: &str, teeth: usize, p: &Noncircular) -> Result<ClosedPairBuild> {
-    let expr = Expr::parse(law_text).map_err(|m| {
-        Error::input(
-            "--law",
+/// Where a closed pair's law comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ClosedLaw {
+    /// An expression psi(theta), radians, variable theta or phi.
+    Expression(String),
+    /// A table file of "theta_deg, psi_deg" lines covering exactly one turn
+    /// (the last line one turn after the first, psi one turn on too).
+    Table(std::path::PathBuf),
+}
+
+impl ClosedLaw {
+    /// The law, checked.
+    fn law(&self) -> Result<Box<dyn Transmission>> {
+        match self {
+            ClosedLaw::Expression(text) => {
+                let expr = Expr::parse(text).map_err(|m| {
+                    Error::input(
+                        "--law",
+                        (0, 0),
+                        "--law",
+                        format!("{text:?}: {m}"),
+                        "an expression in theta (radians)",
+                    )
+                })?;
+                Ok(Box::new(ExpressionLaw(expr)))
+            }
+            ClosedLaw::Table(path) => Ok(Box::new(periodic_table(path)?)),
+        }
+    }
+
+    /// How the report names the law.
+    fn describe(&self) -> String {
+        match self {
+            ClosedLaw::Expression(text) => text.clone(),
+            ClosedLaw::Table(path) => format!("table {}", path.display()),
+        }
+    }
+
+    fn field(&self) -> &'static str {
+        match self {
+            ClosedLaw::Expression(_) => "--law",
+            ClosedLaw::Table(_) => "--law-table",
+        }
+    }
+}
+
+/// A table over one turn as a periodic law: psi - theta through the points
+/// but the last (which must be the first one turn on), by a periodic spline.
+pub fn periodic_table(path: &std::path::Path) -> Result<PeriodicTableLaw> {
+    use std::f64::consts::TAU;
+    let points = crate::meshcheck::table_points(path)?;
+    let file = path.display().to_string();
+    let (first, last) = (points[0], points[points.len() - 1]);
+    let turn = |d: f64| (d - TAU).abs() < 1e-9_f64.to_radians();
+    if !turn(last.0 - first.0) || !turn(last.1 - first.1) {
+        return Err(Error::input(
+            &file,
             (0, 0),
-            "--law",
-            format!("{law_text:?}: {m}"),
-            "an expression in theta (radians)",
-        )
-    })?;
+            "law table",
+            format!(
+                "theta {:.6}..{:.6} deg, psi {:.6}..{:.6} deg",
+                first.0.to_degrees(),
+                last.0.to_degrees(),
+                first.1.to_degrees(),
+                last.1.to_degrees()
+            ),
+            "one turn: the last line 360 deg after the first in both theta and psi",
+        ));
+    }
+    if points.len() < 5 {
+        return Err(Error::input(
+            &file,
+            (0, 0),
+            "law table",
+            format!("{} points", points.len()),
+            "at least 4 points in the turn plus the closing one",
+        ));
+    }
+    let residual: Vec<(f64, f64)> = points[..points.len() - 1]
+        .iter()
+        .map(|(t, p)| (*t, p - t))
+        .collect();
+    Ok(PeriodicTableLaw(CubicSpline::periodic(&residual, TAU)))
+}
+
+/// Build a closed pair from its law.
+pub fn build(source: &ClosedLaw, teeth: usize, p: &Noncircular) -> Result<ClosedPairBuild> {
+    let law = source.law()?;
     if !(6..=1000).contains(&teeth) {
         return Err(Error::input(
             "--teeth",
@@ -56,12 +134,12 @@ pub fn build(law_text: &str, teeth: usize, p: &Noncircular) -> Result<ClosedPair
             "a whole number in [6, 1000]",
         ));
     }
-    let law = ExpressionLaw(expr);
-    let pair = closed_pair(&law, p, teeth).map_err(|e| {
+    let law_text = source.describe();
+    let pair = closed_pair(law.as_ref(), p, teeth).map_err(|e| {
         Error::input(
-            "--law",
+            source.field(),
             (0, 0),
-            "--law",
+            source.field(),
             format!("{law_text:?}: {e}"),
             "a law that gives two convex closed gears with these teeth",
         )
@@ -128,7 +206,7 @@ pub fn build(law_text: &str, teeth: usize, p: &Noncircular) -> Result<ClosedPair
         &real,
         &Contour::pair(&pair.exact_forward.0, &pair.exact_forward.1),
         &Contour::pair(&pair.exact_back.0, &pair.exact_back.1),
-        &law as &dyn Transmission,
+        law.as_ref(),
         &settings,
     );
     let report = serde_json::json!({

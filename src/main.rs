@@ -67,8 +67,17 @@ enum Command {
     ClosedPair {
         /// The law psi(theta), radians, with psi(theta + 2 pi) = psi(theta)
         /// + 2 pi, e.g. "phi - 0.08*sin(2*phi)".
+        #[arg(
+            long,
+            conflicts_with = "law_table",
+            required_unless_present = "law_table"
+        )]
+        law: Option<String>,
+        /// The law as a CSV file of `theta_deg, psi_deg` lines over exactly
+        /// one turn (the last line 360 deg after the first in both), psi -
+        /// theta interpolated by a periodic cubic spline.
         #[arg(long)]
-        law: String,
+        law_table: Option<PathBuf>,
         /// Teeth on each gear.
         #[arg(long)]
         teeth: usize,
@@ -348,6 +357,7 @@ fn run(cli: Cli) -> Result<bool, Error> {
         ),
         Command::ClosedPair {
             law,
+            law_table,
             teeth,
             module,
             backlash,
@@ -392,7 +402,18 @@ fn run(cli: Cli) -> Result<bool, Error> {
                 p.keyway_depth,
                 p.outline_tolerance,
             ) = (backlash.max(0.0), bore, kw, kd, tolerance);
-            let built = ackerforge::closedpair::build(&law, teeth, &p)?;
+            let source = match (law, law_table) {
+                (Some(text), _) => ackerforge::closedpair::ClosedLaw::Expression(text),
+                (None, Some(path)) => ackerforge::closedpair::ClosedLaw::Table(path),
+                (None, None) => {
+                    return Err(bad(
+                        "--law",
+                        String::new(),
+                        "--law EXPR or --law-table FILE",
+                    ))
+                }
+            };
+            let built = ackerforge::closedpair::build(&source, teeth, &p)?;
             let dir = out.unwrap_or_else(|| Path::new("outputs").join("closed-pair"));
             built.files.commit(&dir)?;
             let v = &built.verification;

@@ -143,6 +143,13 @@ pub fn check(
 
 /// Parse a law table: `theta_deg, psi_deg` per line.
 pub fn law_table(path: &Path) -> Result<TableLaw> {
+    Ok(TableLaw(CubicSpline::natural(&table_points(path)?)))
+}
+
+/// The points (theta, psi) of a law table file, radians: one
+/// "theta_deg, psi_deg" pair per line (commas, semicolons or blanks; `#`
+/// starts a comment), theta strictly increasing, at least 3 points.
+pub fn table_points(path: &Path) -> Result<Vec<(f64, f64)>> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let mut points: Vec<(f64, f64)> = Vec::new();
@@ -189,7 +196,7 @@ pub fn law_table(path: &Path) -> Result<TableLaw> {
             "at least 3 points",
         ));
     }
-    Ok(TableLaw(CubicSpline::natural(&points)))
+    Ok(points)
 }
 
 /// Parse a drive-angle range "LO:HI" in degrees into radians.

@@ -423,3 +423,51 @@ fn closed_pair_two_lobe_example_and_its_rejections() {
     assert_eq!(code, 2);
     assert!(!other.exists());
 }
+
+#[test]
+fn closed_pair_from_a_table_over_one_turn() {
+    let dir = design_dir();
+    // The two-lobe law sampled every 2 deg (181 lines, the last closing the turn).
+    let table = dir.path().join("two-lobe.csv");
+    let mut text = String::from("# theta_deg, psi_deg: psi = phi - 0.08 sin 2 phi\n");
+    for k in 0..=180 {
+        let t = 2.0 * k as f64;
+        let psi = t.to_radians() - 0.08 * (2.0 * t.to_radians()).sin();
+        text.push_str(&format!("{t}, {:.12}\n", psi.to_degrees()));
+    }
+    std::fs::write(&table, text).unwrap();
+    let out = dir.path().join("from-table");
+    let (code, stdout, stderr) = run(&[
+        "closed-pair",
+        "--law-table",
+        table.to_str().unwrap(),
+        "--teeth",
+        "24",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    // The periodic spline reproduces the expression's pitch curves: the
+    // same solved centre distance as the expression gives (35.880912 mm).
+    let a = summary["center_distance_mm"].as_f64().unwrap();
+    assert!((a - 35.880912).abs() < 2e-6, "{a}");
+    assert!(summary["transmission_error_deg"][0].as_f64().unwrap() < 1e-5);
+    // A table that stops short of a full turn: exit 2, the file named, no output.
+    let short = dir.path().join("short.csv");
+    std::fs::write(&short, "0, 0\n90, 85\n180, 180\n270, 275\n350, 350\n").unwrap();
+    let other = dir.path().join("short-out");
+    let (code, _, stderr) = run(&[
+        "closed-pair",
+        "--law-table",
+        short.to_str().unwrap(),
+        "--teeth",
+        "24",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("short.csv") && stderr.contains("one turn"), "{stderr}");
+    assert!(!other.exists());
+}

@@ -1,4 +1,5 @@
-//! Natural cubic spline with exact derivatives, used by table steering laws.
+//! Cubic splines with exact derivatives: natural (table steering laws)
+//! and periodic (table laws of closed gears).
 
 /// A natural cubic spline (second derivative zero at both ends).
 #[derive(Debug, Clone, PartialEq)]
@@ -7,6 +8,8 @@ pub struct CubicSpline {
     ys: Vec<f64>,
     /// Second derivatives at the knots.
     ms: Vec<f64>,
+    /// Period, for a periodic spline (x is reduced into the knot range).
+    period: Option<f64>,
 }
 
 /// Value and first three derivatives at a point.
@@ -54,7 +57,48 @@ impl CubicSpline {
                 ms[k + 1] = (rhs[k] - upper[k] * next) / diag[k];
             }
         }
-        CubicSpline { xs, ys, ms }
+        CubicSpline {
+            xs,
+            ys,
+            ms,
+            period: None,
+        }
+    }
+
+    /// The periodic spline (C2 across the period) through `points` (x
+    /// strictly increasing within less than one `period`, at least 3
+    /// points): y(x + period) = y(x).
+    pub fn periodic(points: &[(f64, f64)], period: f64) -> Self {
+        let n = points.len();
+        let mut xs: Vec<f64> = points.iter().map(|p| p.0).collect();
+        let mut ys: Vec<f64> = points.iter().map(|p| p.1).collect();
+        let h: Vec<f64> = (0..n)
+            .map(|i| {
+                if i + 1 < n {
+                    xs[i + 1] - xs[i]
+                } else {
+                    xs[0] + period - xs[i]
+                }
+            })
+            .collect();
+        let y = |i: usize| ys[i % n];
+        // Row i: h[i-1] M[i-1] + 2 (h[i-1] + h[i]) M[i] + h[i] M[i+1] = rhs, cyclic.
+        let lower: Vec<f64> = (0..n).map(|i| h[(i + n - 1) % n]).collect();
+        let diag: Vec<f64> = (0..n).map(|i| 2.0 * (lower[i] + h[i])).collect();
+        let upper: Vec<f64> = h.clone();
+        let rhs: Vec<f64> = (0..n)
+            .map(|i| 6.0 * ((y(i + 1) - y(i)) / h[i] - (y(i) - y(i + n - 1)) / lower[i]))
+            .collect();
+        let mut ms = cyclic_tridiagonal(&lower, &diag, &upper, &rhs);
+        xs.push(xs[0] + period);
+        ys.push(ys[0]);
+        ms.push(ms[0]);
+        CubicSpline {
+            xs,
+            ys,
+            ms,
+            period: Some(period),
+        }
     }
 
     /// The knots' x values.
@@ -70,8 +114,13 @@ impl CubicSpline {
         }
     }
 
-    /// Value and derivatives at `x` (the end cubics extend past the knots).
+    /// Value and derivatives at `x` (the end cubics extend past the knots
+    /// of a natural spline; a periodic one repeats).
     pub fn eval(&self, x: f64) -> Jet3 {
+        let x = match self.period {
+            Some(p) => self.xs[0] + (x - self.xs[0]).rem_euclid(p),
+            None => x,
+        };
         let i = self.segment(x);
         let (x0, x1) = (self.xs[i], self.xs[i + 1]);
         let (y0, y1) = (self.ys[i], self.ys[i + 1]);
@@ -115,6 +164,39 @@ impl CubicSpline {
     }
 }
 
+/// Solve a cyclic tridiagonal system (row i: lower[i] x[i-1] + diag[i] x[i]
+/// + upper[i] x[i+1] = rhs[i], indices modulo n, n >= 3) by the Thomas
+/// algorithm with a Sherman-Morrison correction for the corners.
+fn cyclic_tridiagonal(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &[f64]) -> Vec<f64> {
+    let n = diag.len();
+    let (alpha, beta) = (lower[0], upper[n - 1]);
+    let gamma = -diag[0];
+    let mut b = diag.to_vec();
+    b[0] -= gamma;
+    b[n - 1] -= alpha * beta / gamma;
+    let solve = |r: &[f64]| -> Vec<f64> {
+        let (mut c, mut d) = (vec![0.0; n], vec![0.0; n]);
+        c[0] = upper[0] / b[0];
+        d[0] = r[0] / b[0];
+        for i in 1..n {
+            let w = b[i] - lower[i] * c[i - 1];
+            c[i] = upper[i] / w;
+            d[i] = (r[i] - lower[i] * d[i - 1]) / w;
+        }
+        for i in (0..n - 1).rev() {
+            d[i] -= c[i] * d[i + 1];
+        }
+        d
+    };
+    let x = solve(rhs);
+    let mut u = vec![0.0; n];
+    u[0] = gamma;
+    u[n - 1] = beta;
+    let z = solve(&u);
+    let fact = (x[0] + alpha * x[n - 1] / gamma) / (1.0 + z[0] + alpha * z[n - 1] / gamma);
+    x.iter().zip(&z).map(|(x, z)| x - fact * z).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -140,6 +222,33 @@ mod tests {
             assert!((fd - s.eval(x).d1).abs() < 1e-8);
             let fd2 = (s.eval(x + h).d1 - s.eval(x - h).d1) / (2.0 * h);
             assert!((fd2 - s.eval(x).d2).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn periodic_spline_is_c2_across_the_period_and_fits_a_sine() {
+        let tau = 2.0 * std::f64::consts::PI;
+        let n = 72;
+        let points: Vec<(f64, f64)> = (0..n)
+            .map(|k| {
+                let x = 0.3 + tau * k as f64 / n as f64 + 0.01 * (k % 3) as f64;
+                (x, (2.0 * x).sin())
+            })
+            .collect();
+        let s = CubicSpline::periodic(&points, tau);
+        for (x, y) in &points {
+            assert!((s.eval(*x).value - y).abs() < 1e-14);
+            assert!((s.eval(*x + tau).value - y).abs() < 1e-13);
+        }
+        // Across the wrap: value, slope and curvature continuous.
+        let (a, b) = (s.eval(0.3 + tau - 1e-9), s.eval(0.3 + 1e-9));
+        assert!((a.value - b.value).abs() < 1e-8 && (a.d1 - b.d1).abs() < 1e-7);
+        assert!((a.d2 - b.d2).abs() < 1e-6);
+        for k in 0..1000 {
+            let x = tau * k as f64 / 1000.0;
+            let j = s.eval(x);
+            assert!((j.value - (2.0 * x).sin()).abs() < 2e-5, "{x}");
+            assert!((j.d1 - 2.0 * (2.0 * x).cos()).abs() < 2e-3);
         }
     }
 

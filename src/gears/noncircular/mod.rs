@@ -61,3 +61,15 @@ impl Transmission for TableLaw {
         crate::steering::law::compose(self.0.eval(theta.re), theta)
     }
 }
+
+/// A closed pair's law given as points (theta, psi) in radians over one
+/// turn: psi - theta interpolated by a periodic cubic spline (C2 all round),
+/// so psi(theta + 2 pi) = psi(theta) + 2 pi exactly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicTableLaw(pub crate::math::spline::CubicSpline);
+
+impl Transmission for PeriodicTableLaw {
+    fn psi(&self, theta: Jet) -> Jet {
+        theta + crate::steering::law::compose(self.0.eval(theta.re), theta)
+    }
+}
