@@ -164,9 +164,10 @@ impl CubicSpline {
     }
 }
 
-/// Solve a cyclic tridiagonal system (row i: lower[i] x[i-1] + diag[i] x[i]
-/// + upper[i] x[i+1] = rhs[i], indices modulo n, n >= 3) by the Thomas
-/// algorithm with a Sherman-Morrison correction for the corners.
+/// Solve a cyclic tridiagonal system by the Thomas algorithm with a
+/// Sherman-Morrison correction for the corners. Row i reads
+/// lower\[i\] x\[i-1\] + diag\[i\] x\[i\] + upper\[i\] x\[i+1\] = rhs\[i\],
+/// indices modulo n (n >= 3).
 fn cyclic_tridiagonal(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &[f64]) -> Vec<f64> {
     let n = diag.len();
     let (alpha, beta) = (lower[0], upper[n - 1]);
