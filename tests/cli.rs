@@ -468,6 +468,9 @@ fn closed_pair_from_a_table_over_one_turn() {
         other.to_str().unwrap(),
     ]);
     assert_eq!(code, 2, "{stderr}");
-    assert!(stderr.contains("short.csv") && stderr.contains("one turn"), "{stderr}");
+    assert!(
+        stderr.contains("short.csv") && stderr.contains("one turn"),
+        "{stderr}"
+    );
     assert!(!other.exists());
 }

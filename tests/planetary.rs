@@ -275,6 +275,7 @@ fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
         tip_radius: 0.25,
         cutter_teeth: 24,
         space_width: PI * 1.25 / 2.0 + 0.05 / (2.0 * 20f64.to_radians().cos()),
+        shift: 0.0,
         tolerance: 2e-6,
     };
     let limits = Limits {
@@ -298,4 +299,49 @@ fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
     let raised = roll(0.5 * ring.tip_diameters.1);
     assert!(raised.max_error_deg < 1e-5, "{}", raised.max_error_deg);
     assert!(ring.tip_diameters.1 > ring.tip_diameters.0);
+}
+
+#[test]
+fn a_profile_shifted_set_is_cut_and_meshes() {
+    // A 13-tooth sun undercuts unshifted (z < 17 at 20 deg): the S0 scheme
+    // shifts it +x and the planet and ring -x, keeping a = m (zs + zp) / 2.
+    let text = common::template_with(
+        "allow_profile_shift = true ",
+        "allow_profile_shift = true\nteeth = [13, 26, 65]\nplanets = 3 ",
+    );
+    let design = common::design_from(&text).unwrap();
+    let build = ackerforge::build::assemble(&design).unwrap();
+    let chosen = build.analysis.planetary.as_ref().unwrap().chosen();
+    let x = chosen.shifts[0];
+    let need = ackerforge::gears::planetary::min_shift(13, 20f64.to_radians());
+    assert!(x >= need && x > 0.23 && x < 0.25, "{x}");
+    assert_eq!(chosen.shifts, [x, -x, -x]);
+    let failed: Vec<_> = build.checks.iter().filter(|c| !c.pass).collect();
+    assert!(failed.is_empty(), "{failed:#?}");
+    // Every profile check ran on the shifted gears: flanks within 0.5 um of
+    // the involute whose tooth is 2 x m tan(alpha) thicker, TE, no overlap.
+    for id in [
+        "involute-planetary-sun",
+        "involute-planetary-planet",
+        "involute-planetary-ring",
+        "spur-te-drive-side-sun-planet",
+        "spur-crossings-sun-planet",
+        "spur-free-play-sun-planet",
+    ] {
+        let c = build.checks.iter().find(|c| c.id == id);
+        assert!(c.is_some_and(|c| c.pass), "{id}: {c:?}");
+    }
+    let ring_mesh = build
+        .checks
+        .iter()
+        .filter(|c| c.id.starts_with("ring-mesh-"));
+    assert!(ring_mesh.count() >= 3);
+    // The sun's tip circle is the shifted one: d + 2 m (1 + x).
+    let sun = build
+        .parts
+        .iter()
+        .find(|p| p.id == "planetary-sun")
+        .unwrap();
+    let tip = sun.properties["tip_diameter_mm"].as_f64().unwrap();
+    assert!((tip - (16.25 + 2.5 * (1.0 + x))).abs() < 1e-9, "{tip}");
 }

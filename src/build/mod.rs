@@ -168,7 +168,7 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
                 || -> Result<(Option<(planetary::SpurMesh, ring::RingMesh)>, Stage)> {
                     let mut st = Stage::default();
                     let spur = match (&design.planetary, &analysis.planetary) {
-                        (Some(pd), Some(pa)) => planetary::build(
+                        (Some(pd), Some(pa)) => Some(planetary::build(
                             design,
                             pd,
                             pa,
@@ -176,7 +176,7 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
                             &mut st.parts,
                             &mut st.checks,
                             &mut st.warnings,
-                        )?,
+                        )?),
                         _ => None,
                     };
                     Ok((spur, st))

@@ -234,7 +234,8 @@ fn carrier(
     Ok(())
 }
 
-/// Build the sun and planet (when the chosen set has no profile shift).
+/// Build the sun and planet (profile-shifted as the chosen set says) and
+/// the ring.
 pub fn build(
     design: &Design,
     pd: &PlanetaryDesign,
@@ -243,15 +244,8 @@ pub fn build(
     parts: &mut Vec<Part>,
     checks: &mut Vec<Check>,
     warnings: &mut Vec<String>,
-) -> Result<Option<(SpurMesh, super::ring::RingMesh)>> {
+) -> Result<(SpurMesh, super::ring::RingMesh)> {
     let c = pa.chosen();
-    if c.shifts.iter().any(|x| *x != 0.0) {
-        warnings.push(format!(
-            "planetary: the chosen set {:?} uses profile shift; shifted profiles are not generated yet (no gear files written)",
-            c.teeth
-        ));
-        return Ok(None);
-    }
     let s = &pd.spec;
     let (zs, zp) = (c.teeth[0] as usize, c.teeth[1] as usize);
     let mut p = Noncircular::with_defaults(c.centre_distance, s.module);
@@ -266,14 +260,19 @@ pub fn build(
         body(roots[0], 0.0).bore_radius,
         body(roots[1], PI).bore_radius,
     ];
-    let gears =
-        spur_pair(&p, [zs, zp], [body(roots[0], 0.0), body(roots[1], PI)]).map_err(|e| {
-            design.error_at(
-                &[Step::Key("gears"), Step::Key("planetary")],
-                format!("sun / planet {zs} / {zp}: {e}"),
-                "a set whose sun and planet a rack can cut",
-            )
-        })?;
+    let gears = spur_pair(
+        &p,
+        [zs, zp],
+        [c.shifts[0], c.shifts[1]],
+        [body(roots[0], 0.0), body(roots[1], PI)],
+    )
+    .map_err(|e| {
+        design.error_at(
+            &[Step::Key("gears"), Step::Key("planetary")],
+            format!("sun / planet {zs} / {zp}: {e}"),
+            "a set whose sun and planet a rack can cut",
+        )
+    })?;
     let a = gears.center_distance;
     let names = ["planetary-sun", "planetary-planet"];
     let mut reread = Vec::new();
@@ -291,12 +290,15 @@ pub fn build(
         // The drive has a tooth centred on +x, the driven a space on -x,
         // so a tooth centre of the driven lies at pi + pi / z.
         let first = if k == 0 { 0.0 } else { PI + PI / z as f64 };
-        let thickness = PI * s.module / 2.0 - BACKLASH / (2.0 * s.pressure_angle.cos());
+        let x = c.shifts[k];
+        let thickness = PI * s.module / 2.0 + 2.0 * x * s.module * s.pressure_angle.tan()
+            - BACKLASH / (2.0 * s.pressure_angle.cos());
         let rb = r * s.pressure_angle.cos();
         let form = {
             // Where the rack's straight flank stops generating: the limit
-            // point of the path of contact for the rack (addendum 1).
-            let depth = s.module;
+            // point of the path of contact for the rack (addendum 1, the
+            // cutter shifted out by x m).
+            let depth = (1.0 - x) * s.module;
             (rb * rb + (r * s.pressure_angle.sin() - depth / s.pressure_angle.sin()).powi(2)).sqrt()
         };
         let tip = 0.5 * c.tip_diameters[k];
@@ -396,6 +398,7 @@ pub fn build(
                 s.module,
                 s.pressure_angle,
                 [c.teeth[2] as usize, zp],
+                [c.shifts[2], c.shifts[1]],
                 c.tip_diameters[2],
                 a,
                 &planet_read,
@@ -480,5 +483,5 @@ pub fn build(
         min_tip_thickness,
         module: s.module,
     };
-    Ok(Some((spur, ring)))
+    Ok((spur, ring))
 }

@@ -30,9 +30,10 @@ pub const RIM_MODULES: f64 = 5.0;
 /// Radial margin of the ring's tip over the radius whose contact meets the
 /// planet's form circle, in modules.
 const TIP_MARGIN: f64 = 0.01;
-/// Arc-fit tolerance of the ring's contour, mm (10 nm: the ring's larger
-/// radii keep the transmission error below 1e-5 deg with it).
-pub const RING_TOLERANCE: f64 = 1e-5;
+/// Arc-fit tolerance of the ring's contour, mm (4 nm: a profile-shifted
+/// 65-tooth ring measured 1.2e-5 deg of transmission error at 10 nm,
+/// 3 nm / 16 mm of planet radius; the 4 nm fit keeps it below 1e-5 deg).
+pub const RING_TOLERANCE: f64 = 4e-6;
 /// Poses of the planet-ring roll.
 const STEPS: usize = 501;
 /// Largest transmission error allowed, deg.
@@ -82,14 +83,16 @@ fn rotated(poly: &BulgePolyline, angle: f64) -> BulgePolyline {
     }
 }
 
-/// Build the ring of `teeth` (tip diameter `tip_diameter`) meshing with the
-/// re-read `planet` outline of `planet_teeth` at centre distance `a`.
+/// Build the ring of `teeth` = [ring, planet] (profile shifts `shifts`, tip
+/// diameter `tip_diameter`) meshing with the re-read `planet` outline at
+/// centre distance `a`.
 #[allow(clippy::too_many_arguments)]
 pub fn build(
     design: &Design,
     module: f64,
     pressure_angle: f64,
     teeth: [usize; 2],
+    shifts: [f64; 2],
     tip_diameter: f64,
     a: f64,
     planet: &BulgePolyline,
@@ -110,7 +113,8 @@ pub fn build(
     // meet the planet on or above it, else it works on the planet's fillet
     // (the free play shrinks there): its contact on the line of action
     // lies a sin(alpha) beyond the planet's.
-    let planet_form = (rbp * rbp + (rp * alpha.sin() - module / alpha.sin()).powi(2)).sqrt();
+    let planet_form =
+        (rbp * rbp + (rp * alpha.sin() - (1.0 - shifts[1]) * module / alpha.sin()).powi(2)).sqrt();
     let tip_needed = (rb * rb
         + ((planet_form * planet_form - rbp * rbp).sqrt() + a * alpha.sin()).powi(2))
     .sqrt();
@@ -126,23 +130,55 @@ pub fn build(
         tip_radius: CUTTER_TIP_RADIUS,
         cutter_teeth: CUTTER_TEETH,
         space_width,
+        shift: shifts[0],
         tolerance: RING_TOLERANCE,
     };
-    let ring = generate(&spec).map_err(|e| {
-        design.error_at(
-            &[Step::Key("gears"), Step::Key("planetary")],
-            format!("ring of {zr} teeth: {e}"),
-            "a ring a shaper cutter can generate",
-        )
-    })?;
+    // The planet's tip must meet the ring on its involute: the ring radius
+    // where the planet's tip circle crosses the line of action.
+    let planet_tip = planet
+        .points
+        .iter()
+        .map(|p| p[0].hypot(p[1]))
+        .fold(0.0, f64::max);
+    let active = {
+        let along = (planet_tip * planet_tip - rbp * rbp).sqrt() + a * alpha.sin();
+        (rb * rb + along * along).sqrt()
+    };
+    // A shaper with fewer teeth than the planet ends the ring's involute
+    // lower (the more so with a negative ring shift): take the smallest
+    // cutter from CUTTER_TEETH up, in steps of 2, whose form circle lies
+    // beyond `active`, or the largest tried (the form-circle check then
+    // fails and says so).
+    let largest = (zr.saturating_sub(12)).max(CUTTER_TEETH);
+    let mut cutter_teeth = CUTTER_TEETH;
+    let ring = loop {
+        let cut = generate(&InternalSpec {
+            cutter_teeth,
+            ..spec
+        })
+        .map_err(|e| {
+            design.error_at(
+                &[Step::Key("gears"), Step::Key("planetary")],
+                format!("ring of {zr} teeth, shaper of {cutter_teeth} teeth: {e}"),
+                "a ring a shaper cutter can generate",
+            )
+        });
+        let done = cut.as_ref().map_or(true, |g| g.form_radius >= active);
+        if done || cutter_teeth + 2 > largest {
+            break cut;
+        }
+        cutter_teeth += 2;
+    }?;
     let id = "planetary-ring";
     let path = format!("dxf/{id}.dxf");
+    // The ring's space on its pitch circle (the cutter's tooth, shifted).
+    let ring_space = space_width + 2.0 * shifts[0] * module * alpha.tan();
     let rim = BulgePolyline::circle([0.0, 0.0], ring.root_radius + RIM_MODULES * module);
     let (bytes, teeth_read) = round_gear_dxf(&path, &ring.toothed, ("RIM", &rim), r, 0.1 * a)?;
     let exact = ExactTooth {
         z: zr,
         first: 0.0,
-        thickness: space_width,
+        thickness: ring_space,
         r,
         rb: ring.base_radius,
     };
@@ -160,16 +196,6 @@ pub fn build(
     ));
     // The planet's tip must work on the involute only: its tip circle
     // reaches ring radius a + r_tip at most along the line of action.
-    let planet_tip = planet
-        .points
-        .iter()
-        .map(|p| p[0].hypot(p[1]))
-        .fold(0.0, f64::max);
-    // Ring radius of the contact where the planet's tip meets the line of action.
-    let active = {
-        let along = (planet_tip * planet_tip - rbp * rbp).sqrt() + a * alpha.sin();
-        (rb * rb + along * along).sqrt()
-    };
     checks.push(Check::at_most(
         format!("form-circle-{id}"),
         format!("{id}: ring radius where the planet's tip meets it ({active:.4} mm) inside the ring's form circle"),
@@ -275,7 +301,7 @@ pub fn build(
         checks,
     )?;
     files.add(&path, bytes);
-    let h_tip = space_width / (2.0 * r) + crate::gears::planetary::inv(pressure_angle)
+    let h_tip = ring_space / (2.0 * r) + crate::gears::planetary::inv(pressure_angle)
         - crate::gears::planetary::inv((ring.base_radius / ring.tip_radius).acos());
     let tip_thickness = ring.tip_radius * (2.0 * PI / zr as f64 - 2.0 * h_tip);
     let sheet = serde_json::json!({
@@ -291,11 +317,12 @@ pub fn build(
         "contact_ratio_with_planet": contact_ratio,
         "root_diameter_mm": 2.0 * ring.root_radius,
         "form_diameter_mm": 2.0 * ring.form_radius,
-        "space_width_at_pitch_mm": space_width,
+        "space_width_at_pitch_mm": ring_space,
+        "profile_shift": shifts[0],
         "tooth_tip_thickness_mm": tip_thickness,
         "rim_diameter_mm": 2.0 * (ring.root_radius + RIM_MODULES * module),
         "face_width_mm": FACE_WIDTH,
-        "cutter": {"teeth": CUTTER_TEETH, "tip_radius_mm": CUTTER_TIP_RADIUS * module, "addendum_mm": 1.25 * module},
+        "cutter": {"teeth": cutter_teeth, "tip_radius_mm": CUTTER_TIP_RADIUS * module, "addendum_mm": 1.25 * module},
         "drawn": "tooth space centred on +x",
         "checks": checks.iter().filter(|c| c.id.ends_with(id)).collect::<Vec<_>>(),
     });
@@ -322,7 +349,7 @@ pub fn build(
             sheet[key].as_f64().unwrap_or(f64::NAN)
         ));
     }
-    md.push_str(&format!("\nCut by a shaper of {CUTTER_TEETH} teeth, tip rounding {:.4} mm.\n\n| check | value | limit | result |\n|---|---:|---:|---|\n", CUTTER_TIP_RADIUS * module));
+    md.push_str(&format!("\nCut by a shaper of {cutter_teeth} teeth, tip rounding {:.4} mm.\n\n| check | value | limit | result |\n|---|---:|---:|---|\n", CUTTER_TIP_RADIUS * module));
     for c in checks.iter().filter(|c| c.id.ends_with(id)) {
         md.push_str(&format!(
             "| {} | {:.3e} | {} {:.3e} | {} |\n",

@@ -36,8 +36,14 @@ pub struct InternalSpec {
     pub tip_radius: f64,
     /// Cutter teeth.
     pub cutter_teeth: usize,
-    /// Tooth-space width on the pitch circle, mm (pi m / 2 plus thinning).
+    /// The cutter's tooth width on its pitch circle, mm (pi m / 2 plus
+    /// thinning): the ring's tooth-space width on its pitch circle when
+    /// unshifted.
     pub space_width: f64,
+    /// Profile shift coefficient of the ring x (ISO 21771 sign: its space
+    /// widens by 2 x m tan(alpha), tip and root circles move out by x m
+    /// give or take the generating centre distance).
+    pub shift: f64,
     /// Arc-fit tolerance, mm.
     pub tolerance: f64,
 }
@@ -124,6 +130,19 @@ fn half_angle(s: f64, r: f64, rb: f64, rho: f64) -> f64 {
     s / (2.0 * r) + inv(alpha) - inv((rb / rho).min(1.0).acos())
 }
 
+/// The pressure angle whose involute function is `target` (Newton).
+fn inverse_inv(target: f64) -> f64 {
+    let mut a = (3.0 * target).cbrt();
+    for _ in 0..50 {
+        let step = (inv(a) - target) / a.tan().powi(2);
+        a -= step;
+        if step.abs() < 1e-15 {
+            break;
+        }
+    }
+    a
+}
+
 /// Bisection for a sign change of `f` on [lo, hi].
 fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     let flo = f(lo);
@@ -201,10 +220,10 @@ fn rounding(s: &InternalSpec) -> Result<Rounding, InternalError> {
 pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     let m = s.module;
     let z = s.teeth as f64;
+    let alpha = s.pressure_angle;
     let r2 = m * z / 2.0;
-    let rb2 = r2 * s.pressure_angle.cos();
+    let rb2 = r2 * alpha.cos();
     let ra2 = r2 - s.addendum * m;
-    let rf2 = r2 + s.dedendum * m;
     if ra2 <= rb2 {
         return Err(InternalError::TipInsideBase {
             tip: ra2,
@@ -212,9 +231,21 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
         });
     }
     let r0 = m * s.cutter_teeth as f64 / 2.0;
-    let a0 = r2 - r0;
+    // Generating centre distance: the unshifted cutter meshes tight with
+    // the shifted ring at the working pressure angle of
+    // inv(alpha_w) = inv(alpha) + 2 tan(alpha) x / (z - z0).
+    let a0 = if s.shift == 0.0 {
+        r2 - r0
+    } else {
+        let target = inv(alpha) + 2.0 * alpha.tan() * s.shift / (z - s.cutter_teeth as f64);
+        (r2 - r0) * alpha.cos() / inverse_inv(target).cos()
+    };
+    let rf2 = a0 + r0 + s.dedendum * m;
+    // The ring's tooth-space width on its pitch circle.
+    let ring_space = s.space_width + 2.0 * s.shift * m * alpha.tan();
     let rd = rounding(s)?;
-    let rate = -a0 / r0; // cutter rotation per radian of the line of centres
+    // Cutter rotation per radian of the line of centres (the tooth ratio).
+    let rate = -(r2 - r0) / r0;
     let centre = |tau: f64| -> P {
         let c = rot(rd.centre, rate * tau);
         [a0 * tau.cos() + c[0], a0 * tau.sin() + c[1]]
@@ -291,7 +322,7 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     }
     let form = point(t_flank);
     let form_radius = norm(form);
-    let h_form = half_angle(s.space_width, r2, rb2, form_radius);
+    let h_form = half_angle(ring_space, r2, rb2, form_radius);
     let gap = form_radius * turn(h_form, form[1].atan2(form[0])).abs();
     if gap > 1e-6 {
         return Err(InternalError::FilletMismatch { gap });
@@ -303,7 +334,7 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     let along = |u: f64| point(t_root + u * (t_flank - t_root));
     let fillet = arcfit::fit(&along, 0.0, 1.0, &[], tol);
     let flank = |r: f64| -> P {
-        let h = half_angle(s.space_width, r2, rb2, r);
+        let h = half_angle(ring_space, r2, rb2, r);
         [r * h.cos(), r * h.sin()]
     };
     // Parameterise the involute by its roll angle (smooth at every radius).
@@ -345,7 +376,7 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     space.append(&arc(rf2, -root_half_angle, root_half_angle));
     space.append(&fillet);
     space.append(&reverse(&involute));
-    let h_tip = half_angle(s.space_width, r2, rb2, ra2);
+    let h_tip = half_angle(ring_space, r2, rb2, ra2);
     let step = 2.0 * PI / z;
     let mut toothed = BulgePolyline::default();
     for k in 0..s.teeth {
@@ -383,6 +414,7 @@ mod tests {
             tip_radius: 0.25,
             cutter_teeth: 24,
             space_width: PI * 1.25 / 2.0,
+            shift: 0.0,
             tolerance: 1e-4,
         }
     }

@@ -173,7 +173,8 @@ pub fn evaluate(spec: &PlanetarySpec, teeth: [u32; 3], planets: u32) -> Candidat
     // S0 shift against sun undercut.
     let need = min_shift(zs, alpha).max(0.0);
     let x = if spec.allow_shift { need } else { 0.0 };
-    let shifts = [x, -x, -x];
+    // (0.0 - x, not -x: no negative zero in the reports.)
+    let shifts = [x, 0.0 - x, 0.0 - x];
     for (gear, z, shift) in [("sun", zs, shifts[0]), ("planet", zp, shifts[1])] {
         let needed = min_shift(z, alpha);
         if shift < needed - 1e-12 {

@@ -480,11 +480,11 @@ impl Contour {
 
     /// Visit (once each) every element whose bounding box meets the box
     /// around the circle (centre, radius), own frame.
-    fn visit(&self, centre: P, radius: f64, seen: &mut Seen, mut f: impl FnMut(&Element)) {
+    fn visit(&self, centre: P, radius: f64, seen: &mut Seen, mut f: impl FnMut(u32, &Element)) {
         seen.next();
         for &i in &self.grid.large {
             if seen.first_visit(i) {
-                f(&self.elements[i as usize]);
+                f(i, &self.elements[i as usize]);
             }
         }
         let Some([x0, x1, y0, y1]) = self.grid.cells(centre, radius) else {
@@ -496,7 +496,7 @@ impl Contour {
             let items = &g.items[g.start[row + x0] as usize..g.start[row + x1 + 1] as usize];
             for &i in items {
                 if seen.first_visit(i) {
-                    f(&self.elements[i as usize]);
+                    f(i, &self.elements[i as usize]);
                 }
             }
         }
@@ -515,7 +515,7 @@ impl Contour {
     ) {
         let sin_cos = angle.sin_cos();
         out.clear();
-        self.visit(at, size, seen, |e| {
+        self.visit(at, size, seen, |_, e| {
             if norm(sub(e.bound.0, at)) <= size + e.bound.1 {
                 out.push(e.placed(angle, sin_cos, shift));
             }
@@ -535,6 +535,10 @@ struct Scratch {
     last_gap: [f64; 2],
     /// Largest radius of the drive gear near this pose's window.
     drive_reach: f64,
+    /// Candidate (moving, fixed) pairs of this pose, complete for searches
+    /// up to `pairs_cover` rad (negative: none collected).
+    pairs: Vec<(u32, u32)>,
+    pairs_cover: f64,
 }
 
 impl Scratch {
@@ -546,6 +550,8 @@ impl Scratch {
             found: Vec::new(),
             last_gap: [f64::NAN; 2],
             drive_reach: f64::INFINITY,
+            pairs: Vec::new(),
+            pairs_cover: -1.0,
         }
     }
 }
@@ -577,28 +583,87 @@ fn rotation_within(c: P, from: P, to: P, sense: f64, tan_limit: f64) -> Option<f
 fn events(
     moving: &[Element],
     fixed: &Contour,
-    seen: &mut Seen,
-    (c, sense, limit, fixed_reach): (P, f64, f64, f64),
-    out: &mut Vec<(f64, P)>,
+    scratch: &mut Scratch,
+    (c, sense, limit): (P, f64, f64),
 ) {
     let tan_limit = if limit < 1.0 {
         limit.tan()
     } else {
         f64::INFINITY
     };
+    let found = &mut scratch.found;
+    found.clear();
+    let pairs = (limit <= scratch.pairs_cover).then_some(scratch.pairs.as_slice());
+    candidates(
+        moving,
+        fixed,
+        &mut scratch.seen_drive,
+        pairs,
+        (c, limit, scratch.drive_reach),
+        |m, f| pair_events(m, f, (c, sense, limit, tan_limit), found),
+    );
+}
+
+/// Call `each` with every (moving, fixed) pair that can touch within a
+/// rotation `limit` about c: from `pairs` when given (collected for at
+/// least this rotation), else by visiting the fixed contour's grid.
+fn candidates(
+    moving: &[Element],
+    fixed: &Contour,
+    seen: &mut Seen,
+    pairs: Option<&[(u32, u32)]>,
+    (c, limit, fixed_reach): (P, f64, f64),
+    mut each: impl FnMut(&Element, &Element),
+) {
+    let reach_of = |m: &Element| (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
+    if let Some(pairs) = pairs {
+        for &(mi, fi) in pairs {
+            let (m, f) = (&moving[mi as usize], &fixed.elements[fi as usize]);
+            if m.near(f, reach_of(m)) {
+                each(m, f);
+            }
+        }
+        return;
+    }
     for m in moving {
-        let reach = (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
+        let reach = reach_of(m);
         // Beyond every fixed element's radius (the fixed gear's centre is
         // the origin): nothing to touch.
         if norm(m.bound.0) - m.bound.1 - reach > fixed_reach {
             continue;
         }
-        fixed.visit(m.bound.0, m.bound.1 + reach, seen, |f| {
+        fixed.visit(m.bound.0, m.bound.1 + reach, seen, |_, f| {
             if m.near(f, reach) {
-                pair_events(m, f, (c, sense, limit, tan_limit), out);
+                each(m, f);
             }
         });
     }
+}
+
+/// Collect the candidate pairs within a rotation `limit` into the scratch,
+/// for the searches and the crossing count of one pose to share.
+fn collect_pairs(moving: &[Element], fixed: &Contour, scratch: &mut Scratch, c: P, limit: f64) {
+    let mut pairs = std::mem::take(&mut scratch.pairs);
+    pairs.clear();
+    let fixed_reach = scratch.drive_reach;
+    for (mi, m) in moving.iter().enumerate() {
+        let reach = (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
+        if norm(m.bound.0) - m.bound.1 - reach > fixed_reach {
+            continue;
+        }
+        fixed.visit(
+            m.bound.0,
+            m.bound.1 + reach,
+            &mut scratch.seen_drive,
+            |fi, f| {
+                if m.near(f, reach) {
+                    pairs.push((mi as u32, fi));
+                }
+            },
+        );
+    }
+    scratch.pairs = pairs;
+    scratch.pairs_cover = limit;
 }
 
 /// The contact events of one moving element against one fixed element
@@ -710,6 +775,17 @@ fn arc_line(
     }
 }
 
+/// Where a side's search starts: a little beyond the last pose's contact
+/// `last` (NaN or infinite: none), never below a small floor.
+fn start_limit(last: f64, s: &MeshSettings) -> f64 {
+    let floor = (s.search / 2500.0).max(4.0 * s.contact_tolerance);
+    if last.is_finite() {
+        (1.5 * last + 2.0 * s.contact_tolerance).clamp(floor, s.search)
+    } else {
+        floor
+    }
+}
+
 fn first_contact(
     moving: &[Element],
     fixed: &Contour,
@@ -721,25 +797,19 @@ fn first_contact(
     // Forward: the driven gear turns clockwise (sense -1).
     let sense = if forward { -1.0 } else { 1.0 };
     let side = usize::from(!forward);
-    let reach = scratch.drive_reach;
-    let (seen, found) = (&mut scratch.seen_drive, &mut scratch.found);
-    // Start a little beyond the last pose's contact, or small, and widen
-    // the search tenfold until a contact is found (a small limit keeps the
-    // candidate pairs few), up to the full search; then make sure every
-    // contact within the tolerance of the first is inside the searched
-    // rotation.
-    let floor = (s.search / 2500.0).max(4.0 * s.contact_tolerance);
-    let last = scratch.last_gap[side];
-    let mut limit = if last.is_finite() {
-        (1.5 * last + 2.0 * s.contact_tolerance).clamp(floor, s.search)
-    } else {
-        floor
-    };
+    // Start a little beyond the last pose's contact and widen the search
+    // tenfold until a contact is found (a small limit keeps the candidate
+    // pairs few), up to the full search; then make sure every contact
+    // within the tolerance of the first is inside the searched rotation.
+    let mut limit = start_limit(scratch.last_gap[side], s);
     let mut best;
     loop {
-        found.clear();
-        events(moving, fixed, seen, (c, sense, limit, reach), found);
-        best = found.iter().map(|e| e.0).fold(f64::INFINITY, f64::min);
+        events(moving, fixed, scratch, (c, sense, limit));
+        best = scratch
+            .found
+            .iter()
+            .map(|e| e.0)
+            .fold(f64::INFINITY, f64::min);
         if best.is_finite() || limit >= s.search {
             break;
         }
@@ -750,15 +820,14 @@ fn first_contact(
         return (s.search, 0);
     }
     if best + s.contact_tolerance > limit {
-        found.clear();
         events(
             moving,
             fixed,
-            seen,
-            (c, sense, best + s.contact_tolerance, reach),
-            found,
+            scratch,
+            (c, sense, best + s.contact_tolerance),
         );
     }
+    let found = &scratch.found;
     let mut clusters: Vec<P> = Vec::new();
     for (d, x) in found.iter() {
         if *d <= best + s.contact_tolerance
@@ -771,13 +840,17 @@ fn first_contact(
 }
 
 /// Proper crossings between the placed elements `a` and the contour `b`.
-fn crossings(a: &[Element], b: &Contour, seen: &mut Seen) -> usize {
+fn crossings(a: &[Element], b: &Contour, scratch: &mut Scratch) -> usize {
     let mut count = 0;
-    for e in a {
-        b.visit(e.bound.0, e.bound.1, seen, |f| {
-            if !e.near(f, 0.0) {
-                return;
-            }
+    let pairs = (scratch.pairs_cover >= 0.0).then_some(scratch.pairs.as_slice());
+    let reach = scratch.drive_reach;
+    candidates(
+        a,
+        b,
+        &mut scratch.seen_drive,
+        pairs,
+        ([0.0; 2], 0.0, reach),
+        |e, f| {
             let points = match (e.arc, f.arc) {
                 (Some((c0, r0, _, _)), Some((c1, r1, _, _))) => circle_circle(c0, r0, c1, r1),
                 (Some((c0, r0, _, _)), None) => circle_line(c0, r0, f.p0, sub(f.p1, f.p0)),
@@ -800,8 +873,8 @@ fn crossings(a: &[Element], b: &Contour, seen: &mut Seen) -> usize {
                 .iter()
                 .filter(|x| interior(e, *x) && interior(f, *x))
                 .count();
-        });
-    }
+        },
+    );
     count
 }
 
@@ -904,6 +977,13 @@ pub fn simulate_sides(
                 let theta = lo + (hi - lo) * i as f64 / (s.steps - 1) as f64;
                 let (psi, c) = placed(drive, driven, law, s, (theta, start), scratch);
                 let moving = std::mem::take(&mut scratch.moving);
+                // Both sides and the crossings share one pass over the grid.
+                scratch.pairs_cover = -1.0;
+                if sides == Sides::All {
+                    let cover = start_limit(scratch.last_gap[0], s)
+                        .max(start_limit(scratch.last_gap[1], s));
+                    collect_pairs(&moving, drive, scratch, c, cover);
+                }
                 let skipped = (f64::NAN, 0);
                 let (gap_forward, contacts_forward) = if sides == Sides::Back {
                     skipped
@@ -916,7 +996,7 @@ pub fn simulate_sides(
                     first_contact(&moving, drive, scratch, c, false, s)
                 };
                 let crossings = if sides == Sides::All {
-                    crossings(&moving, drive, &mut scratch.seen_drive)
+                    crossings(&moving, drive, scratch)
                 } else {
                     0
                 };
@@ -947,5 +1027,8 @@ pub fn overlaps_at(
 ) -> bool {
     let mut scratch = Scratch::new(drive, driven);
     placed(drive, driven, law, s, (theta, extra), &mut scratch);
-    crossings(&scratch.moving, drive, &mut scratch.seen_drive) > 0
+    {
+        let moving = std::mem::take(&mut scratch.moving);
+        crossings(&moving, drive, &mut scratch) > 0
+    }
 }

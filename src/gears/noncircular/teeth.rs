@@ -48,6 +48,9 @@ pub struct Generator<'c, 'l> {
     rack: BasicRack,
     cutter: CutterTooth,
     offset: f64,
+    /// Profile shift x m, mm: the cutter's reference line sits this far
+    /// outside the rolling (pitch) curve.
+    shift: f64,
 }
 
 /// Figures of one tooth.
@@ -106,7 +109,16 @@ impl<'c, 'l> Generator<'c, 'l> {
             rack,
             cutter,
             offset,
+            shift: 0.0,
         })
+    }
+
+    /// The same generator with the cutter shifted `shift` mm (x m) out from
+    /// the pitch curve: teeth thicker by 2 x m tan(alpha) on the pitch
+    /// curve, tip and root curves x m further out.
+    pub fn shifted(mut self, shift: f64) -> Self {
+        self.shift = shift;
+        self
     }
 
     /// The cutter.
@@ -133,9 +145,11 @@ impl<'c, 'l> Generator<'c, 'l> {
     pub fn space_point(&self, k: i64, w: f64) -> [f64; 2] {
         let q = self.cutter.point(w);
         let centre = self.space_centre(k);
-        let s = centre + q.contact_position();
+        // The law of gearing for the shifted profile point (u, v + x m).
+        let v = q.v + self.shift;
+        let s = centre + (q.u - v * q.nu / q.nv);
         let f = self.curve.frame(s);
-        add(add(f.p, f.t, centre + q.u - s), f.n, q.v)
+        add(add(f.p, f.t, centre + q.u - s), f.n, v)
     }
 
     /// Height of a point above the pitch curve and the foot's arc length.
@@ -155,10 +169,11 @@ impl<'c, 'l> Generator<'c, 'l> {
         (dot([x[0] - f.p[0], x[1] - f.p[1]], f.n), s)
     }
 
-    /// Tip curve (pitch curve offset by the addendum) at arc length s.
+    /// Tip curve (pitch curve offset by the addendum plus the shift) at arc
+    /// length s.
     pub fn tip_point(&self, s: f64) -> [f64; 2] {
         let f = self.curve.frame(s);
-        add(f.p, f.n, self.rack.addendum * self.rack.module)
+        add(f.p, f.n, self.rack.addendum * self.rack.module + self.shift)
     }
 
     /// Profile parameter where space k's flank meets the tip curve, and the
@@ -166,7 +181,7 @@ impl<'c, 'l> Generator<'c, 'l> {
     pub fn flank_top(&self, k: i64, right: bool) -> (f64, f64) {
         let flank_length = self.cutter.flank_length();
         let total = self.cutter.length();
-        let tip = self.rack.addendum * self.rack.module;
+        let tip = self.rack.addendum * self.rack.module + self.shift;
         let to_w = |x: f64| if right { x } else { total - x };
         let (mut lo, mut hi) = (0.0, flank_length);
         let height = |x: f64| {
@@ -243,7 +258,8 @@ impl<'c, 'l> Generator<'c, 'l> {
             curvature_radius_mm: rho,
             working_pressure_angle_deg: (alpha + tilt).to_degrees(),
             tip_thickness_mm: thickness,
-            undercut_margin_mm: rho * alpha.sin().powi(2) - self.rack.straight_flank_depth(),
+            undercut_margin_mm: rho * alpha.sin().powi(2)
+                - (self.rack.straight_flank_depth() - self.shift),
         }
     }
 }
