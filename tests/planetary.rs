@@ -345,3 +345,43 @@ fn a_profile_shifted_set_is_cut_and_meshes() {
     let tip = sun.properties["tip_diameter_mm"].as_f64().unwrap();
     assert!((tip - (16.25 + 2.5 * (1.0 + x))).abs() < 1e-9, "{tip}");
 }
+
+#[test]
+fn between_pins_figure_matches_a_pin_placed_in_the_written_ring() {
+    let (_, build) = common::thesis_build();
+    let bytes = build.files.get("dxf/planetary-ring.dxf").expect("ring DXF");
+    let read = ackerforge::export::dxf::read(bytes, "ring").unwrap();
+    let outline = &read
+        .polylines
+        .iter()
+        .find(|p| p.layer == "OUTLINE")
+        .unwrap()
+        .polyline;
+    let points = ackerforge::geometry::arcfit::sample(outline, 64);
+    let sheet: serde_json::Value =
+        serde_json::from_slice(build.files.get("datasheets/planetary-ring.json").unwrap())
+            .unwrap();
+    let dp = sheet["inspection"]["pin_diameter_mm"].as_f64().unwrap();
+    let want = sheet["inspection"]["between_pins_mm"].as_f64().unwrap();
+    // The ring is drawn with a tooth space centred on +x, narrowing
+    // outwards: push a pin out along +x until it wedges between the flanks.
+    let clearance = |r: f64| {
+        points
+            .iter()
+            .map(|p| (p[0] - r).hypot(p[1]))
+            .fold(f64::INFINITY, f64::min)
+            - dp / 2.0
+    };
+    let (mut lo, mut hi) = (54.0, 58.0);
+    assert!(clearance(lo) > 0.0 && clearance(hi) < 0.0);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if clearance(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let measured = 2.0 * lo - dp; // 90 teeth: pins in opposite spaces
+    assert!((measured - want).abs() < 2e-4, "{measured} vs {want}");
+}

@@ -25,6 +25,9 @@ pub const CUTTER_TEETH: usize = 24;
 /// Tip rounding of the shaper cutter, in modules (0.38 would leave a
 /// 24-tooth cutter's tip pointed).
 pub const CUTTER_TIP_RADIUS: f64 = 0.25;
+/// Pin diameter for the measurement between pins, in modules (1.44 m, a
+/// common choice for internal gears at 20 deg: the pins touch mid-flank).
+pub const PIN_MODULES: f64 = 1.44;
 /// Rim outside the root circle, in modules (an assumption).
 pub const RIM_MODULES: f64 = 5.0;
 /// Radial margin of the ring's tip over the radius whose contact meets the
@@ -304,6 +307,17 @@ pub fn build(
     let h_tip = ring_space / (2.0 * r) + crate::gears::planetary::inv(pressure_angle)
         - crate::gears::planetary::inv((ring.base_radius / ring.tip_radius).acos());
     let tip_thickness = ring.tip_radius * (2.0 * PI / zr as f64 - 2.0 * h_tip);
+    // Inspection between two pins of 1.44 m (they must touch the involute).
+    let pin = PIN_MODULES * module;
+    let (pin_centre, between, pin_contact) =
+        crate::gears::internal::between_pins(zr, module, alpha, ring_space, pin);
+    checks.push(Check::at_least(
+        format!("pin-contact-{id}"),
+        format!("{id}: pins of {pin:.4} mm touch the flanks between the tip and form circles (smaller margin, mm; contact radius {pin_contact:.4} mm)"),
+        (pin_contact - ring.tip_radius).min(ring.form_radius - pin_contact),
+        0.0,
+        "mm",
+    ));
     let sheet = serde_json::json!({
         "id": id,
         "kind": "internal spur gear, shaper cut",
@@ -322,6 +336,12 @@ pub fn build(
         "tooth_tip_thickness_mm": tip_thickness,
         "rim_diameter_mm": 2.0 * (ring.root_radius + RIM_MODULES * module),
         "face_width_mm": FACE_WIDTH,
+        "inspection": {
+            "pin_diameter_mm": pin,
+            "between_pins_mm": between,
+            "pin_centre_radius_mm": pin_centre,
+            "pin_contact_diameter_mm": 2.0 * pin_contact,
+        },
         "cutter": {"teeth": cutter_teeth, "tip_radius_mm": CUTTER_TIP_RADIUS * module, "addendum_mm": 1.25 * module},
         "drawn": "tooth space centred on +x",
         "checks": checks.iter().filter(|c| c.id.ends_with(id)).collect::<Vec<_>>(),
@@ -349,6 +369,9 @@ pub fn build(
             sheet[key].as_f64().unwrap_or(f64::NAN)
         ));
     }
+    md.push_str(&format!(
+        "| between two pins of {pin:.4} mm | {between:.4} |\n"
+    ));
     md.push_str(&format!("\nCut by a shaper of {cutter_teeth} teeth, tip rounding {:.4} mm.\n\n| check | value | limit | result |\n|---|---:|---:|---|\n", CUTTER_TIP_RADIUS * module));
     for c in checks.iter().filter(|c| c.id.ends_with(id)) {
         md.push_str(&format!(

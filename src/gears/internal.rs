@@ -15,7 +15,7 @@
 //!
 //! Frame: ring centre at the origin, a tooth space centred on +x.
 
-use super::planetary::inv;
+use super::planetary::{inv, inv_inverse};
 use crate::geometry::arcfit::{self, BulgePolyline};
 use std::f64::consts::PI;
 
@@ -130,17 +130,36 @@ fn half_angle(s: f64, r: f64, rb: f64, rho: f64) -> f64 {
     s / (2.0 * r) + inv(alpha) - inv((rb / rho).min(1.0).acos())
 }
 
-/// The pressure angle whose involute function is `target` (Newton).
-fn inverse_inv(target: f64) -> f64 {
-    let mut a = (3.0 * target).cbrt();
-    for _ in 0..50 {
-        let step = (inv(a) - target) / a.tan().powi(2);
-        a -= step;
-        if step.abs() < 1e-15 {
-            break;
-        }
-    }
-    a
+/// Measurement between two pins of diameter `pin` in the tooth spaces of an
+/// internal gear (opposite spaces; odd z: the nearest), for inspection.
+///
+/// A pin touching both flanks of a space has its centre on the space's
+/// centre line, on the normals of the flanks (tangents to the base
+/// circle) a pin radius in from the contact points. With the space's
+/// half-angle at the base circle e / d + inv(alpha) (e: space width on the
+/// pitch circle d), the pin centre lies on the base-circle tangent at
+/// pressure angle phi with inv(phi) = e / d + inv(alpha) - pin / d_b, at
+/// radius r_b / cos(phi). Returns (centre radius, measurement, radius of
+/// the contact points), mm.
+pub fn between_pins(
+    teeth: usize,
+    module: f64,
+    alpha: f64,
+    space: f64,
+    pin: f64,
+) -> (f64, f64, f64) {
+    let z = teeth as f64;
+    let d = module * z;
+    let rb = 0.5 * d * alpha.cos();
+    let phi = inv_inverse(space / d + inv(alpha) - pin / (2.0 * rb));
+    let centre = rb / phi.cos();
+    let measurement = if teeth % 2 == 0 {
+        2.0 * centre - pin
+    } else {
+        2.0 * centre * (PI / (2.0 * z)).cos() - pin
+    };
+    let roll = phi.tan() + 0.5 * pin / rb;
+    (centre, measurement, rb * (1.0 + roll * roll).sqrt())
 }
 
 /// Bisection for a sign change of `f` on [lo, hi].
@@ -238,7 +257,7 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
         r2 - r0
     } else {
         let target = inv(alpha) + 2.0 * alpha.tan() * s.shift / (z - s.cutter_teeth as f64);
-        (r2 - r0) * alpha.cos() / inverse_inv(target).cos()
+        (r2 - r0) * alpha.cos() / inv_inverse(target).cos()
     };
     let rf2 = a0 + r0 + s.dedendum * m;
     // The ring's tooth-space width on its pitch circle.

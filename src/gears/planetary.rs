@@ -153,6 +153,16 @@ pub fn inv(a: f64) -> f64 {
     a.tan() - a
 }
 
+/// The angle whose involute is `v` (Newton from a cube-root start).
+pub fn inv_inverse(v: f64) -> f64 {
+    let mut a = (3.0 * v).cbrt();
+    for _ in 0..50 {
+        let f = inv(a) - v;
+        a -= f / a.tan().powi(2);
+    }
+    a
+}
+
 /// Smallest shift against undercut: 1 - z sin^2(alpha) / 2 (addendum 1).
 pub fn min_shift(z: u32, alpha: f64) -> f64 {
     1.0 - z as f64 * alpha.sin().powi(2) / 2.0

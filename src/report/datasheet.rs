@@ -2,7 +2,7 @@
 //! figures (span over k teeth, measurement over two pins) and checks.
 
 use crate::analysis::Check;
-use crate::gears::planetary::inv;
+use crate::gears::planetary::{inv, inv_inverse};
 use serde_json::{json, Value};
 use std::f64::consts::PI;
 
@@ -46,16 +46,6 @@ pub fn check_rows(checks: &[&Check]) -> String {
         ));
     }
     s
-}
-
-/// The angle whose involute is `v` (Newton from a cube-root start).
-fn inv_inverse(v: f64) -> f64 {
-    let mut a = (3.0 * v).cbrt();
-    for _ in 0..50 {
-        let f = inv(a) - v;
-        a -= f / a.tan().powi(2);
-    }
-    a
 }
 
 impl SpurSheet {
