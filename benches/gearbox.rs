@@ -1,10 +1,11 @@
 //! Gearbox gear sets of issue 4: the planetary tooth-count search, and the
-//! sun and planet (profiles at 2 nm, DXF re-read, involute check, rolling
-//! over two pitches, data sheets; STEP/STL included).
+//! whole gearbox (sun, planet and ring profiles, DXF re-read, involute
+//! checks, rolls, carrier, bevel blanks, data sheets) without and with
+//! STEP/STL (issue target: under 200 ms without).
 
 use ackerforge::analysis::analyse;
+use ackerforge::build::{bevel, planetary, Solids, Stage};
 use ackerforge::design::Design;
-use ackerforge::export::OutputSet;
 use ackerforge::gears::planetary::search;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
@@ -21,20 +22,24 @@ fn gearbox(c: &mut Criterion) {
         b.iter(|| search(std::hint::black_box(&pd.spec)))
     });
     group.sample_size(10);
-    group.bench_function("sun and planet: profiles, files, checks, rolling", |b| {
+    group.bench_function(
+        "full gearbox without STEP/STL (search, sun, planet, ring, carrier, bevel blanks: profiles, DXF + re-read, checks, rolls)",
+        |b| {
+            b.iter(|| {
+                let mut stage = Stage::default();
+                search(std::hint::black_box(&pd.spec));
+                planetary::build(&design, pd, pa, Solids::Skip, &mut stage).unwrap();
+                bevel::build(&design, Solids::Skip, &mut stage).unwrap();
+                stage
+            })
+        },
+    );
+    group.bench_function("the same with STEP/STL", |b| {
         b.iter(|| {
-            let (mut files, mut parts, mut checks, mut warnings) =
-                (OutputSet::default(), Vec::new(), Vec::new(), Vec::new());
-            ackerforge::build::planetary::build(
-                &design,
-                pd,
-                pa,
-                &mut files,
-                &mut parts,
-                &mut checks,
-                &mut warnings,
-            )
-            .unwrap()
+            let mut stage = Stage::default();
+            planetary::build(&design, pd, pa, Solids::Make, &mut stage).unwrap();
+            bevel::build(&design, Solids::Make, &mut stage).unwrap();
+            stage
         })
     });
     group.finish();

@@ -359,8 +359,7 @@ fn between_pins_figure_matches_a_pin_placed_in_the_written_ring() {
         .polyline;
     let points = ackerforge::geometry::arcfit::sample(outline, 64);
     let sheet: serde_json::Value =
-        serde_json::from_slice(build.files.get("datasheets/planetary-ring.json").unwrap())
-            .unwrap();
+        serde_json::from_slice(build.files.get("datasheets/planetary-ring.json").unwrap()).unwrap();
     let dp = sheet["inspection"]["pin_diameter_mm"].as_f64().unwrap();
     let want = sheet["inspection"]["between_pins_mm"].as_f64().unwrap();
     // The ring is drawn with a tooth space centred on +x, narrowing

@@ -64,12 +64,13 @@ fn signed_area(p: &[[f64; 2]]) -> f64 {
 }
 
 /// Write every pair's blank sections; push checks and parts.
-pub fn build(
-    design: &Design,
-    files: &mut OutputSet,
-    parts: &mut Vec<Part>,
-    checks: &mut Vec<Check>,
-) -> Result<()> {
+pub fn build(design: &Design, solids: super::Solids, stage: &mut super::Stage) -> Result<()> {
+    let super::Stage {
+        files,
+        parts,
+        checks,
+        ..
+    } = stage;
     for (i, b) in design.bevels.iter().enumerate() {
         for (k, g) in b.pair.gears.iter().enumerate() {
             let id = format!("{}-{}", b.id, ["pinion", "gear"][k]);
@@ -164,18 +165,19 @@ pub fn build(
                 profile.reverse();
             }
             let part_id = format!("{id}-blank");
-            let (step, stl) = super::solids::revolved_part(&part_id, &profile, files, checks)?;
+            let solid_files = solids.revolved(&part_id, &profile, files, checks)?;
             let (sheet_json, sheet_md) = datasheet(b, k, g, &part_id, checks, files);
             parts.push(Part {
                 id: part_id.clone(),
                 kind: "bevel-blank-section",
                 files: BTreeMap::from([
                     ("dxf", path),
-                    ("step", step),
-                    ("stl", stl),
                     ("datasheet-json", sheet_json),
                     ("datasheet-md", sheet_md),
-                ]),
+                ])
+                .into_iter()
+                .chain(solid_files)
+                .collect(),
                 properties: serde_json::json!({
                     "frame": "half-section: x along the gear axis from the crown plane towards the pitch apex, y radius, mm",
                     "outside_diameter_mm": g.outside_diameter,

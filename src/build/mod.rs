@@ -19,20 +19,25 @@ use crate::export::OutputSet;
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::report::thesis::{comparisons, Comparison, RadiusClaim, Status};
 use crate::report::{self, Part};
+pub use solids::Solids;
 use std::collections::BTreeMap;
 
 /// What a build stage adds: files, manifest parts, checks and warnings.
 #[derive(Default)]
-pub(crate) struct Stage {
-    pub(crate) files: OutputSet,
-    pub(crate) parts: Vec<Part>,
-    pub(crate) checks: Vec<Check>,
-    pub(crate) warnings: Vec<String>,
+pub struct Stage {
+    /// Files made.
+    pub files: OutputSet,
+    /// Parts listed in the manifest.
+    pub parts: Vec<Part>,
+    /// Checks.
+    pub checks: Vec<Check>,
+    /// Warnings.
+    pub warnings: Vec<String>,
 }
 
 impl Stage {
     /// Append `other`'s additions after this stage's.
-    pub(crate) fn merge(&mut self, other: Stage) {
+    pub fn merge(&mut self, other: Stage) {
         self.files.append(other.files);
         self.parts.extend(other.parts);
         self.checks.extend(other.checks);
@@ -162,21 +167,15 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
                         &mut st.parts,
                         &mut st.checks,
                     )?;
-                    bevel::build(design, &mut st.files, &mut st.parts, &mut st.checks)?;
+                    bevel::build(design, Solids::Make, &mut st)?;
                     Ok((gears, st))
                 },
                 || -> Result<(Option<(planetary::SpurMesh, ring::RingMesh)>, Stage)> {
                     let mut st = Stage::default();
                     let spur = match (&design.planetary, &analysis.planetary) {
-                        (Some(pd), Some(pa)) => Some(planetary::build(
-                            design,
-                            pd,
-                            pa,
-                            &mut st.files,
-                            &mut st.parts,
-                            &mut st.checks,
-                            &mut st.warnings,
-                        )?),
+                        (Some(pd), Some(pa)) => {
+                            Some(planetary::build(design, pd, pa, Solids::Make, &mut st)?)
+                        }
                         _ => None,
                     };
                     Ok((spur, st))

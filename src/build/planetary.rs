@@ -4,7 +4,7 @@
 //! against each other over two sun pitches, and extruded to STEP/STL.
 //! The ring (a shaper-cut internal gear) is built by `ring`.
 
-use super::solids::extruded_part;
+use super::{Solids, Stage};
 use crate::analysis::planetary::PlanetaryAnalysis;
 use crate::analysis::Check;
 use crate::design::{Design, Noncircular, PlanetaryDesign, Step};
@@ -158,9 +158,8 @@ pub const CARRIER_THICKNESS: f64 = 8.0;
 /// positions, and a central bore; wall of 6 mm around the pins, central
 /// bore 0.4 x the centre distance (stated assumptions).
 fn carrier(
-    planets: u32,
-    a: f64,
-    pin_radius: f64,
+    (planets, a, pin_radius): (u32, f64, f64),
+    solids: Solids,
     files: &mut OutputSet,
     parts: &mut Vec<Part>,
     checks: &mut Vec<Check>,
@@ -216,12 +215,14 @@ fn carrier(
     ));
     let mut holes: Vec<&BulgePolyline> = vec![&centre];
     holes.extend(pins.iter());
-    let (step, stl) = extruded_part(id, &outline, &holes, CARRIER_THICKNESS, None, files, checks)?;
+    let solid_files = solids.extruded(id, &outline, &holes, CARRIER_THICKNESS, files, checks)?;
     files.add(&path, bytes);
+    let mut part_files = BTreeMap::from([("dxf", path)]);
+    part_files.extend(solid_files);
     parts.push(Part {
         id: id.into(),
         kind: "planet-carrier",
-        files: BTreeMap::from([("dxf", path), ("step", step), ("stl", stl)]),
+        files: part_files,
         properties: serde_json::json!({
             "planets": planets,
             "pin_circle_radius_mm": a,
@@ -240,11 +241,15 @@ pub fn build(
     design: &Design,
     pd: &PlanetaryDesign,
     pa: &PlanetaryAnalysis,
-    files: &mut OutputSet,
-    parts: &mut Vec<Part>,
-    checks: &mut Vec<Check>,
-    warnings: &mut Vec<String>,
+    solids: Solids,
+    stage: &mut Stage,
 ) -> Result<(SpurMesh, super::ring::RingMesh)> {
+    let Stage {
+        files,
+        parts,
+        checks,
+        warnings,
+    } = stage;
     let c = pa.chosen();
     let s = &pd.spec;
     let (zs, zp) = (c.teeth[0] as usize, c.teeth[1] as usize);
@@ -322,15 +327,8 @@ pub fn build(
         if k == 1 {
             planet_read = outline.clone();
         }
-        let (step_path, stl_path) = extruded_part(
-            id,
-            &gear.outline,
-            &[&gear.bore],
-            FACE_WIDTH,
-            None,
-            files,
-            checks,
-        )?;
+        let solid_files =
+            solids.extruded(id, &gear.outline, &[&gear.bore], FACE_WIDTH, files, checks)?;
         files.add(&path, bytes);
         let sheet = SpurSheet {
             id: id.to_string(),
@@ -359,11 +357,12 @@ pub fn build(
             kind: "spur-gear",
             files: BTreeMap::from([
                 ("dxf", path),
-                ("step", step_path),
-                ("stl", stl_path),
                 ("datasheet-json", sheet_json),
                 ("datasheet-md", sheet_md),
-            ]),
+            ])
+            .into_iter()
+            .chain(solid_files)
+            .collect(),
             properties: serde_json::json!({
                 "teeth": z,
                 "module_mm": s.module,
@@ -380,7 +379,7 @@ pub fn build(
             }),
         });
     }
-    carrier(c.planets, a, bores[1], files, parts, checks)?;
+    carrier((c.planets, a, bores[1]), solids, files, parts, checks)?;
     let law = ConstantRatio(zs as f64 / zp as f64);
     let two_pitches = 2.0 * 2.0 * PI / zs as f64;
     let settings = VerifySettings::for_pair(&p, a, (-two_pitches / 2.0, two_pitches / 2.0), 0.05);
@@ -402,6 +401,7 @@ pub fn build(
                 c.tip_diameters[2],
                 a,
                 &planet_read,
+                solids,
                 &mut st.files,
                 &mut st.parts,
                 &mut st.checks,

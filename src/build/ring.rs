@@ -6,7 +6,6 @@
 //! extruded to STEP/STL with a data sheet.
 
 use super::planetary::{involute_deviation, round_gear_dxf, ExactTooth, BACKLASH, FACE_WIDTH};
-use super::solids::extruded_part;
 use crate::analysis::Check;
 use crate::design::{Design, Step};
 use crate::error::Result;
@@ -99,6 +98,7 @@ pub fn build(
     tip_diameter: f64,
     a: f64,
     planet: &BulgePolyline,
+    solids: super::Solids,
     files: &mut OutputSet,
     parts: &mut Vec<Part>,
     checks: &mut Vec<Check>,
@@ -265,7 +265,7 @@ pub fn build(
             limit,
             if what.contains("error") || what.contains("play") { "deg" } else { "" },
         );
-        c.relation = if what.contains("play") { ">" } else { "<=" };
+        c.relation = if what == "smallest free play" { ">" } else { "<=" };
         c.pass = pass;
         checks.push(c);
     }
@@ -294,12 +294,11 @@ pub fn build(
             }
         })
         .collect();
-    let (step_path, stl_path) = extruded_part(
+    let solid_files = solids.extruded(
         id,
         &rim,
         &[&ring.toothed.reversed()],
         FACE_WIDTH,
-        None,
         files,
         checks,
     )?;
@@ -390,11 +389,12 @@ pub fn build(
         kind: "internal-gear",
         files: BTreeMap::from([
             ("dxf", path),
-            ("step", step_path),
-            ("stl", stl_path),
             ("datasheet-json", sheet_json),
             ("datasheet-md", sheet_md),
-        ]),
+        ])
+        .into_iter()
+        .chain(solid_files)
+        .collect(),
         properties: sheet,
     });
     let tip_as_cut = 2.0 * ring.tip_radius;

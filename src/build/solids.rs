@@ -10,6 +10,52 @@ use crate::export::OutputSet;
 use crate::geometry::arcfit::BulgePolyline;
 use crate::solid::extrude;
 
+/// Whether a build makes the STEP/STL solids of its gears (a benchmark of
+/// the gear geometry and its verification skips them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solids {
+    /// Make, write and check them.
+    Make,
+    /// Skip them (no solid files, no solid checks).
+    Skip,
+}
+
+impl Solids {
+    /// [`extruded_part`] when making solids: the ("step", path) and
+    /// ("stl", path) entries for the part's file list.
+    #[allow(clippy::too_many_arguments)]
+    pub fn extruded(
+        self,
+        id: &str,
+        outline: &BulgePolyline,
+        holes: &[&BulgePolyline],
+        thickness: f64,
+        files: &mut OutputSet,
+        checks: &mut Vec<Check>,
+    ) -> Result<Vec<(&'static str, String)>> {
+        if self == Solids::Skip {
+            return Ok(Vec::new());
+        }
+        let (step, stl) = extruded_part(id, outline, holes, thickness, None, files, checks)?;
+        Ok(vec![("step", step), ("stl", stl)])
+    }
+
+    /// [`revolved_part`] when making solids, as [`Solids::extruded`].
+    pub fn revolved(
+        self,
+        id: &str,
+        profile: &[[f64; 2]],
+        files: &mut OutputSet,
+        checks: &mut Vec<Check>,
+    ) -> Result<Vec<(&'static str, String)>> {
+        if self == Solids::Skip {
+            return Ok(Vec::new());
+        }
+        let (step, stl) = revolved_part(id, profile, files, checks)?;
+        Ok(vec![("step", step), ("stl", stl)])
+    }
+}
+
 /// Chord sagitta of STL meshes, mm.
 pub const STL_SAGITTA: f64 = 0.001;
 

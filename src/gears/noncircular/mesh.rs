@@ -282,9 +282,9 @@ fn circle_line(c: P, r: f64, p: P, dir: P) -> Points {
 pub struct Contour {
     elements: Vec<Element>,
     grid: Grid,
-    /// Largest radius about the origin reached by the elements over each
-    /// of `RADIAL_BINS` equal sectors.
-    radial: Vec<f64>,
+    /// Smallest and largest radius about the origin reached by the
+    /// elements over each of `RADIAL_BINS` equal sectors.
+    radial: Vec<(f64, f64)>,
 }
 
 /// Sectors of the radial profile of a contour.
@@ -294,20 +294,27 @@ fn bin_of(angle: f64) -> i64 {
     (angle / (2.0 * PI) * RADIAL_BINS as f64).floor() as i64
 }
 
-/// The radial profile: the largest radius of any element over each sector.
-fn radial_profile(elements: &[Element]) -> Vec<f64> {
-    let mut radial = vec![0.0f64; RADIAL_BINS];
+/// The radial profile: the smallest and largest radius of any element
+/// over each sector.
+fn radial_profile(elements: &[Element]) -> Vec<(f64, f64)> {
+    let mut radial = vec![(f64::INFINITY, 0.0f64); RADIAL_BINS];
+    let widen = |m: &mut (f64, f64), inner: f64, outer: f64| {
+        *m = (m.0.min(inner), m.1.max(outer));
+    };
     for e in elements {
         let (d, r) = (norm(e.bound.0), e.bound.1);
-        let outer = d + r;
+        let (inner, outer) = ((d - r).max(0.0), d + r);
         if d <= r {
-            radial.iter_mut().for_each(|m| *m = m.max(outer));
+            radial.iter_mut().for_each(|m| widen(m, inner, outer));
             continue;
         }
         let (mid, half) = (e.bound.0[1].atan2(e.bound.0[0]), (r / d).asin());
         for k in bin_of(mid - half)..=bin_of(mid + half) {
-            let m = &mut radial[k.rem_euclid(RADIAL_BINS as i64) as usize];
-            *m = m.max(outer);
+            widen(
+                &mut radial[k.rem_euclid(RADIAL_BINS as i64) as usize],
+                inner,
+                outer,
+            );
         }
     }
     radial
@@ -465,17 +472,22 @@ impl Contour {
         }
     }
 
-    /// The largest radius about the origin of any element point inside the
-    /// circle (centre, radius) (an upper bound).
-    fn max_radius_within(&self, centre: P, radius: f64) -> f64 {
+    /// The smallest and largest radius about the origin of any element
+    /// point inside the circle (centre, radius) (bounds).
+    fn radii_within(&self, centre: P, radius: f64) -> (f64, f64) {
         let d = norm(centre);
-        if d <= radius {
-            return self.radial.iter().copied().fold(0.0, f64::max);
-        }
-        let (mid, half) = (centre[1].atan2(centre[0]), (radius / d).asin());
-        (bin_of(mid - half)..=bin_of(mid + half))
-            .map(|k| self.radial[k.rem_euclid(RADIAL_BINS as i64) as usize])
-            .fold(0.0, f64::max)
+        let bins: Box<dyn Iterator<Item = &(f64, f64)>> = if d <= radius {
+            Box::new(self.radial.iter())
+        } else {
+            let (mid, half) = (centre[1].atan2(centre[0]), (radius / d).asin());
+            Box::new(
+                (bin_of(mid - half)..=bin_of(mid + half))
+                    .map(|k| &self.radial[k.rem_euclid(RADIAL_BINS as i64) as usize]),
+            )
+        };
+        bins.fold((f64::INFINITY, 0.0f64), |(lo, hi), m| {
+            (lo.min(m.0), hi.max(m.1))
+        })
     }
 
     /// Visit (once each) every element whose bounding box meets the box
@@ -533,8 +545,9 @@ struct Scratch {
     /// next pose's search starts just beyond it (poses of one thread are
     /// consecutive; the result does not depend on where a search starts).
     last_gap: [f64; 2],
-    /// Largest radius of the drive gear near this pose's window.
-    drive_reach: f64,
+    /// Smallest and largest radius of the drive gear near this pose's
+    /// window.
+    drive_reach: (f64, f64),
     /// Candidate (moving, fixed) pairs of this pose, complete for searches
     /// up to `pairs_cover` rad (negative: none collected).
     pairs: Vec<(u32, u32)>,
@@ -549,7 +562,7 @@ impl Scratch {
             moving: Vec::new(),
             found: Vec::new(),
             last_gap: [f64::NAN; 2],
-            drive_reach: f64::INFINITY,
+            drive_reach: (0.0, f64::INFINITY),
             pairs: Vec::new(),
             pairs_cover: -1.0,
         }
@@ -604,6 +617,14 @@ fn events(
     );
 }
 
+/// Whether the moving element `m`, moving at most `reach`, stays outside
+/// the band of radii `fixed` (about the origin, the fixed gear's centre)
+/// where the fixed elements lie: then it can touch none of them.
+fn beyond(m: &Element, reach: f64, (inner, outer): (f64, f64)) -> bool {
+    let d = norm(m.bound.0);
+    d - m.bound.1 - reach > outer || d + m.bound.1 + reach < inner
+}
+
 /// Call `each` with every (moving, fixed) pair that can touch within a
 /// rotation `limit` about c: from `pairs` when given (collected for at
 /// least this rotation), else by visiting the fixed contour's grid.
@@ -612,7 +633,7 @@ fn candidates(
     fixed: &Contour,
     seen: &mut Seen,
     pairs: Option<&[(u32, u32)]>,
-    (c, limit, fixed_reach): (P, f64, f64),
+    (c, limit, fixed_reach): (P, f64, (f64, f64)),
     mut each: impl FnMut(&Element, &Element),
 ) {
     let reach_of = |m: &Element| (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
@@ -627,9 +648,7 @@ fn candidates(
     }
     for m in moving {
         let reach = reach_of(m);
-        // Beyond every fixed element's radius (the fixed gear's centre is
-        // the origin): nothing to touch.
-        if norm(m.bound.0) - m.bound.1 - reach > fixed_reach {
+        if beyond(m, reach, fixed_reach) {
             continue;
         }
         fixed.visit(m.bound.0, m.bound.1 + reach, seen, |_, f| {
@@ -648,7 +667,7 @@ fn collect_pairs(moving: &[Element], fixed: &Contour, scratch: &mut Scratch, c: 
     let fixed_reach = scratch.drive_reach;
     for (mi, m) in moving.iter().enumerate() {
         let reach = (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
-        if norm(m.bound.0) - m.bound.1 - reach > fixed_reach {
+        if beyond(m, reach, fixed_reach) {
             continue;
         }
         fixed.visit(
@@ -910,7 +929,7 @@ fn placed(
     // window plus the largest sweep of the pitch point's surroundings.
     let drive_at = [r1 * theta.cos(), -r1 * theta.sin()];
     let around = 2.0 * s.window + (a + s.window) * s.search;
-    scratch.drive_reach = drive.max_radius_within(drive_at, around);
+    scratch.drive_reach = drive.radii_within(drive_at, around);
     (jet.re, centre)
 }
 
