@@ -116,3 +116,47 @@ fn template_pairs_follow_the_gearbox_and_bad_pairs_are_located() {
         );
     }
 }
+
+#[test]
+fn toothed_gears_are_closed_meshes_with_every_tooth_in_place() {
+    let (design, build) = common::thesis_build();
+    for b in &design.bevels {
+        for (k, g) in b.pair.gears.iter().enumerate() {
+            let id = format!("{}-{}-toothed", b.id, ["pinion", "gear"][k]);
+            for check in ["stl-watertight-", "stl-volume-"] {
+                let c = build
+                    .checks
+                    .iter()
+                    .find(|c| c.id == format!("{check}{id}"))
+                    .unwrap();
+                assert!(c.pass, "{c:?}");
+            }
+            let bytes = build.files.get(&format!("stl/{id}.stl")).unwrap();
+            let read = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).unwrap();
+            // Tip-land vertices (on the face cone seen from the pitch apex)
+            // fall into one cluster per tooth, a pitch apart.
+            let apex = g.apex_to_crown;
+            let mut tips: Vec<f64> = read
+                .vertices
+                .iter()
+                .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
+                .filter(|p| {
+                    let r = p[0].hypot(p[1]);
+                    ((apex - p[2]).atan2(r) - (std::f64::consts::FRAC_PI_2 - g.face_angle)).abs()
+                        < 1e-5
+                })
+                .map(|p| p[1].atan2(p[0]).rem_euclid(2.0 * std::f64::consts::PI))
+                .collect();
+            tips.sort_by(f64::total_cmp);
+            let pitch = 2.0 * std::f64::consts::PI / g.teeth as f64;
+            // Gaps between clusters, counted round the circle.
+            let wrap = tips[0] + 2.0 * std::f64::consts::PI - tips[tips.len() - 1];
+            let gaps = tips
+                .windows(2)
+                .filter(|w| w[1] - w[0] > 0.3 * pitch)
+                .count()
+                + usize::from(wrap > 0.3 * pitch);
+            assert_eq!(gaps, g.teeth as usize, "{id}: {} tip vertices", tips.len());
+        }
+    }
+}

@@ -184,6 +184,32 @@ pub fn build(design: &Design, solids: super::Solids, stage: &mut super::Stage) -
                     "apex_to_crown_mm": g.apex_to_crown,
                 }),
             });
+            if solids == super::Solids::Make {
+                let toothed_id = format!("{id}-toothed");
+                let alpha = b.spec.pressure_angle;
+                let (mesh, lower, upper) =
+                    super::bevel_teeth::toothed_mesh(g, &b.pair, (b.spec.module, alpha, k))
+                        .map_err(|e| {
+                            design.error_at(
+                                &[Step::Key("gears"), Step::Key("bevel"), Step::Index(i)],
+                                format!("{id}: {e}"),
+                                "a pair whose teeth a bevel generator can cut",
+                            )
+                        })?;
+                let stl =
+                    super::bevel_teeth::write(&toothed_id, &mesh, (lower, upper), files, checks)?;
+                parts.push(Part {
+                    id: toothed_id,
+                    kind: "bevel-gear-toothed",
+                    files: BTreeMap::from([("stl", stl)]),
+                    properties: serde_json::json!({
+                        "frame": "gear axis z from the crown plane towards the pitch apex (as the blank), mm",
+                        "flanks": "spherical involutes (base cone sin(delta_b) = sin(delta) cos(alpha)), radial below the base cone, no root fillet",
+                        "heel_circular_thickness_mm": super::bevel_teeth::thickness(&b.pair, b.spec.module, alpha, k),
+                        "tooth_0_centred_on": "+x",
+                    }),
+                });
+            }
         }
     }
     Ok(())

@@ -3,6 +3,7 @@
 //! `check` runs exactly this without writing; `build` then commits.
 
 pub mod bevel;
+mod bevel_teeth;
 mod noncircular;
 pub mod planetary;
 pub mod ring;

@@ -265,7 +265,11 @@ pub fn build(
             limit,
             if what.contains("error") || what.contains("play") { "deg" } else { "" },
         );
-        c.relation = if what == "smallest free play" { ">" } else { "<=" };
+        c.relation = if what == "smallest free play" {
+            ">"
+        } else {
+            "<="
+        };
         c.pass = pass;
         checks.push(c);
     }

@@ -148,6 +148,21 @@ fn write_part(
     Ok((step_path, stl_path))
 }
 
+/// Volume of the solid of revolution of `profile` ((r, z) points,
+/// counter-clockwise) about z, mm^3: 2 pi times the first moment of the
+/// profile's area about the axis (Pappus).
+pub fn pappus_volume(profile: &[[f64; 2]]) -> f64 {
+    let n = profile.len();
+    let moment: f64 = (0..n)
+        .map(|i| {
+            let (a, b) = (profile[i], profile[(i + 1) % n]);
+            (a[0] * b[1] - b[0] * a[1]) * (a[0] + b[0])
+        })
+        .sum::<f64>()
+        / 6.0;
+    2.0 * std::f64::consts::PI * moment
+}
+
 /// Write `step/<id>.step` and `stl/<id>.stl` for the solid of revolution
 /// of `profile` ((r, z) points, counter-clockwise) about z, the STL's
 /// volume checked against Pappus' exact one; return the two paths.
@@ -160,16 +175,7 @@ pub fn revolved_part(
     let solid =
         crate::solid::revolve(profile).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
     let mesh = crate::export::stl::revolve(profile, 720);
-    // Pappus: volume = 2 pi * (first moment of the profile area about z).
-    let n = profile.len();
-    let moment: f64 = (0..n)
-        .map(|i| {
-            let (a, b) = (profile[i], profile[(i + 1) % n]);
-            (a[0] * b[1] - b[0] * a[1]) * (a[0] + b[0])
-        })
-        .sum::<f64>()
-        / 6.0;
-    let exact = 2.0 * std::f64::consts::PI * moment;
+    let exact = pappus_volume(profile);
     write_part(
         id,
         &solid,

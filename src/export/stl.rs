@@ -156,6 +156,49 @@ impl Mesh {
         }
     }
 
+    /// Make the triangles' orientation consistent across shared edges
+    /// (flipping neighbours as needed, breadth first) and outward (positive
+    /// volume): for meshes assembled from surfaces built separately.
+    pub fn orient(&mut self) {
+        let mut by_edge: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+        for (k, t) in self.triangles.iter().enumerate() {
+            for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                by_edge.entry((p.min(q), p.max(q))).or_default().push(k);
+            }
+        }
+        let has = |t: &[usize; 3], p: usize, q: usize| {
+            (t[0], t[1]) == (p, q) || (t[1], t[2]) == (p, q) || (t[2], t[0]) == (p, q)
+        };
+        let mut seen = vec![false; self.triangles.len()];
+        for start in 0..self.triangles.len() {
+            if seen[start] {
+                continue;
+            }
+            seen[start] = true;
+            let mut queue = std::collections::VecDeque::from([start]);
+            while let Some(k) = queue.pop_front() {
+                let t = self.triangles[k];
+                for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                    for &other in &by_edge[&(p.min(q), p.max(q))] {
+                        if seen[other] {
+                            continue;
+                        }
+                        seen[other] = true;
+                        if has(&self.triangles[other], p, q) {
+                            self.triangles[other].swap(1, 2);
+                        }
+                        queue.push_back(other);
+                    }
+                }
+            }
+        }
+        if self.check().volume < 0.0 {
+            for t in &mut self.triangles {
+                t.swap(1, 2);
+            }
+        }
+    }
+
     /// Binary STL bytes.
     pub fn stl_bytes(&self) -> Vec<u8> {
         let triangles: Vec<stl_io::Triangle> = self

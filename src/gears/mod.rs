@@ -1,6 +1,7 @@
 //! Gear geometry, one module per gear type. Pure math: no I/O.
 
 pub mod bevel;
+pub mod bevel_teeth;
 pub mod internal;
 pub mod noncircular;
 pub mod planetary;

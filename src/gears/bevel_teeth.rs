@@ -1,0 +1,215 @@
+//! Teeth of a straight bevel gear: flanks from spherical involutes (pure
+//! geometry).
+//!
+//! A straight bevel flank is a cone through the pitch apex; its section by
+//! a sphere about the apex is the tooth profile on that sphere. The exact
+//! conjugate of a crown gear with plane flanks (the octoid) differs from
+//! the spherical involute by the octoid's departure, a few micrometres at
+//! these sizes; the spherical involute is the profile whose great-circle
+//! normals all touch one base cone, so two such gears transmit a constant
+//! ratio (the spherical analogue of the involute). Base cone: sin(delta_b) =
+//! sin(delta) cos(alpha).
+//!
+//! Profile on the unit sphere, gear axis z, polar angle gamma from the axis
+//! (pitch cone at delta, face cone at delta_a, root cone at delta_f) and
+//! azimuth phi. The involute rolled off the base cone by psi:
+//!     T = (sin db cos psi, sin db sin psi, cos db), U = (-sin psi, cos psi, 0)
+//!     P(psi) = cos(psi sin db) T - sin(psi sin db) U,
+//! whose polar angle grows with psi: cos(gamma) = cos(psi sin db) cos(db).
+//! Below the base cone (delta_f < delta_b) the flank continues radially
+//! (constant azimuth) to the root cone; the root has no fillet (stated).
+
+use std::f64::consts::PI;
+
+/// A direction from the pitch apex: [polar angle from the axis, azimuth], rad.
+pub type Direction = [f64; 2];
+
+/// What the teeth are cut to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BevelTeethSpec {
+    /// Teeth.
+    pub teeth: u32,
+    /// Pitch cone angle, rad.
+    pub pitch_angle: f64,
+    /// Face (tip) cone angle, rad.
+    pub face_angle: f64,
+    /// Root cone angle, rad.
+    pub root_angle: f64,
+    /// Pressure angle, rad.
+    pub pressure_angle: f64,
+    /// Circular tooth thickness on the pitch cone at the heel, mm.
+    pub thickness: f64,
+    /// Outer cone distance, mm.
+    pub cone_distance: f64,
+    /// Flank points per flank (involute part).
+    pub flank_points: usize,
+}
+
+/// A point of the spherical involute of base cone angle `base` at roll `psi`.
+pub fn spherical_involute(base: f64, psi: f64) -> [f64; 3] {
+    let (sb, cb) = base.sin_cos();
+    let (s, c) = psi.sin_cos();
+    let (st, ct) = (psi * sb).sin_cos();
+    [ct * sb * c + st * s, ct * sb * s - st * c, ct * cb]
+}
+
+fn direction_of(p: [f64; 3]) -> Direction {
+    [p[2].clamp(-1.0, 1.0).acos(), p[1].atan2(p[0])]
+}
+
+/// The roll at which the involute reaches polar angle `gamma` (>= base).
+fn roll_at(base: f64, gamma: f64) -> f64 {
+    (gamma.cos() / base.cos()).clamp(-1.0, 1.0).acos() / base.sin()
+}
+
+/// The closed tooth profile of the whole gear on the unit sphere, azimuth
+/// non-decreasing: for each tooth, root arc, left flank (up), tip arc,
+/// right flank (down). Tooth 0 is centred on azimuth 0.
+pub fn profile(s: &BevelTeethSpec) -> Result<Vec<Direction>, String> {
+    let z = s.teeth as f64;
+    let base = (s.pitch_angle.sin() * s.pressure_angle.cos()).asin();
+    let half = s.thickness / (2.0 * s.cone_distance * s.pitch_angle.sin());
+    // The left flank: the involute turned so it crosses the pitch cone at
+    // azimuth -half; its azimuth grows with the polar angle.
+    let azimuth = |psi: f64| direction_of(spherical_involute(base, psi))[1];
+    let turn = -half - azimuth(roll_at(base, s.pitch_angle));
+    let low = s.root_angle.max(base);
+    let (psi_low, psi_tip) = (roll_at(base, low), roll_at(base, s.face_angle));
+    let n = s.flank_points.max(2);
+    let left: Vec<Direction> = (0..n)
+        .map(|k| {
+            let psi = psi_low + (psi_tip - psi_low) * k as f64 / (n - 1) as f64;
+            let d = direction_of(spherical_involute(base, psi));
+            [d[0], d[1] + turn]
+        })
+        .collect();
+    let tip_half = -left[n - 1][1];
+    if tip_half <= 0.0 {
+        return Err(format!(
+            "the bevel teeth ({} teeth) are pointed: the flanks meet below the face cone",
+            s.teeth
+        ));
+    }
+    let root_half = -left[0][1];
+    if root_half >= PI / z {
+        return Err(format!(
+            "the bevel tooth spaces ({} teeth) close below the root cone",
+            s.teeth
+        ));
+    }
+    let arc = |gamma: f64, from: f64, to: f64| -> Vec<Direction> {
+        let r = s.cone_distance * gamma.sin();
+        // Chords within 1 um of the arc at the heel.
+        let step = 2.0 * (2.0 * 1e-3 / r).sqrt();
+        let count = (((to - from) / step).ceil() as usize).max(1);
+        (1..count)
+            .map(|k| [gamma, from + (to - from) * k as f64 / count as f64])
+            .collect()
+    };
+    let mut tooth: Vec<Direction> = Vec::new();
+    // The root arc from the previous tooth's right flank.
+    let pitch = 2.0 * PI / z;
+    tooth.push([s.root_angle, root_half - pitch]);
+    tooth.extend(arc(s.root_angle, root_half - pitch, -root_half));
+    if s.root_angle < base {
+        tooth.push([s.root_angle, -root_half]);
+    }
+    tooth.extend(left.iter().copied());
+    tooth.extend(arc(s.face_angle, -tip_half, tip_half));
+    tooth.extend(left.iter().rev().map(|d| [d[0], -d[1]]));
+    if s.root_angle < base {
+        tooth.push([s.root_angle, root_half]);
+    }
+    // The last point repeats the next tooth's first: drop it.
+    tooth.pop();
+    Ok((0..s.teeth)
+        .flat_map(|k| {
+            let shift = pitch * k as f64;
+            tooth.iter().map(move |d| [d[0], d[1] + shift])
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec() -> BevelTeethSpec {
+        BevelTeethSpec {
+            teeth: 20,
+            pitch_angle: PI / 4.0,
+            face_angle: PI / 4.0 + 0.04,
+            root_angle: PI / 4.0 - 0.05,
+            pressure_angle: 20f64.to_radians(),
+            thickness: PI,
+            cone_distance: 56.57,
+            flank_points: 40,
+        }
+    }
+
+    #[test]
+    fn involute_normals_touch_the_base_cone() {
+        // The defining property: the great circle normal to the curve at
+        // each point is tangent to the base cone, i.e. its plane's normal
+        // makes 90 deg - base with the axis.
+        let base = 0.6;
+        for k in 1..50 {
+            let psi = 0.02 * k as f64;
+            let p = spherical_involute(base, psi);
+            let h = 1e-6;
+            let (a, b) = (
+                spherical_involute(base, psi - h),
+                spherical_involute(base, psi + h),
+            );
+            let t = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+            // Normal great circle: the plane through p spanned by p and the
+            // tangent's normal within the sphere; its pole is t (normalised).
+            let l = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+            let pole_z = t[2] / l;
+            // A plane through the origin touches the cone of half-angle
+            // `base` about z when its pole makes 90 deg - base with the axis.
+            assert!((pole_z.abs() - base.sin()).abs() < 1e-8, "{psi}");
+            assert!((p[0] * p[0] + p[1] * p[1] + p[2] * p[2] - 1.0).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn profile_has_the_thickness_and_is_monotone() {
+        // Linear interpolation between flank points errs as the step
+        // squared: 9e-5 mm at 40 points, 1.4e-8 mm at 4000, so the
+        // construction itself puts the flank exactly at the thickness.
+        for (points, within) in [(40, 1e-4), (4000, 3e-8)] {
+            thickness_within(points, within);
+        }
+        let mut pointed = spec();
+        pointed.face_angle = pointed.pitch_angle + 0.3;
+        assert!(profile(&pointed).unwrap_err().contains("pointed"));
+    }
+
+    /// The sampled profile's tooth thickness on the pitch cone, read by
+    /// linear interpolation between flank points, within `within` mm.
+    fn thickness_within(points: usize, within: f64) {
+        let mut s = spec();
+        s.flank_points = points;
+        let p = profile(&s).unwrap();
+        for w in p.windows(2) {
+            assert!(w[1][1] >= w[0][1] - 1e-15, "{w:?}");
+        }
+        assert!(p.last().unwrap()[1] - p[0][1] < 2.0 * PI);
+        // Pitch-cone thickness of tooth 0: interpolate both flanks.
+        let crossing = |pts: &[Direction]| {
+            let i = pts
+                .windows(2)
+                .position(|w| (w[0][0] - s.pitch_angle) * (w[1][0] - s.pitch_angle) <= 0.0)
+                .unwrap();
+            let f = (s.pitch_angle - pts[i][0]) / (pts[i + 1][0] - pts[i][0]);
+            pts[i][1] + f * (pts[i + 1][1] - pts[i][1])
+        };
+        let per_tooth = p.len() / 20;
+        let tooth = &p[..per_tooth];
+        let top = tooth.iter().position(|d| d[0] == s.face_angle).unwrap();
+        let (left, right) = (crossing(&tooth[..=top]), crossing(&tooth[top..]));
+        let thickness = (right - left) * s.cone_distance * s.pitch_angle.sin();
+        assert!((thickness - s.thickness).abs() < within, "{thickness}");
+    }
+}
