@@ -1,7 +1,8 @@
 //! Straight bevel pairs: the blank of each gear for turning as a DXF
 //! half-section (face cone, back cone, front cone, bore, back face) with
 //! its dimensions, re-read and checked closed, and the blank as a solid of
-//! revolution (STEP exact, STL meshed). Toothed flanks are not written yet.
+//! revolution (STEP exact, STL meshed), and the toothed gear as an STL
+//! (`bevel_teeth`).
 
 use crate::analysis::Check;
 use crate::design::{BevelDesign, Design, Step};
