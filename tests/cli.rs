@@ -350,14 +350,13 @@ fn mesh_check_passes_our_gears_and_fails_them_pulled_apart_or_on_the_wrong_law()
     assert_eq!(code, 2, "{stderr}");
 }
 
-#[test]
-fn closed_pair_two_lobe_example_and_its_rejections() {
-    let dir = design_dir();
-    let out = dir.path().join("two-lobe");
+/// Run `closed-pair` with a law (flag and value), 24 teeth of module 1.5,
+/// into `out`; it must pass; its JSON summary.
+fn closed_pair_summary(law: [&str; 2], out: &std::path::Path) -> serde_json::Value {
     let (code, stdout, stderr) = run(&[
         "closed-pair",
-        "--law",
-        "phi - 0.08*sin(2*phi)",
+        law[0],
+        law[1],
         "--teeth",
         "24",
         "--module",
@@ -367,7 +366,14 @@ fn closed_pair_two_lobe_example_and_its_rejections() {
         "--json",
     ]);
     assert_eq!(code, 0, "{stdout}{stderr}");
-    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    serde_json::from_str(&stdout).unwrap()
+}
+
+#[test]
+fn closed_pair_two_lobe_example_and_its_rejections() {
+    let dir = design_dir();
+    let out = dir.path().join("two-lobe");
+    let summary = closed_pair_summary(["--law", "phi - 0.08*sin(2*phi)"], &out);
     let a = summary["center_distance_mm"].as_f64().unwrap();
     assert!((a - 35.8809).abs() < 1e-3, "{a}");
     assert!(summary["transmission_error_deg"][0].as_f64().unwrap() < 1e-5);
@@ -437,18 +443,7 @@ fn closed_pair_from_a_table_over_one_turn() {
     }
     std::fs::write(&table, text).unwrap();
     let out = dir.path().join("from-table");
-    let (code, stdout, stderr) = run(&[
-        "closed-pair",
-        "--law-table",
-        table.to_str().unwrap(),
-        "--teeth",
-        "24",
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{stdout}{stderr}");
-    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let summary = closed_pair_summary(["--law-table", table.to_str().unwrap()], &out);
     // The periodic spline reproduces the expression's pitch curves: the
     // same solved centre distance as the expression gives (35.880912 mm).
     let a = summary["center_distance_mm"].as_f64().unwrap();

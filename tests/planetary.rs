@@ -168,21 +168,24 @@ fn sun_and_planet_are_written_and_mesh_by_an_independent_roll() {
     );
 }
 
-#[test]
-fn over_pins_figure_matches_a_pin_placed_in_the_written_outline() {
-    let (_, build) = common::thesis_build();
-    let bytes = build
-        .files
-        .get("dxf/planetary-planet.dxf")
-        .expect("planet DXF");
-    let read = ackerforge::export::dxf::read(bytes, "planet").unwrap();
+/// The OUTLINE of a written gear DXF, re-read and sampled (64 points per
+/// element).
+fn written_outline(build: &ackerforge::build::Build, path: &str) -> Vec<[f64; 2]> {
+    let bytes = build.files.get(path).expect("gear DXF");
+    let read = ackerforge::export::dxf::read(bytes, path).unwrap();
     let outline = &read
         .polylines
         .iter()
         .find(|p| p.layer == "OUTLINE")
         .unwrap()
         .polyline;
-    let points = ackerforge::geometry::arcfit::sample(outline, 64);
+    ackerforge::geometry::arcfit::sample(outline, 64)
+}
+
+#[test]
+fn over_pins_figure_matches_a_pin_placed_in_the_written_outline() {
+    let (_, build) = common::thesis_build();
+    let points = written_outline(&build, "dxf/planetary-planet.dxf");
     let sheet: serde_json::Value =
         serde_json::from_slice(build.files.get("datasheets/planetary-planet.json").unwrap())
             .unwrap();
@@ -349,15 +352,7 @@ fn a_profile_shifted_set_is_cut_and_meshes() {
 #[test]
 fn between_pins_figure_matches_a_pin_placed_in_the_written_ring() {
     let (_, build) = common::thesis_build();
-    let bytes = build.files.get("dxf/planetary-ring.dxf").expect("ring DXF");
-    let read = ackerforge::export::dxf::read(bytes, "ring").unwrap();
-    let outline = &read
-        .polylines
-        .iter()
-        .find(|p| p.layer == "OUTLINE")
-        .unwrap()
-        .polyline;
-    let points = ackerforge::geometry::arcfit::sample(outline, 64);
+    let points = written_outline(&build, "dxf/planetary-ring.dxf");
     let sheet: serde_json::Value =
         serde_json::from_slice(build.files.get("datasheets/planetary-ring.json").unwrap()).unwrap();
     let dp = sheet["inspection"]["pin_diameter_mm"].as_f64().unwrap();

@@ -182,17 +182,7 @@ pub fn write(
 ) -> crate::error::Result<String> {
     let bytes = mesh.stl_bytes();
     let path = format!("stl/{id}.stl");
-    let read = stl_io::read_stl(&mut std::io::Cursor::new(&bytes))
-        .map_err(|e| crate::error::Error::io(&path, e))?;
-    let reread = Mesh {
-        positions: read
-            .vertices
-            .iter()
-            .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
-            .collect(),
-        triangles: read.faces.iter().map(|f| f.vertices).collect(),
-    };
-    let findings = reread.check();
+    let findings = super::solids::reread_stl(&bytes, &path)?.check();
     checks.push(Check::at_most(
         format!("stl-watertight-{id}"),
         format!(

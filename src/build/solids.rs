@@ -118,17 +118,7 @@ fn write_part(
     ));
     let bytes = mesh.stl_bytes();
     let stl_path = format!("stl/{id}.stl");
-    let read =
-        stl_io::read_stl(&mut std::io::Cursor::new(&bytes)).map_err(|e| Error::io(&stl_path, e))?;
-    let reread = Mesh {
-        positions: read
-            .vertices
-            .iter()
-            .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
-            .collect(),
-        triangles: read.faces.iter().map(|f| f.vertices).collect(),
-    };
-    let findings = reread.check();
+    let findings = reread_stl(&bytes, &stl_path)?.check();
     checks.push(Check::at_most(
         format!("stl-watertight-{id}"),
         format!("{stl_path}: re-read mesh closed and consistently oriented ({} triangles; bad edges + degenerate)", findings.triangles),
@@ -146,6 +136,21 @@ fn write_part(
     files.add(&step_path, step.into_bytes());
     files.add(&stl_path, bytes);
     Ok((step_path, stl_path))
+}
+
+/// The STL `bytes` (file `path`) read back as a mesh (stl_io merges equal
+/// vertices), for the checks of what was written.
+pub fn reread_stl(bytes: &[u8], path: &str) -> Result<Mesh> {
+    let read =
+        stl_io::read_stl(&mut std::io::Cursor::new(bytes)).map_err(|e| Error::io(path, e))?;
+    Ok(Mesh {
+        positions: read
+            .vertices
+            .iter()
+            .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
+            .collect(),
+        triangles: read.faces.iter().map(|f| f.vertices).collect(),
+    })
 }
 
 /// Volume of the solid of revolution of `profile` ((r, z) points,
