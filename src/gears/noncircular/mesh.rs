@@ -613,7 +613,7 @@ fn events(
         &mut scratch.seen_drive,
         pairs,
         (c, limit, scratch.drive_reach),
-        |m, f| pair_events(m, f, (c, sense, limit, tan_limit), found),
+        |(_, m), (_, f)| pair_events(m, f, (c, sense, limit, tan_limit), found),
     );
 }
 
@@ -634,26 +634,26 @@ fn candidates(
     seen: &mut Seen,
     pairs: Option<&[(u32, u32)]>,
     (c, limit, fixed_reach): (P, f64, (f64, f64)),
-    mut each: impl FnMut(&Element, &Element),
+    mut each: impl FnMut((u32, &Element), (u32, &Element)),
 ) {
     let reach_of = |m: &Element| (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
     if let Some(pairs) = pairs {
         for &(mi, fi) in pairs {
             let (m, f) = (&moving[mi as usize], &fixed.elements[fi as usize]);
             if m.near(f, reach_of(m)) {
-                each(m, f);
+                each((mi, m), (fi, f));
             }
         }
         return;
     }
-    for m in moving {
+    for (mi, m) in moving.iter().enumerate() {
         let reach = reach_of(m);
         if beyond(m, reach, fixed_reach) {
             continue;
         }
-        fixed.visit(m.bound.0, m.bound.1 + reach, seen, |_, f| {
+        fixed.visit(m.bound.0, m.bound.1 + reach, seen, |fi, f| {
             if m.near(f, reach) {
-                each(m, f);
+                each((mi as u32, m), (fi, f));
             }
         });
     }
@@ -664,23 +664,15 @@ fn candidates(
 fn collect_pairs(moving: &[Element], fixed: &Contour, scratch: &mut Scratch, c: P, limit: f64) {
     let mut pairs = std::mem::take(&mut scratch.pairs);
     pairs.clear();
-    let fixed_reach = scratch.drive_reach;
-    for (mi, m) in moving.iter().enumerate() {
-        let reach = (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
-        if beyond(m, reach, fixed_reach) {
-            continue;
-        }
-        fixed.visit(
-            m.bound.0,
-            m.bound.1 + reach,
-            &mut scratch.seen_drive,
-            |fi, f| {
-                if m.near(f, reach) {
-                    pairs.push((mi as u32, fi));
-                }
-            },
-        );
-    }
+    let reach = scratch.drive_reach;
+    candidates(
+        moving,
+        fixed,
+        &mut scratch.seen_drive,
+        None,
+        (c, limit, reach),
+        |(mi, _), (fi, _)| pairs.push((mi, fi)),
+    );
     scratch.pairs = pairs;
     scratch.pairs_cover = limit;
 }
@@ -869,7 +861,7 @@ fn crossings(a: &[Element], b: &Contour, scratch: &mut Scratch) -> usize {
         &mut scratch.seen_drive,
         pairs,
         ([0.0; 2], 0.0, reach),
-        |e, f| {
+        |(_, e), (_, f)| {
             let points = match (e.arc, f.arc) {
                 (Some((c0, r0, _, _)), Some((c1, r1, _, _))) => circle_circle(c0, r0, c1, r1),
                 (Some((c0, r0, _, _)), None) => circle_line(c0, r0, f.p0, sub(f.p1, f.p0)),
