@@ -54,6 +54,16 @@ pub fn section(
     ]
 }
 
+/// A half-section ((z, r) points) as the profile of its solid of revolution:
+/// (r, z) points, counter-clockwise.
+pub(super) fn revolution_profile(section: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let mut profile: Vec<[f64; 2]> = section.iter().map(|p| [p[1], p[0]]).collect();
+    if signed_area(&profile) < 0.0 {
+        profile.reverse();
+    }
+    profile
+}
+
 fn signed_area(p: &[[f64; 2]]) -> f64 {
     (0..p.len())
         .map(|i| {
@@ -161,10 +171,7 @@ pub fn build(design: &Design, solids: super::Solids, stage: &mut super::Stage) -
             files.add(&path, bytes);
             // The blank solid: the section revolved about the gear axis
             // (z along the axis, towards the apex).
-            let mut profile: Vec<[f64; 2]> = points.iter().map(|p| [p[1], p[0]]).collect();
-            if signed_area(&profile) < 0.0 {
-                profile.reverse();
-            }
+            let profile = revolution_profile(&points);
             let part_id = format!("{id}-blank");
             let solid_files = solids.revolved(&part_id, &profile, files, checks)?;
             let (sheet_json, sheet_md) = datasheet(b, k, g, &part_id, checks, files);

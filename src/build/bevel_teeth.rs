@@ -151,13 +151,7 @@ pub fn toothed_mesh(
     mesh.orient();
     // Bounds: the blank with its face cone replaced by the root cone, and
     // the whole blank.
-    let to_rz = |p: &[[f64; 2]]| -> Vec<[f64; 2]> {
-        let mut v: Vec<[f64; 2]> = p.iter().map(|q| [q[1], q[0]]).collect();
-        if super::solids::pappus_volume(&v) < 0.0 {
-            v.reverse();
-        }
-        v
-    };
+    let to_rz = super::bevel::revolution_profile;
     let root_heel = on_cone(apex, delta, crown, g.root_angle);
     let root_toe = on_cone(apex, delta, toe, g.root_angle);
     let lower = to_rz(&[

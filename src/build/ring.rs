@@ -175,7 +175,7 @@ pub fn build(
     let id = "planetary-ring";
     let path = format!("dxf/{id}.dxf");
     // The ring's space on its pitch circle (the cutter's tooth, shifted).
-    let ring_space = space_width + 2.0 * shifts[0] * module * alpha.tan();
+    let ring_space = ring.space_width;
     let rim = BulgePolyline::circle([0.0, 0.0], ring.root_radius + RIM_MODULES * module);
     let (bytes, teeth_read) = round_gear_dxf(&path, &ring.toothed, ("RIM", &rim), r, 0.1 * a)?;
     let exact = ExactTooth {

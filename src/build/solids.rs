@@ -23,7 +23,6 @@ pub enum Solids {
 impl Solids {
     /// [`extruded_part`] when making solids: the ("step", path) and
     /// ("stl", path) entries for the part's file list.
-    #[allow(clippy::too_many_arguments)]
     pub fn extruded(
         self,
         id: &str,

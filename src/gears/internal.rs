@@ -65,6 +65,9 @@ pub struct InternalGear {
     pub form_radius: f64,
     /// Root-arc half-angle of a space, rad.
     pub root_half_angle: f64,
+    /// Tooth-space width on the pitch circle, mm (the cutter's tooth
+    /// widened by the shift).
+    pub space_width: f64,
 }
 
 /// Why a ring cannot be cut.
@@ -416,6 +419,7 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
         root_radius: rf2,
         form_radius,
         root_half_angle,
+        space_width: ring_space,
     })
 }
 
