@@ -145,6 +145,18 @@ impl Element {
         }
     }
 
+    /// A capsule around the element: its chord thickened by the sagitta,
+    /// or by what reaches the bounding circle for a major arc.
+    fn capsule(&self) -> Capsule {
+        Capsule {
+            a: self.p0,
+            b: self.p1,
+            thick: self.sagitta.unwrap_or_else(|| {
+                point_segment2(self.bound.0, self.p0, self.p1).sqrt() + self.bound.1
+            }),
+        }
+    }
+
     /// Whether the two elements come within `margin` of each other
     /// (conservative: bounding circles, then capsules where both have one).
     #[inline]
@@ -277,14 +289,117 @@ fn circle_line(c: P, r: f64, p: P, dir: P) -> Points {
     Points::two(at((-b - s) / (2.0 * a)), at((-b + s) / (2.0 * a)))
 }
 
-/// A closed contour as elements in its own frame, with a uniform grid of
-/// their bounding boxes for neighbour queries.
+/// A closed contour as elements in its own frame, grouped into chunks of
+/// consecutive elements each with a capsule around it, and a uniform grid
+/// of the chunks' bounding boxes for neighbour queries: a query tests
+/// chunks first and looks at the elements only of chunks that pass.
 pub struct Contour {
     elements: Vec<Element>,
+    chunks: Vec<Chunk>,
     grid: Grid,
     /// Smallest and largest radius about the origin reached by the
     /// elements over each of `RADIAL_BINS` equal sectors.
     radial: Vec<(f64, f64)>,
+}
+
+/// A capsule: the points within `thick` of the segment a-b.
+#[derive(Debug, Clone, Copy)]
+struct Capsule {
+    a: P,
+    b: P,
+    thick: f64,
+}
+
+impl Capsule {
+    /// Whether two capsules, inside the circles `bound` and `other_bound`,
+    /// come within `margin` of each other (the circles tested first).
+    #[inline]
+    fn near(&self, bound: (P, f64), other: &Capsule, other_bound: (P, f64), margin: f64) -> bool {
+        let d = sub(bound.0, other_bound.0);
+        let reach = bound.1 + other_bound.1 + margin;
+        if dot(d, d) > reach * reach {
+            return false;
+        }
+        segments_within(
+            self.a,
+            self.b,
+            other.a,
+            other.b,
+            self.thick + other.thick + margin,
+        )
+    }
+
+    /// The smallest circle around the capsule that is centred on its chord.
+    fn bound(&self) -> (P, f64) {
+        let mid = [(self.a[0] + self.b[0]) / 2.0, (self.a[1] + self.b[1]) / 2.0];
+        (mid, norm(sub(self.b, self.a)) / 2.0 + self.thick)
+    }
+}
+
+/// Consecutive elements `first..end` of a contour inside one capsule.
+#[derive(Debug, Clone, Copy)]
+struct Chunk {
+    first: u32,
+    end: u32,
+    capsule: Capsule,
+    bound: (P, f64),
+}
+
+/// Most elements in a chunk.
+const CHUNK_ELEMENTS: usize = 16;
+
+/// A chunk stays at most this thick relative to its chord, so it hugs a
+/// nearly straight run of flank.
+const CHUNK_FLATNESS: f64 = 0.1;
+
+/// The capsule of elements[first..end] on the chord from the first
+/// element's start to the last one's end: no element point is farther from
+/// that chord than an end of the element's own capsule plus its thickness
+/// (the distance to a segment is convex).
+fn capsule_of(elements: &[Element]) -> Capsule {
+    let (a, b) = (elements[0].p0, elements[elements.len() - 1].p1);
+    let thick = elements
+        .iter()
+        .map(|e| {
+            let own = e.capsule();
+            point_segment2(own.a, a, b)
+                .max(point_segment2(own.b, a, b))
+                .sqrt()
+                + own.thick
+        })
+        .fold(0.0, f64::max);
+    Capsule {
+        a,
+        b,
+        thick: thick + 1e-12,
+    }
+}
+
+/// Split a contour's elements greedily into chunks of at most
+/// `CHUNK_ELEMENTS` elements no thicker than `CHUNK_FLATNESS` times their
+/// chord.
+fn chunks_of(elements: &[Element]) -> Vec<Chunk> {
+    let mut chunks = Vec::new();
+    let mut first = 0;
+    while first < elements.len() {
+        let mut end = first + 1;
+        let mut capsule = capsule_of(&elements[first..end]);
+        while end < elements.len() && end - first < CHUNK_ELEMENTS {
+            let wider = capsule_of(&elements[first..=end]);
+            if wider.thick > CHUNK_FLATNESS * norm(sub(wider.b, wider.a)) {
+                break;
+            }
+            (capsule, end) = (wider, end + 1);
+        }
+        chunks.push(Chunk {
+            first: first as u32,
+            end: end as u32,
+            capsule,
+            bound: capsule.bound(),
+        });
+        first = end;
+    }
+    chunks
 }
 
 /// Sectors of the radial profile of a contour.
@@ -320,8 +435,8 @@ fn radial_profile(elements: &[Element]) -> Vec<(f64, f64)> {
     radial
 }
 
-/// Elements by grid cell (compressed rows); elements spanning many cells
-/// (body arcs, bores) are kept apart and always visited.
+/// Items (bounding circles) by grid cell (compressed rows); items spanning
+/// many cells (body arcs, bores) are kept apart and always visited.
 struct Grid {
     origin: P,
     cell: f64,
@@ -332,23 +447,23 @@ struct Grid {
     large: Vec<u32>,
 }
 
-/// An element covering more cells than this is a large one.
-const LARGE_CELLS: usize = 1024;
+/// An item covering more cells than this is a large one.
+const LARGE_CELLS: usize = 64;
 
 impl Grid {
-    fn new(elements: &[Element]) -> Self {
+    fn new(bounds: &[(P, f64)]) -> Self {
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for e in elements {
+        for (centre, radius) in bounds {
             for k in 0..2 {
-                lo[k] = lo[k].min(e.bound.0[k] - e.bound.1);
-                hi[k] = hi[k].max(e.bound.0[k] + e.bound.1);
+                lo[k] = lo[k].min(centre[k] - radius);
+                hi[k] = hi[k].max(centre[k] + radius);
             }
         }
-        let mut radii: Vec<f64> = elements.iter().map(|e| e.bound.1).collect();
+        let mut radii: Vec<f64> = bounds.iter().map(|b| b.1).collect();
         radii.sort_by(f64::total_cmp);
         let median = radii.get(radii.len() / 2).copied().unwrap_or(1.0);
         let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
-        let cell = (4.0 * median).max(extent / 2048.0);
+        let cell = (2.0 * median).max(extent / 1024.0);
         let mut grid = Grid {
             origin: lo,
             cell,
@@ -358,10 +473,7 @@ impl Grid {
             items: Vec::new(),
             large: Vec::new(),
         };
-        let ranges: Vec<Option<[usize; 4]>> = elements
-            .iter()
-            .map(|e| grid.cells(e.bound.0, e.bound.1))
-            .collect();
+        let ranges: Vec<Option<[usize; 4]>> = bounds.iter().map(|b| grid.cells(b.0, b.1)).collect();
         let mut counts = vec![0u32; grid.nx * grid.ny + 1];
         let cells_of = |r: &[usize; 4]| (r[1] - r[0] + 1) * (r[3] - r[2] + 1);
         for (i, r) in ranges.iter().enumerate() {
@@ -414,8 +526,8 @@ impl Grid {
     }
 }
 
-/// Which elements a query has visited (stamps, so an element in several
-/// cells is visited once).
+/// Which items a query has visited (stamps, so an item in several cells
+/// is visited once).
 struct Seen {
     stamp: Vec<u32>,
     generation: u32,
@@ -463,10 +575,12 @@ impl Contour {
                 )
             })
             .collect();
-        let grid = Grid::new(&elements);
+        let chunks = chunks_of(&elements);
+        let grid = Grid::new(&chunks.iter().map(|c| c.bound).collect::<Vec<_>>());
         let radial = radial_profile(&elements);
         Contour {
             elements,
+            chunks,
             grid,
             radial,
         }
@@ -490,13 +604,13 @@ impl Contour {
         })
     }
 
-    /// Visit (once each) every element whose bounding box meets the box
+    /// Visit (once each) every chunk whose bounding box meets the box
     /// around the circle (centre, radius), own frame.
-    fn visit(&self, centre: P, radius: f64, seen: &mut Seen, mut f: impl FnMut(u32, &Element)) {
+    fn visit(&self, centre: P, radius: f64, seen: &mut Seen, mut f: impl FnMut(u32, &Chunk)) {
         seen.next();
         for &i in &self.grid.large {
             if seen.first_visit(i) {
-                f(i, &self.elements[i as usize]);
+                f(i, &self.chunks[i as usize]);
             }
         }
         let Some([x0, x1, y0, y1]) = self.grid.cells(centre, radius) else {
@@ -508,30 +622,110 @@ impl Contour {
             let items = &g.items[g.start[row + x0] as usize..g.start[row + x1 + 1] as usize];
             for &i in items {
                 if seen.first_visit(i) {
-                    f(i, &self.elements[i as usize]);
+                    f(i, &self.chunks[i as usize]);
                 }
             }
         }
     }
+}
 
-    /// Elements within `size` of `at` (own frame), rotated by `angle` about
-    /// the origin and moved by `shift`, into `out`.
-    fn placed(
-        &self,
-        at: P,
-        size: f64,
-        angle: f64,
-        shift: P,
-        seen: &mut Seen,
-        out: &mut Vec<Element>,
-    ) {
-        let sin_cos = angle.sin_cos();
-        out.clear();
-        self.visit(at, size, seen, |_, e| {
-            if norm(sub(e.bound.0, at)) <= size + e.bound.1 {
-                out.push(e.placed(angle, sin_cos, shift));
+/// Where the moving (driven) contour is placed for one pose: turned by
+/// `angle` about its origin and moved by `shift`; only its elements within
+/// `size` of `at` (own frame) take part.
+#[derive(Debug, Clone, Copy)]
+struct Pose {
+    at: P,
+    size: f64,
+    angle: f64,
+    sin_cos: (f64, f64),
+    shift: P,
+}
+
+impl Pose {
+    fn place(&self, p: P) -> P {
+        let (s, c) = self.sin_cos;
+        [
+            self.shift[0] + c * p[0] - s * p[1],
+            self.shift[1] + s * p[0] + c * p[1],
+        ]
+    }
+}
+
+/// A chunk of the moving contour placed for the pose; its elements are
+/// placed only when a query first needs them.
+#[derive(Debug, Clone, Copy)]
+struct PlacedChunk {
+    source: u32,
+    capsule: Capsule,
+    bound: (P, f64),
+    /// Range of its placed elements in `Moving::elements`, once placed.
+    placed: Option<(u32, u32)>,
+}
+
+/// The moving contour's part near the window, for one pose.
+struct Moving {
+    pose: Pose,
+    chunks: Vec<PlacedChunk>,
+    elements: Vec<Element>,
+}
+
+impl Moving {
+    fn new() -> Self {
+        Moving {
+            pose: Pose {
+                at: [0.0; 2],
+                size: 0.0,
+                angle: 0.0,
+                sin_cos: (0.0, 1.0),
+                shift: [0.0; 2],
+            },
+            chunks: Vec::new(),
+            elements: Vec::new(),
+        }
+    }
+
+    /// Place the chunks of `contour` that can hold elements within the
+    /// pose's window.
+    fn place(&mut self, contour: &Contour, pose: Pose, seen: &mut Seen) {
+        self.pose = pose;
+        self.chunks.clear();
+        self.elements.clear();
+        let chunks = &mut self.chunks;
+        contour.visit(pose.at, pose.size, seen, |i, chunk| {
+            if norm(sub(chunk.bound.0, pose.at)) <= pose.size + chunk.bound.1 {
+                let capsule = Capsule {
+                    a: pose.place(chunk.capsule.a),
+                    b: pose.place(chunk.capsule.b),
+                    thick: chunk.capsule.thick,
+                };
+                chunks.push(PlacedChunk {
+                    source: i,
+                    capsule,
+                    bound: (pose.place(chunk.bound.0), chunk.bound.1),
+                    placed: None,
+                });
             }
         });
+    }
+
+    /// The placed elements of chunk k (those within the window), placing
+    /// them on first use.
+    fn elements_of(&mut self, k: usize, contour: &Contour) -> (u32, u32) {
+        if let Some(range) = self.chunks[k].placed {
+            return range;
+        }
+        let pose = self.pose;
+        let chunk = &contour.chunks[self.chunks[k].source as usize];
+        let from = self.elements.len() as u32;
+        for e in &contour.elements[chunk.first as usize..chunk.end as usize] {
+            if norm(sub(e.bound.0, pose.at)) <= pose.size + e.bound.1 {
+                self.elements
+                    .push(e.placed(pose.angle, pose.sin_cos, pose.shift));
+            }
+        }
+        let range = (from, self.elements.len() as u32);
+        self.chunks[k].placed = Some(range);
+        range
     }
 }
 
@@ -539,7 +733,9 @@ impl Contour {
 struct Scratch {
     seen_drive: Seen,
     seen_driven: Seen,
-    moving: Vec<Element>,
+    moving: Moving,
+    /// Fixed chunks near the moving chunk being examined.
+    hits: Vec<u32>,
     found: Vec<(f64, P)>,
     /// The last first-contact rotation found each way (forward, back): the
     /// next pose's search starts just beyond it (poses of one thread are
@@ -548,8 +744,8 @@ struct Scratch {
     /// Smallest and largest radius of the drive gear near this pose's
     /// window.
     drive_reach: (f64, f64),
-    /// Candidate (moving, fixed) pairs of this pose, complete for searches
-    /// up to `pairs_cover` rad (negative: none collected).
+    /// Candidate (moving, fixed) element pairs of this pose, complete for
+    /// searches up to `pairs_cover` rad (negative: none collected).
     pairs: Vec<(u32, u32)>,
     pairs_cover: f64,
 }
@@ -557,9 +753,10 @@ struct Scratch {
 impl Scratch {
     fn new(drive: &Contour, driven: &Contour) -> Self {
         Scratch {
-            seen_drive: Seen::new(drive.elements.len()),
-            seen_driven: Seen::new(driven.elements.len()),
-            moving: Vec::new(),
+            seen_drive: Seen::new(drive.chunks.len()),
+            seen_driven: Seen::new(driven.chunks.len()),
+            moving: Moving::new(),
+            hits: Vec::new(),
             found: Vec::new(),
             last_gap: [f64::NAN; 2],
             drive_reach: (0.0, f64::INFINITY),
@@ -591,10 +788,10 @@ fn rotation_within(c: P, from: P, to: P, sense: f64, tan_limit: f64) -> Option<f
     Some(rotation(c, from, to, sense))
 }
 
-/// All contact events as the `moving` elements turn about c with `sense`
+/// All contact events as the moving elements turn about c with `sense`
 /// against the `fixed` ones: (rotation, contact point).
 fn events(
-    moving: &[Element],
+    driven: &Contour,
     fixed: &Contour,
     scratch: &mut Scratch,
     (c, sense, limit): (P, f64, f64),
@@ -608,69 +805,94 @@ fn events(
     found.clear();
     let pairs = (limit <= scratch.pairs_cover).then_some(scratch.pairs.as_slice());
     candidates(
-        moving,
+        (&mut scratch.moving, driven),
         fixed,
-        &mut scratch.seen_drive,
+        (&mut scratch.seen_drive, &mut scratch.hits),
         pairs,
         (c, limit, scratch.drive_reach),
         |(_, m), (_, f)| pair_events(m, f, (c, sense, limit, tan_limit), found),
     );
 }
 
-/// Whether the moving element `m`, moving at most `reach`, stays outside
-/// the band of radii `fixed` (about the origin, the fixed gear's centre)
-/// where the fixed elements lie: then it can touch none of them.
-fn beyond(m: &Element, reach: f64, (inner, outer): (f64, f64)) -> bool {
-    let d = norm(m.bound.0);
-    d - m.bound.1 - reach > outer || d + m.bound.1 + reach < inner
+/// Whether something in the circle `bound`, moving at most `reach`, stays
+/// outside the band of radii `fixed` (about the origin, the fixed gear's
+/// centre) where the fixed elements lie: then it can touch none of them.
+fn beyond(bound: (P, f64), reach: f64, (inner, outer): (f64, f64)) -> bool {
+    let d = norm(bound.0);
+    d - bound.1 - reach > outer || d + bound.1 + reach < inner
 }
 
-/// Call `each` with every (moving, fixed) pair that can touch within a
-/// rotation `limit` about c: from `pairs` when given (collected for at
-/// least this rotation), else by visiting the fixed contour's grid.
+/// Call `each` with every (moving, fixed) element pair that can touch
+/// within a rotation `limit` about c: from `pairs` when given (collected for
+/// at least this rotation), else chunk by chunk: a moving chunk's fixed
+/// neighbours from the grid, kept when the capsules come within reach, then
+/// the chunk's elements against the kept chunks' elements.
 fn candidates(
-    moving: &[Element],
+    (moving, source): (&mut Moving, &Contour),
     fixed: &Contour,
-    seen: &mut Seen,
+    (seen, hits): (&mut Seen, &mut Vec<u32>),
     pairs: Option<&[(u32, u32)]>,
     (c, limit, fixed_reach): (P, f64, (f64, f64)),
     mut each: impl FnMut((u32, &Element), (u32, &Element)),
 ) {
-    let reach_of = |m: &Element| (norm(sub(m.bound.0, c)) + m.bound.1) * limit + 1e-9;
+    // A bounding circle's farthest point from c moves at most this far.
+    let reach_of = |bound: (P, f64)| (norm(sub(bound.0, c)) + bound.1) * limit + 1e-9;
     if let Some(pairs) = pairs {
         for &(mi, fi) in pairs {
-            let (m, f) = (&moving[mi as usize], &fixed.elements[fi as usize]);
-            if m.near(f, reach_of(m)) {
+            let (m, f) = (&moving.elements[mi as usize], &fixed.elements[fi as usize]);
+            if m.near(f, reach_of(m.bound)) {
                 each((mi, m), (fi, f));
             }
         }
         return;
     }
-    for (mi, m) in moving.iter().enumerate() {
-        let reach = reach_of(m);
-        if beyond(m, reach, fixed_reach) {
+    for k in 0..moving.chunks.len() {
+        let chunk = moving.chunks[k];
+        let reach = reach_of(chunk.bound);
+        if beyond(chunk.bound, reach, fixed_reach) {
             continue;
         }
-        fixed.visit(m.bound.0, m.bound.1 + reach, seen, |fi, f| {
-            if m.near(f, reach) {
-                each((mi as u32, m), (fi, f));
+        hits.clear();
+        fixed.visit(chunk.bound.0, chunk.bound.1 + reach, seen, |fi, f| {
+            if chunk.capsule.near(chunk.bound, &f.capsule, f.bound, reach) {
+                hits.push(fi);
             }
         });
+        if hits.is_empty() {
+            continue;
+        }
+        let (from, to) = moving.elements_of(k, source);
+        for mi in from..to {
+            let m = &moving.elements[mi as usize];
+            let reach = reach_of(m.bound);
+            let own = m.capsule();
+            for &h in hits.iter() {
+                let f = &fixed.chunks[h as usize];
+                if !own.near(m.bound, &f.capsule, f.bound, reach) {
+                    continue;
+                }
+                for fi in f.first..f.end {
+                    let e = &fixed.elements[fi as usize];
+                    if m.near(e, reach) {
+                        each((mi, m), (fi, e));
+                    }
+                }
+            }
+        }
     }
 }
 
 /// Collect the candidate pairs within a rotation `limit` into the scratch,
 /// for the searches and the crossing count of one pose to share.
-fn collect_pairs(moving: &[Element], fixed: &Contour, scratch: &mut Scratch, c: P, limit: f64) {
+fn collect_pairs(driven: &Contour, fixed: &Contour, scratch: &mut Scratch, c: P, limit: f64) {
     let mut pairs = std::mem::take(&mut scratch.pairs);
     pairs.clear();
-    let reach = scratch.drive_reach;
     candidates(
-        moving,
+        (&mut scratch.moving, driven),
         fixed,
-        &mut scratch.seen_drive,
+        (&mut scratch.seen_drive, &mut scratch.hits),
         None,
-        (c, limit, reach),
+        (c, limit, scratch.drive_reach),
         |(mi, _), (fi, _)| pairs.push((mi, fi)),
     );
     scratch.pairs = pairs;
@@ -798,7 +1020,7 @@ fn start_limit(last: f64, s: &MeshSettings) -> f64 {
 }
 
 fn first_contact(
-    moving: &[Element],
+    driven: &Contour,
     fixed: &Contour,
     scratch: &mut Scratch,
     c: P,
@@ -815,7 +1037,7 @@ fn first_contact(
     let mut limit = start_limit(scratch.last_gap[side], s);
     let mut best;
     loop {
-        events(moving, fixed, scratch, (c, sense, limit));
+        events(driven, fixed, scratch, (c, sense, limit));
         best = scratch
             .found
             .iter()
@@ -832,7 +1054,7 @@ fn first_contact(
     }
     if best + s.contact_tolerance > limit {
         events(
-            moving,
+            driven,
             fixed,
             scratch,
             (c, sense, best + s.contact_tolerance),
@@ -850,17 +1072,17 @@ fn first_contact(
     (best, clusters.len())
 }
 
-/// Proper crossings between the placed elements `a` and the contour `b`.
-fn crossings(a: &[Element], b: &Contour, scratch: &mut Scratch) -> usize {
+/// Proper crossings between the placed moving elements of `driven` and
+/// the contour `b`.
+fn crossings(driven: &Contour, b: &Contour, scratch: &mut Scratch) -> usize {
     let mut count = 0;
     let pairs = (scratch.pairs_cover >= 0.0).then_some(scratch.pairs.as_slice());
-    let reach = scratch.drive_reach;
     candidates(
-        a,
+        (&mut scratch.moving, driven),
         b,
-        &mut scratch.seen_drive,
+        (&mut scratch.seen_drive, &mut scratch.hits),
         pairs,
-        ([0.0; 2], 0.0, reach),
+        ([0.0; 2], 0.0, scratch.drive_reach),
         |(_, e), (_, f)| {
             let points = match (e.arc, f.arc) {
                 (Some((c0, r0, _, _)), Some((c1, r1, _, _))) => circle_circle(c0, r0, c1, r1),
@@ -891,7 +1113,7 @@ fn crossings(a: &[Element], b: &Contour, scratch: &mut Scratch) -> usize {
 
 /// The driven gear's elements near the pitch point at drive angle theta,
 /// turned `extra` (clockwise) beyond psi, placed in the drive gear's own
-/// frame (all that matters is the relative pose), into `scratch.moving`;
+/// frame (all that matters is the relative pose), as `scratch.moving`;
 /// returns psi and the driven centre in that frame.
 fn placed(
     drive: &Contour,
@@ -909,14 +1131,15 @@ fn placed(
     let driven_at = [-(a - r1) * turn.cos(), (a - r1) * turn.sin()];
     // Assembly to drive frame: turn by -theta.
     let centre = [a * theta.cos(), -a * theta.sin()];
-    driven.placed(
-        driven_at,
-        s.window,
-        turn - theta,
-        centre,
-        &mut scratch.seen_driven,
-        &mut scratch.moving,
-    );
+    let angle = turn - theta;
+    let pose = Pose {
+        at: driven_at,
+        size: s.window,
+        angle,
+        sin_cos: angle.sin_cos(),
+        shift: centre,
+    };
+    scratch.moving.place(driven, pose, &mut scratch.seen_driven);
     // Drive material a moving element can reach lies within twice the
     // window plus the largest sweep of the pitch point's surroundings.
     let drive_at = [r1 * theta.cos(), -r1 * theta.sin()];
@@ -987,31 +1210,29 @@ pub fn simulate_sides(
             |scratch, i| {
                 let theta = lo + (hi - lo) * i as f64 / (s.steps - 1) as f64;
                 let (psi, c) = placed(drive, driven, law, s, (theta, start), scratch);
-                let moving = std::mem::take(&mut scratch.moving);
                 // Both sides and the crossings share one pass over the grid.
                 scratch.pairs_cover = -1.0;
                 if sides == Sides::All {
                     let cover = start_limit(scratch.last_gap[0], s)
                         .max(start_limit(scratch.last_gap[1], s));
-                    collect_pairs(&moving, drive, scratch, c, cover);
+                    collect_pairs(driven, drive, scratch, c, cover);
                 }
                 let skipped = (f64::NAN, 0);
                 let (gap_forward, contacts_forward) = if sides == Sides::Back {
                     skipped
                 } else {
-                    first_contact(&moving, drive, scratch, c, true, s)
+                    first_contact(driven, drive, scratch, c, true, s)
                 };
                 let (gap_back, contacts_back) = if sides == Sides::Forward {
                     skipped
                 } else {
-                    first_contact(&moving, drive, scratch, c, false, s)
+                    first_contact(driven, drive, scratch, c, false, s)
                 };
                 let crossings = if sides == Sides::All {
-                    crossings(&moving, drive, scratch)
+                    crossings(driven, drive, scratch)
                 } else {
                     0
                 };
-                scratch.moving = moving;
                 Contact {
                     theta,
                     psi,
@@ -1038,8 +1259,5 @@ pub fn overlaps_at(
 ) -> bool {
     let mut scratch = Scratch::new(drive, driven);
     placed(drive, driven, law, s, (theta, extra), &mut scratch);
-    {
-        let moving = std::mem::take(&mut scratch.moving);
-        crossings(&moving, drive, &mut scratch) > 0
-    }
+    crossings(driven, drive, &mut scratch) > 0
 }
