@@ -24,8 +24,9 @@ pub struct ClosedPairBuild {
     pub verification: Verification,
     /// Largest distance between a written outline and the generated one, mm.
     pub dxf_deviation: f64,
-    /// Checks of the written STEP and STL files.
-    pub file_checks: Vec<crate::analysis::Check>,
+    /// Checks of the written STEP and STL files and of the rolled
+    /// outlines' clearance against the backlash.
+    pub checks: Vec<crate::analysis::Check>,
     /// Files: drive.dxf, driven.dxf, pair.dxf, step/, stl/, report.json.
     pub files: OutputSet,
 }
@@ -149,7 +150,7 @@ pub fn build(source: &ClosedLaw, teeth: usize, p: &Noncircular) -> Result<Closed
     let mut assembly = DxfDocument::new();
     let mut reread = Vec::new();
     let mut dxf_deviation: f64 = 0.0;
-    let mut file_checks = Vec::new();
+    let mut checks = Vec::new();
     for (name, gear, dx) in [("drive", &pair.drive, 0.0), ("driven", &pair.driven, a)] {
         let mut doc = DxfDocument::new();
         doc.polyline("OUTLINE", &gear.outline, true);
@@ -196,7 +197,7 @@ pub fn build(source: &ClosedLaw, teeth: usize, p: &Noncircular) -> Result<Closed
             p.face_width,
             None,
             &mut files,
-            &mut file_checks,
+            &mut checks,
         )?;
     }
     files.add("pair.dxf", assembly.to_bytes()?);
@@ -209,6 +210,13 @@ pub fn build(source: &ClosedLaw, teeth: usize, p: &Noncircular) -> Result<Closed
         law.as_ref(),
         &settings,
     );
+    checks.push(crate::build::clearance_check(
+        "mesh-clearance",
+        "closed pair",
+        &verification,
+        p.normal_backlash,
+        p.outline_tolerance,
+    ));
     let report = serde_json::json!({
         "tool": "ackerforge",
         "version": env!("CARGO_PKG_VERSION"),
@@ -222,14 +230,14 @@ pub fn build(source: &ClosedLaw, teeth: usize, p: &Noncircular) -> Result<Closed
         "drive_teeth": pair.drive.teeth,
         "driven_teeth": pair.driven.teeth,
         "mesh": verification,
-        "file_checks": file_checks,
+        "checks": checks,
     });
     files.add("report.json", crate::report::to_text(&report).into_bytes());
     Ok(ClosedPairBuild {
         pair,
         verification,
         dxf_deviation,
-        file_checks,
+        checks,
         files,
     })
 }

@@ -249,9 +249,9 @@ fn mesh_check(
         println!("{}", ackerforge::report::to_text(&value).trim_end());
     } else {
         println!(
-            "mesh-check: {} poses over {:.2}..{:.2} deg; free play {:.5}..{:.5} deg; drive side {:+.6}..{:+.6} deg, coast side {:+.6}..{:+.6} deg from psi; crossings {}",
+            "mesh-check: {} poses over {:.2}..{:.2} deg; free play {:.5}..{:.5} deg; drive side {:+.6}..{:+.6} deg, coast side {:+.6}..{:+.6} deg from psi; crossings {}; clearance at psi >= {:.6} mm",
             result.steps, result.theta_range_deg.0, result.theta_range_deg.1, result.free_play_deg.0, result.free_play_deg.1,
-            result.drive_side_deg.0, result.drive_side_deg.1, result.coast_side_deg.0, result.coast_side_deg.1, result.crossings
+            result.drive_side_deg.0, result.drive_side_deg.1, result.coast_side_deg.0, result.coast_side_deg.1, result.crossings, result.min_clearance_mm
         );
         for f in &result.failures {
             println!("FAIL  {f}");
@@ -430,7 +430,7 @@ fn run(cli: Cli) -> Result<bool, Error> {
                     v.te_forward_deg.max(v.te_back_deg)
                 ));
             }
-            for c in built.file_checks.iter().filter(|c| !c.pass) {
+            for c in built.checks.iter().filter(|c| !c.pass) {
                 failures.push(format!("{}: {} = {}", c.id, c.description, c.value));
             }
             if v.free_play_deg.0 <= 0.0 || v.contact_ratio.0 < p.min_contact_ratio {
@@ -442,15 +442,15 @@ fn run(cli: Cli) -> Result<bool, Error> {
             let summary = serde_json::json!({
                 "center_distance_mm": built.pair.center_distance, "teeth": teeth, "module_mm": module,
                 "transmission_error_deg": [v.te_forward_deg, v.te_back_deg], "free_play_deg": [v.free_play_deg.0, v.free_play_deg.1],
-                "contact_ratio_min": v.contact_ratio.0, "crossings": v.crossings, "dxf_max_deviation_mm": built.dxf_deviation,
+                "contact_ratio_min": v.contact_ratio.0, "crossings": v.crossings, "min_clearance_mm": v.min_clearance.0, "dxf_max_deviation_mm": built.dxf_deviation,
                 "failures": failures, "output_dir": dir.display().to_string(),
             });
             if json {
                 println!("{}", ackerforge::report::to_text(&summary).trim_end());
             } else {
                 println!(
-                    "closed pair: a = {:.6} mm, {teeth} + {teeth} teeth, m = {module}; transmission error {:.2e} / {:.2e} deg; free play {:.4}..{:.4} deg; contact ratio >= {:.3}; written to {}",
-                    built.pair.center_distance, v.te_forward_deg, v.te_back_deg, v.free_play_deg.0, v.free_play_deg.1, v.contact_ratio.0, dir.display()
+                    "closed pair: a = {:.6} mm, {teeth} + {teeth} teeth, m = {module}; transmission error {:.2e} / {:.2e} deg; free play {:.4}..{:.4} deg; clearance at psi >= {:.6} mm; contact ratio >= {:.3}; written to {}",
+                    built.pair.center_distance, v.te_forward_deg, v.te_back_deg, v.free_play_deg.0, v.free_play_deg.1, v.min_clearance.0, v.contact_ratio.0, dir.display()
                 );
                 for f in &failures {
                     println!("FAIL  {f}");

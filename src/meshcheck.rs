@@ -42,6 +42,9 @@ pub struct MeshCheck {
     pub max_error_deg: f64,
     /// Outline crossings at psi(theta), summed over poses.
     pub crossings: usize,
+    /// Smallest distance between the outlines at psi(theta) over the
+    /// poses, mm (the driven outline's part within the window).
+    pub min_clearance_mm: f64,
     /// Poses where one side found no contact within the search.
     pub sides_without_contact: usize,
     /// What failed (empty: pass).
@@ -136,6 +139,10 @@ pub fn check(
         coast_side_deg: range(contacts.iter().map(|c| deg(c.psi - c.back))),
         max_error_deg: max_error,
         crossings,
+        min_clearance_mm: contacts
+            .iter()
+            .map(|c| c.clearance)
+            .fold(f64::INFINITY, f64::min),
         sides_without_contact,
         failures,
     }

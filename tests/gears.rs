@@ -113,12 +113,28 @@ fn rolling_catches_a_pair_pulled_apart_or_a_wrong_law() {
         "circular: free play {:?} expected {expected}, te {} {}",
         good.free_play_deg, good.te_forward_deg, good.te_back_deg
     );
+    // Thinning each flank of both gears by jn / 4 leaves jn / 2 between
+    // the flanks along the line of contact: the smallest clearance at psi.
+    let half = p.normal_backlash / 2.0;
+    assert!(
+        (good.min_clearance.0 - half).abs() < 2.0 * p.outline_tolerance + 1e-9,
+        "{:?} vs {half}",
+        good.min_clearance
+    );
     let apart = verify(&real, &forward, &back, &law, &settings(200.3, 0.3, 400));
     assert!(apart.te_forward_deg > 0.01, "{apart:?}");
     assert!(apart.free_play_deg.0 > 2.0 * good.free_play_deg.0);
+    // 0.3 mm apart opens each flank gap by about 0.3 sin(alpha) mm.
+    let opened = apart.min_clearance.0 - half;
+    assert!(
+        (opened - 0.3 * p.pressure_angle.sin()).abs() < 0.01,
+        "{:?}",
+        apart.min_clearance
+    );
 
     let closer = verify(&real, &forward, &back, &law, &settings(199.7, 0.3, 400));
     assert!(closer.crossings > 0, "0.3 mm closer must interfere");
+    assert_eq!(closer.min_clearance.0, 0.0);
 
     let wrong_law = ConstantRatio(1.002);
     let wrong = verify(

@@ -233,3 +233,28 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
         .add("manifest.json", report::to_text(&manifest).into_bytes());
     Ok(build)
 }
+
+/// The rolled outlines' smallest distance at the law's pose against half
+/// the design's normal backlash: thinning each flank of both gears by jn/4
+/// along its normal leaves jn/2 between the flanks all along the line of
+/// contact and more elsewhere, so the two agree within the arc fit of the
+/// two outlines (`tolerance` each).
+pub(crate) fn clearance_check(
+    id: &str,
+    what: &str,
+    v: &crate::gears::noncircular::verify::Verification,
+    normal_backlash: f64,
+    tolerance: f64,
+) -> Check {
+    let (clearance, theta) = v.min_clearance;
+    Check::at_most(
+        id.to_string(),
+        format!(
+            "{what}: smallest distance between the re-read outlines at psi over travel, {clearance:.6} mm at theta {theta:.2} deg, against half the normal backlash jn/2 = {:.6} mm (|difference|, allowed twice the arc-fit tolerance)",
+            normal_backlash / 2.0
+        ),
+        (clearance - normal_backlash / 2.0).abs(),
+        2.0 * tolerance + 1e-9,
+        "mm",
+    )
+}

@@ -355,6 +355,13 @@ fn push_mesh_checks(
         0.0,
         "",
     ));
+    checks.push(super::clearance_check(
+        &format!("mesh-clearance-{id}"),
+        id,
+        v,
+        p.normal_backlash,
+        p.outline_tolerance,
+    ));
     checks.push(Check::above(
         format!("mesh-free-play-{id}"),
         format!(

@@ -455,6 +455,13 @@ pub fn build(
             unit,
         ));
     }
+    checks.push(super::clearance_check(
+        "spur-clearance-sun-planet",
+        "sun-planet",
+        &v,
+        BACKLASH,
+        OUTLINE_TOLERANCE,
+    ));
     checks.push(Check::above(
         "spur-free-play-sun-planet".into(),
         format!("sun-planet: smallest free play (backlash {BACKLASH} mm normal) is positive"),

@@ -165,6 +165,27 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
                 p.pitch.tangent_jump_at_zero_deg
             );
         }
+        let _ = writeln!(w, "\nRolled outlines (re-read DXF, first contact each way at every pose):\n\n| pair | poses | transmission error drive / coast side (deg) | free play (deg) | smallest clearance at psi (mm, at theta deg) | crossings | contact ratio min / mean | closing test failures |\n|---|---:|---:|---:|---:|---:|---:|---:|");
+        for (p, g) in a.pairs.iter().zip(&build.gears) {
+            let v = &g.verification;
+            let _ = writeln!(
+                w,
+                "| {} | {} | {} / {} | {:.4}..{:.4} | {:.6} at {:.2} | {} | {:.3} / {:.3} | {} of {} |",
+                p.id,
+                v.steps,
+                num(v.te_forward_deg),
+                num(v.te_back_deg),
+                v.free_play_deg.0,
+                v.free_play_deg.1,
+                v.min_clearance.0,
+                v.min_clearance.1,
+                v.crossings,
+                v.contact_ratio.0,
+                v.contact_ratio.1,
+                v.closing_failures,
+                v.closing_samples
+            );
+        }
     }
     if !a.trapezoid.is_empty() {
         let _ = writeln!(w, "\n## Trapezoid linkage (Fig 7.11-7.13)\n\n| beta (deg) | tie rod (mm) | max |e| (deg) | at dL (deg) |\n|---:|---:|---:|---:|");

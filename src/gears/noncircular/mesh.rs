@@ -222,6 +222,97 @@ impl Element {
         };
         points.filter(|x| self.contains(x))
     }
+
+    /// Distance from x to the element.
+    fn distance_to(&self, x: P) -> f64 {
+        let Some((c, r, _, _)) = self.arc else {
+            return point_segment2(x, self.p0, self.p1).sqrt();
+        };
+        let d = norm(sub(x, c));
+        if d == 0.0 {
+            return r;
+        }
+        let nearest = [c[0] + r * (x[0] - c[0]) / d, c[1] + r * (x[1] - c[1]) / d];
+        if self.contains(nearest) {
+            (d - r).abs()
+        } else {
+            norm(sub(x, self.p0)).min(norm(sub(x, self.p1)))
+        }
+    }
+}
+
+/// Where the circles or lines of two elements meet (not yet restricted to
+/// the elements).
+fn meeting_points(e: &Element, f: &Element) -> Points {
+    match (e.arc, f.arc) {
+        (Some((c0, r0, _, _)), Some((c1, r1, _, _))) => circle_circle(c0, r0, c1, r1),
+        (Some((c0, r0, _, _)), None) => circle_line(c0, r0, f.p0, sub(f.p1, f.p0)),
+        (None, Some((c1, r1, _, _))) => circle_line(c1, r1, e.p0, sub(e.p1, e.p0)),
+        (None, None) => {
+            let (d1, d2) = (sub(e.p1, e.p0), sub(f.p1, f.p0));
+            let den = cross(d1, d2);
+            if den == 0.0 {
+                Points::NONE
+            } else {
+                let t = cross(sub(f.p0, e.p0), d2) / den;
+                Points::one([e.p0[0] + t * d1[0], e.p0[1] + t * d1[1]])
+            }
+        }
+    }
+}
+
+/// The distance between two elements, exact: zero where they meet; else
+/// the closest points are an end of one and the other element, or inside
+/// both, where the line joining them is normal to both (the line of
+/// centres of two arcs; an arc's radius normal to a segment).
+fn element_distance(e: &Element, f: &Element) -> f64 {
+    if meeting_points(e, f)
+        .iter()
+        .any(|x| e.contains(x) && f.contains(x))
+    {
+        return 0.0;
+    }
+    let mut d = e
+        .distance_to(f.p0)
+        .min(e.distance_to(f.p1))
+        .min(f.distance_to(e.p0))
+        .min(f.distance_to(e.p1));
+    let mut inside = |arc: &Element, other: &Element, dir: P| {
+        let Some((c, r, _, _)) = arc.arc else {
+            return;
+        };
+        for side in [1.0, -1.0] {
+            let q = [c[0] + side * r * dir[0], c[1] + side * r * dir[1]];
+            if arc.contains(q) {
+                d = d.min(other.distance_to(q));
+            }
+        }
+    };
+    let unit = |v: P| {
+        let l = norm(v);
+        (l > 0.0).then(|| [v[0] / l, v[1] / l])
+    };
+    let normal = |el: &Element| unit(sub(el.p1, el.p0)).map(|t| [-t[1], t[0]]);
+    match (e.arc, f.arc) {
+        (Some((ce, _, _, _)), Some((cf, _, _, _))) => {
+            if let Some(u) = unit(sub(cf, ce)) {
+                inside(e, f, u);
+                inside(f, e, u);
+            }
+        }
+        (Some(_), None) => {
+            if let Some(n) = normal(f) {
+                inside(e, f, n);
+            }
+        }
+        (None, Some(_)) => {
+            if let Some(n) = normal(e) {
+                inside(f, e, n);
+            }
+        }
+        (None, None) => {}
+    }
+    d
 }
 
 /// Up to two intersection points (no allocation: this is the inner loop).
@@ -737,10 +828,14 @@ struct Scratch {
     /// Fixed chunks near the moving chunk being examined.
     hits: Vec<u32>,
     found: Vec<(f64, P)>,
+    /// The (moving, fixed) element pair of each event in `found`.
+    found_pairs: Vec<(u32, u32)>,
     /// The last first-contact rotation found each way (forward, back): the
     /// next pose's search starts just beyond it (poses of one thread are
     /// consecutive; the result does not depend on where a search starts).
     last_gap: [f64; 2],
+    /// Per side, the (moving, fixed) element pair of the first contact.
+    contact_pair: [Option<(u32, u32)>; 2],
     /// Smallest and largest radius of the drive gear near this pose's
     /// window.
     drive_reach: (f64, f64),
@@ -758,7 +853,9 @@ impl Scratch {
             moving: Moving::new(),
             hits: Vec::new(),
             found: Vec::new(),
+            found_pairs: Vec::new(),
             last_gap: [f64::NAN; 2],
+            contact_pair: [None; 2],
             drive_reach: (0.0, f64::INFINITY),
             pairs: Vec::new(),
             pairs_cover: -1.0,
@@ -801,16 +898,21 @@ fn events(
     } else {
         f64::INFINITY
     };
-    let found = &mut scratch.found;
+    let (found, found_pairs) = (&mut scratch.found, &mut scratch.found_pairs);
     found.clear();
+    found_pairs.clear();
     let pairs = (limit <= scratch.pairs_cover).then_some(scratch.pairs.as_slice());
     candidates(
         (&mut scratch.moving, driven),
         fixed,
         (&mut scratch.seen_drive, &mut scratch.hits),
         pairs,
-        (c, limit, scratch.drive_reach),
-        |(_, m), (_, f)| pair_events(m, f, (c, sense, limit, tan_limit), found),
+        (turning_reach(c, limit), scratch.drive_reach),
+        |(mi, m), (fi, f)| {
+            let before = found.len();
+            pair_events(m, f, (c, sense, limit, tan_limit), found);
+            found_pairs.extend(std::iter::repeat_n((mi, fi), found.len() - before));
+        },
     );
 }
 
@@ -822,9 +924,16 @@ fn beyond(bound: (P, f64), reach: f64, (inner, outer): (f64, f64)) -> bool {
     d - bound.1 - reach > outer || d + bound.1 + reach < inner
 }
 
-/// Call `each` with every (moving, fixed) element pair that can touch
-/// within a rotation `limit` about c: from `pairs` when given (collected for
-/// at least this rotation), else chunk by chunk: a moving chunk's fixed
+/// How far anything inside a bounding circle moves when turned by `limit`
+/// about c (its farthest point's arc, plus rounding).
+fn turning_reach(c: P, limit: f64) -> impl Fn((P, f64)) -> f64 {
+    move |bound: (P, f64)| (norm(sub(bound.0, c)) + bound.1) * limit + 1e-9
+}
+
+/// Call `each` with every (moving, fixed) element pair that comes within
+/// `reach_of(bound)` of each other, for the moving element's or chunk's
+/// bounding circle: from `pairs` when given (collected for at least this
+/// reach), else chunk by chunk: a moving chunk's fixed
 /// neighbours from the grid, kept when the capsules come within reach, then
 /// the chunk's elements against the kept chunks' elements.
 fn candidates(
@@ -832,11 +941,9 @@ fn candidates(
     fixed: &Contour,
     (seen, hits): (&mut Seen, &mut Vec<u32>),
     pairs: Option<&[(u32, u32)]>,
-    (c, limit, fixed_reach): (P, f64, (f64, f64)),
+    (reach_of, fixed_reach): (impl Fn((P, f64)) -> f64, (f64, f64)),
     mut each: impl FnMut((u32, &Element), (u32, &Element)),
 ) {
-    // A bounding circle's farthest point from c moves at most this far.
-    let reach_of = |bound: (P, f64)| (norm(sub(bound.0, c)) + bound.1) * limit + 1e-9;
     if let Some(pairs) = pairs {
         for &(mi, fi) in pairs {
             let (m, f) = (&moving.elements[mi as usize], &fixed.elements[fi as usize]);
@@ -892,7 +999,7 @@ fn collect_pairs(driven: &Contour, fixed: &Contour, scratch: &mut Scratch, c: P,
         fixed,
         (&mut scratch.seen_drive, &mut scratch.hits),
         None,
-        (c, limit, scratch.drive_reach),
+        (turning_reach(c, limit), scratch.drive_reach),
         |(mi, _), (fi, _)| pairs.push((mi, fi)),
     );
     scratch.pairs = pairs;
@@ -1049,6 +1156,7 @@ fn first_contact(
         limit = (limit * 10.0).min(s.search);
     }
     scratch.last_gap[side] = best;
+    scratch.contact_pair[side] = None;
     if !best.is_finite() {
         return (s.search, 0);
     }
@@ -1061,6 +1169,10 @@ fn first_contact(
         );
     }
     let found = &scratch.found;
+    scratch.contact_pair[side] = found
+        .iter()
+        .position(|e| e.0 == best)
+        .map(|i| scratch.found_pairs[i]);
     let mut clusters: Vec<P> = Vec::new();
     for (d, x) in found.iter() {
         if *d <= best + s.contact_tolerance
@@ -1082,23 +1194,9 @@ fn crossings(driven: &Contour, b: &Contour, scratch: &mut Scratch) -> usize {
         b,
         (&mut scratch.seen_drive, &mut scratch.hits),
         pairs,
-        ([0.0; 2], 0.0, scratch.drive_reach),
+        (turning_reach([0.0; 2], 0.0), scratch.drive_reach),
         |(_, e), (_, f)| {
-            let points = match (e.arc, f.arc) {
-                (Some((c0, r0, _, _)), Some((c1, r1, _, _))) => circle_circle(c0, r0, c1, r1),
-                (Some((c0, r0, _, _)), None) => circle_line(c0, r0, f.p0, sub(f.p1, f.p0)),
-                (None, Some((c1, r1, _, _))) => circle_line(c1, r1, e.p0, sub(e.p1, e.p0)),
-                (None, None) => {
-                    let (d1, d2) = (sub(e.p1, e.p0), sub(f.p1, f.p0));
-                    let den = cross(d1, d2);
-                    if den == 0.0 {
-                        Points::NONE
-                    } else {
-                        let t = cross(sub(f.p0, e.p0), d2) / den;
-                        Points::one([e.p0[0] + t * d1[0], e.p0[1] + t * d1[1]])
-                    }
-                }
-            };
+            let points = meeting_points(e, f);
             let interior = |el: &Element, x: P| {
                 el.contains(x) && norm(sub(x, el.p0)) > 1e-9 && norm(sub(x, el.p1)) > 1e-9
             };
@@ -1109,6 +1207,53 @@ fn crossings(driven: &Contour, b: &Contour, scratch: &mut Scratch) -> usize {
         },
     );
     count
+}
+
+/// The smallest distance between the placed moving elements of `driven`
+/// and the contour `fixed`, turned `gap` (rad, either way) short of their
+/// first contact: a point moving on an arc of radius R through `gap` ends
+/// at most gap R from where it started, so the clearance is at most gap
+/// times the farthest moving point's radius, and at most the distance of
+/// either side's first-contact pair; pairs farther apart than the bound
+/// (shrunk to the best distance found) cannot hold the minimum and are
+/// skipped.
+fn clearance(driven: &Contour, fixed: &Contour, scratch: &mut Scratch, c: P, gap: f64) -> f64 {
+    let farthest = scratch
+        .moving
+        .chunks
+        .iter()
+        .map(|k| norm(sub(k.bound.0, c)) + k.bound.1)
+        .fold(0.0, f64::max);
+    // The bound shrinks to the smallest distance found so far, so later
+    // pairs farther apart than that are skipped.
+    let bound = scratch
+        .contact_pair
+        .iter()
+        .flatten()
+        .map(|&(mi, fi)| {
+            element_distance(
+                &scratch.moving.elements[mi as usize],
+                &fixed.elements[fi as usize],
+            )
+        })
+        .fold(gap * farthest, f64::min);
+    let within = std::cell::Cell::new(bound + 1e-9);
+    let mut nearest = f64::INFINITY;
+    candidates(
+        (&mut scratch.moving, driven),
+        fixed,
+        (&mut scratch.seen_drive, &mut scratch.hits),
+        None,
+        (|_| within.get(), scratch.drive_reach),
+        |(_, m), (_, f)| {
+            let d = element_distance(m, f);
+            if d < nearest {
+                nearest = d;
+                within.set(within.get().min(d + 1e-12));
+            }
+        },
+    );
+    nearest
 }
 
 /// The driven gear's elements near the pitch point at drive angle theta,
@@ -1166,6 +1311,9 @@ pub struct Contact {
     pub contacts_back: usize,
     /// Crossings between the outlines at the start pose (overlap).
     pub crossings: usize,
+    /// Smallest distance between the outlines at the start pose, mm (0
+    /// where they cross; NaN when not measured).
+    pub clearance: f64,
 }
 
 /// Roll the pair. Contours are in each gear's own frame at theta = 0
@@ -1228,10 +1376,17 @@ pub fn simulate_sides(
                 } else {
                     first_contact(driven, drive, scratch, c, false, s)
                 };
-                let crossings = if sides == Sides::All {
-                    crossings(driven, drive, scratch)
+                let (crossings, clearance) = if sides == Sides::All {
+                    let crossings = crossings(driven, drive, scratch);
+                    let gap = gap_forward.min(gap_back);
+                    let clearance = if crossings > 0 {
+                        0.0
+                    } else {
+                        clearance(driven, drive, scratch, c, gap)
+                    };
+                    (crossings, clearance)
                 } else {
-                    0
+                    (0, f64::NAN)
                 };
                 Contact {
                     theta,
@@ -1241,6 +1396,7 @@ pub fn simulate_sides(
                     contacts_forward,
                     contacts_back,
                     crossings,
+                    clearance,
                 }
             },
         )
@@ -1260,4 +1416,75 @@ pub fn overlaps_at(
     let mut scratch = Scratch::new(drive, driven);
     placed(drive, driven, law, s, (theta, extra), &mut scratch);
     crossings(driven, drive, &mut scratch) > 0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::arcfit::point_on_segment;
+
+    /// Points along an element, densely.
+    fn samples(e: &Element, bulge: f64, n: usize) -> Vec<P> {
+        (0..=n)
+            .map(|i| point_on_segment(e.p0, e.p1, bulge, i as f64 / n as f64))
+            .collect()
+    }
+
+    #[test]
+    fn element_distance_matches_dense_sampling() {
+        // A small deterministic generator: random arcs (some major) and
+        // segments, near each other, some crossing.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut zero = 0;
+        for _ in 0..3000 {
+            let element = |next: &mut dyn FnMut() -> f64| {
+                let p0 = [4.0 * next() - 2.0, 4.0 * next() - 2.0];
+                let p1 = [4.0 * next() - 2.0, 4.0 * next() - 2.0];
+                let bulge = match (3.0 * next()) as usize {
+                    0 => 0.0,
+                    1 => 2.0 * next() - 1.0,
+                    _ => 6.0 * next() - 3.0,
+                };
+                (Element::new(p0, p1, bulge), bulge)
+            };
+            let (e, be) = element(&mut next);
+            let (f, bf) = element(&mut next);
+            let exact = element_distance(&e, &f);
+            let (se, sf) = (samples(&e, be, 1500), samples(&f, bf, 1500));
+            // Sampled distance: each point against the other element exactly
+            // (distance_to), and by points only as a cross-check.
+            let by_points = se
+                .iter()
+                .map(|x| f.distance_to(*x))
+                .chain(sf.iter().map(|x| e.distance_to(*x)))
+                .fold(f64::INFINITY, f64::min);
+            assert!(exact <= by_points + 1e-12, "{exact} > {by_points}");
+            let spacing = 0.02;
+            assert!(
+                by_points - exact <= spacing,
+                "{exact} vs sampled {by_points}: {e:?} {f:?}"
+            );
+            if exact == 0.0 {
+                zero += 1;
+            }
+        }
+        assert!(zero > 100, "crossing pairs tested: {zero}");
+    }
+
+    #[test]
+    fn point_distance_to_an_arc() {
+        // Quarter circle of radius 1 about the origin from (1, 0) to (0, 1).
+        let bulge = (std::f64::consts::PI / 8.0).tan();
+        let arc = Element::new([1.0, 0.0], [0.0, 1.0], bulge);
+        assert!((arc.distance_to([2.0, 2.0]) - (8f64.sqrt() - 1.0)).abs() < 1e-12);
+        assert!((arc.distance_to([0.0, 0.0]) - 1.0).abs() < 1e-12);
+        // Outside the arc's angular range: the nearer end.
+        assert!((arc.distance_to([0.0, -1.0]) - 2f64.sqrt()).abs() < 1e-12);
+    }
 }

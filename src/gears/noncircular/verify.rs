@@ -57,6 +57,10 @@ pub struct Verification {
     pub te_back_deg: f64,
     /// Outline crossings at the nominal pose summed over travel (must be 0).
     pub crossings: usize,
+    /// Smallest distance between the outlines at the nominal pose over
+    /// travel, mm (the driven gear's elements in the window), and the drive
+    /// angle where it occurs, deg.
+    pub min_clearance: (f64, f64),
     /// Smallest local contact ratio (teeth in contact averaged over one
     /// pitch of travel) and the mean over travel, drive side.
     pub contact_ratio: (f64, f64),
@@ -138,6 +142,13 @@ pub fn verify(
         te_forward_deg: te(&forward, |c| c.forward),
         te_back_deg: te(&back, |c| c.back),
         crossings: nominal.iter().map(|c| c.crossings).sum(),
+        min_clearance: nominal
+            .iter()
+            .map(|c| (c.clearance, c.theta.to_degrees()))
+            .fold(
+                (f64::INFINITY, f64::NAN),
+                |a, b| if b.0 < a.0 { b } else { a },
+            ),
         contact_ratio,
         closing_failures,
         closing_samples: 2 * samples.len(),
