@@ -71,7 +71,20 @@ fn pair(c: &mut Criterion) {
         ackerforge::closedpair::ClosedLaw::Expression("phi - 0.08*sin(2*phi)".to_string());
     group.bench_function(
         "closed two-lobe pair, the whole closed-pair job (generate, DXF write + re-read, STEP, STL, verify)",
-        |b| b.iter(|| ackerforge::closedpair::build(&law_text, 24, &closed).unwrap()),
+        |b| {
+            b.iter(|| {
+                ackerforge::closedpair::build(
+                    &law_text,
+                    24,
+                    &closed,
+                    ackerforge::closedpair::Naming::ALONE,
+                    &|found, allowed| {
+                        ackerforge::error::Error::input("--law", (0, 0), "--law", found, allowed)
+                    },
+                )
+                .unwrap()
+            })
+        },
     );
     group.finish();
 }

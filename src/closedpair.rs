@@ -1,8 +1,11 @@
-//! `closed-pair`: a closed non-circular pair from a transmission law with
-//! a whole number of teeth and the centre distance solved; DXF, STEP and
-//! STL written and re-read, the outlines rolled over a full turn.
+//! Closed non-circular pairs from a transmission law with a whole number
+//! of teeth and the centre distance solved (the `closed-pair` command and
+//! `[[gears.closed]]` in a design): DXF, STEP and STL written and re-read,
+//! the outlines rolled over a full turn, every figure checked.
 
+use crate::analysis::Check;
 use crate::build::max_deviation;
+pub use crate::design::ClosedLaw;
 use crate::design::Noncircular;
 use crate::error::{Error, Result};
 use crate::export::dxf::DxfDocument;
@@ -15,6 +18,7 @@ use crate::geometry::arcfit::BulgePolyline;
 use crate::math::expr::Expr;
 use crate::math::spline::CubicSpline;
 use crate::meshcheck::outline_of;
+use crate::report::Part;
 
 /// A generated, written and verified closed pair.
 pub struct ClosedPairBuild {
@@ -24,11 +28,31 @@ pub struct ClosedPairBuild {
     pub verification: Verification,
     /// Largest distance between a written outline and the generated one, mm.
     pub dxf_deviation: f64,
-    /// Checks of the written STEP and STL files and of the rolled
-    /// outlines' clearance against the backlash.
-    pub checks: Vec<crate::analysis::Check>,
-    /// Files: drive.dxf, driven.dxf, pair.dxf, step/, stl/, report.json.
+    /// Checks of the rolled outlines and of the written STEP and STL files.
+    pub checks: Vec<Check>,
+    /// The drive and driven gears for the manifest.
+    pub parts: Vec<Part>,
+    /// The pair's contract and figures (report.json of `closed-pair`).
+    pub report: serde_json::Value,
+    /// Files: the two gears' and the assembly's DXF, step/, stl/.
     pub files: OutputSet,
+}
+
+/// Where a closed pair's files go and how its checks are named.
+#[derive(Debug, Clone, Copy)]
+pub struct Naming<'a> {
+    /// Directory of the DXF files ("" or "dxf/").
+    pub dxf_dir: &'a str,
+    /// Prefix of every file name and check id ("" or "closed-<id>-").
+    pub prefix: &'a str,
+}
+
+impl Naming<'static> {
+    /// The `closed-pair` command's names: drive.dxf, driven.dxf, pair.dxf.
+    pub const ALONE: Naming<'static> = Naming {
+        dxf_dir: "",
+        prefix: "",
+    };
 }
 
 fn moved(poly: &BulgePolyline, dx: f64) -> BulgePolyline {
@@ -38,19 +62,9 @@ fn moved(poly: &BulgePolyline, dx: f64) -> BulgePolyline {
     }
 }
 
-/// Where a closed pair's law comes from.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ClosedLaw {
-    /// An expression psi(theta), radians, variable theta or phi.
-    Expression(String),
-    /// A table file of "theta_deg, psi_deg" lines covering exactly one turn
-    /// (the last line one turn after the first, psi one turn on too).
-    Table(std::path::PathBuf),
-}
-
 impl ClosedLaw {
     /// The law, checked.
-    fn law(&self) -> Result<Box<dyn Transmission>> {
+    pub fn law(&self) -> Result<Box<dyn Transmission>> {
         match self {
             ClosedLaw::Expression(text) => {
                 let expr = Expr::parse(text).map_err(|m| {
@@ -69,17 +83,10 @@ impl ClosedLaw {
     }
 
     /// How the report names the law.
-    fn describe(&self) -> String {
+    pub fn describe(&self) -> String {
         match self {
             ClosedLaw::Expression(text) => text.clone(),
             ClosedLaw::Table(path) => format!("table {}", path.display()),
-        }
-    }
-
-    fn field(&self) -> &'static str {
-        match self {
-            ClosedLaw::Expression(_) => "--law",
-            ClosedLaw::Table(_) => "--law-table",
         }
     }
 }
@@ -123,44 +130,49 @@ pub fn periodic_table(path: &std::path::Path) -> Result<PeriodicTableLaw> {
     Ok(PeriodicTableLaw(CubicSpline::periodic(&residual, TAU)))
 }
 
-/// Build a closed pair from its law.
-pub fn build(source: &ClosedLaw, teeth: usize, p: &Noncircular) -> Result<ClosedPairBuild> {
+/// Build a closed pair with `teeth` teeth each from its law and the gear
+/// sizes and limits in `p` (its centre distance is replaced); `locate`
+/// turns a pair that cannot be made (found, allowed) into the caller's
+/// located error.
+pub fn build(
+    source: &ClosedLaw,
+    teeth: usize,
+    p: &Noncircular,
+    naming: Naming<'_>,
+    locate: &dyn Fn(String, &str) -> Error,
+) -> Result<ClosedPairBuild> {
     let law = source.law()?;
-    if !(6..=1000).contains(&teeth) {
-        return Err(Error::input(
-            "--teeth",
-            (0, 0),
-            "--teeth",
-            teeth.to_string(),
-            "a whole number in [6, 1000]",
-        ));
-    }
     let law_text = source.describe();
     let pair = closed_pair(law.as_ref(), p, teeth).map_err(|e| {
-        Error::input(
-            source.field(),
-            (0, 0),
-            source.field(),
+        locate(
             format!("{law_text:?}: {e}"),
             "a law that gives two convex closed gears with these teeth",
         )
     })?;
     let a = pair.center_distance;
+    let Naming { dxf_dir, prefix } = naming;
     let mut files = OutputSet::default();
     let mut assembly = DxfDocument::new();
     let mut reread = Vec::new();
     let mut dxf_deviation: f64 = 0.0;
     let mut checks = Vec::new();
-    for (name, gear, dx) in [("drive", &pair.drive, 0.0), ("driven", &pair.driven, a)] {
+    let mut parts = Vec::new();
+    let gears = [
+        ("drive", &pair.drive, &pair.pitch.0, 0.0),
+        ("driven", &pair.driven, &pair.pitch.1, a),
+    ];
+    for (name, gear, pitch, dx) in gears {
         let mut doc = DxfDocument::new();
         doc.polyline("OUTLINE", &gear.outline, true);
         doc.polyline("BORE", &gear.bore, true);
+        doc.polyline("PITCH", pitch, true);
         doc.centre_mark("CENTER", [0.0, 0.0], 0.1 * a);
         assembly.polyline("OUTLINE", &moved(&gear.outline, dx), true);
         assembly.polyline("BORE", &moved(&gear.bore, dx), true);
+        assembly.polyline("PITCH", &moved(pitch, dx), true);
         assembly.centre_mark("CENTER", [dx, 0.0], 0.1 * a);
         let bytes = doc.to_bytes()?;
-        let path = format!("{name}.dxf");
+        let path = format!("{dxf_dir}{prefix}{name}.dxf");
         let outline = outline_of(&bytes, &path)?;
         // The written outline against the generated one, vertex by vertex.
         let exact = |t: f64| {
@@ -189,9 +201,10 @@ pub fn build(source: &ClosedLaw, teeth: usize, p: &Noncircular) -> Result<Closed
             gear.outline.points.len() as f64,
         ));
         reread.push(Contour::new(&outline));
-        files.add(path, bytes);
-        crate::build::solids::extruded_part(
-            name,
+        files.add(&path, bytes);
+        let id = format!("{prefix}{name}");
+        let (step, stl) = crate::build::solids::extruded_part(
+            &id,
             &gear.outline,
             &[&gear.bore],
             p.face_width,
@@ -199,8 +212,37 @@ pub fn build(source: &ClosedLaw, teeth: usize, p: &Noncircular) -> Result<Closed
             &mut files,
             &mut checks,
         )?;
+        parts.push(Part {
+            id,
+            kind: if name == "drive" {
+                "closed-noncircular-drive-gear"
+            } else {
+                "closed-noncircular-driven-gear"
+            },
+            files: [("dxf", path), ("step", step), ("stl", stl)]
+                .into_iter()
+                .collect(),
+            properties: serde_json::json!({
+                "teeth": teeth,
+                "module_mm": p.module,
+                "center_distance_mm": a,
+                "face_width_mm": p.face_width,
+                "bore_diameter_mm": p.bore_diameter,
+                "outline_arcs": gear.outline.points.len(),
+            }),
+        });
     }
-    files.add("pair.dxf", assembly.to_bytes()?);
+    let assembly_path = format!("{dxf_dir}{prefix}pair.dxf");
+    files.add(&assembly_path, assembly.to_bytes()?);
+    parts.push(Part {
+        id: format!("{prefix}pair"),
+        kind: "closed-noncircular-pair-assembly",
+        files: [("dxf", assembly_path)].into_iter().collect(),
+        properties: serde_json::json!({
+            "center_distance_mm": a,
+            "placement": "drive centre at the origin, driven centre at (center_distance_mm, 0), both at theta = 0",
+        }),
+    });
     let settings = VerifySettings::for_pair(p, a, (0.0, 2.0 * std::f64::consts::PI), 0.1);
     let real = (reread.remove(0), reread.remove(0));
     let verification = verify(
@@ -210,34 +252,110 @@ pub fn build(source: &ClosedLaw, teeth: usize, p: &Noncircular) -> Result<Closed
         law.as_ref(),
         &settings,
     );
-    checks.push(crate::build::clearance_check(
-        "mesh-clearance",
-        "closed pair",
-        &verification,
-        p.normal_backlash,
-        p.outline_tolerance,
-    ));
+    checks.extend(mesh_checks(&verification, p, dxf_deviation, prefix));
+    for (name, pitch) in [("drive", &pair.pitch.0), ("driven", &pair.pitch.1)] {
+        let length = pitch.closed_length();
+        let whole = teeth as f64 * std::f64::consts::PI * p.module;
+        checks.push(Check::at_most(
+            format!("{prefix}pitch-length-{name}"),
+            format!("{prefix}{name}: length of the arc-fitted pitch curve ({length:.6} mm) against teeth x pi m = {whole:.6} mm (|difference|; the centre distance was solved for it)"),
+            (length - whole).abs(),
+            1e-6 * whole,
+            "mm",
+        ));
+    }
     let report = serde_json::json!({
-        "tool": "ackerforge",
-        "version": env!("CARGO_PKG_VERSION"),
         "law": law_text,
         "teeth": teeth,
         "module_mm": p.module,
         "center_distance_mm": a,
+        "placement": "drive centre at the origin, driven centre at (center_distance_mm, 0), both drawn at theta = 0",
+        "senses": {"drive": "counter-clockwise for positive theta", "driven": "clockwise by psi(theta)"},
         "normal_backlash_mm": p.normal_backlash,
         "outline_tolerance_mm": p.outline_tolerance,
         "dxf_max_deviation_mm": dxf_deviation,
         "drive_teeth": pair.drive.teeth,
         "driven_teeth": pair.driven.teeth,
         "mesh": verification,
-        "checks": checks,
     });
-    files.add("report.json", crate::report::to_text(&report).into_bytes());
     Ok(ClosedPairBuild {
         pair,
         verification,
         dxf_deviation,
         checks,
+        parts,
+        report,
         files,
     })
+}
+
+/// The rolled outlines' checks: transmission error each flank side,
+/// overlap, the closing test, free play, contact ratio, clearance against
+/// jn/2, and the written outlines against the generated ones.
+fn mesh_checks(v: &Verification, p: &Noncircular, dxf_deviation: f64, prefix: &str) -> Vec<Check> {
+    let id = |what: &str| format!("{prefix}{what}");
+    let max_te_deg = p.max_transmission_error_deg;
+    let pair = if prefix.is_empty() {
+        "closed pair".to_string()
+    } else {
+        prefix.trim_end_matches('-').to_string()
+    };
+    vec![
+        Check::at_most(
+            id("mesh-te-drive-side"),
+            format!("{pair}: rolled outlines, drive-side transmission error against psi over a turn ({} steps)", v.steps),
+            v.te_forward_deg,
+            max_te_deg,
+            "deg",
+        ),
+        Check::at_most(
+            id("mesh-te-coast-side"),
+            format!("{pair}: rolled outlines, coast-side transmission error against psi"),
+            v.te_back_deg,
+            max_te_deg,
+            "deg",
+        ),
+        Check::at_most(
+            id("mesh-overlap"),
+            format!("{pair}: re-read outlines never overlap at the nominal pose (crossings over the turn)"),
+            v.crossings as f64,
+            0.0,
+            "",
+        ),
+        Check::at_most(
+            id("mesh-closing"),
+            format!("{pair}: turning 1e-6 rad past first contact makes the outlines cross, 1e-6 rad short does not (failures of {})", v.closing_samples),
+            v.closing_failures as f64,
+            0.0,
+            "",
+        ),
+        Check::above(
+            id("mesh-free-play"),
+            format!("{pair}: driven-gear free play stays positive (smallest, deg; largest {:.4} deg)", v.free_play_deg.1),
+            v.free_play_deg.0,
+            0.0,
+            "deg",
+        ),
+        Check::above(
+            id("mesh-contact-ratio"),
+            format!("{pair}: smallest local contact ratio over the turn (mean {:.3}), at least {}", v.contact_ratio.1, p.min_contact_ratio),
+            v.contact_ratio.0 + 1e-12,
+            p.min_contact_ratio,
+            "",
+        ),
+        crate::build::clearance_check(
+            &id("mesh-clearance"),
+            &pair,
+            v,
+            p.normal_backlash,
+            p.outline_tolerance,
+        ),
+        Check::at_most(
+            id("dxf-outline-deviation"),
+            format!("{pair}: written DXF outlines against the generated ones (largest distance)"),
+            dxf_deviation,
+            p.outline_tolerance + 1e-9,
+            "mm",
+        ),
+    ]
 }

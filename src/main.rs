@@ -401,7 +401,9 @@ fn run(cli: Cli) -> Result<bool, Error> {
                 p.keyway_width,
                 p.keyway_depth,
                 p.outline_tolerance,
-            ) = (backlash.max(0.0), bore, kw, kd, tolerance);
+                p.max_transmission_error_deg,
+            ) = (backlash.max(0.0), bore, kw, kd, tolerance, max_te_deg);
+            let law_given = law.is_some();
             let source = match (law, law_table) {
                 (Some(text), _) => ackerforge::closedpair::ClosedLaw::Expression(text),
                 (None, Some(path)) => ackerforge::closedpair::ClosedLaw::Table(path),
@@ -413,32 +415,46 @@ fn run(cli: Cli) -> Result<bool, Error> {
                     ))
                 }
             };
-            let built = ackerforge::closedpair::build(&source, teeth, &p)?;
+            if !(6..=1000).contains(&teeth) {
+                return Err(bad(
+                    "--teeth",
+                    teeth.to_string(),
+                    "a whole number in [6, 1000]",
+                ));
+            }
+            let field = if law_given { "--law" } else { "--law-table" };
+            let built = ackerforge::closedpair::build(
+                &source,
+                teeth,
+                &p,
+                ackerforge::closedpair::Naming::ALONE,
+                &|found, allowed| Error::input(field, (0, 0), field, found, allowed),
+            )?;
             let dir = out.unwrap_or_else(|| Path::new("outputs").join("closed-pair"));
-            built.files.commit(&dir)?;
+            let mut files = built.files;
+            let mut report = built.report.clone();
+            if let serde_json::Value::Object(map) = &mut report {
+                map.insert("tool".into(), "ackerforge".into());
+                map.insert("version".into(), env!("CARGO_PKG_VERSION").into());
+                map.insert("checks".into(), serde_json::json!(built.checks));
+            }
+            files.add(
+                "report.json",
+                ackerforge::report::to_text(&report).into_bytes(),
+            );
+            files.commit(&dir)?;
             let v = &built.verification;
-            let mut failures = Vec::new();
-            if v.crossings > 0 || v.closing_failures > 0 {
-                failures.push(format!(
-                    "outlines overlap ({} crossings) or the closing test failed ({})",
-                    v.crossings, v.closing_failures
-                ));
-            }
-            if v.te_forward_deg.max(v.te_back_deg) > max_te_deg {
-                failures.push(format!(
-                    "transmission error {:.3e} deg over {max_te_deg:e}",
-                    v.te_forward_deg.max(v.te_back_deg)
-                ));
-            }
-            for c in built.checks.iter().filter(|c| !c.pass) {
-                failures.push(format!("{}: {} = {}", c.id, c.description, c.value));
-            }
-            if v.free_play_deg.0 <= 0.0 || v.contact_ratio.0 < p.min_contact_ratio {
-                failures.push(format!(
-                    "free play {:.5} deg or contact ratio {:.3} out of range",
-                    v.free_play_deg.0, v.contact_ratio.0
-                ));
-            }
+            let failures: Vec<String> = built
+                .checks
+                .iter()
+                .filter(|c| !c.pass)
+                .map(|c| {
+                    format!(
+                        "{}: {} = {} (limit {} {})",
+                        c.id, c.description, c.value, c.relation, c.limit
+                    )
+                })
+                .collect();
             let summary = serde_json::json!({
                 "center_distance_mm": built.pair.center_distance, "teeth": teeth, "module_mm": module,
                 "transmission_error_deg": [v.te_forward_deg, v.te_back_deg], "free_play_deg": [v.free_play_deg.0, v.free_play_deg.1],

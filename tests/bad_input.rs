@@ -127,3 +127,93 @@ fn errors_name_line_and_column_of_the_value() {
     assert_eq!((e.line, e.column), (43, 22));
     assert_eq!(e.found, "0");
 }
+
+#[test]
+fn closed_pair_design_errors_are_located_and_write_nothing() {
+    let dir = design_dir();
+    let template = std::fs::read_to_string(root().join("templates/closed-two-lobe.toml")).unwrap();
+    std::fs::copy(
+        root().join("templates/two-lobe.csv"),
+        dir.path().join("two-lobe.csv"),
+    )
+    .unwrap();
+    let law = "law = \"phi - 0.08*sin(2*phi)\"";
+    let cases: [(&str, &str, &str, &[&str]); 7] = [
+        (
+            "not-one-turn",
+            law,
+            "law = \"1.01*phi\"",
+            &[
+                "gears.closed[0].law",
+                "psi(theta + 2 pi) = psi(theta) + 2 pi",
+            ],
+        ),
+        (
+            "bad-expression",
+            law,
+            "law = \"phi - 0.08*sin(2*phi\"",
+            &["gears.closed[0].law", "an expression"],
+        ),
+        (
+            "few-teeth",
+            "teeth = 24                     # on each gear",
+            "teeth = 3",
+            &["gears.closed[0].teeth", "[6, 1000]"],
+        ),
+        (
+            "missing-table",
+            "law_table = \"two-lobe.csv\"",
+            "law_table = \"nope.csv\"",
+            &["gears.closed[1].law_table", "nope.csv"],
+        ),
+        (
+            "law-and-table",
+            law,
+            "law = \"phi\"\nlaw_table = \"two-lobe.csv\"",
+            &["gears.closed[0].law", "exactly one of law"],
+        ),
+        (
+            "keyway-wider-than-bore",
+            "keyway_mm = [3.0, 1.4]",
+            "keyway_mm = [9.0, 1.4]",
+            &["gears.closed[0].keyway_mm", "width in (0, 8)"],
+        ),
+        // Periodic, but psi' swings 0.2..1.8: the pitch curves go concave.
+        (
+            "concave",
+            law,
+            "law = \"phi - 0.4*sin(2*phi)\"",
+            &["gears.closed[0].law", "concave", "a rack cannot cut it"],
+        ),
+    ];
+    for (name, from, to, expect) in cases {
+        assert!(
+            template.contains(from),
+            "{name}: {from:?} not in the template"
+        );
+        let file = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&file, template.replacen(from, to, 1)).unwrap();
+        let out = dir.path().join(format!("out-{name}"));
+        for command in ["build", "check"] {
+            let mut cmd = Command::new(binary());
+            cmd.arg(command).arg(&file);
+            if command == "build" {
+                cmd.arg("--out").arg(&out);
+            }
+            let result = cmd.output().unwrap();
+            let stderr = String::from_utf8_lossy(&result.stderr);
+            assert_eq!(result.status.code(), Some(2), "{name}: {command}: {stderr}");
+            assert!(
+                stderr.contains(&format!("{name}.toml:")),
+                "{name}: names the file: {stderr}"
+            );
+            for needle in expect {
+                assert!(
+                    stderr.contains(needle),
+                    "{name}: expected {needle:?} in: {stderr}"
+                );
+            }
+            assert!(!out.exists(), "{name}: output written despite the error");
+        }
+    }
+}

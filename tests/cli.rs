@@ -469,3 +469,53 @@ fn closed_pair_from_a_table_over_one_turn() {
     );
     assert!(!other.exists());
 }
+
+#[test]
+fn a_design_file_builds_closed_pairs_from_an_expression_and_a_table() {
+    let dir = design_dir();
+    let out = dir.path().join("closed");
+    let design = root().join("templates/closed-two-lobe.toml");
+    let (code, stdout, stderr) = build_into(&design, &out);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    let pairs = report["closed_pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 2);
+    let a: Vec<f64> = pairs
+        .iter()
+        .map(|p| p["center_distance_mm"].as_f64().unwrap())
+        .collect();
+    // The table (every 2 deg) gives the expression's centre distance.
+    assert!((a[0] - a[1]).abs() < 1e-5, "{a:?}");
+    for p in pairs {
+        let mesh = &p["mesh"];
+        assert!(mesh["te_forward_deg"].as_f64().unwrap() < 1e-5, "{mesh}");
+        assert!(mesh["te_back_deg"].as_f64().unwrap() < 1e-5, "{mesh}");
+        assert_eq!(mesh["crossings"], 0);
+    }
+    let checks = report["checks"].as_array().unwrap();
+    for id in [
+        "closed-two-lobe-mesh-te-drive-side",
+        "closed-two-lobe-table-mesh-clearance",
+        "closed-two-lobe-pitch-length-driven",
+        "step-closed-two-lobe-drive",
+    ] {
+        let c = checks
+            .iter()
+            .find(|c| c["id"] == id)
+            .unwrap_or_else(|| panic!("no check {id}"));
+        assert_eq!(c["pass"], true, "{c}");
+    }
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    let parts = manifest["parts"].as_array().unwrap();
+    assert_eq!(parts.len(), 6, "two gears and an assembly per pair");
+    for part in parts {
+        for file in part["files"].as_object().unwrap().values() {
+            assert!(out.join(file.as_str().unwrap()).is_file(), "{file}");
+        }
+    }
+    // Each gear's DXF carries its closed pitch curve.
+    let dxf = std::fs::read_to_string(out.join("dxf/closed-two-lobe-drive.dxf")).unwrap();
+    assert!(dxf.contains("PITCH"));
+}

@@ -4,6 +4,7 @@
 
 pub mod bevel;
 mod bevel_teeth;
+pub mod closed;
 mod noncircular;
 pub mod planetary;
 pub mod ring;
@@ -56,6 +57,8 @@ pub struct Build {
     pub spur: Vec<planetary::SpurMesh>,
     /// The internal meshes built (ring-planet), also in `spur_pairs`.
     pub rings: Vec<ring::RingMesh>,
+    /// The closed non-circular pairs (`[[gears.closed]]`).
+    pub closed: Vec<closed::ClosedBuilt>,
     /// Checks: the analysis' and the written files'.
     pub checks: Vec<Check>,
     /// Thesis comparisons (empty unless the design's reference is the thesis).
@@ -137,6 +140,14 @@ pub fn max_deviation(
     worst
 }
 
+/// The planetary stage's meshes (when the design has one) and the closed
+/// pairs, with their stage.
+type GearSetsBuilt = (
+    Option<(planetary::SpurMesh, ring::RingMesh)>,
+    Vec<closed::ClosedBuilt>,
+    Stage,
+);
+
 /// Analyse, build every file in memory and check the files.
 pub fn assemble(design: &Design) -> Result<Build> {
     assemble_with(design, &|_| {})
@@ -171,7 +182,7 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
                     bevel::build(design, Solids::Make, &mut st)?;
                     Ok((gears, st))
                 },
-                || -> Result<(Option<(planetary::SpurMesh, ring::RingMesh)>, Stage)> {
+                || -> Result<GearSetsBuilt> {
                     let mut st = Stage::default();
                     let spur = match (&design.planetary, &analysis.planetary) {
                         (Some(pd), Some(pa)) => {
@@ -179,14 +190,15 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
                         }
                         _ => None,
                     };
-                    Ok((spur, st))
+                    let closed = closed::build(design, &mut st)?;
+                    Ok((spur, closed, st))
                 },
             )
         },
     );
     analysis.clearance = clearance?;
     let (gears, mut all) = rest?;
-    let (spur, planetary_stage) = planetary_built?;
+    let (spur, closed, planetary_stage) = planetary_built?;
     all.merge(planetary_stage);
     checks.extend(all.checks);
     let (files, parts) = (all.files, all.parts);
@@ -200,6 +212,7 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
         analysis,
         spur,
         rings,
+        closed,
         gears,
         checks,
         comparisons,

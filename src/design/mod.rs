@@ -261,6 +261,30 @@ pub struct BevelDesign {
     pub pair: crate::gears::bevel::BevelPair,
 }
 
+/// Where a closed pair's law comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ClosedLaw {
+    /// An expression psi(theta), radians, variable theta or phi.
+    Expression(String),
+    /// A table file of "theta_deg, psi_deg" lines covering exactly one turn
+    /// (the last line one turn after the first, psi one turn on too).
+    Table(std::path::PathBuf),
+}
+
+/// One `[[gears.closed]]` pair: closed non-circular gears from a law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosedPairDesign {
+    /// Identifier (part ids are `closed-<id>-drive`, `closed-<id>-driven`).
+    pub id: String,
+    /// The transmission law, psi(theta + 2 pi) = psi(theta) + 2 pi.
+    pub law: ClosedLaw,
+    /// Teeth on each gear.
+    pub teeth: usize,
+    /// Rack, backlash, bore, keyway, face width, arc-fit tolerance and the
+    /// largest transmission error (the centre distance is solved).
+    pub gear: Noncircular,
+}
+
 /// `[gears.planetary]`: the synthesis request and forced counts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanetaryDesign {
@@ -467,6 +491,8 @@ pub struct Design {
     pub planetary: Option<PlanetaryDesign>,
     /// Straight bevel pairs (`[[gears.bevel]]`), designed and validated.
     pub bevels: Vec<BevelDesign>,
+    /// Closed non-circular pairs (`[[gears.closed]]`).
+    pub closed_pairs: Vec<ClosedPairDesign>,
     /// Clearance checks and the spec they are held to (`[clearance]`).
     pub clearance: Option<ClearanceDesign>,
     /// Output settings.

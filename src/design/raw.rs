@@ -95,6 +95,24 @@ pub struct RawLimits {
 pub struct RawGears {
     pub planetary: Option<RawPlanetary>,
     pub bevel: Option<Vec<RawBevel>>,
+    pub closed: Option<Vec<RawClosed>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawClosed {
+    pub id: String,
+    pub law: Option<String>,
+    pub law_table: Option<String>,
+    pub teeth: i64,
+    pub module_mm: f64,
+    pub pressure_angle_deg: Option<f64>,
+    pub normal_backlash_mm: Option<f64>,
+    pub bore_diameter_mm: Option<f64>,
+    pub keyway_mm: Option<Vec<f64>>,
+    pub face_width_mm: Option<f64>,
+    pub outline_tolerance_mm: Option<f64>,
+    pub max_transmission_error_deg: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

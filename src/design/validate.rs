@@ -7,6 +7,7 @@ use crate::math::spline::CubicSpline;
 
 mod bevel;
 mod clearance;
+mod closed;
 mod planetary;
 mod suspension;
 
@@ -290,11 +291,12 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
                     "[trapezoid] only with the steering sections",
                 ));
             }
-            if raw.suspension.is_none() {
+            let closed = raw.gears.as_ref().is_some_and(|g| g.closed.is_some());
+            if raw.suspension.is_none() && !closed {
                 return Err(ctx.err(
                     &[K("vehicle")],
-                    "neither steering nor suspension sections",
-                    "[steering], [gearbox] and [noncircular] together, or [suspension], or both",
+                    "neither steering nor suspension sections nor closed gear pairs",
+                    "[steering], [gearbox] and [noncircular] together, or [suspension], or [[gears.closed]], or any of them together",
                 ));
             }
             None
@@ -348,6 +350,11 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         Some(list) => bevel::validate(ctx, list, steering.as_ref())?,
     };
 
+    let closed_pairs = match raw.gears.as_ref().and_then(|g| g.closed.as_ref()) {
+        None => Vec::new(),
+        Some(list) => closed::validate(ctx, list)?,
+    };
+
     let clearance = match &raw.clearance {
         None => None,
         Some(c) => {
@@ -359,6 +366,7 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
     Ok(Design {
         clearance,
         bevels,
+        closed_pairs,
         planetary,
         suspension,
         source_file: ctx.file.to_string(),

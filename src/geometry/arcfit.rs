@@ -261,6 +261,23 @@ impl BulgePolyline {
         area
     }
 
+    /// Length of the closed polyline, arcs exact, mm.
+    pub fn closed_length(&self) -> f64 {
+        let n = self.points.len();
+        (0..n)
+            .map(|i| {
+                let (p, q, b) = (self.points[i], self.points[(i + 1) % n], self.bulges[i]);
+                let chord = (q[0] - p[0]).hypot(q[1] - p[1]);
+                let sweep = 4.0 * b.atan();
+                if sweep.abs() < 1e-12 {
+                    chord
+                } else {
+                    chord * (sweep / 2.0) / (sweep / 2.0).sin()
+                }
+            })
+            .sum()
+    }
+
     /// The same closed loop traversed the other way.
     pub fn reversed(&self) -> Self {
         let n = self.points.len();

@@ -195,6 +195,13 @@ pub fn report(design: &Design, build: &Build) -> Value {
         "suspension": design.suspension.as_ref().zip(a.suspension.as_ref()).map(|(s, sa)| super::suspension_json::suspension_json(s, sa)),
         "bevel_pairs": design.bevels.iter().map(crate::build::bevel::bevel_json).collect::<Vec<_>>(),
         "clearance": a.clearance.as_ref().map(super::check::clearance_json),
+        "closed_pairs": build.closed.iter().map(|c| {
+            let mut entry = c.report.clone();
+            if let Value::Object(map) = &mut entry {
+                map.insert("id".into(), json!(c.id));
+            }
+            entry
+        }).collect::<Vec<_>>(),
         "spur_pairs": build.spur.iter().map(|m| json!({
             "id": m.id,
             "gear1": m.gears[0],

@@ -187,6 +187,28 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
             );
         }
     }
+    if !build.closed.is_empty() {
+        let _ = writeln!(w, "\n## Closed non-circular pairs\n\nRolled over a full turn (re-read DXF outlines):\n\n| pair | teeth | a (mm) | transmission error drive / coast side (deg) | free play (deg) | smallest clearance at psi (mm, at theta deg) | crossings | contact ratio min / mean |\n|---|---:|---:|---:|---:|---:|---:|---:|");
+        for c in &build.closed {
+            let v = &c.verification;
+            let teeth = c.teeth;
+            let _ = writeln!(
+                w,
+                "| {} | {teeth} + {teeth} | {:.6} | {} / {} | {:.4}..{:.4} | {:.6} at {:.2} | {} | {:.3} / {:.3} |",
+                c.id,
+                c.center_distance,
+                num(v.te_forward_deg),
+                num(v.te_back_deg),
+                v.free_play_deg.0,
+                v.free_play_deg.1,
+                v.min_clearance.0,
+                v.min_clearance.1,
+                v.crossings,
+                v.contact_ratio.0,
+                v.contact_ratio.1
+            );
+        }
+    }
     if !a.trapezoid.is_empty() {
         let _ = writeln!(w, "\n## Trapezoid linkage (Fig 7.11-7.13)\n\n| beta (deg) | tie rod (mm) | max |e| (deg) | at dL (deg) |\n|---:|---:|---:|---:|");
         for c in &a.trapezoid {

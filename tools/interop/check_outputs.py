@@ -26,6 +26,9 @@ EXPECTED = {
     "noncircular-drive-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
     "noncircular-driven-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
     "noncircular-pair-assembly": {("LWPOLYLINE", "OUTLINE"): (2, True), ("LWPOLYLINE", "BORE"): (2, True), ("LWPOLYLINE", "PITCH"): (2, False), ("LINE", "CENTER"): (4, None)},
+    "closed-noncircular-drive-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
+    "closed-noncircular-driven-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
+    "closed-noncircular-pair-assembly": {("LWPOLYLINE", "OUTLINE"): (2, True), ("LWPOLYLINE", "BORE"): (2, True), ("LWPOLYLINE", "PITCH"): (2, True), ("LINE", "CENTER"): (4, None)},
     "bevel-blank-section": {("LWPOLYLINE", "SECTION"): (1, True), ("LWPOLYLINE", "AXIS"): (1, False), ("LWPOLYLINE", "PITCH"): (1, False), ("TEXT", "DIMS"): (6, None)},
     # The pin count follows the design: check_carrier compares it with the manifest.
     "planet-carrier": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LINE", "CENTER"): (2, None)},

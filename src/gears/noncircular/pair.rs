@@ -319,6 +319,9 @@ pub struct ClosedPair {
     pub drive: SectorGear,
     /// Driven gear.
     pub driven: SectorGear,
+    /// Drive and driven pitch curves, closed, arc-fitted to the outline
+    /// tolerance.
+    pub pitch: Outlines,
     /// Variant with the drive-side flanks unthinned (see `GearPair`).
     pub exact_forward: Outlines,
     /// Variant with the coast-side flanks unthinned.
@@ -447,10 +450,17 @@ fn closed_gears(
         Ok(gear)
     };
     let ((drive, driven), exact_forward, exact_back) = variants(&make, each)?;
+    let fit = |i: usize| {
+        let point = |s: f64| curves[i].frame(s).p;
+        let half = periods[i] / 2.0;
+        // The end is the start one period on: close the curve there.
+        arcfit::fit(&point, -half, half, &[0.0], p.outline_tolerance).close()
+    };
     Ok(ClosedPair {
         center_distance: a,
         drive,
         driven,
+        pitch: (fit(0), fit(1)),
         exact_forward,
         exact_back,
     })

@@ -1,0 +1,62 @@
+//! `[[gears.closed]]`: each closed non-circular pair generated, written
+//! (dxf/closed-<id>-drive.dxf, -driven.dxf, -pair.dxf; step/, stl/),
+//! re-read and rolled over a full turn by [`crate::closedpair`].
+
+use super::Stage;
+use crate::closedpair::{self, Naming};
+use crate::design::{ClosedLaw, Design, Step};
+use crate::error::Result;
+use crate::gears::noncircular::verify::Verification;
+
+/// One closed pair as built, for the reports.
+pub struct ClosedBuilt {
+    /// Its `id` in the design.
+    pub id: String,
+    /// Teeth on each gear.
+    pub teeth: usize,
+    /// Solved centre distance, mm.
+    pub center_distance: f64,
+    /// Rolling verification of the re-read outlines.
+    pub verification: Verification,
+    /// The pair's contract and figures.
+    pub report: serde_json::Value,
+}
+
+/// Build every closed pair of the design into `stage`.
+pub fn build(design: &Design, stage: &mut Stage) -> Result<Vec<ClosedBuilt>> {
+    let mut out = Vec::new();
+    for (i, c) in design.closed_pairs.iter().enumerate() {
+        let prefix = format!("closed-{}-", c.id);
+        let field = match c.law {
+            ClosedLaw::Expression(_) => "law",
+            ClosedLaw::Table(_) => "law_table",
+        };
+        let path = [
+            Step::Key("gears"),
+            Step::Key("closed"),
+            Step::Index(i),
+            Step::Key(field),
+        ];
+        let built = closedpair::build(
+            &c.law,
+            c.teeth,
+            &c.gear,
+            Naming {
+                dxf_dir: "dxf/",
+                prefix: &prefix,
+            },
+            &|found, allowed| design.error_at(&path, found, allowed),
+        )?;
+        stage.files.append(built.files);
+        stage.parts.extend(built.parts);
+        stage.checks.extend(built.checks);
+        out.push(ClosedBuilt {
+            id: c.id.clone(),
+            teeth: c.teeth,
+            center_distance: built.pair.center_distance,
+            verification: built.verification,
+            report: built.report,
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,139 @@
+//! `[[gears.closed]]`: closed non-circular pairs from a transmission law,
+//! each with a whole number of teeth (the centre distance is solved when the
+//! pair is built). The law is checked here: it must parse (or its table
+//! file exist) and, for an expression, turn the driven gear exactly once per
+//! drive turn.
+
+use super::{Ctx, Range, I, K};
+use crate::design::raw::RawClosed;
+use crate::design::{ClosedLaw, ClosedPairDesign, Noncircular};
+use crate::error::Result;
+use crate::gears::noncircular::{ExpressionLaw, Transmission};
+use crate::math::expr::Expr;
+use crate::steering::law::variable;
+
+pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPairDesign>> {
+    let mut out: Vec<ClosedPairDesign> = Vec::new();
+    for (i, r) in list.iter().enumerate() {
+        let path = |k: &'static str| [K("gears"), K("closed"), I(i), K(k)];
+        let id_ok = !r.id.is_empty()
+            && r.id.len() <= 40
+            && r.id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-');
+        if !id_ok || out.iter().any(|b| b.id == r.id) {
+            return Err(ctx.err(
+                &path("id"),
+                format!("{:?}", r.id),
+                "a unique name of 1-40 characters from a-z, A-Z, 0-9, '-'",
+            ));
+        }
+        let law = match (&r.law, &r.law_table) {
+            (Some(text), None) => {
+                let expr = Expr::parse(text).map_err(|m| {
+                    ctx.err(
+                        &path("law"),
+                        format!("{text:?}: {m}"),
+                        "an expression psi(theta) in radians (theta, phi or t)",
+                    )
+                })?;
+                let law = ExpressionLaw(expr);
+                let turn = law.psi(variable(std::f64::consts::TAU)).re - law.psi(variable(0.0)).re;
+                if (turn - std::f64::consts::TAU).abs() > 1e-9 || !turn.is_finite() {
+                    return Err(ctx.err(
+                        &path("law"),
+                        format!("{text:?} turns the driven gear {turn:.6} rad per drive turn"),
+                        "a law with psi(theta + 2 pi) = psi(theta) + 2 pi",
+                    ));
+                }
+                ClosedLaw::Expression(text.clone())
+            }
+            (None, Some(name)) => {
+                let file = std::path::Path::new(ctx.file)
+                    .parent()
+                    .unwrap_or(std::path::Path::new(""))
+                    .join(name);
+                if !file.is_file() {
+                    return Err(ctx.err(
+                        &path("law_table"),
+                        format!("{name:?}: no file {}", file.display()),
+                        "a CSV of theta_deg, psi_deg lines over one turn, named relative to this file",
+                    ));
+                }
+                ClosedLaw::Table(file)
+            }
+            _ => {
+                return Err(ctx.err(
+                    &path("law"),
+                    "both or neither of law and law_table",
+                    "exactly one of law (an expression) and law_table (a file)",
+                ))
+            }
+        };
+        if !(6..=1000).contains(&r.teeth) {
+            return Err(ctx.err(
+                &path("teeth"),
+                r.teeth.to_string(),
+                "a whole number in [6, 1000]",
+            ));
+        }
+        let module = ctx.num(
+            &path("module_mm"),
+            r.module_mm,
+            Range::open(0.0, 50.0, "mm"),
+        )?;
+        let mut gear = Noncircular::with_defaults(0.0, module);
+        gear.pressure_angle = ctx
+            .num(
+                &path("pressure_angle_deg"),
+                r.pressure_angle_deg.unwrap_or(20.0),
+                Range::closed(14.5, 30.0, "deg"),
+            )?
+            .to_radians();
+        gear.normal_backlash = ctx.num(
+            &path("normal_backlash_mm"),
+            r.normal_backlash_mm.unwrap_or(0.05),
+            Range::closed(0.0, 2.0, "mm"),
+        )?;
+        gear.bore_diameter = ctx.num(
+            &path("bore_diameter_mm"),
+            r.bore_diameter_mm.unwrap_or(8.0),
+            Range::open(0.0, 5000.0, "mm"),
+        )?;
+        let keyway = r.keyway_mm.clone().unwrap_or_else(|| vec![3.0, 1.4]);
+        if keyway.len() != 2
+            || !(keyway[0] > 0.0 && keyway[0] < gear.bore_diameter)
+            || !(keyway[1] > 0.0 && keyway[1] <= 500.0)
+        {
+            return Err(ctx.err(
+                &path("keyway_mm"),
+                format!("{keyway:?}"),
+                format!(
+                    "[width, depth] in mm, width in (0, {}) (the bore), depth in (0, 500]",
+                    gear.bore_diameter
+                ),
+            ));
+        }
+        (gear.keyway_width, gear.keyway_depth) = (keyway[0], keyway[1]);
+        gear.face_width = ctx.num(
+            &path("face_width_mm"),
+            r.face_width_mm.unwrap_or(20.0),
+            Range::open(0.0, 1000.0, "mm"),
+        )?;
+        gear.outline_tolerance = ctx.num(
+            &path("outline_tolerance_mm"),
+            r.outline_tolerance_mm.unwrap_or(2e-6),
+            Range::closed(1e-9, 0.01, "mm"),
+        )?;
+        gear.max_transmission_error_deg = ctx.num(
+            &path("max_transmission_error_deg"),
+            r.max_transmission_error_deg.unwrap_or(1e-4),
+            Range::open(0.0, 1.0, "deg"),
+        )?;
+        out.push(ClosedPairDesign {
+            id: r.id.clone(),
+            law,
+            teeth: r.teeth as usize,
+            gear,
+        });
+    }
+    Ok(out)
+}
