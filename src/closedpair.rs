@@ -4,6 +4,7 @@
 //! the outlines rolled over a full turn, every figure checked.
 
 use crate::analysis::Check;
+use crate::build::gear_dxf::{gear_document, r12_copy};
 use crate::build::max_deviation;
 pub use crate::design::ClosedLaw;
 use crate::design::Noncircular;
@@ -45,6 +46,8 @@ pub struct Naming<'a> {
     pub dxf_dir: &'a str,
     /// Prefix of every file name and check id ("" or "closed-<id>-").
     pub prefix: &'a str,
+    /// Also write each gear as R12 (dxf-r12/), for old CAM.
+    pub r12: bool,
 }
 
 impl Naming<'static> {
@@ -52,14 +55,8 @@ impl Naming<'static> {
     pub const ALONE: Naming<'static> = Naming {
         dxf_dir: "",
         prefix: "",
+        r12: false,
     };
-}
-
-fn moved(poly: &BulgePolyline, dx: f64) -> BulgePolyline {
-    BulgePolyline {
-        points: poly.points.iter().map(|p| [p[0] + dx, p[1]]).collect(),
-        bulges: poly.bulges.clone(),
-    }
 }
 
 impl ClosedLaw {
@@ -150,7 +147,11 @@ pub fn build(
         )
     })?;
     let a = pair.center_distance;
-    let Naming { dxf_dir, prefix } = naming;
+    let Naming {
+        dxf_dir,
+        prefix,
+        r12: write_r12,
+    } = naming;
     let mut files = OutputSet::default();
     let mut assembly = DxfDocument::new();
     let mut reread = Vec::new();
@@ -163,14 +164,8 @@ pub fn build(
     ];
     for (name, gear, pitch, dx) in gears {
         let mut doc = DxfDocument::new();
-        doc.polyline("OUTLINE", &gear.outline, true);
-        doc.polyline("BORE", &gear.bore, true);
-        doc.polyline("PITCH", pitch, true);
-        doc.centre_mark("CENTER", [0.0, 0.0], 0.1 * a);
-        assembly.polyline("OUTLINE", &moved(&gear.outline, dx), true);
-        assembly.polyline("BORE", &moved(&gear.bore, dx), true);
-        assembly.polyline("PITCH", &moved(pitch, dx), true);
-        assembly.centre_mark("CENTER", [dx, 0.0], 0.1 * a);
+        gear_document(gear, (pitch, true), 0.0, &mut doc, 0.1 * a);
+        gear_document(gear, (pitch, true), dx, &mut assembly, 0.1 * a);
         let bytes = doc.to_bytes()?;
         let path = format!("{dxf_dir}{prefix}{name}.dxf");
         let outline = outline_of(&bytes, &path)?;
@@ -203,6 +198,18 @@ pub fn build(
         reread.push(Contour::new(&outline));
         files.add(&path, bytes);
         let id = format!("{prefix}{name}");
+        let r12 = if write_r12 {
+            Some(r12_copy(
+                &id,
+                gear,
+                (pitch, true),
+                0.1 * a,
+                &mut files,
+                &mut checks,
+            )?)
+        } else {
+            None
+        };
         let (step, stl) = crate::build::solids::extruded_part(
             &id,
             &gear.outline,
@@ -219,9 +226,15 @@ pub fn build(
             } else {
                 "closed-noncircular-driven-gear"
             },
-            files: [("dxf", path), ("step", step), ("stl", stl)]
-                .into_iter()
-                .collect(),
+            files: [
+                ("dxf", Some(path)),
+                ("step", Some(step)),
+                ("stl", Some(stl)),
+                ("dxf-r12", r12),
+            ]
+            .into_iter()
+            .filter_map(|(k, v)| Some((k, v?)))
+            .collect(),
             properties: serde_json::json!({
                 "teeth": teeth,
                 "module_mm": p.module,

@@ -44,6 +44,7 @@ pub fn build(design: &Design, stage: &mut Stage) -> Result<Vec<ClosedBuilt>> {
             Naming {
                 dxf_dir: "dxf/",
                 prefix: &prefix,
+                r12: design.output.dxf_r12,
             },
             &|found, allowed| design.error_at(&path, found, allowed),
         )?;

@@ -5,6 +5,7 @@
 pub mod bevel;
 mod bevel_teeth;
 pub mod closed;
+pub(crate) mod gear_dxf;
 mod noncircular;
 pub mod planetary;
 pub mod ring;

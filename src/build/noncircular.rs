@@ -2,20 +2,18 @@
 //! the outline, bore and pitch curve; an assembled DXF per pair; then the
 //! DXF bytes are parsed again and the re-read outlines are rolled.
 
+use super::gear_dxf::{gear_document, r12_copy};
 use super::max_deviation;
 use crate::analysis::{Check, PairAnalysis};
 use crate::design::{Design, Noncircular, Step};
 use crate::error::Result;
 use crate::export::dxf::{self, DxfDocument};
-use crate::export::OutputSet;
 use crate::gears::noncircular::curve::{ArcLengthCurve, Member};
 use crate::gears::noncircular::mesh::Contour;
-use crate::gears::noncircular::outline::SectorGear;
 use crate::gears::noncircular::pair::{generate, GearPair, PairError};
 use crate::gears::noncircular::verify::{
     roll_offset, verify, OffsetRoll, Verification, VerifySettings,
 };
-use crate::geometry::arcfit::BulgePolyline;
 use crate::report::Part;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -31,67 +29,6 @@ pub struct PairGears {
     pub verification: Verification,
     /// The same outlines rolled at the housing's centre-distance limits.
     pub offset_rolls: Vec<OffsetRoll>,
-}
-
-fn moved(poly: &BulgePolyline, dx: f64) -> BulgePolyline {
-    BulgePolyline {
-        points: poly.points.iter().map(|p| [p[0] + dx, p[1]]).collect(),
-        bulges: poly.bulges.clone(),
-    }
-}
-
-fn gear_document(
-    gear: &SectorGear,
-    pitch: &BulgePolyline,
-    dx: f64,
-    doc: &mut DxfDocument,
-    centre_size: f64,
-) {
-    doc.polyline("OUTLINE", &moved(&gear.outline, dx), true);
-    doc.polyline("BORE", &moved(&gear.bore, dx), true);
-    doc.polyline("PITCH", &moved(pitch, dx), false);
-    doc.centre_mark("CENTER", [dx, 0.0], centre_size);
-}
-
-/// The R12 (POLYLINE) copy of a gear DXF for old CAM, re-read and checked.
-fn r12_copy(
-    id: &str,
-    gear: &SectorGear,
-    pitch: &BulgePolyline,
-    a: f64,
-    files: &mut OutputSet,
-    checks: &mut Vec<Check>,
-) -> Result<String> {
-    let mut old = DxfDocument::r12();
-    gear_document(gear, pitch, 0.0, &mut old, 0.05 * a);
-    let bytes = old.to_bytes()?;
-    let path = format!("dxf-r12/{id}.dxf");
-    let read = dxf::read(&bytes, &path)?;
-    let closed = |layer: &str| {
-        read.polylines
-            .iter()
-            .filter(|q| q.layer == layer && q.closed)
-            .count()
-    };
-    let problems = [
-        !read.r12,
-        closed("OUTLINE") != 1,
-        closed("BORE") != 1,
-        read.polylines.len() != 3,
-        read.lines != 2,
-    ]
-    .iter()
-    .filter(|b| **b)
-    .count();
-    checks.push(Check::at_most(
-        format!("dxf-r12-format-{id}"),
-        format!("{path}: R12, closed OUTLINE and BORE POLYLINEs, open PITCH, centre mark (problems found)"),
-        problems as f64,
-        0.0,
-        "",
-    ));
-    files.add(&path, bytes);
-    Ok(path)
 }
 
 fn pair_error(design: &Design, id: &str, e: &PairError) -> crate::error::Error {
@@ -156,8 +93,8 @@ fn build_pair(
             let id = format!("{}-{role}", pair.id);
             let path = format!("dxf/{id}.dxf");
             let mut doc = DxfDocument::new();
-            gear_document(gear, pitch, 0.0, &mut doc, 0.05 * a);
-            gear_document(gear, pitch, dx, &mut assembly, 0.05 * a);
+            gear_document(gear, (pitch, false), 0.0, &mut doc, 0.05 * a);
+            gear_document(gear, (pitch, false), dx, &mut assembly, 0.05 * a);
             let bytes = doc.to_bytes()?;
             let read = dxf::read(&bytes, &path)?;
             let on = |layer: &str| {
@@ -217,7 +154,14 @@ fn build_pair(
                 checks,
             )?;
             let r12_path = if design.output.dxf_r12 {
-                Some(r12_copy(&id, gear, pitch, a, files, checks)?)
+                Some(r12_copy(
+                    &id,
+                    gear,
+                    (pitch, false),
+                    0.05 * a,
+                    files,
+                    checks,
+                )?)
             } else {
                 None
             };
