@@ -17,6 +17,33 @@ fn edit(from: &str, to: &str) -> Vec<u8> {
     template_with(from, to).into_bytes()
 }
 
+/// `build` and `check` of `file` must exit 2 naming the file and every
+/// `expect` substring, without a panic and without writing `out`.
+fn assert_rejected(file: &std::path::Path, out: &std::path::Path, name: &str, expect: &[&str]) {
+    for command in ["build", "check"] {
+        let mut cmd = Command::new(binary());
+        cmd.arg(command).arg(file);
+        if command == "build" {
+            cmd.arg("--out").arg(out);
+        }
+        let result = cmd.output().unwrap();
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{name}: {command}: {stderr}");
+        assert!(
+            stderr.contains(&format!("{name}.toml")),
+            "{name}: names the file: {stderr}"
+        );
+        for needle in expect {
+            assert!(
+                stderr.contains(needle),
+                "{name}: expected {needle:?} in: {stderr}"
+            );
+        }
+        assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+        assert!(!out.exists(), "{name}: output written despite the error");
+    }
+}
+
 fn cases() -> Vec<Case> {
     vec![
         Case { name: "missing-field", bytes: edit("wheelbase_mm = 2800            # l\n", ""), expect: &["vehicle", "wheelbase_mm", "missing-field.toml:"] },
@@ -67,39 +94,7 @@ fn every_bad_file_exits_2_with_a_located_error_and_writes_nothing() {
         let file = dir.path().join(format!("{}.toml", case.name));
         std::fs::write(&file, &case.bytes).unwrap();
         let out = dir.path().join(format!("out-{}", case.name));
-        for command in ["build", "check"] {
-            let mut cmd = Command::new(binary());
-            cmd.arg(command).arg(&file);
-            if command == "build" {
-                cmd.arg("--out").arg(&out);
-            }
-            let result = cmd.output().unwrap();
-            let stderr = String::from_utf8_lossy(&result.stderr);
-            assert_eq!(
-                result.status.code(),
-                Some(2),
-                "{}: {command}: {stderr}",
-                case.name
-            );
-            assert!(
-                stderr.contains(&format!("{}.toml", case.name)),
-                "{}: names the file: {stderr}",
-                case.name
-            );
-            for needle in case.expect {
-                assert!(
-                    stderr.contains(needle),
-                    "{}: expected {needle:?} in: {stderr}",
-                    case.name
-                );
-            }
-            assert!(!stderr.contains("panicked"), "{}: {stderr}", case.name);
-            assert!(
-                !out.exists(),
-                "{}: output written despite the error",
-                case.name
-            );
-        }
+        assert_rejected(&file, &out, case.name, case.expect);
     }
 }
 
@@ -194,26 +189,6 @@ fn closed_pair_design_errors_are_located_and_write_nothing() {
         let file = dir.path().join(format!("{name}.toml"));
         std::fs::write(&file, template.replacen(from, to, 1)).unwrap();
         let out = dir.path().join(format!("out-{name}"));
-        for command in ["build", "check"] {
-            let mut cmd = Command::new(binary());
-            cmd.arg(command).arg(&file);
-            if command == "build" {
-                cmd.arg("--out").arg(&out);
-            }
-            let result = cmd.output().unwrap();
-            let stderr = String::from_utf8_lossy(&result.stderr);
-            assert_eq!(result.status.code(), Some(2), "{name}: {command}: {stderr}");
-            assert!(
-                stderr.contains(&format!("{name}.toml:")),
-                "{name}: names the file: {stderr}"
-            );
-            for needle in expect {
-                assert!(
-                    stderr.contains(needle),
-                    "{name}: expected {needle:?} in: {stderr}"
-                );
-            }
-            assert!(!out.exists(), "{name}: output written despite the error");
-        }
+        assert_rejected(&file, &out, name, expect);
     }
 }

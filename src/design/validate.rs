@@ -100,6 +100,26 @@ impl<'a> Ctx<'a> {
         )
     }
 
+    /// Check an `id`: 1-40 of a-z, A-Z, 0-9, '-', and not one of `taken`.
+    pub(super) fn unique_id<'i>(
+        &self,
+        path: &[Step<'_>],
+        id: &str,
+        mut taken: impl Iterator<Item = &'i str>,
+    ) -> Result<()> {
+        let ok = !id.is_empty()
+            && id.len() <= 40
+            && id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-');
+        if !ok || taken.any(|t| t == id) {
+            return Err(self.err(
+                path,
+                format!("{id:?}"),
+                "a unique name of 1-40 characters from a-z, A-Z, 0-9, '-'",
+            ));
+        }
+        Ok(())
+    }
+
     pub(super) fn num(&self, path: &[Step<'_>], v: f64, range: Range) -> Result<f64> {
         if range.contains(v) {
             Ok(v)

@@ -17,6 +17,23 @@ fn num(x: f64) -> String {
     }
 }
 
+/// The rolled outlines' table cells: transmission error each side, free
+/// play, smallest clearance and where, crossings, contact ratio.
+fn rolled_cells(v: &crate::gears::noncircular::verify::Verification) -> String {
+    format!(
+        "{} / {} | {:.4}..{:.4} | {:.6} at {:.2} | {} | {:.3} / {:.3}",
+        num(v.te_forward_deg),
+        num(v.te_back_deg),
+        v.free_play_deg.0,
+        v.free_play_deg.1,
+        v.min_clearance.0,
+        v.min_clearance.1,
+        v.crossings,
+        v.contact_ratio.0,
+        v.contact_ratio.1
+    )
+}
+
 /// Render report.md.
 pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> String {
     let a = &build.analysis;
@@ -170,18 +187,10 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
             let v = &g.verification;
             let _ = writeln!(
                 w,
-                "| {} | {} | {} / {} | {:.4}..{:.4} | {:.6} at {:.2} | {} | {:.3} / {:.3} | {} of {} |",
+                "| {} | {} | {} | {} of {} |",
                 p.id,
                 v.steps,
-                num(v.te_forward_deg),
-                num(v.te_back_deg),
-                v.free_play_deg.0,
-                v.free_play_deg.1,
-                v.min_clearance.0,
-                v.min_clearance.1,
-                v.crossings,
-                v.contact_ratio.0,
-                v.contact_ratio.1,
+                rolled_cells(v),
                 v.closing_failures,
                 v.closing_samples
             );
@@ -190,22 +199,13 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
     if !build.closed.is_empty() {
         let _ = writeln!(w, "\n## Closed non-circular pairs\n\nRolled over a full turn (re-read DXF outlines):\n\n| pair | teeth | a (mm) | transmission error drive / coast side (deg) | free play (deg) | smallest clearance at psi (mm, at theta deg) | crossings | contact ratio min / mean |\n|---|---:|---:|---:|---:|---:|---:|---:|");
         for c in &build.closed {
-            let v = &c.verification;
-            let teeth = c.teeth;
             let _ = writeln!(
                 w,
-                "| {} | {teeth} + {teeth} | {:.6} | {} / {} | {:.4}..{:.4} | {:.6} at {:.2} | {} | {:.3} / {:.3} |",
+                "| {} | {teeth} + {teeth} | {:.6} | {} |",
                 c.id,
                 c.center_distance,
-                num(v.te_forward_deg),
-                num(v.te_back_deg),
-                v.free_play_deg.0,
-                v.free_play_deg.1,
-                v.min_clearance.0,
-                v.min_clearance.1,
-                v.crossings,
-                v.contact_ratio.0,
-                v.contact_ratio.1
+                rolled_cells(&c.verification),
+                teeth = c.teeth,
             );
         }
     }

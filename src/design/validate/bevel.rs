@@ -22,16 +22,7 @@ pub(super) fn validate(
                 "[[gears.bevel]] with the steering sections",
             ));
         };
-        let id_ok = !r.id.is_empty()
-            && r.id.len() <= 40
-            && r.id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-');
-        if !id_ok || out.iter().any(|b| b.id == r.id) {
-            return Err(ctx.err(
-                &path("id"),
-                format!("{:?}", r.id),
-                "a unique name of 1-40 characters from a-z, A-Z, 0-9, '-'",
-            ));
-        }
+        ctx.unique_id(&path("id"), &r.id, out.iter().map(|b| b.id.as_str()))?;
         let g = &sys.gearbox;
         let ratio = match r.ratio_of.as_str() {
             "bevel_split_ratio" => g.bevel_split_ratio,

@@ -16,16 +16,7 @@ pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPa
     let mut out: Vec<ClosedPairDesign> = Vec::new();
     for (i, r) in list.iter().enumerate() {
         let path = |k: &'static str| [K("gears"), K("closed"), I(i), K(k)];
-        let id_ok = !r.id.is_empty()
-            && r.id.len() <= 40
-            && r.id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-');
-        if !id_ok || out.iter().any(|b| b.id == r.id) {
-            return Err(ctx.err(
-                &path("id"),
-                format!("{:?}", r.id),
-                "a unique name of 1-40 characters from a-z, A-Z, 0-9, '-'",
-            ));
-        }
+        ctx.unique_id(&path("id"), &r.id, out.iter().map(|b| b.id.as_str()))?;
         let law = match (&r.law, &r.law_table) {
             (Some(text), None) => {
                 let expr = Expr::parse(text).map_err(|m| {
@@ -81,53 +72,68 @@ pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPa
             Range::open(0.0, 50.0, "mm"),
         )?;
         let mut gear = Noncircular::with_defaults(0.0, module);
-        gear.pressure_angle = ctx
-            .num(
-                &path("pressure_angle_deg"),
-                r.pressure_angle_deg.unwrap_or(20.0),
-                Range::closed(14.5, 30.0, "deg"),
-            )?
-            .to_radians();
-        gear.normal_backlash = ctx.num(
-            &path("normal_backlash_mm"),
-            r.normal_backlash_mm.unwrap_or(0.05),
-            Range::closed(0.0, 2.0, "mm"),
-        )?;
-        gear.bore_diameter = ctx.num(
-            &path("bore_diameter_mm"),
-            r.bore_diameter_mm.unwrap_or(8.0),
-            Range::open(0.0, 5000.0, "mm"),
-        )?;
+        // An optional number: its default, checked against its range.
+        // The optional numbers: each its default, checked against its range.
+        let (mm, deg) = ("mm", "deg");
+        let numbers: Vec<f64> = [
+            (
+                "pressure_angle_deg",
+                r.pressure_angle_deg,
+                20.0,
+                Range::closed(14.5, 30.0, deg),
+            ),
+            (
+                "normal_backlash_mm",
+                r.normal_backlash_mm,
+                0.05,
+                Range::closed(0.0, 2.0, mm),
+            ),
+            (
+                "bore_diameter_mm",
+                r.bore_diameter_mm,
+                8.0,
+                Range::open(0.0, 5000.0, mm),
+            ),
+            (
+                "face_width_mm",
+                r.face_width_mm,
+                20.0,
+                Range::open(0.0, 1000.0, mm),
+            ),
+            (
+                "outline_tolerance_mm",
+                r.outline_tolerance_mm,
+                2e-6,
+                Range::closed(1e-9, 0.01, mm),
+            ),
+            (
+                "max_transmission_error_deg",
+                r.max_transmission_error_deg,
+                1e-4,
+                Range::open(0.0, 1.0, deg),
+            ),
+        ]
+        .into_iter()
+        .map(|(key, v, default, range)| ctx.num(&path(key), v.unwrap_or(default), range))
+        .collect::<Result<_>>()?;
+        let [pressure_deg, backlash, bore, face, tolerance, max_te] = numbers[..] else {
+            unreachable!("six numbers")
+        };
+        gear.pressure_angle = pressure_deg.to_radians();
+        (gear.normal_backlash, gear.bore_diameter, gear.face_width) = (backlash, bore, face);
+        (gear.outline_tolerance, gear.max_transmission_error_deg) = (tolerance, max_te);
         let keyway = r.keyway_mm.clone().unwrap_or_else(|| vec![3.0, 1.4]);
         if keyway.len() != 2
-            || !(keyway[0] > 0.0 && keyway[0] < gear.bore_diameter)
+            || !(keyway[0] > 0.0 && keyway[0] < bore)
             || !(keyway[1] > 0.0 && keyway[1] <= 500.0)
         {
             return Err(ctx.err(
                 &path("keyway_mm"),
                 format!("{keyway:?}"),
-                format!(
-                    "[width, depth] in mm, width in (0, {}) (the bore), depth in (0, 500]",
-                    gear.bore_diameter
-                ),
+                format!("[width, depth] in mm, width in (0, {bore}) (the bore), depth in (0, 500]"),
             ));
         }
         (gear.keyway_width, gear.keyway_depth) = (keyway[0], keyway[1]);
-        gear.face_width = ctx.num(
-            &path("face_width_mm"),
-            r.face_width_mm.unwrap_or(20.0),
-            Range::open(0.0, 1000.0, "mm"),
-        )?;
-        gear.outline_tolerance = ctx.num(
-            &path("outline_tolerance_mm"),
-            r.outline_tolerance_mm.unwrap_or(2e-6),
-            Range::closed(1e-9, 0.01, "mm"),
-        )?;
-        gear.max_transmission_error_deg = ctx.num(
-            &path("max_transmission_error_deg"),
-            r.max_transmission_error_deg.unwrap_or(1e-4),
-            Range::open(0.0, 1.0, "deg"),
-        )?;
         out.push(ClosedPairDesign {
             id: r.id.clone(),
             law,
