@@ -31,7 +31,8 @@ pub struct ClosedPairBuild {
     pub dxf_deviation: f64,
     /// Checks of the rolled outlines and of the written STEP and STL files.
     pub checks: Vec<Check>,
-    /// The drive and driven gears for the manifest.
+    /// The drive and driven gears and the assembly drawing, for the
+    /// manifest.
     pub parts: Vec<Part>,
     /// The pair's contract and figures (report.json of `closed-pair`).
     pub report: serde_json::Value,
@@ -61,7 +62,7 @@ impl Naming<'static> {
 
 impl ClosedLaw {
     /// The law, checked.
-    pub fn law(&self) -> Result<Box<dyn Transmission>> {
+    fn law(&self) -> Result<Box<dyn Transmission>> {
         match self {
             ClosedLaw::Expression(text) => {
                 let expr = Expr::parse(text).map_err(|m| {
@@ -80,7 +81,7 @@ impl ClosedLaw {
     }
 
     /// How the report names the law.
-    pub fn describe(&self) -> String {
+    fn describe(&self) -> String {
         match self {
             ClosedLaw::Expression(text) => text.clone(),
             ClosedLaw::Table(path) => format!("table {}", path.display()),

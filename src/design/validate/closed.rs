@@ -72,7 +72,6 @@ pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPa
             Range::open(0.0, 50.0, "mm"),
         )?;
         let mut gear = Noncircular::with_defaults(0.0, module);
-        // An optional number: its default, checked against its range.
         // The optional numbers: each its default, checked against its range.
         let (mm, deg) = ("mm", "deg");
         let numbers: Vec<f64> = [
