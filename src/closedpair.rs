@@ -303,73 +303,22 @@ pub fn build(
     })
 }
 
-/// The rolled outlines' checks: transmission error each flank side,
-/// overlap, the closing test, free play, contact ratio, clearance against
-/// jn/2, and the written outlines against the generated ones.
+/// The rolled outlines' checks (shared with the sector pairs) and the
+/// written outlines against the generated ones.
 fn mesh_checks(v: &Verification, p: &Noncircular, dxf_deviation: f64, prefix: &str) -> Vec<Check> {
-    let id = |what: &str| format!("{prefix}{what}");
-    let max_te_deg = p.max_transmission_error_deg;
     let pair = if prefix.is_empty() {
         "closed pair".to_string()
     } else {
         prefix.trim_end_matches('-').to_string()
     };
-    vec![
-        Check::at_most(
-            id("mesh-te-drive-side"),
-            format!("{pair}: rolled outlines, drive-side transmission error against psi over a turn ({} steps)", v.steps),
-            v.te_forward_deg,
-            max_te_deg,
-            "deg",
-        ),
-        Check::at_most(
-            id("mesh-te-coast-side"),
-            format!("{pair}: rolled outlines, coast-side transmission error against psi"),
-            v.te_back_deg,
-            max_te_deg,
-            "deg",
-        ),
-        Check::at_most(
-            id("mesh-overlap"),
-            format!("{pair}: re-read outlines never overlap at the nominal pose (crossings over the turn)"),
-            v.crossings as f64,
-            0.0,
-            "",
-        ),
-        Check::at_most(
-            id("mesh-closing"),
-            format!("{pair}: turning 1e-6 rad past first contact makes the outlines cross, 1e-6 rad short does not (failures of {})", v.closing_samples),
-            v.closing_failures as f64,
-            0.0,
-            "",
-        ),
-        Check::above(
-            id("mesh-free-play"),
-            format!("{pair}: driven-gear free play stays positive (smallest, deg; largest {:.4} deg)", v.free_play_deg.1),
-            v.free_play_deg.0,
-            0.0,
-            "deg",
-        ),
-        Check::above(
-            id("mesh-contact-ratio"),
-            format!("{pair}: smallest local contact ratio over the turn (mean {:.3}), at least {}", v.contact_ratio.1, p.min_contact_ratio),
-            v.contact_ratio.0 + 1e-12,
-            p.min_contact_ratio,
-            "",
-        ),
-        crate::build::clearance_check(
-            &id("mesh-clearance"),
-            &pair,
-            v,
-            p.normal_backlash,
-            p.outline_tolerance,
-        ),
-        Check::at_most(
-            id("dxf-outline-deviation"),
-            format!("{pair}: written DXF outlines against the generated ones (largest distance)"),
-            dxf_deviation,
-            p.outline_tolerance + 1e-9,
-            "mm",
-        ),
-    ]
+    let mut checks =
+        crate::build::rolled_checks(v, p, &pair, "the turn", &|kind| format!("{prefix}{kind}"));
+    checks.push(Check::at_most(
+        format!("{prefix}dxf-outline-deviation"),
+        format!("{pair}: written DXF outlines against the generated ones (largest distance)"),
+        dxf_deviation,
+        p.outline_tolerance + 1e-9,
+        "mm",
+    ));
+    checks
 }

@@ -272,3 +272,77 @@ pub(crate) fn clearance_check(
         "mm",
     )
 }
+
+/// The rolled outlines' checks of a non-circular pair, sector or closed:
+/// transmission error each flank side, overlap, clearance against jn/2,
+/// free play, the closing test and the contact ratio, held to the limits
+/// in `p`. `id` names each check from its kind, `what` names the pair in
+/// the descriptions and `span` the range rolled ("travel", "the turn").
+pub(crate) fn rolled_checks(
+    v: &crate::gears::noncircular::verify::Verification,
+    p: &crate::design::Noncircular,
+    what: &str,
+    span: &str,
+    id: &dyn Fn(&str) -> String,
+) -> Vec<Check> {
+    vec![
+        Check::at_most(
+            id("mesh-te-drive-side"),
+            format!(
+                "{what}: rolled outlines, drive-side transmission error against psi ({} steps)",
+                v.steps
+            ),
+            v.te_forward_deg,
+            p.max_transmission_error_deg,
+            "deg",
+        ),
+        Check::at_most(
+            id("mesh-te-coast-side"),
+            format!("{what}: rolled outlines, coast-side transmission error against psi"),
+            v.te_back_deg,
+            p.max_transmission_error_deg,
+            "deg",
+        ),
+        Check::at_most(
+            id("mesh-overlap"),
+            format!("{what}: re-read outlines never overlap at the nominal pose (crossings over {span})"),
+            v.crossings as f64,
+            0.0,
+            "",
+        ),
+        clearance_check(
+            &id("mesh-clearance"),
+            what,
+            v,
+            p.normal_backlash,
+            p.outline_tolerance,
+        ),
+        Check::above(
+            id("mesh-free-play"),
+            format!(
+                "{what}: driven-gear free play stays positive (smallest, deg; largest {:.4} deg)",
+                v.free_play_deg.1
+            ),
+            v.free_play_deg.0,
+            0.0,
+            "deg",
+        ),
+        Check::at_most(
+            id("mesh-closing"),
+            format!("{what}: turning 1e-6 rad past first contact makes the outlines cross, 1e-6 rad short does not (failures of {})", v.closing_samples),
+            v.closing_failures as f64,
+            0.0,
+            "",
+        ),
+        Check::above(
+            id("mesh-contact-ratio"),
+            format!(
+                "{what}: smallest local contact ratio over {span} (mean {:.3}), at least {}",
+                v.contact_ratio.1, p.min_contact_ratio
+            ),
+            v.contact_ratio.0 + 1e-12,
+            p.min_contact_ratio,
+            "",
+        ),
+    ]
+}

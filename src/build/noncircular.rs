@@ -275,64 +275,9 @@ fn push_mesh_checks(
     p: &Noncircular,
     checks: &mut Vec<Check>,
 ) {
-    checks.push(Check::at_most(
-        format!("mesh-te-drive-side-{id}"),
-        format!(
-            "{id}: rolled outlines, drive-side transmission error against psi ({} steps)",
-            v.steps
-        ),
-        v.te_forward_deg,
-        p.max_transmission_error_deg,
-        "deg",
-    ));
-    checks.push(Check::at_most(
-        format!("mesh-te-coast-side-{id}"),
-        format!("{id}: rolled outlines, coast-side transmission error against psi"),
-        v.te_back_deg,
-        p.max_transmission_error_deg,
-        "deg",
-    ));
-    checks.push(Check::at_most(
-        format!("mesh-overlap-{id}"),
-        format!("{id}: re-read outlines never overlap at the nominal pose (crossings over travel)"),
-        v.crossings as f64,
-        0.0,
-        "",
-    ));
-    checks.push(super::clearance_check(
-        &format!("mesh-clearance-{id}"),
-        id,
-        v,
-        p.normal_backlash,
-        p.outline_tolerance,
-    ));
-    checks.push(Check::above(
-        format!("mesh-free-play-{id}"),
-        format!(
-            "{id}: driven-gear free play stays positive (smallest, deg; largest {:.4} deg)",
-            v.free_play_deg.1
-        ),
-        v.free_play_deg.0,
-        0.0,
-        "deg",
-    ));
-    checks.push(Check::at_most(
-        format!("mesh-closing-{id}"),
-        format!("{id}: turning 1e-6 rad past first contact makes the outlines cross, 1e-6 rad short does not (failures of {})", v.closing_samples),
-        v.closing_failures as f64,
-        0.0,
-        "",
-    ));
-    checks.push(Check::above(
-        format!("mesh-contact-ratio-{id}"),
-        format!(
-            "{id}: smallest local contact ratio over travel (mean {:.3}), at least {}",
-            v.contact_ratio.1, p.min_contact_ratio
-        ),
-        v.contact_ratio.0 + 1e-12,
-        p.min_contact_ratio,
-        "",
-    ));
+    checks.extend(super::rolled_checks(v, p, id, "travel", &|kind| {
+        format!("{kind}-{id}")
+    }));
     let worst_pressure =
         crate::gears::noncircular::outline::pair_teeth(&gears.drive, &gears.driven)
             .map(|t| t.working_pressure_angle_deg)
