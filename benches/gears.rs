@@ -4,8 +4,8 @@
 
 use ackerforge::analysis::analyse;
 use ackerforge::design::Design;
-use ackerforge::gears::noncircular::mesh::Contour;
 use ackerforge::gears::noncircular::pair::{closed_pair, generate};
+use ackerforge::gears::noncircular::roll::Contour;
 use ackerforge::gears::noncircular::verify::{verify, VerifySettings};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
@@ -35,7 +35,7 @@ fn pair(c: &mut Criterion) {
     });
     // The closed two-lobe example (issue target: under 80 ms; ncgears 0.3.1
     // takes about 8 s): generation and rolling, then the whole job.
-    let mut closed = ackerforge::design::Noncircular::with_defaults(0.0, 1.5);
+    let mut closed = ackerforge::gears::noncircular::PairSpec::with_defaults(0.0, 1.5);
     (
         closed.normal_backlash,
         closed.bore_diameter,
@@ -43,7 +43,7 @@ fn pair(c: &mut Criterion) {
         closed.keyway_depth,
         closed.outline_tolerance,
     ) = (0.05, 8.0, 3.0, 1.4, 2e-6);
-    let two_lobe = ackerforge::gears::noncircular::ExpressionLaw(
+    let two_lobe = ackerforge::gears::transmission::ExpressionLaw(
         ackerforge::math::expr::Expr::parse("phi - 0.08*sin(2*phi)").unwrap(),
     );
     group.bench_function(

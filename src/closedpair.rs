@@ -7,14 +7,14 @@ use crate::analysis::Check;
 use crate::build::gear_dxf::{gear_document, r12_copy};
 use crate::build::max_deviation;
 pub use crate::design::ClosedLaw;
-use crate::design::Noncircular;
 use crate::error::{Error, Result};
 use crate::export::dxf::DxfDocument;
 use crate::export::OutputSet;
-use crate::gears::noncircular::mesh::Contour;
 use crate::gears::noncircular::pair::{closed_pair, ClosedPair};
+use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
-use crate::gears::noncircular::{ExpressionLaw, PeriodicTableLaw, Transmission};
+use crate::gears::noncircular::PairSpec;
+use crate::gears::transmission::{ExpressionLaw, PeriodicTableLaw, Transmission};
 use crate::geometry::arcfit::BulgePolyline;
 use crate::math::expr::Expr;
 use crate::math::spline::CubicSpline;
@@ -135,7 +135,7 @@ pub fn periodic_table(path: &std::path::Path) -> Result<PeriodicTableLaw> {
 pub fn build(
     source: &ClosedLaw,
     teeth: usize,
-    p: &Noncircular,
+    p: &PairSpec,
     naming: Naming<'_>,
     locate: &dyn Fn(String, &str) -> Error,
 ) -> Result<ClosedPairBuild> {
@@ -305,7 +305,7 @@ pub fn build(
 
 /// The rolled outlines' checks (shared with the sector pairs) and the
 /// written outlines against the generated ones.
-fn mesh_checks(v: &Verification, p: &Noncircular, dxf_deviation: f64, prefix: &str) -> Vec<Check> {
+fn mesh_checks(v: &Verification, p: &PairSpec, dxf_deviation: f64, prefix: &str) -> Vec<Check> {
     let pair = if prefix.is_empty() {
         "closed pair".to_string()
     } else {

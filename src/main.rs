@@ -166,7 +166,7 @@ fn mesh_check(
     limits: (f64, f64, f64),
     json: bool,
 ) -> Result<bool, Error> {
-    use ackerforge::gears::noncircular::{ExpressionLaw, Transmission};
+    use ackerforge::gears::transmission::{ExpressionLaw, Transmission};
     let positive = |name: &str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(v)
@@ -394,7 +394,7 @@ fn run(cli: Cli) -> Result<bool, Error> {
                     ));
                 }
             }
-            let mut p = ackerforge::design::Noncircular::with_defaults(0.0, module);
+            let mut p = ackerforge::gears::noncircular::PairSpec::with_defaults(0.0, module);
             (
                 p.normal_backlash,
                 p.bore_diameter,

@@ -1,11 +1,11 @@
 //! `mesh-check`: roll any two gear outlines (DXF files from any tool)
 //! against a transmission law and say whether they mesh. The same exact
-//! rolling as the built-in verification (`gears::noncircular::mesh`).
+//! rolling as the built-in verification (`gears::noncircular::roll`).
 
 use crate::error::{Error, Result};
 use crate::export::dxf;
-use crate::gears::noncircular::mesh::{simulate, Contour, MeshSettings};
-use crate::gears::noncircular::{TableLaw, Transmission};
+use crate::gears::noncircular::roll::{simulate, Contour, MeshSettings};
+use crate::gears::transmission::{TableLaw, Transmission};
 use crate::geometry::arcfit::BulgePolyline;
 use crate::math::spline::CubicSpline;
 use std::path::Path;

@@ -4,10 +4,10 @@
 mod common;
 
 use ackerforge::design::Design;
-use ackerforge::gears::noncircular::mesh::{Contour, MeshSettings};
 use ackerforge::gears::noncircular::pair::generate;
+use ackerforge::gears::noncircular::roll::{Contour, MeshSettings};
 use ackerforge::gears::noncircular::verify::{verify, VerifySettings};
-use ackerforge::gears::noncircular::ConstantRatio;
+use ackerforge::gears::transmission::ConstantRatio;
 use common::*;
 
 fn involute(x: f64) -> f64 {
@@ -180,8 +180,8 @@ fn thesis_pairs_report_teeth_and_verification() {
 
 /// The two-lobe example: psi = phi - 0.08 sin(2 phi), 24 teeth, module 1.5.
 pub fn two_lobe() -> (
-    ackerforge::gears::noncircular::ExpressionLaw,
-    ackerforge::design::Noncircular,
+    ackerforge::gears::transmission::ExpressionLaw,
+    ackerforge::gears::noncircular::PairSpec,
 ) {
     let design = Design::load(&template()).unwrap();
     let mut p = design.steering.as_ref().unwrap().noncircular.clone();
@@ -191,7 +191,7 @@ pub fn two_lobe() -> (
     p.keyway_depth = 1.4;
     p.normal_backlash = 0.05;
     p.outline_tolerance = 2e-6;
-    let law = ackerforge::gears::noncircular::ExpressionLaw(
+    let law = ackerforge::gears::transmission::ExpressionLaw(
         ackerforge::math::expr::Expr::parse("phi - 0.08*sin(2*phi)").unwrap(),
     );
     (law, p)

@@ -216,7 +216,7 @@ fn over_pins_figure_matches_a_pin_placed_in_the_written_outline() {
 #[test]
 fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
     use ackerforge::gears::internal::{generate, InternalSpec};
-    use ackerforge::gears::noncircular::ConstantRatio;
+    use ackerforge::gears::transmission::ConstantRatio;
     use ackerforge::meshcheck::{self, Limits};
     use std::f64::consts::PI;
     let (_, build) = common::thesis_build();

@@ -3,8 +3,8 @@
 
 mod common;
 
-use ackerforge::design::Mode;
 use ackerforge::report::thesis::Status;
+use ackerforge::steering::Mode;
 use common::*;
 
 fn close(value: f64, expected: f64, tolerance: f64, what: &str) {

@@ -8,13 +8,14 @@ pub mod suspension;
 
 pub use suspension::SuspensionAnalysis;
 
-use crate::design::{Design, LawSpec, Mode, SteeringSystem, Step};
+use crate::design::{Design, SteeringSystem, Step};
 use crate::error::Result;
 use crate::gears::noncircular::pitch::{pitch_curves, PitchCurves};
 use crate::steering::ackermann::{Axle, ModeGeometry, Radii};
 use crate::steering::chain::{Chain, ChainPair, Ratios};
-use crate::steering::law::{min_slope, AxleRole, FrontLaw, PairLaw};
+use crate::steering::law::{min_slope, AxleRole, FrontLaw, LawSpec, PairLaw};
 use crate::steering::trapezoid::{ackermann_right, Trapezoid, TrapezoidError};
+use crate::steering::Mode;
 
 /// A pass/fail check of the design's own consistency (any design).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -281,7 +282,7 @@ fn analyse_steering(
     let mut pairs = Vec::new();
     let samples = design.output.table_samples;
     for &mode in &sys.requirements.modes {
-        let geometry = ModeGeometry::new(design, sys, mode);
+        let geometry = mode_geometry(design, sys, mode);
         let (front, rear) = mode_pairs(design, sys, &geometry, &sys.requirements.law);
         for (pair, axle, sign, base) in [
             (Some(&front), "front", 1.0, geometry.c),
@@ -575,12 +576,24 @@ fn analyse_mode(
     }
 }
 
+/// The Ackermann geometry of `mode` for the design's vehicle.
+fn mode_geometry(design: &Design, sys: &SteeringSystem, mode: Mode) -> ModeGeometry {
+    let v = &design.vehicle;
+    ModeGeometry::new(
+        mode,
+        v.track,
+        v.wheelbase,
+        v.front_axle_to_cg,
+        sys.requirements.turn_centre_behind_front_axle,
+    )
+}
+
 fn analyse_trapezoid(
     design: &Design,
     sys: &SteeringSystem,
     t: &crate::design::Trapezoid,
 ) -> Result<Vec<TrapezoidCurve>> {
-    let geometry = ModeGeometry::new(design, sys, Mode::TwoWheel);
+    let geometry = mode_geometry(design, sys, Mode::TwoWheel);
     let axle = geometry.front();
     // Left turns from straight ahead to the inner wheel's full lock (Figs
     // 7.12/7.13); a right turn is the mirror image of the symmetric linkage.

@@ -280,7 +280,7 @@ pub(crate) fn clearance_check(
 /// the descriptions and `span` the range rolled ("travel", "the turn").
 pub(crate) fn rolled_checks(
     v: &crate::gears::noncircular::verify::Verification,
-    p: &crate::design::Noncircular,
+    p: &crate::gears::noncircular::PairSpec,
     what: &str,
     span: &str,
     id: &dyn Fn(&str) -> String,

@@ -5,15 +5,16 @@
 use super::gear_dxf::{gear_document, r12_copy};
 use super::max_deviation;
 use crate::analysis::{Check, PairAnalysis};
-use crate::design::{Design, Noncircular, Step};
+use crate::design::{Design, Step};
 use crate::error::Result;
 use crate::export::dxf::{self, DxfDocument};
 use crate::gears::noncircular::curve::{ArcLengthCurve, Member};
-use crate::gears::noncircular::mesh::Contour;
 use crate::gears::noncircular::pair::{generate, GearPair, PairError};
+use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{
     roll_offset, verify, OffsetRoll, Verification, VerifySettings,
 };
+use crate::gears::noncircular::PairSpec;
 use crate::report::Part;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -75,7 +76,7 @@ pub fn build(
 /// Generate, write, re-read and verify one pair.
 fn build_pair(
     design: &Design,
-    p: &Noncircular,
+    p: &PairSpec,
     pair: &PairAnalysis,
 ) -> Result<(super::Stage, PairGears)> {
     let a = p.center_distance;
@@ -229,7 +230,7 @@ const OFFSET_ROLL_STEPS: usize = 401;
 pub(crate) fn offset_rolls(
     design: &Design,
     real: &(Contour, Contour),
-    law: &dyn crate::gears::noncircular::Transmission,
+    law: &dyn crate::gears::transmission::Transmission,
     settings: &VerifySettings,
 ) -> Vec<OffsetRoll> {
     let limits = design
@@ -272,7 +273,7 @@ fn push_mesh_checks(
     id: &str,
     v: &Verification,
     gears: &GearPair,
-    p: &Noncircular,
+    p: &PairSpec,
     checks: &mut Vec<Check>,
 ) {
     checks.extend(super::rolled_checks(v, p, id, "travel", &|kind| {

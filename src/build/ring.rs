@@ -12,7 +12,7 @@ use crate::error::Result;
 use crate::export::OutputSet;
 use crate::gears::internal::{generate, InternalGear, InternalSpec};
 use crate::gears::noncircular::verify::OffsetRoll;
-use crate::gears::noncircular::ConstantRatio;
+use crate::gears::transmission::ConstantRatio;
 use crate::geometry::arcfit::BulgePolyline;
 use crate::meshcheck::{self, Limits, MeshCheck};
 use crate::report::Part;
@@ -307,8 +307,13 @@ pub fn build(
         checks,
     )?;
     files.add(&path, bytes);
-    let h_tip = ring_space / (2.0 * r) + crate::gears::planetary::inv(pressure_angle)
-        - crate::gears::planetary::inv((ring.base_radius / ring.tip_radius).acos());
+    let h_tip = crate::gears::involute::half_angle(
+        ring_space,
+        r,
+        pressure_angle,
+        ring.base_radius,
+        ring.tip_radius,
+    );
     let tip_thickness = ring.tip_radius * (2.0 * PI / zr as f64 - 2.0 * h_tip);
     // Inspection between two pins of 1.44 m (they must touch the involute).
     let pin = PIN_MODULES * module;

@@ -10,6 +10,9 @@ mod validate;
 pub use locate::{Locator, Step};
 
 use crate::error::{Error, Result};
+use crate::gears::noncircular::PairSpec;
+use crate::steering::law::LawSpec;
+use crate::steering::Mode;
 use std::path::Path;
 
 /// Which published figures a design is compared with.
@@ -19,79 +22,6 @@ pub enum Reference {
     Thesis,
     /// No reference: only the design's own consistency checks run.
     None,
-}
-
-/// Steering mode of the vehicle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Mode {
-    /// Front wheels steer, rear wheels locked.
-    TwoWheel,
-    /// All four wheels steer, rear counter-steering.
-    FourWheel,
-}
-
-impl Mode {
-    /// Short identifier used in files (`2ws`, `4ws`).
-    pub fn id(self) -> &'static str {
-        match self {
-            Mode::TwoWheel => "2ws",
-            Mode::FourWheel => "4ws",
-        }
-    }
-}
-
-/// The wheel whose angle a steering law prescribes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum WheelRef {
-    /// The outer wheel of the turn.
-    Outer,
-    /// The virtual centre wheel, cot(dc) = (cot(do) + cot(di)) / 2.
-    Mean,
-    /// The inner wheel of the turn.
-    Inner,
-}
-
-impl WheelRef {
-    /// Identifier used in files.
-    pub fn id(self) -> &'static str {
-        match self {
-            WheelRef::Outer => "outer",
-            WheelRef::Mean => "mean",
-            WheelRef::Inner => "inner",
-        }
-    }
-}
-
-/// The steering law chosen in the design file.
-#[derive(Debug, Clone, PartialEq)]
-pub enum LawSpec {
-    /// The outer wheel's angle proportional to the drive-gear angle.
-    OuterLinear,
-    /// The virtual centre wheel's angle proportional to the drive-gear angle.
-    MeanLinear,
-    /// Eq 7.29 exactly as printed in the thesis (odd; steers both wheels
-    /// alike). Kept to demonstrate the failure; never a real design.
-    ThesisPrinted,
-    /// A user shape: normalised points (u = theta/theta_max, v = delta/delta_max)
-    /// of the reference wheel, interpolated by a natural cubic spline.
-    Table {
-        /// Which wheel the points describe.
-        reference: WheelRef,
-        /// Points (u, v), u strictly increasing from 0 to 1, v from 0 to 1.
-        points: Vec<(f64, f64)>,
-    },
-}
-
-impl LawSpec {
-    /// Identifier used in files and reports.
-    pub fn id(&self) -> &'static str {
-        match self {
-            LawSpec::OuterLinear => "outer-linear",
-            LawSpec::MeanLinear => "mean-linear",
-            LawSpec::ThesisPrinted => "thesis-printed",
-            LawSpec::Table { .. } => "table",
-        }
-    }
 }
 
 /// Vehicle dimensions (Table 1.1), millimetres.
@@ -142,78 +72,6 @@ pub struct Gearbox {
     pub rear_transfer_ratio: f64,
 }
 
-/// Non-circular pair parameters (Tables 7.3/7.4) and the tooth, body and
-/// verification assumptions the thesis does not give.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Noncircular {
-    /// Centre distance a12, mm.
-    pub center_distance: f64,
-    /// Module, mm.
-    pub module: f64,
-    /// Basic-rack pressure angle, rad.
-    pub pressure_angle: f64,
-    /// Addendum coefficient ha*.
-    pub addendum: f64,
-    /// Dedendum coefficient hf*.
-    pub dedendum: f64,
-    /// Cutter tip radius coefficient rho*.
-    pub tip_radius: f64,
-    /// Normal backlash of the pair jn, mm (shared by tooth thinning).
-    pub normal_backlash: f64,
-    /// Face width, mm.
-    pub face_width: f64,
-    /// Radius of the body arc behind the teeth, mm.
-    pub body_radius: f64,
-    /// Bore diameter, mm.
-    pub bore_diameter: f64,
-    /// Keyway width, mm.
-    pub keyway_width: f64,
-    /// Keyway depth beyond the bore, mm.
-    pub keyway_depth: f64,
-    /// Pitches of pitch curve beyond each end of travel.
-    pub extension_pitches: f64,
-    /// Arc-fitting tolerance of tooth outlines, mm.
-    pub outline_tolerance: f64,
-    /// Drive angles of the mesh simulation.
-    pub mesh_steps: usize,
-    /// Largest transmission error allowed, deg.
-    pub max_transmission_error_deg: f64,
-    /// Largest working pressure angle allowed, rad.
-    pub max_pressure_angle: f64,
-    /// Smallest contact ratio allowed.
-    pub min_contact_ratio: f64,
-    /// Smallest tip thickness, as a multiple of the module.
-    pub min_tip_thickness: f64,
-}
-
-impl Noncircular {
-    /// The documented defaults (docs/design-file.md) for a centre distance
-    /// and module.
-    pub fn with_defaults(center_distance: f64, module: f64) -> Self {
-        Noncircular {
-            center_distance,
-            module,
-            pressure_angle: 20f64.to_radians(),
-            addendum: 1.0,
-            dedendum: 1.25,
-            tip_radius: 0.38,
-            normal_backlash: 0.1,
-            face_width: 20.0,
-            body_radius: 35.0,
-            bore_diameter: 25.0,
-            keyway_width: 8.0,
-            keyway_depth: 3.3,
-            extension_pitches: 2.5,
-            outline_tolerance: 1e-4,
-            mesh_steps: 2001,
-            max_transmission_error_deg: 1e-4,
-            max_pressure_angle: 35f64.to_radians(),
-            min_contact_ratio: 1.1,
-            min_tip_thickness: 0.25,
-        }
-    }
-}
-
 /// Trapezoid linkage to compare against (Fig 7.11).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trapezoid {
@@ -232,7 +90,7 @@ pub struct SteeringSystem {
     /// Gearbox ratios.
     pub gearbox: Gearbox,
     /// Non-circular pair parameters.
-    pub noncircular: Noncircular,
+    pub noncircular: PairSpec,
     /// Trapezoid linkage, if one is to be compared.
     pub trapezoid: Option<Trapezoid>,
 }
@@ -282,7 +140,7 @@ pub struct ClosedPairDesign {
     pub teeth: usize,
     /// Rack, backlash, bore, keyway, face width, arc-fit tolerance and the
     /// largest transmission error (the centre distance is solved).
-    pub gear: Noncircular,
+    pub gear: PairSpec,
 }
 
 /// `[gears.planetary]`: the synthesis request and forced counts.

@@ -3,7 +3,9 @@
 use super::locate::{render, Locator, Step};
 use super::raw::{RawDesign, RawGearbox, RawLaw, RawNoncircular, RawSteering, RawTrapezoid};
 use super::*;
+use crate::gears::noncircular::PairSpec;
 use crate::math::spline::CubicSpline;
+use crate::steering::law::WheelRef;
 
 mod bevel;
 mod clearance;
@@ -622,7 +624,7 @@ fn steering_system(
     let opt = |key: &'static str, value: Option<f64>, default: f64, range: Range| {
         ctx.num(&np(key), value.unwrap_or(default), range)
     };
-    let d = Noncircular::with_defaults(0.0, module);
+    let d = PairSpec::with_defaults(0.0, module);
     let mesh_steps = n.mesh_steps.unwrap_or(d.mesh_steps as i64);
     if !(2000..=200_000).contains(&mesh_steps) {
         return Err(ctx.err(
@@ -631,7 +633,7 @@ fn steering_system(
             "a whole number in [2000, 200000]",
         ));
     }
-    let noncircular = Noncircular {
+    let noncircular = PairSpec {
         center_distance: ctx.num(
             &np("center_distance_mm"),
             n.center_distance_mm,

@@ -15,8 +15,9 @@
 //!
 //! Frame: ring centre at the origin, a tooth space centred on +x.
 
-use super::planetary::{inv, inv_inverse};
+use super::involute::{self, inv, inv_inverse};
 use crate::geometry::arcfit::{self, BulgePolyline};
+use crate::geometry::vec2::{length, rotate, Point as P};
 use std::f64::consts::PI;
 
 /// What to cut.
@@ -110,17 +111,6 @@ impl std::fmt::Display for InternalError {
     }
 }
 
-type P = [f64; 2];
-
-fn rot(p: P, a: f64) -> P {
-    let (s, c) = a.sin_cos();
-    [c * p[0] - s * p[1], s * p[0] + c * p[1]]
-}
-
-fn norm(p: P) -> f64 {
-    p[0].hypot(p[1])
-}
-
 /// Angle from `a` to `b`, in (-pi, pi].
 fn turn(a: f64, b: f64) -> f64 {
     (b - a + PI).rem_euclid(2.0 * PI) - PI
@@ -129,8 +119,7 @@ fn turn(a: f64, b: f64) -> f64 {
 /// Half-angle of an involute tooth (or space) of width `s` on pitch
 /// radius `r`, base radius `rb`, at radius `rho`.
 fn half_angle(s: f64, r: f64, rb: f64, rho: f64) -> f64 {
-    let alpha = (rb / r).acos();
-    s / (2.0 * r) + inv(alpha) - inv((rb / rho).min(1.0).acos())
+    involute::half_angle(s, r, (rb / r).acos(), rb, rho)
 }
 
 /// Measurement between two pins of diameter `pin` in the tooth spaces of an
@@ -206,7 +195,7 @@ fn rounding(s: &InternalSpec) -> Result<Rounding, InternalError> {
         let d = 1e-6 * r;
         let (a, b) = (flank(r - d), flank(r + d));
         let t = [b[0] - a[0], b[1] - a[1]];
-        let l = norm(t);
+        let l = length(t);
         let n = [-t[1] / l, t[0] / l];
         let p = flank(r);
         if n[0] * -p[1] + n[1] * p[0] > 0.0 {
@@ -219,7 +208,7 @@ fn rounding(s: &InternalSpec) -> Result<Rounding, InternalError> {
         let (p, n) = (flank(r), normal(r));
         [p[0] - rho * n[0], p[1] - rho * n[1]]
     };
-    let f = |r: f64| norm(centre_at(r)) - (ra0 - rho);
+    let f = |r: f64| length(centre_at(r)) - (ra0 - rho);
     let lo = rb0.max(ra0 - 3.0 * rho - m);
     if f(lo) > 0.0 || f(ra0) < 0.0 {
         return Err(InternalError::CutterPointed);
@@ -269,18 +258,18 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     // Cutter rotation per radian of the line of centres (the tooth ratio).
     let rate = -(r2 - r0) / r0;
     let centre = |tau: f64| -> P {
-        let c = rot(rd.centre, rate * tau);
+        let c = rotate(rd.centre, rate * tau);
         [a0 * tau.cos() + c[0], a0 * tau.sin() + c[1]]
     };
     let velocity = |tau: f64| -> P {
-        let c = rot(rd.centre, rate * tau + PI / 2.0);
+        let c = rotate(rd.centre, rate * tau + PI / 2.0);
         [-a0 * tau.sin() + rate * c[0], a0 * tau.cos() + rate * c[1]]
     };
     // Envelope normal: perpendicular to the centre's path, away from the
     // cutter's centre.
     let envelope_normal = |tau: f64| -> P {
         let v = velocity(tau);
-        let l = norm(v);
+        let l = length(v);
         let n = [-v[1] / l, v[0] / l];
         let c = centre(tau);
         let o = [a0 * tau.cos(), a0 * tau.sin()];
@@ -296,7 +285,7 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     };
     // Contact direction on the rounding, in the cutter's frame.
     let contact = |tau: f64| {
-        let n = rot(envelope_normal(tau), -rate * tau);
+        let n = rotate(envelope_normal(tau), -rate * tau);
         n[1].atan2(n[0])
     };
     // The contact sits on the tip circle when the tooth is centred on the
@@ -337,13 +326,13 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     };
     let root_point = point(t_root);
     let root_half_angle = root_point[1].atan2(root_point[0]);
-    if root_half_angle < 0.0 || (norm(root_point) - rf2).abs() > 1e-6 {
+    if root_half_angle < 0.0 || (length(root_point) - rf2).abs() > 1e-6 {
         return Err(InternalError::FilletMismatch {
-            gap: (norm(root_point) - rf2).abs(),
+            gap: (length(root_point) - rf2).abs(),
         });
     }
     let form = point(t_flank);
-    let form_radius = norm(form);
+    let form_radius = length(form);
     let h_form = half_angle(ring_space, r2, rb2, form_radius);
     let gap = form_radius * turn(h_form, form[1].atan2(form[0])).abs();
     if gap > 1e-6 {
@@ -404,7 +393,7 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     for k in 0..s.teeth {
         let phi = step * k as f64;
         let placed = BulgePolyline {
-            points: space.points.iter().map(|&p| rot(p, phi)).collect(),
+            points: space.points.iter().map(|&p| rotate(p, phi)).collect(),
             bulges: space.bulges.clone(),
         };
         toothed.append(&placed);
@@ -451,7 +440,7 @@ mod tests {
         assert!(g.toothed.signed_area() > 0.0);
         // Every point between the tip and the root circles.
         for p in arcfit::sample(&g.toothed, 8) {
-            let r = norm(p);
+            let r = length(p);
             assert!(r > g.tip_radius - 1e-6 && r < g.root_radius + 1e-6, "{r}");
         }
     }

@@ -3,6 +3,8 @@
 pub mod bevel;
 pub mod bevel_teeth;
 pub mod internal;
+pub mod involute;
 pub mod noncircular;
 pub mod planetary;
 pub mod rack;
+pub mod transmission;

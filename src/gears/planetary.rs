@@ -11,6 +11,7 @@
 //! gear's axis: an external gear's tip diameter is d + 2m(1 + x), the
 //! ring's (inner) tip diameter d - 2m(1 - x). Addendum 1, dedendum 1.25.
 
+use super::involute::inv;
 use std::f64::consts::PI;
 
 /// What the synthesis is asked for.
@@ -146,21 +147,6 @@ impl Candidate {
     pub fn feasible(&self) -> bool {
         self.violations.is_empty()
     }
-}
-
-/// The involute function inv(a) = tan(a) - a.
-pub fn inv(a: f64) -> f64 {
-    a.tan() - a
-}
-
-/// The angle whose involute is `v` (Newton from a cube-root start).
-pub fn inv_inverse(v: f64) -> f64 {
-    let mut a = (3.0 * v).cbrt();
-    for _ in 0..50 {
-        let f = inv(a) - v;
-        a -= f / a.tan().powi(2);
-    }
-    a
 }
 
 /// Smallest shift against undercut: 1 - z sin^2(alpha) / 2 (addendum 1).

@@ -7,6 +7,8 @@
 //! interval is halved. The written file is re-read and checked against the
 //! curve independently (see `export::dxf`).
 
+use super::vec2::{cross, dot, sub};
+
 /// A polyline of arcs: vertex i to i+1 bulges by `bulges[i]`
 /// (tan of a quarter of the included angle, positive counter-clockwise).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -15,18 +17,6 @@ pub struct BulgePolyline {
     pub points: Vec<[f64; 2]>,
     /// One bulge per vertex (the last one unused when open).
     pub bulges: Vec<f64>,
-}
-
-fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-
-fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
 }
 
 /// Bulge of the arc from `p0` through `pm` to `p1`.

@@ -1,3 +1,6 @@
-//! Plane geometry helpers shared by the exporters.
+//! Plane geometry: vectors, arc fitting of curves, intersections and
+//! distances. Imports only `math`.
 
 pub mod arcfit;
+pub mod intersect;
+pub mod vec2;

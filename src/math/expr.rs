@@ -5,7 +5,7 @@
 //! `+ - * / ^` (right-associative power with a constant exponent), unary
 //! minus, parentheses, and the functions sin, cos, tan, atan, exp, ln, sqrt.
 
-use crate::steering::law::Jet;
+use crate::math::jet::Jet;
 use num_dual::DualNum;
 
 /// A parsed expression.
@@ -187,7 +187,7 @@ impl Expr {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::steering::law::variable;
+    use crate::math::jet::variable;
 
     #[test]
     fn the_two_lobe_law_and_its_derivatives() {

@@ -1,5 +1,7 @@
-//! Small numerical building blocks: splines, quadrature, dual-number helpers.
+//! Numerical building blocks: jets (dual numbers), splines, quadrature,
+//! law expressions and named tolerances. Imports nothing above it.
 
 pub mod expr;
+pub mod jet;
 pub mod quadrature;
 pub mod spline;

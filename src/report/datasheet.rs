@@ -2,7 +2,7 @@
 //! figures (span over k teeth, measurement over two pins) and checks.
 
 use crate::analysis::Check;
-use crate::gears::planetary::{inv, inv_inverse};
+use crate::gears::involute::{inv, inv_inverse};
 use serde_json::{json, Value};
 use std::f64::consts::PI;
 

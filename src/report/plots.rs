@@ -2,8 +2,9 @@
 
 use super::svg::{render, Chart, Series};
 use crate::build::Build;
-use crate::design::{Design, Mode, SteeringSystem};
+use crate::design::{Design, SteeringSystem};
 use crate::gears::noncircular::pitch::pitch_points;
+use crate::steering::Mode;
 
 fn deg(x: f64) -> f64 {
     x.to_degrees()

@@ -7,9 +7,11 @@
 //! positive, so computed angles are negated before comparing.
 
 use crate::analysis::{drive_travel, Analysis, ModeAnalysis};
-use crate::design::{Design, LawSpec, Mode, SteeringSystem};
+use crate::design::{Design, SteeringSystem};
 use crate::steering::ackermann::Radii;
 use crate::steering::law::FrontLaw;
+use crate::steering::law::LawSpec;
+use crate::steering::Mode;
 
 /// Outcome of one comparison.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -314,8 +316,8 @@ fn steering_rows(
             drive_travel(sys),
         );
         let theta = printed.theta_max;
-        let left = printed.wheel(crate::steering::law::Jet::from_re(theta)).re;
-        let right = -printed.wheel(crate::steering::law::Jet::from_re(-theta)).re;
+        let left = printed.wheel(crate::math::jet::Jet::from_re(theta)).re;
+        let right = -printed.wheel(crate::math::jet::Jet::from_re(-theta)).re;
         let axle = m.geometry.front();
         let mut r = row(
             "eq7.29-printed",

@@ -1,6 +1,6 @@
 //! Ackermann relations (eqs 7.1-7.18), full-lock angles and turning radii.
 
-use crate::design::{Design, Mode, SteeringSystem};
+use super::Mode;
 
 /// A steered axle seen from the turning centre's line.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,20 +78,28 @@ pub struct ModeGeometry {
 }
 
 impl ModeGeometry {
-    /// The geometry of `mode` for a design.
-    pub fn new(design: &Design, sys: &SteeringSystem, mode: Mode) -> Self {
-        let v = &design.vehicle;
+    /// The geometry of `mode` for a vehicle of `track` w, `wheelbase` l
+    /// and front axle to CG `front_axle_to_cg`, mm; in 4WS the turning
+    /// centre's line lies `turn_centre_behind_front_axle` (c) behind the
+    /// front axle (2WS: on the rear axle).
+    pub fn new(
+        mode: Mode,
+        track: f64,
+        wheelbase: f64,
+        front_axle_to_cg: f64,
+        turn_centre_behind_front_axle: f64,
+    ) -> Self {
         let c = match mode {
-            Mode::TwoWheel => v.wheelbase,
-            Mode::FourWheel => sys.requirements.turn_centre_behind_front_axle,
+            Mode::TwoWheel => wheelbase,
+            Mode::FourWheel => turn_centre_behind_front_axle,
         };
         ModeGeometry {
             mode,
-            track: v.track,
-            wheelbase: v.wheelbase,
-            front_axle_to_cg: v.front_axle_to_cg,
+            track,
+            wheelbase,
+            front_axle_to_cg,
             c,
-            d: v.wheelbase - c,
+            d: wheelbase - c,
         }
     }
 

@@ -20,8 +20,9 @@
 //! - 4WS: transfer bevels from the front left drive-gear shaft to the rear
 //!   gearbox (+1, ratio from the design), rear split bevel 1:1 like the front.
 
-use super::law::{Jet, PairLaw};
-use crate::design::Mode;
+use super::law::PairLaw;
+use super::Mode;
+use crate::math::jet::Jet;
 
 /// A rotating member of the chain.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

@@ -10,27 +10,63 @@
 //! exact (no finite differences).
 
 use super::ackermann::{Axle, ModeGeometry};
-use crate::design::{LawSpec, WheelRef};
+use crate::gears::transmission::Transmission;
+use crate::math::jet::{compose, variable, Jet};
 use crate::math::spline::CubicSpline;
-use num_dual::{Dual3_64, DualNum};
+use num_dual::DualNum;
 
-/// Third-order jet: value and three derivatives.
-pub type Jet = Dual3_64;
-
-/// A jet for the independent variable `x`.
-pub fn variable(x: f64) -> Jet {
-    Jet::from_re(x).derivative()
+/// The wheel whose angle a steering law prescribes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WheelRef {
+    /// The outer wheel of the turn.
+    Outer,
+    /// The virtual centre wheel, cot(dc) = (cot(do) + cot(di)) / 2.
+    Mean,
+    /// The inner wheel of the turn.
+    Inner,
 }
 
-/// f(u(x)) as a jet in x, from f's value and derivatives at u and u's jet
-/// (the chain rule to third order).
-pub fn compose(f: crate::math::spline::Jet3, u: Jet) -> Jet {
-    Jet::new(
-        f.value,
-        f.d1 * u.v1,
-        f.d2 * u.v1 * u.v1 + f.d1 * u.v2,
-        f.d3 * u.v1.powi(3) + 3.0 * f.d2 * u.v1 * u.v2 + f.d1 * u.v3,
-    )
+impl WheelRef {
+    /// Identifier used in files.
+    pub fn id(self) -> &'static str {
+        match self {
+            WheelRef::Outer => "outer",
+            WheelRef::Mean => "mean",
+            WheelRef::Inner => "inner",
+        }
+    }
+}
+
+/// The steering law chosen in the design file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LawSpec {
+    /// The outer wheel's angle proportional to the drive-gear angle.
+    OuterLinear,
+    /// The virtual centre wheel's angle proportional to the drive-gear angle.
+    MeanLinear,
+    /// Eq 7.29 exactly as printed in the thesis (odd; steers both wheels
+    /// alike). Kept to demonstrate the failure; never a real design.
+    ThesisPrinted,
+    /// A user shape: normalised points (u = theta/theta_max, v = delta/delta_max)
+    /// of the reference wheel, interpolated by a natural cubic spline.
+    Table {
+        /// Which wheel the points describe.
+        reference: WheelRef,
+        /// Points (u, v), u strictly increasing from 0 to 1, v from 0 to 1.
+        points: Vec<(f64, f64)>,
+    },
+}
+
+impl LawSpec {
+    /// Identifier used in files and reports.
+    pub fn id(&self) -> &'static str {
+        match self {
+            LawSpec::OuterLinear => "outer-linear",
+            LawSpec::MeanLinear => "mean-linear",
+            LawSpec::ThesisPrinted => "thesis-printed",
+            LawSpec::Table { .. } => "table",
+        }
+    }
 }
 
 /// Shape of the reference wheel's angle against travel, v(u) on [0, 1].
@@ -248,6 +284,15 @@ impl PairLaw {
             AxleRole::Rear { transfer_ratio, .. } => 1.0 / transfer_ratio,
         };
         self.front.breakpoints().iter().map(|b| b * scale).collect()
+    }
+}
+
+impl Transmission for PairLaw {
+    fn psi(&self, theta: Jet) -> Jet {
+        PairLaw::psi(self, theta)
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        PairLaw::breakpoints(self)
     }
 }
 

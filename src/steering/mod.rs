@@ -9,3 +9,22 @@ pub mod ackermann;
 pub mod chain;
 pub mod law;
 pub mod trapezoid;
+
+/// Steering mode of the vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Mode {
+    /// Front wheels steer, rear wheels locked.
+    TwoWheel,
+    /// All four wheels steer, rear counter-steering.
+    FourWheel,
+}
+
+impl Mode {
+    /// Short identifier used in files (`2ws`, `4ws`).
+    pub fn id(self) -> &'static str {
+        match self {
+            Mode::TwoWheel => "2ws",
+            Mode::FourWheel => "4ws",
+        }
+    }
+}

@@ -7,6 +7,7 @@
 //! length w - 2 r sin(beta).
 
 use super::ackermann::Axle;
+use crate::geometry::vec2::{cross, rotate, Point as P};
 
 /// One trapezoid linkage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,17 +33,6 @@ pub enum TrapezoidError {
         /// Left wheel angle, rad.
         left: f64,
     },
-}
-
-type P = [f64; 2];
-
-fn rotate(v: P, a: f64) -> P {
-    let (s, c) = a.sin_cos();
-    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
-}
-
-fn cross(a: P, b: P) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
 }
 
 impl Trapezoid {

@@ -14,6 +14,7 @@
 //! `docs/design-notes.md`), which is what is used here.
 
 use super::linkage::Linkage;
+use crate::geometry::vec2::{distance, sub};
 
 /// The thesis mechanism's link lengths and fixed angles, from hardpoints.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,14 +70,6 @@ fn angle(p: [f64; 2], q: [f64; 2]) -> f64 {
     (q[1] - p[1]).atan2(q[0] - p[0])
 }
 
-fn dist(p: [f64; 2], q: [f64; 2]) -> f64 {
-    (q[0] - p[0]).hypot(q[1] - p[1])
-}
-
-fn sub(p: [f64; 2], q: [f64; 2]) -> [f64; 2] {
-    [p[0] - q[0], p[1] - q[1]]
-}
-
 /// The quadratic of eqs 5.12/5.19 in tan(x/2), solved with the root of
 /// sign `sign` (eqs 5.16/5.17, 5.23). The cancellation-free form is used
 /// for the root whose numerator would cancel. None without a real root.
@@ -125,20 +118,25 @@ impl CarriageRocker {
         let p = |k: usize| linkage.points[ids[k]].at;
         let [a, b, c, d, e, f, g, h, i] = std::array::from_fn(p);
         // The route needs both parallelograms: A-B-D-C and C-D-I-H.
-        let same = |u: [f64; 2], v: [f64; 2]| dist(u, v) < 1e-6;
+        let same = |u: [f64; 2], v: [f64; 2]| distance(u, v) < 1e-6;
         if !same(sub(b, a), sub(d, c)) || !same(sub(h, c), sub(i, d)) {
             return None;
         }
-        let r = [dist(a, c), dist(c, e), dist(g, e), dist(g, a)];
+        let r = [
+            distance(a, c),
+            distance(c, e),
+            distance(g, e),
+            distance(g, a),
+        ];
         let theta4 = angle(g, a);
         let mut mech = CarriageRocker {
             ids,
             r,
             theta4,
-            r8: dist(g, f),
+            r8: distance(g, f),
             theta8: angle(g, f),
             arm_bend: angle(c, h) - angle(c, e),
-            ch: dist(c, h),
+            ch: distance(c, h),
             carriage: sub(d, c),
             knuckle: sub(i, h),
             knuckle_points: linkage.bodies[knuckle]

@@ -6,7 +6,7 @@
 use super::solver::{SolveError, State};
 use super::Suspension;
 use crate::math::expr::Expr;
-use crate::steering::law::variable;
+use crate::math::jet::variable;
 
 /// Motion of one body at one instant.
 #[derive(Debug, Clone, PartialEq)]

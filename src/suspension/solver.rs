@@ -7,6 +7,7 @@
 //! rotation from the design pose, `[y, z, phi]`.
 
 use super::linkage::{Driver, Linkage};
+use crate::geometry::vec2::rotate;
 use nalgebra::{DMatrix, DVector};
 
 /// Why a pose could not be solved.
@@ -51,11 +52,6 @@ pub struct State {
     pub driver: f64,
     /// Sign of the Jacobian determinant (the assembly branch).
     pub branch: f64,
-}
-
-fn rotate(phi: f64, s: [f64; 2]) -> [f64; 2] {
-    let (sn, c) = phi.sin_cos();
-    [c * s[0] - sn * s[1], sn * s[0] + c * s[1]]
 }
 
 impl<'a> Solver<'a> {
@@ -120,7 +116,7 @@ impl<'a> Solver<'a> {
                 [r[0] + s[0], r[1] + s[1]]
             }
             Some(k) => {
-                let v = rotate(q[3 * k + 2], s);
+                let v = rotate(s, q[3 * k + 2]);
                 [q[3 * k] + v[0], q[3 * k + 1] + v[1]]
             }
         }
@@ -137,7 +133,7 @@ impl<'a> Solver<'a> {
         match self.linkage.slot[body] {
             None => [0.0, 0.0],
             Some(k) => {
-                let v = rotate(q[3 * k + 2], s);
+                let v = rotate(s, q[3 * k + 2]);
                 let w = qd[3 * k + 2];
                 [qd[3 * k] - w * v[1], qd[3 * k + 1] + w * v[0]]
             }
@@ -156,7 +152,7 @@ impl<'a> Solver<'a> {
         match self.linkage.slot[body] {
             None => [0.0, 0.0],
             Some(k) => {
-                let v = rotate(q[3 * k + 2], s);
+                let v = rotate(s, q[3 * k + 2]);
                 let (w, e) = (qd[3 * k + 2], qdd[3 * k + 2]);
                 [
                     qdd[3 * k] - e * v[1] - w * w * v[0],
@@ -213,7 +209,7 @@ impl<'a> Solver<'a> {
         sign: f64,
     ) {
         if let Some(k) = self.linkage.slot[body] {
-            let v = rotate(q[3 * k + 2], s);
+            let v = rotate(s, q[3 * k + 2]);
             jac[(row, 3 * k)] += sign;
             jac[(row + 1, 3 * k + 1)] += sign;
             jac[(row, 3 * k + 2)] += -sign * v[1];
@@ -238,7 +234,7 @@ impl<'a> Solver<'a> {
             Driver::PointZ { point } => {
                 let b = self.linkage.owner(point);
                 if let Some(k) = self.linkage.slot[b] {
-                    let v = rotate(q[3 * k + 2], self.s(b, point));
+                    let v = rotate(self.s(b, point), q[3 * k + 2]);
                     jac[(n - 1, 3 * k + 1)] = 1.0;
                     jac[(n - 1, 3 * k + 2)] = v[0];
                 }
@@ -328,7 +324,7 @@ impl<'a> Solver<'a> {
             match self.linkage.slot[body] {
                 None => [0.0, 0.0],
                 Some(k) => {
-                    let v = rotate(q[3 * k + 2], s);
+                    let v = rotate(s, q[3 * k + 2]);
                     let w = qd[3 * k + 2];
                     [w * w * v[0], w * w * v[1]]
                 }

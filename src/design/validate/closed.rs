@@ -6,11 +6,12 @@
 
 use super::{Ctx, Range, I, K};
 use crate::design::raw::RawClosed;
-use crate::design::{ClosedLaw, ClosedPairDesign, Noncircular};
+use crate::design::{ClosedLaw, ClosedPairDesign};
 use crate::error::Result;
-use crate::gears::noncircular::{ExpressionLaw, Transmission};
+use crate::gears::noncircular::PairSpec;
+use crate::gears::transmission::{ExpressionLaw, Transmission};
 use crate::math::expr::Expr;
-use crate::steering::law::variable;
+use crate::math::jet::variable;
 
 pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPairDesign>> {
     let mut out: Vec<ClosedPairDesign> = Vec::new();
@@ -71,7 +72,7 @@ pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPa
             r.module_mm,
             Range::open(0.0, 50.0, "mm"),
         )?;
-        let mut gear = Noncircular::with_defaults(0.0, module);
+        let mut gear = PairSpec::with_defaults(0.0, module);
         // The optional numbers: each its default, checked against its range.
         let (mm, deg) = ("mm", "deg");
         let numbers: Vec<f64> = [

@@ -5,7 +5,7 @@
 //! on one curve meets s on the other).
 
 use super::pitch::pitch_points;
-use super::Transmission;
+use crate::gears::transmission::Transmission;
 use crate::math::quadrature::gauss_legendre;
 
 /// Point, unit tangent (direction of growing s), outward unit normal and
@@ -338,7 +338,7 @@ impl<'a> ArcLengthCurve<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gears::noncircular::ConstantRatio;
+    use crate::gears::transmission::ConstantRatio;
 
     #[test]
     fn hermite_inverse_matches_newton_and_circles() {
@@ -359,7 +359,7 @@ mod tests {
 
     #[test]
     fn tabulated_frame_matches_the_law() {
-        let law = crate::gears::noncircular::ExpressionLaw(
+        let law = crate::gears::transmission::ExpressionLaw(
             crate::math::expr::Expr::parse("theta - 0.08*sin(2*theta)").unwrap(),
         );
         for member in [Member::Drive, Member::Driven] {

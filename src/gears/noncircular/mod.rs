@@ -3,73 +3,12 @@
 //! rolling the finished outlines.
 
 pub mod curve;
-pub mod mesh;
 pub mod outline;
 pub mod pair;
 pub mod pitch;
+pub mod roll;
+mod spec;
 pub mod teeth;
 pub mod verify;
 
-use crate::steering::law::{Jet, PairLaw};
-
-/// A transmission law: driven angle psi as a function of the drive angle.
-pub trait Transmission: Sync {
-    /// psi(theta) with derivatives.
-    fn psi(&self, theta: Jet) -> Jet;
-    /// Drive angles (>= 0; mirrored for < 0) where a derivative may jump.
-    fn breakpoints(&self) -> Vec<f64> {
-        Vec::new()
-    }
-}
-
-impl Transmission for PairLaw {
-    fn psi(&self, theta: Jet) -> Jet {
-        PairLaw::psi(self, theta)
-    }
-    fn breakpoints(&self) -> Vec<f64> {
-        PairLaw::breakpoints(self)
-    }
-}
-
-/// psi = ratio * theta: a pair of circular gears (the exact involute case).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ConstantRatio(pub f64);
-
-impl Transmission for ConstantRatio {
-    fn psi(&self, theta: Jet) -> Jet {
-        theta * self.0
-    }
-}
-
-/// A law given as an expression of the drive angle (radians).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ExpressionLaw(pub crate::math::expr::Expr);
-
-impl Transmission for ExpressionLaw {
-    fn psi(&self, theta: Jet) -> Jet {
-        self.0.eval(theta)
-    }
-}
-
-/// A law given as points (theta, psi) in radians, interpolated by a
-/// natural cubic spline (C2).
-#[derive(Debug, Clone, PartialEq)]
-pub struct TableLaw(pub crate::math::spline::CubicSpline);
-
-impl Transmission for TableLaw {
-    fn psi(&self, theta: Jet) -> Jet {
-        crate::steering::law::compose(self.0.eval(theta.re), theta)
-    }
-}
-
-/// A closed pair's law given as points (theta, psi) in radians over one
-/// turn: psi - theta interpolated by a periodic cubic spline (C2 all round),
-/// so psi(theta + 2 pi) = psi(theta) + 2 pi exactly.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PeriodicTableLaw(pub crate::math::spline::CubicSpline);
-
-impl Transmission for PeriodicTableLaw {
-    fn psi(&self, theta: Jet) -> Jet {
-        theta + crate::steering::law::compose(self.0.eval(theta.re), theta)
-    }
-}
+pub use spec::PairSpec;

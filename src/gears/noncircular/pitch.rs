@@ -12,9 +12,9 @@
 //! instead: x1 = r1 sin(d1), y1 = r1 cos(d1); the curves are the same up to
 //! that rotation and the driven gear's sense.
 
-use super::Transmission;
+use crate::gears::transmission::Transmission;
+use crate::math::jet::variable;
 use crate::math::quadrature::gauss_legendre;
-use crate::steering::law::variable;
 use num_dual::{Dual2_64, DualNum};
 
 /// One sample of a pair's pitch curves.

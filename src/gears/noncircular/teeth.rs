@@ -19,6 +19,7 @@
 
 use super::curve::{ArcLengthCurve, Frame};
 use crate::gears::rack::{BasicRack, CutterTooth};
+use crate::geometry::vec2::{add_scaled, dot};
 
 /// Tangential tooth thinning at the pitch line, per flank, mm.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -72,14 +73,6 @@ pub struct ToothFigures {
     /// Undercut margin rho sin^2(alpha) - straight-flank depth, mm
     /// (negative: the cutter undercuts).
     pub undercut_margin_mm: f64,
-}
-
-fn add(a: [f64; 2], b: [f64; 2], k: f64) -> [f64; 2] {
-    [a[0] + k * b[0], a[1] + k * b[1]]
-}
-
-fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
 }
 
 impl<'c, 'l> Generator<'c, 'l> {
@@ -149,7 +142,7 @@ impl<'c, 'l> Generator<'c, 'l> {
         let v = q.v + self.shift;
         let s = centre + (q.u - v * q.nu / q.nv);
         let f = self.curve.frame(s);
-        add(add(f.p, f.t, centre + q.u - s), f.n, v)
+        add_scaled(add_scaled(f.p, f.t, centre + q.u - s), f.n, v)
     }
 
     /// Height of a point above the pitch curve and the foot's arc length.
@@ -173,7 +166,7 @@ impl<'c, 'l> Generator<'c, 'l> {
     /// length s.
     pub fn tip_point(&self, s: f64) -> [f64; 2] {
         let f = self.curve.frame(s);
-        add(f.p, f.n, self.rack.addendum * self.rack.module + self.shift)
+        add_scaled(f.p, f.n, self.rack.addendum * self.rack.module + self.shift)
     }
 
     /// Profile parameter where space k's flank meets the tip curve, and the

@@ -3,9 +3,9 @@
 //! overlap, contact ratio, and the proof that the check can fail (turning
 //! the driven gear past first contact makes the outlines cross).
 
-use super::mesh::{overlaps_at, simulate, simulate_sides, Contact, Contour, MeshSettings, Sides};
-use super::Transmission;
-use crate::steering::law::variable;
+use super::roll::{overlaps_at, simulate, simulate_sides, Contact, Contour, MeshSettings, Sides};
+use crate::gears::transmission::Transmission;
+use crate::math::jet::variable;
 
 /// Settings of the verification beyond the simulation's.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,7 +23,7 @@ impl VerifySettings {
     /// pitch point) plus one module, contacts clustered by the module and
     /// counted within 1e-5 rad.
     pub fn for_pair(
-        p: &crate::design::Noncircular,
+        p: &crate::gears::noncircular::PairSpec,
         center_distance: f64,
         theta_range: (f64, f64),
         search: f64,
