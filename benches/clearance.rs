@@ -1,9 +1,9 @@
-//! Clearance benchmarks (issue 6): one pose-pair distance query and the
+//! Clearance benchmarks: one pose-pair distance query and the
 //! thesis quarter's whole search.
 
-use ackerforge::analysis::analyse;
 use ackerforge::clearance::{pairs, search, shapes, Quarter, Settings};
 use ackerforge::design::Design;
+use ackerforge::pipeline::analysis::analyse;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
 
@@ -14,7 +14,7 @@ fn bench(c: &mut Criterion) {
     let s = design.suspension.as_ref().unwrap();
     let sa = analysis.suspension.as_ref().unwrap();
     let range = sa.spring_range();
-    let steer = ackerforge::analysis::clearance::lock_range(&analysis.modes);
+    let steer = ackerforge::pipeline::analysis::clearance::lock_range(&analysis.modes);
     let sizes = &s.solids.as_ref().unwrap().sizes;
     let q = Quarter::new(&s.mechanism, sizes, range, s.travel, steer, Vec::new()).unwrap();
     let frames = q.frames(&[100.0]).unwrap();

@@ -1,12 +1,12 @@
-//! Gearbox gear sets of issue 4: the planetary tooth-count search, and the
+//! Gearbox gear sets: the planetary tooth-count search, and the
 //! whole gearbox (sun, planet and ring profiles, DXF re-read, involute
 //! checks, rolls, carrier, bevel blanks, data sheets) without and with
 //! STEP/STL (issue target: under 200 ms without).
 
-use ackerforge::analysis::analyse;
-use ackerforge::build::{bevel, planetary, Solids, Stage};
 use ackerforge::design::Design;
 use ackerforge::gears::planetary::search;
+use ackerforge::pipeline::analysis::analyse;
+use ackerforge::pipeline::{bevel, planetary, Solids, Stage};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
 

@@ -2,11 +2,11 @@
 //! (front-2ws), generation of all three outline variants plus the rolling
 //! verification over 2001 drive angles (issue target: under 50 ms).
 
-use ackerforge::analysis::analyse;
 use ackerforge::design::Design;
 use ackerforge::gears::noncircular::pair::{closed_pair, generate};
 use ackerforge::gears::noncircular::roll::Contour;
 use ackerforge::gears::noncircular::verify::{verify, VerifySettings};
+use ackerforge::pipeline::analysis::analyse;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
 
@@ -67,17 +67,18 @@ fn pair(c: &mut Criterion) {
             })
         },
     );
-    let law_text =
-        ackerforge::closedpair::ClosedLaw::Expression("phi - 0.08*sin(2*phi)".to_string());
+    let law_text = ackerforge::pipeline::closed_pair::ClosedLaw::Expression(
+        "phi - 0.08*sin(2*phi)".to_string(),
+    );
     group.bench_function(
         "closed two-lobe pair, the whole closed-pair job (generate, DXF write + re-read, STEP, STL, verify)",
         |b| {
             b.iter(|| {
-                ackerforge::closedpair::build(
+                ackerforge::pipeline::closed_pair::build(
                     &law_text,
                     24,
                     &closed,
-                    ackerforge::closedpair::Naming::ALONE,
+                    ackerforge::pipeline::closed_pair::Naming::ALONE,
                     &|found, allowed| {
                         ackerforge::error::Error::input("--law", (0, 0), "--law", found, allowed)
                     },

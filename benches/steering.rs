@@ -1,9 +1,9 @@
 //! Criterion benchmarks of the steering part of `build` on the thesis
 //! template (issue: under 20 ms), and of the whole in-memory assembly.
 
-use ackerforge::analysis::analyse;
-use ackerforge::build::assemble;
 use ackerforge::design::Design;
+use ackerforge::pipeline::analysis::analyse;
+use ackerforge::pipeline::run;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
 
@@ -20,7 +20,7 @@ fn steering(c: &mut Criterion) {
     let mut group = c.benchmark_group("build");
     group.sample_size(20);
     group.bench_function("assemble all files in memory (thesis template)", |b| {
-        b.iter(|| assemble(std::hint::black_box(&design)).unwrap())
+        b.iter(|| run(std::hint::black_box(&design)).unwrap())
     });
     group.finish();
 }

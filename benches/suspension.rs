@@ -1,4 +1,4 @@
-//! Suspension figures of issue 5: a closed-form pose, a Newton pose, and a
+//! Suspension figures: a closed-form pose, a Newton pose, and a
 //! 10 001-pose sweep with every figure (closed-form route).
 
 use ackerforge::design::Design;

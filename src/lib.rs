@@ -1,21 +1,22 @@
 //! ackerforge: the steering and suspension design formulas of a doctoral
 //! thesis on a 4x4 terrain vehicle, turned into checked parts and reports.
 //!
-//! Data flows one way: `design` (TOML -> validated model) -> pure math
-//! (`steering`, `gears`) -> `export` (DXF) and `report` (JSON, Markdown,
-//! SVG), orchestrated by `analysis` and `build`.
+//! Layers import only downward (ARCHITECTURE.md): `math`, `geometry` and
+//! `solid` at the bottom; the kernels `gears`, `steering`, `suspension`,
+//! `clearance`; `design` (TOML -> validated model); `export` (file
+//! formats); `pipeline` (a design -> an in-memory outcome); `report`
+//! (documents from the outcome); the CLI in the binary joins them and the
+//! disk.
 
-pub mod analysis;
-pub mod build;
 pub mod clearance;
-pub mod closedpair;
+pub mod cli;
 pub mod design;
 pub mod error;
 pub mod export;
 pub mod gears;
 pub mod geometry;
 pub mod math;
-pub mod meshcheck;
+pub mod pipeline;
 pub mod report;
 pub mod solid;
 pub mod steering;

@@ -1,4 +1,4 @@
-//! Clearance checks (issue 6): designs that must fail and pass, the spec
+//! Clearance checks: designs that must fail and pass, the spec
 //! file, JUnit output and exit codes.
 
 #[path = "common.rs"]
@@ -322,10 +322,10 @@ stl = \"tower.stl\"
 fn branch_and_bound_agrees_with_a_dense_grid() {
     use ackerforge::clearance::{pairs, search, shapes, Quarter, Settings};
     let design = ackerforge::design::Design::load(&common::template()).unwrap();
-    let analysis = ackerforge::analysis::analyse(&design).unwrap();
+    let analysis = ackerforge::pipeline::analysis::analyse(&design).unwrap();
     let s = design.suspension.as_ref().unwrap();
     let sa = analysis.suspension.as_ref().unwrap();
-    let steer = ackerforge::analysis::clearance::lock_range(&analysis.modes);
+    let steer = ackerforge::pipeline::analysis::clearance::lock_range(&analysis.modes);
     let sizes = &s.solids.as_ref().unwrap().sizes;
     let q = Quarter::new(
         &s.mechanism,

@@ -1,8 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use ackerforge::build::{assemble, Build};
 use ackerforge::design::Design;
+use ackerforge::pipeline::{run, Outcome};
 use std::path::{Path, PathBuf};
 
 /// The repository root.
@@ -29,9 +29,9 @@ pub fn design_from(text: &str) -> Result<Design, ackerforge::error::Error> {
 }
 
 /// Assemble the thesis template.
-pub fn thesis_build() -> (Design, Build) {
+pub fn thesis_build() -> (Design, Outcome) {
     let design = Design::load(&template()).unwrap();
-    let build = assemble(&design).unwrap();
+    let build = run(&design).unwrap();
     (design, build)
 }
 

@@ -170,7 +170,7 @@ fn sun_and_planet_are_written_and_mesh_by_an_independent_roll() {
 
 /// The OUTLINE of a written gear DXF, re-read and sampled (64 points per
 /// element).
-fn written_outline(build: &ackerforge::build::Build, path: &str) -> Vec<[f64; 2]> {
+fn written_outline(build: &ackerforge::pipeline::Outcome, path: &str) -> Vec<[f64; 2]> {
     let bytes = build.files.get(path).expect("gear DXF");
     let read = ackerforge::export::dxf::read(bytes, path).unwrap();
     let outline = &read
@@ -217,7 +217,7 @@ fn over_pins_figure_matches_a_pin_placed_in_the_written_outline() {
 fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
     use ackerforge::gears::internal::{generate, InternalSpec};
     use ackerforge::gears::transmission::ConstantRatio;
-    use ackerforge::meshcheck::{self, Limits};
+    use ackerforge::pipeline::mesh_check::{self, Limits};
     use std::f64::consts::PI;
     let (_, build) = common::thesis_build();
     let ring = &build.rings[0];
@@ -255,7 +255,7 @@ fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
     // The independent roll can fail: the ring with the synthesis's tip
     // (d - 2m, not raised) works on the planet's fillet, and the free play
     // shrinks there.
-    let planet = meshcheck::outline_of(
+    let planet = mesh_check::outline_of(
         build.files.get("dxf/planetary-planet.dxf").unwrap(),
         "planet",
     )
@@ -290,7 +290,7 @@ fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
     };
     let roll = |tip: f64| {
         let g = generate(&spec(tip)).unwrap();
-        meshcheck::check(&g.toothed, &planet, 33.75, &ConstantRatio(-2.5), &limits)
+        mesh_check::check(&g.toothed, &planet, 33.75, &ConstantRatio(-2.5), &limits)
     };
     let nominal = roll(55.0);
     assert!(nominal.max_error_deg > 1e-4, "{}", nominal.max_error_deg);
@@ -313,7 +313,7 @@ fn a_profile_shifted_set_is_cut_and_meshes() {
         "allow_profile_shift = true\nteeth = [13, 26, 65]\nplanets = 3 ",
     );
     let design = common::design_from(&text).unwrap();
-    let build = ackerforge::build::assemble(&design).unwrap();
+    let build = ackerforge::pipeline::run(&design).unwrap();
     let chosen = build.analysis.planetary.as_ref().unwrap().chosen();
     let x = chosen.shifts[0];
     let need = ackerforge::gears::planetary::min_shift(13, 20f64.to_radians());

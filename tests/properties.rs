@@ -3,7 +3,7 @@
 
 mod common;
 
-use ackerforge::build::assemble;
+use ackerforge::pipeline::run;
 use common::*;
 use proptest::prelude::*;
 
@@ -87,7 +87,7 @@ proptest! {
         let text = design_text(track, wheelbase, c_fraction, rmin, &points, reference);
         match design_from(&text) {
             Err(e) => prop_assert!(matches!(e, ackerforge::error::Error::Input(_))),
-            Ok(design) => match assemble(&design) {
+            Ok(design) => match run(&design) {
                 Err(e) => prop_assert!(matches!(e, ackerforge::error::Error::Input(_)), "{e}"),
                 Ok(build) => {
                     let failed: Vec<_> = build.failed_checks().iter().map(|c| format!("{} = {}", c.id, c.value)).collect();
@@ -109,7 +109,7 @@ proptest! {
         let cut = (0..=cut).rev().find(|i| text.is_char_boundary(*i)).unwrap_or(0);
         let edited = format!("{}{}{}", &text[..cut], junk, &text[cut..]);
         if let Ok(design) = design_from(&edited) {
-            let _ = assemble(&design);
+            let _ = run(&design);
         }
     }
 }

@@ -20,7 +20,11 @@ fn thesis_tables_reproduce() {
         .collect();
     assert!(rows.len() >= 120, "{} suspension rows", rows.len());
     for c in &rows {
-        assert_eq!(c.status, ackerforge::report::thesis::Status::Pass, "{c:?}");
+        assert_eq!(
+            c.status,
+            ackerforge::pipeline::thesis::Status::Pass,
+            "{c:?}"
+        );
     }
     for id in [
         "t5.4-rest-theta1",
@@ -149,7 +153,7 @@ fn input_error(text: &str) -> String {
     let d = common::design_from(text);
     let err = match d {
         Err(e) => e,
-        Ok(d) => ackerforge::build::assemble(&d).err().expect("an error"),
+        Ok(d) => ackerforge::pipeline::run(&d).err().expect("an error"),
     };
     assert_eq!(err.exit_code(), 2);
     err.to_string()
@@ -245,13 +249,13 @@ fn report_carries_the_sweep_contract() {
     }
 }
 
-fn concept(name: &str) -> (Design, ackerforge::build::Build) {
+fn concept(name: &str) -> (Design, ackerforge::pipeline::Outcome) {
     let d = Design::load(&common::root().join(format!("templates/{name}.toml"))).unwrap();
-    let b = ackerforge::build::assemble(&d).unwrap();
+    let b = ackerforge::pipeline::run(&d).unwrap();
     (d, b)
 }
 
-fn camber_change_range(b: &ackerforge::build::Build) -> (f64, f64) {
+fn camber_change_range(b: &ackerforge::pipeline::Outcome) -> (f64, f64) {
     let f = &b.analysis.suspension.as_ref().unwrap().sweep.figures;
     f.iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
@@ -280,7 +284,7 @@ fn concepts_reproduce_the_camber_and_lateral_curves() {
     );
     // Fig 4.20 and section 4.4: the final design moves the wheel less.
     let (_, fin) = common::thesis_build();
-    let lat = |b: &ackerforge::build::Build| b.analysis.suspension.as_ref().unwrap().lateral;
+    let lat = |b: &ackerforge::pipeline::Outcome| b.analysis.suspension.as_ref().unwrap().lateral;
     let (f, e) = (lat(&fin), lat(&equal));
     assert!(f.0 < 0.6 * e.0 && f.1 < 0.35 * e.1, "{f:?} vs {e:?}");
     assert!((e.0 - 57.5).abs() < 0.5 && (f.1 - 16.6).abs() < 0.1);
@@ -398,7 +402,7 @@ fn solids_are_placed_on_the_solved_pose_and_checked() {
 fn solids_at_a_requested_pose_and_sizes_that_do_not_fit() {
     let text = common::template_with("pose_mm = 0.0 ", "pose_mm = 250.0 ");
     let d = common::design_from(&text).unwrap();
-    let b = ackerforge::build::assemble(&d).unwrap();
+    let b = ackerforge::pipeline::run(&d).unwrap();
     let tyre = b.parts.iter().find(|p| p.id == "tyre").unwrap();
     let z = tyre.properties["axis_start_mm"][2].as_f64().unwrap();
     assert!((z - 250.0).abs() < 1e-6, "{z}");

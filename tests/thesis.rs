@@ -3,7 +3,7 @@
 
 mod common;
 
-use ackerforge::report::thesis::Status;
+use ackerforge::pipeline::thesis::Status;
 use ackerforge::steering::Mode;
 use common::*;
 

@@ -4,6 +4,7 @@
 //! file under a final name.
 
 pub mod dxf;
+pub mod json;
 pub mod step;
 pub mod stl;
 

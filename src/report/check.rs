@@ -1,9 +1,9 @@
 //! The results of `check`: the clearance section (also in report.json),
 //! the JSON of every check, and the printed table.
 
-use crate::analysis::clearance::ClearanceAnalysis;
-use crate::build::Build;
 use crate::design::Design;
+use crate::pipeline::analysis::clearance::ClearanceAnalysis;
+use crate::pipeline::Outcome;
 use serde_json::{json, Value};
 use std::fmt::Write;
 
@@ -46,19 +46,19 @@ pub fn clearance_json(ca: &ClearanceAnalysis) -> Value {
 }
 
 /// Every check's result, with the clearance section: the `--json`
-/// summary of `build` plus `spec`, `checks` and `clearance`.
-pub fn results(design: &Design, build: &Build) -> Value {
-    let mut out = build.summary(design, None);
+/// summary of `outcome` plus `spec`, `checks` and `clearance`.
+pub fn results(design: &Design, outcome: &Outcome) -> Value {
+    let mut out = outcome.summary(design, None);
     if let Some(map) = out.as_object_mut() {
         map.insert("design_file".into(), json!(design.source_file));
         map.insert(
             "spec".into(),
             json!(design.clearance.as_ref().map(|c| c.spec.source.clone())),
         );
-        map.insert("checks_detail".into(), json!(build.checks));
+        map.insert("checks_detail".into(), json!(outcome.checks));
         map.insert(
             "failed_checks".into(),
-            json!(build
+            json!(outcome
                 .failed_checks()
                 .iter()
                 .map(|c| &c.id)
@@ -66,7 +66,7 @@ pub fn results(design: &Design, build: &Build) -> Value {
         );
         map.insert(
             "clearance".into(),
-            json!(build.analysis.clearance.as_ref().map(clearance_json)),
+            json!(outcome.analysis.clearance.as_ref().map(clearance_json)),
         );
     }
     out
@@ -78,9 +78,9 @@ fn point(p: [f64; 3]) -> String {
 
 /// The printed table: every clearance pair, then every spec limit and
 /// mesh roll.
-pub fn table(build: &Build) -> String {
+pub fn table(outcome: &Outcome) -> String {
     let mut t = String::new();
-    if let Some(ca) = &build.analysis.clearance {
+    if let Some(ca) = &outcome.analysis.clearance {
         let _ = writeln!(
             t,
             "{:<34} {:>9} {:>8} {:>9} {:>9} {:>9}  {:<4}  closest parts and points (ISO, mm)",
@@ -107,7 +107,7 @@ pub fn table(build: &Build) -> String {
             );
         }
     }
-    let spec_rows: Vec<_> = build
+    let spec_rows: Vec<_> = outcome
         .checks
         .iter()
         .filter(|c| c.id.starts_with("limits.") || c.id.starts_with("mesh."))

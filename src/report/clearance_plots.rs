@@ -4,8 +4,8 @@
 //! view (y-z, ISO) of both groups at the worst pose with the closest
 //! points joined.
 
-use crate::analysis::clearance::ClearanceAnalysis;
 use crate::clearance::PairResult;
+use crate::pipeline::analysis::clearance::ClearanceAnalysis;
 use plotters::prelude::*;
 
 /// Colour of a clearance relative to the requirement: red at or below it,

@@ -1,9 +1,9 @@
 //! report.json: the machine-readable contract. Field names and meanings
 //! of `gear_pairs` are fixed (later versions only add fields).
 
-use crate::analysis::{drive_travel, ModeAnalysis, PairAnalysis};
-use crate::build::Build;
 use crate::design::{Design, SteeringSystem};
+use crate::pipeline::analysis::{drive_travel, ModeAnalysis, PairAnalysis};
+use crate::pipeline::Outcome;
 use crate::steering::chain::StageKind;
 use serde_json::{json, Value};
 
@@ -116,7 +116,7 @@ fn pair_json(p: &PairAnalysis, sys: &SteeringSystem) -> Value {
     })
 }
 
-fn gears_json(g: &crate::build::PairGears) -> Value {
+fn gears_json(g: &crate::pipeline::PairGears) -> Value {
     let gear = |s: &crate::gears::noncircular::outline::SectorGear| {
         json!({
             "teeth": s.teeth,
@@ -149,8 +149,8 @@ fn gears_json(g: &crate::build::PairGears) -> Value {
 }
 
 /// The whole report.json.
-pub fn report(design: &Design, build: &Build) -> Value {
-    let a = &build.analysis;
+pub fn report(design: &Design, outcome: &Outcome) -> Value {
+    let a = &outcome.analysis;
     let trapezoid: Vec<Value> = a
         .trapezoid
         .iter()
@@ -181,10 +181,10 @@ pub fn report(design: &Design, build: &Build) -> Value {
             "steer_sign": "ISO 8855: positive = left turn (the thesis uses negative for a left turn; comparisons convert)",
             "frame": "x forward, y left, z up",
         },
-        "summary": build.summary(design, None),
-        "checks": build.checks,
-        "comparisons": build.comparisons,
-        "radius_claim": build.radius_claim,
+        "summary": outcome.summary(design, None),
+        "checks": outcome.checks,
+        "comparisons": outcome.comparisons,
+        "radius_claim": outcome.radius_claim,
         "warnings": a.warnings,
         "steering": design.steering.as_ref().map(|sys| json!({
             "drive_travel_deg": deg(drive_travel(sys)),
@@ -193,16 +193,16 @@ pub fn report(design: &Design, build: &Build) -> Value {
         "trapezoid": trapezoid,
         "planetary": design.planetary.as_ref().zip(a.planetary.as_ref()).map(|(p, pa)| super::planetary_json::planetary_json(p, pa)),
         "suspension": design.suspension.as_ref().zip(a.suspension.as_ref()).map(|(s, sa)| super::suspension_json::suspension_json(s, sa)),
-        "bevel_pairs": design.bevels.iter().map(crate::build::bevel::bevel_json).collect::<Vec<_>>(),
+        "bevel_pairs": design.bevels.iter().map(crate::pipeline::bevel::bevel_json).collect::<Vec<_>>(),
         "clearance": a.clearance.as_ref().map(super::check::clearance_json),
-        "closed_pairs": build.closed.iter().map(|c| {
+        "closed_pairs": outcome.closed.iter().map(|c| {
             let mut entry = c.report.clone();
             if let Value::Object(map) = &mut entry {
                 map.insert("id".into(), json!(c.id));
             }
             entry
         }).collect::<Vec<_>>(),
-        "spur_pairs": build.spur.iter().map(|m| json!({
+        "spur_pairs": outcome.spur.iter().map(|m| json!({
             "id": m.id,
             "gear1": m.gears[0],
             "gear2": m.gears[1],
@@ -221,7 +221,7 @@ pub fn report(design: &Design, build: &Build) -> Value {
                 "contact_ratio_min": m.verification.contact_ratio.0,
                 "contact_ratio_mean": m.verification.contact_ratio.1,
             },
-        })).chain(build.rings.iter().map(|m| json!({
+        })).chain(outcome.rings.iter().map(|m| json!({
             "id": m.id,
             "gear1": m.gears[0],
             "gear2": m.gears[1],
@@ -241,7 +241,7 @@ pub fn report(design: &Design, build: &Build) -> Value {
                 "method": "meshcheck roll of the re-read outlines (free-play centre against the ratio)",
             },
         }))).collect::<Vec<_>>(),
-        "gear_pairs": design.steering.as_ref().map_or_else(Vec::new, |sys| a.pairs.iter().zip(&build.gears).map(|(p, g)| {
+        "gear_pairs": design.steering.as_ref().map_or_else(Vec::new, |sys| a.pairs.iter().zip(&outcome.gears).map(|(p, g)| {
             let mut entry = pair_json(p, sys);
             if let (Value::Object(map), Value::Object(extra)) = (&mut entry, gears_json(g)) {
                 map.extend(extra);

@@ -1,9 +1,9 @@
 //! report.md: the human-readable report.
 
-use crate::analysis::drive_travel;
-use crate::build::Build;
 use crate::design::Design;
-use crate::report::thesis::Status;
+use crate::pipeline::analysis::drive_travel;
+use crate::pipeline::thesis::Status;
+use crate::pipeline::Outcome;
 use crate::steering::chain::StageKind;
 use std::fmt::Write;
 
@@ -35,8 +35,8 @@ fn rolled_cells(v: &crate::gears::noncircular::verify::Verification) -> String {
 }
 
 /// Render report.md.
-pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> String {
-    let a = &build.analysis;
+pub fn report(design: &Design, outcome: &Outcome, plots: &[(String, String)]) -> String {
+    let a = &outcome.analysis;
     let mut md = String::new();
     let w = &mut md;
     let _ = writeln!(w, "# ackerforge report: {}\n", design.name);
@@ -52,17 +52,17 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
             .as_ref()
             .map_or("none (no steering sections)", |s| s.requirements.law.id())
     );
-    let failed = build.failed_checks().len() + build.failed_comparisons().len();
+    let failed = outcome.failed_checks().len() + outcome.failed_comparisons().len();
     let _ = writeln!(
         w,
         "**Result: {}** — {} checks ({} failed), {} thesis comparisons ({} pass, {} explained deviations, {} fail), {} warnings.\n",
         if failed == 0 { "PASS" } else { "FAIL" },
-        build.checks.len(),
-        build.failed_checks().len(),
-        build.comparisons.len(),
-        build.comparisons.iter().filter(|c| c.status == Status::Pass).count(),
-        build.comparisons.iter().filter(|c| c.status == Status::Deviation).count(),
-        build.failed_comparisons().len(),
+        outcome.checks.len(),
+        outcome.failed_checks().len(),
+        outcome.comparisons.len(),
+        outcome.comparisons.iter().filter(|c| c.status == Status::Pass).count(),
+        outcome.comparisons.iter().filter(|c| c.status == Status::Deviation).count(),
+        outcome.failed_comparisons().len(),
         a.warnings.len()
     );
     if !a.warnings.is_empty() {
@@ -72,11 +72,11 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
         }
         let _ = writeln!(w);
     }
-    if !build.comparisons.is_empty() {
+    if !outcome.comparisons.is_empty() {
         let _ = writeln!(w, "## Thesis against computed\n");
         let _ = writeln!(w, "| source | quantity | thesis | computed | deviation | tolerance | unit | status | note |");
         let _ = writeln!(w, "|---|---|---:|---:|---:|---:|---|---|---|");
-        for c in &build.comparisons {
+        for c in &outcome.comparisons {
             let status = match c.status {
                 Status::Pass => "pass",
                 Status::Deviation => "**deviation**",
@@ -102,7 +102,7 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
         w,
         "## Checks\n\n| check | value | limit | unit | result |\n|---|---:|---:|---|---|"
     );
-    for c in &build.checks {
+    for c in &outcome.checks {
         let _ = writeln!(
             w,
             "| {} | {} | {} {} | {} | {} |",
@@ -183,7 +183,7 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
             );
         }
         let _ = writeln!(w, "\nRolled outlines (re-read DXF, first contact each way at every pose):\n\n| pair | poses | transmission error drive / coast side (deg) | free play (deg) | smallest clearance at psi (mm, at theta deg) | crossings | contact ratio min / mean | closing test failures |\n|---|---:|---:|---:|---:|---:|---:|---:|");
-        for (p, g) in a.pairs.iter().zip(&build.gears) {
+        for (p, g) in a.pairs.iter().zip(&outcome.gears) {
             let v = &g.verification;
             let _ = writeln!(
                 w,
@@ -196,9 +196,9 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
             );
         }
     }
-    if !build.closed.is_empty() {
+    if !outcome.closed.is_empty() {
         let _ = writeln!(w, "\n## Closed non-circular pairs\n\nRolled over a full turn (re-read DXF outlines):\n\n| pair | teeth | a (mm) | transmission error drive / coast side (deg) | free play (deg) | smallest clearance at psi (mm, at theta deg) | crossings | contact ratio min / mean |\n|---|---:|---:|---:|---:|---:|---:|---:|");
-        for c in &build.closed {
+        for c in &outcome.closed {
             let _ = writeln!(
                 w,
                 "| {} | {teeth} + {teeth} | {:.6} | {} |",
@@ -229,7 +229,7 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
             }
         }
     }
-    if let Some(claim) = &build.radius_claim {
+    if let Some(claim) = &outcome.radius_claim {
         let _ = writeln!(w, "\n## The 34 % claim (Fig 7.8)\n\n| radius | 2WS (m) | 4WS (m) | reduction (%) |\n|---|---:|---:|---:|");
         for c in &claim.candidates {
             let _ = writeln!(w, "| {} | {:.3} | {:.3} | {:.1} |", c.0, c.1, c.2, c.3);
@@ -263,7 +263,7 @@ pub fn report(design: &Design, build: &Build, plots: &[(String, String)]) -> Str
 fn suspension_section(
     w: &mut String,
     s: &crate::design::SuspensionDesign,
-    a: &crate::analysis::SuspensionAnalysis,
+    a: &crate::pipeline::analysis::SuspensionAnalysis,
 ) {
     let m = &s.mechanism;
     let figs = &a.sweep.figures;
@@ -324,7 +324,7 @@ fn suspension_section(
     }
 }
 
-fn planetary_section(w: &mut String, a: &crate::analysis::planetary::PlanetaryAnalysis) {
+fn planetary_section(w: &mut String, a: &crate::pipeline::analysis::planetary::PlanetaryAnalysis) {
     let c = a.chosen();
     let _ = writeln!(
         w,
@@ -354,7 +354,7 @@ fn planetary_section(w: &mut String, a: &crate::analysis::planetary::PlanetaryAn
     }
 }
 
-fn clearance_section(w: &mut String, ca: &crate::analysis::clearance::ClearanceAnalysis) {
+fn clearance_section(w: &mut String, ca: &crate::pipeline::analysis::clearance::ClearanceAnalysis) {
     let _ = writeln!(
         w,
         "\n## Clearance over travel x steer\n\nTravel {:.0} .. {:.0} mm, steer {:.2} .. {:.2} deg ({}); tolerance {} mm. Method: {}. The wheel is the tyre and rim as one annulus of {} convex sectors enclosing it (clearances to it under-stated by at most {:.3} mm). {} distance queries.\n\n| pair | minimum (mm) | at z (mm) | at steer (deg) | closest parts | required (mm) | guaranteed (mm) | result |\n|---|---:|---:|---:|---|---:|---:|---|",

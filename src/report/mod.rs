@@ -1,9 +1,9 @@
-//! Reports: report.json (the machine contract), report.md and SVG plots,
-//! and manifest.json listing every written file.
+//! Reports read from a pipeline outcome: report.json (the machine
+//! contract), report.md and SVG plots, and manifest.json listing every
+//! written file; the check table, its JSON and JUnit.
 
 pub mod check;
 pub mod clearance_plots;
-pub mod datasheet;
 pub mod json;
 pub mod junit;
 pub mod markdown;
@@ -11,24 +11,37 @@ pub mod planetary_json;
 pub mod plots;
 pub mod suspension_json;
 pub mod suspension_plots;
-pub mod suspension_thesis;
 pub mod svg;
-pub mod thesis;
 
-use serde::Serialize;
+use crate::design::Design;
+use crate::export::json::to_text;
+use crate::export::OutputSet;
+use crate::pipeline::{Outcome, Part};
 use std::collections::BTreeMap;
 
-/// A part listed in manifest.json.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Part {
-    /// Identifier, e.g. `front-2ws-drive`.
-    pub id: String,
-    /// What it is, e.g. `noncircular-drive-gear`.
-    pub kind: &'static str,
-    /// Files by format (`dxf`, `step`, `stl`), relative to the output dir.
-    pub files: BTreeMap<&'static str, String>,
-    /// Key figures.
-    pub properties: serde_json::Value,
+/// The report files of an outcome: plots/*.svg, report.json, report.md and
+/// manifest.json.
+pub fn documents(design: &Design, outcome: &Outcome) -> OutputSet {
+    let plots = plots::all(design, outcome);
+    let mut reports = BTreeMap::from([
+        ("json".to_string(), "report.json".to_string()),
+        ("markdown".to_string(), "report.md".to_string()),
+    ]);
+    let mut files = OutputSet::default();
+    for (name, svg) in &plots {
+        reports.insert(
+            format!("plot:{}", name.trim_end_matches(".svg")),
+            format!("plots/{name}"),
+        );
+        files.add(format!("plots/{name}"), svg.clone().into_bytes());
+    }
+    let json = json::report(design, outcome);
+    let markdown = markdown::report(design, outcome, &plots);
+    let manifest = manifest(&design.name, &design.source_file, &outcome.parts, &reports);
+    files.add("report.json", to_text(&json).into_bytes());
+    files.add("report.md", markdown.into_bytes());
+    files.add("manifest.json", to_text(&manifest).into_bytes());
+    files
 }
 
 /// manifest.json.
@@ -45,12 +58,4 @@ pub fn manifest(
         "parts": parts,
         "reports": reports,
     })
-}
-
-/// Pretty JSON text with a final newline.
-pub fn to_text(value: &serde_json::Value) -> String {
-    let mut text =
-        serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
-    text.push('\n');
-    text
 }

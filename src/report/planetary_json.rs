@@ -1,9 +1,9 @@
 //! The `planetary` object of report.json: the chosen set and every
 //! candidate the search examined, with the rules each breaks.
 
-use crate::analysis::planetary::PlanetaryAnalysis;
 use crate::design::PlanetaryDesign;
 use crate::gears::planetary::Candidate;
+use crate::pipeline::analysis::planetary::PlanetaryAnalysis;
 use serde_json::{json, Value};
 
 fn candidate_json(c: &Candidate) -> Value {

@@ -1,9 +1,9 @@
 //! The report's plots, after the thesis figures they reproduce.
 
 use super::svg::{render, Chart, Series};
-use crate::build::Build;
 use crate::design::{Design, SteeringSystem};
 use crate::gears::noncircular::pitch::pitch_points;
+use crate::pipeline::Outcome;
 use crate::steering::Mode;
 
 fn deg(x: f64) -> f64 {
@@ -11,23 +11,23 @@ fn deg(x: f64) -> f64 {
 }
 
 /// Every plot as (file name, SVG text).
-pub fn all(design: &Design, build: &Build) -> Vec<(String, String)> {
+pub fn all(design: &Design, outcome: &Outcome) -> Vec<(String, String)> {
     let mut out = match &design.steering {
-        Some(sys) => steering_plots(sys, build),
+        Some(sys) => steering_plots(sys, outcome),
         None => Vec::new(),
     };
-    if let (Some(s), Some(sa)) = (&design.suspension, &build.analysis.suspension) {
+    if let (Some(s), Some(sa)) = (&design.suspension, &outcome.analysis.suspension) {
         out.extend(super::suspension_plots::plots(s, sa));
     }
-    if let Some(ca) = &build.analysis.clearance {
+    if let Some(ca) = &outcome.analysis.clearance {
         out.extend(super::clearance_plots::plots(ca));
     }
     out
 }
 
 /// The steering plots (Figs 7.5-7.21).
-fn steering_plots(sys: &SteeringSystem, build: &Build) -> Vec<(String, String)> {
-    let a = &build.analysis;
+fn steering_plots(sys: &SteeringSystem, outcome: &Outcome) -> Vec<(String, String)> {
+    let a = &outcome.analysis;
     let mut out = Vec::new();
     for m in &a.modes {
         let mut series = Vec::new();

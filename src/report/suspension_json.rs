@@ -1,8 +1,8 @@
 //! The `suspension` object of report.json: the sweep (thesis frame, mm and
 //! deg), the drive-angle poses, the road-input instants and the summary.
 
-use crate::analysis::SuspensionAnalysis;
 use crate::design::SuspensionDesign;
+use crate::pipeline::analysis::SuspensionAnalysis;
 use crate::suspension::motion::Instant;
 use crate::suspension::sweep::Figures;
 use crate::suspension::{Pose, Suspension};

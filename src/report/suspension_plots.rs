@@ -3,8 +3,8 @@
 //! theta3.
 
 use super::svg::{render, Chart, Series};
-use crate::analysis::SuspensionAnalysis;
 use crate::design::SuspensionDesign;
+use crate::pipeline::analysis::SuspensionAnalysis;
 
 /// The suspension plots as (file name, SVG text).
 pub fn plots(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<(String, String)> {

@@ -1,4 +1,5 @@
-//! The steering law psi of a non-circular pair (see THESIS-NOTES items 1, 2).
+//! The steering law psi of a non-circular pair (docs/design-notes.md, T1
+//! and T2).
 //!
 //! Two identical pairs per axle, driven in opposite senses, give the left
 //! wheel psi(theta) and the right wheel -psi(-theta). So psi is not odd: for

@@ -4,14 +4,14 @@
 //! revolution (STEP exact, STL meshed), and the toothed gear as an STL
 //! (`bevel_teeth`).
 
-use crate::analysis::Check;
 use crate::design::{BevelDesign, Design, Step};
 use crate::error::Result;
 use crate::export::dxf::{self, DxfDocument};
 use crate::export::OutputSet;
 use crate::gears::bevel::BevelGear;
 use crate::geometry::arcfit::BulgePolyline;
-use crate::report::Part;
+use crate::pipeline::analysis::Check;
+use crate::pipeline::Part;
 use std::collections::BTreeMap;
 
 /// The blank's half-section in (axial z, radius r), z from the crown plane
@@ -260,12 +260,12 @@ fn datasheet(
         }
     }
     md.push_str("\n## Checks\n\n");
-    md.push_str(&crate::report::datasheet::check_rows(&own));
+    md.push_str(&crate::pipeline::datasheet::check_rows(&own));
     let paths = (
         format!("datasheets/{part_id}.json"),
         format!("datasheets/{part_id}.md"),
     );
-    files.add(&paths.0, crate::report::to_text(&sheet).into_bytes());
+    files.add(&paths.0, crate::export::json::to_text(&sheet).into_bytes());
     files.add(&paths.1, md.into_bytes());
     paths
 }

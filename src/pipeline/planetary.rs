@@ -5,8 +5,6 @@
 //! The ring (a shaper-cut internal gear) is built by `ring`.
 
 use super::{Solids, Stage};
-use crate::analysis::planetary::PlanetaryAnalysis;
-use crate::analysis::Check;
 use crate::design::{Design, PlanetaryDesign, Step};
 use crate::error::{Error, Result};
 use crate::export::dxf::{self, DxfDocument};
@@ -19,8 +17,10 @@ use crate::gears::noncircular::verify::{verify, OffsetRoll, Verification, Verify
 use crate::gears::noncircular::PairSpec;
 use crate::gears::transmission::ConstantRatio;
 use crate::geometry::arcfit::{self, BulgePolyline};
-use crate::report::datasheet::SpurSheet;
-use crate::report::Part;
+use crate::pipeline::analysis::planetary::PlanetaryAnalysis;
+use crate::pipeline::analysis::Check;
+use crate::pipeline::datasheet::SpurSheet;
+use crate::pipeline::Part;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
@@ -350,7 +350,7 @@ pub fn build(
         );
         files.add(
             &sheet_json,
-            crate::report::to_text(&sheet.json(&own)).into_bytes(),
+            crate::export::json::to_text(&sheet.json(&own)).into_bytes(),
         );
         files.add(&sheet_md, sheet.markdown(&own).into_bytes());
         parts.push(Part {

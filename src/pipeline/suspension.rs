@@ -3,13 +3,13 @@
 //! `[suspension.solids]`, every part of the 3D layout as STEP and STL.
 
 use super::solids::{extruded_part, Placement};
-use crate::analysis::{Analysis, Check};
 use crate::design::{Design, Step, SuspensionDesign};
 use crate::error::{Error, Result};
 use crate::export::dxf::{self, DxfDocument};
 use crate::export::OutputSet;
 use crate::geometry::arcfit::BulgePolyline;
-use crate::report::Part;
+use crate::pipeline::analysis::{Analysis, Check};
+use crate::pipeline::Part;
 use crate::suspension::layout::{layout, Cylinder};
 use crate::suspension::{Pose, Suspension};
 use std::collections::BTreeMap;
@@ -168,7 +168,7 @@ pub fn build(
         .remove(0);
     let range = sa.spring_range();
     let cylinders = layout(m, &pose, &solids.sizes, range)
-        .map_err(|e| crate::analysis::suspension::layout_error(design, &e))?;
+        .map_err(|e| crate::pipeline::analysis::suspension::layout_error(design, &e))?;
     for c in &cylinders {
         solid_part(c, files, parts, checks)?;
     }

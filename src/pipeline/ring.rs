@@ -5,8 +5,8 @@
 //! `meshcheck` (the same roller `mesh-check` uses on any tool's files), and
 //! extruded to STEP/STL with a data sheet.
 
+use super::mesh_check::{self, Limits, MeshCheck};
 use super::planetary::{involute_deviation, round_gear_dxf, ExactTooth, BACKLASH, FACE_WIDTH};
-use crate::analysis::Check;
 use crate::design::{Design, Step};
 use crate::error::Result;
 use crate::export::OutputSet;
@@ -14,8 +14,8 @@ use crate::gears::internal::{generate, InternalGear, InternalSpec};
 use crate::gears::noncircular::verify::OffsetRoll;
 use crate::gears::transmission::ConstantRatio;
 use crate::geometry::arcfit::BulgePolyline;
-use crate::meshcheck::{self, Limits, MeshCheck};
-use crate::report::Part;
+use crate::pipeline::analysis::Check;
+use crate::pipeline::Part;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
@@ -231,7 +231,7 @@ pub fn build(
         max_error_deg: MAX_TE_DEG,
         module,
     };
-    let mesh = meshcheck::check(&teeth_read, &planet_placed, a, &law, &limits);
+    let mesh = mesh_check::check(&teeth_read, &planet_placed, a, &law, &limits);
     for (what, value, limit, pass) in [
         (
             "outline crossings at the law's position",
@@ -281,7 +281,7 @@ pub fn build(
         .iter()
         .filter(|e| **e != 0.0)
         .map(|&e| {
-            let m = meshcheck::check(
+            let m = mesh_check::check(
                 &teeth_read,
                 &planet_placed,
                 a + e,
@@ -391,7 +391,10 @@ pub fn build(
             if c.pass { "pass" } else { "FAIL" }
         ));
     }
-    files.add(&sheet_json, crate::report::to_text(&sheet).into_bytes());
+    files.add(
+        &sheet_json,
+        crate::export::json::to_text(&sheet).into_bytes(),
+    );
     files.add(&sheet_md, md.into_bytes());
     parts.push(Part {
         id: id.into(),

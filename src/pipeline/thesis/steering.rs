@@ -1,115 +1,15 @@
-//! Comparison of computed figures with the thesis' printed values, and the
-//! thesis inconsistencies the design resolves (THESIS-NOTES.md).
-//!
-//! The thesis values below are reference data transcribed from the thesis;
-//! every "computed" value comes from the analysis. Sign convention: the
-//! thesis takes steering angles negative for a left turn, ours (ISO 8855)
-//! positive, so computed angles are negated before comparing.
+//! The steering comparisons with the thesis (chapter 7) and the 34 %
+//! radius claim. Sign convention: the thesis takes steering angles
+//! negative for a left turn, ours (ISO 8855) positive, so computed angles
+//! are negated before comparing.
 
-use crate::analysis::{drive_travel, Analysis, ModeAnalysis};
+use super::{row, Row};
 use crate::design::{Design, SteeringSystem};
+use crate::pipeline::analysis::{drive_travel, Analysis, ModeAnalysis};
 use crate::steering::ackermann::Radii;
 use crate::steering::law::FrontLaw;
 use crate::steering::law::LawSpec;
 use crate::steering::Mode;
-
-/// Outcome of one comparison.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Status {
-    /// Within tolerance.
-    Pass,
-    /// Outside tolerance because the thesis is inconsistent; explained.
-    Deviation,
-    /// Outside tolerance with no explanation: a failure.
-    Fail,
-}
-
-/// One row: thesis value against computed value.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Comparison {
-    /// Identifier.
-    pub id: String,
-    /// Where in the thesis.
-    pub source: &'static str,
-    /// What it is.
-    pub quantity: String,
-    /// As printed.
-    pub thesis: f64,
-    /// Ours.
-    pub computed: f64,
-    /// computed - thesis.
-    pub deviation: f64,
-    /// Allowed |deviation|.
-    pub tolerance: f64,
-    /// Unit.
-    pub unit: &'static str,
-    /// Outcome.
-    pub status: Status,
-    /// Why the tolerance, or why it deviates.
-    pub note: String,
-}
-
-pub(super) struct Row {
-    pub(super) id: String,
-    pub(super) source: &'static str,
-    pub(super) quantity: String,
-    pub(super) thesis: f64,
-    pub(super) computed: f64,
-    pub(super) tolerance: f64,
-    pub(super) unit: &'static str,
-    pub(super) note: String,
-    /// Set when the thesis is known to be inconsistent here.
-    pub(super) explained: Option<String>,
-}
-
-impl Row {
-    pub(super) fn finish(self) -> Comparison {
-        let deviation = self.computed - self.thesis;
-        let within = deviation.abs() <= self.tolerance;
-        let (status, note) = match (within, self.explained) {
-            (true, _) => (Status::Pass, self.note),
-            (false, Some(why)) => (Status::Deviation, why),
-            (false, None) => (Status::Fail, self.note),
-        };
-        Comparison {
-            id: self.id,
-            source: self.source,
-            quantity: self.quantity,
-            thesis: self.thesis,
-            computed: self.computed,
-            deviation,
-            tolerance: self.tolerance,
-            unit: self.unit,
-            status,
-            note,
-        }
-    }
-}
-
-#[allow(clippy::too_many_arguments)] // one argument per table column
-pub(super) fn row(
-    id: &str,
-    source: &'static str,
-    quantity: &str,
-    thesis: f64,
-    computed: f64,
-    tolerance: f64,
-    unit: &'static str,
-    note: &str,
-) -> Row {
-    Row {
-        id: id.to_string(),
-        source,
-        quantity: quantity.to_string(),
-        thesis,
-        computed,
-        tolerance,
-        unit,
-        note: note.to_string(),
-        explained: None,
-    }
-}
 
 /// Radii named for the 34 % claim.
 fn named_radii(r: &Radii) -> [(&'static str, f64); 7] {
@@ -173,21 +73,8 @@ pub fn radius_claim(two: &ModeAnalysis, four: &ModeAnalysis) -> RadiusClaim {
     }
 }
 
-/// All thesis comparisons for a design whose reference is the thesis.
-pub fn comparisons(design: &Design, analysis: &Analysis) -> (Vec<Comparison>, Option<RadiusClaim>) {
-    let mut rows: Vec<Row> = Vec::new();
-    let claim = match &design.steering {
-        Some(sys) => steering_rows(design, sys, analysis, &mut rows),
-        None => None,
-    };
-    if let (Some(s), Some(sa)) = (&design.suspension, &analysis.suspension) {
-        rows.extend(super::suspension_thesis::rows(s, sa));
-    }
-    (rows.into_iter().map(Row::finish).collect(), claim)
-}
-
 /// The steering comparisons (chapter 7); returns the 34 % claim.
-fn steering_rows(
+pub(super) fn steering_rows(
     design: &Design,
     sys: &SteeringSystem,
     analysis: &Analysis,
@@ -283,7 +170,7 @@ fn steering_rows(
                 "",
             );
             r.explained = Some(format!(
-                "THESIS-NOTES item 2: the thesis sets delta1 = dR (identity) but its chain has planetary {} x bevel {} = {}:1, so {phi_max:.0} deg at the steering wheel is {:.2} deg at the drive gear; ackerforge derives the travel from the ratios and scales the law to full lock",
+                "design notes T2: the thesis sets delta1 = dR (identity) but its chain has planetary {} x bevel {} = {}:1, so {phi_max:.0} deg at the steering wheel is {:.2} deg at the drive gear; ackerforge derives the travel from the ratios and scales the law to full lock",
                 sys.gearbox.planetary_ratio,
                 sys.gearbox.bevel_split_ratio,
                 sys.gearbox.planetary_ratio * sys.gearbox.bevel_split_ratio,
@@ -302,7 +189,7 @@ fn steering_rows(
                 "",
             );
             r.explained = Some(format!(
-                "follows from item 2: with the drive travel {:.2} deg instead of 31.33 deg the straight-ahead ratio psi'(0) is {:.4}, not 1, so r1(0) = a psi'/(1 + psi') is not a/2",
+                "follows from design notes T2: with the drive travel {:.2} deg instead of 31.33 deg the straight-ahead ratio psi'(0) is {:.4}, not 1, so r1(0) = a psi'/(1 + psi') is not a/2",
                 deg(p.law.theta_max()),
                 centre.ratio
             ));
@@ -330,7 +217,7 @@ fn steering_rows(
             "",
         );
         r.explained = Some(format!(
-            "THESIS-NOTES item 1: eq 7.29 as printed is odd, so the mirrored pairs steer both wheels alike (dL = dR = {:.2} deg at full lock); ackerforge uses a non-odd psi (law `{}`) that satisfies Ackermann exactly",
+            "design notes T1: eq 7.29 as printed is odd, so the mirrored pairs steer both wheels alike (dL = dR = {:.2} deg at full lock); ackerforge uses a non-odd psi (law `{}`) that satisfies Ackermann exactly",
             deg(left),
             sys.requirements.law.id()
         ));
@@ -445,7 +332,7 @@ fn steering_rows(
                 "",
             );
             r.explained = Some(format!(
-                "THESIS-NOTES item 2: the travel follows from the chain ratios ({:.2} deg), not from an identity with the outer wheel",
+                "design notes T2: the travel follows from the chain ratios ({:.2} deg), not from an identity with the outer wheel",
                 deg(p.law.theta_max())
             ));
             rows.push(r);
@@ -542,7 +429,7 @@ fn steering_rows(
                 "m",
                 "",
             );
-            r.explained = Some("THESIS-NOTES item 3: Fig 7.8 does not define 2.89 m / 1.90 m and no radius of the Ackermann geometry reproduces them (their ratio, 34.3 %, is what the text quotes)".into());
+            r.explained = Some("design notes T3: Fig 7.8 does not define 2.89 m / 1.90 m and no radius of the Ackermann geometry reproduces them (their ratio, 34.3 %, is what the text quotes)".into());
             rows.push(r);
             let mut r = row(
                 "fig7.8-1.90",
@@ -557,7 +444,7 @@ fn steering_rows(
                 "m",
                 "",
             );
-            r.explained = Some("THESIS-NOTES item 3: see the row above".into());
+            r.explained = Some("design notes T3: see the row above".into());
             rows.push(r);
             Some(claim)
         }

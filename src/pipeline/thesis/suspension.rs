@@ -9,9 +9,9 @@
 //! the template: 0.18 deg, 1.12 mm); the thesis' own arithmetic is checked
 //! separately, with its printed lengths, to its printed digits.
 
-use super::thesis::{row, Row};
-use crate::analysis::SuspensionAnalysis;
+use super::{row, Row};
 use crate::design::{SuspensionDesign, ThesisTable};
+use crate::pipeline::analysis::SuspensionAnalysis;
 use crate::suspension::closed_form::CarriageRocker;
 
 const ANGLE_TOL: f64 = 0.2;

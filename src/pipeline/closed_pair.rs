@@ -3,9 +3,6 @@
 //! `[[gears.closed]]` in a design): DXF, STEP and STL written and re-read,
 //! the outlines rolled over a full turn, every figure checked.
 
-use crate::analysis::Check;
-use crate::build::gear_dxf::{gear_document, r12_copy};
-use crate::build::max_deviation;
 pub use crate::design::ClosedLaw;
 use crate::error::{Error, Result};
 use crate::export::dxf::DxfDocument;
@@ -18,8 +15,11 @@ use crate::gears::transmission::{ExpressionLaw, PeriodicTableLaw, Transmission};
 use crate::geometry::arcfit::BulgePolyline;
 use crate::math::expr::Expr;
 use crate::math::spline::CubicSpline;
-use crate::meshcheck::outline_of;
-use crate::report::Part;
+use crate::pipeline::analysis::Check;
+use crate::pipeline::gear_dxf::{gear_document, r12_copy};
+use crate::pipeline::max_deviation;
+use crate::pipeline::mesh_check::outline_of;
+use crate::pipeline::Part;
 
 /// A generated, written and verified closed pair.
 pub struct ClosedPairBuild {
@@ -93,7 +93,7 @@ impl ClosedLaw {
 /// but the last (which must be the first one turn on), by a periodic spline.
 pub fn periodic_table(path: &std::path::Path) -> Result<PeriodicTableLaw> {
     use std::f64::consts::TAU;
-    let points = crate::meshcheck::table_points(path)?;
+    let points = crate::pipeline::mesh_check::table_points(path)?;
     let file = path.display().to_string();
     let (first, last) = (points[0], points[points.len() - 1]);
     let turn = |d: f64| (d - TAU).abs() < 1e-9_f64.to_radians();
@@ -211,7 +211,7 @@ pub fn build(
         } else {
             None
         };
-        let (step, stl) = crate::build::solids::extruded_part(
+        let (step, stl) = crate::pipeline::solids::extruded_part(
             &id,
             &gear.outline,
             &[&gear.bore],
@@ -312,7 +312,7 @@ fn mesh_checks(v: &Verification, p: &PairSpec, dxf_deviation: f64, prefix: &str)
         prefix.trim_end_matches('-').to_string()
     };
     let mut checks =
-        crate::build::rolled_checks(v, p, &pair, "the turn", &|kind| format!("{prefix}{kind}"));
+        crate::pipeline::rolled_checks(v, p, &pair, "the turn", &|kind| format!("{prefix}{kind}"));
     checks.push(Check::at_most(
         format!("{prefix}dxf-outline-deviation"),
         format!("{pair}: written DXF outlines against the generated ones (largest distance)"),

@@ -4,7 +4,6 @@
 
 use super::gear_dxf::{gear_document, r12_copy};
 use super::max_deviation;
-use crate::analysis::{Check, PairAnalysis};
 use crate::design::{Design, Step};
 use crate::error::Result;
 use crate::export::dxf::{self, DxfDocument};
@@ -15,7 +14,8 @@ use crate::gears::noncircular::verify::{
     roll_offset, verify, OffsetRoll, Verification, VerifySettings,
 };
 use crate::gears::noncircular::PairSpec;
-use crate::report::Part;
+use crate::pipeline::analysis::{Check, PairAnalysis};
+use crate::pipeline::Part;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 

@@ -7,10 +7,10 @@
 use super::planetary::SpurMesh;
 use super::ring::RingMesh;
 use super::PairGears;
-use crate::analysis::{Analysis, Check};
 use crate::design::{Design, Spec};
 use crate::gears::noncircular::outline::pair_teeth;
 use crate::gears::noncircular::verify::OffsetRoll;
+use crate::pipeline::analysis::{Analysis, Check};
 
 /// One gear pair's figures, whatever made it.
 struct GearFigures<'a> {

@@ -2,12 +2,12 @@
 //! shared by the sector and closed non-circular gears, and its R12 copy for
 //! old CAM, re-read and checked.
 
-use crate::analysis::Check;
 use crate::error::Result;
 use crate::export::dxf::{self, DxfDocument};
 use crate::export::OutputSet;
 use crate::gears::noncircular::outline::SectorGear;
 use crate::geometry::arcfit::BulgePolyline;
+use crate::pipeline::analysis::Check;
 
 /// The polyline moved by dx along x.
 pub(crate) fn moved(poly: &BulgePolyline, dx: f64) -> BulgePolyline {

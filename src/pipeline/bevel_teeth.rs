@@ -11,11 +11,11 @@
 //! STEP: the flanks are not surfaces truck can represent exactly, and a
 //! faceted STEP would only repeat the STL.
 
-use crate::analysis::Check;
 use crate::export::stl::Mesh;
 use crate::export::OutputSet;
 use crate::gears::bevel::{BevelGear, BevelPair};
 use crate::gears::bevel_teeth::{profile, BevelTeethSpec, Direction};
+use crate::pipeline::analysis::Check;
 use std::f64::consts::PI;
 
 /// Azimuth samples of the blank's surfaces of revolution.

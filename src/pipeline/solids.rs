@@ -2,12 +2,12 @@
 //! listed: the STL must be watertight with the volume of the contours, the
 //! STEP one named manifold solid in AP214.
 
-use crate::analysis::Check;
 use crate::error::{Error, Result};
 use crate::export::step::{step_text, SCHEMA};
 use crate::export::stl::{prism, Mesh};
 use crate::export::OutputSet;
 use crate::geometry::arcfit::BulgePolyline;
+use crate::pipeline::analysis::Check;
 use crate::solid::extrude;
 
 /// Whether a build makes the STEP/STL solids of its gears (a benchmark of

@@ -1,29 +1,48 @@
-//! Assembles everything a design asks for: analysis, files in memory, the
-//! checks of the written files (re-read independently), and the reports.
-//! `check` runs exactly this without writing; `build` then commits.
+//! Runs a design: the analysis, every part's files in memory, the checks
+//! of those files (re-read independently) and the thesis comparisons,
+//! into one [`Outcome`]. Nothing here writes to disk or renders a report:
+//! `report` reads the outcome, the CLI writes both.
 
+pub mod analysis;
 pub mod bevel;
 mod bevel_teeth;
-pub mod closed;
+pub mod closed_pair;
+pub mod closed_pairs;
+pub mod datasheet;
 pub(crate) mod gear_dxf;
+pub mod mesh_check;
 mod noncircular;
 pub mod planetary;
 pub mod ring;
 pub(crate) mod solids;
 mod spec;
 mod suspension;
+pub mod thesis;
 
 pub use noncircular::PairGears;
 
-use crate::analysis::{analyse_before_clearance, clearance_of, Analysis, Check};
 use crate::design::{Design, Reference};
 use crate::error::Result;
 use crate::export::OutputSet;
 use crate::geometry::arcfit::{self, BulgePolyline};
-use crate::report::thesis::{comparisons, Comparison, RadiusClaim, Status};
-use crate::report::{self, Part};
+use analysis::{analyse_before_clearance, clearance_of, Analysis, Check};
+use serde::Serialize;
 pub use solids::Solids;
 use std::collections::BTreeMap;
+use thesis::{comparisons, Comparison, RadiusClaim, Status};
+
+/// A part listed in manifest.json.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Part {
+    /// Identifier, e.g. `front-2ws-drive`.
+    pub id: String,
+    /// What it is, e.g. `noncircular-drive-gear`.
+    pub kind: &'static str,
+    /// Files by format (`dxf`, `step`, `stl`), relative to the output dir.
+    pub files: BTreeMap<&'static str, String>,
+    /// Key figures.
+    pub properties: serde_json::Value,
+}
 
 /// What a build stage adds: files, manifest parts, checks and warnings.
 #[derive(Default)]
@@ -48,8 +67,8 @@ impl Stage {
     }
 }
 
-/// The result of assembling a design.
-pub struct Build {
+/// The result of running a design.
+pub struct Outcome {
     /// The computations.
     pub analysis: Analysis,
     /// The non-circular gears and their verification.
@@ -59,7 +78,7 @@ pub struct Build {
     /// The internal meshes built (ring-planet), also in `spur_pairs`.
     pub rings: Vec<ring::RingMesh>,
     /// The closed non-circular pairs (`[[gears.closed]]`).
-    pub closed: Vec<closed::ClosedBuilt>,
+    pub closed: Vec<closed_pairs::ClosedBuilt>,
     /// Checks: the analysis' and the written files'.
     pub checks: Vec<Check>,
     /// Thesis comparisons (empty unless the design's reference is the thesis).
@@ -72,7 +91,7 @@ pub struct Build {
     pub files: OutputSet,
 }
 
-impl Build {
+impl Outcome {
     /// Checks that failed.
     pub fn failed_checks(&self) -> Vec<&Check> {
         self.checks.iter().filter(|c| !c.pass).collect()
@@ -145,18 +164,18 @@ pub fn max_deviation(
 /// pairs, with their stage.
 type GearSetsBuilt = (
     Option<(planetary::SpurMesh, ring::RingMesh)>,
-    Vec<closed::ClosedBuilt>,
+    Vec<closed_pairs::ClosedBuilt>,
     Stage,
 );
 
-/// Analyse, build every file in memory and check the files.
-pub fn assemble(design: &Design) -> Result<Build> {
-    assemble_with(design, &|_| {})
+/// Analyse, make every part's files in memory and check the files.
+pub fn run(design: &Design) -> Result<Outcome> {
+    run_with_progress(design, &|_| {})
 }
 
-/// [`assemble`], telling `progress` how many cells the clearance search has
+/// [`run`], telling `progress` how many cells the clearance search has
 /// evaluated (for a progress bar).
-pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<Build> {
+pub fn run_with_progress(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<Outcome> {
     let mut analysis = analyse_before_clearance(design)?;
     let mut checks = analysis.checks.clone();
     let (comparisons, radius_claim) = match design.reference {
@@ -191,7 +210,7 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
                         }
                         _ => None,
                     };
-                    let closed = closed::build(design, &mut st)?;
+                    let closed = closed_pairs::build(design, &mut st)?;
                     Ok((spur, closed, st))
                 },
             )
@@ -209,7 +228,7 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
         .warnings
         .extend(gears.iter().flat_map(noncircular::warnings));
     checks.extend(spec::checks(design, &analysis, &gears, &spur, &rings));
-    let mut build = Build {
+    Ok(Outcome {
         analysis,
         spur,
         rings,
@@ -220,32 +239,7 @@ pub fn assemble_with(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Resu
         radius_claim,
         parts,
         files,
-    };
-    let plots = report::plots::all(design, &build);
-    let mut reports = BTreeMap::from([
-        ("json".to_string(), "report.json".to_string()),
-        ("markdown".to_string(), "report.md".to_string()),
-    ]);
-    for (name, svg) in &plots {
-        reports.insert(
-            format!("plot:{}", name.trim_end_matches(".svg")),
-            format!("plots/{name}"),
-        );
-        build
-            .files
-            .add(format!("plots/{name}"), svg.clone().into_bytes());
-    }
-    let json = report::json::report(design, &build);
-    let markdown = report::markdown::report(design, &build, &plots);
-    let manifest = report::manifest(&design.name, &design.source_file, &build.parts, &reports);
-    build
-        .files
-        .add("report.json", report::to_text(&json).into_bytes());
-    build.files.add("report.md", markdown.into_bytes());
-    build
-        .files
-        .add("manifest.json", report::to_text(&manifest).into_bytes());
-    Ok(build)
+    })
 }
 
 /// The rolled outlines' smallest distance at the law's pose against half

@@ -1,8 +1,8 @@
 //! Data sheets of spur gears (JSON and Markdown): dimensions, inspection
 //! figures (span over k teeth, measurement over two pins) and checks.
 
-use crate::analysis::Check;
 use crate::gears::involute::{inv, inv_inverse};
+use crate::pipeline::analysis::Check;
 use serde_json::{json, Value};
 use std::f64::consts::PI;
 

@@ -1,9 +1,9 @@
 //! `[[gears.closed]]`: each closed non-circular pair generated, written
 //! (dxf/closed-<id>-drive.dxf, -driven.dxf, -pair.dxf; step/, stl/),
-//! re-read and rolled over a full turn by [`crate::closedpair`].
+//! re-read and rolled over a full turn by [`crate::pipeline::closed_pair`].
 
+use super::closed_pair::{self, Naming};
 use super::Stage;
-use crate::closedpair::{self, Naming};
 use crate::design::{ClosedLaw, Design, Step};
 use crate::error::Result;
 use crate::gears::noncircular::verify::Verification;
@@ -37,7 +37,7 @@ pub fn build(design: &Design, stage: &mut Stage) -> Result<Vec<ClosedBuilt>> {
             Step::Index(i),
             Step::Key(field),
         ];
-        let built = closedpair::build(
+        let built = closed_pair::build(
             &c.law,
             c.teeth,
             &c.gear,

@@ -1,0 +1,190 @@
+//! `ackerforge mesh-check`: roll two gear outlines from DXF files against
+//! a law.
+
+use crate::error::Error;
+use std::path::{Path, PathBuf};
+
+/// The options of `mesh-check`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Drive gear DXF.
+    pub drive: PathBuf,
+    /// Driven gear DXF.
+    pub driven: PathBuf,
+    /// Centre distance A, mm.
+    #[arg(long)]
+    pub center_distance: f64,
+    /// The law psi(theta) as an expression in radians, e.g.
+    /// "phi - 0.08*sin(2*phi)" (theta, phi or t; sin cos tan atan exp ln sqrt; pi).
+    #[arg(
+        long,
+        conflicts_with = "law_table",
+        required_unless_present = "law_table"
+    )]
+    pub law: Option<String>,
+    /// The law as a CSV file of `theta_deg, psi_deg` lines ('#' starts a
+    /// comment), interpolated by a natural cubic spline.
+    #[arg(long)]
+    pub law_table: Option<PathBuf>,
+    /// Drive angle range "LO:HI" in degrees [default: the table's range,
+    /// or -180:180 for an expression].
+    #[arg(long, allow_hyphen_values = true)]
+    pub theta_range: Option<String>,
+    /// Poses to simulate.
+    #[arg(long, default_value_t = 2001)]
+    pub steps: usize,
+    /// Largest free play allowed, deg.
+    #[arg(long, default_value_t = 0.5)]
+    pub max_free_play_deg: f64,
+    /// Largest deviation of the free play's middle from psi, deg.
+    #[arg(long, default_value_t = 0.05)]
+    pub max_error_deg: f64,
+    /// Module, mm (sets the examined window and contact clustering).
+    #[arg(long, default_value_t = 3.0)]
+    pub module: f64,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Run `mesh-check`: true when the pair passed.
+pub fn run(args: Args) -> Result<bool, Error> {
+    let Args {
+        drive,
+        driven,
+        center_distance,
+        law,
+        law_table,
+        theta_range,
+        steps,
+        max_free_play_deg,
+        max_error_deg,
+        module,
+        json,
+    } = args;
+    mesh_check(
+        &drive,
+        &driven,
+        center_distance,
+        law,
+        law_table,
+        theta_range,
+        steps,
+        (max_free_play_deg, max_error_deg, module),
+        json,
+    )
+}
+
+#[allow(clippy::too_many_arguments)] // one argument per command-line option
+fn mesh_check(
+    drive: &Path,
+    driven: &Path,
+    center_distance: f64,
+    law: Option<String>,
+    table: Option<PathBuf>,
+    range: Option<String>,
+    steps: usize,
+    limits: (f64, f64, f64),
+    json: bool,
+) -> Result<bool, Error> {
+    use crate::gears::transmission::{ExpressionLaw, Transmission};
+    let positive = |name: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(Error::input(
+                name,
+                (0, 0),
+                name,
+                v.to_string(),
+                "a positive number",
+            ))
+        }
+    };
+    let center_distance = positive("--center-distance", center_distance)?;
+    let (max_free_play_deg, max_error_deg, module) = (
+        positive("--max-free-play-deg", limits.0)?,
+        positive("--max-error-deg", limits.1)?,
+        positive("--module", limits.2)?,
+    );
+    if !(2..=1_000_000).contains(&steps) {
+        return Err(Error::input(
+            "--steps",
+            (0, 0),
+            "--steps",
+            steps.to_string(),
+            "a whole number in [2, 1000000]",
+        ));
+    }
+    let (law, default_range): (Box<dyn Transmission>, (f64, f64)) = match (law, table) {
+        (Some(text), _) => {
+            let e = crate::math::expr::Expr::parse(&text).map_err(|m| {
+                Error::input(
+                    "--law",
+                    (0, 0),
+                    "--law",
+                    format!("{text:?}: {m}"),
+                    "an expression in theta",
+                )
+            })?;
+            (
+                Box::new(ExpressionLaw(e)),
+                (-std::f64::consts::PI, std::f64::consts::PI),
+            )
+        }
+        (None, Some(path)) => {
+            let t = crate::pipeline::mesh_check::law_table(&path)?;
+            let knots = t.0.knots();
+            let range = (knots[0], knots[knots.len() - 1]);
+            (Box::new(t), range)
+        }
+        (None, None) => {
+            return Err(Error::input(
+                "mesh-check",
+                (0, 0),
+                "--law",
+                "no law",
+                "--law EXPR or --law-table FILE",
+            ))
+        }
+    };
+    let theta_range = match range {
+        Some(text) => crate::pipeline::mesh_check::theta_range(&text)?,
+        None => default_range,
+    };
+    let read = |p: &Path| -> Result<_, Error> {
+        let bytes = std::fs::read(p).map_err(|e| Error::io(p, e))?;
+        crate::pipeline::mesh_check::outline_of(&bytes, &p.display().to_string())
+    };
+    let (a, b) = (read(drive)?, read(driven)?);
+    let limits = crate::pipeline::mesh_check::Limits {
+        theta_range,
+        steps,
+        max_free_play_deg,
+        max_error_deg,
+        module,
+    };
+    let result = crate::pipeline::mesh_check::check(&a, &b, center_distance, law.as_ref(), &limits);
+    if json {
+        let value = serde_json::to_value(&result).unwrap_or_default();
+        println!("{}", crate::export::json::to_text(&value).trim_end());
+    } else {
+        println!(
+            "mesh-check: {} poses over {:.2}..{:.2} deg; free play {:.5}..{:.5} deg; drive side {:+.6}..{:+.6} deg, coast side {:+.6}..{:+.6} deg from psi; crossings {}; clearance at psi >= {:.6} mm",
+            result.steps, result.theta_range_deg.0, result.theta_range_deg.1, result.free_play_deg.0, result.free_play_deg.1,
+            result.drive_side_deg.0, result.drive_side_deg.1, result.coast_side_deg.0, result.coast_side_deg.1, result.crossings, result.min_clearance_mm
+        );
+        for f in &result.failures {
+            println!("FAIL  {f}");
+        }
+        println!(
+            "{}",
+            if result.failures.is_empty() {
+                "pass"
+            } else {
+                "fail"
+            }
+        );
+    }
+    Ok(result.failures.is_empty())
+}

@@ -1,0 +1,75 @@
+//! The ackerforge command line: parses, calls the library, writes, and
+//! maps outcomes to exit codes (0 pass, 1 a check failed, 2 bad input or
+//! I/O). The only place that joins the pipeline, the reports and the disk;
+//! one file per subcommand.
+
+mod build;
+mod check;
+mod closed_pair;
+mod mesh_check;
+mod text;
+
+use crate::error::Error;
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "ackerforge",
+    version,
+    about = "Steering kinematics and non-circular steering gears of the thesis 4x4 terrain vehicle: design file in, checked parts and reports out."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Build everything the design asks for: report.json, report.md, SVG
+    /// plots, DXF files and manifest.json. Exits 1 if a check fails (all
+    /// files are still written), 2 on bad input (nothing is written).
+    Build(build::Args),
+    /// Run every validation (clearance over travel x steer, the spec's
+    /// limits, gear meshes, the design's consistency) and print a table;
+    /// no design outputs are written. Exits 0 when all pass, 1 when one
+    /// fails, 2 on bad input.
+    Check(check::Args),
+    /// Generate a closed non-circular pair from a transmission law with a
+    /// whole number of teeth (centre distance solved), write drive.dxf,
+    /// driven.dxf, pair.dxf, step/*.step, stl/*.stl and report.json, and
+    /// verify by rolling the re-read outlines over a full turn. Exits 1
+    /// when a check fails.
+    ClosedPair(closed_pair::Args),
+    /// Roll two gear outlines from DXF files (any tool's: the closed
+    /// polyline on layer OUTLINE, else the largest closed polyline) against
+    /// a transmission law. Drive centred at its origin, driven at (A, 0),
+    /// both drawn at theta = 0; positive theta turns the drive
+    /// counter-clockwise and the driven clockwise by psi(theta). Exits 1
+    /// when the pair interferes, loses contact, or misses the law.
+    MeshCheck(mesh_check::Args),
+}
+
+/// Parse the command line, run the subcommand, map the outcome to an exit
+/// code and print any error.
+pub fn main() -> ExitCode {
+    let outcome = match Cli::parse().command {
+        Command::Build(args) => build::run(args),
+        Command::Check(args) => check::run(args),
+        Command::ClosedPair(args) => closed_pair::run(args),
+        Command::MeshCheck(args) => mesh_check::run(args),
+    };
+    exit_code(outcome)
+}
+
+/// 0 when everything passed, 1 when a check failed, the error's code else.
+fn exit_code(outcome: Result<bool, Error>) -> ExitCode {
+    match outcome {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
