@@ -8,6 +8,7 @@
 //! curve independently (see `export::dxf`).
 
 use super::vec2::{cross, dot, sub};
+use crate::math::tol::ANGLE_ROUNDING;
 
 /// A polyline of arcs: vertex i to i+1 bulges by `bulges[i]`
 /// (tan of a quarter of the included angle, positive counter-clockwise).
@@ -30,7 +31,7 @@ pub fn bulge_through(p0: [f64; 2], pm: [f64; 2], p1: [f64; 2]) -> f64 {
 
 /// Centre and radius of a bulged segment (None when straight).
 pub fn arc_centre(p0: [f64; 2], p1: [f64; 2], bulge: f64) -> Option<([f64; 2], f64)> {
-    if bulge.abs() < 1e-12 {
+    if bulge.abs() < ANGLE_ROUNDING {
         return None;
     }
     let chord = sub(p1, p0);
@@ -259,7 +260,7 @@ impl BulgePolyline {
                 let (p, q, b) = (self.points[i], self.points[(i + 1) % n], self.bulges[i]);
                 let chord = (q[0] - p[0]).hypot(q[1] - p[1]);
                 let sweep = 4.0 * b.atan();
-                if sweep.abs() < 1e-12 {
+                if sweep.abs() < ANGLE_ROUNDING {
                     chord
                 } else {
                     chord * (sweep / 2.0) / (sweep / 2.0).sin()

@@ -5,3 +5,4 @@ pub mod expr;
 pub mod jet;
 pub mod quadrature;
 pub mod spline;
+pub mod tol;

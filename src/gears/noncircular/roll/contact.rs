@@ -9,6 +9,9 @@ use crate::gears::transmission::Transmission;
 use crate::geometry::intersect::{circle_circle, circle_line, Capsule};
 use crate::geometry::vec2::{cross, dot, norm, rotate_about, sub, Point as P};
 use crate::math::jet::variable;
+use crate::math::tol::{
+    ANGLE_ROUNDING, BOUND_MARGIN, LENGTH_ROUNDING, RELATIVE_ROUNDING, SAME_POINT,
+};
 
 /// Where the moving (driven) contour is placed for one pose: turned by
 /// `angle` about its origin and moved by `shift`; only its elements within
@@ -168,7 +171,7 @@ pub(super) fn rotation_within(c: P, from: P, to: P, sense: f64, tan_limit: f64) 
     let (u, v) = (sub(from, c), sub(to, c));
     let (y, x) = (sense * cross(u, v), dot(u, v));
     if tan_limit.is_finite()
-        && (x <= 0.0 || y > x * tan_limit * (1.0 + 1e-9) + 1e-300 || y < -x * 1e-11)
+        && (x <= 0.0 || y > x * tan_limit * (1.0 + RELATIVE_ROUNDING) + 1e-300 || y < -x * 1e-11)
     {
         return None;
     }
@@ -217,7 +220,7 @@ pub(super) fn beyond(bound: (P, f64), reach: f64, (inner, outer): (f64, f64)) ->
 /// How far anything inside a bounding circle moves when turned by `limit`
 /// about c (its farthest point's arc, plus rounding).
 pub(super) fn turning_reach(c: P, limit: f64) -> impl Fn((P, f64)) -> f64 {
-    move |bound: (P, f64)| (norm(sub(bound.0, c)) + bound.1) * limit + 1e-9
+    move |bound: (P, f64)| (norm(sub(bound.0, c)) + bound.1) * limit + BOUND_MARGIN
 }
 
 /// Call `each` with every (moving, fixed) element pair that comes within
@@ -311,7 +314,7 @@ pub(super) fn pair_events(
     (c, sense, limit, tan_limit): (P, f64, f64, f64),
     out: &mut Vec<(f64, P)>,
 ) {
-    let accept = |delta: f64| (-1e-12..=limit).contains(&delta);
+    let accept = |delta: f64| (-ANGLE_ROUNDING..=limit).contains(&delta);
     // Vertex p0 of the moving element reaching the fixed element
     // (p1 is the next element's p0).
     for x in f.meet_circle(c, norm(sub(m.p0, c))).iter() {
@@ -350,7 +353,7 @@ pub(super) fn pair_events(
                             fc[0] + side * fr * u[0] / len,
                             fc[1] + side * fr * u[1] / len,
                         ];
-                        if (norm(sub(t, y)) - mr).abs() > 1e-9 * (1.0 + mr) {
+                        if (norm(sub(t, y)) - mr).abs() > RELATIVE_ROUNDING * (1.0 + mr) {
                             continue;
                         }
                         let back = rotate_about(t, c, -sense * d);
@@ -494,7 +497,9 @@ pub(super) fn crossings(driven: &Contour, b: &Contour, scratch: &mut Scratch) ->
         |(_, e), (_, f)| {
             let points = meeting_points(e, f);
             let interior = |el: &Element, x: P| {
-                el.contains(x) && norm(sub(x, el.p0)) > 1e-9 && norm(sub(x, el.p1)) > 1e-9
+                el.contains(x)
+                    && norm(sub(x, el.p0)) > SAME_POINT
+                    && norm(sub(x, el.p1)) > SAME_POINT
             };
             count += points
                 .iter()
@@ -539,7 +544,7 @@ pub(super) fn clearance(
             )
         })
         .fold(gap * farthest, f64::min);
-    let within = std::cell::Cell::new(bound + 1e-9);
+    let within = std::cell::Cell::new(bound + BOUND_MARGIN);
     let mut nearest = f64::INFINITY;
     candidates(
         (&mut scratch.moving, driven),
@@ -551,7 +556,7 @@ pub(super) fn clearance(
             let d = element_distance(m, f);
             if d < nearest {
                 nearest = d;
-                within.set(within.get().min(d + 1e-12));
+                within.set(within.get().min(d + LENGTH_ROUNDING));
             }
         },
     );

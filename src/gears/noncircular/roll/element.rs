@@ -6,6 +6,7 @@ use crate::geometry::intersect::{
     circle_circle, circle_line, point_segment2, segments_within, Capsule, Points,
 };
 use crate::geometry::vec2::{cross, dot, norm, sub, Point as P};
+use crate::math::tol::{ANGLE_ROUNDING, LENGTH_ROUNDING};
 use std::f64::consts::PI;
 
 /// A segment or arc of a contour.
@@ -31,8 +32,8 @@ impl Element {
         let half_chord = norm(sub(p1, p0)) / 2.0;
         // The arc lies within its chord's half-length plus sagitta of the
         // chord midpoint.
-        let bound = (mid, half_chord * (1.0 + bulge.abs()) + 1e-12);
-        let sagitta = (bulge.abs() <= 1.0).then(|| bulge.abs() * half_chord + 1e-12);
+        let bound = (mid, half_chord * (1.0 + bulge.abs()) + LENGTH_ROUNDING);
+        let sagitta = (bulge.abs() <= 1.0).then(|| bulge.abs() * half_chord + LENGTH_ROUNDING);
         Element {
             p0,
             p1,
@@ -100,7 +101,7 @@ impl Element {
             // the chord.
             let chord = sub(self.p1, self.p0);
             return cross(chord, sub(x, self.p0)) * -sweep.signum()
-                >= -1e-12 * dot(chord, chord).sqrt();
+                >= -LENGTH_ROUNDING * dot(chord, chord).sqrt();
         }
         Self::on_arc(self.arc, x)
     }
@@ -115,7 +116,7 @@ impl Element {
         } else {
             (start - a).rem_euclid(2.0 * PI)
         };
-        rel <= sweep.abs() + 1e-12 || rel >= 2.0 * PI - 1e-12
+        rel <= sweep.abs() + ANGLE_ROUNDING || rel >= 2.0 * PI - ANGLE_ROUNDING
     }
 
     /// Whether a point known to be on the element's circle or line lies
@@ -126,7 +127,7 @@ impl Element {
             None => {
                 let d = sub(self.p1, self.p0);
                 let t = dot(sub(x, self.p0), d) / dot(d, d);
-                (-1e-12..=1.0 + 1e-12).contains(&t)
+                (-ANGLE_ROUNDING..=1.0 + ANGLE_ROUNDING).contains(&t)
             }
         }
     }

@@ -6,6 +6,7 @@ use super::element::Element;
 use crate::geometry::arcfit::BulgePolyline;
 use crate::geometry::intersect::{point_segment2, Capsule};
 use crate::geometry::vec2::{norm, sub, Point as P};
+use crate::math::tol::LENGTH_ROUNDING;
 use std::f64::consts::PI;
 
 /// A closed contour as elements in its own frame, grouped into chunks of
@@ -56,7 +57,7 @@ pub(super) fn capsule_of(elements: &[Element]) -> Capsule {
     Capsule {
         a,
         b,
-        thick: thick + 1e-12,
+        thick: thick + LENGTH_ROUNDING,
     }
 }
 
