@@ -230,3 +230,44 @@ fn a_closed_two_lobe_pair_meshes_all_round() {
     assert!(v.free_play_deg.0 > 0.0);
     assert!(v.contact_ratio.0 > 1.1, "{:?}", v.contact_ratio);
 }
+
+#[test]
+fn a_sector_past_half_a_turn_keeps_its_body_behind_the_teeth() {
+    // 1000 deg of steering-wheel lock: the 4WS drive sector spans 185 deg,
+    // leaving 175 deg for the body arc.
+    let text = template_with("wheel_lock_deg = 540 ", "wheel_lock_deg = 1000 ")
+        .replace("modes = [\"2ws\", \"4ws\"]", "modes = [\"4ws\"]")
+        .replace("reference = \"thesis\"", "reference = \"none\"")
+        .replace("body_radius_mm = 35 ", "body_radius_mm = 22 ")
+        .replace("bore_diameter_mm = 25", "bore_diameter_mm = 20")
+        .replace("keyway_width_mm = 8 ", "keyway_width_mm = 6 ")
+        .replace("keyway_depth_mm = 3.3", "keyway_depth_mm = 2.8");
+    let design = design_from(&text).unwrap();
+    let build = ackerforge::build::assemble(&design).unwrap();
+    let failed = build.failed_checks();
+    assert!(failed.is_empty(), "{failed:#?}");
+    let part = build
+        .parts
+        .iter()
+        .find(|p| p.id == "front-4ws-drive")
+        .unwrap();
+    let faces = &part.properties["end_faces_deg"];
+    let span = (faces[0].as_f64().unwrap() - faces[1].as_f64().unwrap()).rem_euclid(360.0);
+    assert!(span > 184.0 && span < 186.0, "{span}");
+    // From the written DXF alone: the bore's centre (the gear's axis) lies
+    // inside the outline, and the region and area checks ran on it.
+    let outline = ackerforge::meshcheck::outline_of(
+        build.files.get("dxf/front-4ws-drive.dxf").unwrap(),
+        "drive",
+    )
+    .unwrap();
+    let points = outline.sample_closed(1e-3);
+    assert_eq!(
+        ackerforge::geometry::region::winding(&points, [0.0, 0.0]).abs(),
+        1
+    );
+    for id in ["dxf-region-front-4ws-drive", "dxf-area-front-4ws-drive"] {
+        let c = build.checks.iter().find(|c| c.id == id).unwrap();
+        assert!(c.pass, "{c:?}");
+    }
+}

@@ -7,6 +7,7 @@ mod bevel_teeth;
 pub mod closed;
 pub(crate) mod gear_dxf;
 mod noncircular;
+mod outline_region;
 pub mod planetary;
 pub mod ring;
 pub(crate) mod solids;

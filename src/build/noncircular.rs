@@ -137,6 +137,21 @@ fn build_pair(
                 p.outline_tolerance,
                 "mm",
             ));
+            if let (Some(o), Some(b)) = (outline.first(), bore.first()) {
+                let bore_area = super::outline_region::bore_area(
+                    p.bore_diameter / 2.0,
+                    p.keyway_width,
+                    p.keyway_depth,
+                );
+                checks.extend(super::outline_region::checks(
+                    &id,
+                    &path,
+                    &o.polyline,
+                    &b.polyline,
+                    gear.area - bore_area,
+                    p.outline_tolerance,
+                ));
+            }
             let Some(outline) = outline.first() else {
                 return Err(crate::error::Error::io(
                     &path,

@@ -3,6 +3,7 @@
 //! rolling the finished outlines.
 
 pub mod curve;
+pub mod exact_area;
 pub mod mesh;
 pub mod outline;
 pub mod pair;

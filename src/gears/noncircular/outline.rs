@@ -2,8 +2,10 @@
 //! plus extension pitches, the end faces (which act as end stops), the body
 //! arc, and the bore with its keyway. Pure geometry.
 
+use super::exact_area::{closed_area, sector_area};
 use super::teeth::{Generator, ToothFigures};
 use crate::geometry::arcfit::{self, BulgePolyline};
+use crate::geometry::region;
 
 /// Body and bore sizes, mm.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,6 +38,9 @@ pub struct SectorGear {
     pub end_faces: Option<(f64, f64)>,
     /// Smallest root radius, mm.
     pub min_root_radius: f64,
+    /// Area inside the outline (bore not taken off), mm^2, from exact
+    /// points of the generated curves, not the arc fit.
+    pub area: f64,
 }
 
 /// The figures of every tooth of a meshing pair, drive gear first.
@@ -162,21 +167,29 @@ pub fn sector(
     };
     let (below_a, below_b) = (below(s_start), below(s_end));
     let (angle_a, angle_b) = (below_a[1].atan2(below_a[0]), below_b[1].atan2(below_b[0]));
+    // The polar angle the teeth turn through, unwrapped along the run (it
+    // may pass half a turn); the body arc goes on in the same sense the
+    // rest of the way round.
+    let mut run = vec![below_a];
+    run.extend_from_slice(&outline.points);
+    run.push(below_b);
+    let turn = region::polar_turn(&run);
+    let tau = 2.0 * std::f64::consts::PI;
+    let mut sweep = (angle_a - angle_b).rem_euclid(tau);
+    if turn < 0.0 {
+        sweep -= tau;
+    }
+    if turn.abs() >= tau {
+        return Err(format!(
+            "the toothed sector with its end faces spans {:.1} deg, a full turn or more: no room for the body arc",
+            turn.abs().to_degrees()
+        ));
+    }
     outline.append(&BulgePolyline::line(end_b, below_b));
     outline.append(&BulgePolyline::line(
         below_b,
         polar(angle_b, body.body_radius),
     ));
-    // Continue in the teeth' sense of rotation, the long way round.
-    let teeth_sense = (angle_b - angle_a).sin().signum();
-    let tau = 2.0 * std::f64::consts::PI;
-    let mut sweep = (angle_a - angle_b).rem_euclid(tau);
-    if teeth_sense < 0.0 {
-        sweep -= tau;
-    }
-    if sweep.abs() < std::f64::consts::PI {
-        return Err("the sector spans more than half a turn; no room for the body arc".into());
-    }
     outline.append(&arc(body.body_radius, angle_b, sweep));
     outline.append(&BulgePolyline::line(
         polar(angle_a, body.body_radius),
@@ -186,6 +199,13 @@ pub fn sector(
     let mut outline = outline.close();
     if outline.signed_area() < 0.0 {
         outline = outline.reversed();
+    }
+    if region::crossings(&[&outline.sample_closed(tolerance)]) > 0 {
+        return Err(format!(
+            "the sector's outline crosses itself: the toothed sector with its end faces spans {:.1} deg, leaving {:.1} deg for the body arc",
+            turn.abs().to_degrees(),
+            sweep.abs().to_degrees()
+        ));
     }
     if body.bore_radius + body.key_depth >= body.body_radius - generator.rack().module {
         return Err(format!(
@@ -201,6 +221,13 @@ pub fn sector(
         spaces: (first, last),
         end_faces: Some((angle_a, angle_b)),
         min_root_radius: min_root,
+        area: sector_area(
+            generator,
+            (first, last),
+            (s_start, s_end),
+            (below_a, below_b),
+            body.body_radius,
+        ),
     })
 }
 
@@ -306,5 +333,6 @@ pub fn closed(
         spaces: (first, last),
         end_faces: None,
         min_root_radius: min_root,
+        area: closed_area(generator, (first, last), (s_start, s_end)),
     })
 }
