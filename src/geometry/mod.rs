@@ -3,4 +3,6 @@
 
 pub mod arcfit;
 pub mod intersect;
+pub mod region;
+pub mod round_teeth;
 pub mod vec2;

@@ -12,6 +12,7 @@ pub mod datasheet;
 pub(crate) mod gear_dxf;
 pub mod mesh_check;
 mod noncircular;
+mod outline_region;
 pub mod planetary;
 pub mod ring;
 pub(crate) mod solids;
