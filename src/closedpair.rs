@@ -16,7 +16,7 @@ use crate::gears::noncircular::pair::{closed_pair, ClosedPair};
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::gears::noncircular::{ExpressionLaw, PeriodicTableLaw, Transmission};
 use crate::geometry::arcfit::BulgePolyline;
-use crate::math::expr::Expr;
+use crate::math::expr::parse_law;
 use crate::math::spline::CubicSpline;
 use crate::meshcheck::outline_of;
 use crate::report::Part;
@@ -65,13 +65,13 @@ impl ClosedLaw {
     fn law(&self) -> Result<Box<dyn Transmission>> {
         match self {
             ClosedLaw::Expression(text) => {
-                let expr = Expr::parse(text).map_err(|m| {
+                let expr = parse_law(text, (0.0, std::f64::consts::TAU)).map_err(|m| {
                     Error::input(
                         "--law",
                         (0, 0),
                         "--law",
-                        format!("{text:?}: {m}"),
-                        "an expression in theta (radians)",
+                        m,
+                        "an expression in theta (radians), finite over the turn",
                     )
                 })?;
                 Ok(Box::new(ExpressionLaw(expr)))
@@ -143,7 +143,7 @@ pub fn build(
     let law_text = source.describe();
     let pair = closed_pair(law.as_ref(), p, teeth).map_err(|e| {
         locate(
-            format!("{law_text:?}: {e}"),
+            format!("{}: {e}", crate::error::excerpt(&law_text)),
             "a law that gives two convex closed gears with these teeth",
         )
     })?;

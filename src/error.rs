@@ -87,3 +87,45 @@ impl Error {
 
 /// Result alias for the library.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// Longest excerpt of user text an error message quotes, characters.
+pub const EXCERPT_CHARS: usize = 40;
+
+/// `text` quoted for an error message: at most [`EXCERPT_CHARS`]
+/// characters, control and invisible characters escaped, other Unicode
+/// shown as is, and the full length noted when cut.
+pub fn excerpt(text: &str) -> String {
+    let mut out = String::from("\"");
+    for (count, c) in text.chars().enumerate() {
+        if count == EXCERPT_CHARS {
+            out.push_str("...");
+            break;
+        }
+        match c {
+            '\'' => out.push(c),
+            _ => out.extend(c.escape_debug()),
+        }
+    }
+    out.push('"');
+    let total = text.chars().count();
+    if total > EXCERPT_CHARS {
+        out.push_str(&format!(" ({total} characters)"));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::excerpt;
+
+    #[test]
+    fn excerpts_are_short_escaped_and_keep_unicode() {
+        assert_eq!(excerpt("phi - 0.1"), "\"phi - 0.1\"");
+        assert_eq!(excerpt("φ\u{0}\n\"x\""), "\"φ\\0\\n\\\"x\\\"\"");
+        let long = "a".repeat(10_000);
+        let e = excerpt(&long);
+        assert!(e.len() < 80, "{e}");
+        assert!(e.ends_with("(10000 characters)"), "{e}");
+        assert!(excerpt("\u{202e}evil").starts_with("\"\\u{202e}"));
+    }
+}

@@ -197,19 +197,21 @@ fn mesh_check(
     }
     let (law, default_range): (Box<dyn Transmission>, (f64, f64)) = match (law, table) {
         (Some(text), _) => {
-            let e = ackerforge::math::expr::Expr::parse(&text).map_err(|m| {
+            let default_range = (-std::f64::consts::PI, std::f64::consts::PI);
+            let checked_range = match &range {
+                Some(text) => ackerforge::meshcheck::theta_range(text)?,
+                None => default_range,
+            };
+            let e = ackerforge::math::expr::parse_law(&text, checked_range).map_err(|m| {
                 Error::input(
                     "--law",
                     (0, 0),
                     "--law",
-                    format!("{text:?}: {m}"),
-                    "an expression in theta",
+                    m,
+                    "an expression in theta, finite over --theta-range",
                 )
             })?;
-            (
-                Box::new(ExpressionLaw(e)),
-                (-std::f64::consts::PI, std::f64::consts::PI),
-            )
+            (Box::new(ExpressionLaw(e)), default_range)
         }
         (None, Some(path)) => {
             let t = ackerforge::meshcheck::law_table(&path)?;

@@ -9,7 +9,7 @@ use crate::design::raw::RawClosed;
 use crate::design::{ClosedLaw, ClosedPairDesign, Noncircular};
 use crate::error::Result;
 use crate::gears::noncircular::{ExpressionLaw, Transmission};
-use crate::math::expr::Expr;
+use crate::math::expr::parse_law;
 use crate::steering::law::variable;
 
 pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPairDesign>> {
@@ -19,10 +19,10 @@ pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPa
         ctx.unique_id(&path("id"), &r.id, out.iter().map(|b| b.id.as_str()))?;
         let law = match (&r.law, &r.law_table) {
             (Some(text), None) => {
-                let expr = Expr::parse(text).map_err(|m| {
+                let expr = parse_law(text, (0.0, std::f64::consts::TAU)).map_err(|m| {
                     ctx.err(
                         &path("law"),
-                        format!("{text:?}: {m}"),
+                        m,
                         "an expression psi(theta) in radians (theta, phi or t)",
                     )
                 })?;
@@ -31,7 +31,10 @@ pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPa
                 if (turn - std::f64::consts::TAU).abs() > 1e-9 || !turn.is_finite() {
                     return Err(ctx.err(
                         &path("law"),
-                        format!("{text:?} turns the driven gear {turn:.6} rad per drive turn"),
+                        format!(
+                            "{} turns the driven gear {turn:.6} rad per drive turn",
+                            crate::error::excerpt(text)
+                        ),
                         "a law with psi(theta + 2 pi) = psi(theta) + 2 pi",
                     ));
                 }

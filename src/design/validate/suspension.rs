@@ -262,7 +262,7 @@ pub(super) fn validate(
             let road = Expr::parse(&x.road_mm).map_err(|m| {
                 ctx.err(
                     &[K("suspension"), K("excitation"), K("road_mm")],
-                    format!("{:?}: {m}", x.road_mm),
+                    format!("{}: {m}", crate::error::excerpt(&x.road_mm)),
                     "an expression in t (s): numbers, t, pi, + - * / ^, sin cos tan atan exp ln sqrt",
                 )
             })?;
@@ -279,6 +279,19 @@ pub(super) fn validate(
                     &[K("suspension"), K("excitation"), K("times_s")],
                     "an empty list",
                     "one or more instants in s",
+                ));
+            }
+            if let Some(t) = times
+                .iter()
+                .find(|&&t| road.first_non_finite(t, t, 2).is_some())
+            {
+                return Err(ctx.err(
+                    &[K("suspension"), K("excitation"), K("road_mm")],
+                    format!(
+                        "{}, which is not finite (value or a derivative) at t = {t} s",
+                        crate::error::excerpt(&x.road_mm)
+                    ),
+                    "an expression in t (s) finite with finite derivatives at every instant of times_s",
                 ));
             }
             Some(Excitation {

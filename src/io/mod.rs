@@ -1,0 +1,5 @@
+//! Reading input files within bounds: only regular files, each kind with a
+//! size limit, and references from a design file confined to its directory.
+
+pub mod read;
+pub mod reference;

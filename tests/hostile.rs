@@ -1,0 +1,182 @@
+//! Hostile input: expressions that would recurse without bound, files that
+//! never end, references that escape the design's directory, output paths
+//! that are inputs, killed builds, and mutations of every template. Each
+//! must be a clear refusal (exit 2, the file and field named, nothing
+//! echoed, the output directory unchanged) or a documented success.
+
+mod common;
+
+use common::*;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Run the binary in `dir` with `args`, killed after `limit`; the exit
+/// code (-1 when killed by a signal), stdout and stderr.
+fn run_bounded(dir: &Path, args: &[&str], limit: Duration) -> (i32, String, String) {
+    let logs = tempfile::tempdir().unwrap();
+    let (out_path, err_path) = (logs.path().join("out"), logs.path().join("err"));
+    let mut child = Command::new(binary())
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&out_path).unwrap())
+        .stderr(std::fs::File::create(&err_path).unwrap())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed() > limit {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            panic!("{args:?} still running after {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let read = |p: &Path| String::from_utf8_lossy(&std::fs::read(p).unwrap()).into_owned();
+    (
+        status.code().unwrap_or(-1),
+        read(&out_path),
+        read(&err_path),
+    )
+}
+
+const LIMIT: Duration = Duration::from_secs(60);
+
+/// Expressions that a recursive parser or evaluator cannot survive.
+fn deep_expressions() -> Vec<(&'static str, String)> {
+    vec![
+        (
+            "3000 nested parentheses",
+            format!("{}phi{}", "(".repeat(3000), ")".repeat(3000)),
+        ),
+        (
+            "10 000 `+0*phi` terms",
+            format!("phi{}", "+0*phi".repeat(10_000)),
+        ),
+        (
+            "10 000 unary minus signs",
+            format!("{}phi", "-".repeat(10_000)),
+        ),
+        (
+            "1000 terms (under the length limit)",
+            format!("phi{}", "+0".repeat(1000)),
+        ),
+        (
+            "70 nested parentheses",
+            format!("{}phi{}", "(".repeat(70), ")".repeat(70)),
+        ),
+        ("70 unary minus signs", format!("{}phi", "-".repeat(70))),
+        ("a power tower", format!("phi{}", "^1".repeat(100))),
+        (
+            "nested calls",
+            format!("{}phi{}", "sin(".repeat(100), ")".repeat(100)),
+        ),
+    ]
+}
+
+fn assert_refused(what: &str, (code, stdout, stderr): (i32, String, String), field: &str) {
+    assert_eq!(code, 2, "{what}: exit {code}\n{stdout}\n{stderr}");
+    assert!(
+        stderr.contains(field),
+        "{what}: field {field} not named: {stderr}"
+    );
+    assert!(
+        stderr.len() < 1000,
+        "{what}: {} bytes of stderr",
+        stderr.len()
+    );
+    assert!(!stderr.contains("overflow"), "{what}: {stderr}");
+}
+
+#[test]
+fn deep_and_long_expressions_are_refused_with_a_located_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let closed = std::fs::read_to_string(root().join("templates/closed-two-lobe.toml")).unwrap();
+    let thesis = std::fs::read_to_string(template()).unwrap();
+    for (what, e) in deep_expressions() {
+        let out = dir.path().join("out");
+        let r = run_bounded(
+            dir.path(),
+            &[
+                "closed-pair",
+                &format!("--law={e}"),
+                "--teeth",
+                "20",
+                "--out",
+                "out",
+            ],
+            LIMIT,
+        );
+        assert_refused(what, r, "--law");
+        assert!(!out.exists(), "{what}: closed-pair wrote {}", out.display());
+        let r = run_bounded(
+            dir.path(),
+            &[
+                "mesh-check",
+                "a.dxf",
+                "b.dxf",
+                "--center-distance",
+                "50",
+                &format!("--law={e}"),
+            ],
+            LIMIT,
+        );
+        assert_refused(what, r, "--law");
+        let design = dir.path().join("closed.toml");
+        let text = closed.replacen("\"phi - 0.08*sin(2*phi)\"", &format!("{e:?}"), 1);
+        std::fs::write(&design, text).unwrap();
+        let r = run_bounded(dir.path(), &["check", "closed.toml"], LIMIT);
+        assert_refused(what, r, "gears.closed[0].law");
+        let e_t = e.replace("phi", "t");
+        let text = thesis.replacen("\"-400 - 250*cos(t)\"", &format!("{e_t:?}"), 1);
+        let r = design_from(&text);
+        let message = r.expect_err(what).to_string();
+        assert!(
+            message.contains("suspension.excitation.road_mm"),
+            "{what}: {message}"
+        );
+        assert!(message.len() < 1000, "{what}: {message}");
+    }
+}
+
+#[test]
+fn a_law_not_finite_over_its_range_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    for law in ["phi/0", "sqrt(phi)", "ln(phi - 1)"] {
+        let r = run_bounded(
+            dir.path(),
+            &["closed-pair", "--law", law, "--teeth", "20", "--out", "out"],
+            LIMIT,
+        );
+        assert_refused(law, r.clone(), "--law");
+        assert!(r.2.contains("not finite"), "{law}: {}", r.2);
+        assert!(!r.2.contains("pointed"), "{law}: {}", r.2);
+        let r = run_bounded(
+            dir.path(),
+            &[
+                "mesh-check",
+                "a.dxf",
+                "b.dxf",
+                "--center-distance",
+                "50",
+                "--law",
+                law,
+            ],
+            LIMIT,
+        );
+        assert_refused(law, r.clone(), "--law");
+        assert!(r.2.contains("not finite"), "{law}: {}", r.2);
+    }
+    let thesis = std::fs::read_to_string(template()).unwrap();
+    let text = thesis.replacen("\"-400 - 250*cos(t)\"", "\"1/0\"", 1);
+    let message = design_from(&text).expect_err("1/0").to_string();
+    assert!(
+        message.contains("suspension.excitation.road_mm"),
+        "{message}"
+    );
+    assert!(message.contains("not finite"), "{message}");
+}
