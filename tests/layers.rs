@@ -8,13 +8,14 @@ use std::path::{Path, PathBuf};
 
 /// What each top-level module may import (besides itself).
 fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
-    let ground = vec!["math"];
+    let ground = vec!["math", "error"];
     let geometry = vec!["math", "geometry"];
     let kernel = vec!["math", "geometry"];
     let below_design = vec![
         "math",
         "geometry",
         "error",
+        "io",
         "gears",
         "steering",
         "suspension",
@@ -26,6 +27,7 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
     BTreeMap::from([
         ("math", ground.clone()),
         ("error", vec![]),
+        ("io", vec!["error"]),
         ("geometry", geometry.clone()),
         ("solid", geometry.clone()),
         ("gears", kernel.clone()),
