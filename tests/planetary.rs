@@ -379,3 +379,63 @@ fn between_pins_figure_matches_a_pin_placed_in_the_written_ring() {
     let measured = 2.0 * lo - dp; // 90 teeth: pins in opposite spaces
     assert!((measured - want).abs() < 2e-4, "{measured} vs {want}");
 }
+
+#[test]
+fn every_set_the_synthesis_returns_for_ratios_3_to_9_meshes_with_its_ring() {
+    use ackerforge::analysis::planetary::PlanetaryAnalysis;
+    use ackerforge::build::{planetary, Solids, Stage};
+    let (mut built, mut refused) = (Vec::new(), Vec::new());
+    for ratio in 3..=9 {
+        let text = common::template_with(
+            "planetary_ratio = 6.0 ",
+            &format!("planetary_ratio = {ratio}.0 "),
+        )
+        .replace("reference = \"thesis\"", "reference = \"none\"");
+        let design = common::design_from(&text).unwrap();
+        let pd = design.planetary.as_ref().unwrap();
+        let (all, best) = search(&pd.spec);
+        if ratio == 4 {
+            let c = &all[best.unwrap()];
+            assert_eq!((c.teeth, c.planets), ([21, 21, 63], 4));
+        }
+        // The chosen set, and every valid set with an odd planet (the
+        // phase a space on -x gives differs from the even planets' there).
+        let mut seen = Vec::new();
+        let chosen = best.map(|b| all[b].teeth);
+        for c in all
+            .iter()
+            .filter(|c| c.violations.is_empty() && (c.teeth[1] % 2 == 1 || Some(c.teeth) == chosen))
+        {
+            if seen.contains(&c.teeth) {
+                continue;
+            }
+            seen.push(c.teeth);
+            let pa = PlanetaryAnalysis {
+                candidates: vec![c.clone()],
+                chosen: 0,
+                forced: false,
+            };
+            let mut stage = Stage::default();
+            match planetary::build(&design, pd, &pa, Solids::Skip, &mut stage) {
+                Ok((_, ring)) => {
+                    let failed: Vec<_> = stage.checks.iter().filter(|k| !k.pass).collect();
+                    assert!(failed.is_empty(), "{:?}: {failed:#?}", c.teeth);
+                    assert_eq!(ring.mesh.crossings, 0, "{:?}", c.teeth);
+                    built.push(c.teeth);
+                }
+                // A refusal must say which limit, and never for a chosen set.
+                Err(e) => {
+                    assert_ne!(Some(c.teeth), chosen, "{e}");
+                    assert!(e.to_string().contains("allowed:"), "{e}");
+                    refused.push((c.teeth, e.to_string()));
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{} sets built: {built:?}; refused: {refused:#?}",
+        built.len()
+    );
+    assert!(built.iter().any(|t| t[1] % 2 == 1));
+    assert!(built.contains(&[21, 21, 63]) && built.contains(&[18, 36, 90]));
+}

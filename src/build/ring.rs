@@ -14,6 +14,7 @@ use crate::gears::internal::{generate, InternalGear, InternalSpec};
 use crate::gears::noncircular::verify::OffsetRoll;
 use crate::gears::noncircular::ConstantRatio;
 use crate::geometry::arcfit::BulgePolyline;
+use crate::geometry::round_teeth::tooth_centre_angle;
 use crate::meshcheck::{self, Limits, MeshCheck};
 use crate::report::Part;
 use std::collections::BTreeMap;
@@ -82,6 +83,22 @@ fn rotated(poly: &BulgePolyline, angle: f64) -> BulgePolyline {
             .map(|p| [c * p[0] - s * p[1], s * p[0] + c * p[1]])
             .collect(),
         bulges: poly.bulges.clone(),
+    }
+}
+
+/// The turn that brings a tooth of the drawn `planet` (of `zp` teeth) to
+/// +x, rad, in [0, 2 pi / zp): from the tooth centre found on the outline,
+/// rounded to the nearest half pitch when within 1e-6 rad of it (the
+/// drawings put a tooth or a space on the x axis; the rounding only removes
+/// the sampling's noise).
+fn planet_phase(planet: &BulgePolyline, zp: usize) -> f64 {
+    let half = PI / zp as f64;
+    let phase = (-tooth_centre_angle(planet, zp)).rem_euclid(2.0 * half);
+    let halves = (phase / half).round();
+    if (phase - halves * half).abs() < 1e-6 {
+        (halves as i64 % 2) as f64 * half
+    } else {
+        phase
     }
 }
 
@@ -219,9 +236,10 @@ pub fn build(
         planet_form,
         "mm",
     ));
-    // Roll: the ring as drawn at the origin, the planet (a space on +x as
-    // drawn) turned half a pitch so a tooth faces the ring's space, at (a, 0).
-    let phase = PI / zp as f64;
+    // Roll: the ring as drawn at the origin (a space on +x), the planet at
+    // (a, 0) turned so that one of its teeth, found on its drawn outline,
+    // faces that space.
+    let phase = planet_phase(planet, zp);
     let planet_placed = rotated(planet, phase);
     let law = ConstantRatio(-(zr as f64) / zp as f64);
     let limits = Limits {
