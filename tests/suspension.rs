@@ -477,3 +477,66 @@ fn a_design_pose_at_a_toggle_is_rejected() {
         );
     }
 }
+
+#[test]
+fn a_knuckle_that_cambers_carries_its_stub_axle_rigidly() {
+    use ackerforge::suspension::layout::{layout, PartKind};
+    // I 10 mm outboard: the arms no longer form a parallelogram, so the
+    // knuckle turns with the travel.
+    let text = common::template_with("I = [-876.0, -351.0]", "I = [-886.0, -351.0]")
+        .replace("closed_form = \"thesis\"", "closed_form = \"none\"")
+        .replace("reference = \"thesis\"", "reference = \"none\"");
+    let design = common::design_from(&text).unwrap();
+    let analysis = ackerforge::analysis::analyse_before_clearance(&design).unwrap();
+    let spring_range = analysis.suspension.as_ref().unwrap().spring_range();
+    let s = design.suspension.as_ref().unwrap();
+    let (m, sizes) = (&s.mechanism, &s.solids.as_ref().unwrap().sizes);
+    let zs = [-250.0, -120.0, 0.0, 130.0, 250.0];
+    let poses = m.newton_at_z(&zs).unwrap();
+    let [j, k] = m.roles.kingpin.unwrap();
+    let tilt: Vec<f64> = poses
+        .iter()
+        .map(|p| {
+            let d = [
+                p.points[j][0] - p.points[k][0],
+                p.points[j][1] - p.points[k][1],
+            ];
+            d[0].atan2(d[1]).to_degrees()
+        })
+        .collect();
+    let turn = tilt.iter().cloned().fold(f64::MIN, f64::max)
+        - tilt.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(turn > 0.3, "the knuckle turns only {turn} deg");
+    let stub = |p| {
+        let parts = layout(m, p, sizes, spring_range).unwrap();
+        let c = parts
+            .into_iter()
+            .find(|c| c.kind == PartKind::StubAxle)
+            .unwrap();
+        (c.start, c.end)
+    };
+    let dist = |a: [f64; 3], b: [f64; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    let rest = stub(&poses[2]);
+    // Rigid on the knuckle: its length, and the distance of its inner end
+    // from the kingpin's lower end K, stay as at rest.
+    let iso_k = |p: &ackerforge::suspension::Pose| [sizes.wheel_x, -p.points[k][0], p.points[k][1]];
+    for p in &poses {
+        let (a, b) = stub(p);
+        assert!((dist(a, b) - dist(rest.0, rest.1)).abs() < 1e-9);
+        assert!((dist(a, iso_k(p)) - dist(rest.0, iso_k(&poses[2]))).abs() < 1e-9);
+    }
+    // The clearance model, which checks every part for rigidity over the
+    // travel, can be made (this failed with a stub axle kept horizontal).
+    if let Err(e) = ackerforge::clearance::Quarter::new(
+        m,
+        sizes,
+        spring_range,
+        s.travel,
+        [-0.5, 0.5],
+        Vec::new(),
+    ) {
+        panic!("{e}");
+    }
+}

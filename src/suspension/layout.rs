@@ -373,9 +373,13 @@ pub fn layout(
             owner: knuckle.clone(),
             steered: false,
         });
-        // The stub axle from the kingpin axis at hub height to the centre.
-        let t = (m[1] - pk[1]) / (pj[1] - pk[1]);
-        let on_axis = [pk[0] + t * (pj[0] - pk[0]), m[1]];
+        // The stub axle, rigid on the knuckle: from the kingpin axis' point
+        // at hub height in the design pose (the hardpoints as given),
+        // carried with the knuckle, to the centre.
+        let at = |p: usize| l.points[p].at;
+        let (dj, dk) = (at(j), at(k));
+        let t = (at(s.roles.wheel_centre)[1] - dk[1]) / (dj[1] - dk[1]);
+        let on_axis = [pk[0] + t * (pj[0] - pk[0]), pk[1] + t * (pj[1] - pk[1])];
         out.push(Cylinder {
             id: format!("{knuckle}-stub-axle"),
             kind: PartKind::StubAxle,
