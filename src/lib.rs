@@ -14,6 +14,7 @@ pub mod error;
 pub mod export;
 pub mod gears;
 pub mod geometry;
+pub mod io;
 pub mod math;
 pub mod meshcheck;
 pub mod report;

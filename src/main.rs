@@ -234,7 +234,7 @@ fn mesh_check(
         None => default_range,
     };
     let read = |p: &Path| -> Result<_, Error> {
-        let bytes = std::fs::read(p).map_err(|e| Error::io(p, e))?;
+        let bytes = ackerforge::io::read::read_file(p, ackerforge::io::read::Kind::Dxf)?;
         ackerforge::meshcheck::outline_of(&bytes, &p.display().to_string())
     };
     let (a, b) = (read(drive)?, read(driven)?);

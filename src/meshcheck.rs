@@ -158,7 +158,19 @@ pub fn law_table(path: &Path) -> Result<TableLaw> {
 /// starts a comment), theta strictly increasing, at least 3 points.
 pub fn table_points(path: &Path) -> Result<Vec<(f64, f64)>> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::io::read::read_file(path, crate::io::read::Kind::LawTable)?;
+    let text = std::str::from_utf8(&bytes).map_err(|e| {
+        Error::input(
+            &file,
+            (0, 0),
+            "law table",
+            format!(
+                "bytes that are not UTF-8 text (at byte {})",
+                e.valid_up_to()
+            ),
+            "a UTF-8 CSV of theta_deg, psi_deg lines",
+        )
+    })?;
     let mut points: Vec<(f64, f64)> = Vec::new();
     for (n, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
@@ -188,7 +200,7 @@ pub fn table_points(path: &Path) -> Result<Vec<(f64, f64)>> {
                     &file,
                     (n + 1, 1),
                     "law table",
-                    format!("{line:?}"),
+                    crate::error::excerpt(line),
                     "two numbers: theta_deg, psi_deg",
                 ))
             }

@@ -180,3 +180,99 @@ fn a_law_not_finite_over_its_range_is_bad_input() {
     );
     assert!(message.contains("not finite"), "{message}");
 }
+
+/// Every file argument of every command, pointed at `path`: each run must
+/// end within the time bound with exit 2 and the limit or file type named.
+fn every_read_of(dir: &Path, path: &str, expect: &str) {
+    let design = dir.join("d.toml");
+    std::fs::copy(template(), &design).unwrap();
+    std::fs::copy(
+        root().join("templates/concept-equal-arms.toml"),
+        dir.join("concept-equal-arms.toml"),
+    )
+    .unwrap();
+    let d = design.to_str().unwrap();
+    let runs: Vec<Vec<&str>> = vec![
+        vec!["check", path],
+        vec!["build", path, "--out", "out"],
+        vec!["check", d, "--spec", path],
+        vec![
+            "closed-pair",
+            "--law-table",
+            path,
+            "--teeth",
+            "20",
+            "--out",
+            "out",
+        ],
+        vec![
+            "mesh-check",
+            path,
+            path,
+            "--center-distance",
+            "50",
+            "--law",
+            "phi",
+        ],
+        vec![
+            "mesh-check",
+            "a.dxf",
+            "b.dxf",
+            "--center-distance",
+            "50",
+            "--law-table",
+            path,
+        ],
+    ];
+    for args in runs {
+        let (code, stdout, stderr) = run_bounded(dir, &args, LIMIT);
+        assert_eq!(code, 2, "{args:?}: exit {code}\n{stdout}\n{stderr}");
+        assert!(stderr.contains(expect), "{args:?}: {stderr}");
+        assert!(stderr.len() < 1000, "{args:?}: {stderr}");
+        assert!(!dir.join("out").exists(), "{args:?} wrote out/");
+    }
+}
+
+#[test]
+fn devices_fifos_directories_and_oversized_files_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    every_read_of(dir.path(), "/dev/zero", "a device, not a regular file");
+    every_read_of(dir.path(), "/dev/urandom", "a device, not a regular file");
+    every_read_of(dir.path(), "/tmp", "a directory, not a regular file");
+    let fifo = dir.path().join("fifo");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    every_read_of(dir.path(), "fifo", "a FIFO, not a regular file");
+    std::os::unix::fs::symlink("/dev/zero", dir.path().join("link")).unwrap();
+    every_read_of(dir.path(), "link", "a device, not a regular file");
+    let big = std::fs::File::create(dir.path().join("big")).unwrap();
+    big.set_len(65 * 1024 * 1024).unwrap();
+    every_read_of(dir.path(), "big", "MiB limit for a");
+}
+
+#[test]
+fn references_inside_a_design_are_read_within_bounds() {
+    let d = design_dir();
+    let text = std::fs::read_to_string(template()).unwrap();
+    let fifo = d.path().join("fifo.toml");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let design = d.path().join("d.toml");
+    std::fs::write(
+        &design,
+        text.replacen("\"concept-equal-arms.toml\"", "\"fifo.toml\"", 1),
+    )
+    .unwrap();
+    let (code, _, stderr) = run_bounded(d.path(), &["check", "d.toml"], LIMIT);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("suspension.baseline") && stderr.contains("a FIFO"),
+        "{stderr}"
+    );
+}

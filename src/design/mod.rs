@@ -502,7 +502,7 @@ pub struct Design {
 impl Design {
     /// Read and validate a design file.
     pub fn load(path: &Path) -> Result<Design> {
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let bytes = crate::io::read::read_file(path, crate::io::read::Kind::Design)?;
         Self::from_bytes(&path.display().to_string(), &bytes)
     }
 
@@ -514,7 +514,7 @@ impl Design {
     /// Replace the design's spec (`[clearance.spec]`) by a spec file's
     /// (the `--spec` option). The design must have a `[clearance]` section.
     pub fn set_spec_file(&mut self, path: &Path) -> Result<()> {
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let bytes = crate::io::read::read_file(path, crate::io::read::Kind::Spec)?;
         let spec = validate::spec_from_bytes(&path.display().to_string(), &bytes)?;
         let Some(c) = self.clearance.as_mut() else {
             return Err(Error::input(

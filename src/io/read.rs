@@ -148,7 +148,10 @@ mod tests {
         let m = read(&big, Kind::Design).unwrap_err();
         assert!(m.contains("4 MiB limit for a design file"), "{m}");
         f.set_len(Kind::Design.limit()).unwrap();
-        assert_eq!(read(&big, Kind::Design).unwrap().len() as u64, Kind::Design.limit());
+        assert_eq!(
+            read(&big, Kind::Design).unwrap().len() as u64,
+            Kind::Design.limit()
+        );
         assert!(read(&dir.path().join("none"), Kind::Dxf).is_err());
     }
 
@@ -157,7 +160,10 @@ mod tests {
     fn a_fifo_is_refused_without_blocking() {
         let dir = tempfile::tempdir().unwrap();
         let fifo = dir.path().join("f");
-        let status = std::process::Command::new("mkfifo").arg(&fifo).status().unwrap();
+        let status = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
         assert!(status.success());
         let m = read(&fifo, Kind::Spec).unwrap_err();
         assert!(m.contains("a FIFO"), "{m}");

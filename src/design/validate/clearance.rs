@@ -224,8 +224,9 @@ fn keep_out(ctx: &Ctx<'_>, i: usize, k: &RawKeepOut) -> Result<KeepOutSpec> {
                 "a closed binary or ASCII STL in mm, named relative to this file",
             )
         };
-        let mut reader = std::fs::File::open(&file)
+        let bytes = crate::io::read::read(&file, crate::io::read::Kind::Stl)
             .map_err(|e| bad(format!("cannot be read as {}: {e}", file.display())))?;
+        let mut reader = std::io::Cursor::new(bytes);
         let mesh = stl_io::read_stl(&mut reader).map_err(|e| bad(format!("not an STL: {e}")))?;
         let v = |k: usize| {
             let p = mesh.vertices[k];

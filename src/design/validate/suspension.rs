@@ -451,7 +451,7 @@ fn baseline(ctx: &Ctx<'_>, name: &str) -> Result<Baseline> {
         .unwrap_or(std::path::Path::new(""))
         .join(name);
     let shown = path.display().to_string();
-    let bytes = std::fs::read(&path).map_err(|e| {
+    let bytes = crate::io::read::read(&path, crate::io::read::Kind::Design).map_err(|e| {
         ctx.err(
             &[K("suspension"), K("baseline")],
             format!("{name:?}, which cannot be read as {shown}: {e}"),
