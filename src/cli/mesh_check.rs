@@ -155,7 +155,7 @@ fn mesh_check(
         None => default_range,
     };
     let read = |p: &Path| -> Result<_, Error> {
-        let bytes = std::fs::read(p).map_err(|e| Error::io(p, e))?;
+        let bytes = crate::io::read::read_file(p, crate::io::read::Kind::Dxf)?;
         crate::pipeline::mesh_check::outline_of(&bytes, &p.display().to_string())
     };
     let (a, b) = (read(drive)?, read(driven)?);
