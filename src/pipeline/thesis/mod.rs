@@ -1,8 +1,10 @@
 //! Comparison of computed figures with the thesis' printed values, and the
 //! thesis inconsistencies the design resolves (docs/design-notes.md).
 //!
-//! The thesis values are reference data transcribed from the thesis;
-//! every "computed" value comes from the analysis.
+//! The thesis values are reference data transcribed from the thesis, kept
+//! as tables (one per thesis table or section: `Reference` rows, or
+//! numeric tables with their columns); the code beside each table computes
+//! our side and any explanation that quotes computed figures.
 
 pub mod steering;
 pub mod suspension;
@@ -83,6 +85,49 @@ impl Row {
             status,
             note,
         }
+    }
+}
+
+/// One printed thesis value and how closely ours must match it: a row of a
+/// reference table, before the computed side is known.
+pub(super) struct Reference {
+    /// Identifier.
+    pub(super) id: &'static str,
+    /// Where in the thesis.
+    pub(super) source: &'static str,
+    /// What it is.
+    pub(super) quantity: &'static str,
+    /// As printed.
+    pub(super) thesis: f64,
+    /// Allowed |deviation|.
+    pub(super) tolerance: f64,
+    /// Unit.
+    pub(super) unit: &'static str,
+    /// Why the tolerance.
+    pub(super) note: &'static str,
+}
+
+impl Reference {
+    /// The comparison row of this reference with the computed value.
+    pub(super) fn against(&self, computed: f64) -> Row {
+        row(
+            self.id,
+            self.source,
+            self.quantity,
+            self.thesis,
+            computed,
+            self.tolerance,
+            self.unit,
+            self.note,
+        )
+    }
+}
+
+impl Row {
+    /// Mark the thesis as known to be inconsistent here, with the reason.
+    pub(super) fn explained(mut self, why: String) -> Row {
+        self.explained = Some(why);
+        self
     }
 }
 

@@ -9,10 +9,11 @@
 //! the template: 0.18 deg, 1.12 mm); the thesis' own arithmetic is checked
 //! separately, with its printed lengths, to its printed digits.
 
-use super::{row, Row};
+use super::{row, Reference, Row};
 use crate::design::{SuspensionDesign, ThesisTable};
 use crate::pipeline::analysis::SuspensionAnalysis;
 use crate::suspension::closed_form::CarriageRocker;
+use crate::suspension::motion::{ClosedInstant, Instant};
 
 const ANGLE_TOL: f64 = 0.2;
 const POSITION_TOL: f64 = 1.5;
@@ -117,6 +118,287 @@ const TABLE_5_9_10: [CentreRow; 5] = [
     ),
 ];
 
+/// How closely a computed value must match a printed one.
+#[derive(Clone, Copy)]
+enum Allowance {
+    /// A fixed allowance in the column's unit.
+    Fixed(f64),
+    /// `fraction` of the printed value's magnitude, but of at least `floor`.
+    Relative { fraction: f64, floor: f64 },
+}
+
+impl Allowance {
+    /// The allowed |deviation| from the printed value `thesis`.
+    fn of(self, thesis: f64) -> f64 {
+        match self {
+            Allowance::Fixed(t) => t,
+            Allowance::Relative { fraction, floor } => fraction * thesis.abs().max(floor),
+        }
+    }
+}
+
+/// One column of a thesis table: its key in row ids, its name in the
+/// quantity, unit and allowance.
+struct Column {
+    key: &'static str,
+    name: &'static str,
+    unit: &'static str,
+    allowance: Allowance,
+}
+
+/// Rates scale with the link-length ratios, so their hardpoint-rounding
+/// allowance is relative: velocities 3 %, accelerations 6 % (of at least 1).
+const RATE_ALLOWANCE: Allowance = Allowance::Relative {
+    fraction: 0.03,
+    floor: 1.0,
+};
+const ACCELERATION_ALLOWANCE: Allowance = Allowance::Relative {
+    fraction: 0.06,
+    floor: 1.0,
+};
+
+/// Table 5.4's columns, in [`TABLE_5_4`]'s order.
+const TABLE_5_4_COLUMNS: [Column; 8] = [
+    Column {
+        key: "theta1",
+        name: "theta1",
+        unit: "deg",
+        allowance: Allowance::Fixed(ANGLE_TOL),
+    },
+    Column {
+        key: "theta2",
+        name: "theta2",
+        unit: "deg",
+        allowance: Allowance::Fixed(ANGLE_TOL),
+    },
+    Column {
+        key: "theta9",
+        name: "theta9",
+        unit: "deg",
+        allowance: Allowance::Fixed(ANGLE_TOL),
+    },
+    Column {
+        key: "ym",
+        name: "YM",
+        unit: "mm",
+        allowance: Allowance::Fixed(POSITION_TOL),
+    },
+    Column {
+        key: "zm",
+        name: "ZM",
+        unit: "mm",
+        allowance: Allowance::Fixed(POSITION_TOL),
+    },
+    Column {
+        key: "ye",
+        name: "YE",
+        unit: "mm",
+        allowance: Allowance::Fixed(POSITION_TOL),
+    },
+    Column {
+        key: "ze",
+        name: "ZE",
+        unit: "mm",
+        allowance: Allowance::Fixed(POSITION_TOL),
+    },
+    Column {
+        key: "s",
+        name: "s",
+        unit: "mm",
+        allowance: Allowance::Fixed(LENGTH_TOL),
+    },
+];
+
+/// Allowance of Table 5.4 by the thesis' own route (its printed lengths):
+/// its printed digits, angles then lengths.
+const PRINTED_ROUTE_TOL: (f64, f64) = (0.015, 0.025);
+
+/// Table 5.4: the knuckle stays upright, so camber is zero at every pose.
+const CAMBER_TOL: f64 = 1e-9;
+
+/// Table 5.7's columns, in [`TABLE_5_7`]'s order.
+const TABLE_5_7_COLUMNS: [Column; 3] = [
+    Column {
+        key: "theta",
+        name: "angle",
+        unit: "deg",
+        allowance: Allowance::Fixed(ANGLE_TOL),
+    },
+    Column {
+        key: "omega",
+        name: "angular velocity",
+        unit: "deg/s",
+        allowance: RATE_ALLOWANCE,
+    },
+    Column {
+        key: "epsilon",
+        name: "angular acceleration",
+        unit: "deg/s^2",
+        allowance: ACCELERATION_ALLOWANCE,
+    },
+];
+
+/// Table 5.8's columns, in [`TABLE_5_8`]'s order.
+const TABLE_5_8_COLUMNS: [Column; 3] = [
+    Column {
+        key: "ls",
+        name: "Ls",
+        unit: "mm",
+        allowance: Allowance::Fixed(LENGTH_TOL),
+    },
+    Column {
+        key: "vls",
+        name: "vLs",
+        unit: "mm/s",
+        allowance: RATE_ALLOWANCE,
+    },
+    Column {
+        key: "als",
+        name: "aLs",
+        unit: "mm/s^2",
+        allowance: ACCELERATION_ALLOWANCE,
+    },
+];
+
+/// Table 5.10's allowance: 6 % of the component, of at least 10 mm/s^2.
+const TABLE_5_10_ALLOWANCE: Allowance = Allowance::Relative {
+    fraction: 0.06,
+    floor: 10.0,
+};
+
+/// The times of Tables 5.7-5.10's columns.
+const ROAD_TIMES: [&str; 3] = ["t=0", "t=pi/2", "t=pi"];
+
+const TABLE_5_7_NOTE: &str =
+    "road input eq 5.62; tolerance: hardpoint rounding (rates scale with the link-length ratios)";
+const TABLE_5_8_NOTE: &str = "road input eq 5.62; tolerance: hardpoint rounding";
+const TABLE_5_9_NOTE: &str = "mass centres at the midpoint of each body's farthest points; tolerance: 3 % of the component plus 0.2 % of the speed (a 0.1 deg turn of the path, from hardpoint rounding)";
+
+/// The Newton route's spring rate must equal eq 5.38's.
+const ROUTES_TOL: f64 = 1e-6;
+
+/// Tables 4.2-4.4: each concept's printed main lengths AC, BD, CD, BE, mm.
+struct ConceptLengths {
+    table: ThesisTable,
+    source: &'static str,
+    lengths: [f64; 4],
+}
+
+const CONCEPT_LENGTHS: [ConceptLengths; 3] = [
+    ConceptLengths {
+        table: ThesisTable::LongerUnequal,
+        source: "Table 4.2",
+        lengths: [500.0, 650.0, 270.0, 325.0],
+    },
+    ConceptLengths {
+        table: ThesisTable::ShorterUnequal,
+        source: "Table 4.3",
+        lengths: [350.0, 500.0, 270.0, 250.0],
+    },
+    ConceptLengths {
+        table: ThesisTable::Equal,
+        source: "Table 4.4",
+        lengths: [600.0, 600.0, 175.0, 300.0],
+    },
+];
+
+/// The main lengths' end points, in [`ConceptLengths::lengths`]' order.
+const MAIN_LENGTHS: [(&str, &str); 4] = [("A", "C"), ("B", "D"), ("C", "D"), ("B", "E")];
+
+/// The concepts' hardpoints are rounded to 1 mm.
+const MAIN_LENGTH_TOL: f64 = 1.0;
+
+/// Section 4.3.2: the equal-arm concept's lateral wheel-centre motion,
+/// rebound then bound.
+const EQUAL_ARM_LATERAL: [Reference; 2] = [
+    Reference {
+        id: "s4.3.2-lateral-rebound",
+        source: "section 4.3.2",
+        quantity: "largest lateral wheel-centre motion, rest to rebound (\"around 58 mm\")",
+        thesis: 58.0,
+        tolerance: 3.0,
+        unit: "mm",
+        note: "read by the thesis from Fig 4.16",
+    },
+    Reference {
+        id: "s4.3.2-lateral-bound",
+        source: "section 4.3.2",
+        quantity: "largest lateral wheel-centre motion, rest to bound (\"around 58 mm\")",
+        thesis: 58.0,
+        tolerance: 3.0,
+        unit: "mm",
+        note: "read by the thesis from Fig 4.16",
+    },
+];
+
+/// Section 4.4: the final design's lateral motion against the equal-arm
+/// concept's, rebound then bound (the quantity gets both motions).
+const LATERAL_REDUCTION: [Reference; 2] = [
+    Reference {
+        id: "s4.4-less-lateral-rebound",
+        source: "section 4.4",
+        quantity:
+            "lateral wheel-centre motion, rest to rebound: reduction against the equal-arm concept",
+        thesis: 45.0,
+        tolerance: 2.0,
+        unit: "%",
+        note: "the thesis read both curves from Fig 4.20",
+    },
+    Reference {
+        id: "s4.4-less-lateral-bound",
+        source: "section 4.4",
+        quantity:
+            "lateral wheel-centre motion, rest to bound: reduction against the equal-arm concept",
+        thesis: 72.6,
+        tolerance: 2.0,
+        unit: "%",
+        note: "the thesis read both curves from Fig 4.20",
+    },
+];
+
+/// Section 4.4: the final design's lateral motion in bound.
+const FINAL_LATERAL_BOUND: Reference = Reference {
+    id: "s4.4-lateral-bound",
+    source: "section 4.4",
+    quantity: "largest lateral wheel-centre motion, rest to bound (\"up to 17 mm\")",
+    thesis: 17.0,
+    tolerance: 0.5,
+    unit: "mm",
+    note: "the thesis rounds up",
+};
+
+/// Eqs 5.32/5.33: kingpin inclination as printed, of the axis J-K, and the
+/// kingpin offset at the ground.
+const KINGPIN: [Reference; 3] = [
+    Reference {
+        id: "eq5.32-sigma-printed",
+        source: "eq 5.32",
+        quantity: "kingpin inclination by eq 5.32 as printed (uses zI - zH as the axis height)",
+        thesis: 12.28,
+        tolerance: 0.005,
+        unit: "deg",
+        note: "eq 5.32 evaluated on the Table 4.5 hardpoints",
+    },
+    Reference {
+        id: "eq5.32-sigma-axis",
+        source: "eq 5.32",
+        quantity: "kingpin inclination of the axis J-K",
+        thesis: 12.28,
+        tolerance: 0.005,
+        unit: "deg",
+        note: "",
+    },
+    Reference {
+        id: "eq5.33-kingpin-offset",
+        source: "eq 5.33",
+        quantity: "kingpin offset at the ground (contact point outboard of the axis: positive)",
+        thesis: 0.9,
+        tolerance: 0.05,
+        unit: "mm",
+        note: "",
+    },
+];
+
 fn body_by_points(s: &SuspensionDesign, key: &str) -> Option<usize> {
     let l = &s.mechanism.linkage;
     if key == "knuckle" {
@@ -146,17 +428,11 @@ pub(super) fn rows(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<Row> {
 /// the second concept's lateral motion (section 4.3.2: "around 58 mm").
 fn concept_rows(s: &SuspensionDesign, a: &SuspensionAnalysis, table: ThesisTable) -> Vec<Row> {
     let l = &s.mechanism.linkage;
-    let printed = match table {
-        ThesisTable::LongerUnequal => [500.0, 650.0, 270.0, 325.0],
-        ThesisTable::ShorterUnequal => [350.0, 500.0, 270.0, 250.0],
-        ThesisTable::Equal => [600.0, 600.0, 175.0, 300.0],
-        ThesisTable::Final => return Vec::new(),
+    let Some(concept) = CONCEPT_LENGTHS.iter().find(|c| c.table == table) else {
+        return Vec::new();
     };
     let mut rows = Vec::new();
-    for ((from, to), want) in [("A", "C"), ("B", "D"), ("C", "D"), ("B", "E")]
-        .into_iter()
-        .zip(printed)
-    {
+    for ((from, to), want) in MAIN_LENGTHS.into_iter().zip(concept.lengths) {
         let (Some(p), Some(q)) = (l.point(from), l.point(to)) else {
             continue;
         };
@@ -169,15 +445,11 @@ fn concept_rows(s: &SuspensionDesign, a: &SuspensionAnalysis, table: ThesisTable
                 from.to_lowercase(),
                 to.to_lowercase()
             ),
-            match table {
-                ThesisTable::LongerUnequal => "Table 4.2",
-                ThesisTable::ShorterUnequal => "Table 4.3",
-                _ => "Table 4.4",
-            },
+            concept.source,
             &format!("main length {from}{to} against the hardpoints"),
             want,
             got,
-            1.0,
+            MAIN_LENGTH_TOL,
             "mm",
             "hardpoints rounded to 1 mm",
         );
@@ -194,22 +466,12 @@ fn concept_rows(s: &SuspensionDesign, a: &SuspensionAnalysis, table: ThesisTable
         rows.push(r);
     }
     if table == ThesisTable::Equal {
-        for (side, got) in [("rebound", a.lateral.0), ("bound", a.lateral.1)] {
-            let mut r = row(
-                &format!("s4.3.2-lateral-{side}"),
-                "section 4.3.2",
-                &format!("largest lateral wheel-centre motion, rest to {side} (\"around 58 mm\")"),
-                58.0,
-                got,
-                3.0,
-                "mm",
-                "read by the thesis from Fig 4.16",
-            );
-            r.explained = Some(format!(
-                "Table 4.4 puts the arms below level at rest (C rises 250 mm from z = -171 to 79, A is at 85), so the wheel moves {:.1} mm out in rebound but {:.1} mm in bound; the thesis quotes one rounded figure for both",
-                a.lateral.0, a.lateral.1
-            ));
-            rows.push(r);
+        let why = format!(
+            "Table 4.4 puts the arms below level at rest (C rises 250 mm from z = -171 to 79, A is at 85), so the wheel moves {:.1} mm out in rebound but {:.1} mm in bound; the thesis quotes one rounded figure for both",
+            a.lateral.0, a.lateral.1
+        );
+        for (r, got) in EQUAL_ARM_LATERAL.iter().zip([a.lateral.0, a.lateral.1]) {
+            rows.push(r.against(got).explained(why.clone()));
         }
     }
     rows
@@ -226,37 +488,52 @@ fn claim_rows(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<Row> {
     {
         return Vec::new();
     }
-    [("rebound", 45.0, a.lateral.0, b.lateral.0), ("bound", 72.6, a.lateral.1, b.lateral.1)]
-        .into_iter()
-        .map(|(side, want, ours, theirs)| {
-            let mut r = row(
-                &format!("s4.4-less-lateral-{side}"),
-                "section 4.4",
-                &format!("lateral wheel-centre motion, rest to {side}: reduction against the equal-arm concept ({ours:.1} mm against {theirs:.1} mm)"),
-                want,
-                100.0 * (1.0 - ours / theirs),
-                2.0,
-                "%",
-                "the thesis read both curves from Fig 4.20",
-            );
-            r.explained = Some(format!(
+    let sides = [(a.lateral.0, b.lateral.0), (a.lateral.1, b.lateral.1)];
+    LATERAL_REDUCTION
+        .iter()
+        .zip(sides)
+        .map(|(r, (ours, theirs))| {
+            let want = r.thesis;
+            let mut row = r.against(100.0 * (1.0 - ours / theirs)).explained(format!(
                 "the thesis' {want} % implies {:.1} mm for the equal-arm concept; its Table 4.4 hardpoints give {theirs:.1} mm (our final design: {ours:.1} mm)",
                 ours / (1.0 - want / 100.0)
             ));
-            r
+            row.quantity = format!("{} ({ours:.1} mm against {theirs:.1} mm)", r.quantity);
+            row
         })
         .collect()
 }
 
 /// Rows for the final design (Table 4.5 hardpoints).
 fn final_rows(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<Row> {
+    let Some(mech) = &s.mechanism.closed else {
+        return Vec::new();
+    };
+    let angle = |name: &str| s.mechanism.roles.angles.iter().position(|x| x.name == name);
+    let (Some(t1), Some(t2), Some(t9)) = (angle("theta1"), angle("theta2"), angle("theta9")) else {
+        return Vec::new();
+    };
+    let mut rows = table_5_4_rows(s, a, [t1, t2, t9]);
+    rows.extend(printed_length_rows(s, mech));
+    if let (Some(inst), Some(closed)) = (a.instants.get(..3), &a.closed_instants) {
+        rows.extend(table_5_7_rows(s, inst));
+        rows.extend(table_5_8_rows(inst, closed));
+        rows.extend(table_5_9_10_rows(s, inst));
+    }
+    rows.extend(kingpin_rows(s, a));
+    rows.push(FINAL_LATERAL_BOUND.against(a.lateral.1));
+    rows
+}
+
+/// Table 5.4 at rebound, rest and bound from the hardpoints, and the
+/// camber at each; `[t1, t2, t9]` index the angles theta1, theta2, theta9.
+fn table_5_4_rows(
+    s: &SuspensionDesign,
+    a: &SuspensionAnalysis,
+    [t1, t2, t9]: [usize; 3],
+) -> Vec<Row> {
     let m = &s.mechanism;
     let mut rows = Vec::new();
-    let Some(mech) = &m.closed else { return rows };
-    let angle = |name: &str| m.roles.angles.iter().position(|x| x.name == name);
-    let (Some(t1), Some(t2), Some(t9)) = (angle("theta1"), angle("theta2"), angle("theta9")) else {
-        return rows;
-    };
     let centre = m.roles.wheel_centre;
     let spring_end = m.roles.spring.map(|[e, _]| e);
     for ((pose_name, want), (pose, fig)) in TABLE_5_4.iter().zip(&a.drive) {
@@ -272,27 +549,19 @@ fn final_rows(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<Row> {
             got.extend([pose.points[e][0], pose.points[e][1]]);
         }
         got.push(fig.spring_length.unwrap_or(f64::NAN));
-        let names = ["theta1", "theta2", "theta9", "YM", "ZM", "YE", "ZE", "s"];
-        for (k, (&w, &g)) in want.iter().zip(&got).enumerate() {
-            let (tol, unit) = if k < 3 {
-                (ANGLE_TOL, "deg")
-            } else if k == 7 {
-                (LENGTH_TOL, "mm")
-            } else {
-                (POSITION_TOL, "mm")
-            };
+        for ((&w, &g), col) in want.iter().zip(&got).zip(&TABLE_5_4_COLUMNS) {
             rows.push(row(
-                &format!("t5.4-{pose_name}-{}", names[k].to_lowercase()),
+                &format!("t5.4-{pose_name}-{}", col.key),
                 "Table 5.4",
                 &format!(
                     "{} at {pose_name} (theta3 = {:.2} deg)",
-                    names[k],
+                    col.name,
                     pose.angles[m.roles.drive].to_degrees()
                 ),
                 w,
                 g,
-                tol,
-                unit,
+                col.allowance.of(w),
+                col.unit,
                 ROUNDING,
             ));
         }
@@ -302,145 +571,134 @@ fn final_rows(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<Row> {
             &format!("camber at {pose_name}"),
             0.0,
             fig.camber.to_degrees(),
-            1e-9,
+            CAMBER_TOL,
             "deg",
             "both parallelograms keep the knuckle upright",
         ));
     }
-    rows.extend(printed_length_rows(s, mech));
-    if let (Some(inst), Some(closed)) = (a.instants.get(..3), &a.closed_instants) {
-        let times = ["t=0", "t=pi/2", "t=pi"];
-        for (key, per_t) in TABLE_5_7 {
-            let Some(b) = body_by_points(s, key) else {
-                continue;
-            };
-            let Some(slot) = m.linkage.slot[b] else {
-                continue;
-            };
-            for (k, want) in per_t.iter().enumerate() {
-                let got = &inst[k].bodies[slot];
-                for (q, (w, g, unit, tol)) in [
-                    (want[0], got.angle.to_degrees(), "deg", ANGLE_TOL),
-                    (
-                        want[1],
-                        got.omega.to_degrees(),
-                        "deg/s",
-                        0.03 * want[1].abs().max(1.0),
-                    ),
-                    (
-                        want[2],
-                        got.epsilon.to_degrees(),
-                        "deg/s^2",
-                        0.06 * want[2].abs().max(1.0),
-                    ),
-                ]
-                .into_iter()
-                .enumerate()
-                {
-                    rows.push(row(
-                        &format!("t5.7-{}-{}-{}", key.to_lowercase(), ["theta", "omega", "epsilon"][q], k),
-                        "Table 5.7",
-                        &format!("{} of link {key} at {}", ["angle", "angular velocity", "angular acceleration"][q], times[k]),
-                        w,
-                        g,
-                        tol,
-                        unit,
-                        "road input eq 5.62; tolerance: hardpoint rounding (rates scale with the link-length ratios)",
-                    ));
-                }
-            }
-        }
-        for (k, want) in TABLE_5_8.iter().enumerate() {
-            let Some([l, v, acc]) = inst[k].spring else {
-                continue;
-            };
-            for (q, (w, g, unit, tol)) in [
-                (want[0], l, "mm", LENGTH_TOL),
-                (want[1], v, "mm/s", 0.03 * want[1].abs().max(1.0)),
-                (want[2], acc, "mm/s^2", 0.06 * want[2].abs().max(1.0)),
-            ]
-            .into_iter()
-            .enumerate()
-            {
+    rows
+}
+
+/// The slot of the moving body whose points Tables 5.7-5.10 name by `key`.
+fn slot_by_points(s: &SuspensionDesign, key: &str) -> Option<usize> {
+    s.mechanism.linkage.slot[body_by_points(s, key)?]
+}
+
+/// Table 5.7: angle, angular velocity and acceleration of links A-C,
+/// C-E-H and G-E at t = 0, pi/2, pi.
+fn table_5_7_rows(s: &SuspensionDesign, inst: &[Instant]) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for (key, per_t) in TABLE_5_7 {
+        let Some(slot) = slot_by_points(s, key) else {
+            continue;
+        };
+        for (k, want) in per_t.iter().enumerate() {
+            let got = &inst[k].bodies[slot];
+            let got = [
+                got.angle.to_degrees(),
+                got.omega.to_degrees(),
+                got.epsilon.to_degrees(),
+            ];
+            for ((&w, g), col) in want.iter().zip(got).zip(&TABLE_5_7_COLUMNS) {
                 rows.push(row(
-                    &format!("t5.8-{}-{k}", ["ls", "vls", "als"][q]),
-                    "Table 5.8",
-                    &format!("spring-damper {} at {}", ["Ls", "vLs", "aLs"][q], times[k]),
+                    &format!("t5.7-{}-{}-{}", key.to_lowercase(), col.key, k),
+                    "Table 5.7",
+                    &format!("{} of link {key} at {}", col.name, ROAD_TIMES[k]),
                     w,
                     g,
-                    tol,
-                    unit,
-                    "road input eq 5.62; tolerance: hardpoint rounding",
+                    col.allowance.of(w),
+                    col.unit,
+                    TABLE_5_7_NOTE,
                 ));
-            }
-            let c = &closed[k];
-            rows.push(row(
-                &format!("routes-spring-rate-{k}"),
-                "eqs 5.38, 5.45",
-                &format!(
-                    "vLs by eq 5.38 minus vLs by the Newton velocity equations at {}",
-                    times[k]
-                ),
-                0.0,
-                c.spring[1] - v,
-                1e-6,
-                "mm/s",
-                "the two routes must agree",
-            ));
-        }
-        for (label, key, v_rest, accs) in TABLE_5_9_10 {
-            let Some(b) = body_by_points(s, key) else {
-                continue;
-            };
-            let Some(slot) = m.linkage.slot[b] else {
-                continue;
-            };
-            let got = &inst[1].bodies[slot].velocity;
-            let speed = v_rest[0].hypot(v_rest[1]);
-            for (axis, (w, g)) in v_rest.iter().zip(got).enumerate() {
-                rows.push(row(
-                    &format!("t5.9-{}-v{}", label.to_lowercase(), ["y", "z"][axis]),
-                    "Table 5.9",
-                    &format!("mass-centre velocity v{} of {label} ({key}) at t=pi/2", ["y", "z"][axis]),
-                    *w,
-                    *g,
-                    0.03 * w.abs() + 0.002 * speed,
-                    "mm/s",
-                    "mass centres at the midpoint of each body's farthest points; tolerance: 3 % of the component plus 0.2 % of the speed (a 0.1 deg turn of the path, from hardpoint rounding)",
-                ));
-            }
-            for (k, acc) in accs.iter().enumerate() {
-                let got = &inst[k].bodies[slot].acceleration;
-                for (axis, (w, g)) in acc.iter().zip(got).enumerate() {
-                    rows.push(row(
-                        &format!("t5.10-{}-a{}-{k}", label.to_lowercase(), ["y", "z"][axis]),
-                        "Table 5.10",
-                        &format!(
-                            "mass-centre acceleration a{} of {label} ({key}) at {}",
-                            ["y", "z"][axis],
-                            times[k]
-                        ),
-                        *w,
-                        *g,
-                        0.06 * w.abs().max(10.0),
-                        "mm/s^2",
-                        "tolerance: hardpoint rounding",
-                    ));
-                }
             }
         }
     }
-    rows.extend(kingpin_rows(s, a));
-    rows.push(row(
-        "s4.4-lateral-bound",
-        "section 4.4",
-        "largest lateral wheel-centre motion, rest to bound (\"up to 17 mm\")",
-        17.0,
-        a.lateral.1,
-        0.5,
-        "mm",
-        "the thesis rounds up",
-    ));
+    rows
+}
+
+/// Table 5.8: the spring-damper's length, rate and acceleration at t = 0,
+/// pi/2, pi, and its rate by both routes (eq 5.38 and the Newton velocity
+/// equations) against each other.
+fn table_5_8_rows(inst: &[Instant], closed: &[ClosedInstant]) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for (k, want) in TABLE_5_8.iter().enumerate() {
+        let Some(got) = inst[k].spring else {
+            continue;
+        };
+        for ((&w, g), col) in want.iter().zip(got).zip(&TABLE_5_8_COLUMNS) {
+            rows.push(row(
+                &format!("t5.8-{}-{k}", col.key),
+                "Table 5.8",
+                &format!("spring-damper {} at {}", col.name, ROAD_TIMES[k]),
+                w,
+                g,
+                col.allowance.of(w),
+                col.unit,
+                TABLE_5_8_NOTE,
+            ));
+        }
+        rows.push(row(
+            &format!("routes-spring-rate-{k}"),
+            "eqs 5.38, 5.45",
+            &format!(
+                "vLs by eq 5.38 minus vLs by the Newton velocity equations at {}",
+                ROAD_TIMES[k]
+            ),
+            0.0,
+            closed[k].spring[1] - got[1],
+            ROUTES_TOL,
+            "mm/s",
+            "the two routes must agree",
+        ));
+    }
+    rows
+}
+
+/// Tables 5.9/5.10: mass-centre velocities at t = pi/2 and accelerations
+/// at t = 0, pi/2, pi.
+fn table_5_9_10_rows(s: &SuspensionDesign, inst: &[Instant]) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for (label, key, v_rest, accs) in TABLE_5_9_10 {
+        let Some(slot) = slot_by_points(s, key) else {
+            continue;
+        };
+        let got = &inst[1].bodies[slot].velocity;
+        let speed = v_rest[0].hypot(v_rest[1]);
+        for (axis, (w, g)) in v_rest.iter().zip(got).enumerate() {
+            rows.push(row(
+                &format!("t5.9-{}-v{}", label.to_lowercase(), ["y", "z"][axis]),
+                "Table 5.9",
+                &format!(
+                    "mass-centre velocity v{} of {label} ({key}) at t=pi/2",
+                    ["y", "z"][axis]
+                ),
+                *w,
+                *g,
+                0.03 * w.abs() + 0.002 * speed,
+                "mm/s",
+                TABLE_5_9_NOTE,
+            ));
+        }
+        for (k, acc) in accs.iter().enumerate() {
+            let got = &inst[k].bodies[slot].acceleration;
+            for (axis, (w, g)) in acc.iter().zip(got).enumerate() {
+                rows.push(row(
+                    &format!("t5.10-{}-a{}-{k}", label.to_lowercase(), ["y", "z"][axis]),
+                    "Table 5.10",
+                    &format!(
+                        "mass-centre acceleration a{} of {label} ({key}) at {}",
+                        ["y", "z"][axis],
+                        ROAD_TIMES[k]
+                    ),
+                    *w,
+                    *g,
+                    TABLE_5_10_ALLOWANCE.of(*w),
+                    "mm/s^2",
+                    "tolerance: hardpoint rounding",
+                ));
+            }
+        }
+    }
     rows
 }
 
@@ -472,16 +730,23 @@ fn printed_length_rows(s: &SuspensionDesign, mech: &CarriageRocker) -> Vec<Row> 
             got.extend([(5, p.points[e][0]), (6, p.points[e][1])]);
         }
         for (k, g) in got {
-            let name = ["theta1", "theta2", "theta9", "YM", "ZM", "YE", "ZE", "s"][k];
-            let tol = if k < 3 { 0.015 } else { 0.025 };
+            let col = &TABLE_5_4_COLUMNS[k];
+            let tol = if k < 3 {
+                PRINTED_ROUTE_TOL.0
+            } else {
+                PRINTED_ROUTE_TOL.1
+            };
             rows.push(row(
-                &format!("t5.4-printed-{pose_name}-{}", name.to_lowercase()),
+                &format!("t5.4-printed-{pose_name}-{}", col.key),
                 "Table 5.4",
-                &format!("{name} at {pose_name}, thesis route with its printed link lengths"),
+                &format!(
+                    "{} at {pose_name}, thesis route with its printed link lengths",
+                    col.name
+                ),
                 want[k],
                 g,
                 tol,
-                if k < 3 { "deg" } else { "mm" },
+                col.unit,
                 "reproduces the thesis' arithmetic to its printed digits",
             ));
         }
@@ -493,56 +758,26 @@ fn printed_length_rows(s: &SuspensionDesign, mech: &CarriageRocker) -> Vec<Row> 
 fn kingpin_rows(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Vec<Row> {
     let m = &s.mechanism;
     let l = &m.linkage;
-    let mut rows = Vec::new();
     let (Some(h), Some(i), Some([j, k])) = (l.point("H"), l.point("I"), m.roles.kingpin) else {
-        return rows;
+        return Vec::new();
     };
     let p = |x: usize| l.points[x].at;
+    let [as_printed, of_axis, offset_row] = &KINGPIN;
     let printed = (((p(k)[0] - p(i)[0]) - (p(j)[0] - p(h)[0])) / (p(i)[1] - p(h)[1]))
         .atan()
         .to_degrees();
-    rows.push(row(
-        "eq5.32-sigma-printed",
-        "eq 5.32",
-        "kingpin inclination by eq 5.32 as printed (uses zI - zH as the axis height)",
-        12.28,
-        printed,
-        0.005,
-        "deg",
-        "eq 5.32 evaluated on the Table 4.5 hardpoints",
-    ));
     let rest = &a.sweep.rest;
     let true_sigma = m.kingpin_inclination(rest).unwrap_or(f64::NAN).to_degrees();
-    let mut r = row(
-        "eq5.32-sigma-axis",
-        "eq 5.32",
-        "kingpin inclination of the axis J-K",
-        12.28,
-        true_sigma,
-        0.005,
-        "deg",
-        "",
-    );
-    r.explained = Some(format!(
-        "eq 5.32 divides by zI - zH = {:.0} mm, but J-K spans {:.0} mm in z; the axis through J and K is inclined {true_sigma:.2} deg",
-        p(i)[1] - p(h)[1],
-        p(j)[1] - p(k)[1]
-    ));
-    rows.push(r);
     let offset = m.kingpin_offset(rest).unwrap_or(f64::NAN);
-    let mut r = row(
-        "eq5.33-kingpin-offset",
-        "eq 5.33",
-        "kingpin offset at the ground (contact point outboard of the axis: positive)",
-        0.9,
-        offset,
-        0.05,
-        "mm",
-        "",
-    );
-    r.explained = Some(format!(
-        "the thesis' 0.9 mm follows from sigma = 12.28 deg (eq 5.32); the axis through J and K meets the ground {offset:.2} mm inboard of the contact point (eq 5.33 as printed gives -0.9 with its signs)"
-    ));
-    rows.push(r);
-    rows
+    vec![
+        as_printed.against(printed),
+        of_axis.against(true_sigma).explained(format!(
+            "eq 5.32 divides by zI - zH = {:.0} mm, but J-K spans {:.0} mm in z; the axis through J and K is inclined {true_sigma:.2} deg",
+            p(i)[1] - p(h)[1],
+            p(j)[1] - p(k)[1]
+        )),
+        offset_row.against(offset).explained(format!(
+            "the thesis' 0.9 mm follows from sigma = 12.28 deg (eq 5.32); the axis through J and K meets the ground {offset:.2} mm inboard of the contact point (eq 5.33 as printed gives -0.9 with its signs)"
+        )),
+    ]
 }
