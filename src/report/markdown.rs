@@ -1,8 +1,11 @@
 //! report.md: the human-readable report.
 
 use crate::design::Design;
+use crate::design::SteeringSystem;
 use crate::pipeline::analysis::drive_travel;
-use crate::pipeline::thesis::Status;
+use crate::pipeline::analysis::{Analysis, Check};
+use crate::pipeline::closed_pairs::ClosedBuilt;
+use crate::pipeline::thesis::{Comparison, RadiusClaim, Status};
 use crate::pipeline::Outcome;
 use crate::steering::chain::StageKind;
 use std::fmt::Write;
@@ -39,6 +42,43 @@ pub fn report(design: &Design, outcome: &Outcome, plots: &[(String, String)]) ->
     let a = &outcome.analysis;
     let mut md = String::new();
     let w = &mut md;
+    summary_section(w, design, outcome);
+    if !a.warnings.is_empty() {
+        warnings_section(w, &a.warnings);
+    }
+    if !outcome.comparisons.is_empty() {
+        comparisons_section(w, &outcome.comparisons);
+    }
+    checks_section(w, &outcome.checks);
+    if let Some(sys) = &design.steering {
+        steering_section(w, sys, outcome);
+        noncircular_section(w, sys, outcome);
+    }
+    if !outcome.closed.is_empty() {
+        closed_pairs_section(w, &outcome.closed);
+    }
+    if !a.trapezoid.is_empty() {
+        trapezoid_section(w, design, a);
+    }
+    if let Some(claim) = &outcome.radius_claim {
+        radius_claim_section(w, claim);
+    }
+    if let (Some(s), Some(sa)) = (&design.suspension, &a.suspension) {
+        suspension_section(w, s, sa);
+    }
+    if let Some(pa) = &a.planetary {
+        planetary_section(w, pa);
+    }
+    if let Some(ca) = &a.clearance {
+        clearance_section(w, ca);
+    }
+    plots_section(w, plots);
+    md
+}
+
+/// Title, description, design file and law, and the overall result.
+fn summary_section(w: &mut String, design: &Design, outcome: &Outcome) {
+    let a = &outcome.analysis;
     let _ = writeln!(w, "# ackerforge report: {}\n", design.name);
     if !design.description.is_empty() {
         let _ = writeln!(w, "{}\n", design.description);
@@ -65,44 +105,55 @@ pub fn report(design: &Design, outcome: &Outcome, plots: &[(String, String)]) ->
         outcome.failed_comparisons().len(),
         a.warnings.len()
     );
-    if !a.warnings.is_empty() {
-        let _ = writeln!(w, "## Warnings\n");
-        for warning in &a.warnings {
-            let _ = writeln!(w, "- {warning}");
-        }
-        let _ = writeln!(w);
+}
+
+/// The analysis' warnings.
+fn warnings_section(w: &mut String, warnings: &[String]) {
+    let _ = writeln!(w, "## Warnings\n");
+    for warning in warnings {
+        let _ = writeln!(w, "- {warning}");
     }
-    if !outcome.comparisons.is_empty() {
-        let _ = writeln!(w, "## Thesis against computed\n");
-        let _ = writeln!(w, "| source | quantity | thesis | computed | deviation | tolerance | unit | status | note |");
-        let _ = writeln!(w, "|---|---|---:|---:|---:|---:|---|---|---|");
-        for c in &outcome.comparisons {
-            let status = match c.status {
-                Status::Pass => "pass",
-                Status::Deviation => "**deviation**",
-                Status::Fail => "**FAIL**",
-            };
-            let _ = writeln!(
-                w,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                c.source,
-                c.quantity,
-                num(c.thesis),
-                num(c.computed),
-                num(c.deviation),
-                num(c.tolerance),
-                c.unit,
-                status,
-                c.note
-            );
-        }
-        let _ = writeln!(w);
+    let _ = writeln!(w);
+}
+
+/// Every thesis comparison with its status.
+fn comparisons_section(w: &mut String, comparisons: &[Comparison]) {
+    let _ = writeln!(w, "## Thesis against computed\n");
+    let _ = writeln!(
+        w,
+        "| source | quantity | thesis | computed | deviation | tolerance | unit | status | note |"
+    );
+    let _ = writeln!(w, "|---|---|---:|---:|---:|---:|---|---|---|");
+    for c in comparisons {
+        let status = match c.status {
+            Status::Pass => "pass",
+            Status::Deviation => "**deviation**",
+            Status::Fail => "**FAIL**",
+        };
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            c.source,
+            c.quantity,
+            num(c.thesis),
+            num(c.computed),
+            num(c.deviation),
+            num(c.tolerance),
+            c.unit,
+            status,
+            c.note
+        );
     }
+    let _ = writeln!(w);
+}
+
+/// Every check with its value, limit and result.
+fn checks_section(w: &mut String, checks: &[Check]) {
     let _ = writeln!(
         w,
         "## Checks\n\n| check | value | limit | unit | result |\n|---|---:|---:|---|---|"
     );
-    for c in &outcome.checks {
+    for c in checks {
         let _ = writeln!(
             w,
             "| {} | {} | {} {} | {} | {} |",
@@ -114,150 +165,158 @@ pub fn report(design: &Design, outcome: &Outcome, plots: &[(String, String)]) ->
             if c.pass { "pass" } else { "**FAIL**" }
         );
     }
-    if let Some(sys) = &design.steering {
-        let _ = writeln!(w, "\n## Steering\n");
+}
+
+/// The drive-gear travel, each mode's full-lock figures and gearbox chain.
+fn steering_section(w: &mut String, sys: &SteeringSystem, outcome: &Outcome) {
+    let a = &outcome.analysis;
+    let _ = writeln!(w, "\n## Steering\n");
+    let _ = writeln!(
+        w,
+        "Drive-gear travel at full steering-wheel lock: {:.0} deg / ({} x {}) = {:.3} deg.\n",
+        sys.requirements.wheel_lock.to_degrees(),
+        sys.gearbox.planetary_ratio,
+        sys.gearbox.bevel_split_ratio,
+        drive_travel(sys).to_degrees()
+    );
+    let _ = writeln!(w, "| mode | c / d (mm) | inner / outer front (deg) | rear inner / outer (deg) | R rear axle / CG / min / max (m) | ratio inner / outer |");
+    let _ = writeln!(w, "|---|---|---|---|---|---|");
+    for m in &a.modes {
+        let l = &m.lock;
+        let rear = match (l.rear_inner, l.rear_outer) {
+            (Some(i), Some(o)) => format!("{:.3} / {:.3}", i.to_degrees(), o.to_degrees()),
+            _ => "locked".into(),
+        };
         let _ = writeln!(
             w,
-            "Drive-gear travel at full steering-wheel lock: {:.0} deg / ({} x {}) = {:.3} deg.\n",
-            sys.requirements.wheel_lock.to_degrees(),
-            sys.gearbox.planetary_ratio,
-            sys.gearbox.bevel_split_ratio,
-            drive_travel(sys).to_degrees()
+            "| {} | {:.0} / {:.0} | {:.3} / {:.3} | {} | {:.3} / {:.3} / {:.3} / {:.3} | {:.3} / {:.3} |",
+            m.mode.id(), m.geometry.c, m.geometry.d, l.front_inner.to_degrees(), l.front_outer.to_degrees(), rear,
+            l.radii.rear_axle_centre / 1000.0, l.radii.cg / 1000.0, l.radii.min / 1000.0, l.radii.max / 1000.0,
+            l.ratio_inner, l.ratio_outer
         );
-        let _ = writeln!(w, "| mode | c / d (mm) | inner / outer front (deg) | rear inner / outer (deg) | R rear axle / CG / min / max (m) | ratio inner / outer |");
-        let _ = writeln!(w, "|---|---|---|---|---|---|");
-        for m in &a.modes {
-            let l = &m.lock;
-            let rear = match (l.rear_inner, l.rear_outer) {
-                (Some(i), Some(o)) => format!("{:.3} / {:.3}", i.to_degrees(), o.to_degrees()),
-                _ => "locked".into(),
+    }
+    for m in &a.modes {
+        let _ = writeln!(w, "\n### Gearbox chain, {}\n\n| stage | from | to | ratio | sense |\n|---|---|---|---:|---:|", m.mode.id());
+        for s in &m.chain.stages {
+            let (ratio, sense) = match &s.kind {
+                StageKind::Gear { ratio, sense } => (format!("{ratio}"), *sense),
+                StageKind::Pair { pair, sense } => {
+                    (format!("psi ({})", m.chain.pairs[*pair].id), *sense)
+                }
             };
             let _ = writeln!(
                 w,
-                "| {} | {:.0} / {:.0} | {:.3} / {:.3} | {} | {:.3} / {:.3} / {:.3} / {:.3} | {:.3} / {:.3} |",
-                m.mode.id(), m.geometry.c, m.geometry.d, l.front_inner.to_degrees(), l.front_outer.to_degrees(), rear,
-                l.radii.rear_axle_centre / 1000.0, l.radii.cg / 1000.0, l.radii.min / 1000.0, l.radii.max / 1000.0,
-                l.ratio_inner, l.ratio_outer
-            );
-        }
-        for m in &a.modes {
-            let _ = writeln!(w, "\n### Gearbox chain, {}\n\n| stage | from | to | ratio | sense |\n|---|---|---|---:|---:|", m.mode.id());
-            for s in &m.chain.stages {
-                let (ratio, sense) = match &s.kind {
-                    StageKind::Gear { ratio, sense } => (format!("{ratio}"), *sense),
-                    StageKind::Pair { pair, sense } => {
-                        (format!("psi ({})", m.chain.pairs[*pair].id), *sense)
-                    }
-                };
-                let _ = writeln!(
-                    w,
-                    "| {} | {} | {} | {} | {:+} |",
-                    s.id, m.chain.members[s.from].id, m.chain.members[s.to].id, ratio, sense
-                );
-            }
-        }
-        let _ = writeln!(w, "\n## Non-circular pairs\n\n| pair | a (mm) | w/base | travel (deg) | r1 min..max (mm) | arc length (mm) | teeth (m = {}) | eq 7.34 error (rad) | convex | corner at 0 (deg) |", sys.noncircular.module);
-        let _ = writeln!(w, "|---|---:|---:|---:|---|---:|---:|---:|---|---:|");
-        for p in &a.pairs {
-            let (lo, hi) = p
-                .pitch
-                .samples
-                .iter()
-                .fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
-                    (lo.min(s.r1), hi.max(s.r1))
-                });
-            let _ = writeln!(
-                w,
-                "| {} | {} | {:.4} | +-{:.3} | {:.2}..{:.2} | {:.2} | {:.1} | {} | {} | {:.3} |",
-                p.id,
-                p.pitch.center_distance,
-                p.track_over_base,
-                p.law.theta_max().to_degrees(),
-                lo,
-                hi,
-                p.pitch.arc_length(),
-                p.pitch.arc_length() / (std::f64::consts::PI * sys.noncircular.module),
-                num(p.pitch.max_integration_error),
-                if p.pitch.convex() { "yes" } else { "no" },
-                p.pitch.tangent_jump_at_zero_deg
-            );
-        }
-        let _ = writeln!(w, "\nRolled outlines (re-read DXF, first contact each way at every pose):\n\n| pair | poses | transmission error drive / coast side (deg) | free play (deg) | smallest clearance at psi (mm, at theta deg) | crossings | contact ratio min / mean | closing test failures |\n|---|---:|---:|---:|---:|---:|---:|---:|");
-        for (p, g) in a.pairs.iter().zip(&outcome.gears) {
-            let v = &g.verification;
-            let _ = writeln!(
-                w,
-                "| {} | {} | {} | {} of {} |",
-                p.id,
-                v.steps,
-                rolled_cells(v),
-                v.closing_failures,
-                v.closing_samples
+                "| {} | {} | {} | {} | {:+} |",
+                s.id, m.chain.members[s.from].id, m.chain.members[s.to].id, ratio, sense
             );
         }
     }
-    if !outcome.closed.is_empty() {
-        let _ = writeln!(w, "\n## Closed non-circular pairs\n\nRolled over a full turn (re-read DXF outlines):\n\n| pair | teeth | a (mm) | transmission error drive / coast side (deg) | free play (deg) | smallest clearance at psi (mm, at theta deg) | crossings | contact ratio min / mean |\n|---|---:|---:|---:|---:|---:|---:|---:|");
-        for c in &outcome.closed {
-            let _ = writeln!(
-                w,
-                "| {} | {teeth} + {teeth} | {:.6} | {} |",
-                c.id,
-                c.center_distance,
-                rolled_cells(&c.verification),
-                teeth = c.teeth,
-            );
-        }
-    }
-    if !a.trapezoid.is_empty() {
-        let _ = writeln!(w, "\n## Trapezoid linkage (Fig 7.11-7.13)\n\n| beta (deg) | tie rod (mm) | max |e| (deg) | at dL (deg) |\n|---:|---:|---:|---:|");
-        for c in &a.trapezoid {
-            let worst = c
-                .points
-                .iter()
-                .filter(|p| p.0 >= 0.0)
-                .max_by(|x, y| x.2.abs().total_cmp(&y.2.abs()));
-            if let Some(p) = worst {
-                let _ = writeln!(
-                    w,
-                    "| {:.0} | {:.1} | {:.3} | {:.2} |",
-                    c.beta.to_degrees(),
-                    design.vehicle.track - 2.0 * a.trapezoid_arm.unwrap_or(0.0) * c.beta.sin(),
-                    p.2.abs().to_degrees(),
-                    p.0.to_degrees()
-                );
-            }
-        }
-    }
-    if let Some(claim) = &outcome.radius_claim {
-        let _ = writeln!(w, "\n## The 34 % claim (Fig 7.8)\n\n| radius | 2WS (m) | 4WS (m) | reduction (%) |\n|---|---:|---:|---:|");
-        for c in &claim.candidates {
-            let _ = writeln!(w, "| {} | {:.3} | {:.3} | {:.1} |", c.0, c.1, c.2, c.3);
-        }
+}
+
+/// The non-circular pairs' pitch curves and their rolled outlines.
+fn noncircular_section(w: &mut String, sys: &SteeringSystem, outcome: &Outcome) {
+    let a = &outcome.analysis;
+    let _ = writeln!(w, "\n## Non-circular pairs\n\n| pair | a (mm) | w/base | travel (deg) | r1 min..max (mm) | arc length (mm) | teeth (m = {}) | eq 7.34 error (rad) | convex | corner at 0 (deg) |", sys.noncircular.module);
+    let _ = writeln!(w, "|---|---:|---:|---:|---|---:|---:|---:|---|---:|");
+    for p in &a.pairs {
+        let (lo, hi) = p
+            .pitch
+            .samples
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
+                (lo.min(s.r1), hi.max(s.r1))
+            });
         let _ = writeln!(
             w,
-            "\nWithin 1 point of 34 %: {}.",
-            if claim.matching.is_empty() {
-                "none".to_string()
-            } else {
-                claim.matching.join(", ")
-            }
+            "| {} | {} | {:.4} | +-{:.3} | {:.2}..{:.2} | {:.2} | {:.1} | {} | {} | {:.3} |",
+            p.id,
+            p.pitch.center_distance,
+            p.track_over_base,
+            p.law.theta_max().to_degrees(),
+            lo,
+            hi,
+            p.pitch.arc_length(),
+            p.pitch.arc_length() / (std::f64::consts::PI * sys.noncircular.module),
+            num(p.pitch.max_integration_error),
+            if p.pitch.convex() { "yes" } else { "no" },
+            p.pitch.tangent_jump_at_zero_deg
         );
     }
-    if let (Some(s), Some(sa)) = (&design.suspension, &a.suspension) {
-        suspension_section(w, s, sa);
+    let _ = writeln!(w, "\nRolled outlines (re-read DXF, first contact each way at every pose):\n\n| pair | poses | transmission error drive / coast side (deg) | free play (deg) | smallest clearance at psi (mm, at theta deg) | crossings | contact ratio min / mean | closing test failures |\n|---|---:|---:|---:|---:|---:|---:|---:|");
+    for (p, g) in a.pairs.iter().zip(&outcome.gears) {
+        let v = &g.verification;
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} of {} |",
+            p.id,
+            v.steps,
+            rolled_cells(v),
+            v.closing_failures,
+            v.closing_samples
+        );
     }
-    if let Some(pa) = &a.planetary {
-        planetary_section(w, pa);
+}
+
+/// The closed pairs rolled over a full turn.
+fn closed_pairs_section(w: &mut String, closed: &[ClosedBuilt]) {
+    let _ = writeln!(w, "\n## Closed non-circular pairs\n\nRolled over a full turn (re-read DXF outlines):\n\n| pair | teeth | a (mm) | transmission error drive / coast side (deg) | free play (deg) | smallest clearance at psi (mm, at theta deg) | crossings | contact ratio min / mean |\n|---|---:|---:|---:|---:|---:|---:|---:|");
+    for c in closed {
+        let _ = writeln!(
+            w,
+            "| {} | {teeth} + {teeth} | {:.6} | {} |",
+            c.id,
+            c.center_distance,
+            rolled_cells(&c.verification),
+            teeth = c.teeth,
+        );
     }
-    if let Some(ca) = &a.clearance {
-        clearance_section(w, ca);
+}
+
+/// The trapezoid linkage's worst error for each beta.
+fn trapezoid_section(w: &mut String, design: &Design, a: &Analysis) {
+    let _ = writeln!(w, "\n## Trapezoid linkage (Fig 7.11-7.13)\n\n| beta (deg) | tie rod (mm) | max |e| (deg) | at dL (deg) |\n|---:|---:|---:|---:|");
+    for c in &a.trapezoid {
+        let worst = c
+            .points
+            .iter()
+            .filter(|p| p.0 >= 0.0)
+            .max_by(|x, y| x.2.abs().total_cmp(&y.2.abs()));
+        if let Some(p) = worst {
+            let _ = writeln!(
+                w,
+                "| {:.0} | {:.1} | {:.3} | {:.2} |",
+                c.beta.to_degrees(),
+                design.vehicle.track - 2.0 * a.trapezoid_arm.unwrap_or(0.0) * c.beta.sin(),
+                p.2.abs().to_degrees(),
+                p.0.to_degrees()
+            );
+        }
     }
+}
+
+/// Every candidate radius for the 34 % claim and the ones that match it.
+fn radius_claim_section(w: &mut String, claim: &RadiusClaim) {
+    let _ = writeln!(w, "\n## The 34 % claim (Fig 7.8)\n\n| radius | 2WS (m) | 4WS (m) | reduction (%) |\n|---|---:|---:|---:|");
+    for c in &claim.candidates {
+        let _ = writeln!(w, "| {} | {:.3} | {:.3} | {:.1} |", c.0, c.1, c.2, c.3);
+    }
+    let _ = writeln!(
+        w,
+        "\nWithin 1 point of 34 %: {}.",
+        if claim.matching.is_empty() {
+            "none".to_string()
+        } else {
+            claim.matching.join(", ")
+        }
+    );
+}
+
+/// Links to the plots.
+fn plots_section(w: &mut String, plots: &[(String, String)]) {
     let _ = writeln!(w, "\n## Plots\n");
     for (name, _) in plots {
         let _ = writeln!(w, "![{name}](plots/{name})");
     }
-    md
 }
 
 fn suspension_section(
