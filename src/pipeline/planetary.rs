@@ -15,6 +15,7 @@ use crate::gears::noncircular::pair::spur_pair;
 use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{verify, OffsetRoll, Verification, VerifySettings};
 use crate::gears::noncircular::PairSpec;
+use crate::gears::planetary::{Candidate, PlanetarySpec};
 use crate::gears::transmission::ConstantRatio;
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::pipeline::analysis::planetary::PlanetaryAnalysis;
@@ -245,34 +246,14 @@ pub fn build(
     solids: Solids,
     stage: &mut Stage,
 ) -> Result<(SpurMesh, super::ring::RingMesh)> {
-    let Stage {
-        files,
-        parts,
-        checks,
-        warnings,
-    } = stage;
     let c = pa.chosen();
     let s = &pd.spec;
     let (zs, zp) = (c.teeth[0] as usize, c.teeth[1] as usize);
-    let mut p = PairSpec::with_defaults(c.centre_distance, s.module);
-    p.pressure_angle = s.pressure_angle;
-    p.normal_backlash = BACKLASH;
-    p.face_width = FACE_WIDTH;
-    p.outline_tolerance = OUTLINE_TOLERANCE;
-    p.mesh_steps = 1000;
-    p.max_pressure_angle = s.pressure_angle + 1e-9;
+    let p = sun_planet_spec(s, c.centre_distance);
     let roots = [0.5 * c.root_diameters[0], 0.5 * c.root_diameters[1]];
-    let bores = [
-        body(roots[0], 0.0).bore_radius,
-        body(roots[1], PI).bore_radius,
-    ];
-    let gears = spur_pair(
-        &p,
-        [zs, zp],
-        [c.shifts[0], c.shifts[1]],
-        [body(roots[0], 0.0), body(roots[1], PI)],
-    )
-    .map_err(|e| {
+    let bodies = [body(roots[0], 0.0), body(roots[1], PI)];
+    let bores = [bodies[0].bore_radius, bodies[1].bore_radius];
+    let gears = spur_pair(&p, [zs, zp], [c.shifts[0], c.shifts[1]], bodies).map_err(|e| {
         design.error_at(
             &[Step::Key("gears"), Step::Key("planetary")],
             format!("sun / planet {zs} / {zp}: {e}"),
@@ -282,113 +263,37 @@ pub fn build(
     let a = gears.center_distance;
     let names = ["planetary-sun", "planetary-planet"];
     let mut reread = Vec::new();
-    let mut planet_read = BulgePolyline::default();
     let mut deviation = [0.0; 2];
     for (k, (gear, z)) in [(&gears.drive, zs), (&gears.driven, zp)]
         .into_iter()
         .enumerate()
     {
-        let id = names[k];
-        let path = format!("dxf/{id}.dxf");
-        let r = 0.5 * s.module * z as f64;
-        let (bytes, outline) =
-            round_gear_dxf(&path, &gear.outline, ("BORE", &gear.bore), r, 0.1 * a)?;
-        // The drive has a tooth centred on +x, the driven a space on -x,
-        // so a tooth centre of the driven lies at pi + pi / z.
-        let first = if k == 0 { 0.0 } else { PI + PI / z as f64 };
-        let x = c.shifts[k];
-        let thickness = PI * s.module / 2.0 + 2.0 * x * s.module * s.pressure_angle.tan()
-            - BACKLASH / (2.0 * s.pressure_angle.cos());
-        let rb = r * s.pressure_angle.cos();
-        let form = {
-            // Where the rack's straight flank stops generating: the limit
-            // point of the path of contact for the rack (addendum 1, the
-            // cutter shifted out by x m).
-            let depth = (1.0 - x) * s.module;
-            (rb * rb + (r * s.pressure_angle.sin() - depth / s.pressure_angle.sin()).powi(2)).sqrt()
-        };
-        let tip = 0.5 * c.tip_diameters[k];
-        let exact = ExactTooth {
-            z,
-            first,
-            thickness,
-            r,
-            rb,
-        };
-        let zone = (form + 0.05 * s.module, tip - 0.05 * s.module);
-        deviation[k] = involute_deviation(&outline, &exact, zone);
-        checks.push(Check::at_most(
-            format!("involute-{id}"),
-            format!("{path}: re-read flanks against the analytic involute (base radius {rb:.4} mm), from the form circle to the tip"),
-            deviation[k],
-            0.5e-3,
-            "mm",
-        ));
-        reread.push(Contour::new(&outline));
-        if k == 1 {
-            planet_read = outline.clone();
-        }
-        let solid_files =
-            solids.extruded(id, &gear.outline, &[&gear.bore], FACE_WIDTH, files, checks)?;
-        files.add(&path, bytes);
-        let sheet = SpurSheet {
-            id: id.to_string(),
+        let cut = CutGear {
+            id: names[k],
+            index: k,
             teeth: z,
-            module: s.module,
-            pressure_angle: s.pressure_angle,
-            shift: c.shifts[k],
-            thickness,
-            tip_diameter: c.tip_diameters[k],
-            root_diameter: c.root_diameters[k],
-            face_width: FACE_WIDTH,
-            bore_diameter: 2.0 * bores[k],
+            bore_radius: bores[k],
         };
-        let own: Vec<&Check> = checks.iter().filter(|x| x.id.ends_with(id)).collect();
-        let (sheet_json, sheet_md) = (
-            format!("datasheets/{id}.json"),
-            format!("datasheets/{id}.md"),
-        );
-        files.add(
-            &sheet_json,
-            crate::export::json::to_text(&sheet.json(&own)).into_bytes(),
-        );
-        files.add(&sheet_md, sheet.markdown(&own).into_bytes());
-        parts.push(Part {
-            id: id.to_string(),
-            kind: "spur-gear",
-            files: BTreeMap::from([
-                ("dxf", path),
-                ("datasheet-json", sheet_json),
-                ("datasheet-md", sheet_md),
-            ])
-            .into_iter()
-            .chain(solid_files)
-            .collect(),
-            properties: serde_json::json!({
-                "teeth": z,
-                "module_mm": s.module,
-                "pressure_angle_deg": s.pressure_angle.to_degrees(),
-                "pitch_diameter_mm": 2.0 * r,
-                "base_diameter_mm": 2.0 * rb,
-                "tip_diameter_mm": c.tip_diameters[k],
-                "root_diameter_mm": c.root_diameters[k],
-                "profile_shift": c.shifts[k],
-                "face_width_mm": FACE_WIDTH,
-                "tooth_thickness_at_pitch_mm": thickness,
-                "bore_diameter_mm": 2.0 * bores[k],
-                "drawn": if k == 0 { "tooth centred on +x" } else { "tooth space centred on -x" },
-            }),
-        });
+        let (outline, dev) = cut.write(gear, s, c, a, solids, stage)?;
+        deviation[k] = dev;
+        reread.push(outline);
     }
-    carrier((c.planets, a, bores[1]), solids, files, parts, checks)?;
+    let planet_read = reread[1].clone();
+    carrier(
+        (c.planets, a, bores[1]),
+        solids,
+        &mut stage.files,
+        &mut stage.parts,
+        &mut stage.checks,
+    )?;
     let law = ConstantRatio(zs as f64 / zp as f64);
     let two_pitches = 2.0 * 2.0 * PI / zs as f64;
     let settings = VerifySettings::for_pair(&p, a, (-two_pitches / 2.0, two_pitches / 2.0), 0.05);
-    let real = (reread.remove(0), reread.remove(0));
+    let real = (Contour::new(&reread[0]), Contour::new(&reread[1]));
     let forward = Contour::pair(&gears.exact_forward.0, &gears.exact_forward.1);
     let back = Contour::pair(&gears.exact_back.0, &gears.exact_back.1);
     // The ring (which needs only the re-read planet) is built alongside
-    // the sun-planet roll; its additions follow the roll's, as before.
+    // the sun-planet roll; its additions follow the roll's.
     let (v, ring) = rayon::join(
         || verify(&real, &forward, &back, &law, &settings),
         || {
@@ -415,6 +320,56 @@ pub fn build(
         crate::gears::noncircular::outline::pair_teeth(&gears.drive, &gears.driven)
             .map(|t| t.tip_thickness_mm)
             .fold(f64::INFINITY, f64::min);
+    stage.checks.extend(roll_checks(&v));
+    let (ring, ring_stage) = ring?;
+    add_ring(stage, &ring, ring_stage, c);
+    let spur = SpurMesh {
+        id: "sun-planet".into(),
+        gears: [names[0].into(), names[1].into()],
+        center_distance: a,
+        ratio: -(zs as f64) / zp as f64,
+        involute_deviation: deviation,
+        verification: v,
+        offset_rolls,
+        min_tip_thickness,
+        module: s.module,
+    };
+    Ok((spur, ring))
+}
+
+/// Append the ring's files, parts and checks after the sun-planet's, with a
+/// warning when the ring's tip had to be raised.
+fn add_ring(stage: &mut Stage, ring: &super::ring::RingMesh, ring_stage: Stage, c: &Candidate) {
+    stage.files.append(ring_stage.files);
+    stage.parts.extend(ring_stage.parts);
+    stage.checks.extend(ring_stage.checks);
+    if ring.tip_diameters.1 > ring.tip_diameters.0 {
+        stage.warnings.push(format!(
+            "planetary ring: tip diameter raised from {:.3} to {:.3} mm so its tip meets the planet only on the planet's involute (above its form circle); contact ratio with the planet {:.3} as cut ({:.3} with the synthesis's tip)",
+            ring.tip_diameters.0, ring.tip_diameters.1, ring.contact_ratio, c.contact_ratios[1]
+        ));
+    }
+}
+
+/// The rack-generation settings of the sun-planet pair at centre distance
+/// `centre_distance`: the set's module and pressure angle (no operating
+/// pressure angle above it), this stage's backlash, face width and outline
+/// tolerance.
+fn sun_planet_spec(s: &PlanetarySpec, centre_distance: f64) -> PairSpec {
+    let mut p = PairSpec::with_defaults(centre_distance, s.module);
+    p.pressure_angle = s.pressure_angle;
+    p.normal_backlash = BACKLASH;
+    p.face_width = FACE_WIDTH;
+    p.outline_tolerance = OUTLINE_TOLERANCE;
+    p.mesh_steps = 1000;
+    p.max_pressure_angle = s.pressure_angle + 1e-9;
+    p
+}
+
+/// The sun-planet roll's checks: transmission error each side, crossings,
+/// closing failures, clearance and free play.
+fn roll_checks(v: &Verification) -> Vec<Check> {
+    let mut checks = Vec::new();
     for (id, value, limit, unit, what) in [
         (
             "spur-te-drive-side-sun-planet",
@@ -459,7 +414,7 @@ pub fn build(
     checks.push(super::clearance_check(
         "spur-clearance-sun-planet",
         "sun-planet",
-        &v,
+        v,
         BACKLASH,
         OUTLINE_TOLERANCE,
     ));
@@ -470,26 +425,178 @@ pub fn build(
         0.0,
         "deg",
     ));
-    let (ring, ring_stage) = ring?;
-    files.append(ring_stage.files);
-    parts.extend(ring_stage.parts);
-    checks.extend(ring_stage.checks);
-    if ring.tip_diameters.1 > ring.tip_diameters.0 {
-        warnings.push(format!(
-            "planetary ring: tip diameter raised from {:.3} to {:.3} mm so its tip meets the planet only on the planet's involute (above its form circle); contact ratio with the planet {:.3} as cut ({:.3} with the synthesis's tip)",
-            ring.tip_diameters.0, ring.tip_diameters.1, ring.contact_ratio, c.contact_ratios[1]
+    checks
+}
+
+/// The sun (index 0) or a planet (index 1) of the chosen set.
+struct CutGear {
+    id: &'static str,
+    index: usize,
+    teeth: usize,
+    bore_radius: f64,
+}
+
+/// A cut gear's pitch circle, base circle and pitch-circle tooth
+/// thickness, mm.
+struct ToothSize {
+    pitch_radius: f64,
+    base_radius: f64,
+    thickness: f64,
+}
+
+impl CutGear {
+    /// Write the gear's DXF, solids, datasheets and manifest entry, and check
+    /// its re-read flanks against the analytic involute; returns the re-read
+    /// outline and the flanks' largest deviation, mm.
+    fn write(
+        &self,
+        gear: &crate::gears::noncircular::outline::SectorGear,
+        s: &PlanetarySpec,
+        c: &Candidate,
+        a: f64,
+        solids: Solids,
+        stage: &mut Stage,
+    ) -> Result<(BulgePolyline, f64)> {
+        let id = self.id;
+        let path = format!("dxf/{id}.dxf");
+        let size = self.size(s, c);
+        let (bytes, outline) = round_gear_dxf(
+            &path,
+            &gear.outline,
+            ("BORE", &gear.bore),
+            size.pitch_radius,
+            0.1 * a,
+        )?;
+        let deviation = self.involute_deviation(&outline, &size, s, c);
+        stage.checks.push(Check::at_most(
+            format!("involute-{id}"),
+            format!("{path}: re-read flanks against the analytic involute (base radius {:.4} mm), from the form circle to the tip", size.base_radius),
+            deviation,
+            0.5e-3,
+            "mm",
         ));
+        let solid_files = solids.extruded(
+            id,
+            &gear.outline,
+            &[&gear.bore],
+            FACE_WIDTH,
+            &mut stage.files,
+            &mut stage.checks,
+        )?;
+        stage.files.add(&path, bytes);
+        let part = self.datasheets_and_part(&size, s, c, path, solid_files, stage);
+        stage.parts.push(part);
+        Ok((outline, deviation))
     }
-    let spur = SpurMesh {
-        id: "sun-planet".into(),
-        gears: [names[0].into(), names[1].into()],
-        center_distance: a,
-        ratio: -(zs as f64) / zp as f64,
-        involute_deviation: deviation,
-        verification: v,
-        offset_rolls,
-        min_tip_thickness,
-        module: s.module,
-    };
-    Ok((spur, ring))
+
+    /// Pitch and base radius, and the tooth thickness on the pitch circle
+    /// with the profile shift and half the normal backlash taken off.
+    fn size(&self, s: &PlanetarySpec, c: &Candidate) -> ToothSize {
+        let r = 0.5 * s.module * self.teeth as f64;
+        let x = c.shifts[self.index];
+        ToothSize {
+            pitch_radius: r,
+            base_radius: r * s.pressure_angle.cos(),
+            thickness: PI * s.module / 2.0 + 2.0 * x * s.module * s.pressure_angle.tan()
+                - BACKLASH / (2.0 * s.pressure_angle.cos()),
+        }
+    }
+
+    /// Largest deviation of the re-read outline from the analytic involute
+    /// between the form circle and the tip (0.05 m inside both).
+    fn involute_deviation(
+        &self,
+        outline: &BulgePolyline,
+        size: &ToothSize,
+        s: &PlanetarySpec,
+        c: &Candidate,
+    ) -> f64 {
+        let (z, k) = (self.teeth, self.index);
+        let (r, rb) = (size.pitch_radius, size.base_radius);
+        // The drive has a tooth centred on +x, the driven a space on -x,
+        // so a tooth centre of the driven lies at pi + pi / z.
+        let first = if k == 0 { 0.0 } else { PI + PI / z as f64 };
+        let x = c.shifts[k];
+        // Where the rack's straight flank stops generating: the limit
+        // point of the path of contact for the rack (addendum 1, the
+        // cutter shifted out by x m).
+        let depth = (1.0 - x) * s.module;
+        let form = (rb * rb
+            + (r * s.pressure_angle.sin() - depth / s.pressure_angle.sin()).powi(2))
+        .sqrt();
+        let tip = 0.5 * c.tip_diameters[k];
+        let exact = ExactTooth {
+            z,
+            first,
+            thickness: size.thickness,
+            r,
+            rb,
+        };
+        let zone = (form + 0.05 * s.module, tip - 0.05 * s.module);
+        involute_deviation(outline, &exact, zone)
+    }
+
+    /// Write the gear's datasheets (from its own checks) and return its
+    /// manifest entry.
+    fn datasheets_and_part(
+        &self,
+        size: &ToothSize,
+        s: &PlanetarySpec,
+        c: &Candidate,
+        path: String,
+        solid_files: Vec<(&'static str, String)>,
+        stage: &mut Stage,
+    ) -> Part {
+        let (id, k, z) = (self.id, self.index, self.teeth);
+        let sheet = SpurSheet {
+            id: id.to_string(),
+            teeth: z,
+            module: s.module,
+            pressure_angle: s.pressure_angle,
+            shift: c.shifts[k],
+            thickness: size.thickness,
+            tip_diameter: c.tip_diameters[k],
+            root_diameter: c.root_diameters[k],
+            face_width: FACE_WIDTH,
+            bore_diameter: 2.0 * self.bore_radius,
+        };
+        let own: Vec<&Check> = stage.checks.iter().filter(|x| x.id.ends_with(id)).collect();
+        let (sheet_json, sheet_md) = (
+            format!("datasheets/{id}.json"),
+            format!("datasheets/{id}.md"),
+        );
+        stage.files.add(
+            &sheet_json,
+            crate::export::json::to_text(&sheet.json(&own)).into_bytes(),
+        );
+        stage
+            .files
+            .add(&sheet_md, sheet.markdown(&own).into_bytes());
+        Part {
+            id: id.to_string(),
+            kind: "spur-gear",
+            files: BTreeMap::from([
+                ("dxf", path),
+                ("datasheet-json", sheet_json),
+                ("datasheet-md", sheet_md),
+            ])
+            .into_iter()
+            .chain(solid_files)
+            .collect(),
+            properties: serde_json::json!({
+                "teeth": z,
+                "module_mm": s.module,
+                "pressure_angle_deg": s.pressure_angle.to_degrees(),
+                "pitch_diameter_mm": 2.0 * size.pitch_radius,
+                "base_diameter_mm": 2.0 * size.base_radius,
+                "tip_diameter_mm": c.tip_diameters[k],
+                "root_diameter_mm": c.root_diameters[k],
+                "profile_shift": c.shifts[k],
+                "face_width_mm": FACE_WIDTH,
+                "tooth_thickness_at_pitch_mm": size.thickness,
+                "bore_diameter_mm": 2.0 * self.bore_radius,
+                "drawn": if k == 0 { "tooth centred on +x" } else { "tooth space centred on -x" },
+            }),
+        }
+    }
 }
