@@ -10,6 +10,7 @@
 //! positions to one is a wishbone of two legs. Eyes of the bodies pinned at
 //! one joint are stacked side by side along x, centred on the joint.
 
+use super::linkage::Body;
 use super::{Pose, Suspension};
 use std::collections::BTreeMap;
 
@@ -222,18 +223,44 @@ pub fn layout(
     sizes: &PartSizes,
     spring_range: (f64, f64),
 ) -> Result<Vec<Cylinder>, LayoutError> {
+    let eye_x = eye_positions(s, sizes);
+    let mut out = eyes(s, pose, sizes, &eye_x);
+    for (b, body) in s.linkage.bodies.iter().enumerate() {
+        if b != s.linkage.ground {
+            out.extend(tubes(s, pose, sizes, &eye_x, b, body)?);
+        }
+    }
+    out.extend(kingpin_and_stub_axle(s, pose, sizes));
+    if let Some(spring) = s.roles.spring {
+        out.extend(damper(spring, pose, sizes, spring_range)?);
+    }
+    out.extend(tyre_and_rim(s, pose, sizes));
+    Ok(out)
+}
+
+/// The x positions of point `p`'s joint planes (the wheel plane unless the
+/// sizes give some).
+fn planes(sizes: &PartSizes, p: usize) -> Vec<f64> {
+    sizes
+        .x
+        .get(&p)
+        .cloned()
+        .unwrap_or_else(|| vec![sizes.wheel_x])
+}
+
+/// A part-id tag for the plane at `x`.
+fn plane_tag(x: f64) -> String {
+    format!("x{:.0}", x)
+}
+
+/// Per (body, point, plane index) the eye's x: the moving bodies pinned at
+/// one joint stacked side by side, centred on the joint's plane.
+type EyePositions = BTreeMap<(usize, usize, usize), f64>;
+
+/// Where every moving body's eye at every joint plane sits along x.
+fn eye_positions(s: &Suspension, sizes: &PartSizes) -> EyePositions {
     let l = &s.linkage;
-    let xs = |p: usize| {
-        sizes
-            .x
-            .get(&p)
-            .cloned()
-            .unwrap_or_else(|| vec![sizes.wheel_x])
-    };
-    let name = |p: usize| l.points[p].name.clone();
-    let tag = |x: f64| format!("x{:.0}", x);
-    // Eye positions: per (body, point, x) the stacked x.
-    let mut eye_x: BTreeMap<(usize, usize, usize), f64> = BTreeMap::new();
+    let mut eye_x = EyePositions::new();
     for j in &l.joints {
         let moving: Vec<usize> = j
             .bodies
@@ -241,7 +268,7 @@ pub fn layout(
             .copied()
             .filter(|&b| b != l.ground)
             .collect();
-        for (k, &x0) in xs(j.point).iter().enumerate() {
+        for (k, &x0) in planes(sizes, j.point).iter().enumerate() {
             let n = moving.len() as f64;
             for (i, &b) in moving.iter().enumerate() {
                 let offset = (i as f64 - (n - 1.0) / 2.0) * (sizes.eye_length + 2.0);
@@ -249,121 +276,162 @@ pub fn layout(
             }
         }
     }
-    let mut out = Vec::new();
+    eye_x
+}
+
+/// The bushing eyes, along x.
+fn eyes(s: &Suspension, pose: &Pose, sizes: &PartSizes, eye_x: &EyePositions) -> Vec<Cylinder> {
+    let l = &s.linkage;
+    eye_x
+        .iter()
+        .map(|(&(b, p, k), &x)| {
+            let c = iso(x, pose.points[p]);
+            Cylinder {
+                id: format!(
+                    "{}-eye-{}-{}",
+                    l.bodies[b].name,
+                    l.points[p].name,
+                    plane_tag(planes(sizes, p)[k])
+                ),
+                kind: PartKind::Eye,
+                start: [c[0] - 0.5 * sizes.eye_length, c[1], c[2]],
+                end: [c[0] + 0.5 * sizes.eye_length, c[1], c[2]],
+                outer_radius: 0.5 * sizes.eye_diameter,
+                inner_radius: 0.5 * sizes.eye_bore,
+                owner: l.bodies[b].name.clone(),
+                steered: false,
+            }
+        })
+        .collect()
+}
+
+/// The far end of body `b`'s main member from its first point: the second
+/// point on the knuckle (its upright), else the farthest joint point.
+fn main_member_end(s: &Suspension, pose: &Pose, eye_x: &EyePositions, b: usize) -> usize {
+    let body = &s.linkage.bodies[b];
+    let from = body.points[0];
+    if b == s.roles.knuckle {
+        return body.points[1];
+    }
+    let d = |p: usize| {
+        let (u, v) = (pose.points[from], pose.points[p]);
+        (u[0] - v[0]).hypot(u[1] - v[1])
+    };
+    body.points
+        .iter()
+        .copied()
+        .filter(|&p| eye_x.contains_key(&(b, p, 0)))
+        .filter(|&p| p != from)
+        .max_by(|&x, &y| d(x).total_cmp(&d(y)))
+        .unwrap_or(body.points[1])
+}
+
+/// Which planes of a member's two ends are joined, with `nf` and `nt`
+/// planes at its ends: plane by plane, or one plane to each of the other's
+/// (a wishbone's legs).
+fn plane_pairs(nf: usize, nt: usize) -> Vec<(usize, usize)> {
+    if nf == nt {
+        (0..nf).map(|k| (k, k)).collect()
+    } else if nt == 1 {
+        (0..nf).map(|k| (k, 0)).collect()
+    } else if nf == 1 {
+        (0..nt).map(|k| (0, k)).collect()
+    } else {
+        (0..nf.min(nt)).map(|k| (k, k)).collect()
+    }
+}
+
+/// Body `b`'s main member: one tube per joined pair of planes, each ending
+/// where it meets the eyes, which it must not overhang.
+fn tubes(
+    s: &Suspension,
+    pose: &Pose,
+    sizes: &PartSizes,
+    eye_x: &EyePositions,
+    b: usize,
+    body: &Body,
+) -> Result<Vec<Cylinder>, LayoutError> {
+    let l = &s.linkage;
+    let name = |p: usize| l.points[p].name.clone();
     let eye_r = 0.5 * sizes.eye_diameter;
-    for (&(b, p, k), &x) in &eye_x {
-        let c = iso(x, pose.points[p]);
+    let tube_r = 0.5 * sizes.tube_diameter;
+    let from = body.points[0];
+    let to = main_member_end(s, pose, eye_x, b);
+    let (xs_from, xs_to) = (planes(sizes, from), planes(sizes, to));
+    let (nf, nt) = (xs_from.len(), xs_to.len());
+    let mut out = Vec::new();
+    for (kf, kt) in plane_pairs(nf, nt) {
+        let xf = eye_x.get(&(b, from, kf)).copied().unwrap_or(xs_from[kf]);
+        let xt = eye_x.get(&(b, to, kt)).copied().unwrap_or(xs_to[kt]);
+        let (pa, pb) = (iso(xf, pose.points[from]), iso(xt, pose.points[to]));
+        let d = sub3(pb, pa);
+        let len = norm(d);
+        let u = [d[0] / len, d[1] / len, d[2] / len];
+        let ta = if eye_x.contains_key(&(b, from, kf)) {
+            buried_length(u, tube_r, eye_r)
+        } else {
+            0.0
+        };
+        let tb = if eye_x.contains_key(&(b, to, kt)) {
+            buried_length([-u[0], -u[1], -u[2]], tube_r, eye_r)
+        } else {
+            0.0
+        };
+        // The tube's end must also stay within the eye's length.
+        let overhang = |t: f64| 2.0 * ((t * u[0]).abs() + tube_r * (1.0 - u[0] * u[0]).sqrt());
+        for (t, p, has) in [(ta, from, ta > 0.0), (tb, to, tb > 0.0)] {
+            let needed = overhang(t);
+            if has && needed > sizes.eye_length + 1e-9 {
+                return Err(LayoutError::TubeOffEye {
+                    body: body.name.clone(),
+                    point: name(p),
+                    needed,
+                });
+            }
+        }
+        let length = len - ta - tb;
+        if length < sizes.tube_diameter {
+            return Err(LayoutError::TubeTooShort {
+                body: body.name.clone(),
+                ends: (name(from), name(to)),
+                length,
+                needed: sizes.tube_diameter,
+            });
+        }
+        let suffix = if nf.max(nt) > 1 {
+            let x = if nf > 1 { xs_from[kf] } else { xs_to[kt] };
+            format!("-{}", plane_tag(x))
+        } else {
+            String::new()
+        };
         out.push(Cylinder {
-            id: format!("{}-eye-{}-{}", l.bodies[b].name, name(p), tag(xs(p)[k])),
-            kind: PartKind::Eye,
-            start: [c[0] - 0.5 * sizes.eye_length, c[1], c[2]],
-            end: [c[0] + 0.5 * sizes.eye_length, c[1], c[2]],
-            outer_radius: eye_r,
-            inner_radius: 0.5 * sizes.eye_bore,
-            owner: l.bodies[b].name.clone(),
+            id: format!("{}-tube{suffix}", body.name),
+            kind: PartKind::Tube,
+            start: along(pa, pb, ta),
+            end: along(pb, pa, tb),
+            outer_radius: tube_r,
+            inner_radius: tube_r - sizes.tube_wall,
+            owner: body.name.clone(),
             steered: false,
         });
     }
-    let tube_r = 0.5 * sizes.tube_diameter;
-    for (b, body) in l.bodies.iter().enumerate() {
-        if b == l.ground {
-            continue;
-        }
-        let from = body.points[0];
-        // The main member: to the second point on the knuckle (its
-        // upright), else to the farthest joint point of the body.
-        let joint_points: Vec<usize> = body
-            .points
-            .iter()
-            .copied()
-            .filter(|&p| eye_x.contains_key(&(b, p, 0)))
-            .collect();
-        let to = if b == s.roles.knuckle {
-            body.points[1]
-        } else {
-            let d = |p: usize| {
-                let (u, v) = (pose.points[from], pose.points[p]);
-                (u[0] - v[0]).hypot(u[1] - v[1])
-            };
-            joint_points
-                .iter()
-                .copied()
-                .filter(|&p| p != from)
-                .max_by(|&x, &y| d(x).total_cmp(&d(y)))
-                .unwrap_or(body.points[1])
-        };
-        let (nf, nt) = (xs(from).len(), xs(to).len());
-        let pairs: Vec<(usize, usize)> = if nf == nt {
-            (0..nf).map(|k| (k, k)).collect()
-        } else if nt == 1 {
-            (0..nf).map(|k| (k, 0)).collect()
-        } else if nf == 1 {
-            (0..nt).map(|k| (0, k)).collect()
-        } else {
-            (0..nf.min(nt)).map(|k| (k, k)).collect()
-        };
-        for (kf, kt) in pairs {
-            let xf = eye_x.get(&(b, from, kf)).copied().unwrap_or(xs(from)[kf]);
-            let xt = eye_x.get(&(b, to, kt)).copied().unwrap_or(xs(to)[kt]);
-            let (pa, pb) = (iso(xf, pose.points[from]), iso(xt, pose.points[to]));
-            let d = sub3(pb, pa);
-            let len = norm(d);
-            let u = [d[0] / len, d[1] / len, d[2] / len];
-            let ta = if eye_x.contains_key(&(b, from, kf)) {
-                buried_length(u, tube_r, eye_r)
-            } else {
-                0.0
-            };
-            let tb = if eye_x.contains_key(&(b, to, kt)) {
-                buried_length([-u[0], -u[1], -u[2]], tube_r, eye_r)
-            } else {
-                0.0
-            };
-            // The tube's end must also stay within the eye's length.
-            let overhang = |t: f64| 2.0 * ((t * u[0]).abs() + tube_r * (1.0 - u[0] * u[0]).sqrt());
-            for (t, p, has) in [(ta, from, ta > 0.0), (tb, to, tb > 0.0)] {
-                let needed = overhang(t);
-                if has && needed > sizes.eye_length + 1e-9 {
-                    return Err(LayoutError::TubeOffEye {
-                        body: body.name.clone(),
-                        point: name(p),
-                        needed,
-                    });
-                }
-            }
-            let length = len - ta - tb;
-            if length < sizes.tube_diameter {
-                return Err(LayoutError::TubeTooShort {
-                    body: body.name.clone(),
-                    ends: (name(from), name(to)),
-                    length,
-                    needed: sizes.tube_diameter,
-                });
-            }
-            let suffix = if nf.max(nt) > 1 {
-                let (p, k) = if nf > 1 { (from, kf) } else { (to, kt) };
-                format!("-{}", tag(xs(p)[k]))
-            } else {
-                String::new()
-            };
-            out.push(Cylinder {
-                id: format!("{}-tube{suffix}", body.name),
-                kind: PartKind::Tube,
-                start: along(pa, pb, ta),
-                end: along(pb, pa, tb),
-                outer_radius: tube_r,
-                inner_radius: tube_r - sizes.tube_wall,
-                owner: body.name.clone(),
-                steered: false,
-            });
-        }
-    }
-    let knuckle = &l.bodies[s.roles.knuckle].name;
+    Ok(out)
+}
+
+/// The knuckle's kingpin J-K and the stub axle from the kingpin axis at hub
+/// height to the wheel centre (none without a kingpin).
+fn kingpin_and_stub_axle(s: &Suspension, pose: &Pose, sizes: &PartSizes) -> Vec<Cylinder> {
+    let Some([j, k]) = s.roles.kingpin else {
+        return Vec::new();
+    };
+    let knuckle = &s.linkage.bodies[s.roles.knuckle].name;
     let m = pose.points[s.roles.wheel_centre];
     let wx = sizes.wheel_x;
-    if let Some([j, k]) = s.roles.kingpin {
-        let (pj, pk) = (pose.points[j], pose.points[k]);
-        out.push(Cylinder {
+    let (pj, pk) = (pose.points[j], pose.points[k]);
+    let t = (m[1] - pk[1]) / (pj[1] - pk[1]);
+    let on_axis = [pk[0] + t * (pj[0] - pk[0]), m[1]];
+    vec![
+        Cylinder {
             id: format!("{knuckle}-kingpin"),
             kind: PartKind::Kingpin,
             start: iso(wx, pk),
@@ -372,11 +440,8 @@ pub fn layout(
             inner_radius: 0.0,
             owner: knuckle.clone(),
             steered: false,
-        });
-        // The stub axle from the kingpin axis at hub height to the centre.
-        let t = (m[1] - pk[1]) / (pj[1] - pk[1]);
-        let on_axis = [pk[0] + t * (pj[0] - pk[0]), m[1]];
-        out.push(Cylinder {
+        },
+        Cylinder {
             id: format!("{knuckle}-stub-axle"),
             kind: PartKind::StubAxle,
             start: iso(wx, on_axis),
@@ -385,18 +450,35 @@ pub fn layout(
             inner_radius: 0.0,
             owner: WHEEL.into(),
             steered: true,
-        });
+        },
+    ]
+}
+
+/// The spring-damper between points `[e, f]`: its body from f and its rod
+/// from e, sized so the rod stays inserted over `spring_range`.
+fn damper(
+    [e, f]: [usize; 2],
+    pose: &Pose,
+    sizes: &PartSizes,
+    spring_range: (f64, f64),
+) -> Result<[Cylinder; 2], LayoutError> {
+    let (lo, hi) = spring_range;
+    let body_range = (hi - lo + sizes.damper_min_insertion, lo);
+    if sizes.damper_body_length < body_range.0 || sizes.damper_body_length > body_range.1 {
+        return Err(LayoutError::DamperDoesNotFit { range: body_range });
     }
-    if let Some([e, f]) = s.roles.spring {
-        let (lo, hi) = spring_range;
-        let body_range = (hi - lo + sizes.damper_min_insertion, lo);
-        if sizes.damper_body_length < body_range.0 || sizes.damper_body_length > body_range.1 {
-            return Err(LayoutError::DamperDoesNotFit { range: body_range });
-        }
-        let pe = iso(xs(e).first().copied().unwrap_or(wx), pose.points[e]);
-        let pf = iso(xs(f).first().copied().unwrap_or(wx), pose.points[f]);
-        let rod = hi - sizes.damper_body_length + sizes.damper_min_insertion;
-        out.push(Cylinder {
+    let wx = sizes.wheel_x;
+    let pe = iso(
+        planes(sizes, e).first().copied().unwrap_or(wx),
+        pose.points[e],
+    );
+    let pf = iso(
+        planes(sizes, f).first().copied().unwrap_or(wx),
+        pose.points[f],
+    );
+    let rod = hi - sizes.damper_body_length + sizes.damper_min_insertion;
+    Ok([
+        Cylinder {
             id: "damper-body".into(),
             kind: PartKind::DamperBody,
             start: pf,
@@ -405,8 +487,8 @@ pub fn layout(
             inner_radius: 0.0,
             owner: SPRING_DAMPER.into(),
             steered: false,
-        });
-        out.push(Cylinder {
+        },
+        Cylinder {
             id: "damper-rod".into(),
             kind: PartKind::DamperRod,
             start: pe,
@@ -415,16 +497,20 @@ pub fn layout(
             inner_radius: 0.0,
             owner: SPRING_DAMPER.into(),
             steered: false,
-        });
-    }
-    // Tyre and rim about the wheel axis: perpendicular, in the front view,
-    // to the wheel plane through the contact point and the centre.
+        },
+    ])
+}
+
+/// Tyre and rim about the wheel axis: perpendicular, in the front view, to
+/// the wheel plane through the contact point and the centre.
+fn tyre_and_rim(s: &Suspension, pose: &Pose, sizes: &PartSizes) -> [Cylinder; 2] {
+    let m = pose.points[s.roles.wheel_centre];
     let n = pose.points[s.roles.contact];
     let w = [m[0] - n[0], m[1] - n[1]];
     let wl = w[0].hypot(w[1]);
     let axis = [w[1] / wl, -w[0] / wl];
     let dir = [0.0, -axis[0], axis[1]];
-    let centre = iso(wx, m);
+    let centre = iso(sizes.wheel_x, m);
     let half = 0.5 * sizes.tyre_width;
     let ends = (
         [
@@ -439,25 +525,26 @@ pub fn layout(
         ],
     );
     let rim_r = 0.5 * sizes.rim_diameter;
-    out.push(Cylinder {
-        id: "tyre".into(),
-        kind: PartKind::Tyre,
-        start: ends.0,
-        end: ends.1,
-        outer_radius: 0.5 * sizes.tyre_diameter,
-        inner_radius: rim_r,
-        owner: WHEEL.into(),
-        steered: true,
-    });
-    out.push(Cylinder {
-        id: "rim".into(),
-        kind: PartKind::Rim,
-        start: ends.0,
-        end: ends.1,
-        outer_radius: rim_r,
-        inner_radius: rim_r - sizes.rim_thickness,
-        owner: WHEEL.into(),
-        steered: true,
-    });
-    Ok(out)
+    [
+        Cylinder {
+            id: "tyre".into(),
+            kind: PartKind::Tyre,
+            start: ends.0,
+            end: ends.1,
+            outer_radius: 0.5 * sizes.tyre_diameter,
+            inner_radius: rim_r,
+            owner: WHEEL.into(),
+            steered: true,
+        },
+        Cylinder {
+            id: "rim".into(),
+            kind: PartKind::Rim,
+            start: ends.0,
+            end: ends.1,
+            outer_radius: rim_r,
+            inner_radius: rim_r - sizes.rim_thickness,
+            owner: WHEEL.into(),
+            steered: true,
+        },
+    ]
 }
