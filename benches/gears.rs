@@ -68,7 +68,7 @@ fn pair(c: &mut Criterion) {
         },
     );
     let law_text = ackerforge::pipeline::closed_pair::ClosedLaw::Expression(
-        "phi - 0.08*sin(2*phi)".to_string(),
+        ackerforge::design::LawExpression::closing("phi - 0.08*sin(2*phi)").unwrap(),
     );
     group.bench_function(
         "closed two-lobe pair, the whole closed-pair job (generate, DXF write + re-read, STEP, STL, verify)",

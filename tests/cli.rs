@@ -416,7 +416,11 @@ fn closed_pair_two_lobe_example_and_its_rejections() {
         other.to_str().unwrap(),
     ]);
     assert_eq!(code, 2, "{stderr}");
-    assert!(stderr.contains("closed pair needs"), "{stderr}");
+    // Refused as a design file's `law` is, before any gear is generated.
+    assert!(
+        stderr.contains("field `--law`: found \"1.1*theta\" turns the driven gear 6.911504 rad per drive turn; allowed: a law with psi(theta + 2 pi) = psi(theta) + 2 pi"),
+        "{stderr}"
+    );
     let (code, _, _) = run(&[
         "closed-pair",
         "--law",

@@ -1,9 +1,13 @@
 //! `ackerforge closed-pair`: one closed non-circular pair from a law.
 
+use crate::design::limits::{closed_pair as limits, Range};
+use crate::design::{ClosedLaw, LawExpression};
 use crate::error::Error;
+use crate::gears::noncircular::PairSpec;
 use std::path::{Path, PathBuf};
 
-/// The options of `closed-pair`.
+/// The options of `closed-pair`; the ranges are those of
+/// `[[gears.closed]]` ([`crate::design::limits::closed_pair`]).
 #[derive(clap::Args)]
 pub struct Args {
     /// The law psi(theta), radians, with psi(theta + 2 pi) = psi(theta)
@@ -19,26 +23,27 @@ pub struct Args {
     /// theta interpolated by a periodic cubic spline.
     #[arg(long)]
     pub law_table: Option<PathBuf>,
-    /// Teeth on each gear.
+    /// Teeth on each gear, in [6, 1000].
     #[arg(long)]
     pub teeth: usize,
-    /// Module, mm.
+    /// Module, mm, in (0, 50].
     #[arg(long, default_value_t = 1.5)]
     pub module: f64,
-    /// Normal backlash of the pair, mm.
-    #[arg(long, default_value_t = 0.05)]
+    /// Normal backlash of the pair, mm, in [0, 2].
+    #[arg(long, default_value_t = limits::DEFAULT_BACKLASH)]
     pub backlash: f64,
-    /// Bore diameter, mm.
-    #[arg(long, default_value_t = 8.0)]
+    /// Bore diameter, mm, in (0, 5000].
+    #[arg(long, default_value_t = limits::DEFAULT_BORE)]
     pub bore: f64,
-    /// Keyway width and depth, mm ("W:D").
+    /// Keyway width and depth, mm ("W:D"), width in (0, bore), depth in
+    /// (0, 500].
     #[arg(long, default_value = "3:1.4")]
     pub keyway: String,
-    /// Arc-fit tolerance of the outlines, mm.
-    #[arg(long, default_value_t = 2e-6)]
+    /// Arc-fit tolerance of the outlines, mm, in [1e-9, 0.01].
+    #[arg(long, default_value_t = limits::DEFAULT_OUTLINE_TOLERANCE)]
     pub tolerance: f64,
-    /// Largest transmission error allowed, deg.
-    #[arg(long, default_value_t = 1e-4)]
+    /// Largest transmission error allowed, deg, in (0, 1].
+    #[arg(long, default_value_t = limits::DEFAULT_MAX_TRANSMISSION_ERROR_DEG)]
     pub max_te_deg: f64,
     /// Output directory [default: outputs/closed-pair].
     #[arg(long)]
@@ -48,57 +53,63 @@ pub struct Args {
     pub json: bool,
 }
 
+/// An option's value outside its range, named by the option.
+fn bad(flag: &str, found: String, allowed: &str) -> Error {
+    Error::input(flag, (0, 0), flag, found, allowed)
+}
+
+/// `value` if `range` holds it, else an error naming `flag`.
+fn within(flag: &str, value: f64, range: Range) -> Result<f64, Error> {
+    if range.contains(value) {
+        Ok(value)
+    } else {
+        Err(bad(flag, value.to_string(), &range.describe()))
+    }
+}
+
+/// The gear sizes and limits of the options, each checked against the
+/// design file's range for it.
+fn gear(args: &Args) -> Result<PairSpec, Error> {
+    let mut p = PairSpec::with_defaults(0.0, within("--module", args.module, limits::MODULE)?);
+    p.pressure_angle = limits::DEFAULT_PRESSURE_ANGLE_DEG.to_radians();
+    p.face_width = limits::DEFAULT_FACE_WIDTH;
+    p.normal_backlash = within("--backlash", args.backlash, limits::BACKLASH)?;
+    p.bore_diameter = within("--bore", args.bore, limits::BORE)?;
+    p.outline_tolerance = within("--tolerance", args.tolerance, limits::OUTLINE_TOLERANCE)?;
+    p.max_transmission_error_deg = within(
+        "--max-te-deg",
+        args.max_te_deg,
+        limits::MAX_TRANSMISSION_ERROR,
+    )?;
+    let (width, depth) = args
+        .keyway
+        .split_once(':')
+        .and_then(|(w, d)| Some((w.trim().parse::<f64>().ok()?, d.trim().parse::<f64>().ok()?)))
+        .ok_or_else(|| bad("--keyway", args.keyway.clone(), "\"W:D\" in mm"))?;
+    p.keyway_width = within("--keyway", width, limits::keyway_width(p.bore_diameter))?;
+    p.keyway_depth = within("--keyway", depth, limits::KEYWAY_DEPTH)?;
+    Ok(p)
+}
+
 /// Run `closed-pair`: true when every check passed.
 pub fn run(args: Args) -> Result<bool, Error> {
+    let p = gear(&args)?;
     let Args {
         law,
         law_table,
         teeth,
         module,
-        backlash,
-        bore,
-        keyway,
-        tolerance,
-        max_te_deg,
         out,
         json,
+        ..
     } = args;
-    let bad =
-        |field: &str, v: String, allowed: &str| Error::input(field, (0, 0), field, v, allowed);
-    let (kw, kd) = keyway
-        .split_once(':')
-        .and_then(|(w, d)| Some((w.trim().parse::<f64>().ok()?, d.trim().parse::<f64>().ok()?)))
-        .ok_or_else(|| bad("--keyway", keyway.clone(), "\"W:D\" in mm"))?;
-    for (field, v, lo, hi) in [
-        ("--module", module, 0.0, 50.0),
-        ("--backlash", backlash, -1e-12, 2.0),
-        ("--bore", bore, 0.0, 5000.0),
-        ("--tolerance", tolerance, 1e-9, 0.01),
-        ("--max-te-deg", max_te_deg, 0.0, 1.0),
-        ("--keyway", kw, 0.0, bore),
-        ("--keyway", kd, 0.0, 500.0),
-    ] {
-        if !(v.is_finite() && v > lo && v <= hi) {
-            return Err(bad(
-                field,
-                v.to_string(),
-                &format!("a number in ({lo}, {hi}]"),
-            ));
+    let (source, field) = match (law, law_table) {
+        (Some(text), _) => {
+            let law =
+                LawExpression::closing(&text).map_err(|e| bad("--law", e.found, e.allowed))?;
+            (ClosedLaw::Expression(law), "--law")
         }
-    }
-    let mut p = crate::gears::noncircular::PairSpec::with_defaults(0.0, module);
-    (
-        p.normal_backlash,
-        p.bore_diameter,
-        p.keyway_width,
-        p.keyway_depth,
-        p.outline_tolerance,
-        p.max_transmission_error_deg,
-    ) = (backlash.max(0.0), bore, kw, kd, tolerance, max_te_deg);
-    let law_given = law.is_some();
-    let source = match (law, law_table) {
-        (Some(text), _) => crate::pipeline::closed_pair::ClosedLaw::Expression(text),
-        (None, Some(path)) => crate::pipeline::closed_pair::ClosedLaw::Table(path),
+        (None, Some(path)) => (ClosedLaw::Table(path), "--law-table"),
         (None, None) => {
             return Err(bad(
                 "--law",
@@ -107,14 +118,9 @@ pub fn run(args: Args) -> Result<bool, Error> {
             ))
         }
     };
-    if !(6..=1000).contains(&teeth) {
-        return Err(bad(
-            "--teeth",
-            teeth.to_string(),
-            "a whole number in [6, 1000]",
-        ));
+    if !limits::TEETH.contains(i64::try_from(teeth).unwrap_or(i64::MAX)) {
+        return Err(bad("--teeth", teeth.to_string(), &limits::TEETH.describe()));
     }
-    let field = if law_given { "--law" } else { "--law-table" };
     let built = crate::pipeline::closed_pair::build(
         &source,
         teeth,
@@ -165,4 +171,93 @@ pub fn run(args: Args) -> Result<bool, Error> {
         }
     }
     Ok(failures.is_empty())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Args as _;
+
+    /// The help of `flag`.
+    fn help(flag: &str) -> String {
+        let command = Args::augment_args(clap::Command::new("closed-pair"));
+        let arg = command
+            .get_arguments()
+            .find(|a| a.get_long() == Some(flag))
+            .unwrap_or_else(|| panic!("no --{flag}"));
+        arg.get_help().map(|h| h.to_string()).unwrap_or_default()
+    }
+
+    #[test]
+    fn the_help_states_the_ranges_the_options_are_checked_against() {
+        for (flag, range) in [
+            ("module", limits::MODULE),
+            ("backlash", limits::BACKLASH),
+            ("bore", limits::BORE),
+            ("tolerance", limits::OUTLINE_TOLERANCE),
+            ("max-te-deg", limits::MAX_TRANSMISSION_ERROR),
+        ] {
+            // The help writes 1e-9 where the range prints 0.000000001.
+            let interval = range.interval().replace("0.000000001", "1e-9");
+            assert!(help(flag).contains(&interval), "--{flag}: {interval}");
+        }
+        let keyway = help("keyway");
+        assert!(keyway.contains(&limits::keyway_width(1.0).interval().replace('1', "bore")));
+        assert!(keyway.contains(&limits::KEYWAY_DEPTH.interval()));
+        let teeth = limits::TEETH;
+        assert!(help("teeth").contains(&format!("[{}, {}]", teeth.lo, teeth.hi)));
+    }
+
+    #[test]
+    fn the_defaults_are_the_design_files() {
+        let command = Args::augment_args(clap::Command::new("closed-pair"));
+        let matches = command
+            .try_get_matches_from(["closed-pair", "--law", "phi", "--teeth", "24"])
+            .unwrap();
+        let args = <Args as clap::FromArgMatches>::from_arg_matches(&matches).unwrap();
+        let p = gear(&args).unwrap();
+        assert_eq!(p.normal_backlash, limits::DEFAULT_BACKLASH);
+        assert_eq!(p.bore_diameter, limits::DEFAULT_BORE);
+        assert_eq!([p.keyway_width, p.keyway_depth], limits::DEFAULT_KEYWAY);
+        assert_eq!(p.outline_tolerance, limits::DEFAULT_OUTLINE_TOLERANCE);
+        assert_eq!(
+            p.max_transmission_error_deg,
+            limits::DEFAULT_MAX_TRANSMISSION_ERROR_DEG
+        );
+    }
+
+    #[test]
+    fn values_the_design_file_refuses_the_options_refuse_too() {
+        let command = Args::augment_args(clap::Command::new("closed-pair"));
+        let parse = |extra: &[&str]| {
+            let mut v = vec!["closed-pair", "--law", "phi", "--teeth", "24"];
+            v.extend_from_slice(extra);
+            let m = command.clone().try_get_matches_from(v).unwrap();
+            <Args as clap::FromArgMatches>::from_arg_matches(&m).unwrap()
+        };
+        // A keyway as wide as the bore, a negative backlash, a tolerance
+        // below 1 nm: each refused naming the option and the range.
+        for (extra, flag, allowed) in [
+            (["--keyway", "8:1.4"], "--keyway", "(0, 8)"),
+            (
+                ["--backlash=-0.0000000001", "--json"],
+                "--backlash",
+                "[0, 2] mm",
+            ),
+            (
+                ["--tolerance", "0.0000000005"],
+                "--tolerance",
+                "[0.000000001, 0.01] mm",
+            ),
+        ] {
+            let Err(Error::Input(e)) = gear(&parse(&extra)) else {
+                panic!("{extra:?} accepted");
+            };
+            assert_eq!(e.field, flag);
+            assert!(e.allowed.contains(allowed), "{}", e.allowed);
+        }
+        // The edges the design file accepts are accepted here too.
+        let edge = gear(&parse(&["--tolerance", "0.000000001", "--backlash", "0"])).unwrap();
+        assert_eq!((edge.outline_tolerance, edge.normal_backlash), (1e-9, 0.0));
+    }
 }

@@ -1,6 +1,8 @@
 //! `ackerforge mesh-check`: roll two gear outlines from DXF files against
 //! a law.
 
+use crate::design::limits::{mesh_check as ranges, Range};
+use crate::design::LawExpression;
 use crate::error::Error;
 use std::path::{Path, PathBuf};
 
@@ -11,7 +13,7 @@ pub struct Args {
     pub drive: PathBuf,
     /// Driven gear DXF.
     pub driven: PathBuf,
-    /// Centre distance A, mm.
+    /// Centre distance A, mm, in (0, 20000].
     #[arg(long)]
     pub center_distance: f64,
     /// The law psi(theta) as an expression in radians, e.g.
@@ -30,16 +32,18 @@ pub struct Args {
     /// or -180:180 for an expression].
     #[arg(long, allow_hyphen_values = true)]
     pub theta_range: Option<String>,
-    /// Poses to simulate.
+    /// Poses to simulate, in [2, 1000000].
     #[arg(long, default_value_t = 2001)]
     pub steps: usize,
-    /// Largest free play allowed, deg.
+    /// Largest free play allowed, deg, in (0, 90].
     #[arg(long, default_value_t = 0.5)]
     pub max_free_play_deg: f64,
-    /// Largest deviation of the free play's middle from psi, deg.
+    /// Largest deviation of the free play's middle from psi, deg, in
+    /// (0, 90].
     #[arg(long, default_value_t = 0.05)]
     pub max_error_deg: f64,
-    /// Module, mm (sets the examined window and contact clustering).
+    /// Module, mm, in (0, 50] (sets the examined window and contact
+    /// clustering).
     #[arg(long, default_value_t = 3.0)]
     pub module: f64,
     /// Print the result as JSON.
@@ -87,48 +91,45 @@ fn mesh_check(
     limits: (f64, f64, f64),
     json: bool,
 ) -> Result<bool, Error> {
-    use crate::gears::transmission::{ExpressionLaw, Transmission};
-    let positive = |name: &str, v: f64| {
-        if v.is_finite() && v > 0.0 {
+    use crate::gears::transmission::Transmission;
+    let within = |flag: &str, v: f64, range: Range| {
+        if range.contains(v) {
             Ok(v)
         } else {
             Err(Error::input(
-                name,
+                flag,
                 (0, 0),
-                name,
+                flag,
                 v.to_string(),
-                "a positive number",
+                range.describe(),
             ))
         }
     };
-    let center_distance = positive("--center-distance", center_distance)?;
+    let center_distance = within(
+        "--center-distance",
+        center_distance,
+        ranges::CENTER_DISTANCE,
+    )?;
     let (max_free_play_deg, max_error_deg, module) = (
-        positive("--max-free-play-deg", limits.0)?,
-        positive("--max-error-deg", limits.1)?,
-        positive("--module", limits.2)?,
+        within("--max-free-play-deg", limits.0, ranges::MAX_FREE_PLAY)?,
+        within("--max-error-deg", limits.1, ranges::MAX_ERROR)?,
+        within("--module", limits.2, ranges::MODULE)?,
     );
-    if !(2..=1_000_000).contains(&steps) {
+    if !ranges::STEPS.contains(i64::try_from(steps).unwrap_or(i64::MAX)) {
         return Err(Error::input(
             "--steps",
             (0, 0),
             "--steps",
             steps.to_string(),
-            "a whole number in [2, 1000000]",
+            ranges::STEPS.describe(),
         ));
     }
     let (law, default_range): (Box<dyn Transmission>, (f64, f64)) = match (law, table) {
         (Some(text), _) => {
-            let e = crate::math::expr::Expr::parse(&text).map_err(|m| {
-                Error::input(
-                    "--law",
-                    (0, 0),
-                    "--law",
-                    format!("{text:?}: {m}"),
-                    "an expression in theta",
-                )
-            })?;
+            let e = LawExpression::parse(&text)
+                .map_err(|e| Error::input("--law", (0, 0), "--law", e.found, e.allowed))?;
             (
-                Box::new(ExpressionLaw(e)),
+                Box::new(e.law),
                 (-std::f64::consts::PI, std::f64::consts::PI),
             )
         }
@@ -187,4 +188,33 @@ fn mesh_check(
         );
     }
     Ok(result.failures.is_empty())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Args as _;
+
+    #[test]
+    fn the_help_states_the_ranges_the_options_are_checked_against() {
+        let command = Args::augment_args(clap::Command::new("mesh-check"));
+        let help = |flag: &str| {
+            let arg = command
+                .get_arguments()
+                .find(|a| a.get_long() == Some(flag))
+                .unwrap_or_else(|| panic!("no --{flag}"));
+            arg.get_help().map(|h| h.to_string()).unwrap_or_default()
+        };
+        for (flag, range) in [
+            ("center-distance", ranges::CENTER_DISTANCE),
+            ("module", ranges::MODULE),
+            ("max-free-play-deg", ranges::MAX_FREE_PLAY),
+            ("max-error-deg", ranges::MAX_ERROR),
+        ] {
+            let interval = range.interval();
+            assert!(help(flag).contains(&interval), "--{flag}: {interval}");
+        }
+        let steps = ranges::STEPS;
+        assert!(help("steps").contains(&format!("[{}, {}]", steps.lo, steps.hi)));
+    }
 }

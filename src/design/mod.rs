@@ -3,10 +3,13 @@
 //! Lengths are millimetres, angles are stored in radians (written in degrees
 //! in the file). See `docs/design-file.md` for every field and its range.
 
+mod law_expression;
+pub mod limits;
 mod locate;
 mod raw;
 mod validate;
 
+pub use law_expression::{LawError, LawExpression};
 pub use locate::{Locator, Step};
 
 use crate::error::{Error, Result};
@@ -122,8 +125,8 @@ pub struct BevelDesign {
 /// Where a closed pair's law comes from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ClosedLaw {
-    /// An expression psi(theta), radians, variable theta or phi.
-    Expression(String),
+    /// An expression psi(theta), radians, variable theta or phi, parsed.
+    Expression(LawExpression),
     /// A table file of "theta_deg, psi_deg" lines covering exactly one turn
     /// (the last line one turn after the first, psi one turn on too).
     Table(std::path::PathBuf),

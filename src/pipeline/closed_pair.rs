@@ -11,9 +11,8 @@ use crate::gears::noncircular::pair::{closed_pair, ClosedPair};
 use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::gears::noncircular::PairSpec;
-use crate::gears::transmission::{ExpressionLaw, PeriodicTableLaw, Transmission};
+use crate::gears::transmission::{PeriodicTableLaw, Transmission};
 use crate::geometry::arcfit::BulgePolyline;
-use crate::math::expr::Expr;
 use crate::math::spline::CubicSpline;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::gear_dxf::{gear_document, r12_copy};
@@ -60,32 +59,11 @@ impl Naming<'static> {
     };
 }
 
-impl ClosedLaw {
-    /// The law, checked.
-    fn law(&self) -> Result<Box<dyn Transmission>> {
-        match self {
-            ClosedLaw::Expression(text) => {
-                let expr = Expr::parse(text).map_err(|m| {
-                    Error::input(
-                        "--law",
-                        (0, 0),
-                        "--law",
-                        format!("{text:?}: {m}"),
-                        "an expression in theta (radians)",
-                    )
-                })?;
-                Ok(Box::new(ExpressionLaw(expr)))
-            }
-            ClosedLaw::Table(path) => Ok(Box::new(periodic_table(path)?)),
-        }
-    }
-
-    /// How the report names the law.
-    fn describe(&self) -> String {
-        match self {
-            ClosedLaw::Expression(text) => text.clone(),
-            ClosedLaw::Table(path) => format!("table {}", path.display()),
-        }
+/// How the report names a law.
+fn describe(law: &ClosedLaw) -> String {
+    match law {
+        ClosedLaw::Expression(e) => e.text.clone(),
+        ClosedLaw::Table(path) => format!("table {}", path.display()),
     }
 }
 
@@ -139,9 +117,16 @@ pub fn build(
     naming: Naming<'_>,
     locate: &dyn Fn(String, &str) -> Error,
 ) -> Result<ClosedPairBuild> {
-    let law = source.law()?;
-    let law_text = source.describe();
-    let pair = closed_pair(law.as_ref(), p, teeth).map_err(|e| {
+    let table;
+    let law: &dyn Transmission = match source {
+        ClosedLaw::Expression(e) => &e.law,
+        ClosedLaw::Table(path) => {
+            table = periodic_table(path)?;
+            &table
+        }
+    };
+    let law_text = describe(source);
+    let pair = closed_pair(law, p, teeth).map_err(|e| {
         locate(
             format!("{law_text:?}: {e}"),
             "a law that gives two convex closed gears with these teeth",
@@ -263,7 +248,7 @@ pub fn build(
         &real,
         &Contour::pair(&pair.exact_forward.0, &pair.exact_forward.1),
         &Contour::pair(&pair.exact_back.0, &pair.exact_back.1),
-        law.as_ref(),
+        law,
         &settings,
     );
     checks.extend(mesh_checks(&verification, p, dxf_deviation, prefix));

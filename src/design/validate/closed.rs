@@ -1,145 +1,139 @@
 //! `[[gears.closed]]`: closed non-circular pairs from a transmission law,
 //! each with a whole number of teeth (the centre distance is solved when the
-//! pair is built). The law is checked here: it must parse (or its table
-//! file exist) and, for an expression, turn the driven gear exactly once per
-//! drive turn.
+//! pair is built). The law is checked here: an expression must parse and
+//! turn the driven gear exactly once per drive turn, a table file must
+//! exist. The ranges are [`crate::design::limits::closed_pair`], shared
+//! with the `closed-pair` command.
 
-use super::{Ctx, Range, I, K};
+use super::{Ctx, I, K};
+use crate::design::limits::closed_pair as limits;
 use crate::design::raw::RawClosed;
-use crate::design::{ClosedLaw, ClosedPairDesign};
+use crate::design::{ClosedLaw, ClosedPairDesign, LawExpression, Step};
 use crate::error::Result;
 use crate::gears::noncircular::PairSpec;
-use crate::gears::transmission::{ExpressionLaw, Transmission};
-use crate::math::expr::Expr;
-use crate::math::jet::variable;
 
 pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPairDesign>> {
     let mut out: Vec<ClosedPairDesign> = Vec::new();
     for (i, r) in list.iter().enumerate() {
         let path = |k: &'static str| [K("gears"), K("closed"), I(i), K(k)];
         ctx.unique_id(&path("id"), &r.id, out.iter().map(|b| b.id.as_str()))?;
-        let law = match (&r.law, &r.law_table) {
-            (Some(text), None) => {
-                let expr = Expr::parse(text).map_err(|m| {
-                    ctx.err(
-                        &path("law"),
-                        format!("{text:?}: {m}"),
-                        "an expression psi(theta) in radians (theta, phi or t)",
-                    )
-                })?;
-                let law = ExpressionLaw(expr);
-                let turn = law.psi(variable(std::f64::consts::TAU)).re - law.psi(variable(0.0)).re;
-                if (turn - std::f64::consts::TAU).abs() > 1e-9 || !turn.is_finite() {
-                    return Err(ctx.err(
-                        &path("law"),
-                        format!("{text:?} turns the driven gear {turn:.6} rad per drive turn"),
-                        "a law with psi(theta + 2 pi) = psi(theta) + 2 pi",
-                    ));
-                }
-                ClosedLaw::Expression(text.clone())
-            }
-            (None, Some(name)) => {
-                let file = std::path::Path::new(ctx.file)
-                    .parent()
-                    .unwrap_or(std::path::Path::new(""))
-                    .join(name);
-                if !file.is_file() {
-                    return Err(ctx.err(
-                        &path("law_table"),
-                        format!("{name:?}: no file {}", file.display()),
-                        "a CSV of theta_deg, psi_deg lines over one turn, named relative to this file",
-                    ));
-                }
-                ClosedLaw::Table(file)
-            }
-            _ => {
-                return Err(ctx.err(
-                    &path("law"),
-                    "both or neither of law and law_table",
-                    "exactly one of law (an expression) and law_table (a file)",
-                ))
-            }
-        };
-        if !(6..=1000).contains(&r.teeth) {
+        let law = law(ctx, r, &path)?;
+        if !limits::TEETH.contains(r.teeth) {
             return Err(ctx.err(
                 &path("teeth"),
                 r.teeth.to_string(),
-                "a whole number in [6, 1000]",
+                limits::TEETH.describe(),
             ));
         }
-        let module = ctx.num(
-            &path("module_mm"),
-            r.module_mm,
-            Range::open(0.0, 50.0, "mm"),
-        )?;
-        let mut gear = PairSpec::with_defaults(0.0, module);
-        // The optional numbers: each its default, checked against its range.
-        let (mm, deg) = ("mm", "deg");
-        let numbers: Vec<f64> = [
-            (
-                "pressure_angle_deg",
-                r.pressure_angle_deg,
-                20.0,
-                Range::closed(14.5, 30.0, deg),
-            ),
-            (
-                "normal_backlash_mm",
-                r.normal_backlash_mm,
-                0.05,
-                Range::closed(0.0, 2.0, mm),
-            ),
-            (
-                "bore_diameter_mm",
-                r.bore_diameter_mm,
-                8.0,
-                Range::open(0.0, 5000.0, mm),
-            ),
-            (
-                "face_width_mm",
-                r.face_width_mm,
-                20.0,
-                Range::open(0.0, 1000.0, mm),
-            ),
-            (
-                "outline_tolerance_mm",
-                r.outline_tolerance_mm,
-                2e-6,
-                Range::closed(1e-9, 0.01, mm),
-            ),
-            (
-                "max_transmission_error_deg",
-                r.max_transmission_error_deg,
-                1e-4,
-                Range::open(0.0, 1.0, deg),
-            ),
-        ]
-        .into_iter()
-        .map(|(key, v, default, range)| ctx.num(&path(key), v.unwrap_or(default), range))
-        .collect::<Result<_>>()?;
-        let [pressure_deg, backlash, bore, face, tolerance, max_te] = numbers[..] else {
-            unreachable!("six numbers")
-        };
-        gear.pressure_angle = pressure_deg.to_radians();
-        (gear.normal_backlash, gear.bore_diameter, gear.face_width) = (backlash, bore, face);
-        (gear.outline_tolerance, gear.max_transmission_error_deg) = (tolerance, max_te);
-        let keyway = r.keyway_mm.clone().unwrap_or_else(|| vec![3.0, 1.4]);
-        if keyway.len() != 2
-            || !(keyway[0] > 0.0 && keyway[0] < bore)
-            || !(keyway[1] > 0.0 && keyway[1] <= 500.0)
-        {
-            return Err(ctx.err(
-                &path("keyway_mm"),
-                format!("{keyway:?}"),
-                format!("[width, depth] in mm, width in (0, {bore}) (the bore), depth in (0, 500]"),
-            ));
-        }
-        (gear.keyway_width, gear.keyway_depth) = (keyway[0], keyway[1]);
         out.push(ClosedPairDesign {
             id: r.id.clone(),
             law,
             teeth: r.teeth as usize,
-            gear,
+            gear: gear(ctx, r, &path)?,
         });
     }
     Ok(out)
+}
+
+/// Exactly one of `law` (an expression, parsed here) and `law_table` (a
+/// file next to the design).
+fn law<'p>(
+    ctx: &Ctx<'_>,
+    r: &RawClosed,
+    path: &dyn Fn(&'static str) -> [Step<'p>; 4],
+) -> Result<ClosedLaw> {
+    match (&r.law, &r.law_table) {
+        (Some(text), None) => LawExpression::closing(text)
+            .map(ClosedLaw::Expression)
+            .map_err(|e| ctx.err(&path("law"), e.found, e.allowed)),
+        (None, Some(name)) => {
+            let file = std::path::Path::new(ctx.file)
+                .parent()
+                .unwrap_or(std::path::Path::new(""))
+                .join(name);
+            if !file.is_file() {
+                return Err(ctx.err(
+                    &path("law_table"),
+                    format!("{name:?}: no file {}", file.display()),
+                    "a CSV of theta_deg, psi_deg lines over one turn, named relative to this file",
+                ));
+            }
+            Ok(ClosedLaw::Table(file))
+        }
+        _ => Err(ctx.err(
+            &path("law"),
+            "both or neither of law and law_table",
+            "exactly one of law (an expression) and law_table (a file)",
+        )),
+    }
+}
+
+/// The rack, sizes and limit of one pair: each optional number its
+/// default, checked against its range.
+fn gear<'p>(
+    ctx: &Ctx<'_>,
+    r: &RawClosed,
+    path: &dyn Fn(&'static str) -> [Step<'p>; 4],
+) -> Result<PairSpec> {
+    let opt = |key: &'static str, v: Option<f64>, default: f64, range| {
+        ctx.num(&path(key), v.unwrap_or(default), range)
+    };
+    let module = ctx.num(&path("module_mm"), r.module_mm, limits::MODULE)?;
+    let mut gear = PairSpec::with_defaults(0.0, module);
+    gear.pressure_angle = opt(
+        "pressure_angle_deg",
+        r.pressure_angle_deg,
+        limits::DEFAULT_PRESSURE_ANGLE_DEG,
+        limits::PRESSURE_ANGLE,
+    )?
+    .to_radians();
+    gear.normal_backlash = opt(
+        "normal_backlash_mm",
+        r.normal_backlash_mm,
+        limits::DEFAULT_BACKLASH,
+        limits::BACKLASH,
+    )?;
+    gear.bore_diameter = opt(
+        "bore_diameter_mm",
+        r.bore_diameter_mm,
+        limits::DEFAULT_BORE,
+        limits::BORE,
+    )?;
+    gear.face_width = opt(
+        "face_width_mm",
+        r.face_width_mm,
+        limits::DEFAULT_FACE_WIDTH,
+        limits::FACE_WIDTH,
+    )?;
+    gear.outline_tolerance = opt(
+        "outline_tolerance_mm",
+        r.outline_tolerance_mm,
+        limits::DEFAULT_OUTLINE_TOLERANCE,
+        limits::OUTLINE_TOLERANCE,
+    )?;
+    gear.max_transmission_error_deg = opt(
+        "max_transmission_error_deg",
+        r.max_transmission_error_deg,
+        limits::DEFAULT_MAX_TRANSMISSION_ERROR_DEG,
+        limits::MAX_TRANSMISSION_ERROR,
+    )?;
+    let keyway = r
+        .keyway_mm
+        .clone()
+        .unwrap_or(limits::DEFAULT_KEYWAY.to_vec());
+    let bore = gear.bore_diameter;
+    let (width, depth) = (limits::keyway_width(bore), limits::KEYWAY_DEPTH);
+    if keyway.len() != 2 || !width.contains(keyway[0]) || !depth.contains(keyway[1]) {
+        return Err(ctx.err(
+            &path("keyway_mm"),
+            format!("{keyway:?}"),
+            format!(
+                "[width, depth] in mm, width in {} (the bore), depth in {}",
+                width.interval(),
+                depth.interval()
+            ),
+        ));
+    }
+    (gear.keyway_width, gear.keyway_depth) = (keyway[0], keyway[1]);
+    Ok(gear)
 }

@@ -2,10 +2,9 @@
 //! solver-ready linkage, with located errors.
 
 use super::{Ctx, Range, I, K};
-use crate::design::raw::RawSolids;
-use crate::design::raw::RawSuspension;
+use crate::design::raw::{RawExcitation, RawSolids, RawSuspension};
 use crate::design::{
-    Baseline, Excitation, SuspensionDesign, SuspensionSolids, ThesisTable, Vehicle,
+    Baseline, Excitation, Step, SuspensionDesign, SuspensionSolids, ThesisTable, Vehicle,
 };
 use crate::error::Result;
 use crate::math::expr::Expr;
@@ -37,7 +36,66 @@ pub(super) fn validate(
     r: &RawSuspension,
     vehicle: &Vehicle,
 ) -> Result<SuspensionDesign> {
-    let sp = |k| [K("suspension"), K(k)];
+    let linkage = linkage(ctx, r)?;
+    let roles = roles(ctx, r, &linkage)?;
+    let closed_form = closed_form(ctx, r)?;
+    let mechanism =
+        Suspension::new(linkage, roles, closed_form).map_err(|e| setup_error(ctx, e))?;
+    let travel = travel(ctx, &r.travel_mm)?;
+    let sweep_poses = r.sweep_poses.unwrap_or(101);
+    if !(11..=100_001).contains(&sweep_poses) {
+        return Err(ctx.err(
+            &sp("sweep_poses"),
+            sweep_poses.to_string(),
+            "a whole number in [11, 100001]",
+        ));
+    }
+    let mut drive_poses = Vec::new();
+    for (i, d) in r.drive.poses_deg.iter().flatten().enumerate() {
+        let d = ctx.num(
+            &[K("suspension"), K("drive"), K("poses_deg"), I(i)],
+            *d,
+            Range::closed(-720.0, 720.0, "deg"),
+        )?;
+        drive_poses.push(d.to_radians());
+    }
+    let excitation = match &r.excitation {
+        None => None,
+        Some(x) => Some(excitation(ctx, x)?),
+    };
+    let thesis_table = thesis_table(ctx, r.thesis_table.as_deref())?;
+    let baseline = match (&r.baseline, ctx.follow_baseline) {
+        (Some(name), true) => Some(Box::new(baseline(ctx, name)?)),
+        _ => None,
+    };
+    let solids = match &r.solids {
+        None => None,
+        Some(raw) => Some(solids(ctx, raw, &mechanism, travel, vehicle)?),
+    };
+    Ok(SuspensionDesign {
+        solids,
+        thesis_table,
+        baseline,
+        mechanism,
+        travel,
+        sweep_poses: sweep_poses as usize,
+        drive_poses,
+        excitation,
+    })
+}
+
+/// The path of a key of `[suspension]`.
+fn sp(key: &str) -> [Step<'_>; 2] {
+    [K("suspension"), K(key)]
+}
+
+/// The path of a key of `[suspension.roles]`.
+fn roles_path(key: &str) -> [Step<'_>; 3] {
+    [K("suspension"), K("roles"), K(key)]
+}
+
+/// Hardpoints and bodies into a linkage of one degree of freedom.
+fn linkage(ctx: &Ctx<'_>, r: &RawSuspension) -> Result<Linkage> {
     let mut points = Vec::new();
     for (name, at) in &r.hardpoints {
         let path = [K("suspension"), K("hardpoints"), K(name)];
@@ -70,7 +128,7 @@ pub(super) fn validate(
             format!("the name of one of the bodies: {}", names(r.bodies.keys())),
         ));
     }
-    let linkage = Linkage::new(points, &bodies, &r.ground).map_err(|e| match &e {
+    Linkage::new(points, &bodies, &r.ground).map_err(|e| match &e {
         LinkageError::UnknownPoint { body, .. } | LinkageError::BadBody { body, .. } => ctx.err(
             &[K("suspension"), K("bodies"), K(body), K("points")],
             e.to_string(),
@@ -89,9 +147,12 @@ pub(super) fn validate(
             e.to_string(),
             "bodies and shared points that leave exactly one degree of freedom",
         ),
-    })?;
+    })
+}
 
-    let roles_path = |k| [K("suspension"), K("roles"), K(k)];
+/// `[suspension.roles]`, the named angles and the driven one: which body
+/// is the knuckle and which points and angles the results are about.
+fn roles(ctx: &Ctx<'_>, r: &RawSuspension, linkage: &Linkage) -> Result<Roles> {
     let knuckle = linkage
         .body(&r.roles.knuckle)
         .filter(|&b| b != linkage.ground)
@@ -116,35 +177,7 @@ pub(super) fn validate(
     };
     let wheel_centre = on_knuckle("wheel_centre", &r.roles.wheel_centre)?;
     let contact = on_knuckle("contact", &r.roles.contact)?;
-    let two = |key: &'static str,
-               list: &Option<Vec<String>>,
-               knuckle_only: bool|
-     -> Result<Option<[usize; 2]>> {
-        let Some(list) = list else { return Ok(None) };
-        let bad = || {
-            ctx.err(
-                &roles_path(key),
-                format!("{list:?}"),
-                if knuckle_only {
-                    "two distinct hardpoints of the knuckle, upper first".to_string()
-                } else {
-                    "two distinct hardpoints, the one on the mechanism first".to_string()
-                },
-            )
-        };
-        if list.len() != 2 || list[0] == list[1] {
-            return Err(bad());
-        }
-        let mut out = [0; 2];
-        for (k, n) in list.iter().enumerate() {
-            out[k] = linkage
-                .point(n)
-                .filter(|p| !knuckle_only || linkage.bodies[knuckle].points.contains(p))
-                .ok_or_else(bad)?;
-        }
-        Ok(Some(out))
-    };
-    let kingpin = two("kingpin", &r.roles.kingpin, true)?;
+    let kingpin = two_points(ctx, linkage, "kingpin", &r.roles.kingpin, Some(knuckle))?;
     if let Some([j, k]) = kingpin {
         if linkage.points[j].at[1] <= linkage.points[k].at[1] {
             return Err(ctx.err(
@@ -154,8 +187,65 @@ pub(super) fn validate(
             ));
         }
     }
-    let spring = two("spring", &r.roles.spring, false)?;
+    let spring = two_points(ctx, linkage, "spring", &r.roles.spring, None)?;
+    let angles = angles(ctx, r, linkage)?;
+    let drive = angles
+        .iter()
+        .position(|a| a.name == r.drive.angle)
+        .ok_or_else(|| {
+            ctx.err(
+                &[K("suspension"), K("drive"), K("angle")],
+                format!("{:?}", r.drive.angle),
+                format!("one of the angles: {}", names(r.angles.keys())),
+            )
+        })?;
+    Ok(Roles {
+        knuckle,
+        wheel_centre,
+        contact,
+        kingpin,
+        spring,
+        angles,
+        drive,
+    })
+}
 
+/// An optional role of two distinct hardpoints (both on the body `on`
+/// when given).
+fn two_points(
+    ctx: &Ctx<'_>,
+    linkage: &Linkage,
+    key: &'static str,
+    list: &Option<Vec<String>>,
+    on: Option<usize>,
+) -> Result<Option<[usize; 2]>> {
+    let Some(list) = list else { return Ok(None) };
+    let bad = || {
+        ctx.err(
+            &roles_path(key),
+            format!("{list:?}"),
+            if on.is_some() {
+                "two distinct hardpoints of the knuckle, upper first"
+            } else {
+                "two distinct hardpoints, the one on the mechanism first"
+            },
+        )
+    };
+    if list.len() != 2 || list[0] == list[1] {
+        return Err(bad());
+    }
+    let mut out = [0; 2];
+    for (k, n) in list.iter().enumerate() {
+        out[k] = linkage
+            .point(n)
+            .filter(|p| on.is_none_or(|b| linkage.bodies[b].points.contains(p)))
+            .ok_or_else(bad)?;
+    }
+    Ok(Some(out))
+}
+
+/// `[suspension.angles]`: each a directed pair of distinct hardpoints.
+fn angles(ctx: &Ctx<'_>, r: &RawSuspension, linkage: &Linkage) -> Result<Vec<NamedAngle>> {
     let mut angles = Vec::new();
     for (name, ends) in &r.angles {
         let path = [K("suspension"), K("angles"), K(name)];
@@ -175,151 +265,110 @@ pub(super) fn validate(
             }
         }
     }
-    let drive = angles
-        .iter()
-        .position(|a| a.name == r.drive.angle)
-        .ok_or_else(|| {
-            ctx.err(
-                &[K("suspension"), K("drive"), K("angle")],
-                format!("{:?}", r.drive.angle),
-                format!("one of the angles: {}", names(r.angles.keys())),
-            )
-        })?;
-    let closed_form = match r.closed_form.as_deref() {
-        None | Some("none") => false,
-        Some("thesis") => true,
-        Some(other) => {
-            return Err(ctx.err(
-                &sp("closed_form"),
-                format!("{other:?}"),
-                "\"thesis\" (the final design's Freudenstein route, eqs 5.1-5.48) or \"none\"",
-            ))
-        }
-    };
-    let roles = Roles {
-        knuckle,
-        wheel_centre,
-        contact,
-        kingpin,
-        spring,
-        angles,
-        drive,
-    };
-    let mechanism = Suspension::new(linkage, roles, closed_form).map_err(|e| {
-        let path = match e {
-            SetupError::DriveNotOnBody => vec![K("suspension"), K("drive"), K("angle")],
-            SetupError::NotThesisMechanism => sp("closed_form").to_vec(),
-            SetupError::SingularDesignPose => sp("hardpoints").to_vec(),
-        };
-        ctx.err(
-            &path,
-            e.to_string(),
-            match e {
-                SetupError::DriveNotOnBody => "an angle between two points of one moving body",
-                SetupError::NotThesisMechanism => "\"none\" for any other mechanism",
-                SetupError::SingularDesignPose => "hardpoints away from a dead-centre pose",
-            },
-        )
-    })?;
+    Ok(angles)
+}
 
-    if r.travel_mm.len() != 2 {
+/// `closed_form`: also solve by the thesis' Freudenstein route.
+fn closed_form(ctx: &Ctx<'_>, r: &RawSuspension) -> Result<bool> {
+    match r.closed_form.as_deref() {
+        None | Some("none") => Ok(false),
+        Some("thesis") => Ok(true),
+        Some(other) => Err(ctx.err(
+            &sp("closed_form"),
+            format!("{other:?}"),
+            "\"thesis\" (the final design's Freudenstein route, eqs 5.1-5.48) or \"none\"",
+        )),
+    }
+}
+
+/// A linkage and roles the solver cannot set up, located at the field
+/// that causes it.
+fn setup_error(ctx: &Ctx<'_>, e: SetupError) -> crate::error::Error {
+    let (path, allowed) = match e {
+        SetupError::DriveNotOnBody => (
+            vec![K("suspension"), K("drive"), K("angle")],
+            "an angle between two points of one moving body",
+        ),
+        SetupError::NotThesisMechanism => (
+            sp("closed_form").to_vec(),
+            "\"none\" for any other mechanism",
+        ),
+        SetupError::SingularDesignPose => (
+            sp("hardpoints").to_vec(),
+            "hardpoints away from a dead-centre pose",
+        ),
+    };
+    ctx.err(&path, e.to_string(), allowed)
+}
+
+/// `travel_mm`: [rebound, bound], rebound below rest and bound above.
+fn travel(ctx: &Ctx<'_>, travel_mm: &[f64]) -> Result<[f64; 2]> {
+    if travel_mm.len() != 2 {
         return Err(ctx.err(
             &sp("travel_mm"),
-            format!("{} numbers", r.travel_mm.len()),
+            format!("{} numbers", travel_mm.len()),
             "[rebound, bound]: two numbers in mm, rebound < 0 < bound",
         ));
     }
     let rebound = ctx.num(
         &[K("suspension"), K("travel_mm"), I(0)],
-        r.travel_mm[0],
+        travel_mm[0],
         Range::closed(-1000.0, -1.0, "mm (below rest)"),
     )?;
     let bound = ctx.num(
         &[K("suspension"), K("travel_mm"), I(1)],
-        r.travel_mm[1],
+        travel_mm[1],
         Range::closed(1.0, 1000.0, "mm (above rest)"),
     )?;
-    let sweep_poses = r.sweep_poses.unwrap_or(101);
-    if !(11..=100_001).contains(&sweep_poses) {
+    Ok([rebound, bound])
+}
+
+/// `[suspension.excitation]`: the road profile (parsed once) and the
+/// instants to report.
+fn excitation(ctx: &Ctx<'_>, x: &RawExcitation) -> Result<Excitation> {
+    let road = Expr::parse(&x.road_mm).map_err(|m| {
+        ctx.err(
+            &[K("suspension"), K("excitation"), K("road_mm")],
+            format!("{:?}: {m}", x.road_mm),
+            "an expression in t (s): numbers, t, pi, + - * / ^, sin cos tan atan exp ln sqrt",
+        )
+    })?;
+    let mut times = Vec::new();
+    for (i, t) in x.times_s.iter().enumerate() {
+        times.push(ctx.num(
+            &[K("suspension"), K("excitation"), K("times_s"), I(i)],
+            *t,
+            Range::closed(0.0, 1e4, "s"),
+        )?);
+    }
+    if times.is_empty() {
         return Err(ctx.err(
-            &sp("sweep_poses"),
-            sweep_poses.to_string(),
-            "a whole number in [11, 100001]",
+            &[K("suspension"), K("excitation"), K("times_s")],
+            "an empty list",
+            "one or more instants in s",
         ));
     }
-    let mut drive_poses = Vec::new();
-    for (i, d) in r.drive.poses_deg.iter().flatten().enumerate() {
-        let d = ctx.num(
-            &[K("suspension"), K("drive"), K("poses_deg"), I(i)],
-            *d,
-            Range::closed(-720.0, 720.0, "deg"),
-        )?;
-        drive_poses.push(d.to_radians());
-    }
-    let excitation = match &r.excitation {
-        None => None,
-        Some(x) => {
-            let road = Expr::parse(&x.road_mm).map_err(|m| {
-                ctx.err(
-                    &[K("suspension"), K("excitation"), K("road_mm")],
-                    format!("{:?}: {m}", x.road_mm),
-                    "an expression in t (s): numbers, t, pi, + - * / ^, sin cos tan atan exp ln sqrt",
-                )
-            })?;
-            let mut times = Vec::new();
-            for (i, t) in x.times_s.iter().enumerate() {
-                times.push(ctx.num(
-                    &[K("suspension"), K("excitation"), K("times_s"), I(i)],
-                    *t,
-                    Range::closed(0.0, 1e4, "s"),
-                )?);
-            }
-            if times.is_empty() {
-                return Err(ctx.err(
-                    &[K("suspension"), K("excitation"), K("times_s")],
-                    "an empty list",
-                    "one or more instants in s",
-                ));
-            }
-            Some(Excitation {
-                road,
-                road_text: x.road_mm.clone(),
-                times,
-            })
-        }
-    };
-    let thesis_table = match r.thesis_table.as_deref() {
-        None => None,
-        Some("4.2") => Some(ThesisTable::LongerUnequal),
-        Some("4.3") => Some(ThesisTable::ShorterUnequal),
-        Some("4.4") => Some(ThesisTable::Equal),
-        Some("4.5") => Some(ThesisTable::Final),
-        Some(other) => {
-            return Err(ctx.err(
-                &sp("thesis_table"),
-                format!("{other:?}"),
-                "\"4.2\", \"4.3\", \"4.4\" (the concepts) or \"4.5\" (the final design)",
-            ))
-        }
-    };
-    let baseline = match (&r.baseline, ctx.follow_baseline) {
-        (Some(name), true) => Some(Box::new(baseline(ctx, name)?)),
-        _ => None,
-    };
-    let solids = match &r.solids {
-        None => None,
-        Some(raw) => Some(solids(ctx, raw, &mechanism, [rebound, bound], vehicle)?),
-    };
-    Ok(SuspensionDesign {
-        solids,
-        thesis_table,
-        baseline,
-        mechanism,
-        travel: [rebound, bound],
-        sweep_poses: sweep_poses as usize,
-        drive_poses,
-        excitation,
+    Ok(Excitation {
+        road,
+        road_text: x.road_mm.clone(),
+        times,
     })
+}
+
+/// `thesis_table`: which of the thesis' tables the design reproduces.
+fn thesis_table(ctx: &Ctx<'_>, name: Option<&str>) -> Result<Option<ThesisTable>> {
+    match name {
+        None => Ok(None),
+        Some("4.2") => Ok(Some(ThesisTable::LongerUnequal)),
+        Some("4.3") => Ok(Some(ThesisTable::ShorterUnequal)),
+        Some("4.4") => Ok(Some(ThesisTable::Equal)),
+        Some("4.5") => Ok(Some(ThesisTable::Final)),
+        Some(other) => Err(ctx.err(
+            &sp("thesis_table"),
+            format!("{other:?}"),
+            "\"4.2\", \"4.3\", \"4.4\" (the concepts) or \"4.5\" (the final design)",
+        )),
+    }
 }
 
 /// The `[suspension.solids]` section: sizes (each checked against the

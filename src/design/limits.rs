@@ -1,0 +1,161 @@
+//! The allowed ranges of numbers that the design file and the command line
+//! share, one table for both: a value accepted by one is accepted by the
+//! other, and both describe the range in the same words.
+
+/// An interval of allowed values with its unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    lo: f64,
+    lo_closed: bool,
+    hi: f64,
+    hi_closed: bool,
+    unit: &'static str,
+}
+
+impl Range {
+    /// (lo, hi]: the low bound open, the high bound closed.
+    pub const fn open(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Range {
+            lo,
+            lo_closed: false,
+            hi,
+            hi_closed: true,
+            unit,
+        }
+    }
+    /// (lo, hi): both bounds open.
+    pub const fn between(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Range {
+            lo,
+            lo_closed: false,
+            hi,
+            hi_closed: false,
+            unit,
+        }
+    }
+    /// [lo, hi]: both bounds closed.
+    pub const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Range {
+            lo,
+            lo_closed: true,
+            hi,
+            hi_closed: true,
+            unit,
+        }
+    }
+    /// Whether `v` is a finite number inside the range.
+    pub fn contains(&self, v: f64) -> bool {
+        v.is_finite()
+            && (if self.lo_closed {
+                v >= self.lo
+            } else {
+                v > self.lo
+            })
+            && (if self.hi_closed {
+                v <= self.hi
+            } else {
+                v < self.hi
+            })
+    }
+    /// The interval in brackets, e.g. "(0, 50]".
+    pub fn interval(&self) -> String {
+        format!(
+            "{}{}, {}{}",
+            if self.lo_closed { "[" } else { "(" },
+            self.lo,
+            self.hi,
+            if self.hi_closed { "]" } else { ")" },
+        )
+    }
+    /// What an error says is allowed, e.g. "a number in (0, 50] mm".
+    pub fn describe(&self) -> String {
+        format!("a number in {} {}", self.interval(), self.unit)
+            .trim_end()
+            .to_string()
+    }
+}
+
+/// A closed interval of whole numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Count {
+    /// Smallest allowed.
+    pub lo: i64,
+    /// Largest allowed.
+    pub hi: i64,
+}
+
+impl Count {
+    /// Whether `n` is inside the interval.
+    pub fn contains(&self, n: i64) -> bool {
+        (self.lo..=self.hi).contains(&n)
+    }
+    /// What an error says is allowed, e.g. "a whole number in [6, 1000]".
+    pub fn describe(&self) -> String {
+        format!("a whole number in [{}, {}]", self.lo, self.hi)
+    }
+}
+
+/// Closed non-circular pairs: `[[gears.closed]]` in a design and the
+/// `closed-pair` command.
+pub mod closed_pair {
+    use super::{Count, Range};
+
+    /// Teeth on each gear.
+    pub const TEETH: Count = Count { lo: 6, hi: 1000 };
+    /// Module, mm.
+    pub const MODULE: Range = Range::open(0.0, 50.0, "mm");
+    /// Rack pressure angle, deg.
+    pub const PRESSURE_ANGLE: Range = Range::closed(14.5, 30.0, "deg");
+    /// Normal backlash jn, mm.
+    pub const BACKLASH: Range = Range::closed(0.0, 2.0, "mm");
+    /// Bore diameter, mm.
+    pub const BORE: Range = Range::open(0.0, 5000.0, "mm");
+    /// Keyway depth, mm.
+    pub const KEYWAY_DEPTH: Range = Range::open(0.0, 500.0, "mm");
+    /// Face width (the solids' extrusion), mm.
+    pub const FACE_WIDTH: Range = Range::open(0.0, 1000.0, "mm");
+    /// Arc-fit tolerance of the outlines and pitch curves, mm.
+    pub const OUTLINE_TOLERANCE: Range = Range::closed(1e-9, 0.01, "mm");
+    /// Largest transmission error allowed, deg.
+    pub const MAX_TRANSMISSION_ERROR: Range = Range::open(0.0, 1.0, "deg");
+
+    /// Keyway width, mm: less than the bore.
+    pub fn keyway_width(bore: f64) -> Range {
+        Range::between(0.0, bore, "mm (less than the bore)")
+    }
+
+    /// Default pressure angle, deg.
+    pub const DEFAULT_PRESSURE_ANGLE_DEG: f64 = 20.0;
+    /// Default normal backlash, mm.
+    pub const DEFAULT_BACKLASH: f64 = 0.05;
+    /// Default bore diameter, mm.
+    pub const DEFAULT_BORE: f64 = 8.0;
+    /// Default keyway [width, depth], mm.
+    pub const DEFAULT_KEYWAY: [f64; 2] = [3.0, 1.4];
+    /// Default face width, mm.
+    pub const DEFAULT_FACE_WIDTH: f64 = 20.0;
+    /// Default arc-fit tolerance, mm (2 nm keeps the two-lobe pair's
+    /// transmission error at 4.8e-6 deg).
+    pub const DEFAULT_OUTLINE_TOLERANCE: f64 = 2e-6;
+    /// Default largest transmission error, deg.
+    pub const DEFAULT_MAX_TRANSMISSION_ERROR_DEG: f64 = 1e-4;
+}
+
+/// The `mesh-check` command: rolling two gear outlines read from DXF.
+pub mod mesh_check {
+    use super::{Count, Range};
+
+    /// Centre distance, mm.
+    pub const CENTER_DISTANCE: Range = Range::open(0.0, 20_000.0, "mm");
+    /// Module, mm (the examined window and the contact clustering).
+    pub const MODULE: Range = super::closed_pair::MODULE;
+    /// Poses simulated.
+    pub const STEPS: Count = Count {
+        lo: 2,
+        hi: 1_000_000,
+    };
+    /// Largest free play allowed, deg.
+    pub const MAX_FREE_PLAY: Range = Range::open(0.0, 90.0, "deg");
+    /// Largest deviation of the free play's middle from psi, deg.
+    pub const MAX_ERROR: Range = Range::open(0.0, 90.0, "deg");
+}
