@@ -439,3 +439,32 @@ fn every_set_the_synthesis_returns_for_ratios_3_to_9_meshes_with_its_ring() {
     assert!(built.iter().any(|t| t[1] % 2 == 1));
     assert!(built.contains(&[21, 21, 63]) && built.contains(&[18, 36, 90]));
 }
+
+#[test]
+fn closed_pairs_build_over_the_documented_pressure_angles() {
+    // The rack's tip radius is ISO 53's 0.38 m up to about 23.2 deg and the
+    // largest the profile allows (less a tenth) above: no cutter existed
+    // at 25 or 30 deg before.
+    let closed =
+        std::fs::read_to_string(common::root().join("templates/closed-two-lobe.toml")).unwrap();
+    for deg in [14.5, 20.0, 25.0, 30.0] {
+        let text = closed.replace(
+            "[[gears.closed]]\n",
+            &format!("[[gears.closed]]\npressure_angle_deg = {deg}\n"),
+        );
+        let design = common::design_from(&text).unwrap();
+        match ackerforge::build::assemble(&design) {
+            Ok(build) => {
+                assert_eq!(build.closed.len(), 2);
+                let failed = build.failed_checks();
+                assert!(failed.is_empty(), "{deg} deg: {failed:#?}");
+                assert!(deg >= 20.0);
+            }
+            // At 14.5 deg this law's lobes are undercut: a real limit, named.
+            Err(e) => assert!(
+                deg == 14.5 && e.to_string().contains("undercuts"),
+                "{deg} deg: {e}"
+            ),
+        }
+    }
+}

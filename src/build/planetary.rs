@@ -255,6 +255,7 @@ pub fn build(
     let (zs, zp) = (c.teeth[0] as usize, c.teeth[1] as usize);
     let mut p = Noncircular::with_defaults(c.centre_distance, s.module);
     p.pressure_angle = s.pressure_angle;
+    p.tip_radius = crate::gears::rack::tip_radius_for(p.pressure_angle, p.dedendum);
     p.normal_backlash = BACKLASH;
     p.face_width = FACE_WIDTH;
     p.outline_tolerance = OUTLINE_TOLERANCE;

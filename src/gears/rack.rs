@@ -74,6 +74,27 @@ pub struct CutterTooth {
     minus: Half,
 }
 
+/// Share of the largest tip radius [`tip_radius_for`] takes, leaving the
+/// cutter a flat tip.
+const TIP_RADIUS_SHARE: f64 = 0.9;
+
+/// Largest tip radius coefficient of a rack of `pressure_angle` (rad) and
+/// dedendum coefficient `dedendum` whose tooth is half a pitch wide at the
+/// pitch line: the fillets of its two flanks then meet on the tooth's
+/// centre line (pi/4 - hf tan a = rho tan(pi/4 - a/2), in modules). It
+/// falls below the ISO 53 value 0.38 above about 23.2 deg at hf = 1.25.
+pub fn largest_tip_radius(pressure_angle: f64, dedendum: f64) -> f64 {
+    use std::f64::consts::FRAC_PI_4;
+    (FRAC_PI_4 - dedendum * pressure_angle.tan()) / (FRAC_PI_4 - pressure_angle / 2.0).tan()
+}
+
+/// The tip radius coefficient the gears without a design field for it
+/// (planetary sun and planet, closed pairs) are cut with: ISO 53's 0.38, or
+/// [`TIP_RADIUS_SHARE`] of [`largest_tip_radius`] where that is smaller.
+pub fn tip_radius_for(pressure_angle: f64, dedendum: f64) -> f64 {
+    (TIP_RADIUS_SHARE * largest_tip_radius(pressure_angle, dedendum)).min(0.38)
+}
+
 impl BasicRack {
     /// ISO 53 profile A for a module.
     pub fn iso53a(module: f64) -> Self {
@@ -218,6 +239,21 @@ impl ProfilePoint {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_largest_tip_radius_leaves_a_cutter_tip_of_no_width() {
+        for deg in [14.5f64, 20.0, 25.0, 30.0] {
+            let a = deg.to_radians();
+            let mut rack = BasicRack::iso53a(2.0);
+            rack.pressure_angle = a;
+            rack.tip_radius = largest_tip_radius(a, 1.25) * (1.0 + 1e-9);
+            assert!(rack.cutter(rack.pitch() / 2.0).is_err(), "{deg}");
+            rack.tip_radius = tip_radius_for(a, 1.25);
+            assert!(rack.cutter(rack.pitch() / 2.0).is_ok(), "{deg}");
+        }
+        assert_eq!(tip_radius_for(20f64.to_radians(), 1.25), 0.38);
+        assert!(tip_radius_for(25f64.to_radians(), 1.25) < 0.38);
+    }
 
     #[test]
     fn profile_is_continuous_and_symmetric() {

@@ -119,6 +119,7 @@ pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPa
             unreachable!("six numbers")
         };
         gear.pressure_angle = pressure_deg.to_radians();
+        gear.tip_radius = crate::gears::rack::tip_radius_for(gear.pressure_angle, gear.dedendum);
         (gear.normal_backlash, gear.bore_diameter, gear.face_width) = (backlash, bore, face);
         (gear.outline_tolerance, gear.max_transmission_error_deg) = (tolerance, max_te);
         let keyway = r.keyway_mm.clone().unwrap_or_else(|| vec![3.0, 1.4]);
