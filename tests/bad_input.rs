@@ -54,6 +54,11 @@ fn cases() -> Vec<Case> {
         Case { name: "binary", bytes: vec![0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0xff, 0xfe, 0x00, 0x01], expect: &["not UTF-8", "(file)"] },
         Case { name: "nul-bytes", bytes: b"schema_version = 1\0\0\0".to_vec(), expect: &["binary data"] },
         Case {
+            name: "law-outer-table",
+            bytes: edit("kind = \"mean-linear\"", "kind = \"table\"\nreference = \"outer\"\npoints = [[0, 0], [0.5, 0.5], [1, 1]]"),
+            expect: &["steering.law.reference", "corner", "\"mean\""],
+        },
+        Case {
             name: "law-not-increasing",
             bytes: edit("kind = \"mean-linear\"", "kind = \"table\"\nreference = \"mean\"\npoints = [[0, 0], [0.4, 0.7], [0.6, 0.3], [1, 1]]"),
             expect: &["steering.law.points", "derivative", "strictly increasing"],

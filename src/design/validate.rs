@@ -427,9 +427,17 @@ fn law(ctx: &Ctx<'_>, raw: &RawLaw) -> Result<LawSpec> {
         "thesis-printed" => simple(LawSpec::ThesisPrinted),
         "table" => {
             let reference = match raw.reference.as_deref() {
-                Some("outer") => WheelRef::Outer,
                 Some("mean") => WheelRef::Mean,
-                Some("inner") => WheelRef::Inner,
+                // The natural spline makes the reference wheel linear at
+                // straight-ahead; for one wheel that is `outer-linear`'s
+                // corner.
+                Some(wheel @ ("outer" | "inner")) => {
+                    return Err(ctx.err(
+                        &lp("reference"),
+                        format!("{wheel:?}: the table's natural spline has v''(0) = 0, so the {wheel} wheel is linear at straight-ahead and, being the other wheel when turning the other way, psi'' jumps there: the pitch curves get a corner no rack can cut"),
+                        "\"mean\" (the virtual centre wheel, smooth through straight-ahead)",
+                    ))
+                }
                 Some(other) => {
                     return Err(ctx.err(
                         &lp("reference"),
