@@ -358,6 +358,7 @@ fn add_ring(stage: &mut Stage, ring: &super::ring::RingMesh, ring_stage: Stage, 
 fn sun_planet_spec(s: &PlanetarySpec, centre_distance: f64) -> PairSpec {
     let mut p = PairSpec::with_defaults(centre_distance, s.module);
     p.pressure_angle = s.pressure_angle;
+    p.tip_radius = crate::gears::rack::tip_radius_for(p.pressure_angle, p.dedendum);
     p.normal_backlash = BACKLASH;
     p.face_width = FACE_WIDTH;
     p.outline_tolerance = OUTLINE_TOLERANCE;

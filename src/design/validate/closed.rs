@@ -87,6 +87,7 @@ fn gear<'p>(
         limits::PRESSURE_ANGLE,
     )?
     .to_radians();
+    gear.tip_radius = crate::gears::rack::tip_radius_for(gear.pressure_angle, gear.dedendum);
     gear.normal_backlash = opt(
         "normal_backlash_mm",
         r.normal_backlash_mm,
