@@ -12,6 +12,7 @@ pub mod layout;
 pub mod linkage;
 pub mod motion;
 pub mod solver;
+pub mod spatial;
 pub mod sweep;
 
 use closed_form::{wrap, CarriageRocker};

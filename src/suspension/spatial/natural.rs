@@ -1,0 +1,375 @@
+//! Natural coordinates: the unknowns are the coordinates of every hardpoint
+//! not fixed to the ground (and one auxiliary point off the plane of each
+//! body whose hardpoints are coplanar); every constraint is a constant
+//! distance. A body is rigid through the distances of a tetrahedron of its
+//! points and three distances from each further point; a revolute joint is
+//! two hardpoints shared by both bodies, a spherical joint one; a distance
+//! link is one more distance. No rotation appears, so this formulation
+//! shares no equation with [`super::body`].
+
+use super::model::{Joint, Model, ModelError};
+use super::{vec3, Formulation, Pose, SolveError, MAX_ITERATIONS, TOLERANCE};
+use nalgebra::{DMatrix, DVector, Vector3};
+use std::collections::BTreeSet;
+
+/// Distance, relative to a body's size, below which its points count as
+/// collinear or coplanar.
+const FLAT: f64 = 1e-6;
+
+/// A solved (or trial) state of the natural-coordinates formulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NaturalState {
+    /// Coordinates of the unknown points, mm, three per point.
+    pub x: Vec<f64>,
+    /// The driver value (the driven point's z), mm.
+    pub driver: f64,
+    /// Sign of the Jacobian determinant (the assembly branch).
+    pub branch: f64,
+}
+
+/// Newton solver of one model by natural coordinates, driven by the z of a
+/// hardpoint.
+#[derive(Debug, Clone)]
+pub struct NaturalSolver<'a> {
+    model: &'a Model,
+    driver: usize,
+    /// Design position of every hardpoint, then of the auxiliary points.
+    design: Vec<Vector3<f64>>,
+    /// Unknown block of each of those points (None: fixed to the ground).
+    column: Vec<Option<usize>>,
+    /// Constant distances: two point indices and the length, mm.
+    distances: Vec<(usize, usize, f64)>,
+}
+
+impl<'a> NaturalSolver<'a> {
+    /// A solver of `model` driven by the z of hardpoint `driver`. Fails on
+    /// point-on-line joints (not distances), a body with three or more
+    /// ground points or collinear points, or a count that is not square.
+    pub fn new(model: &'a Model, driver: usize) -> Result<Self, ModelError> {
+        if model
+            .joints
+            .iter()
+            .any(|j| matches!(j, Joint::PointOnLine { .. }))
+        {
+            return Err(ModelError::Unsupported {
+                what: "natural coordinates have no point-on-line joint".into(),
+            });
+        }
+        let fixed = |p: usize| model.carries(model.ground, p);
+        if driver >= model.points.len() || fixed(driver) {
+            return Err(ModelError::Unsupported {
+                what: "the driver point must be a hardpoint of a moving body".into(),
+            });
+        }
+        let mut design: Vec<Vector3<f64>> = model.points.iter().map(|p| vec3(p.at)).collect();
+        let mut column: Vec<Option<usize>> = Vec::with_capacity(design.len());
+        let mut next = 0;
+        for p in 0..design.len() {
+            if fixed(p) {
+                column.push(None);
+            } else {
+                column.push(Some(next));
+                next += 1;
+            }
+        }
+        let mut pairs: BTreeSet<(usize, usize)> = BTreeSet::new();
+        for (b, body) in model.bodies.iter().enumerate() {
+            if b == model.ground {
+                continue;
+            }
+            let mut pts: Vec<usize> = body.points.iter().copied().filter(|&p| fixed(p)).collect();
+            let grounded = pts.len();
+            if grounded >= 3 {
+                return Err(ModelError::Degenerate {
+                    why: format!(
+                        "body `{}` carries three or more ground points: it cannot move",
+                        body.name
+                    ),
+                });
+            }
+            pts.extend(body.points.iter().copied().filter(|&p| !fixed(p)));
+            for (p, q) in
+                rigid_pairs(&mut design, &mut column, &mut next, &pts, grounded).map_err(|why| {
+                    ModelError::Degenerate {
+                        why: format!("body `{}` {why}", body.name),
+                    }
+                })?
+            {
+                pairs.insert((p.min(q), p.max(q)));
+            }
+        }
+        let mut distances: Vec<(usize, usize, f64)> = pairs
+            .into_iter()
+            .filter(|&(p, q)| column[p].is_some() || column[q].is_some())
+            .map(|(p, q)| (p, q, (design[p] - design[q]).norm()))
+            .collect();
+        for j in &model.joints {
+            if let Joint::Distance { ends: [p, q], .. } = *j {
+                distances.push((p, q, (design[p] - design[q]).norm()));
+            }
+        }
+        let unknowns = 3 * next;
+        if distances.len() + 1 != unknowns {
+            return Err(ModelError::Mobility {
+                dof: unknowns as i64 - distances.len() as i64,
+                count: "natural coordinates: 3 per unknown point, less 1 per distance",
+            });
+        }
+        let solver = NaturalSolver {
+            model,
+            driver,
+            design,
+            column,
+            distances,
+        };
+        let design_state = solver.design_state();
+        if design_state.branch == 0.0 {
+            return Err(ModelError::SingularDesignPose);
+        }
+        Ok(solver)
+    }
+
+    /// Number of unknowns.
+    pub fn unknowns(&self) -> usize {
+        self.distances.len() + 1
+    }
+
+    fn at(&self, x: &[f64], p: usize) -> Vector3<f64> {
+        match self.column[p] {
+            None => self.design[p],
+            Some(c) => Vector3::new(x[3 * c], x[3 * c + 1], x[3 * c + 2]),
+        }
+    }
+
+    /// The design pose.
+    pub fn design_state(&self) -> NaturalState {
+        let mut x = vec![0.0; self.unknowns()];
+        for (p, c) in self.column.iter().enumerate() {
+            if let Some(c) = c {
+                x[3 * c..3 * c + 3].copy_from_slice(self.design[p].as_slice());
+            }
+        }
+        let driver = self.design[self.driver].z;
+        let branch = self.jacobian(&x).determinant().signum();
+        NaturalState { x, driver, branch }
+    }
+
+    /// Residual (distances, then the driver) and analytic Jacobian.
+    pub fn assemble(&self, x: &[f64], target: f64) -> (DVector<f64>, DMatrix<f64>) {
+        let n = self.unknowns();
+        let mut r = DVector::zeros(n);
+        let mut jac = DMatrix::zeros(n, n);
+        for (row, &(p, q, length)) in self.distances.iter().enumerate() {
+            let d = self.at(x, p) - self.at(x, q);
+            let norm = d.norm();
+            r[row] = norm - length;
+            let g = d / norm;
+            for (point, sign) in [(p, 1.0), (q, -1.0)] {
+                if let Some(c) = self.column[point] {
+                    for i in 0..3 {
+                        jac[(row, 3 * c + i)] += sign * g[i];
+                    }
+                }
+            }
+        }
+        let last = n - 1;
+        r[last] = self.at(x, self.driver).z - target;
+        if let Some(c) = self.column[self.driver] {
+            jac[(last, 3 * c + 2)] = 1.0;
+        }
+        (r, jac)
+    }
+
+    /// The analytic Jacobian d(residual)/d(coordinates).
+    pub fn jacobian(&self, x: &[f64]) -> DMatrix<f64> {
+        self.assemble(x, 0.0).1
+    }
+
+    /// Newton from `guess` to the pose with the driven point at z = `target`.
+    pub fn newton(&self, guess: &[f64], target: f64) -> Result<NaturalState, SolveError> {
+        let mut x = guess.to_vec();
+        let mut branch = None;
+        for _ in 0..MAX_ITERATIONS {
+            let (r, jac) = self.assemble(&x, target);
+            if !r.iter().all(|v| v.is_finite()) {
+                return Err(SolveError::NoAssembly { at: target });
+            }
+            if r.amax() < TOLERANCE {
+                let branch = branch.unwrap_or_else(|| jac.determinant().signum());
+                return Ok(NaturalState {
+                    x,
+                    driver: target,
+                    branch,
+                });
+            }
+            let lu = jac.lu();
+            branch = Some(lu.determinant().signum());
+            let Some(step) = lu.solve(&r) else {
+                return Err(SolveError::Toggle { at: target });
+            };
+            for (xi, d) in x.iter_mut().zip(step.iter()) {
+                *xi -= d;
+            }
+        }
+        Err(SolveError::NoAssembly { at: target })
+    }
+
+    /// Coordinate rates per unit driver rate.
+    pub fn tangent(&self, x: &[f64]) -> Option<Vec<f64>> {
+        let n = self.unknowns();
+        let mut rhs = DVector::zeros(n);
+        rhs[n - 1] = 1.0;
+        self.jacobian(x)
+            .lu()
+            .solve(&rhs)
+            .map(|v| v.iter().copied().collect())
+    }
+}
+
+impl Formulation for NaturalSolver<'_> {
+    type State = NaturalState;
+
+    fn design_state(&self) -> NaturalState {
+        NaturalSolver::design_state(self)
+    }
+
+    fn driver_of(&self, state: &NaturalState) -> f64 {
+        state.driver
+    }
+
+    fn track(
+        &self,
+        from: &NaturalState,
+        target: f64,
+        max_step: f64,
+    ) -> Result<NaturalState, SolveError> {
+        let span = target - from.driver;
+        let steps = (span.abs() / max_step).ceil().max(1.0) as usize;
+        let mut state = from.clone();
+        for k in 1..=steps {
+            let next = from.driver + span * k as f64 / steps as f64;
+            let h = next - state.driver;
+            let tangent = self
+                .tangent(&state.x)
+                .ok_or(SolveError::Toggle { at: state.driver })?;
+            let guess: Vec<f64> = state
+                .x
+                .iter()
+                .zip(&tangent)
+                .map(|(x, t)| x + t * h)
+                .collect();
+            let solved = self.newton(&guess, next)?;
+            if solved.branch != from.branch || solved.branch == 0.0 {
+                return Err(SolveError::Toggle { at: next });
+            }
+            state = solved;
+        }
+        Ok(state)
+    }
+
+    fn pose(&self, state: &NaturalState) -> Option<Pose> {
+        let tangent = self.tangent(&state.x)?;
+        let (points, rates) = (0..self.model.points.len())
+            .map(|p| {
+                let at = self.at(&state.x, p);
+                let v = self.at(&tangent, p);
+                let v = if self.column[p].is_some() {
+                    v
+                } else {
+                    Vector3::zeros()
+                };
+                ([at.x, at.y, at.z], [v.x, v.y, v.z])
+            })
+            .unzip();
+        Some(Pose {
+            driver: state.driver,
+            points,
+            rates,
+        })
+    }
+}
+
+/// The point pairs whose constant distances make one body rigid. `pts` has
+/// the body's ground points first (`grounded` of them, at most two); an
+/// auxiliary point is appended to `design`/`column` when the body's points
+/// are coplanar and there are four or more of them.
+fn rigid_pairs(
+    design: &mut Vec<Vector3<f64>>,
+    column: &mut Vec<Option<usize>>,
+    next: &mut usize,
+    pts: &[usize],
+    grounded: usize,
+) -> Result<Vec<(usize, usize)>, &'static str> {
+    if pts.len() < 2 {
+        return Ok(Vec::new());
+    }
+    let size = pts
+        .iter()
+        .map(|&p| (design[p] - design[pts[0]]).norm())
+        .fold(0.0, f64::max);
+    let p0 = pts[0];
+    let farthest = |from: &[usize], score: &dyn Fn(usize) -> f64| {
+        from.iter()
+            .copied()
+            .max_by(|&a, &b| score(a).total_cmp(&score(b)))
+    };
+    let rest: Vec<usize> = pts[1..].to_vec();
+    let p1 = if grounded == 2 {
+        pts[1]
+    } else {
+        farthest(&rest, &|p| (design[p] - design[p0]).norm()).ok_or("has too few points")?
+    };
+    if pts.len() == 2 {
+        return Ok(vec![(p0, p1)]);
+    }
+    let axis = (design[p1] - design[p0]).normalize();
+    let off_line = |p: usize| {
+        let d = design[p] - design[p0];
+        (d - axis * d.dot(&axis)).norm()
+    };
+    let rest: Vec<usize> = pts
+        .iter()
+        .copied()
+        .filter(|&p| p != p0 && p != p1)
+        .collect();
+    let p2 = farthest(&rest, &off_line).ok_or("has too few points")?;
+    if off_line(p2) < FLAT * size {
+        return Err("has collinear points");
+    }
+    let mut pairs = vec![(p0, p1), (p0, p2), (p1, p2)];
+    if pts.len() == 3 {
+        return Ok(pairs);
+    }
+    let normal = axis.cross(&(design[p2] - design[p0])).normalize();
+    let off_plane = |p: usize| (design[p] - design[p0]).dot(&normal).abs();
+    let rest: Vec<usize> = rest.into_iter().filter(|&p| p != p2).collect();
+    let candidate = farthest(&rest, &off_plane).ok_or("has too few points")?;
+    let (p3, others): (usize, Vec<usize>) = if off_plane(candidate) >= FLAT * size {
+        (
+            candidate,
+            rest.into_iter().filter(|&p| p != candidate).collect(),
+        )
+    } else {
+        let centre = (design[p0] + design[p1] + design[p2]) / 3.0;
+        design.push(centre + normal * size);
+        column.push(Some(*next));
+        *next += 1;
+        (design.len() - 1, rest)
+    };
+    pairs.extend([(p0, p3), (p1, p3), (p2, p3)]);
+    let base = [p0, p1, p2, p3];
+    for e in others {
+        let unit = |b: usize| (design[e] - design[b]).normalize();
+        let best = (0..4)
+            .map(|skip| {
+                let t: Vec<usize> = (0..4).filter(|&i| i != skip).map(|i| base[i]).collect();
+                let volume = unit(t[0]).dot(&unit(t[1]).cross(&unit(t[2]))).abs();
+                (volume, t)
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, t)| t)
+            .ok_or("has too few points")?;
+        pairs.extend(best.into_iter().map(|b| (e, b)));
+    }
+    Ok(pairs)
+}
