@@ -61,12 +61,18 @@ impl Error {
         found: impl Into<String>,
         allowed: impl Into<String>,
     ) -> Self {
+        let found = found.into();
+        let found = if found.chars().count() > MAX_FOUND_CHARS {
+            excerpt(&found)
+        } else {
+            found
+        };
         Error::Input(Box::new(InputError {
             file: file.to_string(),
             line,
             column,
             field: field.to_string(),
-            found: found.into(),
+            found,
             allowed: allowed.into(),
         }))
     }
@@ -87,6 +93,11 @@ impl Error {
 
 /// Result alias for the library.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// Longest description of what was found an input error keeps whole,
+/// characters; a longer one is cut to an [`excerpt`] (a last guard against
+/// echoing file content).
+pub const MAX_FOUND_CHARS: usize = 400;
 
 /// Longest excerpt of user text an error message quotes, characters.
 pub const EXCERPT_CHARS: usize = 40;

@@ -38,6 +38,10 @@ enum Command {
         /// Print a machine-readable JSON summary instead of text.
         #[arg(long)]
         json: bool,
+        /// Let files the design names (law_table, baseline, stl) lie
+        /// outside the design file's directory tree.
+        #[arg(long)]
+        allow_outside_refs: bool,
     },
     /// Run every validation (clearance over travel x steer, the spec's
     /// limits, gear meshes, the design's consistency) and print a table;
@@ -58,6 +62,10 @@ enum Command {
         /// Print the results as JSON instead of the table.
         #[arg(long)]
         json: bool,
+        /// Let files the design names (law_table, baseline, stl) lie
+        /// outside the design file's directory tree.
+        #[arg(long)]
+        allow_outside_refs: bool,
     },
     /// Generate a closed non-circular pair from a transmission law with a
     /// whole number of teeth (centre distance solved), write drive.dxf,
@@ -313,8 +321,9 @@ fn run(cli: Cli) -> Result<bool, Error> {
             out,
             solids_pose,
             json,
+            allow_outside_refs,
         } => {
-            let mut design = Design::load(&design)?;
+            let mut design = Design::load_with(&design, allow_outside_refs)?;
             if let Some(z) = solids_pose {
                 design.set_solids_pose(z)?;
             }
@@ -482,8 +491,9 @@ fn run(cli: Cli) -> Result<bool, Error> {
             junit,
             report,
             json,
+            allow_outside_refs,
         } => {
-            let mut design = Design::load(&design)?;
+            let mut design = Design::load_with(&design, allow_outside_refs)?;
             if let Some(path) = spec {
                 design.set_spec_file(&path)?;
             }

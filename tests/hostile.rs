@@ -276,3 +276,133 @@ fn references_inside_a_design_are_read_within_bounds() {
         "{stderr}"
     );
 }
+
+/// A design directory holding the thesis template as d.toml, its baseline,
+/// and a secret file one level up.
+fn confined_case(edit: &dyn Fn(&str) -> String) -> (tempfile::TempDir, std::path::PathBuf) {
+    let top = tempfile::tempdir().unwrap();
+    std::fs::write(top.path().join("secret.toml"), "SECRET-CONTENT = 1\n").unwrap();
+    let d = top.path().join("design");
+    std::fs::create_dir(&d).unwrap();
+    std::fs::copy(
+        root().join("templates/concept-equal-arms.toml"),
+        d.join("concept-equal-arms.toml"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(template()).unwrap();
+    std::fs::write(d.join("d.toml"), edit(&text)).unwrap();
+    (top, d)
+}
+
+#[test]
+fn references_outside_the_design_directory_are_refused_unless_allowed() {
+    let baseline =
+        |to: &'static str| move |t: &str| t.replacen("\"concept-equal-arms.toml\"", to, 1);
+    for (to, rule) in [
+        ("\"/etc/passwd\"", "an absolute path"),
+        (
+            "\"../secret.toml\"",
+            "leaves the design file's directory tree",
+        ),
+        (
+            "\"./../design/../secret.toml\"",
+            "leaves the design file's directory tree",
+        ),
+    ] {
+        let (_top, d) = confined_case(&baseline(to));
+        let (code, stdout, stderr) = run_bounded(&d, &["check", "d.toml"], LIMIT);
+        assert_eq!(code, 2, "{to}: {stdout}{stderr}");
+        assert!(
+            stderr.contains("suspension.baseline") && stderr.contains(rule),
+            "{to}: {stderr}"
+        );
+        assert!(stderr.contains("--allow-outside-refs"), "{to}: {stderr}");
+        assert!(
+            !stderr.contains("root:") && !stderr.contains("SECRET"),
+            "{to}: {stderr}"
+        );
+        let (code, _, stderr) = run_bounded(&d, &["build", "d.toml", "--out", "out"], LIMIT);
+        assert_eq!(code, 2, "{to}: {stderr}");
+        assert!(!d.join("out").exists());
+    }
+    let (_top, d) = confined_case(&baseline("\"../secret.toml\""));
+    let (code, _, stderr) = run_bounded(&d, &["check", "d.toml", "--allow-outside-refs"], LIMIT);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("secret.toml"), "{stderr}");
+    assert!(!stderr.contains("leaves the design"), "{stderr}");
+    std::os::unix::fs::symlink(_top.path().join("secret.toml"), d.join("link.toml")).unwrap();
+    let (_t2, d2) = confined_case(&baseline("\"link.toml\""));
+    std::os::unix::fs::symlink(_t2.path().join("secret.toml"), d2.join("link.toml")).unwrap();
+    let (code, _, stderr) = run_bounded(&d2, &["check", "d.toml"], LIMIT);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("leaves the design"), "{stderr}");
+}
+
+#[test]
+fn a_closed_law_table_outside_is_refused_and_table_lines_are_not_echoed() {
+    let dir = tempfile::tempdir().unwrap();
+    let closed = std::fs::read_to_string(root().join("templates/closed-two-lobe.toml")).unwrap();
+    let d = dir.path().join("c.toml");
+    std::fs::write(
+        &d,
+        closed.replacen("\"two-lobe.csv\"", "\"/etc/passwd\"", 1),
+    )
+    .unwrap();
+    let (code, _, stderr) = run_bounded(dir.path(), &["check", "c.toml"], LIMIT);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("gears.closed[1].law_table") && stderr.contains("absolute"),
+        "{stderr}"
+    );
+    let secret = format!("{}\n", "x".repeat(500));
+    std::fs::write(dir.path().join("t.csv"), &secret).unwrap();
+    let (code, _, stderr) = run_bounded(
+        dir.path(),
+        &[
+            "closed-pair",
+            "--law-table",
+            "t.csv",
+            "--teeth",
+            "20",
+            "--out",
+            "out",
+        ],
+        LIMIT,
+    );
+    assert_eq!(code, 2, "{stderr}");
+    assert!(!stderr.contains(&"x".repeat(41)), "{stderr}");
+}
+
+#[test]
+fn a_huge_unknown_key_or_value_is_not_echoed() {
+    let key = "k".repeat(10_000_000);
+    let text = std::fs::read_to_string(template()).unwrap().replacen(
+        "[vehicle]",
+        &format!("[vehicle]\n{key} = 1\n#"),
+        1,
+    );
+    let m = design_from(&text).expect_err("unknown key").to_string();
+    assert!(
+        m.len() < 2000 && m.contains("vehicle"),
+        "{} bytes: {}",
+        m.len(),
+        &m[..200]
+    );
+    let value = "v".repeat(1_000_000);
+    let text = std::fs::read_to_string(template()).unwrap().replacen(
+        "name = \"",
+        &format!("name = \"{value}"),
+        1,
+    );
+    let m = design_from(&text).expect_err("long name").to_string();
+    assert!(m.len() < 2000, "{} bytes", m.len());
+    let text = std::fs::read_to_string(template()).unwrap().replacen(
+        "track_mm = ",
+        &format!("track_mm = \"{value}\" #"),
+        1,
+    );
+    let m = design_from(&text)
+        .expect_err("string for a number")
+        .to_string();
+    assert!(m.len() < 2000, "{} bytes", m.len());
+}

@@ -502,13 +502,20 @@ pub struct Design {
 impl Design {
     /// Read and validate a design file.
     pub fn load(path: &Path) -> Result<Design> {
-        let bytes = crate::io::read::read_file(path, crate::io::read::Kind::Design)?;
-        Self::from_bytes(&path.display().to_string(), &bytes)
+        Self::load_with(path, false)
     }
 
-    /// Validate design-file bytes; `file` names them in errors.
+    /// [`Design::load`], with `allow_outside_refs` letting the files the
+    /// design names lie outside its directory tree.
+    pub fn load_with(path: &Path, allow_outside_refs: bool) -> Result<Design> {
+        let bytes = crate::io::read::read_file(path, crate::io::read::Kind::Design)?;
+        validate::from_bytes(&path.display().to_string(), &bytes, allow_outside_refs)
+    }
+
+    /// Validate design-file bytes; `file` names them in errors and is where
+    /// the files the design names are looked for (inside its directory).
     pub fn from_bytes(file: &str, bytes: &[u8]) -> Result<Design> {
-        validate::from_bytes(file, bytes)
+        validate::from_bytes(file, bytes, false)
     }
 
     /// Replace the design's spec (`[clearance.spec]`) by a spec file's

@@ -16,6 +16,7 @@ pub(super) struct Ctx<'a> {
     file: &'a str,
     loc: Locator<'a>,
     follow_baseline: bool,
+    allow_outside_refs: bool,
 }
 
 /// An interval of allowed values; bounds are open unless marked closed.
@@ -85,6 +86,18 @@ impl Range {
 }
 
 impl<'a> Ctx<'a> {
+    /// The file `name` at `path` refers to, resolved by
+    /// [`crate::io::reference::resolve`]; else an error naming the field
+    /// and the rule.
+    pub(super) fn reference(&self, path: &[Step<'_>], name: &str) -> Result<std::path::PathBuf> {
+        crate::io::reference::resolve(
+            std::path::Path::new(self.file),
+            name,
+            self.allow_outside_refs,
+        )
+        .map_err(|why| self.err(path, why, crate::io::reference::RULE))
+    }
+
     pub(super) fn err(
         &self,
         path: &[Step<'_>],
@@ -134,8 +147,8 @@ pub(super) use Step::{Index as I, Key as K};
 const LENGTH: Range = Range::open(0.0, 20_000.0, "mm");
 const RATIO: Range = Range::open(0.0, 100.0, "(input/output speed)");
 
-pub(super) fn from_bytes(file: &str, bytes: &[u8]) -> Result<Design> {
-    from_bytes_following(file, bytes, true)
+pub(super) fn from_bytes(file: &str, bytes: &[u8], allow_outside_refs: bool) -> Result<Design> {
+    from_bytes_following(file, bytes, true, allow_outside_refs)
 }
 
 /// The bytes of a TOML file as text: UTF-8 without NUL bytes, else an
@@ -171,6 +184,7 @@ pub(super) fn from_bytes_following(
     file: &str,
     bytes: &[u8],
     follow_baseline: bool,
+    allow_outside_refs: bool,
 ) -> Result<Design> {
     let text = text_of(file, bytes, "a UTF-8 TOML design file")?;
     if text.trim().is_empty() {
@@ -186,6 +200,7 @@ pub(super) fn from_bytes_following(
         file,
         loc: Locator::new(text),
         follow_baseline,
+        allow_outside_refs,
     };
     let raw: RawDesign = toml::from_str(text).map_err(|e| toml_error(&ctx, &e))?;
     build(&ctx, raw, text)
@@ -199,6 +214,7 @@ pub(super) fn spec_from_bytes(file: &str, bytes: &[u8]) -> Result<Spec> {
         file,
         loc: Locator::new(text),
         follow_baseline: false,
+        allow_outside_refs: false,
     };
     let raw: super::raw::RawSpec = toml::from_str(text).map_err(|e| toml_error(&ctx, &e))?;
     if raw.schema_version.is_none() {
@@ -220,8 +236,39 @@ fn toml_error(ctx: &Ctx<'_>, e: &toml::de::Error) -> Error {
         .loc
         .path_at(offset)
         .unwrap_or_else(|| "(document)".to_string());
-    let (found, allowed) = split_serde_message(&message);
+    let field = if field.chars().count() > 3 * crate::error::EXCERPT_CHARS {
+        crate::error::excerpt(&field)
+    } else {
+        field
+    };
+    let (found, allowed) = split_serde_message(&shorten_quoted(&message));
+    let found = if found.chars().count() > 3 * crate::error::EXCERPT_CHARS {
+        crate::error::excerpt(&found)
+    } else {
+        found
+    };
     Error::input(ctx.file, position, &field, found, allowed)
+}
+
+/// `message` with every backtick-quoted token longer than
+/// [`crate::error::EXCERPT_CHARS`] cut, and control characters escaped, so
+/// a huge or binary key is not echoed.
+fn shorten_quoted(message: &str) -> String {
+    message
+        .split('`')
+        .enumerate()
+        .map(|(i, part)| {
+            let quoted = i % 2 == 1;
+            let long = part.chars().count() > crate::error::EXCERPT_CHARS;
+            if quoted && (long || part.chars().any(char::is_control)) {
+                let e = crate::error::excerpt(part);
+                e.trim_start_matches('"').replacen('"', "", 1)
+            } else {
+                part.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("`")
 }
 
 /// Split serde's "invalid type: X, expected Y" style messages.
@@ -258,7 +305,7 @@ fn build(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
     if !name_ok {
         return Err(ctx.err(
             &[K("name")],
-            format!("{:?}", raw.name),
+            crate::error::excerpt(&raw.name),
             "1 to 64 characters from a-z, A-Z, 0-9, '-', '_' (it names the output directory)",
         ));
     }

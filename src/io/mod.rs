@@ -2,3 +2,4 @@
 //! size limit, and references from a design file confined to its directory.
 
 pub mod read;
+pub mod reference;

@@ -213,14 +213,11 @@ fn keep_out(ctx: &Ctx<'_>, i: usize, k: &RawKeepOut) -> Result<KeepOutSpec> {
         KeepOutShape::Hull(pts)
     } else {
         let name = k.stl.clone().unwrap_or_default();
-        let file = std::path::Path::new(ctx.file)
-            .parent()
-            .unwrap_or(std::path::Path::new(""))
-            .join(&name);
+        let file = ctx.reference(&at("stl"), &name)?;
         let bad = |why: String| {
             ctx.err(
                 &at("stl"),
-                format!("{name:?}: {why}"),
+                format!("{}: {why}", crate::error::excerpt(&name)),
                 "a closed binary or ASCII STL in mm, named relative to this file",
             )
         };

@@ -41,14 +41,11 @@ pub(super) fn validate(ctx: &Ctx<'_>, list: &[RawClosed]) -> Result<Vec<ClosedPa
                 ClosedLaw::Expression(text.clone())
             }
             (None, Some(name)) => {
-                let file = std::path::Path::new(ctx.file)
-                    .parent()
-                    .unwrap_or(std::path::Path::new(""))
-                    .join(name);
+                let file = ctx.reference(&path("law_table"), name)?;
                 if !file.is_file() {
                     return Err(ctx.err(
                         &path("law_table"),
-                        format!("{name:?}: no file {}", file.display()),
+                        format!("{}: no file {}", crate::error::excerpt(name), file.display()),
                         "a CSV of theta_deg, psi_deg lines over one turn, named relative to this file",
                     ));
                 }

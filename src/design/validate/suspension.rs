@@ -446,19 +446,19 @@ fn solids(
 
 /// Read the baseline design named relative to this design's file.
 fn baseline(ctx: &Ctx<'_>, name: &str) -> Result<Baseline> {
-    let path = std::path::Path::new(ctx.file)
-        .parent()
-        .unwrap_or(std::path::Path::new(""))
-        .join(name);
+    let path = ctx.reference(&[K("suspension"), K("baseline")], name)?;
     let shown = path.display().to_string();
     let bytes = crate::io::read::read(&path, crate::io::read::Kind::Design).map_err(|e| {
         ctx.err(
             &[K("suspension"), K("baseline")],
-            format!("{name:?}, which cannot be read as {shown}: {e}"),
+            format!(
+                "{}, which cannot be read as {shown}: {e}",
+                crate::error::excerpt(name)
+            ),
             "a design file with a [suspension] section, named relative to this file",
         )
     })?;
-    let design = super::from_bytes_following(&shown, &bytes, false)?;
+    let design = super::from_bytes_following(&shown, &bytes, false, false)?;
     let Some(suspension) = design.suspension else {
         return Err(ctx.err(
             &[K("suspension"), K("baseline")],
