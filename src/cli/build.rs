@@ -21,6 +21,10 @@ pub struct Args {
     /// Print a machine-readable JSON summary instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Let files the design names (law_table, baseline, stl) lie
+    /// outside the design file's directory tree.
+    #[arg(long)]
+    pub allow_outside_refs: bool,
 }
 
 /// Run `build`: true when every check passed.
@@ -30,8 +34,9 @@ pub fn run(args: Args) -> Result<bool, Error> {
         out,
         solids_pose,
         json,
+        allow_outside_refs,
     } = args;
-    let mut design = Design::load(&design)?;
+    let mut design = Design::load_with(&design, allow_outside_refs)?;
     if let Some(z) = solids_pose {
         design.set_solids_pose(z)?;
     }

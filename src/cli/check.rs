@@ -25,6 +25,10 @@ pub struct Args {
     /// Print the results as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Let files the design names (law_table, baseline, stl) lie
+    /// outside the design file's directory tree.
+    #[arg(long)]
+    pub allow_outside_refs: bool,
 }
 
 /// Run `check`: true when every check passed.
@@ -35,8 +39,9 @@ pub fn run(args: Args) -> Result<bool, Error> {
         junit,
         report,
         json,
+        allow_outside_refs,
     } = args;
-    let mut design = Design::load(&design)?;
+    let mut design = Design::load_with(&design, allow_outside_refs)?;
     if let Some(path) = spec {
         design.set_spec_file(&path)?;
     }

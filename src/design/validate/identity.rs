@@ -23,7 +23,7 @@ pub(super) fn validate(ctx: &Ctx<'_>, raw: &RawDesign) -> Result<Reference> {
     if !name_ok {
         return Err(ctx.err(
             &[K("name")],
-            format!("{:?}", raw.name),
+            crate::error::excerpt(&raw.name),
             "1 to 64 characters from a-z, A-Z, 0-9, '-', '_' (it names the output directory)",
         ));
     }
