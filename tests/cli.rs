@@ -147,59 +147,69 @@ fn dxf_files_are_r2000_in_millimetres_with_outline_bore_and_pitch() {
         drawing.header.default_drawing_units,
         dxf::enums::Units::Millimeters
     );
-    let polylines: Vec<_> = drawing
-        .entities()
-        .filter_map(|e| match &e.specific {
-            dxf::entities::EntityType::LwPolyline(p) => Some((e.common.layer.clone(), p.clone())),
-            _ => None,
-        })
-        .collect();
-    let layers: Vec<(&str, bool)> = polylines
+    // Closed contours are LINE and ARC entities (no closed polyline, whose
+    // bulges some importers drop); the open pitch curve a polyline.
+    let count = |kind: fn(&dxf::entities::EntityType) -> bool| {
+        drawing.entities().filter(|e| kind(&e.specific)).count()
+    };
+    use dxf::entities::EntityType as E;
+    assert!(count(|e| matches!(e, E::Arc(_))) > 100, "arcs expected");
+    assert_eq!(count(|e| matches!(e, E::LwPolyline(p) if p.is_closed())), 0);
+    assert_eq!(
+        count(|e| matches!(e, E::LwPolyline(p) if !p.is_closed())),
+        1
+    );
+    let bytes = std::fs::read(&path).unwrap();
+    let read = ackerforge::export::dxf::read(&bytes, "drive").unwrap();
+    let layers: Vec<(&str, bool)> = read
+        .polylines
         .iter()
-        .map(|(l, p)| (l.as_str(), p.is_closed()))
+        .map(|p| (p.layer.as_str(), p.closed))
         .collect();
     assert_eq!(
         layers,
         [("OUTLINE", true), ("BORE", true), ("PITCH", false)]
     );
-    for (_, p) in &polylines {
-        assert!(p.vertices.iter().any(|v| v.bulge != 0.0), "arcs expected");
-    }
+    assert_eq!(read.lines, 2, "the centre mark");
+    let outline = &read.polylines[0].polyline;
     // The outline has teeth: its radius swings between root and tip.
-    let radii: Vec<f64> = polylines[0]
-        .1
-        .vertices
+    let radii: Vec<f64> = outline
+        .points
         .iter()
-        .map(|v| v.x.hypot(v.y))
+        .map(|v| v[0].hypot(v[1]))
         .filter(|r| *r > 60.0)
         .collect();
     let (lo, hi) = radii
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(*r), b.max(*r)));
     assert!(hi - lo > 2.25 * 3.0, "tooth depth {}", hi - lo);
-    // The R12 copy carries the same contours as POLYLINEs.
-    let old = dxf::Drawing::load_file(dir.path().join("dxf-r12/front-2ws-drive.dxf")).unwrap();
-    assert_eq!(old.header.version, dxf::enums::AcadVersion::R12);
-    let closed: Vec<(String, usize)> = old
-        .entities()
-        .filter_map(|e| match &e.specific {
-            dxf::entities::EntityType::Polyline(p) if p.is_closed() => {
-                Some((e.common.layer.clone(), p.vertices().count()))
-            }
-            _ => None,
-        })
+    // The header's extents hold every vertex, the limits hold the extents,
+    // in mm.
+    let (elo, ehi) = read.extents;
+    for p in &outline.points {
+        assert!(p[0] >= elo[0] && p[1] >= elo[1] && p[0] <= ehi[0] && p[1] <= ehi[1]);
+    }
+    assert!(ehi[0] - elo[0] > 100.0, "{:?}", read.extents);
+    assert!(read.limits.0[0] < elo[0] && read.limits.1[1] > ehi[1]);
+    assert_eq!(read.text_size, 2.5);
+    // The R12 copy carries the same contours.
+    let old_bytes = std::fs::read(dir.path().join("dxf-r12/front-2ws-drive.dxf")).unwrap();
+    let old = ackerforge::export::dxf::read(&old_bytes, "r12").unwrap();
+    assert!(old.r12);
+    let closed: Vec<(&str, usize)> = old
+        .polylines
+        .iter()
+        .filter(|p| p.closed)
+        .map(|p| (p.layer.as_str(), p.polyline.points.len()))
         .collect();
     assert_eq!(closed.len(), 2);
-    assert_eq!(
-        closed[0],
-        ("OUTLINE".to_string(), polylines[0].1.vertices.len())
-    );
+    assert_eq!(closed[0], ("OUTLINE", outline.points.len()));
     // The bore is centred at the origin with a 25 mm diameter.
-    let bore_min = polylines[1]
-        .1
-        .vertices
+    let bore_min = read.polylines[1]
+        .polyline
+        .points
         .iter()
-        .map(|v| v.x.hypot(v.y))
+        .map(|v| v[0].hypot(v[1]))
         .fold(f64::INFINITY, f64::min);
     assert!((bore_min - 12.5).abs() < 1e-6, "{bore_min}");
 }

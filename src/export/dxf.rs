@@ -1,13 +1,19 @@
-//! DXF R2000 writing and reading of bulge polylines (millimetres).
+//! DXF R2000 (and R12) writing and reading of contours (millimetres).
 //!
-//! The `dxf` crate defaults to R12 (which drops LWPOLYLINE) and stamps the
-//! current time and random GUIDs into the header; both are fixed here so the
-//! files are cuttable and byte-identical for the same design.
+//! Closed contours are written as LINE and ARC entities (a full circle as
+//! one CIRCLE), which every importer reads with the exact shape, bulged
+//! polylines being ignored by some (OpenSCAD); open curves stay
+//! LWPOLYLINEs (R12: POLYLINEs). The reader chains LINE and ARC entities of
+//! a layer back into contours by shared end points and still reads bulged
+//! polylines. The header carries limits and extents around the drawing and
+//! a 2.5 mm text size. The `dxf` crate stamps the current time and random
+//! GUIDs into the header; both are fixed here so the files are
+//! byte-identical for the same design.
 
 use crate::error::{Error, Result};
-use crate::geometry::arcfit::BulgePolyline;
+use crate::geometry::arcfit::{arc_centre, BulgePolyline};
 use chrono::TimeZone;
-use dxf::entities::{Entity, EntityType, Line, LwPolyline, Polyline, Text, Vertex};
+use dxf::entities::{Arc, Circle, Entity, EntityType, Line, LwPolyline, Polyline, Text, Vertex};
 use dxf::enums::{AcadVersion, DrawingUnits, Units};
 use dxf::tables::Layer;
 use dxf::{Drawing, LwPolylineVertex, Point};
@@ -16,7 +22,22 @@ use dxf::{Drawing, LwPolylineVertex, Point};
 pub struct DxfDocument {
     drawing: Drawing,
     r12: bool,
+    /// Lower-left and upper-right corners of everything drawn so far.
+    extent: Option<([f64; 2], [f64; 2])>,
 }
+
+/// A segment whose arc lies closer than this to its chord (mm) is written
+/// as a LINE: an ARC that flat has its centre so far away that its end
+/// points, recomputed from angles written to 12 decimals of a degree, would
+/// move by more than the deviation dropped.
+const FLAT_SAGITTA: f64 = 1e-8;
+
+/// End points of LINE and ARC entities closer than this (mm) are one
+/// vertex when contours are chained on reading.
+pub const CHAIN_TOLERANCE: f64 = 1e-6;
+
+/// Default text height written to $TEXTSIZE, mm.
+const TEXT_SIZE: f64 = 2.5;
 
 /// A polyline read back from a DXF file.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,14 +77,17 @@ impl DxfDocument {
         h.user_elapsed_timer = std::time::Duration::ZERO;
         h.fingerprint_guid = uuid::Uuid::nil();
         h.version_guid = uuid::Uuid::nil();
+        h.default_text_height = TEXT_SIZE;
         DxfDocument {
             drawing,
             r12: false,
+            extent: None,
         }
     }
 
-    /// An R12 drawing for old CAM: contours become POLYLINE/VERTEX entities
-    /// with bulges (R12 has no LWPOLYLINE and no $INSUNITS).
+    /// An R12 drawing for old CAM: contours as LINE, ARC and CIRCLE, open
+    /// curves as POLYLINE/VERTEX entities with bulges (R12 has no
+    /// LWPOLYLINE and no $INSUNITS).
     pub fn r12() -> Self {
         let mut doc = Self::new();
         doc.drawing.header.version = AcadVersion::R12;
@@ -81,9 +105,42 @@ impl DxfDocument {
         }
     }
 
-    /// Add a polyline with bulges on `layer`.
+    /// Widen the drawing's extent to hold `p`.
+    fn cover(&mut self, p: [f64; 2]) {
+        let (lo, hi) = self.extent.get_or_insert((p, p));
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+
+    /// Add an entity on `layer`.
+    fn add(&mut self, layer: &str, specific: EntityType) {
+        let mut entity = Entity::new(specific);
+        entity.common.layer = layer.to_string();
+        self.drawing.add_entity(entity);
+    }
+
+    /// Add a contour or curve with bulges on `layer`: a closed one as LINE
+    /// and ARC entities (one CIRCLE when it is a full circle), an open one
+    /// as a polyline.
     pub fn polyline(&mut self, layer: &str, poly: &BulgePolyline, closed: bool) {
         self.layer(layer);
+        if closed {
+            self.contour(layer, poly);
+            return;
+        }
+        for p in &poly.points {
+            self.cover(*p);
+        }
+        let n = poly.points.len();
+        for i in 0..n.saturating_sub(1) {
+            if let Some((c, r)) = arc_centre(poly.points[i], poly.points[i + 1], poly.bulges[i]) {
+                let (start, end) =
+                    arc_angles(poly.points[i], poly.points[i + 1], poly.bulges[i], c);
+                self.cover_arc(c, r, start, end);
+            }
+        }
         if self.r12 {
             let mut pl = Polyline::default();
             pl.set_is_closed(closed);
@@ -95,9 +152,7 @@ impl DxfDocument {
                 };
                 pl.add_vertex(&mut self.drawing, vertex);
             }
-            let mut entity = Entity::new(EntityType::Polyline(pl));
-            entity.common.layer = layer.to_string();
-            self.drawing.add_entity(entity);
+            self.add(layer, EntityType::Polyline(pl));
             return;
         }
         let mut lw = LwPolyline::default();
@@ -110,9 +165,51 @@ impl DxfDocument {
                 ..Default::default()
             });
         }
-        let mut entity = Entity::new(EntityType::LwPolyline(lw));
-        entity.common.layer = layer.to_string();
-        self.drawing.add_entity(entity);
+        self.add(layer, EntityType::LwPolyline(lw));
+    }
+
+    /// A closed contour as LINE and ARC entities in its order (or a CIRCLE).
+    fn contour(&mut self, layer: &str, poly: &BulgePolyline) {
+        if let Some((c, r)) = full_circle(poly) {
+            self.cover([c[0] - r, c[1] - r]);
+            self.cover([c[0] + r, c[1] + r]);
+            self.add(
+                layer,
+                EntityType::Circle(Circle::new(Point::new(c[0], c[1], 0.0), r)),
+            );
+            return;
+        }
+        let n = poly.points.len();
+        for i in 0..n {
+            let (p, q, b) = (poly.points[i], poly.points[(i + 1) % n], poly.bulges[i]);
+            self.cover(p);
+            let sagitta = 0.5 * b.abs() * (q[0] - p[0]).hypot(q[1] - p[1]);
+            match arc_centre(p, q, b).filter(|_| sagitta >= FLAT_SAGITTA) {
+                Some((c, r)) => {
+                    let (start, end) = arc_angles(p, q, b, c);
+                    self.cover_arc(c, r, start, end);
+                    let arc = Arc::new(Point::new(c[0], c[1], 0.0), r, start, end);
+                    self.add(layer, EntityType::Arc(arc));
+                }
+                None => {
+                    let line = Line::new(Point::new(p[0], p[1], 0.0), Point::new(q[0], q[1], 0.0));
+                    self.add(layer, EntityType::Line(line));
+                }
+            }
+        }
+    }
+
+    /// Widen the extent by the axis extremes a counter-clockwise arc
+    /// (degrees) passes.
+    fn cover_arc(&mut self, c: [f64; 2], r: f64, start: f64, end: f64) {
+        let sweep = (end - start).rem_euclid(360.0);
+        for quarter in 0..4 {
+            let at = 90.0 * f64::from(quarter);
+            if (at - start).rem_euclid(360.0) <= sweep {
+                let t = at.to_radians();
+                self.cover([c[0] + r * t.cos(), c[1] + r * t.sin()]);
+            }
+        }
     }
 
     /// A single-line text of height `height` at `at`.
@@ -124,9 +221,11 @@ impl DxfDocument {
             value: value.to_string(),
             ..Default::default()
         };
-        let mut entity = Entity::new(EntityType::Text(text));
-        entity.common.layer = layer.to_string();
-        self.drawing.add_entity(entity);
+        self.add(layer, EntityType::Text(text));
+        // The text's box, at a generous character width.
+        self.cover(at);
+        let width = 0.9 * height * value.chars().count() as f64;
+        self.cover([at[0] + width, at[1] + height]);
     }
 
     /// A centre mark: two crossing lines of half-length `size` at `at`.
@@ -137,19 +236,57 @@ impl DxfDocument {
                 Point::new(at[0] - dx, at[1] - dy, 0.0),
                 Point::new(at[0] + dx, at[1] + dy, 0.0),
             );
-            let mut entity = Entity::new(EntityType::Line(line));
-            entity.common.layer = layer.to_string();
-            self.drawing.add_entity(entity);
+            self.add(layer, EntityType::Line(line));
         }
+        self.cover([at[0] - size, at[1] - size]);
+        self.cover([at[0] + size, at[1] + size]);
     }
 
-    /// The file's bytes.
+    /// The file's bytes; $EXTMIN/$EXTMAX hold the drawing's extent and
+    /// $LIMMIN/$LIMMAX the same box with a 5 % margin.
     pub fn to_bytes(&self) -> Result<Vec<u8>> {
+        let mut drawing = self.drawing.clone();
+        let (lo, hi) = self.extent.unwrap_or(([0.0; 2], [0.0; 2]));
+        let margin = 0.05 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1.0);
+        let h = &mut drawing.header;
+        h.minimum_drawing_extents = Point::new(lo[0], lo[1], 0.0);
+        h.maximum_drawing_extents = Point::new(hi[0], hi[1], 0.0);
+        h.minimum_drawing_limits = Point::new(lo[0] - margin, lo[1] - margin, 0.0);
+        h.maximum_drawing_limits = Point::new(hi[0] + margin, hi[1] + margin, 0.0);
         let mut out = Vec::new();
-        self.drawing
+        drawing
             .save(&mut out)
             .map_err(|e| Error::io("(dxf in memory)", e))?;
         Ok(with_table_handles(&out))
+    }
+}
+
+/// Centre and radius when `poly` is a closed full circle of two equal
+/// semicircular arcs.
+fn full_circle(poly: &BulgePolyline) -> Option<([f64; 2], f64)> {
+    match (poly.points.as_slice(), poly.bulges.as_slice()) {
+        ([p, q], [a, b]) if (a.abs() - 1.0).abs() < 1e-12 && (a - b).abs() < 1e-12 => {
+            let r = 0.5 * (q[0] - p[0]).hypot(q[1] - p[1]);
+            (r > 0.0).then(|| ([0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])], r))
+        }
+        _ => None,
+    }
+}
+
+/// Start and end angles (degrees, counter-clockwise, in [0, 360)) of the
+/// arc from `p` to `q` with bulge `b` about `c`: a clockwise arc is the
+/// counter-clockwise one from `q` to `p`.
+fn arc_angles(p: [f64; 2], q: [f64; 2], b: f64, c: [f64; 2]) -> (f64, f64) {
+    let angle = |x: [f64; 2]| {
+        (x[1] - c[1])
+            .atan2(x[0] - c[0])
+            .to_degrees()
+            .rem_euclid(360.0)
+    };
+    if b > 0.0 {
+        (angle(p), angle(q))
+    } else {
+        (angle(q), angle(p))
     }
 }
 
@@ -237,10 +374,142 @@ mod tests {
         // Still readable by the dxf crate.
         assert_eq!(read(text.as_bytes(), "t").unwrap().lines, 2);
     }
+
+    /// A contour of lines, a counter-clockwise and a clockwise arc.
+    fn keyhole() -> BulgePolyline {
+        BulgePolyline {
+            points: vec![[0.0, 0.0], [10.0, 0.0], [10.0, 6.0], [4.0, 6.0], [0.0, 6.0]],
+            bulges: vec![0.0, 0.4, -0.3, 0.0, 0.0],
+        }
+    }
+
+    fn assert_same(a: &BulgePolyline, b: &BulgePolyline) {
+        assert_eq!(a.points.len(), b.points.len(), "{a:?} vs {b:?}");
+        for (p, q) in a.points.iter().zip(&b.points) {
+            assert!((p[0] - q[0]).hypot(p[1] - q[1]) < 1e-9, "{p:?} vs {q:?}");
+        }
+        for (p, q) in a.bulges.iter().zip(&b.bulges) {
+            assert!((p - q).abs() < 1e-9, "{a:?} vs {b:?}");
+        }
+    }
+
+    #[test]
+    fn contours_are_lines_arcs_and_circles_and_read_back_exactly() {
+        for r12 in [false, true] {
+            let mut doc = if r12 {
+                DxfDocument::r12()
+            } else {
+                DxfDocument::new()
+            };
+            doc.polyline("OUTLINE", &keyhole(), true);
+            doc.polyline(
+                "BORE",
+                &BulgePolyline::circle([5.0, 3.0], 1.0).reversed(),
+                true,
+            );
+            let pitch = BulgePolyline {
+                points: vec![[0.0, -1.0], [10.0, -1.0]],
+                bulges: vec![0.2, 0.0],
+            };
+            doc.polyline("PITCH", &pitch, false);
+            doc.centre_mark("CENTER", [5.0, 3.0], 0.5);
+            let bytes = doc.to_bytes().unwrap();
+            let text = String::from_utf8(bytes.clone()).unwrap();
+            let lines: Vec<&str> = text.lines().map(str::trim).collect();
+            let count = |kind: &str| lines.windows(2).filter(|w| w == &["0", kind]).count();
+            assert_eq!((count("ARC"), count("CIRCLE")), (2, 1), "r12 {r12}");
+            assert_eq!(count("LINE"), 3 + 2, "r12 {r12}");
+            let polyline_kind = if r12 { "POLYLINE" } else { "LWPOLYLINE" };
+            assert_eq!(count(polyline_kind), 1, "only the open curve is a polyline");
+            let read = read(&bytes, "t").unwrap();
+            assert_eq!((read.r12, read.lines), (r12, 2));
+            let layers: Vec<(&str, bool)> = read
+                .polylines
+                .iter()
+                .map(|p| (p.layer.as_str(), p.closed))
+                .collect();
+            assert_eq!(
+                layers,
+                [("OUTLINE", true), ("BORE", true), ("PITCH", false)]
+            );
+            assert_same(&read.polylines[0].polyline, &keyhole());
+            assert_same(
+                &read.polylines[1].polyline,
+                &BulgePolyline::circle([5.0, 3.0], 1.0),
+            );
+            assert_same(&read.polylines[2].polyline, &pitch);
+            // The outline's arc bulges past x = 10 (bulge 0.4 on a 6 mm chord)
+            // and the pitch curve below y = -1.
+            let (lo, hi) = read.extents;
+            let bulge_out = 0.4 * 6.0 / 2.0;
+            assert!(
+                (hi[0] - (10.0 + bulge_out)).abs() < 1e-9,
+                "{:?}",
+                read.extents
+            );
+            assert!(
+                (lo[1] - (-1.0 - 0.2 * 10.0 / 2.0)).abs() < 1e-9,
+                "{:?}",
+                read.extents
+            );
+            assert!(read.limits.0[0] < lo[0] && read.limits.1[1] > hi[1]);
+            assert_eq!(read.text_size, 2.5);
+        }
+    }
+
+    #[test]
+    fn shuffled_lines_and_arcs_and_old_bulged_polylines_are_read() {
+        // LINE and ARC entities in any order and direction chain into one
+        // closed contour of the same area.
+        let poly = keyhole();
+        let n = poly.points.len();
+        let mut drawing = Drawing::new();
+        drawing.header.version = AcadVersion::R2000;
+        for i in [3, 0, 4, 2, 1] {
+            let (p, q, b) = (poly.points[i], poly.points[(i + 1) % n], poly.bulges[i]);
+            let specific = match arc_centre(p, q, b) {
+                Some((c, r)) => {
+                    let (s, e) = arc_angles(p, q, b, c);
+                    EntityType::Arc(Arc::new(Point::new(c[0], c[1], 0.0), r, s, e))
+                }
+                None if i == 4 => EntityType::Line(Line::new(
+                    Point::new(q[0], q[1], 0.0),
+                    Point::new(p[0], p[1], 0.0),
+                )),
+                None => EntityType::Line(Line::new(
+                    Point::new(p[0], p[1], 0.0),
+                    Point::new(q[0], q[1], 0.0),
+                )),
+            };
+            drawing.add_entity(Entity::new(specific));
+        }
+        let mut lw = LwPolyline::default();
+        lw.set_is_closed(true);
+        for (p, b) in poly.points.iter().zip(&poly.bulges) {
+            lw.vertices.push(LwPolylineVertex {
+                x: p[0] + 20.0,
+                y: p[1],
+                bulge: *b,
+                ..Default::default()
+            });
+        }
+        drawing.add_entity(Entity::new(EntityType::LwPolyline(lw)));
+        let mut bytes = Vec::new();
+        drawing.save(&mut bytes).unwrap();
+        let read = read(&bytes, "t").unwrap();
+        assert_eq!(read.polylines.len(), 2, "{:?}", read.polylines);
+        assert!(read.polylines.iter().all(|p| p.closed));
+        for p in &read.polylines {
+            let area = p.polyline.signed_area().abs();
+            assert!((area - poly.signed_area()).abs() < 1e-9, "{area}");
+        }
+        assert_eq!(read.lines, 0);
+    }
 }
 
-/// What a DXF file holds, as far as our checks need (LWPOLYLINE and R12
-/// POLYLINE contours alike).
+/// What a DXF file holds, as far as our checks need: contours chained
+/// from LINE and ARC entities, CIRCLEs, LWPOLYLINEs and R12 POLYLINEs
+/// alike.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DxfContents {
     /// Whether the header says R2000.
@@ -249,54 +518,281 @@ pub struct DxfContents {
     pub r12: bool,
     /// Whether $INSUNITS is millimetres.
     pub millimetres: bool,
-    /// Every LWPOLYLINE.
+    /// $EXTMIN and $EXTMAX (x, y), mm.
+    pub extents: ([f64; 2], [f64; 2]),
+    /// $LIMMIN and $LIMMAX (x, y), mm.
+    pub limits: ([f64; 2], [f64; 2]),
+    /// $TEXTSIZE, mm.
+    pub text_size: f64,
+    /// Every contour and curve, in the order of its first entity: closed
+    /// chains of LINE and ARC entities, CIRCLEs (two counter-clockwise
+    /// semicircles), polylines, and open chains that hold an ARC.
     pub polylines: Vec<ReadPolyline>,
-    /// Number of LINE entities.
+    /// Number of LINE entities in no contour (marks such as centre crosses).
     pub lines: usize,
+}
+
+/// A LINE or ARC entity read back: from `a` to `b` with `bulge`.
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    a: [f64; 2],
+    b: [f64; 2],
+    bulge: f64,
+    is_line: bool,
+}
+
+impl Piece {
+    fn reversed(self) -> Piece {
+        Piece {
+            a: self.b,
+            b: self.a,
+            bulge: -self.bulge,
+            ..self
+        }
+    }
+}
+
+fn near(p: [f64; 2], q: [f64; 2]) -> bool {
+    (p[0] - q[0]).hypot(p[1] - q[1]) <= CHAIN_TOLERANCE
+}
+
+/// End points of the pieces of one layer by grid cell, to find the piece
+/// that continues a chain without a scan.
+struct EndIndex(std::collections::HashMap<(i64, i64), Vec<usize>>);
+
+impl EndIndex {
+    fn cell(p: [f64; 2]) -> (i64, i64) {
+        let size = 1e3 * CHAIN_TOLERANCE;
+        ((p[0] / size).floor() as i64, (p[1] / size).floor() as i64)
+    }
+
+    fn new(pieces: &[Piece]) -> Self {
+        let mut map: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+        for (i, piece) in pieces.iter().enumerate() {
+            for p in [piece.a, piece.b] {
+                map.entry(Self::cell(p)).or_default().push(i);
+            }
+        }
+        EndIndex(map)
+    }
+
+    /// The first unused piece (lowest index) with an end at `p`.
+    fn unused_at(&self, p: [f64; 2], pieces: &[Piece], used: &[bool]) -> Option<usize> {
+        let (cx, cy) = Self::cell(p);
+        let mut best: Option<usize> = None;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for &i in self.0.get(&(cx + dx, cy + dy)).into_iter().flatten() {
+                    if !used[i] && (near(pieces[i].a, p) || near(pieces[i].b, p)) {
+                        best = Some(best.map_or(i, |b| b.min(i)));
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Chain the pieces of one layer (in file order) into contours: each chain
+/// starts at the first unused piece, turned so that the piece after it in
+/// the file continues from its end when that one touches it, and follows
+/// shared end points (the next piece in the file first). Returns each
+/// chain's first piece index, whether it closed, and its pieces in order.
+fn chain(pieces: &[Piece]) -> Vec<(usize, bool, Vec<Piece>)> {
+    let index = EndIndex::new(pieces);
+    let mut used = vec![false; pieces.len()];
+    let mut chains = Vec::new();
+    for first in 0..pieces.len() {
+        if used[first] {
+            continue;
+        }
+        used[first] = true;
+        let mut head = pieces[first];
+        if let Some(next) = pieces.get(first + 1).filter(|_| !used[first + 1]) {
+            let touches = |p: [f64; 2]| near(next.a, p) || near(next.b, p);
+            if touches(head.a) && !touches(head.b) {
+                head = head.reversed();
+            }
+        }
+        let mut run = vec![head];
+        let mut last = first;
+        let closed = loop {
+            let end = run[run.len() - 1].b;
+            if run.len() > 1 && near(end, run[0].a) {
+                break true;
+            }
+            let follows = |i: usize| !used[i] && (near(pieces[i].a, end) || near(pieces[i].b, end));
+            let next = if last + 1 < pieces.len() && follows(last + 1) {
+                Some(last + 1)
+            } else {
+                index.unused_at(end, pieces, &used)
+            };
+            let Some(k) = next else { break false };
+            used[k] = true;
+            last = k;
+            let piece = pieces[k];
+            run.push(if near(piece.a, end) {
+                piece
+            } else {
+                piece.reversed()
+            });
+        };
+        chains.push((first, closed, run));
+    }
+    chains
+}
+
+/// The bulge polyline of a chain: each vertex from the LINE that ends
+/// there when one does (exact), else the mean of the two arc ends.
+fn chained_polyline(run: &[Piece], closed: bool) -> BulgePolyline {
+    let n = run.len();
+    let mut points: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let here = run[i];
+            let before = (i > 0 || closed).then(|| run[(i + n - 1) % n]);
+            match before {
+                _ if here.is_line => here.a,
+                Some(b) if b.is_line => b.b,
+                Some(b) => [0.5 * (b.b[0] + here.a[0]), 0.5 * (b.b[1] + here.a[1])],
+                None => here.a,
+            }
+        })
+        .collect();
+    let mut bulges: Vec<f64> = run.iter().map(|p| p.bulge).collect();
+    if !closed {
+        points.push(run[n - 1].b);
+        bulges.push(0.0);
+    }
+    BulgePolyline { points, bulges }
 }
 
 /// Read a DXF file back (an independent parse of what was written).
 pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
     let drawing =
         Drawing::load(&mut std::io::Cursor::new(bytes)).map_err(|e| Error::io(name, e))?;
-    let mut polylines = Vec::new();
-    let mut lines = 0;
-    for entity in drawing.entities() {
-        match &entity.specific {
+    // (order, contour) and, per layer, the LINE/ARC pieces with their order.
+    let mut found: Vec<(usize, ReadPolyline)> = Vec::new();
+    let mut layers: Vec<(String, Vec<(usize, Piece)>)> = Vec::new();
+    for (order, entity) in drawing.entities().enumerate() {
+        let layer = entity.common.layer.clone();
+        let piece = match &entity.specific {
             EntityType::LwPolyline(lw) => {
                 let polyline = BulgePolyline {
                     points: lw.vertices.iter().map(|v| [v.x, v.y]).collect(),
                     bulges: lw.vertices.iter().map(|v| v.bulge).collect(),
                 };
-                polylines.push(ReadPolyline {
-                    layer: entity.common.layer.clone(),
-                    closed: lw.is_closed(),
-                    polyline,
-                });
+                found.push((
+                    order,
+                    ReadPolyline {
+                        layer,
+                        closed: lw.is_closed(),
+                        polyline,
+                    },
+                ));
+                None
             }
             EntityType::Polyline(pl) => {
                 let vertices: Vec<&Vertex> = pl.vertices().collect();
-                polylines.push(ReadPolyline {
-                    layer: entity.common.layer.clone(),
-                    closed: pl.is_closed(),
-                    polyline: BulgePolyline {
-                        points: vertices
-                            .iter()
-                            .map(|v| [v.location.x, v.location.y])
-                            .collect(),
-                        bulges: vertices.iter().map(|v| v.bulge).collect(),
+                found.push((
+                    order,
+                    ReadPolyline {
+                        layer,
+                        closed: pl.is_closed(),
+                        polyline: BulgePolyline {
+                            points: vertices
+                                .iter()
+                                .map(|v| [v.location.x, v.location.y])
+                                .collect(),
+                            bulges: vertices.iter().map(|v| v.bulge).collect(),
+                        },
                     },
-                });
+                ));
+                None
             }
-            EntityType::Line(_) => lines += 1,
-            _ => {}
+            EntityType::Circle(c) => {
+                found.push((
+                    order,
+                    ReadPolyline {
+                        layer,
+                        closed: true,
+                        polyline: BulgePolyline::circle([c.center.x, c.center.y], c.radius),
+                    },
+                ));
+                None
+            }
+            EntityType::Line(l) => Some(Piece {
+                a: [l.p1.x, l.p1.y],
+                b: [l.p2.x, l.p2.y],
+                bulge: 0.0,
+                is_line: true,
+            }),
+            EntityType::Arc(arc) => {
+                let (c, r) = ([arc.center.x, arc.center.y], arc.radius);
+                let sweep = (arc.end_angle - arc.start_angle).rem_euclid(360.0);
+                let at = |deg: f64| {
+                    let t = deg.to_radians();
+                    [c[0] + r * t.cos(), c[1] + r * t.sin()]
+                };
+                if sweep == 0.0 {
+                    found.push((
+                        order,
+                        ReadPolyline {
+                            layer,
+                            closed: true,
+                            polyline: BulgePolyline::circle(c, r),
+                        },
+                    ));
+                    None
+                } else {
+                    Some(Piece {
+                        a: at(arc.start_angle),
+                        b: at(arc.end_angle),
+                        bulge: (sweep.to_radians() / 4.0).tan(),
+                        is_line: false,
+                    })
+                }
+            }
+            _ => None,
+        };
+        if let Some(piece) = piece {
+            match layers.iter_mut().find(|(l, _)| *l == entity.common.layer) {
+                Some((_, list)) => list.push((order, piece)),
+                None => layers.push((entity.common.layer.clone(), vec![(order, piece)])),
+            }
         }
     }
+    let mut lines = 0;
+    for (layer, list) in layers {
+        let pieces: Vec<Piece> = list.iter().map(|(_, p)| *p).collect();
+        for (first, closed, run) in chain(&pieces) {
+            if !closed && run.iter().all(|p| p.is_line) {
+                lines += run.len();
+                continue;
+            }
+            found.push((
+                list[first].0,
+                ReadPolyline {
+                    layer: layer.clone(),
+                    closed,
+                    polyline: chained_polyline(&run, closed),
+                },
+            ));
+        }
+    }
+    found.sort_by_key(|(order, _)| *order);
+    let xy = |p: &Point| [p.x, p.y];
+    let h = &drawing.header;
     Ok(DxfContents {
-        r2000: drawing.header.version == AcadVersion::R2000,
-        r12: drawing.header.version == AcadVersion::R12,
-        millimetres: drawing.header.default_drawing_units == Units::Millimeters,
-        polylines,
+        r2000: h.version == AcadVersion::R2000,
+        r12: h.version == AcadVersion::R12,
+        millimetres: h.default_drawing_units == Units::Millimeters,
+        extents: (
+            xy(&h.minimum_drawing_extents),
+            xy(&h.maximum_drawing_extents),
+        ),
+        limits: (xy(&h.minimum_drawing_limits), xy(&h.maximum_drawing_limits)),
+        text_size: h.default_text_height,
+        polylines: found.into_iter().map(|(_, p)| p).collect(),
         lines,
     })
 }

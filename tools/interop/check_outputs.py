@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Check every file an ackerforge build lists in manifest.json with an
 independent reader: DXF with ezdxf (recover + audit: zero errors and no
-fixes, $INSUNITS = 4 (mm), R2000 or later, closed contours, the entity
-counts each part kind must have; R12 copies: AC1009, POLYLINE contours);
+fixes, $INSUNITS = 4 (mm), R2000 or later, $EXTMIN/$EXTMAX holding every
+entity and $LIMMIN/$LIMMAX holding the extents, $TEXTSIZE 2.5 mm, closed
+contours as LINE/ARC chains or CIRCLEs (no bulged closed polyline, which
+some importers misread), the contour and entity counts each part kind must
+have; R12 copies: AC1009, the same contours, open curves as POLYLINE);
 STEP with OpenCascade (STEPControl_Reader:
 no failed entity, every root transferred, BRepCheck_Analyzer valid, one
 solid, a named product); STL with trimesh (watertight, consistent winding,
@@ -21,22 +24,25 @@ import sys
 import ezdxf
 from ezdxf import recover
 
-# Per part kind: {(entity type, layer): (count, closed or None)}.
+from openscad_area import layer_loops
+
+# Per part kind: {(entity type, layer): (count, closed or None)}; CONTOUR
+# counts closed LINE/ARC chains and CIRCLEs on the layer.
 EXPECTED = {
-    "noncircular-drive-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
-    "noncircular-driven-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
-    "noncircular-pair-assembly": {("LWPOLYLINE", "OUTLINE"): (2, True), ("LWPOLYLINE", "BORE"): (2, True), ("LWPOLYLINE", "PITCH"): (2, False), ("LINE", "CENTER"): (4, None)},
-    "closed-noncircular-drive-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
-    "closed-noncircular-driven-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
-    "closed-noncircular-pair-assembly": {("LWPOLYLINE", "OUTLINE"): (2, True), ("LWPOLYLINE", "BORE"): (2, True), ("LWPOLYLINE", "PITCH"): (2, True), ("LINE", "CENTER"): (4, None)},
-    "bevel-blank-section": {("LWPOLYLINE", "SECTION"): (1, True), ("LWPOLYLINE", "AXIS"): (1, False), ("LWPOLYLINE", "PITCH"): (1, False), ("TEXT", "DIMS"): (6, None)},
+    "noncircular-drive-gear": {("CONTOUR", "OUTLINE"): (1, True), ("CONTOUR", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
+    "noncircular-driven-gear": {("CONTOUR", "OUTLINE"): (1, True), ("CONTOUR", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, False), ("LINE", "CENTER"): (2, None)},
+    "noncircular-pair-assembly": {("CONTOUR", "OUTLINE"): (2, True), ("CONTOUR", "BORE"): (2, True), ("LWPOLYLINE", "PITCH"): (2, False), ("LINE", "CENTER"): (4, None)},
+    "closed-noncircular-drive-gear": {("CONTOUR", "OUTLINE"): (1, True), ("CONTOUR", "BORE"): (1, True), ("CONTOUR", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
+    "closed-noncircular-driven-gear": {("CONTOUR", "OUTLINE"): (1, True), ("CONTOUR", "BORE"): (1, True), ("CONTOUR", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
+    "closed-noncircular-pair-assembly": {("CONTOUR", "OUTLINE"): (2, True), ("CONTOUR", "BORE"): (2, True), ("CONTOUR", "PITCH"): (2, True), ("LINE", "CENTER"): (4, None)},
+    "bevel-blank-section": {("CONTOUR", "SECTION"): (1, True), ("LWPOLYLINE", "AXIS"): (1, False), ("LWPOLYLINE", "PITCH"): (1, False), ("TEXT", "DIMS"): (6, None)},
     # The pin count follows the design: check_carrier compares it with the manifest.
-    "planet-carrier": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LINE", "CENTER"): (2, None)},
-    "internal-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "RIM"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
-    "spur-gear": {("LWPOLYLINE", "OUTLINE"): (1, True), ("LWPOLYLINE", "BORE"): (1, True), ("LWPOLYLINE", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
+    "planet-carrier": {("CONTOUR", "OUTLINE"): (1, True), ("CONTOUR", "BORE"): (1, True), ("LINE", "CENTER"): (2, None)},
+    "internal-gear": {("CONTOUR", "OUTLINE"): (1, True), ("CONTOUR", "RIM"): (1, True), ("CONTOUR", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
+    "spur-gear": {("CONTOUR", "OUTLINE"): (1, True), ("CONTOUR", "BORE"): (1, True), ("CONTOUR", "PITCH"): (1, True), ("LINE", "CENTER"): (2, None)},
     # The layout's counts depend on the linkage: check_layout compares it
     # with report.json instead; here only the tyre outlines are fixed.
-    "suspension-layout": {("LWPOLYLINE", "REBOUND-TYRE"): (1, True), ("LWPOLYLINE", "REST-TYRE"): (1, True), ("LWPOLYLINE", "BOUND-TYRE"): (1, True)},
+    "suspension-layout": {("CONTOUR", "REBOUND-TYRE"): (1, True), ("CONTOUR", "REST-TYRE"): (1, True), ("CONTOUR", "BOUND-TYRE"): (1, True)},
 }
 
 
@@ -48,14 +54,13 @@ def check_carrier(path, part):
     props = part.get("properties", {})
     n, radius = props.get("planets"), props.get("pin_circle_radius_mm")
     doc = ezdxf.readfile(path)
-    pins = list(doc.modelspace().query("LWPOLYLINE[layer=='PINS']"))
+    pins = list(doc.modelspace().query("CIRCLE[layer=='PINS']"))
     if len(pins) != n:
         return ["%d pin holes, the manifest says %s planets" % (len(pins), n)]
     angles = []
     for p in pins:
-        pts = p.get_points("xy")
-        c = ((pts[0][0] + pts[1][0]) / 2, (pts[0][1] + pts[1][1]) / 2)
-        if not p.closed or abs(math.hypot(*c) - radius) > 1e-6:
+        c = (p.dxf.center.x, p.dxf.center.y)
+        if abs(math.hypot(*c) - radius) > 1e-6:
             problems.append("pin hole at (%.4f, %.4f) off the %.4f mm pin circle" % (c[0], c[1], radius))
         angles.append(math.atan2(c[1], c[0]) % (2 * math.pi))
     angles.sort()
@@ -68,7 +73,7 @@ def check_carrier(path, part):
 
 def check_layout(path, root):
     """The layout drawing against report.json: on each pose's JOINTS layer,
-    one closed two-arc circle per joint, centred on a joint of the sweep
+    one CIRCLE per joint, centred on a joint of the sweep
     pose at that wheel-centre height (rebound, rest, bound)."""
     problems = []
     doc = ezdxf.readfile(path)
@@ -81,18 +86,14 @@ def check_layout(path, root):
             problems.append("report.json has no sweep pose at ZM = %g" % z)
             continue
         joints = list(pose["joints"].values())
-        circles = [e for e in doc.modelspace().query("LWPOLYLINE[layer=='%s-JOINTS']" % layer)]
+        circles = list(doc.modelspace().query("CIRCLE[layer=='%s-JOINTS']" % layer))
         links = doc.modelspace().query("LWPOLYLINE[layer=='%s-LINKS']" % layer)
         if not links:
             problems.append("no links drawn on %s-LINKS" % layer)
         if not circles:
             problems.append("no joint circles on %s-JOINTS" % layer)
         for c in circles:
-            pts = c.get_points("xyb")
-            if not c.closed or len(pts) != 2 or any(abs(abs(b) - 1.0) > 1e-12 for _, _, b in pts):
-                problems.append("%s-JOINTS: an entity that is not a closed two-arc circle" % layer)
-                continue
-            centre = ((pts[0][0] + pts[1][0]) / 2, (pts[0][1] + pts[1][1]) / 2)
+            centre = (c.dxf.center.x, c.dxf.center.y)
             nearest = min(((centre[0] - j[0]) ** 2 + (centre[1] - j[1]) ** 2) ** 0.5 for j in joints)
             if nearest > 1e-6:
                 problems.append("%s-JOINTS: circle at (%.4f, %.4f) is %.3g mm from every joint of the pose" % (layer, centre[0], centre[1], nearest))
@@ -118,7 +119,14 @@ def check_dxf(path, kind, r12=False):
             problems.append("$INSUNITS is %r, not 4 (mm)" % doc.header.get("$INSUNITS"))
         if doc.dxfversion < "AC1015":
             problems.append("DXF version %s is older than R2000 (AC1015)" % doc.dxfversion)
+    problems += check_header(doc)
+    loops, stray = layer_loops(doc)
     found = {}
+    for layer, list_ in loops.items():
+        found[("CONTOUR", layer)] = list_
+    for layer, count in stray.items():
+        if count and layer != "CENTER":
+            problems.append("%d LINE/ARC entities on %s in no closed contour" % (count, layer))
     for e in doc.modelspace():
         key = (e.dxftype(), e.dxf.layer)
         found.setdefault(key, []).append(e)
@@ -127,19 +135,81 @@ def check_dxf(path, kind, r12=False):
             found.setdefault(key, []).append(e)
             if len(e) < 2:
                 problems.append("POLYLINE on %s has %d vertices" % (e.dxf.layer, len(e)))
+        if e.dxftype() in ("LWPOLYLINE", "POLYLINE") and bool(e.closed if e.dxftype() == "LWPOLYLINE" else e.is_closed):
+            problems.append("closed %s on %s: contours must be LINE/ARC or CIRCLE" % (e.dxftype(), e.dxf.layer))
         if e.dxftype() == "LWPOLYLINE" and len(e) < 2:
             problems.append("%s polyline on %s has %d vertices" % (e.dxftype(), e.dxf.layer, len(e)))
     for key, (count, closed) in EXPECTED.get(kind, {}).items():
         entities = found.get(key, [])
         if len(entities) != count:
             problems.append("%d %s on layer %s, expected %d" % (len(entities), key[0], key[1], count))
-        if closed is not None:
+        if closed is not None and key[0] != "CONTOUR":
             for e in entities:
                 is_closed = bool(e.is_closed if e.dxftype() == "POLYLINE" else e.closed)
                 if is_closed != closed:
                     problems.append("%s on %s is %s, expected %s" % (key[0], key[1], "closed" if is_closed else "open", "closed" if closed else "open"))
     if kind not in EXPECTED:
         problems.append("unknown part kind %r: no expected entity counts" % kind)
+    return problems
+
+
+def exact_box(doc):
+    """The exact box (x0, y0, x1, y1) of the lines, arcs, circles and
+    polylines (bulges included) of the model space, text left out."""
+    import math
+    from ezdxf.math import bulge_to_arc
+    xs, ys = [], []
+
+    def arc(c, r, a0, a1):
+        sweep = (a1 - a0) % 360.0 or 360.0
+        for a in [a0, a0 + sweep] + [90.0 * k for k in range(8) if 0.0 <= (90.0 * k - a0) % 360.0 <= sweep]:
+            xs.append(c[0] + r * math.cos(math.radians(a)))
+            ys.append(c[1] + r * math.sin(math.radians(a)))
+
+    for e in doc.modelspace():
+        kind = e.dxftype()
+        if kind == "LINE":
+            for p in (e.dxf.start, e.dxf.end):
+                xs.append(p.x)
+                ys.append(p.y)
+        elif kind == "ARC":
+            arc(e.dxf.center, e.dxf.radius, e.dxf.start_angle, e.dxf.end_angle)
+        elif kind == "CIRCLE":
+            arc(e.dxf.center, e.dxf.radius, 0.0, 360.0)
+        elif kind in ("LWPOLYLINE", "POLYLINE"):
+            if kind == "LWPOLYLINE":
+                pts, closed = [(x, y, b) for x, y, b in e.get_points("xyb")], e.closed
+            else:
+                pts, closed = [(v.dxf.location.x, v.dxf.location.y, v.dxf.bulge) for v in e.vertices], e.is_closed
+            n = len(pts)
+            for i in range(n if closed else n - 1):
+                (x0, y0, b), (x1, y1, _) = pts[i], pts[(i + 1) % n]
+                xs += [x0, x1]
+                ys += [y0, y1]
+                if abs(b) > 1e-12:
+                    c, a0, a1, r = bulge_to_arc((x0, y0), (x1, y1), b)
+                    arc(c, r, math.degrees(a0), math.degrees(a1))
+    return (min(xs), min(ys), max(xs), max(ys)) if xs else None
+
+
+def check_header(doc):
+    """$EXTMIN/$EXTMAX: the exact box of every entity (holding it when
+    there is text, whose width depends on the font); limits hold the
+    extents; text size 2.5 mm."""
+    problems = []
+    lo, hi = doc.header.get("$EXTMIN"), doc.header.get("$EXTMAX")
+    llo, lhi = doc.header.get("$LIMMIN"), doc.header.get("$LIMMAX")
+    box = exact_box(doc)
+    if box:
+        slack = 1e-9 * max(box[2] - box[0], box[3] - box[1], 1.0)
+        has_text = any(e.dxftype() == "TEXT" for e in doc.modelspace())
+        gaps = [box[0] - lo[0], box[1] - lo[1], hi[0] - box[2], hi[1] - box[3]] if lo is not None and hi is not None else [-1.0]
+        if any(g < -slack or (not has_text and g > slack) for g in gaps):
+            problems.append("$EXTMIN/$EXTMAX %s %s are not the drawing's box %s" % (lo, hi, box))
+        if llo is None or lhi is None or not (llo[0] <= box[0] and llo[1] <= box[1] and lhi[0] >= box[2] and lhi[1] >= box[3]):
+            problems.append("$LIMMIN/$LIMMAX %s %s do not hold the drawing" % (llo, lhi))
+    if doc.header.get("$TEXTSIZE") != 2.5:
+        problems.append("$TEXTSIZE %r, expected 2.5 mm" % doc.header.get("$TEXTSIZE"))
     return problems
 
 

@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
 # Interop stage: build every template and check every written file with
-# independent readers (pinned in requirements.txt), then make sure a
-# deliberately broken fixture fails the same checks.
+# independent readers (ezdxf, trimesh, OpenCascade pinned in
+# requirements.txt; OpenSCAD from Debian), then make sure a deliberately
+# broken fixture of each kind fails the same checks.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+# OpenSCAD (the DXF importers' reference) comes from Debian; without root
+# it cannot be installed and its checks are skipped, said loudly.
+if ! command -v openscad > /dev/null && [ "$(id -u)" -eq 0 ]; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openscad > /dev/null
+fi
 python3 -m venv "$work/venv"
 "$work/venv/bin/pip" install --quiet --disable-pip-version-check -r tools/interop/requirements.txt
 cargo build --release --quiet
@@ -19,6 +26,14 @@ done
 # A layout drawing with one joint circle moved 1 mm: the layout check alone must catch it.
 "$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken-layout
 "$work/venv/bin/python" tools/interop/check_outputs.py "${dirs[@]}"
+# Every cutting layer of every DXF through OpenSCAD against its exact area;
+# a contour written as a bulged polyline (arcs OpenSCAD drops) must fail.
+if command -v openscad > /dev/null; then
+    "$work/venv/bin/python" tools/interop/openscad_area.py --expect-failure tests/fixtures/interop-broken-openscad
+    "$work/venv/bin/python" tools/interop/openscad_area.py "${dirs[@]}"
+else
+    echo "interop: SKIPPED the OpenSCAD DXF checks: openscad is not installed and this is not root (apt-get install openscad)" >&2
+fi
 # JUnit output of `check` (passing and failing runs) against the JUnit
 # schema; a broken file must be rejected.
 ./target/release/ackerforge check templates/terrain-vehicle.toml --junit "$work/pass.xml" > /dev/null
