@@ -314,6 +314,42 @@ fn print_text(build: &ackerforge::build::Build, design: &Design, out: Option<&Pa
     );
 }
 
+/// Refuse `dir` as an output directory (`--out`) if it is `/`, the home
+/// directory or an existing non-directory.
+fn check_out_dir(dir: &Path) -> Result<(), Error> {
+    match ackerforge::io::output::output_dir_refusal(dir) {
+        None => Ok(()),
+        Some(why) => Err(Error::input(
+            "(command line)",
+            (0, 0),
+            "--out",
+            format!(
+                "{}, {why}",
+                ackerforge::error::excerpt(&dir.display().to_string())
+            ),
+            "a directory that is not /, the home directory or an existing file",
+        )),
+    }
+}
+
+/// Refuse `file` as the output of `option` if it is one of `inputs` or a
+/// directory.
+fn check_out_file(option: &str, file: &Path, inputs: &[&Path]) -> Result<(), Error> {
+    match ackerforge::io::output::output_file_refusal(file, inputs) {
+        None => Ok(()),
+        Some(why) => Err(Error::input(
+            "(command line)",
+            (0, 0),
+            option,
+            format!(
+                "{}, {why}",
+                ackerforge::error::excerpt(&file.display().to_string())
+            ),
+            "a file that is none of the command's inputs",
+        )),
+    }
+}
+
 fn run(cli: Cli) -> Result<bool, Error> {
     match cli.command {
         Command::Build {
@@ -327,8 +363,9 @@ fn run(cli: Cli) -> Result<bool, Error> {
             if let Some(z) = solids_pose {
                 design.set_solids_pose(z)?;
             }
-            let build = assemble(&design)?;
             let dir = out.unwrap_or_else(|| Path::new("outputs").join(&design.name));
+            check_out_dir(&dir)?;
+            let build = assemble(&design)?;
             build.files.commit(&dir)?;
             if json {
                 println!(
@@ -442,6 +479,7 @@ fn run(cli: Cli) -> Result<bool, Error> {
                 &|found, allowed| Error::input(field, (0, 0), field, found, allowed),
             )?;
             let dir = out.unwrap_or_else(|| Path::new("outputs").join("closed-pair"));
+            check_out_dir(&dir)?;
             let mut files = built.files;
             let mut report = built.report.clone();
             if let serde_json::Value::Object(map) = &mut report {
@@ -493,6 +531,25 @@ fn run(cli: Cli) -> Result<bool, Error> {
             json,
             allow_outside_refs,
         } => {
+            let inputs: Vec<&Path> = [Some(design.as_path()), spec.as_deref()]
+                .into_iter()
+                .flatten()
+                .collect();
+            if let Some(path) = &junit {
+                check_out_file("--junit", path, &inputs)?;
+            }
+            if let Some(path) = &report {
+                check_out_file("--report", path, &inputs)?;
+            }
+            if junit.is_some() && junit == report {
+                return Err(Error::input(
+                    "(command line)",
+                    (0, 0),
+                    "--report",
+                    "the same file as --junit",
+                    "two different files",
+                ));
+            }
             let mut design = Design::load_with(&design, allow_outside_refs)?;
             if let Some(path) = spec {
                 design.set_spec_file(&path)?;

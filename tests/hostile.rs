@@ -406,3 +406,47 @@ fn a_huge_unknown_key_or_value_is_not_echoed() {
         .to_string();
     assert!(m.len() < 2000, "{} bytes", m.len());
 }
+
+#[test]
+fn an_output_path_that_is_an_input_root_home_or_a_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let design = dir.path().join("d.toml");
+    std::fs::copy(root().join("templates/closed-two-lobe.toml"), &design).unwrap();
+    std::fs::copy(
+        root().join("templates/two-lobe.csv"),
+        dir.path().join("two-lobe.csv"),
+    )
+    .unwrap();
+    let before = std::fs::read(&design).unwrap();
+    for args in [
+        vec!["check", "d.toml", "--report", "d.toml"],
+        vec!["check", "d.toml", "--junit", "./d.toml"],
+        vec!["build", "d.toml", "--out", "/"],
+        vec!["build", "d.toml", "--out", "d.toml"],
+        vec![
+            "closed-pair",
+            "--law",
+            "phi",
+            "--teeth",
+            "20",
+            "--out",
+            "d.toml",
+        ],
+    ] {
+        let (code, _, stderr) = run_bounded(dir.path(), &args, LIMIT);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("--report") || stderr.contains("--junit") || stderr.contains("--out"),
+            "{stderr}"
+        );
+        assert_eq!(
+            std::fs::read(&design).unwrap(),
+            before,
+            "{args:?} changed the design"
+        );
+    }
+    let home = std::env::var("HOME").unwrap();
+    let (code, _, stderr) = run_bounded(dir.path(), &["build", "d.toml", "--out", &home], LIMIT);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("the home directory"), "{stderr}");
+}
