@@ -1,5 +1,6 @@
 //! `ackerforge build`: run a design, render its reports, write everything.
 
+use super::paths::check_out_dir;
 use super::text::print_summary;
 use crate::design::Design;
 use crate::error::Error;
@@ -40,8 +41,9 @@ pub fn run(args: Args) -> Result<bool, Error> {
     if let Some(z) = solids_pose {
         design.set_solids_pose(z)?;
     }
-    let mut outcome = pipeline::run(&design)?;
     let dir = out.unwrap_or_else(|| Path::new("outputs").join(&design.name));
+    check_out_dir(&dir)?;
+    let mut outcome = pipeline::run(&design)?;
     let mut files = std::mem::take(&mut outcome.files);
     files.append(crate::report::documents(&design, &outcome));
     files.commit(&dir)?;

@@ -1,6 +1,7 @@
 //! `ackerforge check`: run every validation, write only the results asked
 //! for (JUnit, JSON).
 
+use super::paths::check_out_file;
 use super::text::print_summary;
 use crate::design::Design;
 use crate::error::Error;
@@ -41,6 +42,25 @@ pub fn run(args: Args) -> Result<bool, Error> {
         json,
         allow_outside_refs,
     } = args;
+    let inputs: Vec<&Path> = [Some(design.as_path()), spec.as_deref()]
+        .into_iter()
+        .flatten()
+        .collect();
+    if let Some(path) = &junit {
+        check_out_file("--junit", path, &inputs)?;
+    }
+    if let Some(path) = &report {
+        check_out_file("--report", path, &inputs)?;
+    }
+    if junit.is_some() && junit == report {
+        return Err(Error::input(
+            "(command line)",
+            (0, 0),
+            "--report",
+            "the same file as --junit",
+            "two different files",
+        ));
+    }
     let mut design = Design::load_with(&design, allow_outside_refs)?;
     if let Some(path) = spec {
         design.set_spec_file(&path)?;

@@ -129,6 +129,7 @@ pub fn run(args: Args) -> Result<bool, Error> {
         &|found, allowed| Error::input(field, (0, 0), field, found, allowed),
     )?;
     let dir = out.unwrap_or_else(|| Path::new("outputs").join("closed-pair"));
+    super::paths::check_out_dir(&dir)?;
     let mut files = built.files;
     let mut report = built.report.clone();
     if let serde_json::Value::Object(map) = &mut report {

@@ -7,6 +7,7 @@ mod build;
 mod check;
 mod closed_pair;
 mod mesh_check;
+mod paths;
 mod text;
 
 use crate::error::Error;
