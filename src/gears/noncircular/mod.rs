@@ -3,6 +3,7 @@
 //! rolling the finished outlines.
 
 pub mod curve;
+pub mod machining;
 pub mod outline;
 pub mod pair;
 pub mod pitch;

@@ -1,0 +1,220 @@
+//! The cut simulated: the tool's real outline placed at every row of the
+//! program (in the work frame, from the axis values alone), and the
+//! material left measured at points of the outline ackerforge writes.
+//!
+//! At an outline point Q the deviation is the smallest signed distance
+//! from Q to the tool over the rows: positive, Q was never reached and
+//! that much stock is left (the distance to the swept region, exactly);
+//! negative, some row cut into the outline (a gouge, its depth at least
+//! that). Points of the tip curve (the blank, not cut by the gear tool)
+//! and of the body and end faces are not measured.
+
+use super::program::{Method, Program};
+use super::tool::{RackTool, ShaperCutter};
+use super::{MachiningError, WorkGear};
+use crate::geometry::arcfit::{point_on_segment, BulgePolyline};
+use crate::geometry::vec2::{dot, norm, rotate, sub, Point};
+use rayon::prelude::*;
+
+/// The tool that ran the program.
+#[derive(Debug, Clone, Copy)]
+pub enum Cutter<'a> {
+    /// The hob's generating rack.
+    Hob(&'a RackTool),
+    /// The shaper cutter.
+    Shaper(&'a ShaperCutter),
+}
+
+/// Part of a tooth space.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Zone {
+    /// Working flank (above the end of the rack's straight flank).
+    Flank,
+    /// Root fillet and root.
+    Fillet,
+}
+
+/// The deviation at one outline point.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct DeviationSample {
+    /// Distance along the outline from its first vertex, mm.
+    pub along_mm: f64,
+    /// Arc position of the point's foot on the pitch curve, mm.
+    pub arc_mm: f64,
+    /// Tooth-space index.
+    pub space: i64,
+    /// Flank or fillet.
+    pub zone: Zone,
+    /// Stock left (positive) or gouge (negative), mm.
+    pub deviation_mm: f64,
+}
+
+/// The simulated cut against the outline.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CutCheck {
+    /// Every measured point, in outline order.
+    pub samples: Vec<DeviationSample>,
+    /// Largest stock left on a flank, mm.
+    pub flank_stock_mm: f64,
+    /// Deepest gouge of a flank (largest -deviation, 0 if none), mm.
+    pub flank_gouge_mm: f64,
+    /// Largest stock left in a fillet or root, mm.
+    pub fillet_stock_mm: f64,
+    /// Deepest gouge of a fillet or root, mm.
+    pub fillet_gouge_mm: f64,
+    /// Outline points not cut by the gear tool (tip curve, body, end faces).
+    pub unmeasured: usize,
+}
+
+impl CutCheck {
+    /// Whether the flanks are within `tolerance` both ways and nothing is
+    /// gouged deeper than `tolerance`.
+    pub fn passes(&self, tolerance: f64) -> bool {
+        self.flank_stock_mm <= tolerance
+            && self.flank_gouge_mm <= tolerance
+            && self.fillet_gouge_mm <= tolerance
+    }
+}
+
+/// The tool's signed distance at work point `w` for one row.
+fn tool_distance(program: &Program, cutter: Cutter<'_>, row: usize, w: Point) -> f64 {
+    let r = &program.rows[row];
+    let m = rotate(w, r.c);
+    match cutter {
+        Cutter::Hob(rack) => {
+            let v = m[0] - (r.x - program.tool_pitch_radius_mm);
+            let u =
+                program.handedness * (m[1] - r.y) - program.lead_mm * r.b / std::f64::consts::TAU;
+            rack.signed_distance(u, v)
+        }
+        Cutter::Shaper(shaper) => {
+            let d = [m[0] - r.x, m[1]];
+            let (sb, cb) = r.b.sin_cos();
+            let e1 = [cb, sb];
+            let e2 = [-sb * program.handedness, cb * program.handedness];
+            shaper.signed_distance([dot(d, e1), dot(d, e2)])
+        }
+    }
+}
+
+/// Simulate `program` run with `cutter` and measure it against `outline`
+/// (the gear's written outline) at points `spacing` mm apart at most.
+pub fn simulate(
+    work: &WorkGear<'_, '_>,
+    program: &Program,
+    cutter: Cutter<'_>,
+    outline: &BulgePolyline,
+    spacing: f64,
+) -> Result<CutCheck, MachiningError> {
+    let matches = matches!(
+        (program.method, cutter),
+        (Method::Hobbing, Cutter::Hob(_)) | (Method::Shaping, Cutter::Shaper(_))
+    );
+    if !matches || program.rows.len() < 2 || spacing.is_nan() || spacing <= 0.0 {
+        return Err(MachiningError::Geometry(
+            "the simulation needs the program's own tool, two rows or more and a spacing > 0"
+                .into(),
+        ));
+    }
+    let generator = work.generator().map_err(MachiningError::Geometry)?;
+    let rack = work.rack;
+    let p = rack.pitch();
+    let (first, last) = work.space_centres();
+    let (lo, hi) = (first - p / 2.0, last + p / 2.0);
+    let offset = first - work.spaces.0 as f64 * p;
+    let tip = rack.addendum * rack.module + work.shift;
+    let root = -rack.dedendum * rack.module + work.shift;
+    // Points of the outline, in order, with their distance along it.
+    let n = outline.points.len();
+    let mut points = Vec::new();
+    let mut along = 0.0;
+    for i in 0..n {
+        let (a, b) = (outline.points[i], outline.points[(i + 1) % n]);
+        let pieces = (norm(sub(b, a)) / spacing).ceil().clamp(1.0, 10_000.0) as usize;
+        let mut prev = a;
+        for k in 0..pieces {
+            let q = point_on_segment(a, b, outline.bulges[i], k as f64 / pieces as f64);
+            along += norm(sub(q, prev));
+            prev = q;
+            points.push((along, q));
+        }
+    }
+    // Coarse feet on the pitch curve, for each point's starting guess.
+    let coarse: Vec<(f64, Point)> = {
+        let m = ((hi - lo) / (p / 16.0)).ceil() as usize;
+        (0..=m)
+            .map(|i| {
+                let s = lo + (hi - lo) * i as f64 / m as f64;
+                (s, work.curve.frame(s).p)
+            })
+            .collect()
+    };
+    // Height of each space's flank/fillet junction, (+u side, -u side).
+    let cutter_tooth = generator.cutter();
+    let junction: Vec<(f64, f64)> = (work.spaces.0..=work.spaces.1)
+        .map(|k| {
+            let centre = offset + k as f64 * p;
+            let w = cutter_tooth.flank_length();
+            let h = |w: f64| generator.height(generator.space_point(k, w), centre).0;
+            (h(w), h(cutter_tooth.length() - w))
+        })
+        .collect();
+    let (roll0, step) = (program.rows[0].roll_mm, program.step_mm);
+    let window = program.reach_mm + p / 2.0;
+    let rows = program.rows.len();
+    let measured: Vec<Option<DeviationSample>> = points
+        .par_iter()
+        .map(|&(along, q)| {
+            let guess = coarse
+                .iter()
+                .min_by(|a, b| norm(sub(a.1, q)).total_cmp(&norm(sub(b.1, q))))
+                .map_or(0.0, |c| c.0);
+            let (height, foot) = generator.height(q, guess);
+            if !(foot >= lo && foot <= hi) || height > tip - 1e-6 || height < root - 1e-3 {
+                return None;
+            }
+            let k = ((foot - offset) / p).round() as i64;
+            let index = (k - work.spaces.0).clamp(0, junction.len() as i64 - 1) as usize;
+            let centre = offset + k as f64 * p;
+            let limit = if foot >= centre {
+                junction[index].0
+            } else {
+                junction[index].1
+            };
+            let zone = if height >= limit {
+                Zone::Flank
+            } else {
+                Zone::Fillet
+            };
+            let from = (((foot - window - roll0) / step).floor().max(0.0)) as usize;
+            let to = ((((foot + window - roll0) / step).ceil()) as usize).min(rows - 1);
+            let deviation = (from..=to)
+                .map(|i| tool_distance(program, cutter, i, q))
+                .fold(f64::INFINITY, f64::min);
+            Some(DeviationSample {
+                along_mm: along,
+                arc_mm: foot,
+                space: k,
+                zone,
+                deviation_mm: deviation,
+            })
+        })
+        .collect();
+    let unmeasured = measured.iter().filter(|m| m.is_none()).count();
+    let samples: Vec<DeviationSample> = measured.into_iter().flatten().collect();
+    let extreme = |zone: Zone, sign: f64| {
+        samples
+            .iter()
+            .filter(|s| s.zone == zone)
+            .map(|s| sign * s.deviation_mm)
+            .fold(0.0, f64::max)
+    };
+    Ok(CutCheck {
+        flank_stock_mm: extreme(Zone::Flank, 1.0),
+        flank_gouge_mm: extreme(Zone::Flank, -1.0),
+        fillet_stock_mm: extreme(Zone::Fillet, 1.0),
+        fillet_gouge_mm: extreme(Zone::Fillet, -1.0),
+        samples,
+        unmeasured,
+    })
+}

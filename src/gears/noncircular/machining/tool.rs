@@ -1,0 +1,566 @@
+//! The cutting tools as exact plane outlines with a signed distance: the
+//! hob's generating rack (straight flanks, tip roundings, tip flat, root
+//! line) and the pinion-type shaper cutter (involute flanks of its own base
+//! circle, tip roundings, tip circle, root circle).
+//!
+//! Tool frames. Rack: (u, v) as in [`crate::gears::rack`], tooth j centred
+//! at u = offset + j p, the body on the +v side. Shaper: cutter centre at
+//! the origin, tooth j centred on the direction at angle j 2 pi / z0, the
+//! +u flank (the one facing growing rack position) at positive angles.
+//! Signed distances are positive outside the tool body (in the air or the
+//! work material), negative inside it.
+
+use crate::gears::involute::inv;
+use crate::gears::rack::{BasicRack, CutterTooth};
+use crate::geometry::vec2::{add_scaled, dot, norm, rotate, sub, Point};
+use std::f64::consts::{PI, TAU};
+
+/// One smooth piece of a tool tooth's boundary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Piece {
+    /// Straight segment from a to b with the outward unit normal n.
+    Segment { a: Point, b: Point, n: Point },
+    /// Circular arc about c of radius r from angle `from` sweeping
+    /// `sweep` (> 0); `convex` when the body lies inside the circle.
+    Arc {
+        c: Point,
+        r: f64,
+        from: f64,
+        sweep: f64,
+        convex: bool,
+    },
+    /// Involute of the base circle rb about the origin: the flank bounding
+    /// a tooth on its `side` (+1: positive angles), base angle `base`
+    /// (the polar angle where it leaves the base circle), roll parameter
+    /// in [t0, t1].
+    Involute {
+        rb: f64,
+        base: f64,
+        side: f64,
+        t0: f64,
+        t1: f64,
+    },
+}
+
+/// Signed distance from q to a point e of a piece, signed by the piece's
+/// outward normal there.
+fn to_end(q: Point, e: Point, n: Point) -> f64 {
+    let d = sub(q, e);
+    norm(d).copysign(dot(d, n))
+}
+
+fn unit(angle: f64) -> Point {
+    [angle.cos(), angle.sin()]
+}
+
+/// Mirror about the x axis (for the -angle side of a shaper tooth).
+fn mirror(p: Point) -> Point {
+    [p[0], -p[1]]
+}
+
+impl Piece {
+    /// Signed distance from q (its magnitude is the distance to the piece).
+    fn signed_distance(&self, q: Point) -> f64 {
+        match *self {
+            Piece::Segment { a, b, n } => {
+                let ab = sub(b, a);
+                let f = (dot(sub(q, a), ab) / dot(ab, ab)).clamp(0.0, 1.0);
+                to_end(q, add_scaled(a, ab, f), n)
+            }
+            Piece::Arc {
+                c,
+                r,
+                from,
+                sweep,
+                convex,
+            } => {
+                let d = sub(q, c);
+                let angle = (d[1].atan2(d[0]) - from).rem_euclid(TAU);
+                let sign = if convex { 1.0 } else { -1.0 };
+                if angle <= sweep {
+                    sign * (norm(d) - r)
+                } else {
+                    let (e0, e1) = (
+                        add_scaled(c, unit(from), r),
+                        add_scaled(c, unit(from + sweep), r),
+                    );
+                    let (n0, n1) = (
+                        unit(from).map(|x| sign * x),
+                        unit(from + sweep).map(|x| sign * x),
+                    );
+                    let (a, b) = (to_end(q, e0, n0), to_end(q, e1, n1));
+                    if a.abs() < b.abs() {
+                        a
+                    } else {
+                        b
+                    }
+                }
+            }
+            Piece::Involute {
+                rb,
+                base,
+                side,
+                t0,
+                t1,
+            } => {
+                // In the +side frame (mirrored for side -1) the flank is
+                // I(t) = R(base) rb (cos t + t sin t, -sin t + t cos t)
+                // with outward normal R(base) (sin t, cos t); a point on the
+                // base tangent of parameter t lies rb (inv(gamma) + phi)
+                // from the involute along that normal.
+                let local = if side > 0.0 { q } else { mirror(q) };
+                let qq = rotate(local, -base);
+                let rq = norm(qq);
+                let phi = qq[1].atan2(qq[0]);
+                let ends = [t0, t1].map(|t| {
+                    let p = [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())];
+                    to_end(qq, p, [t.sin(), t.cos()])
+                });
+                let mut best = if ends[0].abs() < ends[1].abs() {
+                    ends[0]
+                } else {
+                    ends[1]
+                };
+                if rq > rb {
+                    let gamma = (rb / rq).acos();
+                    let lambda = (rq * rq - rb * rb).sqrt();
+                    for (t, l) in [(gamma - phi, lambda), (-gamma - phi, -lambda)] {
+                        let d = l - rb * t;
+                        if t >= t0 && t <= t1 && d.abs() < best.abs() {
+                            best = d;
+                        }
+                    }
+                }
+                best
+            }
+        }
+    }
+}
+
+/// Signed distance to the boundary made of `pieces` (the nearest piece's).
+fn nearest(pieces: &[Piece], q: Point) -> f64 {
+    let mut best = f64::INFINITY;
+    for piece in pieces {
+        let d = piece.signed_distance(q);
+        if d.abs() < best.abs() {
+            best = d;
+        }
+    }
+    best
+}
+
+/// The hob's generating rack: the basic-rack cutter tooth repeated every
+/// pitch, its flanks carried up to the root line (gear dedendum above the
+/// pitch line, so the rack clears the gear's tip by the bottom clearance).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RackTool {
+    pitch: f64,
+    offset: f64,
+    pieces: Vec<Piece>,
+}
+
+impl RackTool {
+    /// The rack of `cutter` (one tooth of `rack`), teeth centred at u =
+    /// offset + j p.
+    pub fn new(rack: &BasicRack, cutter: &CutterTooth, offset: f64) -> Self {
+        let m = rack.module;
+        let top = rack.dedendum * m;
+        let br = cutter.breaks();
+        let at = |w: f64| {
+            let q = cutter.point(w);
+            ([q.u, q.v], [q.nu, q.nv])
+        };
+        let tan = rack.pressure_angle.tan();
+        let (flank_plus_top, n_plus) = at(br[0]);
+        let (flank_minus_top, n_minus) = at(br[6]);
+        let lift = top - flank_plus_top[1];
+        let plus_top = [flank_plus_top[0] + lift * tan, top];
+        let minus_top = [flank_minus_top[0] - lift * tan, top];
+        let rho = rack.tip_radius * m;
+        let arc = |w_a: f64, w_b: f64| {
+            let (pa, na) = at(w_a);
+            let (_, nb) = at(w_b);
+            let c = add_scaled(pa, na, -rho);
+            let (a0, a1) = (na[1].atan2(na[0]), nb[1].atan2(nb[0]));
+            let (from, sweep) = if (a1 - a0).rem_euclid(TAU) < PI {
+                (a0, (a1 - a0).rem_euclid(TAU))
+            } else {
+                (a1, (a0 - a1).rem_euclid(TAU))
+            };
+            Piece::Arc {
+                c,
+                r: rho,
+                from,
+                sweep,
+                convex: true,
+            }
+        };
+        let pitch = rack.pitch();
+        let pieces = vec![
+            Piece::Segment {
+                a: plus_top,
+                b: at(br[1]).0,
+                n: n_plus,
+            },
+            arc(br[1], br[2]),
+            Piece::Segment {
+                a: at(br[2]).0,
+                b: at(br[4]).0,
+                n: [0.0, -1.0],
+            },
+            arc(br[4], br[5]),
+            Piece::Segment {
+                a: at(br[5]).0,
+                b: minus_top,
+                n: n_minus,
+            },
+            // Root line to the next tooth's -u flank top.
+            Piece::Segment {
+                a: plus_top,
+                b: [pitch + minus_top[0], top],
+                n: [0.0, -1.0],
+            },
+        ];
+        RackTool {
+            pitch,
+            offset,
+            pieces,
+        }
+    }
+
+    /// Signed distance from rack point (u, v) to the rack body.
+    pub fn signed_distance(&self, u: f64, v: f64) -> f64 {
+        let j = ((u - self.offset) / self.pitch).round();
+        let mut best = f64::INFINITY;
+        for dj in [-1.0, 0.0, 1.0] {
+            let local = [u - self.offset - (j + dj) * self.pitch, v];
+            let d = nearest(&self.pieces, local);
+            if d.abs() < best.abs() {
+                best = d;
+            }
+        }
+        best
+    }
+}
+
+/// A pinion-type shaper cutter: z0 teeth of the rack's module and pressure
+/// angle, each filling one tooth space of the work, addendum the rack's
+/// dedendum, tip roundings the rack's tip radius; root circle the work's
+/// addendum plus the bottom clearance inside the pitch circle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShaperCutter {
+    /// Teeth z0.
+    pub teeth: usize,
+    /// Pitch radius m z0 / 2, mm.
+    pub pitch_radius: f64,
+    /// Base radius, mm.
+    pub base_radius: f64,
+    /// Tip radius (outer), mm.
+    pub tip_circle: f64,
+    /// Root radius, mm.
+    pub root_circle: f64,
+    /// Radius where each flank's involute meets its tip rounding, mm.
+    pub form_radius: f64,
+    pieces: Vec<Piece>,
+}
+
+/// Why a shaper cutter cannot be made.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CutterError {
+    /// Fewer than 8 teeth or a tooth too thin for its tip roundings.
+    Shape(String),
+}
+
+impl std::fmt::Display for CutterError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CutterError::Shape(m) => write!(f, "shaper cutter: {m}"),
+        }
+    }
+}
+
+impl ShaperCutter {
+    /// The cutter of `teeth` teeth for `rack`, its tooth half-widths on the
+    /// pitch circle `plus` (the +u flank) and `minus`, mm.
+    pub fn new(rack: &BasicRack, teeth: usize, plus: f64, minus: f64) -> Result<Self, CutterError> {
+        if teeth < 8 {
+            return Err(CutterError::Shape(format!(
+                "{teeth} teeth (at least 8 allowed)"
+            )));
+        }
+        let m = rack.module;
+        let alpha = rack.pressure_angle;
+        let r0 = m * teeth as f64 / 2.0;
+        let rb = r0 * alpha.cos();
+        let ra = r0 + rack.dedendum * m;
+        let rf = r0 - (rack.dedendum + (rack.dedendum - rack.addendum)) * m;
+        let rho = rack.tip_radius * m;
+        let gap = TAU / teeth as f64;
+        let mut pieces = Vec::new();
+        let mut form_radius = ra;
+        let mut tip_angles = [0.0; 2];
+        let mut bottoms = [0.0; 2];
+        for (k, (side, half)) in [(1.0, plus), (-1.0, minus)].into_iter().enumerate() {
+            let base = half / r0 + inv(alpha);
+            let involute = |t: f64| {
+                rotate(
+                    [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())],
+                    base,
+                )
+            };
+            let normal = |t: f64| rotate([t.sin(), t.cos()], base);
+            // The rounding's centre, rho inside the flank, lies on the
+            // circle ra - rho: bisection on the roll parameter.
+            let centre_gap = |t: f64| norm(add_scaled(involute(t), normal(t), -rho)) - (ra - rho);
+            let t_tip = ((ra / rb).powi(2) - 1.0).sqrt();
+            let (mut lo, mut hi) = (0.0, t_tip);
+            if centre_gap(lo) > 0.0 || centre_gap(hi) < 0.0 {
+                return Err(CutterError::Shape(
+                    "the tip rounding does not fit the involute flank".into(),
+                ));
+            }
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if centre_gap(mid) < 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let t1 = 0.5 * (lo + hi);
+            let c = add_scaled(involute(t1), normal(t1), -rho);
+            let tip_angle = c[1].atan2(c[0]);
+            if tip_angle <= 0.0 {
+                return Err(CutterError::Shape(
+                    "the tooth tip is pointed: its tip roundings overlap".into(),
+                ));
+            }
+            form_radius = form_radius.min(norm(involute(t1)));
+            let t0 = if rf > rb {
+                ((rf / rb).powi(2) - 1.0).sqrt()
+            } else {
+                0.0
+            };
+            let n1 = normal(t1);
+            let (a_flank, a_tip) = (n1[1].atan2(n1[0]), tip_angle);
+            let pieces_side = [
+                Piece::Involute {
+                    rb,
+                    base,
+                    side: 1.0,
+                    t0,
+                    t1,
+                },
+                Piece::Arc {
+                    c,
+                    r: rho,
+                    from: a_tip,
+                    sweep: (a_flank - a_tip).rem_euclid(TAU),
+                    convex: true,
+                },
+            ];
+            let bottom = if rf > rb {
+                let p = involute(t0);
+                p[1].atan2(p[0])
+            } else {
+                base
+            };
+            // Radial flank below the base circle, down to the root circle.
+            let mut side_pieces = pieces_side.to_vec();
+            if rf < rb {
+                side_pieces.push(Piece::Segment {
+                    a: rotate([rf, 0.0], base),
+                    b: rotate([rb, 0.0], base),
+                    n: rotate([0.0, 1.0], base),
+                });
+            }
+            for piece in side_pieces {
+                pieces.push(if side > 0.0 { piece } else { mirrored(piece) });
+            }
+            tip_angles[k] = tip_angle;
+            bottoms[k] = bottom;
+        }
+        pieces.push(Piece::Arc {
+            c: [0.0, 0.0],
+            r: ra,
+            from: -tip_angles[1],
+            sweep: tip_angles[0] + tip_angles[1],
+            convex: true,
+        });
+        if bottoms[0] + bottoms[1] >= gap {
+            return Err(CutterError::Shape(
+                "the teeth are too wide for the root circle".into(),
+            ));
+        }
+        pieces.push(Piece::Arc {
+            c: [0.0, 0.0],
+            r: rf,
+            from: bottoms[0],
+            sweep: gap - bottoms[0] - bottoms[1],
+            convex: true,
+        });
+        Ok(ShaperCutter {
+            teeth,
+            pitch_radius: r0,
+            base_radius: rb,
+            tip_circle: ra,
+            root_circle: rf,
+            form_radius,
+            pieces,
+        })
+    }
+
+    /// Signed distance from cutter-frame point q to the cutter body.
+    pub fn signed_distance(&self, q: Point) -> f64 {
+        let gap = TAU / self.teeth as f64;
+        let j = (q[1].atan2(q[0]) / gap).round();
+        let mut best = f64::INFINITY;
+        for dj in [-1.0, 0.0, 1.0] {
+            let local = rotate(q, -(j + dj) * gap);
+            let d = nearest(&self.pieces, local);
+            if d.abs() < best.abs() {
+                best = d;
+            }
+        }
+        best
+    }
+}
+
+/// A +side piece mirrored to the -angle side.
+fn mirrored(piece: Piece) -> Piece {
+    match piece {
+        Piece::Segment { a, b, n } => Piece::Segment {
+            a: mirror(a),
+            b: mirror(b),
+            n: mirror(n),
+        },
+        Piece::Arc {
+            c,
+            r,
+            from,
+            sweep,
+            convex,
+        } => Piece::Arc {
+            c: mirror(c),
+            r,
+            from: -(from + sweep),
+            sweep,
+            convex,
+        },
+        Piece::Involute {
+            rb,
+            base,
+            t0,
+            t1,
+            side,
+        } => Piece::Involute {
+            rb,
+            base,
+            side: -side,
+            t0,
+            t1,
+        },
+    }
+}
+
+/// The two ends of a piece.
+#[cfg(test)]
+fn piece_ends(piece: &Piece) -> (Point, Point) {
+    match *piece {
+        Piece::Segment { a, b, .. } => (a, b),
+        Piece::Arc {
+            c, r, from, sweep, ..
+        } => (
+            add_scaled(c, unit(from), r),
+            add_scaled(c, unit(from + sweep), r),
+        ),
+        Piece::Involute {
+            rb,
+            base,
+            side,
+            t0,
+            t1,
+        } => {
+            let at = |t: f64| {
+                let p = rotate(
+                    [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())],
+                    base,
+                );
+                if side > 0.0 {
+                    p
+                } else {
+                    mirror(p)
+                }
+            };
+            (at(t0), at(t1))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rack_distance_matches_the_profile() {
+        let rack = BasicRack::iso53a(2.0);
+        let cutter = rack.cutter(rack.pitch() / 2.0).unwrap();
+        let tool = RackTool::new(&rack, &cutter, 0.0);
+        // Every profile point is on the boundary; 0.01 mm along its normal
+        // is 0.01 mm outside, and as far inside against it.
+        for k in 0..=400 {
+            let w = cutter.length() * k as f64 / 400.0;
+            let q = cutter.point(w);
+            for j in [-2.0, 0.0, 3.0] {
+                let u = q.u + j * rack.pitch();
+                assert!(tool.signed_distance(u, q.v).abs() < 1e-12);
+                let d = tool.signed_distance(u + 0.01 * q.nu, q.v + 0.01 * q.nv);
+                assert!((d - 0.01).abs() < 1e-12, "w {w}: {d}");
+                let d = tool.signed_distance(u - 0.01 * q.nu, q.v - 0.01 * q.nv);
+                assert!((d + 0.01).abs() < 1e-12, "w {w}: {d}");
+            }
+        }
+        // The root line: 1 mm above it is inside by 1 mm.
+        let d = tool.signed_distance(rack.pitch() / 2.0, 2.5 + 1.0);
+        assert!((d + 1.0).abs() < 1e-12, "{d}");
+    }
+
+    #[test]
+    fn shaper_cutter_has_involute_flanks_and_a_closed_outline() {
+        let rack = BasicRack::iso53a(1.5);
+        let quarter = rack.pitch() / 4.0;
+        let cutter = ShaperCutter::new(&rack, 34, quarter, quarter).unwrap();
+        // Pieces chain end to end (involute, rounding, tip, rounding,
+        // involute, radial, root): each end meets another piece's end.
+        let ends: Vec<Point> = cutter
+            .pieces
+            .iter()
+            .flat_map(|p| {
+                let (a, b) = piece_ends(p);
+                [a, b]
+            })
+            .collect();
+        for (i, e) in ends.iter().enumerate() {
+            let gap = TAU / 34.0;
+            let meets = ends.iter().enumerate().any(|(j, f)| {
+                j / 2 != i / 2
+                    && [0.0, gap, -gap]
+                        .iter()
+                        .any(|a| norm(sub(*e, rotate(*f, *a))) < 1e-9)
+            });
+            assert!(meets, "piece end {i} {e:?} is loose");
+        }
+        // On the pitch circle the tooth is p / 2 thick: the flank point at
+        // angle p / (4 r0) is on the boundary.
+        let r0 = cutter.pitch_radius;
+        let on = rotate([r0, 0.0], quarter / r0);
+        assert!(cutter.signed_distance(on).abs() < 1e-12);
+        assert!(cutter.signed_distance([r0 - 0.5, 0.0]) < -0.4);
+        assert!(cutter.signed_distance(rotate([r0, 0.0], PI / 34.0)) > 0.5);
+        // Along the base tangent the distance is the exact offset.
+        let d = cutter.signed_distance(rotate(on, 0.01 / r0));
+        assert!(d > 0.0 && d < 0.01, "{d}");
+        assert!(ShaperCutter::new(&rack, 4, quarter, quarter).is_err());
+        assert!(ShaperCutter::new(&rack, 34, 0.3, 0.3).is_err());
+    }
+}

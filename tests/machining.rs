@@ -1,0 +1,280 @@
+//! Hobbing and shaping programs for the non-circular gears, proved by
+//! simulating the cut against the outlines ackerforge writes.
+
+mod common;
+
+use ackerforge::design::Design;
+use ackerforge::gears::noncircular::curve::{ArcLengthCurve, Member};
+use ackerforge::gears::noncircular::machining::interference::{interfering, largest_cutter_radius};
+use ackerforge::gears::noncircular::machining::program::{hobbing, shaping, Method, Program};
+use ackerforge::gears::noncircular::machining::simulate::{simulate, CutCheck, Cutter, Zone};
+use ackerforge::gears::noncircular::machining::{MachiningError, WorkGear};
+use ackerforge::gears::noncircular::outline::SectorGear;
+use ackerforge::gears::noncircular::pair::{closed_pair, generate, rack_of, spur_pair};
+use ackerforge::gears::noncircular::teeth::Thinning;
+use ackerforge::gears::noncircular::PairSpec;
+use ackerforge::gears::transmission::{ConstantRatio, ExpressionLaw};
+use ackerforge::math::expr::Expr;
+use ackerforge::pipeline::analysis::analyse;
+use common::template;
+use std::f64::consts::PI;
+
+/// Scallop tolerance of the programs, mm.
+const SCALLOP: f64 = 0.5e-3;
+/// Flank tolerance of the simulated cut against the outline, mm.
+const FLANK: f64 = 1e-3;
+/// Outline sampling of the simulation, mm.
+const SPACING: f64 = 0.01;
+
+/// The work description of one gear of a pair as the pair made it.
+fn work<'c, 'l>(
+    curve: &'c ArcLengthCurve<'l>,
+    p: &PairSpec,
+    gear: &SectorGear,
+    drive: bool,
+) -> WorkGear<'c, 'l> {
+    WorkGear {
+        curve,
+        rack: rack_of(p),
+        tooth_at_zero: drive,
+        thinning: Thinning::symmetric(p.normal_backlash, p.pressure_angle),
+        shift: 0.0,
+        spaces: gear.spaces,
+    }
+}
+
+fn hob_check(
+    w: &WorkGear<'_, '_>,
+    outline: &ackerforge::geometry::arcfit::BulgePolyline,
+) -> (Program, CutCheck) {
+    let (program, rack) = hobbing(w, 30.0, SCALLOP).unwrap();
+    let check = simulate(w, &program, Cutter::Hob(&rack), outline, SPACING).unwrap();
+    (program, check)
+}
+
+fn shaper_check(
+    w: &WorkGear<'_, '_>,
+    teeth: usize,
+    outline: &ackerforge::geometry::arcfit::BulgePolyline,
+) -> (Program, CutCheck) {
+    let (program, cutter) = shaping(w, teeth, SCALLOP).unwrap();
+    let check = simulate(w, &program, Cutter::Shaper(&cutter), outline, SPACING).unwrap();
+    (program, check)
+}
+
+fn summary(name: &str, program: &Program, c: &CutCheck) {
+    eprintln!(
+        "{name}: {:?} {} rows, step {:.4} mm; flank stock {:.3e} gouge {:.3e}; fillet stock {:.3e} gouge {:.3e} mm; {} points ({} flank), {} unmeasured",
+        program.method,
+        program.rows.len(),
+        program.step_mm,
+        c.flank_stock_mm,
+        c.flank_gouge_mm,
+        c.fillet_stock_mm,
+        c.fillet_gouge_mm,
+        c.samples.len(),
+        c.samples.iter().filter(|s| s.zone == Zone::Flank).count(),
+        c.unmeasured
+    );
+}
+
+fn two_lobe() -> (ExpressionLaw, PairSpec) {
+    let mut p = PairSpec::with_defaults(0.0, 1.5);
+    (
+        p.normal_backlash,
+        p.bore_diameter,
+        p.keyway_width,
+        p.keyway_depth,
+        p.outline_tolerance,
+    ) = (0.05, 8.0, 3.0, 1.4, 2e-6);
+    let law = ExpressionLaw(Expr::parse("phi - 0.08*sin(2*phi)").unwrap());
+    (law, p)
+}
+
+/// Checks of one hobbed gear: the outline reproduced, and a program with X
+/// 0.05 mm off either way rejected.
+fn hobbed_gear_matches(
+    name: &str,
+    w: &WorkGear<'_, '_>,
+    outline: &ackerforge::geometry::arcfit::BulgePolyline,
+) {
+    let (program, check) = hob_check(w, outline);
+    summary(name, &program, &check);
+    assert!(check.passes(FLANK), "{name}: {check:?}");
+    assert!(check.flank_stock_mm <= SCALLOP * 1.5, "{name}");
+    assert!(
+        check
+            .samples
+            .iter()
+            .filter(|s| s.zone == Zone::Flank)
+            .count()
+            > 1000
+    );
+    let (_, rack) = hobbing(w, 30.0, SCALLOP).unwrap();
+    for dx in [0.05, -0.05] {
+        let wrong = program.with_x_offset(dx);
+        let c = simulate(w, &wrong, Cutter::Hob(&rack), outline, SPACING).unwrap();
+        eprintln!(
+            "{name}, X {dx:+} mm: flank stock {:.4} gouge {:.4} mm",
+            c.flank_stock_mm, c.flank_gouge_mm
+        );
+        assert!(!c.passes(FLANK), "{name}: X off by {dx} mm passed");
+        // Moving the rack out leaves about dx sin(alpha) on the flanks;
+        // moving it in cuts as much.
+        let expected = 0.05 * 20f64.to_radians().sin();
+        let seen = if dx > 0.0 {
+            c.flank_stock_mm
+        } else {
+            c.flank_gouge_mm
+        };
+        assert!(
+            (seen / expected - 1.0).abs() < 0.2,
+            "{name}: {seen} vs {expected}"
+        );
+    }
+}
+
+#[test]
+fn hobbing_reproduces_the_closed_two_lobe_pair_and_a_wrong_x_fails() {
+    let (law, p) = two_lobe();
+    let pair = closed_pair(&law, &p, 24).unwrap();
+    let a = pair.center_distance;
+    for (member, gear, drive, name) in [
+        (Member::Drive, &pair.drive, true, "two-lobe drive"),
+        (Member::Driven, &pair.driven, false, "two-lobe driven"),
+    ] {
+        let curve = ArcLengthCurve::new(&law, a, member, -PI - 1.0, PI + 1.0);
+        let w = work(&curve, &p, gear, drive);
+        hobbed_gear_matches(name, &w, &gear.outline);
+    }
+}
+
+#[test]
+fn hobbing_reproduces_the_thesis_front_2ws_pair() {
+    let design = Design::load(&template()).unwrap();
+    let analysis = analyse(&design).unwrap();
+    let pair = analysis.pairs.iter().find(|q| q.id == "front-2ws").unwrap();
+    let p = &design.steering.as_ref().unwrap().noncircular;
+    let t = pair.law.theta_max();
+    let gears = generate(&pair.law, p, -t, t).unwrap();
+    for (member, gear, drive, name) in [
+        (Member::Drive, &gears.drive, true, "front-2ws drive"),
+        (Member::Driven, &gears.driven, false, "front-2ws driven"),
+    ] {
+        let curve = ArcLengthCurve::new(&pair.law, p.center_distance, member, -t - 1.0, t + 1.0);
+        let w = work(&curve, p, gear, drive);
+        hobbed_gear_matches(name, &w, &gear.outline);
+        let (program, check) = shaper_check(&w, 34, &gear.outline);
+        summary(&format!("{name}, shaper z0 = 34"), &program, &check);
+    }
+}
+
+#[test]
+fn shaping_a_circular_gear_gives_the_rack_cut_involute() {
+    let mut p = PairSpec::with_defaults(0.0, 2.0);
+    p.outline_tolerance = 2e-6;
+    let body = ackerforge::gears::noncircular::outline::BodySpec {
+        body_radius: 0.0,
+        bore_radius: 5.0,
+        key_width: 3.0,
+        key_depth: 1.4,
+        key_angle: 0.0,
+    };
+    let pair = spur_pair(&p, [30, 30], [0.0, 0.0], [body, body]).unwrap();
+    let law = ConstantRatio(1.0);
+    let curve = ArcLengthCurve::new(&law, 60.0, Member::Drive, -PI - 1.0, PI + 1.0);
+    let w = work(&curve, &p, &pair.drive, true);
+    for teeth in [25, 40] {
+        let (program, check) = shaper_check(&w, teeth, &pair.drive.outline);
+        summary(&format!("spur z 30, shaper z0 = {teeth}"), &program, &check);
+        assert_eq!(program.method, Method::Shaping);
+        assert!(
+            check.flank_stock_mm <= FLANK && check.flank_gouge_mm <= FLANK,
+            "{check:?}"
+        );
+        // The fillet is the shaper's own trochoid, not the rack's.
+        assert!(check.fillet_stock_mm > FLANK, "{check:?}");
+    }
+    let (program, cutter) = shaping(&w, 40, SCALLOP).unwrap();
+    let wrong = simulate(
+        &w,
+        &program.with_x_offset(-0.05),
+        Cutter::Shaper(&cutter),
+        &pair.drive.outline,
+        SPACING,
+    )
+    .unwrap();
+    assert!(
+        !wrong.passes(FLANK) && wrong.flank_gouge_mm > 0.01,
+        "{wrong:?}"
+    );
+}
+
+#[test]
+fn shaping_the_two_lobe_pair_is_measured_against_the_rack_cut_outline() {
+    let (law, p) = two_lobe();
+    let pair = closed_pair(&law, &p, 24).unwrap();
+    let curve = ArcLengthCurve::new(
+        &law,
+        pair.center_distance,
+        Member::Drive,
+        -PI - 1.0,
+        PI + 1.0,
+    );
+    let w = work(&curve, &p, &pair.drive, true);
+    let (program, check) = shaper_check(&w, 34, &pair.drive.outline);
+    summary("two-lobe drive, shaper z0 = 34", &program, &check);
+    assert!(check.samples.len() > 1000);
+    // A non-circular flank cut by a shaper is not the rack-cut flank: the
+    // difference is a measured finding, bounded here so that a broken
+    // program (a tooth off, a wrong sense) cannot pass as one.
+    assert!(
+        check.flank_stock_mm < 0.02 && check.flank_gouge_mm < 0.02,
+        "{check:?}"
+    );
+}
+
+#[test]
+fn a_concave_pitch_curve_is_refused_by_the_hob_and_by_a_large_cutter() {
+    let law = ExpressionLaw(Expr::parse("phi - 0.3*sin(2*phi)").unwrap());
+    let p = PairSpec::with_defaults(60.0, 2.0);
+    let curve = ArcLengthCurve::new(&law, 60.0, Member::Drive, -PI - 1.0, PI + 1.0);
+    let w = WorkGear {
+        curve: &curve,
+        rack: rack_of(&p),
+        tooth_at_zero: true,
+        thinning: Thinning::default(),
+        shift: 0.0,
+        spaces: (-10, 10),
+    };
+    let largest = largest_cutter_radius(&w);
+    eprintln!("concave: largest cutter pitch radius {largest:.3} mm");
+    assert!(largest.is_finite() && largest > 0.0);
+    let concave = interfering(&w, f64::INFINITY);
+    assert!(!concave.is_empty());
+    assert!(concave.iter().all(|t| t.curvature_radius_mm < 0.0));
+    match hobbing(&w, 30.0, SCALLOP) {
+        Err(MachiningError::Interference(teeth)) => assert_eq!(teeth, concave),
+        other => panic!("hob not refused: {other:?}"),
+    }
+    // A cutter just under the limit rolls; one just over is refused with
+    // the spaces it would gouge, by how much.
+    let z_small = ((2.0 * largest / p.module).floor() as usize).saturating_sub(1);
+    let z_large = (2.0 * largest / p.module).ceil() as usize + 1;
+    eprintln!("cutters: z0 {z_small} rolls, z0 {z_large} refused");
+    if z_small >= 8 {
+        assert!(shaping(&w, z_small, SCALLOP).is_ok());
+    }
+    match shaping(&w, z_large, SCALLOP) {
+        Err(MachiningError::Interference(teeth)) => {
+            assert!(!teeth.is_empty() && teeth.iter().all(|t| t.margin_mm <= 0.0));
+            let worst = teeth.iter().map(|t| t.margin_mm).fold(0.0, f64::min);
+            let r0 = p.module * z_large as f64 / 2.0;
+            assert!(
+                (worst - (largest - r0)).abs() < 1e-9,
+                "{worst} {largest} {r0}"
+            );
+        }
+        other => panic!("large cutter not refused: {:?}", other.map(|_| ())),
+    }
+}
