@@ -150,7 +150,6 @@ fn hobbing_reproduces_the_closed_two_lobe_pair_and_a_wrong_x_fails() {
 }
 
 #[test]
-#[ignore = "open defect: 0.75 mm of stock measured at the sector's last tooth space (end handling of sector gears)"]
 fn hobbing_reproduces_the_thesis_front_2ws_pair() {
     let design = Design::load(&template()).unwrap();
     let analysis = analyse(&design).unwrap();

@@ -16,6 +16,12 @@ use crate::geometry::arcfit::{point_on_segment, BulgePolyline};
 use crate::geometry::vec2::{dot, norm, rotate, sub, Point};
 use rayon::prelude::*;
 
+/// Points within this of the tip curve (mm) are taken as the blank's tip
+/// land: the outline's arc fit lies up to its tolerance (at most 0.1 um in
+/// the designs) inside the tip curve, and the hob's root line is a bottom
+/// clearance away from it.
+const TIP_LAND: f64 = 1e-3;
+
 /// The tool that ran the program.
 #[derive(Debug, Clone, Copy)]
 pub enum Cutter<'a> {
@@ -170,7 +176,7 @@ pub fn simulate(
                 .min_by(|a, b| norm(sub(a.1, q)).total_cmp(&norm(sub(b.1, q))))
                 .map_or(0.0, |c| c.0);
             let (height, foot) = generator.height(q, guess);
-            if !(foot >= lo && foot <= hi) || height > tip - 1e-6 || height < root - 1e-3 {
+            if !(foot >= lo && foot <= hi) || height > tip - TIP_LAND || height < root - 1e-3 {
                 return None;
             }
             let k = ((foot - offset) / p).round() as i64;
