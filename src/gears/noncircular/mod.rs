@@ -4,6 +4,7 @@
 
 pub mod curve;
 pub mod exact_area;
+pub mod machining;
 pub mod outline;
 pub mod pair;
 pub mod pitch;
