@@ -12,6 +12,7 @@
 //!   which points at the work when s is the space-0 centre; the cutter's
 //!   +u flanks face machine angles B + h 90 deg. Its pitch circle rolls on
 //!   the pitch curve: relative to the contact normal it turns s / r0.
+//!
 //! C and B are continuous (not wrapped), rad; X and Y in mm.
 
 use super::interference::interfering;
