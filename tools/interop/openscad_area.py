@@ -26,6 +26,7 @@ import tempfile
 import time
 
 import ezdxf
+from ezdxf import recover
 
 CUTTING_LAYERS = ("OUTLINE", "BORE", "RIM", "PINS", "SECTION")
 RELATIVE_TOLERANCE = 1e-4
@@ -200,7 +201,7 @@ def openscad_area(path, layer, work):
 def check_file(path, work):
     results = []
     try:
-        doc = ezdxf.readfile(path)
+        doc, _ = recover.readfile(path)
     except (IOError, ezdxf.DXFStructureError) as e:
         return [(path, ["cannot read: %s" % e])]
     loops, stray = layer_loops(doc)
