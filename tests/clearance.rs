@@ -422,3 +422,63 @@ fn branch_and_bound_agrees_with_a_dense_grid() {
         }
     }
 }
+
+#[test]
+fn a_cambering_wheel_has_a_tight_motion_bound() {
+    // I moved 10 mm: the knuckle and the wheel turn with the travel. The
+    // wheel's axis lies near -y, where a shortest arc from +y flips the
+    // wheel's spin from pose to pose: its sampled speed read 400 mm/mm, the
+    // wheel/knuckle and wheel/lower-arm searches hit max_cells and failed
+    // although clear. The spin now follows the pose, and the searches need
+    // about as many cells as the thesis layout's.
+    let (code, stdout, json) = check_edited(
+        &[
+            ("I = [-876.0, -351.0]", "I = [-866.0, -351.0]"),
+            ("closed_form = \"thesis\"", "closed_form = \"none\""),
+            ("track_change_mm = 70.0", "track_change_mm = 100.0"),
+        ],
+        &[],
+    );
+    assert_eq!(code, 0, "{stdout}");
+    for id in ["wheel/knuckle", "wheel/lower-arm", "wheel/upper-arm"] {
+        let p = pair(&json, id);
+        assert_eq!(p["pass"], true, "{p}");
+        assert_eq!(p["capped"], false, "{p}");
+        assert!(p["cells_evaluated"].as_u64().unwrap() < 20_000, "{p}");
+    }
+}
+
+#[test]
+fn a_search_stopped_at_its_cell_limit_passes_only_on_its_guarantee() {
+    // With a cell limit below what the thesis layout needs, pairs stop
+    // before locating their minimum. A stopped pair passes exactly when its
+    // guaranteed bound (over the cells that tile the rectangle) still
+    // proves the clearance: at 2000 cells wheel/knuckle does, at 1000 cells
+    // wheel/lower-arm does not.
+    let mut seen = (false, false);
+    for limit in [1000, 2000] {
+        let (_, stdout, json) = check_edited(
+            &[(
+                "tolerance_mm = 0.25 ",
+                &format!("max_cells = {limit}\ntolerance_mm = 0.25 "),
+            )],
+            &[],
+        );
+        let pairs = json["clearance"]["pairs"].as_array().expect(&stdout);
+        for p in pairs.iter().filter(|p| p["capped"] == true) {
+            let (required, guaranteed, minimum) = (
+                p["required_mm"].as_f64().unwrap(),
+                p["guaranteed_mm"].as_f64().unwrap(),
+                p["minimum_mm"].as_f64().unwrap(),
+            );
+            let proven = guaranteed >= required - 0.25 && minimum >= required;
+            assert_eq!(p["pass"], proven, "{p}");
+            if proven {
+                seen.0 = true;
+            } else {
+                seen.1 = true;
+            }
+        }
+    }
+    assert_eq!(seen, (true, true));
+}

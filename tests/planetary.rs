@@ -3,7 +3,7 @@
 
 mod common;
 
-use ackerforge::gears::planetary::{evaluate, search, PlanetarySpec, Violation};
+use ackerforge::gears::planetary::{evaluate, search, Candidate, PlanetarySpec, Violation};
 
 fn spec() -> PlanetarySpec {
     PlanetarySpec {
@@ -16,6 +16,8 @@ fn spec() -> PlanetarySpec {
         neighbour_margin: 1.25,
         min_contact_ratio: 1.2,
         allow_shift: true,
+        normal_backlash: 0.05,
+        min_tip_thickness: 0.25,
     }
 }
 
@@ -380,64 +382,112 @@ fn between_pins_figure_matches_a_pin_placed_in_the_written_ring() {
     assert!((measured - want).abs() < 2e-4, "{measured} vs {want}");
 }
 
-#[test]
-fn every_set_the_synthesis_returns_for_ratios_3_to_9_meshes_with_its_ring() {
+/// A set the build refused, and why.
+type Refusal = ([u32; 3], String);
+
+/// Build every set `pick` selects among the feasible sets the synthesis
+/// returns for `ratio` at `pressure_angle_deg`; the sets built, and the
+/// refusals (set, message).
+fn build_sets(
+    ratio: u32,
+    pressure_angle_deg: u32,
+    pick: impl Fn(&Candidate, bool) -> bool,
+) -> (Vec<[u32; 3]>, Vec<Refusal>) {
     use ackerforge::pipeline::analysis::planetary::PlanetaryAnalysis;
     use ackerforge::pipeline::{planetary, Solids, Stage};
+    let text = common::template_with(
+        "planetary_ratio = 6.0 ",
+        &format!("planetary_ratio = {ratio}.0 "),
+    )
+    .replace("reference = \"thesis\"", "reference = \"none\"")
+    .replace(
+        "pressure_angle_deg = 20\n",
+        &format!("pressure_angle_deg = {pressure_angle_deg}\n"),
+    );
+    let design = common::design_from(&text).unwrap();
+    let pd = design.planetary.as_ref().unwrap();
+    assert_eq!(
+        pd.spec.pressure_angle,
+        (pressure_angle_deg as f64).to_radians()
+    );
+    let (all, best) = search(&pd.spec);
+    let chosen = best.map(|b| all[b].teeth);
     let (mut built, mut refused) = (Vec::new(), Vec::new());
-    for ratio in 3..=9 {
-        let text = common::template_with(
-            "planetary_ratio = 6.0 ",
-            &format!("planetary_ratio = {ratio}.0 "),
-        )
-        .replace("reference = \"thesis\"", "reference = \"none\"");
-        let design = common::design_from(&text).unwrap();
-        let pd = design.planetary.as_ref().unwrap();
-        let (all, best) = search(&pd.spec);
-        if ratio == 4 {
-            let c = &all[best.unwrap()];
-            assert_eq!((c.teeth, c.planets), ([21, 21, 63], 4));
+    let mut seen = Vec::new();
+    for c in all
+        .iter()
+        .filter(|c| c.feasible() && pick(c, Some(c.teeth) == chosen))
+    {
+        if seen.contains(&c.teeth) {
+            continue;
         }
-        // The chosen set, and every valid set with an odd planet (the
-        // phase a space on -x gives differs from the even planets' there).
-        let mut seen = Vec::new();
-        let chosen = best.map(|b| all[b].teeth);
-        for c in all
-            .iter()
-            .filter(|c| c.violations.is_empty() && (c.teeth[1] % 2 == 1 || Some(c.teeth) == chosen))
-        {
-            if seen.contains(&c.teeth) {
-                continue;
+        seen.push(c.teeth);
+        let pa = PlanetaryAnalysis {
+            candidates: vec![c.clone()],
+            chosen: 0,
+            forced: false,
+        };
+        let mut stage = Stage::default();
+        match planetary::build(&design, pd, &pa, Solids::Skip, &mut stage) {
+            Ok((_, ring)) => {
+                let failed: Vec<_> = stage.checks.iter().filter(|k| !k.pass).collect();
+                assert!(failed.is_empty(), "{:?}: {failed:#?}", c.teeth);
+                assert_eq!(ring.mesh.crossings, 0, "{:?}", c.teeth);
+                built.push(c.teeth);
             }
-            seen.push(c.teeth);
-            let pa = PlanetaryAnalysis {
-                candidates: vec![c.clone()],
-                chosen: 0,
-                forced: false,
-            };
-            let mut stage = Stage::default();
-            match planetary::build(&design, pd, &pa, Solids::Skip, &mut stage) {
-                Ok((_, ring)) => {
-                    let failed: Vec<_> = stage.checks.iter().filter(|k| !k.pass).collect();
-                    assert!(failed.is_empty(), "{:?}: {failed:#?}", c.teeth);
-                    assert_eq!(ring.mesh.crossings, 0, "{:?}", c.teeth);
-                    built.push(c.teeth);
-                }
-                // A refusal must say which limit, and never for a chosen set.
-                Err(e) => {
-                    assert_ne!(Some(c.teeth), chosen, "{e}");
-                    assert!(e.to_string().contains("allowed:"), "{e}");
-                    refused.push((c.teeth, e.to_string()));
-                }
-            }
+            Err(e) => refused.push((c.teeth, e.to_string())),
         }
     }
-    eprintln!(
-        "{} sets built: {built:?}; refused: {refused:#?}",
-        built.len()
-    );
+    (built, refused)
+}
+
+#[test]
+fn every_set_the_synthesis_returns_for_ratios_3_to_9_meshes_with_its_ring() {
+    // The chosen set, and every feasible set with an odd planet (the phase
+    // a space on -x gives differs from the even planets' there) or a
+    // shifted sun (the undercut and tip-thickness limits of the cutter).
+    let (mut built, mut refused) = (Vec::new(), Vec::new());
+    for ratio in 3..=9 {
+        let (b, r) = build_sets(ratio, 20, |c, chosen| {
+            chosen || c.teeth[1] % 2 == 1 || c.shifts[0] > 0.0
+        });
+        built.extend(b);
+        refused.extend(r);
+    }
+    eprintln!("{} sets built: {built:?}", built.len());
+    assert!(refused.is_empty(), "feasible sets refused: {refused:#?}");
     assert!(built.iter().any(|t| t[1] % 2 == 1));
     assert!(built.contains(&[21, 21, 63]) && built.contains(&[18, 36, 90]));
+    // The 10-tooth sun of 9:1 is shifted; thinned for the backlash it is
+    // pointed (0.311 mm < 0.25 m), so the synthesis says so.
+    let design = common::design_from(&common::template_with(
+        "planetary_ratio = 6.0 ",
+        "planetary_ratio = 9.0 ",
+    ))
+    .unwrap();
+    let c = evaluate(&design.planetary.as_ref().unwrap().spec, [10, 35, 80], 5);
+    assert!(
+        c.violations
+            .iter()
+            .any(|v| matches!(v, Violation::Pointed { gear: "sun", .. })),
+        "{:?}",
+        c.violations
+    );
+}
+
+#[test]
+fn sets_at_high_pressure_angles_build_with_the_smaller_cutter_tip() {
+    // Above about 23.2 deg the rack's tip radius is smaller than ISO 53's,
+    // its straight flank reaches deeper, and the smallest suns need more
+    // shift than 1 - z sin^2(alpha)/2: every shifted or chosen set builds.
+    let mut built = Vec::new();
+    for (ratio, alpha) in [(4, 25), (6, 25), (9, 25), (4, 30), (6, 30), (9, 30)] {
+        let (b, refused) = build_sets(ratio, alpha, |c, chosen| chosen || c.shifts[0] > 0.0);
+        assert!(refused.is_empty(), "{ratio}:1 at {alpha} deg: {refused:#?}");
+        built.extend(b.into_iter().map(|t| (alpha, t)));
+    }
+    eprintln!("{} sets built: {built:?}", built.len());
+    assert!(built.len() >= 6);
 }
 
 #[test]

@@ -28,8 +28,8 @@ pub const MOTION_MARGIN: f64 = 1.25;
 /// Where a part is.
 #[derive(Clone)]
 enum Mount {
-    /// The layout cylinder of this index.
-    Layout(usize),
+    /// The layout cylinder of this index, and its orientation at rest.
+    Layout(usize, Rot3),
     /// Fixed in the body frame.
     Fixed(Pose),
 }
@@ -122,11 +122,26 @@ fn vector(p: [f64; 3]) -> Vector {
     Vector::new(p[0], p[1], p[2])
 }
 
-/// The pose placing a solid's local y axis along the cylinder's axis.
-fn cylinder_pose(c: &Cylinder) -> Pose {
+/// The orientation placing a solid's local y axis along the cylinder's
+/// axis at rest.
+fn rest_rotation(c: &Cylinder) -> Rot3 {
+    let dir = (vector(c.end) - vector(c.start)).normalize();
+    Rot3::from_rotation_arc(Vector::Y, dir)
+}
+
+/// The pose of cylinder `c` whose orientation at rest is `rest`: the rest
+/// orientation turned by the shortest arc from the rest axis to the
+/// current one. Its spin about its own axis therefore follows the pose
+/// continuously (a shortest arc from a fixed axis flips the spin where the
+/// cylinder's axis passes opposite that axis, e.g. a cambering wheel
+/// whose axis lies near -y).
+fn cylinder_pose(c: &Cylinder, rest: Rot3) -> Pose {
     let (a, b) = (vector(c.start), vector(c.end));
     let dir = (b - a).normalize();
-    Pose::from_parts(0.5 * (a + b), Rot3::from_rotation_arc(Vector::Y, dir))
+    Pose::from_parts(
+        0.5 * (a + b),
+        Rot3::from_rotation_arc(rest * Vector::Y, dir) * rest,
+    )
 }
 
 impl<'a> Quarter<'a> {
@@ -176,7 +191,7 @@ impl<'a> Quarter<'a> {
                 solid,
                 per_mm: 0.0,
                 per_rad: 0.0,
-                mount: Mount::Layout(i),
+                mount: Mount::Layout(i, rest_rotation(c)),
             });
         }
         for k in keep_outs {
@@ -231,7 +246,7 @@ impl<'a> Quarter<'a> {
                     .parts
                     .iter()
                     .map(|p| match &p.mount {
-                        Mount::Layout(i) => cylinder_pose(&cyl[*i]),
+                        Mount::Layout(i, rest) => cylinder_pose(&cyl[*i], *rest),
                         Mount::Fixed(pose) => *pose,
                     })
                     .collect();

@@ -89,11 +89,12 @@ pub struct PairResult {
 
 impl PairResult {
     /// Pass: nothing closer than required at an evaluated pose, and nothing
-    /// closer than required - tolerance anywhere.
+    /// closer than required - tolerance anywhere. The guarantee is the
+    /// lower bound over the final cells, which tile the rectangle whether
+    /// or not the search hit `max_cells` (capped, the smallest clearance is
+    /// only located less closely).
     pub fn pass(&self) -> bool {
-        self.minimum >= self.spec.required
-            && self.guaranteed >= self.spec.required - self.tolerance
-            && !self.capped
+        self.minimum >= self.spec.required && self.guaranteed >= self.spec.required - self.tolerance
     }
 }
 

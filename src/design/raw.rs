@@ -138,6 +138,8 @@ pub struct RawPlanetary {
     pub neighbour_margin_mm: Option<f64>,
     pub min_contact_ratio: Option<f64>,
     pub allow_profile_shift: Option<bool>,
+    pub normal_backlash_mm: Option<f64>,
+    pub min_tip_thickness_coefficient: Option<f64>,
     pub teeth: Option<Vec<i64>>,
     pub planets: Option<i64>,
 }

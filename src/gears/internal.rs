@@ -227,6 +227,35 @@ fn rounding(s: &InternalSpec) -> Result<Rounding, InternalError> {
     })
 }
 
+/// The largest tip rounding coefficient the shaper cutter of `s` can carry
+/// (larger, its roundings overlap: [`InternalError::CutterPointed`]), to
+/// 1e-6 of a module; 0 when even a sharp cutter tooth is pointed.
+pub fn largest_cutter_tip_radius(s: &InternalSpec) -> f64 {
+    let fits = |rho: f64| {
+        rounding(&InternalSpec {
+            tip_radius: rho,
+            ..*s
+        })
+        .is_ok()
+    };
+    let (mut lo, mut hi) = (0.0, s.dedendum);
+    if fits(hi) {
+        return hi;
+    }
+    if !fits(1e-6) {
+        return 0.0;
+    }
+    while hi - lo > 1e-6 {
+        let mid = 0.5 * (lo + hi);
+        if fits(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
 /// Generate the ring.
 pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     let m = s.module;

@@ -10,8 +10,12 @@
 //! displacement of the basic rack profile by x m, positive away from the
 //! gear's axis: an external gear's tip diameter is d + 2m(1 + x), the
 //! ring's (inner) tip diameter d - 2m(1 - x). Addendum 1, dedendum 1.25.
+//! The sun and planet are held to the rack they are cut with: its tip
+//! radius ([`tip_radius_for`]) sets the undercut limit, and their teeth,
+//! thinned for the backlash, must keep the smallest tip thickness.
 
 use super::involute::inv;
+use super::rack::{tip_radius_for, BasicRack};
 use std::f64::consts::PI;
 
 /// What the synthesis is asked for.
@@ -35,6 +39,12 @@ pub struct PlanetarySpec {
     pub min_contact_ratio: f64,
     /// Whether a profile shift may be used against sun undercut.
     pub allow_shift: bool,
+    /// Normal backlash jn of both meshes, mm: each gear's teeth are thinned
+    /// by jn/2 normal.
+    pub normal_backlash: f64,
+    /// Smallest tooth thickness on the tip circle of the sun and planet,
+    /// as a multiple of the module.
+    pub min_tip_thickness: f64,
 }
 
 /// A rule a candidate breaks.
@@ -62,6 +72,17 @@ pub enum Violation {
         shift: f64,
         /// The shift it needs.
         needed: f64,
+    },
+    /// A gear's tooth, thinned for the backlash, is too thin at its tip.
+    Pointed {
+        /// Which gear.
+        gear: &'static str,
+        /// Its teeth.
+        teeth: u32,
+        /// Its tip thickness, mm.
+        thickness: f64,
+        /// The smallest allowed, mm.
+        required: f64,
     },
     /// The ring's tip circle lies inside its base circle.
     RingInvolute,
@@ -98,6 +119,10 @@ impl std::fmt::Display for Violation {
             Violation::Undercut { gear, teeth, shift, needed } => write!(
                 f,
                 "the {gear} ({teeth} teeth, shift {shift:.3}) undercuts: it needs a profile shift of at least {needed:.3}"
+            ),
+            Violation::Pointed { gear, teeth, thickness, required } => write!(
+                f,
+                "the {gear} ({teeth} teeth) is pointed: tip thickness {thickness:.3} mm < {required:.3} mm"
             ),
             Violation::RingInvolute => write!(f, "the ring's tip circle lies inside its base circle"),
             Violation::InternalInvolute => write!(
@@ -149,9 +174,35 @@ impl Candidate {
     }
 }
 
-/// Smallest shift against undercut: 1 - z sin^2(alpha) / 2 (addendum 1).
+/// The basic rack (module 1) the sun and planet are cut with.
+pub fn cutting_rack(alpha: f64) -> BasicRack {
+    BasicRack {
+        module: 1.0,
+        pressure_angle: alpha,
+        addendum: 1.0,
+        dedendum: 1.25,
+        tip_radius: tip_radius_for(alpha, 1.25),
+    }
+}
+
+/// Smallest shift against undercut by [`cutting_rack`]: its straight-flank
+/// depth (about 1 at 20 deg, more where its tip radius is smaller) less
+/// z sin^2(alpha) / 2.
 pub fn min_shift(z: u32, alpha: f64) -> f64 {
-    1.0 - z as f64 * alpha.sin().powi(2) / 2.0
+    cutting_rack(alpha).straight_flank_depth() - z as f64 * alpha.sin().powi(2) / 2.0
+}
+
+/// The shift a gear that needs `needed` is given: 1e-4 more, so that the
+/// cutter's fillet clears the flank by more than rounding.
+const SHIFT_ALLOWANCE: f64 = 1e-4;
+
+/// Tooth thickness on the tip circle (diameter `da`), mm, of a gear of `z`
+/// teeth, module `m`, shift `x`, thinned by `backlash / 2` normal.
+pub fn tip_thickness(z: u32, m: f64, alpha: f64, x: f64, da: f64, backlash: f64) -> f64 {
+    let d = m * z as f64;
+    let s = m * (PI / 2.0 + 2.0 * x * alpha.tan()) - backlash / (2.0 * alpha.cos());
+    let alpha_a = (d * alpha.cos() / da).min(1.0).acos();
+    da * (s / d + inv(alpha) - inv(alpha_a))
 }
 
 /// Evaluate one set of counts.
@@ -167,8 +218,12 @@ pub fn evaluate(spec: &PlanetarySpec, teeth: [u32; 3], planets: u32) -> Candidat
         violations.push(Violation::Assembly { quotient });
     }
     // S0 shift against sun undercut.
-    let need = min_shift(zs, alpha).max(0.0);
-    let x = if spec.allow_shift { need } else { 0.0 };
+    let need = min_shift(zs, alpha);
+    let x = if spec.allow_shift && need > 0.0 {
+        need + SHIFT_ALLOWANCE
+    } else {
+        0.0
+    };
     // (0.0 - x, not -x: no negative zero in the reports.)
     let shifts = [x, 0.0 - x, 0.0 - x];
     for (gear, z, shift) in [("sun", zs, shifts[0]), ("planet", zp, shifts[1])] {
@@ -194,6 +249,19 @@ pub fn evaluate(spec: &PlanetarySpec, teeth: [u32; 3], planets: u32) -> Candidat
         d[1] - 2.0 * m * (1.25 - shifts[1]),
         d[2] + 2.0 * m * (1.25 + shifts[2]),
     ];
+    let required = spec.min_tip_thickness * m;
+    for (i, gear) in [(0, "sun"), (1, "planet")] {
+        let z = teeth[i];
+        let thickness = tip_thickness(z, m, alpha, shifts[i], da[i], spec.normal_backlash);
+        if thickness.is_nan() || thickness < required {
+            violations.push(Violation::Pointed {
+                gear,
+                teeth: z,
+                thickness,
+                required,
+            });
+        }
+    }
     let a = 0.5 * (d[0] + d[1]);
     let (ra, rb) = (da.map(|x| 0.5 * x), db.map(|x| 0.5 * x));
     // Standard centre distance in both meshes: working angle = alpha.

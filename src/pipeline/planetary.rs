@@ -28,8 +28,6 @@ use std::f64::consts::PI;
 /// Face width of the sun and planets, mm (an assumption: the thesis gives
 /// none; recorded in the manifest).
 pub const FACE_WIDTH: f64 = 10.0;
-/// Normal backlash of the sun-planet mesh, mm.
-pub const BACKLASH: f64 = 0.05;
 /// Arc-fit tolerance of the involute outlines, mm (2 nm: small gears need
 /// it for a transmission error below 1e-5 deg).
 pub const OUTLINE_TOLERANCE: f64 = 2e-6;
@@ -300,8 +298,7 @@ pub fn build(
             let mut st = super::Stage::default();
             super::ring::build(
                 design,
-                s.module,
-                s.pressure_angle,
+                s,
                 [c.teeth[2] as usize, zp],
                 [c.shifts[2], c.shifts[1]],
                 c.tip_diameters[2],
@@ -320,7 +317,7 @@ pub fn build(
         crate::gears::noncircular::outline::pair_teeth(&gears.drive, &gears.driven)
             .map(|t| t.tip_thickness_mm)
             .fold(f64::INFINITY, f64::min);
-    stage.checks.extend(roll_checks(&v));
+    stage.checks.extend(roll_checks(s, &v));
     let (ring, ring_stage) = ring?;
     add_ring(stage, &ring, ring_stage, c);
     let spur = SpurMesh {
@@ -359,7 +356,8 @@ fn sun_planet_spec(s: &PlanetarySpec, centre_distance: f64) -> PairSpec {
     let mut p = PairSpec::with_defaults(centre_distance, s.module);
     p.pressure_angle = s.pressure_angle;
     p.tip_radius = crate::gears::rack::tip_radius_for(p.pressure_angle, p.dedendum);
-    p.normal_backlash = BACKLASH;
+    p.normal_backlash = s.normal_backlash;
+    p.min_tip_thickness = s.min_tip_thickness;
     p.face_width = FACE_WIDTH;
     p.outline_tolerance = OUTLINE_TOLERANCE;
     p.mesh_steps = 1000;
@@ -369,7 +367,7 @@ fn sun_planet_spec(s: &PlanetarySpec, centre_distance: f64) -> PairSpec {
 
 /// The sun-planet roll's checks: transmission error each side, crossings,
 /// closing failures, clearance and free play.
-fn roll_checks(v: &Verification) -> Vec<Check> {
+fn roll_checks(s: &PlanetarySpec, v: &Verification) -> Vec<Check> {
     let mut checks = Vec::new();
     for (id, value, limit, unit, what) in [
         (
@@ -416,12 +414,15 @@ fn roll_checks(v: &Verification) -> Vec<Check> {
         "spur-clearance-sun-planet",
         "sun-planet",
         v,
-        BACKLASH,
+        s.normal_backlash,
         OUTLINE_TOLERANCE,
     ));
     checks.push(Check::above(
         "spur-free-play-sun-planet".into(),
-        format!("sun-planet: smallest free play (backlash {BACKLASH} mm normal) is positive"),
+        format!(
+            "sun-planet: smallest free play (backlash {} mm normal) is positive",
+            s.normal_backlash
+        ),
         v.free_play_deg.0,
         0.0,
         "deg",
@@ -499,7 +500,7 @@ impl CutGear {
             pitch_radius: r,
             base_radius: r * s.pressure_angle.cos(),
             thickness: PI * s.module / 2.0 + 2.0 * x * s.module * s.pressure_angle.tan()
-                - BACKLASH / (2.0 * s.pressure_angle.cos()),
+                - s.normal_backlash / (2.0 * s.pressure_angle.cos()),
         }
     }
 

@@ -6,12 +6,15 @@
 //! extruded to STEP/STL with a data sheet.
 
 use super::mesh_check::{self, Limits, MeshCheck};
-use super::planetary::{involute_deviation, round_gear_dxf, ExactTooth, BACKLASH, FACE_WIDTH};
+use super::planetary::{involute_deviation, round_gear_dxf, ExactTooth, FACE_WIDTH};
 use crate::design::{Design, Step};
 use crate::error::Result;
 use crate::export::OutputSet;
-use crate::gears::internal::{generate, InternalGear, InternalSpec};
+use crate::gears::internal::{
+    generate, largest_cutter_tip_radius, InternalError, InternalGear, InternalSpec,
+};
 use crate::gears::noncircular::verify::OffsetRoll;
+use crate::gears::planetary::{cutting_rack, PlanetarySpec};
 use crate::gears::transmission::ConstantRatio;
 use crate::geometry::arcfit::BulgePolyline;
 use crate::geometry::round_teeth::tooth_centre_angle;
@@ -23,8 +26,14 @@ use std::f64::consts::PI;
 /// Teeth of the shaper cutter (an assumption; the thesis gives none).
 pub const CUTTER_TEETH: usize = 24;
 /// Tip rounding of the shaper cutter, in modules (0.38 would leave a
-/// 24-tooth cutter's tip pointed).
+/// 24-tooth cutter's tip pointed), or [`CUTTER_TIP_SHARE`] of the largest
+/// its tooth carries where that is smaller (high pressure angles).
 pub const CUTTER_TIP_RADIUS: f64 = 0.25;
+/// The cutter tip roundings tried, in modules, standard first.
+const CUTTER_TIP_STEPS: [f64; 4] = [CUTTER_TIP_RADIUS, 0.2, 0.15, 0.1];
+/// Share of the largest tip rounding a cutter tooth carries that is used
+/// where [`CUTTER_TIP_RADIUS`] does not fit (as for the rack cutters).
+const CUTTER_TIP_SHARE: f64 = 0.9;
 /// Pin diameter for the measurement between pins, in modules (1.44 m, a
 /// common choice for internal gears at 20 deg: the pins touch mid-flank).
 pub const PIN_MODULES: f64 = 1.44;
@@ -102,14 +111,13 @@ fn planet_phase(planet: &BulgePolyline, zp: usize) -> f64 {
     }
 }
 
-/// Build the ring of `teeth` = [ring, planet] (profile shifts `shifts`, tip
-/// diameter `tip_diameter`) meshing with the re-read `planet` outline at
-/// centre distance `a`.
+/// Build the ring of `teeth` = [ring, planet] of the stage `stage`
+/// (profile shifts `shifts`, tip diameter `tip_diameter`) meshing with the
+/// re-read `planet` outline at centre distance `a`.
 #[allow(clippy::too_many_arguments)]
 pub fn build(
     design: &Design,
-    module: f64,
-    pressure_angle: f64,
+    stage: &PlanetarySpec,
     teeth: [usize; 2],
     shifts: [f64; 2],
     tip_diameter: f64,
@@ -121,6 +129,7 @@ pub fn build(
     checks: &mut Vec<Check>,
 ) -> Result<RingMesh> {
     let (zr, zp) = (teeth[0], teeth[1]);
+    let (module, pressure_angle) = (stage.module, stage.pressure_angle);
     let r = 0.5 * module * zr as f64;
     let alpha = pressure_angle;
     let rb = r * alpha.cos();
@@ -129,18 +138,18 @@ pub fn build(
         0.5 * module * zp as f64 * alpha.cos(),
     );
     // The planet's involute starts at its form circle (where the rack's
-    // straight flank stops generating, addendum 1). The ring's tip must
+    // straight flank stops generating). The ring's tip must
     // meet the planet on or above it, else it works on the planet's fillet
     // (the free play shrinks there): its contact on the line of action
     // lies a sin(alpha) beyond the planet's.
-    let planet_form =
-        (rbp * rbp + (rp * alpha.sin() - (1.0 - shifts[1]) * module / alpha.sin()).powi(2)).sqrt();
+    let form_depth = (cutting_rack(alpha).straight_flank_depth() - shifts[1]) * module;
+    let planet_form = (rbp * rbp + (rp * alpha.sin() - form_depth / alpha.sin()).powi(2)).sqrt();
     let tip_needed = (rb * rb
         + ((planet_form * planet_form - rbp * rbp).sqrt() + a * alpha.sin()).powi(2))
     .sqrt();
     let nominal_tip = 0.5 * tip_diameter;
     let ring_tip = nominal_tip.max(tip_needed + TIP_MARGIN * module);
-    let space_width = PI * module / 2.0 + BACKLASH / (2.0 * pressure_angle.cos());
+    let space_width = PI * module / 2.0 + stage.normal_backlash / (2.0 * pressure_angle.cos());
     let spec = InternalSpec {
         teeth: zr,
         module,
@@ -165,30 +174,59 @@ pub fn build(
         (rb * rb + along * along).sqrt()
     };
     // A shaper with fewer teeth than the planet ends the ring's involute
-    // lower (the more so with a negative ring shift): take the smallest
-    // cutter from CUTTER_TEETH up, in steps of 2, whose form circle lies
-    // beyond `active`, or the largest tried (the form-circle check then
-    // fails and says so).
+    // lower (the more so with a negative ring shift), and at high pressure
+    // angles a small cutter's tooth is pointed: take the smallest cutter
+    // from CUTTER_TEETH up, in steps of 2, that cuts the ring with its form
+    // circle beyond `active`; where none does with the standard tip
+    // rounding, the same with smaller roundings (CUTTER_TIP_STEPS); else
+    // the largest tried (the form-circle check then fails and says so).
     let largest = (zr.saturating_sub(12)).max(CUTTER_TEETH);
-    let mut cutter_teeth = CUTTER_TEETH;
-    let ring = loop {
-        let cut = generate(&InternalSpec {
+    let cutter_spec = |cutter_teeth: usize, tip_cap: f64| {
+        let sharp = InternalSpec {
             cutter_teeth,
             ..spec
-        })
-        .map_err(|e| {
-            design.error_at(
-                &[Step::Key("gears"), Step::Key("planetary")],
-                format!("ring of {zr} teeth, shaper of {cutter_teeth} teeth: {e}"),
-                "a ring a shaper cutter can generate",
-            )
-        });
-        let done = cut.as_ref().map_or(true, |g| g.form_radius >= active);
-        if done || cutter_teeth + 2 > largest {
-            break cut;
+        };
+        let tip_radius = tip_cap.min(CUTTER_TIP_SHARE * largest_cutter_tip_radius(&sharp));
+        InternalSpec {
+            tip_radius,
+            ..sharp
         }
-        cutter_teeth += 2;
-    }?;
+    };
+    // The ring cut, or the closest miss: the reachable ring with the
+    // highest form circle, else the first refusal.
+    let mut best: Option<(
+        std::result::Result<InternalGear, InternalError>,
+        InternalSpec,
+    )> = None;
+    'search: for tip_cap in CUTTER_TIP_STEPS {
+        for cutter_teeth in (CUTTER_TEETH..=largest).step_by(2) {
+            let cutter = cutter_spec(cutter_teeth, tip_cap);
+            let cut = generate(&cutter);
+            let form = cut.as_ref().map_or(f64::NEG_INFINITY, |g| g.form_radius);
+            let better = match &best {
+                None => true,
+                Some((Ok(g), _)) => form > g.form_radius,
+                Some((Err(_), _)) => cut.is_ok(),
+            };
+            if better {
+                best = Some((cut, cutter));
+            }
+            if form >= active {
+                break 'search;
+            }
+        }
+    }
+    let Some((cut, cutter)) = best else {
+        unreachable!("CUTTER_TIP_STEPS and the cutter teeth are not empty")
+    };
+    let (cutter_teeth, cutter_tip_radius) = (cutter.cutter_teeth, cutter.tip_radius);
+    let ring = cut.map_err(|e| {
+        design.error_at(
+            &[Step::Key("gears"), Step::Key("planetary")],
+            format!("ring of {zr} teeth, shaper of {cutter_teeth} teeth: {e}"),
+            "a ring a shaper cutter can generate",
+        )
+    })?;
     let id = "planetary-ring";
     let path = format!("dxf/{id}.dxf");
     // The ring's space on its pitch circle (the cutter's tooth, shifted).
@@ -368,7 +406,7 @@ pub fn build(
             "pin_centre_radius_mm": pin_centre,
             "pin_contact_diameter_mm": 2.0 * pin_contact,
         },
-        "cutter": {"teeth": cutter_teeth, "tip_radius_mm": CUTTER_TIP_RADIUS * module, "addendum_mm": 1.25 * module},
+        "cutter": {"teeth": cutter_teeth, "tip_radius_mm": cutter_tip_radius * module, "addendum_mm": 1.25 * module},
         "drawn": "tooth space centred on +x",
         "checks": checks.iter().filter(|c| c.id.ends_with(id)).collect::<Vec<_>>(),
     });
@@ -398,7 +436,7 @@ pub fn build(
     md.push_str(&format!(
         "| between two pins of {pin:.4} mm | {between:.4} |\n"
     ));
-    md.push_str(&format!("\nCut by a shaper of {cutter_teeth} teeth, tip rounding {:.4} mm.\n\n| check | value | limit | result |\n|---|---:|---:|---|\n", CUTTER_TIP_RADIUS * module));
+    md.push_str(&format!("\nCut by a shaper of {cutter_teeth} teeth, tip rounding {:.4} mm.\n\n| check | value | limit | result |\n|---|---:|---:|---|\n", cutter_tip_radius * module));
     for c in checks.iter().filter(|c| c.id.ends_with(id)) {
         md.push_str(&format!(
             "| {} | {:.3e} | {} {:.3e} | {} |\n",

@@ -2,9 +2,11 @@
 //! forced counts, which must pass every rule (else exit 2 naming it).
 
 use super::{Ctx, Range, I, K};
+use crate::design::limits;
 use crate::design::raw::RawPlanetary;
 use crate::design::{PlanetaryDesign, SteeringSystem};
 use crate::error::Result;
+use crate::gears::noncircular::PairSpec;
 use crate::gears::planetary::{evaluate, PlanetarySpec};
 
 pub(super) fn validate(
@@ -93,6 +95,18 @@ pub(super) fn validate(
             Range::closed(1.0, 3.0, ""),
         )?,
         allow_shift: r.allow_profile_shift.unwrap_or(true),
+        normal_backlash: ctx.num(
+            &path("normal_backlash_mm"),
+            r.normal_backlash_mm
+                .unwrap_or(limits::closed_pair::DEFAULT_BACKLASH),
+            limits::closed_pair::BACKLASH,
+        )?,
+        min_tip_thickness: ctx.num(
+            &path("min_tip_thickness_coefficient"),
+            r.min_tip_thickness_coefficient
+                .unwrap_or(PairSpec::with_defaults(1.0, 1.0).min_tip_thickness),
+            Range::closed(0.0, 1.0, "(x module)"),
+        )?,
     };
     let forced = match (&r.teeth, r.planets) {
         (None, None) => None,
