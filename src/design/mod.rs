@@ -109,6 +109,29 @@ pub struct Output {
     pub dxf_r12: bool,
 }
 
+/// `[machining]`: the programs to make for every non-circular gear and
+/// the tolerances they are held to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MachiningDesign {
+    /// Make the hobbing program.
+    pub hobbing: bool,
+    /// Make the shaping program.
+    pub shaping: bool,
+    /// Pitch radius of the single-start hob, mm.
+    pub hob_pitch_radius: f64,
+    /// Shaper cutter teeth; None: the largest standard cutter that rolls
+    /// on every gear's pitch curve.
+    pub cutter_teeth: Option<usize>,
+    /// Shaper cutter addendum / module; None: each gear's dedendum.
+    pub cutter_addendum: Option<f64>,
+    /// Shaper cutter tip radius / module; None: each gear's rack tip radius.
+    pub cutter_tip_radius: Option<f64>,
+    /// Largest cusp left between program rows, mm.
+    pub scallop_tolerance: f64,
+    /// Largest flank stock or gouge of the simulated cut, mm.
+    pub verification_tolerance: f64,
+}
+
 /// One `[[gears.bevel]]` pair, designed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BevelDesign {
@@ -358,6 +381,9 @@ pub struct Design {
     pub clearance: Option<ClearanceDesign>,
     /// Output settings.
     pub output: Output,
+    /// Hobbing and shaping programs of the non-circular gears
+    /// (`[machining]`); none are made without it.
+    pub machining: Option<MachiningDesign>,
 }
 
 impl Design {

@@ -27,6 +27,20 @@ pub struct RawDesign {
     pub suspension: Option<RawSuspension>,
     /// Clearance checks and their spec.
     pub clearance: Option<RawClearance>,
+    /// Hobbing and shaping programs of the non-circular gears.
+    pub machining: Option<RawMachining>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMachining {
+    pub methods: Option<Vec<String>>,
+    pub hob_pitch_radius_mm: Option<f64>,
+    pub cutter_teeth: Option<i64>,
+    pub cutter_addendum_coefficient: Option<f64>,
+    pub cutter_tip_radius_coefficient: Option<f64>,
+    pub scallop_tolerance_mm: Option<f64>,
+    pub verification_tolerance_mm: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

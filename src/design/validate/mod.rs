@@ -14,6 +14,7 @@ mod closed;
 mod gearbox;
 mod identity;
 mod law;
+mod machining;
 mod noncircular;
 mod output;
 mod planetary;
@@ -261,7 +262,12 @@ fn validate(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
             Some(clearance::validate(ctx, c, solids)?)
         }
     };
+    let machining = match &raw.machining {
+        None => None,
+        Some(m) => Some(machining::validate(ctx, m)?),
+    };
     Ok(Design {
+        machining,
         clearance,
         bevels,
         closed_pairs,

@@ -226,14 +226,33 @@ pub fn shaping(
     cutter_teeth: usize,
     scallop: f64,
 ) -> Result<(Program, ShaperCutter), MachiningError> {
+    shaping_with(work, &work.rack, cutter_teeth, scallop)
+}
+
+/// [`shaping`] with the cutter's addendum and tip radius taken from
+/// `cutter_rack` (its `dedendum` and `tip_radius`, x module) instead of
+/// the work's rack; module and pressure angle must be the work's.
+pub fn shaping_with(
+    work: &WorkGear<'_, '_>,
+    cutter_rack: &crate::gears::rack::BasicRack,
+    cutter_teeth: usize,
+    scallop: f64,
+) -> Result<(Program, ShaperCutter), MachiningError> {
     if scallop.is_nan() || scallop <= 0.0 {
         return Err(MachiningError::Geometry(format!(
             "scallop tolerance {scallop} mm must be > 0"
         )));
     }
+    if cutter_rack.module != work.rack.module
+        || cutter_rack.pressure_angle != work.rack.pressure_angle
+    {
+        return Err(MachiningError::Geometry(
+            "the shaper cutter must have the work's module and pressure angle".into(),
+        ));
+    }
     let (plus, minus) = work.half_widths();
-    let cutter =
-        ShaperCutter::new(&work.rack, cutter_teeth, plus, minus).map_err(MachiningError::Cutter)?;
+    let cutter = ShaperCutter::new(cutter_rack, cutter_teeth, plus, minus)
+        .map_err(MachiningError::Cutter)?;
     let r0 = cutter.pitch_radius;
     let bad = interfering(work, r0);
     if !bad.is_empty() {
