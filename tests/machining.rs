@@ -282,3 +282,69 @@ fn a_concave_pitch_curve_is_refused_by_the_hob_and_by_a_large_cutter() {
         other => panic!("large cutter not refused: {:?}", other.map(|_| ())),
     }
 }
+
+/// The closed two-lobe template's first pair with a `[machining]` section
+/// (hobbing) in a temporary directory, built twice.
+#[test]
+fn build_writes_verified_deterministic_programs_for_a_closed_pair() {
+    let text =
+        std::fs::read_to_string(common::root().join("templates/closed-two-lobe.toml")).unwrap();
+    let second = text.rfind("[[gears.closed]]").unwrap();
+    let design = format!(
+        "{}\n[machining]\nmethods = [\"hobbing\"]\n",
+        &text[..second]
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("closed.toml");
+    std::fs::write(&file, design).unwrap();
+    let mut outputs = Vec::new();
+    for run in ["a", "b"] {
+        let out = dir.path().join(run);
+        let status = std::process::Command::new(common::binary())
+            .arg("build")
+            .arg(&file)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(status.status.code(), Some(0), "{status:?}");
+        outputs.push(out);
+    }
+    let read = |name: &str| std::fs::read_to_string(outputs[0].join(name)).unwrap();
+    for gear in ["closed-two-lobe-drive", "closed-two-lobe-driven"] {
+        for file in [
+            format!("machining/{gear}-hobbing.csv"),
+            format!("machining/{gear}-hobbing.nc"),
+            format!("plots/machining-{gear}.svg"),
+        ] {
+            let a = std::fs::read(outputs[0].join(&file)).unwrap();
+            let b = std::fs::read(outputs[1].join(&file)).unwrap();
+            assert!(a == b, "{file} differs between two builds");
+            assert!(read("manifest.json").contains(&file), "{file} not listed");
+        }
+        let csv = read(&format!("machining/{gear}-hobbing.csv"));
+        assert!(csv.starts_with("roll,C,X,Y,B\nmm,deg,mm,mm,deg\n"));
+        let rows = csv.lines().count() - 2;
+        let nc = read(&format!("machining/{gear}-hobbing.nc"));
+        assert_eq!(nc.lines().filter(|l| l.starts_with('N')).count(), rows);
+        assert!(nc.contains(" C") && nc.contains(" B") && nc.contains(" X") && nc.contains(" Y"));
+        let report: serde_json::Value = serde_json::from_str(&read("report.json")).unwrap();
+        let checks = report["checks"].as_array().unwrap();
+        for kind in ["flank-stock", "gouge", "wrong-x-fails"] {
+            let id = format!("machining-hobbing-{kind}-{gear}");
+            let c = checks.iter().find(|c| c["id"] == id.as_str()).unwrap();
+            assert_eq!(c["pass"], true, "{c}");
+        }
+        let entry = report["machining"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|g| g["gear"] == gear)
+            .unwrap();
+        let method = &entry["methods"][0];
+        assert_eq!(method["rows"].as_u64().unwrap() as usize, rows);
+        assert!(method["flank_stock_mm"].as_f64().unwrap() <= 1e-3);
+        assert!(method["wrong_program_deviation_mm"].as_f64().unwrap() > 0.01);
+    }
+    assert!(read("report.md").contains("## Machining programs"));
+}

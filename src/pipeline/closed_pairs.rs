@@ -18,6 +18,8 @@ pub struct ClosedBuilt {
     pub center_distance: f64,
     /// Rolling verification of the re-read outlines.
     pub verification: Verification,
+    /// Tooth spaces (first, last index) of the drive and the driven gear.
+    pub spaces: [(i64, i64); 2],
     /// The pair's contract and figures.
     pub report: serde_json::Value,
 }
@@ -56,6 +58,7 @@ pub fn build(design: &Design, stage: &mut Stage) -> Result<Vec<ClosedBuilt>> {
             teeth: c.teeth,
             center_distance: built.pair.center_distance,
             verification: built.verification,
+            spaces: [built.pair.drive.spaces, built.pair.driven.spaces],
             report: built.report,
         });
     }

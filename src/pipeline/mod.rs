@@ -10,6 +10,7 @@ pub mod closed_pair;
 pub mod closed_pairs;
 pub mod datasheet;
 pub(crate) mod gear_dxf;
+pub mod machining;
 pub mod mesh_check;
 mod noncircular;
 mod outline_region;
@@ -90,6 +91,9 @@ pub struct Outcome {
     pub parts: Vec<Part>,
     /// Files to write.
     pub files: OutputSet,
+    /// The hobbing and shaping programs of the non-circular gears
+    /// (`[machining]`).
+    pub machining: Vec<machining::GearMachining>,
 }
 
 impl Outcome {
@@ -221,6 +225,10 @@ pub fn run_with_progress(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> 
     let (gears, mut all) = rest?;
     let (spur, closed, planetary_stage) = planetary_built?;
     all.merge(planetary_stage);
+    let machining = match &design.machining {
+        Some(m) => machining::run(m, design, &analysis, &gears, &closed, &mut all)?,
+        None => Vec::new(),
+    };
     checks.extend(all.checks);
     let (files, parts) = (all.files, all.parts);
     let (spur, rings): (Vec<planetary::SpurMesh>, Vec<ring::RingMesh>) = spur.into_iter().unzip();
@@ -240,6 +248,7 @@ pub fn run_with_progress(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> 
         radius_claim,
         parts,
         files,
+        machining,
     })
 }
 

@@ -166,7 +166,7 @@ pub fn report(design: &Design, outcome: &Outcome) -> Value {
             })
         })
         .collect();
-    json!({
+    let mut report = json!({
         "tool": "ackerforge",
         "version": env!("CARGO_PKG_VERSION"),
         "design": {
@@ -248,5 +248,9 @@ pub fn report(design: &Design, outcome: &Outcome) -> Value {
             }
             entry
         }).collect::<Vec<_>>()),
-    })
+    });
+    if let (false, Value::Object(map)) = (outcome.machining.is_empty(), &mut report) {
+        map.insert("machining".into(), json!(outcome.machining));
+    }
+    report
 }

@@ -57,6 +57,9 @@ pub fn report(design: &Design, outcome: &Outcome, plots: &[(String, String)]) ->
     if !outcome.closed.is_empty() {
         closed_pairs_section(w, &outcome.closed);
     }
+    if !outcome.machining.is_empty() {
+        machining_section(w, &outcome.machining);
+    }
     if !a.trapezoid.is_empty() {
         trapezoid_section(w, design, a);
     }
@@ -268,6 +271,58 @@ fn closed_pairs_section(w: &mut String, closed: &[ClosedBuilt]) {
             c.center_distance,
             rolled_cells(&c.verification),
             teeth = c.teeth,
+        );
+    }
+}
+
+/// The hobbing and shaping programs per gear and method, with the
+/// standard shaper cutters too large for a concave pitch curve.
+fn machining_section(w: &mut String, gears: &[crate::pipeline::machining::GearMachining]) {
+    let _ = writeln!(w, "\n## Machining programs\n\nEach program re-read from its CSV and its cut simulated against the re-read DXF outline (docs/machining.md):\n\n| gear | method | cutter | rows | step (mm) | scallop (mm) | max flank stock (mm) | max gouge (mm) | X + 0.05 mm program (mm) | result |\n|---|---|---|---:|---:|---:|---:|---:|---:|---|");
+    for g in gears {
+        for o in &g.methods {
+            let result = match (&o.refused, o.pass) {
+                (Some(why), _) => format!("refused: {why}"),
+                (None, true) => "pass".into(),
+                (None, false) => "fail".into(),
+            };
+            let _ = writeln!(
+                w,
+                "| {} | {:?} | {} | {} | {:.4} | {:.1e} | {:.2e} | {:.2e} | {:.4} | {result} |",
+                g.gear,
+                o.method,
+                o.cutter,
+                o.rows,
+                o.step_mm,
+                o.scallop_tolerance_mm,
+                o.flank_stock_mm,
+                o.gouge_mm,
+                o.wrong_program_deviation_mm,
+            );
+        }
+    }
+    let _ = writeln!(
+        w,
+        "\nCutter interference (pitch curve concave under a tooth space):\n"
+    );
+    for g in gears {
+        let large: Vec<String> = g
+            .standard_cutters
+            .iter()
+            .filter(|c| !c.fits)
+            .map(|c| format!("{} mm ({} teeth)", c.nominal_diameter_mm, c.teeth))
+            .collect();
+        let largest = g
+            .largest_cutter_radius_mm
+            .map_or("any (convex pitch curve)".to_string(), |r| {
+                format!("{r:.3} mm")
+            });
+        let _ = writeln!(
+            w,
+            "- {}: largest cutter pitch radius {largest}; {} concave tooth space(s); standard cutters too large: {}",
+            g.gear,
+            g.concave_spaces.len(),
+            if large.is_empty() { "none".to_string() } else { large.join(", ") }
         );
     }
 }

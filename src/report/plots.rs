@@ -22,6 +22,7 @@ pub fn all(design: &Design, outcome: &Outcome) -> Vec<(String, String)> {
     if let Some(ca) = &outcome.analysis.clearance {
         out.extend(super::clearance_plots::plots(ca));
     }
+    out.extend(outcome.machining.iter().map(machining_plot));
     out
 }
 
@@ -193,4 +194,33 @@ fn steering_plots(sys: &SteeringSystem, outcome: &Outcome) -> Vec<(String, Strin
         ));
     }
     out
+}
+
+/// The simulated cut's deviation along the outline of one gear, one
+/// series per method (um; positive stock left, negative gouge).
+fn machining_plot(g: &crate::pipeline::machining::GearMachining) -> (String, String) {
+    let series = g
+        .methods
+        .iter()
+        .filter(|o| !o.deviation.is_empty())
+        .map(|o| Series {
+            name: format!("{:?}", o.method).to_lowercase(),
+            points: o
+                .deviation
+                .iter()
+                .map(|&(along, d)| (along, d * 1000.0))
+                .collect(),
+        })
+        .collect();
+    (
+        format!("machining-{}.svg", g.gear),
+        render(&Chart {
+            title: &format!("{}: simulated cut against the DXF outline", g.gear),
+            x_label: "distance along the outline (mm)",
+            y_label: "stock left (+) / gouge (-), um",
+            series,
+            equal_aspect: false,
+            y_clip: None,
+        }),
+    )
 }

@@ -103,6 +103,19 @@ fn tool_distance(program: &Program, cutter: Cutter<'_>, row: usize, w: Point) ->
     }
 }
 
+/// A lower bound of [`tool_distance`]: for the shaper, the distance to
+/// its tip circle (the body lies inside it); for the hob none.
+fn lower_bound(program: &Program, cutter: Cutter<'_>, row: usize, w: Point) -> f64 {
+    match cutter {
+        Cutter::Hob(_) => f64::NEG_INFINITY,
+        Cutter::Shaper(shaper) => {
+            let r = &program.rows[row];
+            let m = rotate(w, r.c);
+            norm([m[0] - r.x, m[1]]) - shaper.tip_circle
+        }
+    }
+}
+
 /// Simulate `program` run with `cutter` and measure it against `outline`
 /// (the gear's written outline) at points `spacing` mm apart at most.
 pub fn simulate(
@@ -194,9 +207,16 @@ pub fn simulate(
             };
             let from = (((foot - window - roll0) / step).floor().max(0.0)) as usize;
             let to = ((((foot + window - roll0) / step).ceil()) as usize).min(rows - 1);
-            let deviation = (from..=to)
-                .map(|i| tool_distance(program, cutter, i, q))
-                .fold(f64::INFINITY, f64::min);
+            // Rows nearest the point first, so that the bound below skips
+            // most of the others.
+            let near = (((foot - roll0) / step).round().max(0.0) as usize).clamp(from, to);
+            let mut deviation = f64::INFINITY;
+            for i in (near..=to).chain((from..near).rev()) {
+                if lower_bound(program, cutter, i, q) > deviation {
+                    continue;
+                }
+                deviation = deviation.min(tool_distance(program, cutter, i, q));
+            }
             Some(DeviationSample {
                 along_mm: along,
                 arc_mm: foot,
