@@ -328,6 +328,14 @@ fn build_writes_verified_deterministic_programs_for_a_closed_pair() {
         let nc = read(&format!("machining/{gear}-hobbing.nc"));
         assert_eq!(nc.lines().filter(|l| l.starts_with('N')).count(), rows);
         assert!(nc.contains(" C") && nc.contains(" B") && nc.contains(" X") && nc.contains(" Y"));
+        // Comments do not nest: one '(' and one ')' per comment line.
+        for line in nc.lines().filter(|l| l.starts_with('(')) {
+            assert_eq!(line.matches('(').count(), 1, "{line}");
+            assert!(
+                line.ends_with(')') && line.matches(')').count() == 1,
+                "{line}"
+            );
+        }
         let report: serde_json::Value = serde_json::from_str(&read("report.json")).unwrap();
         let checks = report["checks"].as_array().unwrap();
         for kind in ["flank-stock", "gouge", "wrong-x-fails"] {

@@ -247,7 +247,7 @@ pub fn gcode(gear: &str, program: &Program, cutter: &str, verified: &MethodOutco
                 "(cutter: {cutter}, handedness {:+.0})",
                 program.handedness
             );
-            let _ = writeln!(w, "(feed: one cutter stroke over the face (Z) per block; rotary feed per stroke {:.6} mm of roll on the pitch curve)", program.step_mm);
+            let _ = writeln!(w, "(feed: one cutter stroke over the face, along Z, per block; rotary feed per stroke {:.6} mm of roll on the pitch curve)", program.step_mm);
         }
     }
     let _ = writeln!(
