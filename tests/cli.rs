@@ -68,7 +68,10 @@ fn build_writes_what_the_manifest_lists_and_is_deterministic() {
     let manifest: serde_json::Value =
         serde_json::from_slice(&std::fs::read(a.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["tool"], "ackerforge");
-    let mut listed = vec!["manifest.json".to_string()];
+    let mut listed = vec![
+        "manifest.json".to_string(),
+        ".ackerforge-outputs.json".to_string(),
+    ];
     for part in manifest["parts"].as_array().unwrap() {
         for (_, path) in part["files"].as_object().unwrap() {
             listed.push(path.as_str().unwrap().to_string());

@@ -450,3 +450,247 @@ fn an_output_path_that_is_an_input_root_home_or_a_file_is_refused() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("the home directory"), "{stderr}");
 }
+
+/// Every file under `dir` (relative, `/`-separated), not following symlinks.
+fn files_under(dir: &Path) -> std::collections::BTreeSet<String> {
+    let mut found = std::collections::BTreeSet::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(at) = pending.pop() {
+        for entry in std::fs::read_dir(&at).unwrap() {
+            let entry = entry.unwrap();
+            if entry.file_type().unwrap().is_dir() {
+                pending.push(entry.path());
+            } else {
+                let relative = entry.path().strip_prefix(dir).unwrap().to_path_buf();
+                found.insert(relative.to_string_lossy().replace('\\', "/"));
+            }
+        }
+    }
+    found
+}
+
+/// Assert `out` holds exactly one complete build: the files on disk,
+/// besides the user's `keep`, are manifest.json, the output record and the
+/// files the manifest lists, each with the listed size and SHA-256 (checked
+/// with `sha256sum` where it exists, else with the library's own); nothing
+/// staged or temporary is left beside or inside it.
+fn assert_one_complete_set(out: &Path, keep: &[&str]) {
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    let listed = manifest["files"]
+        .as_array()
+        .expect("manifest lists its files");
+    let mut expected: std::collections::BTreeSet<String> = listed
+        .iter()
+        .map(|f| f["path"].as_str().unwrap().to_string())
+        .collect();
+    assert!(expected.len() > 100, "{} files listed", expected.len());
+    for part in manifest["parts"].as_array().unwrap() {
+        for file in part["files"].as_object().unwrap().values() {
+            assert!(
+                expected.contains(file.as_str().unwrap()),
+                "{file} not listed"
+            );
+        }
+    }
+    expected.insert("manifest.json".into());
+    expected.insert(".ackerforge-outputs.json".into());
+    let mut on_disk = files_under(out);
+    for k in keep {
+        assert!(on_disk.remove(*k), "user file {k} is gone");
+    }
+    assert_eq!(on_disk, expected, "files on disk differ from the manifest");
+    let sha256sum = Command::new("sha256sum").arg("--version").output().is_ok();
+    for file in listed {
+        let path = out.join(file["path"].as_str().unwrap());
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(
+            file["bytes"].as_u64().unwrap(),
+            bytes.len() as u64,
+            "{path:?}"
+        );
+        let digest = if sha256sum {
+            let run = Command::new("sha256sum").arg(&path).output().unwrap();
+            String::from_utf8(run.stdout).unwrap()[..64].to_string()
+        } else {
+            ackerforge::export::sha256::hex(&bytes)
+        };
+        assert_eq!(file["sha256"].as_str().unwrap(), digest, "{path:?}");
+    }
+    let record: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join(".ackerforge-outputs.json")).unwrap())
+            .unwrap();
+    let recorded: std::collections::BTreeSet<&str> = record["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["path"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        recorded.len() + 1,
+        expected.len(),
+        "record lists all but itself"
+    );
+    let parent = out.parent().unwrap();
+    for entry in std::fs::read_dir(parent).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!name.contains("ackerforge-staging"), "{name} left beside");
+    }
+    for name in files_under(out) {
+        assert!(!name.contains("ackerforge-tmp"), "{name} left inside");
+    }
+}
+
+/// Start a build of the thesis template into `out`.
+fn spawn_build(out: &Path) -> std::process::Child {
+    Command::new(binary())
+        .args(["build", "templates/terrain-vehicle.toml", "--out"])
+        .arg(out)
+        .current_dir(root())
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+/// The staging directories beside `out`, and whether each holds its plan.
+fn staging_dirs(out: &Path) -> Vec<(std::path::PathBuf, bool)> {
+    std::fs::read_dir(out.parent().unwrap())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.to_string_lossy().contains("ackerforge-staging"))
+        .map(|p| {
+            let planned = p.join("plan.json").exists();
+            (p, planned)
+        })
+        .collect()
+}
+
+#[test]
+fn a_killed_build_leaves_one_complete_set_after_the_next_build() {
+    let work = tempfile::tempdir().unwrap();
+    let out = work.path().join("out");
+    let start = Instant::now();
+    let status = spawn_build(&out).wait().unwrap();
+    let wall = start.elapsed();
+    assert!(status.success(), "{status:?}");
+    assert_one_complete_set(&out, &[]);
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    std::fs::create_dir(out.join("mine")).unwrap();
+    std::fs::write(out.join("mine/keep.txt"), "also mine").unwrap();
+    std::fs::write(out.join("dxf/extra.dxf"), "not the build's").unwrap();
+    let keep = ["notes.txt", "mine/keep.txt", "dxf/extra.dxf"];
+    let before = std::fs::read(out.join("manifest.json")).unwrap();
+    // Killed at fractions of the build's wall time: before the plan the
+    // directory still holds the previous set whole.
+    for fraction in [0.1, 0.3, 0.6, 0.9] {
+        let mut child = spawn_build(&out);
+        std::thread::sleep(wall.mul_f64(fraction));
+        child.kill().unwrap();
+        child.wait().unwrap();
+        if staging_dirs(&out).iter().all(|(_, planned)| !planned) {
+            assert_eq!(std::fs::read(out.join("manifest.json")).unwrap(), before);
+            assert_one_complete_set_ignoring_staging(&out, &keep);
+        }
+    }
+    // Killed as soon as the swap's plan appears: during the renames.
+    let mut mid_swap = 0;
+    for _ in 0..3 {
+        let mut child = spawn_build(&out);
+        let deadline = Instant::now() + wall * 3;
+        while staging_dirs(&out).iter().all(|(_, planned)| !planned) {
+            assert!(Instant::now() < deadline, "no swap plan appeared");
+            if child.try_wait().unwrap().is_some() {
+                break;
+            }
+        }
+        child.kill().unwrap();
+        child.wait().unwrap();
+        mid_swap += staging_dirs(&out).iter().filter(|(_, p)| *p).count();
+    }
+    eprintln!("{mid_swap} of 3 builds were killed with their swap under way");
+    let status = spawn_build(&out).wait().unwrap();
+    assert!(status.success());
+    assert_one_complete_set(&out, &keep);
+    assert_eq!(std::fs::read(out.join("notes.txt")).unwrap(), b"mine");
+    assert_eq!(
+        std::fs::read(out.join("dxf/extra.dxf")).unwrap(),
+        b"not the build's"
+    );
+}
+
+/// [`assert_one_complete_set`] for a directory a killed build may have left
+/// a staging directory (without a plan) beside.
+fn assert_one_complete_set_ignoring_staging(out: &Path, keep: &[&str]) {
+    let view = tempfile::tempdir().unwrap();
+    let copy = view.path().join("out");
+    let status = Command::new("cp")
+        .arg("-a")
+        .arg(out)
+        .arg(&copy)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert_one_complete_set(&copy, keep);
+}
+
+#[test]
+fn a_blocked_file_leaves_the_previous_set_whole_and_stale_files_go() {
+    let work = tempfile::tempdir().unwrap();
+    let out = work.path().join("out");
+    let design = work.path().join("d.toml");
+    let text = std::fs::read_to_string(root().join("templates/terrain-vehicle.toml")).unwrap();
+    let baseline = root().join("templates/concept-equal-arms.toml");
+    std::fs::copy(&baseline, work.path().join("concept-equal-arms.toml")).unwrap();
+    assert!(text.contains("dxf_r12 = true"));
+    std::fs::write(&design, &text).unwrap();
+    let build = |d: &Path| {
+        Command::new(binary())
+            .arg("build")
+            .arg(d)
+            .arg("--out")
+            .arg(&out)
+            .stdout(Stdio::null())
+            .output()
+            .unwrap()
+    };
+    assert!(build(&design).status.success());
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let snapshot = |dir: &Path| -> Vec<(String, Vec<u8>)> {
+        files_under(dir)
+            .into_iter()
+            .map(|f| {
+                let bytes = std::fs::read(dir.join(&f)).unwrap();
+                (f, bytes)
+            })
+            .collect()
+    };
+    let first = snapshot(&out);
+    // manifest.json blocked by a directory: refused before any file moves.
+    std::fs::rename(out.join("manifest.json"), work.path().join("m")).unwrap();
+    std::fs::create_dir(out.join("manifest.json")).unwrap();
+    let blocked = build(&design);
+    assert_eq!(blocked.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&blocked.stderr);
+    assert!(
+        stderr.contains("manifest.json") && stderr.contains("directory"),
+        "{stderr}"
+    );
+    std::fs::remove_dir(out.join("manifest.json")).unwrap();
+    std::fs::rename(work.path().join("m"), out.join("manifest.json")).unwrap();
+    assert_eq!(
+        snapshot(&out),
+        first,
+        "the blocked build changed the directory"
+    );
+    // Without the R12 copies: the earlier build's dxf-r12/ files go.
+    std::fs::write(
+        &design,
+        text.replacen("dxf_r12 = true", "dxf_r12 = false", 1),
+    )
+    .unwrap();
+    assert!(build(&design).status.success());
+    assert!(!out.join("dxf-r12").exists());
+    assert_one_complete_set(&out, &["notes.txt"]);
+}

@@ -44,9 +44,10 @@ pub fn run(args: Args) -> Result<bool, Error> {
     let dir = out.unwrap_or_else(|| Path::new("outputs").join(&design.name));
     check_out_dir(&dir)?;
     let mut outcome = pipeline::run(&design)?;
+    let documents = crate::report::documents(&design, &outcome);
     let mut files = std::mem::take(&mut outcome.files);
-    files.append(crate::report::documents(&design, &outcome));
-    files.commit(&dir)?;
+    files.append(documents);
+    files.replace_dir(&dir)?;
     if json {
         println!(
             "{}",

@@ -141,7 +141,7 @@ pub fn run(args: Args) -> Result<bool, Error> {
         "report.json",
         crate::export::json::to_text(&report).into_bytes(),
     );
-    files.commit(&dir)?;
+    files.replace_dir(&dir)?;
     let v = &built.verification;
     let failures: Vec<String> = built
         .checks

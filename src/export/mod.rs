@@ -1,10 +1,13 @@
 //! File writers. Everything a command writes is first assembled in memory as
-//! an [`OutputSet`], then written to temporary names and renamed into place
-//! only when every file was written, so a failure leaves no half-written
-//! file under a final name.
+//! an [`OutputSet`]. An output directory's set replaces the previous one as
+//! a unit ([`staged`]); single files are written to temporary names and
+//! renamed into place only when every file was written, so a failure
+//! leaves no half-written file under a final name.
 
 pub mod dxf;
 pub mod json;
+pub mod sha256;
+pub mod staged;
 pub mod step;
 pub mod stl;
 
@@ -41,6 +44,12 @@ impl OutputSet {
         self.files.extend(other.files);
     }
 
+    /// Make the set the content of the output directory `dir`, replacing
+    /// the set an earlier build wrote there as one unit ([`staged`]).
+    pub fn replace_dir(&self, dir: &Path) -> Result<()> {
+        staged::replace_dir(dir, &self.files)
+    }
+
     /// Write every file under `dir`: all to temporary names first, then
     /// renamed; on any failure the temporaries are removed.
     pub fn commit(&self, dir: &Path) -> Result<()> {
@@ -56,8 +65,8 @@ impl OutputSet {
                     .map(|n| n.to_string_lossy().to_string())
                     .unwrap_or_default();
                 let temp = parent.join(format!("{name}{tag}"));
+                written.push((temp.clone(), target));
                 std::fs::write(&temp, bytes).map_err(|e| Error::io(&temp, e))?;
-                written.push((temp, target));
             }
             for (temp, target) in &written {
                 std::fs::rename(temp, target).map_err(|e| Error::io(target, e))?;

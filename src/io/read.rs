@@ -23,6 +23,9 @@ pub enum Kind {
     Stl,
     /// A gear outline (DXF) for mesh-check: 64 MiB.
     Dxf,
+    /// The record of an output directory's files, or a swap plan, this
+    /// program wrote: 16 MiB.
+    OutputRecord,
 }
 
 impl Kind {
@@ -31,6 +34,7 @@ impl Kind {
         match self {
             Kind::Design | Kind::Spec => 4 * MIB,
             Kind::LawTable | Kind::Stl | Kind::Dxf => 64 * MIB,
+            Kind::OutputRecord => 16 * MIB,
         }
     }
 
@@ -42,6 +46,7 @@ impl Kind {
             Kind::LawTable => "law table",
             Kind::Stl => "STL file",
             Kind::Dxf => "DXF file",
+            Kind::OutputRecord => "output record",
         }
     }
 }

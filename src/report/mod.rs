@@ -20,7 +20,8 @@ use crate::pipeline::{Outcome, Part};
 use std::collections::BTreeMap;
 
 /// The report files of an outcome: plots/*.svg, report.json, report.md and
-/// manifest.json.
+/// manifest.json, which lists every file of the outcome and of these
+/// reports with its size and SHA-256.
 pub fn documents(design: &Design, outcome: &Outcome) -> OutputSet {
     let plots = plots::all(design, outcome);
     let mut reports = BTreeMap::from([
@@ -37,9 +38,13 @@ pub fn documents(design: &Design, outcome: &Outcome) -> OutputSet {
     }
     let json = json::report(design, outcome);
     let markdown = markdown::report(design, outcome, &plots);
-    let manifest = manifest(&design.name, &design.source_file, &outcome.parts, &reports);
     files.add("report.json", to_text(&json).into_bytes());
     files.add("report.md", markdown.into_bytes());
+    let mut listed = crate::export::staged::record_of(outcome.files.files());
+    listed.extend(crate::export::staged::record_of(files.files()));
+    listed.sort_by(|a, b| a.path.cmp(&b.path));
+    let mut manifest = manifest(&design.name, &design.source_file, &outcome.parts, &reports);
+    manifest["files"] = serde_json::json!(listed);
     files.add("manifest.json", to_text(&manifest).into_bytes());
     files
 }
