@@ -34,7 +34,7 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
         ("steering", [kernel.clone(), vec!["gears"]].concat()),
         ("suspension", kernel.clone()),
         ("clearance", [kernel.clone(), vec!["suspension"]].concat()),
-        ("export", vec!["math", "geometry", "solid", "error"]),
+        ("export", vec!["math", "geometry", "solid", "error", "io"]),
         ("design", below_design),
         ("pipeline", below_pipeline),
         ("report", below_report),
