@@ -694,3 +694,99 @@ fn a_blocked_file_leaves_the_previous_set_whole_and_stale_files_go() {
     assert!(!out.join("dxf-r12").exists());
     assert_one_complete_set(&out, &["notes.txt"]);
 }
+
+#[test]
+fn mesh_check_refuses_absurd_vertices_and_names_the_outline_it_takes() {
+    let work = tempfile::tempdir().unwrap();
+    let law = "phi - 0.08*sin(2*phi)";
+    let (code, stdout, stderr) = run_bounded(
+        work.path(),
+        &[
+            "closed-pair",
+            "--law",
+            law,
+            "--teeth",
+            "24",
+            "--out",
+            "cp",
+            "--json",
+        ],
+        LIMIT,
+    );
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let a = summary["center_distance_mm"].as_f64().unwrap().to_string();
+    let drive = std::fs::read_to_string(work.path().join("cp/drive.dxf")).unwrap();
+    let lines: Vec<&str> = drive.split("\r\n").collect();
+    let layer_at = (1..lines.len())
+        .find(|&i| lines[i] == "OUTLINE" && lines[i - 1].trim() == "8")
+        .expect("an entity on OUTLINE");
+    let x_at = (layer_at..lines.len())
+        .find(|&i| lines[i].trim() == "10")
+        .unwrap()
+        + 1;
+    let mesh_check = |file: &str, law: &str| {
+        run_bounded(
+            work.path(),
+            &[
+                "mesh-check",
+                file,
+                "cp/driven.dxf",
+                "--center-distance",
+                &a,
+                "--law",
+                law,
+                "--module",
+                "1",
+                "--steps",
+                "101",
+            ],
+            LIMIT,
+        )
+    };
+    for value in ["nan", "inf", "-1e300", "2e6"] {
+        let mut edited = lines.clone();
+        edited[x_at] = value;
+        std::fs::write(work.path().join("bad.dxf"), edited.join("\r\n")).unwrap();
+        let (code, stdout, stderr) = mesh_check("bad.dxf", law);
+        assert_eq!(code, 2, "{value}: {stdout}{stderr}");
+        for needed in ["bad.dxf", "layer \"OUTLINE\"", "1e6 mm"] {
+            assert!(
+                stderr.contains(needed),
+                "{value}: {needed} missing in {stderr}"
+            );
+        }
+        assert!(stderr.len() < 400, "{stderr}");
+    }
+    // No OUTLINE layer: the teeth on another layer are taken and named, the
+    // closed pitch curve (layer PITCH) is skipped.
+    let renamed: Vec<&str> = lines
+        .iter()
+        .map(|l| if *l == "OUTLINE" { "TEETH" } else { l })
+        .collect();
+    std::fs::write(work.path().join("teeth.dxf"), renamed.join("\r\n")).unwrap();
+    let (code, stdout, stderr) = mesh_check("teeth.dxf", law);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(
+        stdout.contains("drive outline: closed contour on layer \"TEETH\"")
+            && stdout.contains("PITCH, CENTER, AXIS, DIMS skipped"),
+        "{stdout}"
+    );
+    let pitch_only: Vec<&str> = lines
+        .iter()
+        .map(|l| match *l {
+            "OUTLINE" | "BORE" => "PITCH",
+            other => other,
+        })
+        .collect();
+    std::fs::write(work.path().join("pitch.dxf"), pitch_only.join("\r\n")).unwrap();
+    let (code, stdout, stderr) = mesh_check("pitch.dxf", law);
+    assert_eq!(code, 2, "{stdout}{stderr}");
+    assert!(stderr.contains("non-cutting layers"), "{stderr}");
+    let (code, stdout, stderr) = mesh_check("cp/drive.dxf", "phi/0");
+    assert_eq!(code, 2, "{stdout}{stderr}");
+    assert!(
+        stderr.contains("--law") && stderr.contains("finite"),
+        "{stderr}"
+    );
+}

@@ -157,9 +157,9 @@ fn mesh_check(
     };
     let read = |p: &Path| -> Result<_, Error> {
         let bytes = crate::io::read::read_file(p, crate::io::read::Kind::Dxf)?;
-        crate::pipeline::mesh_check::outline_of(&bytes, &p.display().to_string())
+        crate::pipeline::mesh_check::chosen_outline(&bytes, &p.display().to_string())
     };
-    let (a, b) = (read(drive)?, read(driven)?);
+    let ((a, a_chosen), (b, b_chosen)) = (read(drive)?, read(driven)?);
     let limits = crate::pipeline::mesh_check::Limits {
         theta_range,
         steps,
@@ -169,9 +169,12 @@ fn mesh_check(
     };
     let result = crate::pipeline::mesh_check::check(&a, &b, center_distance, law.as_ref(), &limits);
     if json {
-        let value = serde_json::to_value(&result).unwrap_or_default();
+        let mut value = serde_json::to_value(&result).unwrap_or_default();
+        value["drive_outline"] = a_chosen.into();
+        value["driven_outline"] = b_chosen.into();
         println!("{}", crate::export::json::to_text(&value).trim_end());
     } else {
+        println!("drive outline: {a_chosen}\ndriven outline: {b_chosen}");
         println!(
             "mesh-check: {} poses over {:.2}..{:.2} deg; free play {:.5}..{:.5} deg; drive side {:+.6}..{:+.6} deg, coast side {:+.6}..{:+.6} deg from psi; crossings {}; clearance at psi >= {:.6} mm",
             result.steps, result.theta_range_deg.0, result.theta_range_deg.1, result.free_play_deg.0, result.free_play_deg.1,

@@ -666,6 +666,58 @@ fn chained_polyline(run: &[Piece], closed: bool) -> BulgePolyline {
     BulgePolyline { points, bulges }
 }
 
+/// The largest coordinate or radius magnitude read from a DXF file, mm.
+pub const COORDINATE_LIMIT_MM: f64 = 1e6;
+
+/// Refuse an entity with a coordinate, radius, bulge or angle that is not
+/// finite or beyond [`COORDINATE_LIMIT_MM`], naming the file, the entity
+/// and its layer.
+fn check_numbers(name: &str, order: usize, layer: &str, entity: &EntityType) -> Result<()> {
+    let (kind, values): (&str, Vec<f64>) = match entity {
+        EntityType::LwPolyline(lw) => (
+            "LWPOLYLINE",
+            lw.vertices
+                .iter()
+                .flat_map(|v| [v.x, v.y, v.bulge])
+                .collect(),
+        ),
+        EntityType::Polyline(pl) => (
+            "POLYLINE",
+            pl.vertices()
+                .flat_map(|v| [v.location.x, v.location.y, v.bulge])
+                .collect(),
+        ),
+        EntityType::Circle(c) => ("CIRCLE", vec![c.center.x, c.center.y, c.radius]),
+        EntityType::Line(l) => ("LINE", vec![l.p1.x, l.p1.y, l.p2.x, l.p2.y]),
+        EntityType::Arc(a) => (
+            "ARC",
+            vec![a.center.x, a.center.y, a.radius, a.start_angle, a.end_angle],
+        ),
+        _ => return Ok(()),
+    };
+    match values
+        .iter()
+        .find(|v| !v.is_finite() || v.abs() > COORDINATE_LIMIT_MM)
+    {
+        None => Ok(()),
+        Some(bad) => Err(Error::input(
+            name,
+            (0, 0),
+            &format!(
+                "entity {} ({kind}) on layer {}",
+                order + 1,
+                crate::error::excerpt(layer)
+            ),
+            if bad.is_finite() {
+                format!("{bad:e}")
+            } else {
+                bad.to_string()
+            },
+            format!("finite coordinates, radii and angles within ±{COORDINATE_LIMIT_MM:e} mm"),
+        )),
+    }
+}
+
 /// Read a DXF file back (an independent parse of what was written).
 pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
     let drawing =
@@ -675,6 +727,7 @@ pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
     let mut layers: Vec<(String, Vec<(usize, Piece)>)> = Vec::new();
     for (order, entity) in drawing.entities().enumerate() {
         let layer = entity.common.layer.clone();
+        check_numbers(name, order, &layer, &entity.specific)?;
         let piece = match &entity.specific {
             EntityType::LwPolyline(lw) => {
                 let polyline = BulgePolyline {

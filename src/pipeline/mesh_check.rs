@@ -51,24 +51,55 @@ pub struct MeshCheck {
     pub failures: Vec<String>,
 }
 
+/// Layers that hold no cutting contour (the pitch curve, centre marks,
+/// axes, dimensions), never taken for a gear outline.
+pub const NON_CUTTING_LAYERS: [&str; 4] = ["PITCH", "CENTER", "AXIS", "DIMS"];
+
 /// The gear outline of a DXF: the closed polyline on layer OUTLINE, else
-/// the closed polyline of largest area.
+/// the closed polyline of largest area outside [`NON_CUTTING_LAYERS`].
 pub fn outline_of(bytes: &[u8], name: &str) -> Result<BulgePolyline> {
+    chosen_outline(bytes, name).map(|(outline, _)| outline)
+}
+
+/// [`outline_of`] with a description of the entity taken (its layer,
+/// vertices and area, and why it was taken).
+pub fn chosen_outline(bytes: &[u8], name: &str) -> Result<(BulgePolyline, String)> {
     let contents = dxf::read(bytes, name)?;
     let closed: Vec<_> = contents.polylines.iter().filter(|p| p.closed).collect();
+    let describe = |p: &dxf::ReadPolyline, why: &str| {
+        format!(
+            "closed contour on layer {} ({} vertices, area {:.3} mm^2), {why}",
+            crate::error::excerpt(&p.layer),
+            p.polyline.points.len(),
+            p.polyline.signed_area().abs()
+        )
+    };
+    if let Some(p) = closed.iter().find(|p| p.layer == "OUTLINE") {
+        return Ok((p.polyline.clone(), describe(p, "the OUTLINE layer's")));
+    }
     let chosen = closed
         .iter()
-        .find(|p| p.layer == "OUTLINE")
-        .or_else(|| {
-            closed.iter().max_by(|a, b| {
-                a.polyline
-                    .signed_area()
-                    .abs()
-                    .total_cmp(&b.polyline.signed_area().abs())
-            })
+        .filter(|p| !NON_CUTTING_LAYERS.contains(&p.layer.as_str()))
+        .max_by(|a, b| {
+            a.polyline
+                .signed_area()
+                .abs()
+                .total_cmp(&b.polyline.signed_area().abs())
         })
-        .ok_or_else(|| Error::io(name, "no closed LWPOLYLINE (gear outline) in the file"))?;
-    Ok(chosen.polyline.clone())
+        .ok_or_else(|| {
+            Error::io(
+                name,
+                format!(
+                    "no closed contour (gear outline) outside the non-cutting layers {}",
+                    NON_CUTTING_LAYERS.join(", ")
+                ),
+            )
+        })?;
+    let why = format!(
+        "the largest closed one (no OUTLINE layer; {} skipped)",
+        NON_CUTTING_LAYERS.join(", ")
+    );
+    Ok((chosen.polyline.clone(), describe(chosen, &why)))
 }
 
 fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
