@@ -790,3 +790,27 @@ fn mesh_check_refuses_absurd_vertices_and_names_the_outline_it_takes() {
         "{stderr}"
     );
 }
+
+#[test]
+fn errors_the_parser_cannot_place_name_the_key_and_its_table() {
+    let text = std::fs::read_to_string(template()).unwrap();
+    let third_bevel = text.match_indices("[[gears.bevel]]").nth(1).unwrap().0;
+    let unknown = format!(
+        "{}[[gears.bevel]]\nbogus_key = 1{}",
+        &text[..third_bevel],
+        &text[third_bevel + "[[gears.bevel]]".len()..]
+    );
+    let message = design_from(&unknown).unwrap_err().to_string();
+    assert!(
+        message.contains("field `gears.bevel[1].bogus_key`"),
+        "{message}"
+    );
+    let road = text.find("road_mm").unwrap();
+    let duplicate = format!("{}road_mm = \"1\"\n{}", &text[..road], &text[road..]);
+    let message = design_from(&duplicate).unwrap_err().to_string();
+    assert!(
+        message.contains("field `suspension.excitation.road_mm`")
+            && message.contains("duplicate key `road_mm`"),
+        "{message}"
+    );
+}

@@ -144,7 +144,7 @@ pub(super) fn from_bytes_following(
         follow_baseline,
         allow_outside_refs,
     };
-    let raw: RawDesign = toml::from_str(text).map_err(|e| toml_error(&ctx, &e))?;
+    let raw: RawDesign = toml::from_str(text).map_err(|e| toml_error(&ctx, text, &e))?;
     validate(&ctx, raw, text)
 }
 
@@ -158,7 +158,7 @@ pub(super) fn spec_from_bytes(file: &str, bytes: &[u8]) -> Result<Spec> {
         follow_baseline: false,
         allow_outside_refs: false,
     };
-    let raw: super::raw::RawSpec = toml::from_str(text).map_err(|e| toml_error(&ctx, &e))?;
+    let raw: super::raw::RawSpec = toml::from_str(text).map_err(|e| toml_error(&ctx, text, &e))?;
     if raw.schema_version.is_none() {
         return Err(ctx.err(
             &[K("schema_version")],
@@ -170,13 +170,20 @@ pub(super) fn spec_from_bytes(file: &str, bytes: &[u8]) -> Result<Spec> {
 }
 
 /// Turn a toml/serde error into a located input error.
-fn toml_error(ctx: &Ctx<'_>, e: &toml::de::Error) -> Error {
+fn toml_error(ctx: &Ctx<'_>, text: &str, e: &toml::de::Error) -> Error {
     let offset = e.span().map_or(0, |s| s.start);
     let position = ctx.loc.line_col(offset);
-    let message = e.message().trim().to_string();
+    let mut message = e.message().trim().to_string();
+    let written = key_written_at(text, offset);
+    if message == "duplicate key" {
+        if let Some((_, key)) = &written {
+            message = format!("duplicate key `{key}`");
+        }
+    }
     let field = ctx
         .loc
         .path_at(offset)
+        .or_else(|| written.map(|(table, key)| [table, key].concat()))
         .unwrap_or_else(|| "(document)".to_string());
     let field = if field.chars().count() > 3 * crate::error::EXCERPT_CHARS {
         crate::error::excerpt(&field)
@@ -190,6 +197,34 @@ fn toml_error(ctx: &Ctx<'_>, e: &toml::de::Error) -> Error {
         found
     };
     Error::input(ctx.file, position, &field, found, allowed)
+}
+
+/// The key written on the line of `offset` in `text` and the table it is
+/// in as a field prefix (`gears.bevel[1].` for the second `[[gears.bevel]]`,
+/// empty at the top level): how an error the parser could not place is
+/// named.
+fn key_written_at(text: &str, offset: usize) -> Option<(String, String)> {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].lines().next().unwrap_or("");
+    let (key, _) = line.split_once('=')?;
+    let key = key.trim().trim_matches('"').to_string();
+    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
+        return None;
+    }
+    let mut table = String::new();
+    let mut seen: Vec<String> = Vec::new();
+    for header in text[..start].lines().map(str::trim) {
+        if let Some(name) = header.strip_prefix("[[").and_then(|h| h.split_once("]]")) {
+            let name = name.0.trim().to_string();
+            seen.push(name.clone());
+            let index = seen.iter().filter(|n| **n == name).count() - 1;
+            table = format!("{name}[{index}].");
+        } else if let Some(name) = header.strip_prefix('[').and_then(|h| h.split_once(']')) {
+            table = format!("{}.", name.0.trim());
+        }
+    }
+    Some((table, key))
 }
 
 /// `message` with every backtick-quoted token longer than
