@@ -165,6 +165,27 @@ fn thesis_pairs_report_teeth_and_verification() {
         assert_eq!(v.crossings, 0);
         assert!(v.free_play_deg.0 > 0.0);
         assert!(v.contact_ratio.0 >= 1.1);
+        // The free play's middle against psi, recomputed from the table of
+        // every 10th pose [theta, psi, forward, back]: the table is a subset
+        // of the poses, so its largest offset and share are at most the
+        // figures', and close to them. The offset grows with the tilt of
+        // the pitch tangent: the 4WS pairs' is larger.
+        let (mut offset, mut share) = (0.0f64, 0.0f64);
+        for [_, psi, forward, back] in &v.table_deg {
+            let off = (0.5 * (forward + back) - psi).abs();
+            offset = offset.max(off);
+            share = share.max(off / (forward - back));
+        }
+        assert!(offset <= v.play_centre_offset_deg + 1e-12, "{}", g.id);
+        assert!(offset >= 0.9 * v.play_centre_offset_deg, "{}: {offset}", g.id);
+        assert!(share <= v.play_centre_share + 1e-12 && share >= 0.9 * v.play_centre_share);
+        assert!(v.play_centre_offset_deg > 1e-3 && v.play_centre_share < 0.25, "{v:?}");
+        let check = build
+            .checks
+            .iter()
+            .find(|c| c.id == format!("mesh-free-play-centre-{}", g.id))
+            .unwrap();
+        assert!(check.pass && check.value == v.play_centre_share);
         for gear in [&g.gears.drive, &g.gears.driven] {
             assert!(gear.teeth.len() >= 15);
             for t in &gear.teeth {

@@ -277,6 +277,11 @@ pub(crate) fn clearance_check(
     )
 }
 
+/// Largest offset of the free play's middle from psi, as a share of the
+/// play, that the rolled checks accept: each side's lost motion stays
+/// between 25 % and 75 % of the play.
+pub const PLAY_CENTRE_SHARE: f64 = 0.25;
+
 /// The rolled outlines' checks of a non-circular pair, sector or closed:
 /// transmission error each flank side, overlap, clearance against jn/2,
 /// free play, the closing test and the contact ratio, held to the limits
@@ -330,6 +335,16 @@ pub(crate) fn rolled_checks(
             v.free_play_deg.0,
             0.0,
             "deg",
+        ),
+        Check::at_most(
+            id("mesh-free-play-centre"),
+            format!(
+                "{what}: the free play's middle stays near psi (largest offset {:.2e} deg): offset over play, each side's lost motion being 1/2 -+ it, at most {PLAY_CENTRE_SHARE}",
+                v.play_centre_offset_deg
+            ),
+            v.play_centre_share,
+            PLAY_CENTRE_SHARE,
+            "",
         ),
         Check::at_most(
             id("mesh-closing"),

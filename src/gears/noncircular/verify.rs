@@ -50,6 +50,13 @@ pub struct Verification {
     pub steps: usize,
     /// Smallest and largest angular free play of the driven gear, deg.
     pub free_play_deg: (f64, f64),
+    /// Largest |middle of the free play - psi| over travel, deg: the two
+    /// flanks' working pressure angles differ, so the play jn opens is not
+    /// centred on the law.
+    pub play_centre_offset_deg: f64,
+    /// Largest of that offset over the free play at the same pose: each
+    /// side's lost motion is 1/2 -+ this share of the play.
+    pub play_centre_share: f64,
     /// Largest |driven angle - psi| on the drive side (exact-flank
     /// variant), deg.
     pub te_forward_deg: f64,
@@ -104,6 +111,15 @@ pub fn verify(
         })
     };
     let free_play = fold(&mut nominal.iter().map(|c| (c.forward - c.back).to_degrees()));
+    let centre_offset = |c: &Contact| (0.5 * (c.forward + c.back) - c.psi).abs();
+    let play_centre_offset_deg = nominal
+        .iter()
+        .map(|c| centre_offset(c).to_degrees())
+        .fold(0.0, f64::max);
+    let play_centre_share = nominal
+        .iter()
+        .map(|c| centre_offset(c) / (c.forward - c.back))
+        .fold(0.0, f64::max);
     let te = |v: &[Contact], pick: fn(&Contact) -> f64| {
         v.iter()
             .map(|c| (pick(c) - c.psi).abs().to_degrees())
@@ -139,6 +155,8 @@ pub fn verify(
     Verification {
         steps: s.steps,
         free_play_deg: free_play,
+        play_centre_offset_deg,
+        play_centre_share,
         te_forward_deg: te(&forward, |c| c.forward),
         te_back_deg: te(&back, |c| c.back),
         crossings: nominal.iter().map(|c| c.crossings).sum(),
