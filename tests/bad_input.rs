@@ -162,7 +162,7 @@ fn closed_pair_design_errors_are_located_and_write_nothing() {
             "few-teeth",
             "teeth = 24                     # on each gear",
             "teeth = 3",
-            &["gears.closed[0].teeth", "[6, 1000]"],
+            &["gears.closed[0].teeth", "[6, 200]"],
         ),
         (
             "missing-table",

@@ -448,6 +448,49 @@ fn closed_pair_two_lobe_example_and_its_rejections() {
 }
 
 #[test]
+fn closed_pair_at_the_largest_tooth_count_passes_every_check() {
+    // The documented maximum, 200 teeth, at a small module: every check of
+    // the written files passes (the STL watertight, the rolled clearance);
+    // one more tooth is refused naming the range.
+    let dir = design_dir();
+    let out = dir.path().join("many");
+    let (code, stdout, stderr) = run(&[
+        "closed-pair",
+        "--law",
+        "phi - 0.08*sin(2*phi)",
+        "--teeth",
+        "200",
+        "--module",
+        "0.4",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(summary["failures"], 0, "{stdout}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    let checks = report["checks"].as_array().unwrap();
+    assert!(checks.len() > 20);
+    assert!(checks.iter().all(|c| c["pass"] == true), "{report}");
+    for id in ["stl-watertight-drive", "stl-watertight-driven", "mesh-clearance"] {
+        assert!(checks.iter().any(|c| c["id"] == id), "{id}");
+    }
+    let (code, _, stderr) = run(&[
+        "closed-pair",
+        "--law",
+        "phi - 0.08*sin(2*phi)",
+        "--teeth",
+        "201",
+        "--out",
+        dir.path().join("too-many").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("--teeth") && stderr.contains("[6, 200]"), "{stderr}");
+}
+
+#[test]
 fn closed_pair_from_a_table_over_one_turn() {
     let dir = design_dir();
     // The two-lobe law sampled every 2 deg (181 lines, the last closing the turn).

@@ -100,8 +100,10 @@ impl Count {
 pub mod closed_pair {
     use super::{Count, Range};
 
-    /// Teeth on each gear.
-    pub const TEETH: Count = Count { lo: 6, hi: 1000 };
+    /// Teeth on each gear (the largest count verified: tests/cli.rs builds
+    /// it; beyond about 300 the STL's float32 vertices of the fine
+    /// tooth outlines collapse and its watertight check fails).
+    pub const TEETH: Count = Count { lo: 6, hi: 200 };
     /// Module, mm.
     pub const MODULE: Range = Range::open(0.0, 50.0, "mm");
     /// Rack pressure angle, deg.
