@@ -4,11 +4,11 @@
 
 use crate::analysis::Check;
 use crate::error::{Error, Result};
-use crate::export::step::{step_text, SCHEMA};
+use crate::export::step::SCHEMA;
+use crate::export::step_brep::{self, Frame};
 use crate::export::stl::{prism, Mesh};
 use crate::export::OutputSet;
 use crate::geometry::arcfit::BulgePolyline;
-use crate::solid::extrude;
 
 /// Whether a build makes the STEP/STL solids of its gears (a benchmark of
 /// the gear geometry and its verification skips them).
@@ -73,30 +73,21 @@ impl Placement {
         let [a, b, c] = self.axes;
         std::array::from_fn(|i| self.origin[i] + a[i] * p[0] + b[i] * p[1] + c[i] * p[2])
     }
-    fn matrix(&self) -> truck_modeling::Matrix4 {
-        let [a, b, c] = self.axes;
-        let o = self.origin;
-        truck_modeling::Matrix4::new(
-            a[0], a[1], a[2], 0.0, b[0], b[1], b[2], 0.0, c[0], c[1], c[2], 0.0, o[0], o[1], o[2],
-            1.0,
-        )
-    }
 }
 
-/// Write `step/<id>.step` for `solid` and `stl/<id>.stl` for `mesh`, each
+/// Write `step/<id>.step` (the text `step`) and `stl/<id>.stl` for `mesh`, each
 /// checked as written: the STEP one named closed manifold solid in AP214,
 /// the re-read STL (stl_io merges equal vertices) closed and consistently
 /// oriented, with the volume `exact` (mm^3, from `basis`) within 0.1 %.
 fn write_part(
     id: &str,
-    solid: &truck_modeling::Solid,
+    step: String,
     mesh: &Mesh,
     exact: f64,
     basis: &str,
     files: &mut OutputSet,
     checks: &mut Vec<Check>,
 ) -> Result<(String, String)> {
-    let step = step_text(solid, id);
     let step_path = format!("step/{id}.step");
     let step_problems = [
         !step.contains(&format!("FILE_SCHEMA(('{SCHEMA}'));")),
@@ -176,13 +167,13 @@ pub fn revolved_part(
     files: &mut OutputSet,
     checks: &mut Vec<Check>,
 ) -> Result<(String, String)> {
-    let solid =
-        crate::solid::revolve(profile).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
+    let (step, _) =
+        step_brep::revolution(id, profile).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
     let mesh = crate::export::stl::revolve(profile, 720);
     let exact = pappus_volume(profile);
     write_part(
         id,
-        &solid,
+        step,
         &mesh,
         exact,
         "the exact solid of revolution (Pappus)",
@@ -203,12 +194,12 @@ pub fn extruded_part(
     files: &mut OutputSet,
     checks: &mut Vec<Check>,
 ) -> Result<(String, String)> {
-    let solid =
-        extrude(outline, holes, thickness).map_err(|e| Error::io(format!("step/{id}.step"), e))?;
-    let solid = match placement {
-        Some(p) => truck_modeling::builder::transformed(&solid, p.matrix()),
-        None => solid,
-    };
+    let frame = placement.map_or(Frame::IDENTITY, |p| Frame {
+        axes: p.axes,
+        origin: p.origin,
+    });
+    let (step, _) = step_brep::prism(id, outline, holes, thickness, &frame)
+        .map_err(|e| Error::io(format!("step/{id}.step"), e))?;
     let mut mesh = prism(outline, holes, thickness, STL_SAGITTA);
     if let Some(p) = placement {
         for v in &mut mesh.positions {
@@ -219,7 +210,7 @@ pub fn extruded_part(
         (outline.signed_area() + holes.iter().map(|h| h.signed_area()).sum::<f64>()) * thickness;
     write_part(
         id,
-        &solid,
+        step,
         &mesh,
         exact,
         "area x thickness of the exact contours",

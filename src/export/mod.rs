@@ -5,6 +5,7 @@
 
 pub mod dxf;
 pub mod step;
+pub mod step_brep;
 pub mod stl;
 
 use crate::error::{Error, Result};

@@ -1,0 +1,781 @@
+//! AP214 STEP of exact B-reps written entity by entity: prisms of plane
+//! contours (lines and arcs) and solids of revolution of (r, z) polygons.
+//!
+//! Surfaces are analytic where the geometry is one: PLANE for end faces and
+//! straight sides, CYLINDRICAL_SURFACE for a side on one circle,
+//! CONICAL_SURFACE for a conical band of a solid of revolution. A run of
+//! arcs joined without a corner (a tooth's flank, fillet and root, fitted
+//! with many arcs) becomes one SURFACE_OF_LINEAR_EXTRUSION of one rational
+//! quadratic B-spline curve that holds each arc exactly (a rational Bezier
+//! piece per arc of at most 90 degrees, double knots between pieces), so
+//! the file has few faces and no fitting error beyond the contour's own.
+//! Edges are LINE, CIRCLE or that B-spline; one named MANIFOLD_SOLID_BREP
+//! in millimetres.
+
+use super::step::SCHEMA;
+use crate::geometry::arcfit::{arc_centre, BulgePolyline};
+use std::fmt::Write;
+
+/// Tangent turn (rad) above which two segments of a contour meet at a
+/// corner: a side face ends there.
+const CORNER: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// Length uncertainty declared in the file, mm.
+const UNCERTAINTY: f64 = 1e-7;
+
+/// A rigid frame: unit, right-handed axes and an origin (output frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// Local x, y, z axes in the output frame.
+    pub axes: [[f64; 3]; 3],
+    /// Local origin in the output frame.
+    pub origin: [f64; 3],
+}
+
+impl Frame {
+    /// The identity frame.
+    pub const IDENTITY: Frame = Frame {
+        axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        origin: [0.0; 3],
+    };
+
+    fn point(&self, p: [f64; 3]) -> [f64; 3] {
+        let [a, b, c] = self.axes;
+        std::array::from_fn(|i| self.origin[i] + a[i] * p[0] + b[i] * p[1] + c[i] * p[2])
+    }
+
+    fn direction(&self, d: [f64; 3]) -> [f64; 3] {
+        let [a, b, c] = self.axes;
+        std::array::from_fn(|i| a[i] * d[0] + b[i] * d[1] + c[i] * d[2])
+    }
+}
+
+/// A STEP real: always with a decimal point, 13 significant digits.
+fn real(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return "0.".to_string();
+    }
+    let text = format!("{x:.12E}");
+    let (mantissa, exponent) = text.split_once('E').unwrap_or((&text, "0"));
+    let mantissa = mantissa.trim_end_matches('0');
+    if exponent == "0" {
+        mantissa.to_string()
+    } else {
+        format!("{mantissa}E{exponent}")
+    }
+}
+
+/// The entity list of a file being written.
+struct Entities {
+    lines: Vec<String>,
+    frame: Frame,
+}
+
+impl Entities {
+    fn add(&mut self, entity: String) -> usize {
+        self.lines.push(entity);
+        self.lines.len()
+    }
+
+    fn cartesian(&mut self, p: [f64; 3]) -> usize {
+        let p = self.frame.point(p);
+        self.add(format!(
+            "CARTESIAN_POINT('',({},{},{}))",
+            real(p[0]),
+            real(p[1]),
+            real(p[2])
+        ))
+    }
+
+    fn direction(&mut self, d: [f64; 3]) -> usize {
+        let d = self.frame.direction(d);
+        self.add(format!(
+            "DIRECTION('',({},{},{}))",
+            real(d[0]),
+            real(d[1]),
+            real(d[2])
+        ))
+    }
+
+    fn placement(&mut self, origin: [f64; 3], axis: [f64; 3], reference: [f64; 3]) -> usize {
+        let (o, z, x) = (
+            self.cartesian(origin),
+            self.direction(axis),
+            self.direction(reference),
+        );
+        self.add(format!("AXIS2_PLACEMENT_3D('',#{o},#{z},#{x})"))
+    }
+
+    fn vertex(&mut self, p: [f64; 3]) -> usize {
+        let c = self.cartesian(p);
+        self.add(format!("VERTEX_POINT('',#{c})"))
+    }
+
+    fn line(&mut self, from: [f64; 3], to: [f64; 3]) -> usize {
+        let d = [to[0] - from[0], to[1] - from[1], to[2] - from[2]];
+        let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let p = self.cartesian(from);
+        let dir = self.direction([d[0] / length, d[1] / length, d[2] / length]);
+        let v = self.add(format!("VECTOR('',#{dir},{})", real(length)));
+        self.add(format!("LINE('',#{p},#{v})"))
+    }
+
+    fn circle(&mut self, centre: [f64; 3], radius: f64) -> usize {
+        let a = self.placement(centre, [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+        self.add(format!("CIRCLE('',#{a},{})", real(radius)))
+    }
+
+    fn edge(&mut self, from: usize, to: usize, curve: usize, same_sense: bool) -> usize {
+        self.add(format!(
+            "EDGE_CURVE('',#{from},#{to},#{curve},{})",
+            flag(same_sense)
+        ))
+    }
+
+    /// An ADVANCED_FACE on `surface` bounded by `loops` (the first outer),
+    /// each a list of (edge, orientation).
+    fn face(&mut self, surface: usize, same_sense: bool, loops: &[Vec<(usize, bool)>]) -> usize {
+        let mut bounds = Vec::new();
+        for (k, edges) in loops.iter().enumerate() {
+            let oriented: Vec<String> = edges
+                .iter()
+                .map(|(e, o)| {
+                    format!(
+                        "#{}",
+                        self.add(format!("ORIENTED_EDGE('',*,*,#{e},{})", flag(*o)))
+                    )
+                })
+                .collect();
+            let lp = self.add(format!("EDGE_LOOP('',({}))", oriented.join(",")));
+            let kind = if k == 0 {
+                "FACE_OUTER_BOUND"
+            } else {
+                "FACE_BOUND"
+            };
+            bounds.push(format!("#{}", self.add(format!("{kind}('',#{lp},.T.)"))));
+        }
+        self.add(format!(
+            "ADVANCED_FACE('',({}),#{surface},{})",
+            bounds.join(","),
+            flag(same_sense)
+        ))
+    }
+
+    /// A rational quadratic B-spline curve through `pieces` (control
+    /// points and middle weight of each rational Bezier piece) at height z.
+    fn bspline(&mut self, pieces: &[([[f64; 2]; 3], f64)], z: f64) -> usize {
+        let mut points = Vec::new();
+        let mut weights = Vec::new();
+        for (k, (p, w)) in pieces.iter().enumerate() {
+            let from = usize::from(k > 0);
+            for (j, q) in p.iter().enumerate().skip(from) {
+                points.push(format!("#{}", self.cartesian([q[0], q[1], z])));
+                weights.push(if j == 1 { real(*w) } else { "1.".to_string() });
+            }
+        }
+        let n = pieces.len();
+        let mut multiplicities = vec!["3".to_string()];
+        multiplicities.extend((1..n).map(|_| "2".to_string()));
+        multiplicities.push("3".to_string());
+        let knots: Vec<String> = (0..=n).map(|k| real(k as f64)).collect();
+        self.add(format!(
+            "(BOUNDED_CURVE() B_SPLINE_CURVE(2,({}),.UNSPECIFIED.,.F.,.F.) \
+             B_SPLINE_CURVE_WITH_KNOTS(({}),({}),.UNSPECIFIED.) CURVE() \
+             GEOMETRIC_REPRESENTATION_ITEM() RATIONAL_B_SPLINE_CURVE(({})) \
+             REPRESENTATION_ITEM(''))",
+            points.join(","),
+            multiplicities.join(","),
+            knots.join(","),
+            weights.join(",")
+        ))
+    }
+}
+
+fn flag(b: bool) -> &'static str {
+    if b {
+        ".T."
+    } else {
+        ".F."
+    }
+}
+
+/// One segment of a contour: from `a` to `b` with `bulge`.
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    a: [f64; 2],
+    b: [f64; 2],
+    bulge: f64,
+}
+
+impl Segment {
+    /// Unit tangents at the start and the end.
+    fn tangents(&self) -> ([f64; 2], [f64; 2]) {
+        let d = [self.b[0] - self.a[0], self.b[1] - self.a[1]];
+        let l = d[0].hypot(d[1]);
+        let chord = [d[0] / l, d[1] / l];
+        let half = 2.0 * self.bulge.atan();
+        let turn = |t: f64| {
+            [
+                chord[0] * t.cos() - chord[1] * t.sin(),
+                chord[0] * t.sin() + chord[1] * t.cos(),
+            ]
+        };
+        (turn(-half), turn(half))
+    }
+
+    /// Rational Bezier pieces (control points, middle weight) of at most
+    /// 90 degrees each.
+    fn pieces(&self) -> Vec<([[f64; 2]; 3], f64)> {
+        let Some((c, r)) = arc_centre(self.a, self.b, self.bulge) else {
+            let m = [0.5 * (self.a[0] + self.b[0]), 0.5 * (self.a[1] + self.b[1])];
+            return vec![([self.a, m, self.b], 1.0)];
+        };
+        let sweep = 4.0 * self.bulge.atan();
+        let count = (sweep.abs() / (0.5 * std::f64::consts::PI) - 1e-9)
+            .ceil()
+            .max(1.0) as usize;
+        let step = sweep / count as f64;
+        let start = (self.a[1] - c[1]).atan2(self.a[0] - c[0]);
+        let at = |t: f64, s: f64| [c[0] + s * t.cos(), c[1] + s * t.sin()];
+        (0..count)
+            .map(|k| {
+                let t0 = start + step * k as f64;
+                let p0 = if k == 0 { self.a } else { at(t0, r) };
+                let p2 = if k + 1 == count {
+                    self.b
+                } else {
+                    at(t0 + step, r)
+                };
+                let w = (0.5 * step).cos();
+                ([p0, at(t0 + 0.5 * step, r / w), p2], w)
+            })
+            .collect()
+    }
+}
+
+/// What one side face of a prism lies on.
+enum Side {
+    /// A plane: a straight run.
+    Plane,
+    /// A cylinder about `centre` of `radius`: a run on one circle, turning
+    /// counter-clockwise when `ccw`.
+    Cylinder {
+        centre: [f64; 2],
+        radius: f64,
+        ccw: bool,
+    },
+    /// An extruded B-spline: any other run.
+    Spline,
+}
+
+/// Runs of consecutive segments between corners (indices into the
+/// contour's segments, in order); a contour without a corner is cut at
+/// its first vertex and half-way round.
+fn runs(segments: &[Segment]) -> Vec<Vec<usize>> {
+    let n = segments.len();
+    let corner_at = |i: usize| {
+        let (_, t_in) = segments[(i + n - 1) % n].tangents();
+        let (t_out, _) = segments[i].tangents();
+        let cross = t_in[0] * t_out[1] - t_in[1] * t_out[0];
+        let dot = t_in[0] * t_out[0] + t_in[1] * t_out[1];
+        cross.atan2(dot).abs() > CORNER
+    };
+    let mut starts: Vec<usize> = (0..n).filter(|&i| corner_at(i)).collect();
+    if starts.is_empty() {
+        starts = vec![0, n / 2];
+    }
+    if starts.len() == 1 {
+        starts.push((starts[0] + n / 2) % n);
+        starts.sort_unstable();
+    }
+    (0..starts.len())
+        .map(|k| {
+            let (from, to) = (starts[k], starts[(k + 1) % starts.len()]);
+            let length = (to + n - from - 1) % n + 1;
+            (0..length).map(|j| (from + j) % n).collect()
+        })
+        .collect()
+}
+
+/// The surface kind of a run.
+fn side_of(run: &[Segment]) -> Side {
+    let circles: Vec<Option<([f64; 2], f64)>> =
+        run.iter().map(|s| arc_centre(s.a, s.b, s.bulge)).collect();
+    if circles.iter().all(Option::is_none) {
+        // Straight segments after a corner-free join are collinear only
+        // when every turn is negligible.
+        let (t0, _) = run[0].tangents();
+        let straight = run.iter().all(|s| {
+            let (t, _) = s.tangents();
+            (t0[0] * t[1] - t0[1] * t[0]).abs() < 1e-12
+        });
+        return if straight { Side::Plane } else { Side::Spline };
+    }
+    if let Some(Some((c, r))) = circles.first() {
+        let same = circles.iter().zip(run).all(|(x, s)| {
+            x.is_some_and(|(c2, r2)| {
+                (c2[0] - c[0]).hypot(c2[1] - c[1]) < 1e-9 && (r2 - r).abs() < 1e-9
+            }) && (s.bulge > 0.0) == (run[0].bulge > 0.0)
+        });
+        if same {
+            return Side::Cylinder {
+                centre: *c,
+                radius: *r,
+                ccw: run[0].bulge > 0.0,
+            };
+        }
+    }
+    Side::Spline
+}
+
+/// Face counts by surface kind of a written solid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FaceCounts {
+    /// PLANE faces.
+    pub planes: usize,
+    /// CYLINDRICAL_SURFACE faces.
+    pub cylinders: usize,
+    /// CONICAL_SURFACE faces.
+    pub cones: usize,
+    /// B-spline (linear extrusion) faces.
+    pub splines: usize,
+}
+
+impl FaceCounts {
+    /// All faces.
+    pub fn total(&self) -> usize {
+        self.planes + self.cylinders + self.cones + self.splines
+    }
+}
+
+/// STEP text of `outline` (counter-clockwise) with `holes` (clockwise)
+/// extruded along +z by `thickness`, placed by `frame`, named `name`; and
+/// its face counts.
+pub fn prism(
+    name: &str,
+    outline: &BulgePolyline,
+    holes: &[&BulgePolyline],
+    thickness: f64,
+    frame: &Frame,
+) -> Result<(String, FaceCounts), String> {
+    let mut e = Entities {
+        lines: Vec::new(),
+        frame: *frame,
+    };
+    let mut counts = FaceCounts::default();
+    let mut faces = Vec::new();
+    // Per contour, the bottom and top edges in order (for the end faces).
+    let mut bottoms: Vec<Vec<usize>> = Vec::new();
+    let mut tops: Vec<Vec<usize>> = Vec::new();
+    for contour in std::iter::once(outline).chain(holes.iter().copied()) {
+        let n = contour.points.len();
+        if n < 2 {
+            return Err("a contour with fewer than two vertices".to_string());
+        }
+        let segments: Vec<Segment> = (0..n)
+            .map(|i| Segment {
+                a: contour.points[i],
+                b: contour.points[(i + 1) % n],
+                bulge: contour.bulges[i],
+            })
+            .filter(|s| (s.b[0] - s.a[0]).hypot(s.b[1] - s.a[1]) > 0.0)
+            .collect();
+        let runs = runs(&segments);
+        let corners: Vec<[f64; 2]> = runs.iter().map(|r| segments[r[0]].a).collect();
+        let m = runs.len();
+        let low: Vec<usize> = corners
+            .iter()
+            .map(|p| e.vertex([p[0], p[1], 0.0]))
+            .collect();
+        let high: Vec<usize> = corners
+            .iter()
+            .map(|p| e.vertex([p[0], p[1], thickness]))
+            .collect();
+        let uprights: Vec<usize> = (0..m)
+            .map(|k| {
+                let p = corners[k];
+                let line = e.line([p[0], p[1], 0.0], [p[0], p[1], thickness]);
+                e.edge(low[k], high[k], line, true)
+            })
+            .collect();
+        let (mut bottom, mut top) = (Vec::new(), Vec::new());
+        for (k, run) in runs.iter().enumerate() {
+            let next = (k + 1) % m;
+            let run_segments: Vec<Segment> = run.iter().map(|&i| segments[i]).collect();
+            let (a, b) = (corners[k], corners[next]);
+            let (edge_low, edge_high, surface, same_sense) = match side_of(&run_segments) {
+                Side::Plane => {
+                    counts.planes += 1;
+                    let l0 = e.line([a[0], a[1], 0.0], [b[0], b[1], 0.0]);
+                    let l1 = e.line([a[0], a[1], thickness], [b[0], b[1], thickness]);
+                    let d = [b[0] - a[0], b[1] - a[1]];
+                    let l = d[0].hypot(d[1]);
+                    let plane = e.placement(
+                        [a[0], a[1], 0.0],
+                        [d[1] / l, -d[0] / l, 0.0],
+                        [d[0] / l, d[1] / l, 0.0],
+                    );
+                    let surface = e.add(format!("PLANE('',#{plane})"));
+                    (
+                        e.edge(low[k], low[next], l0, true),
+                        e.edge(high[k], high[next], l1, true),
+                        surface,
+                        true,
+                    )
+                }
+                Side::Cylinder {
+                    centre,
+                    radius,
+                    ccw,
+                } => {
+                    counts.cylinders += 1;
+                    let c0 = e.circle([centre[0], centre[1], 0.0], radius);
+                    let c1 = e.circle([centre[0], centre[1], thickness], radius);
+                    let axis = e.placement(
+                        [centre[0], centre[1], 0.0],
+                        [0.0, 0.0, 1.0],
+                        [1.0, 0.0, 0.0],
+                    );
+                    let surface =
+                        e.add(format!("CYLINDRICAL_SURFACE('',#{axis},{})", real(radius)));
+                    (
+                        e.edge(low[k], low[next], c0, ccw),
+                        e.edge(high[k], high[next], c1, ccw),
+                        surface,
+                        ccw,
+                    )
+                }
+                Side::Spline => {
+                    counts.splines += 1;
+                    let pieces: Vec<([[f64; 2]; 3], f64)> =
+                        run_segments.iter().flat_map(Segment::pieces).collect();
+                    let s0 = e.bspline(&pieces, 0.0);
+                    let s1 = e.bspline(&pieces, thickness);
+                    let up = e.direction([0.0, 0.0, 1.0]);
+                    let v = e.add(format!("VECTOR('',#{up},{})", real(thickness)));
+                    let surface = e.add(format!("SURFACE_OF_LINEAR_EXTRUSION('',#{s0},#{v})"));
+                    (
+                        e.edge(low[k], low[next], s0, true),
+                        e.edge(high[k], high[next], s1, true),
+                        surface,
+                        true,
+                    )
+                }
+            };
+            faces.push(e.face(
+                surface,
+                same_sense,
+                &[vec![
+                    (edge_low, true),
+                    (uprights[next], true),
+                    (edge_high, false),
+                    (uprights[k], false),
+                ]],
+            ));
+            bottom.push(edge_low);
+            top.push(edge_high);
+        }
+        bottoms.push(bottom);
+        tops.push(top);
+    }
+    let down = e.placement([0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]);
+    let down = e.add(format!("PLANE('',#{down})"));
+    let loops: Vec<Vec<(usize, bool)>> = bottoms
+        .iter()
+        .map(|edges| edges.iter().rev().map(|&x| (x, false)).collect())
+        .collect();
+    faces.push(e.face(down, true, &loops));
+    let up = e.placement([0.0, 0.0, thickness], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    let up = e.add(format!("PLANE('',#{up})"));
+    let loops: Vec<Vec<(usize, bool)>> = tops
+        .iter()
+        .map(|edges| edges.iter().map(|&x| (x, true)).collect())
+        .collect();
+    faces.push(e.face(up, true, &loops));
+    counts.planes += 2;
+    Ok((file(name, e, &faces), counts))
+}
+
+/// STEP text of the solid of revolution about z of the closed polygon
+/// `profile` of (r, z) points (counter-clockwise, every r > 0), named
+/// `name`; and its face counts. Each profile edge is a PLANE annulus
+/// (constant z), a CYLINDRICAL_SURFACE (constant r) or a CONICAL_SURFACE,
+/// bounded by full CIRCLE edges at its vertices and a seam LINE.
+pub fn revolution(name: &str, profile: &[[f64; 2]]) -> Result<(String, FaceCounts), String> {
+    let n = profile.len();
+    if n < 3 || profile.iter().any(|p| p[0].is_nan() || p[0] <= 0.0) {
+        return Err("a profile of at least three points off the axis is needed".to_string());
+    }
+    let mut e = Entities {
+        lines: Vec::new(),
+        frame: Frame::IDENTITY,
+    };
+    let mut counts = FaceCounts::default();
+    let vertices: Vec<usize> = profile
+        .iter()
+        .map(|p| e.vertex([p[0], 0.0, p[1]]))
+        .collect();
+    let circles: Vec<usize> = profile
+        .iter()
+        .zip(&vertices)
+        .map(|(p, &v)| {
+            let c = e.circle([0.0, 0.0, p[1]], p[0]);
+            e.edge(v, v, c, true)
+        })
+        .collect();
+    let mut faces = Vec::new();
+    for i in 0..n {
+        let j = (i + 1) % n;
+        let (p, q) = (profile[i], profile[j]);
+        let (dr, dz) = (q[0] - p[0], q[1] - p[1]);
+        if dr.hypot(dz) == 0.0 {
+            return Err("a profile with a repeated point".to_string());
+        }
+        // The profile runs counter-clockwise in (r, z): material on its
+        // left, so the outward normal in the (r, z) plane is (dz, -dr).
+        if dz.abs() < 1e-12 * dr.abs() {
+            counts.planes += 1;
+            let axis = if dr > 0.0 { -1.0 } else { 1.0 };
+            let place = e.placement([0.0, 0.0, p[1]], [0.0, 0.0, axis], [1.0, 0.0, 0.0]);
+            let plane = e.add(format!("PLANE('',#{place})"));
+            // The plane's normal is the outward one; the circles turn
+            // counter-clockwise about +z, so about the normal -z they run
+            // clockwise: the outer circle is used reversed there.
+            let (outer, inner) = if p[0] > q[0] { (i, j) } else { (j, i) };
+            let sense = axis > 0.0;
+            faces.push(e.face(
+                plane,
+                true,
+                &[
+                    vec![(circles[outer], sense)],
+                    vec![(circles[inner], !sense)],
+                ],
+            ));
+            continue;
+        }
+        let seam_line = e.line([p[0], 0.0, p[1]], [q[0], 0.0, q[1]]);
+        let seam = e.edge(vertices[i], vertices[j], seam_line, true);
+        // The outward normal (dz, -dr) points away from the axis when
+        // dz > 0; the cylinder's and the cone's own normals always do.
+        let away = dz > 0.0;
+        let surface = if dr.abs() < 1e-12 * dz.abs() {
+            counts.cylinders += 1;
+            let place = e.placement([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+            e.add(format!("CYLINDRICAL_SURFACE('',#{place},{})", real(p[0])))
+        } else {
+            counts.cones += 1;
+            // The cone's axis points the way its radius grows.
+            let axis = if (dr > 0.0) == (dz > 0.0) { 1.0 } else { -1.0 };
+            let place = e.placement([0.0, 0.0, p[1]], [0.0, 0.0, axis], [1.0, 0.0, 0.0]);
+            e.add(format!(
+                "CONICAL_SURFACE('',#{place},{},{})",
+                real(p[0]),
+                real((dr.abs() / dz.abs()).atan())
+            ))
+        };
+        // Counter-clockwise about the outward normal: with it pointing away
+        // from the axis, the lower circle forwards (circles turn
+        // counter-clockwise about +z), the seam up, the upper circle back,
+        // the seam down; pointing towards the axis, the reverse.
+        let (lower, upper) = if away { (i, j) } else { (j, i) };
+        // Whether the seam (p to q) runs up.
+        let up = away;
+        let edges = if away {
+            vec![
+                (circles[lower], true),
+                (seam, up),
+                (circles[upper], false),
+                (seam, !up),
+            ]
+        } else {
+            vec![
+                (seam, up),
+                (circles[upper], true),
+                (seam, !up),
+                (circles[lower], false),
+            ]
+        };
+        faces.push(e.face(surface, away, &[edges]));
+    }
+    Ok((file(name, e, &faces), counts))
+}
+
+/// The whole file: header, product and context entities, the shell of
+/// `faces`.
+fn file(name: &str, mut e: Entities, faces: &[usize]) -> String {
+    let list: Vec<String> = faces.iter().map(|f| format!("#{f}")).collect();
+    let shell = e.add(format!("CLOSED_SHELL('',({}))", list.join(",")));
+    let brep = e.add(format!("MANIFOLD_SOLID_BREP('{name}',#{shell})"));
+    let frame = e.frame;
+    e.frame = Frame::IDENTITY;
+    let origin = e.placement([0.0; 3], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    e.frame = frame;
+    let mm = e.add("(LENGTH_UNIT() NAMED_UNIT(*) SI_UNIT(.MILLI.,.METRE.))".to_string());
+    let rad = e.add("(NAMED_UNIT(*) PLANE_ANGLE_UNIT() SI_UNIT($,.RADIAN.))".to_string());
+    let sr = e.add("(NAMED_UNIT(*) SI_UNIT($,.STERADIAN.) SOLID_ANGLE_UNIT())".to_string());
+    let uncertainty = e.add(format!(
+        "UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE({}),#{mm},'distance_accuracy_value','confusion accuracy')",
+        real(UNCERTAINTY)
+    ));
+    let context = e.add(format!(
+        "(GEOMETRIC_REPRESENTATION_CONTEXT(3) GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((#{uncertainty})) \
+         GLOBAL_UNIT_ASSIGNED_CONTEXT((#{mm},#{rad},#{sr})) REPRESENTATION_CONTEXT('',''))"
+    ));
+    let shape = e.add(format!(
+        "ADVANCED_BREP_SHAPE_REPRESENTATION('{name}',(#{origin},#{brep}),#{context})"
+    ));
+    let app = e.add("APPLICATION_CONTEXT('automotive_design')".to_string());
+    e.add(format!(
+        "APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,#{app})"
+    ));
+    let product_context = e.add(format!("PRODUCT_CONTEXT('',#{app},'mechanical')"));
+    let product = e.add(format!(
+        "PRODUCT('{name}','{name}','',(#{product_context}))"
+    ));
+    e.add(format!(
+        "PRODUCT_RELATED_PRODUCT_CATEGORY('part',$,(#{product}))"
+    ));
+    let formation = e.add(format!("PRODUCT_DEFINITION_FORMATION('','',#{product})"));
+    let definition_context = e.add(format!(
+        "PRODUCT_DEFINITION_CONTEXT('part definition',#{app},'design')"
+    ));
+    let definition = e.add(format!(
+        "PRODUCT_DEFINITION('design','',#{formation},#{definition_context})"
+    ));
+    let definition_shape = e.add(format!("PRODUCT_DEFINITION_SHAPE('','',#{definition})"));
+    e.add(format!(
+        "SHAPE_DEFINITION_REPRESENTATION(#{definition_shape},#{shape})"
+    ));
+    let mut out = String::with_capacity(64 * e.lines.len() + 1024);
+    out.push_str("ISO-10303-21;\nHEADER;\n");
+    let _ = writeln!(out, "FILE_DESCRIPTION(('{name}'),'2;1');");
+    let _ = writeln!(
+        out,
+        "FILE_NAME('{name}.step','2000-01-01T00:00:00',(''),(''),'ackerforge','ackerforge','');"
+    );
+    let _ = writeln!(out, "FILE_SCHEMA(('{SCHEMA}'));");
+    out.push_str("ENDSEC;\nDATA;\n");
+    for (i, line) in e.lines.iter().enumerate() {
+        let _ = writeln!(out, "#{}={line};", i + 1);
+    }
+    out.push_str("ENDSEC;\nEND-ISO-10303-21;\n");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every edge is used exactly twice, once each way (a closed shell).
+    fn edges_paired(text: &str) -> bool {
+        let mut uses: std::collections::HashMap<String, (usize, usize)> = Default::default();
+        for line in text.lines() {
+            if let Some(rest) = line.split_once("=ORIENTED_EDGE('',*,*,") {
+                let (edge, flag) = rest.1.split_once(',').unwrap();
+                let entry = uses.entry(edge.to_string()).or_default();
+                if flag.starts_with(".T.") {
+                    entry.0 += 1;
+                } else {
+                    entry.1 += 1;
+                }
+            }
+        }
+        !uses.is_empty() && uses.values().all(|&(t, f)| t == 1 && f == 1)
+    }
+
+    #[test]
+    fn a_prism_of_lines_arcs_and_a_smooth_run_has_one_face_per_run() {
+        // A square with a rounded corner, a wavy top (two tangent arcs) and
+        // a round hole.
+        let wave = BulgePolyline {
+            points: vec![
+                [0.0, 0.0],
+                [10.0, 0.0],
+                [10.0, 8.0],
+                [12.0, 10.0],
+                [5.0, 10.0],
+                [0.0, 10.0],
+            ],
+            bulges: vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        };
+        let mut outline = wave.clone();
+        outline.bulges[2] = (std::f64::consts::PI / 8.0).tan();
+        outline.points[3] = [8.0, 10.0];
+        outline.bulges[3] = 0.2;
+        outline.bulges[4] = -0.2;
+        let hole = BulgePolyline::circle([4.0, 4.0], 1.0).reversed();
+        let (text, counts) = prism("p", &outline, &[&hole], 3.0, &Frame::IDENTITY).unwrap();
+        assert!(edges_paired(&text));
+        assert_eq!(text.matches("MANIFOLD_SOLID_BREP(").count(), 1);
+        // The rounded corner joins its straight side without a corner: one
+        // B-spline face with it; the wave another; the hole two cylinders.
+        assert_eq!(counts.cylinders, 2, "{counts:?}");
+        assert_eq!(counts.splines, 2, "{counts:?}");
+        assert_eq!(counts.planes, 2 + 2, "{counts:?}");
+        assert_eq!(text.matches("ADVANCED_FACE(").count(), counts.total());
+        assert!(text.contains("CYLINDRICAL_SURFACE(") && text.contains("RATIONAL_B_SPLINE_CURVE("));
+        assert_eq!(
+            text,
+            prism("p", &outline, &[&hole], 3.0, &Frame::IDENTITY)
+                .unwrap()
+                .0
+        );
+    }
+
+    #[test]
+    fn tangents_follow_the_arc() {
+        // Counter-clockwise half circle from (1, 0) to (-1, 0): up at the
+        // start, down at the end.
+        let s = Segment {
+            a: [1.0, 0.0],
+            b: [-1.0, 0.0],
+            bulge: 1.0,
+        };
+        let (t0, t1) = s.tangents();
+        assert!(t0[0].abs() < 1e-12 && (t0[1] - 1.0).abs() < 1e-12, "{t0:?}");
+        assert!(t1[0].abs() < 1e-12 && (t1[1] + 1.0).abs() < 1e-12, "{t1:?}");
+    }
+
+    #[test]
+    fn bezier_pieces_lie_on_their_arc() {
+        let s = Segment {
+            a: [3.0, 0.0],
+            b: [-3.0, 0.0],
+            bulge: 1.0,
+        };
+        let pieces = s.pieces();
+        assert_eq!(pieces.len(), 2);
+        for (p, w) in pieces {
+            // The rational Bezier's midpoint (t = 1/2) is on the circle.
+            let den = 0.5 + 0.5 * w;
+            let m = [
+                (0.25 * p[0][0] + 0.5 * w * p[1][0] + 0.25 * p[2][0]) / den,
+                (0.25 * p[0][1] + 0.5 * w * p[1][1] + 0.25 * p[2][1]) / den,
+            ];
+            assert!((m[0].hypot(m[1]) - 3.0).abs() < 1e-12, "{m:?}");
+        }
+    }
+
+    #[test]
+    fn a_revolution_has_a_face_per_profile_edge() {
+        let profile = [
+            [5.0, 0.0],
+            [20.0, 0.0],
+            [20.0, 4.0],
+            [12.0, 9.0],
+            [5.0, 9.0],
+        ];
+        let (text, counts) = revolution("r", &profile).unwrap();
+        assert!(edges_paired(&text));
+        assert_eq!((counts.planes, counts.cylinders, counts.cones), (2, 2, 1));
+        assert!(revolution("r", &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]).is_err());
+    }
+
+    #[test]
+    fn reals_always_have_a_decimal_point() {
+        assert_eq!(real(1.0), "1.");
+        assert_eq!(real(-2.5), "-2.5");
+        assert_eq!(real(1e-7), "1.E-7");
+        assert_eq!(real(0.0), "0.");
+    }
+}

@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""OpenCascade's view of STEP files: read + transfer time, failed entities,
+solids, faces by surface type, BRepCheck_Analyzer and BRepAlgoAPI_Check
+validity, file size. Exits 1 when a file is invalid, has failed entities
+or is not one solid.
+
+usage: step_figures.py FILE.step [FILE.step ...]
+"""
+
+import os
+import sys
+import time
+
+
+def figures(path):
+    from OCP.STEPControl import STEPControl_Reader
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.BRepCheck import BRepCheck_Analyzer
+    from OCP.BRepAlgoAPI import BRepAlgoAPI_Check
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopAbs import TopAbs_SOLID, TopAbs_FACE
+    from OCP.BRepAdaptor import BRepAdaptor_Surface
+    from OCP.TopoDS import TopoDS
+    from OCP.GeomAbs import GeomAbs_Plane, GeomAbs_Cylinder, GeomAbs_Cone, GeomAbs_Torus, GeomAbs_BSplineSurface, GeomAbs_SurfaceOfExtrusion
+    names = {GeomAbs_Plane: "plane", GeomAbs_Cylinder: "cylinder", GeomAbs_Cone: "cone", GeomAbs_Torus: "torus", GeomAbs_BSplineSurface: "bspline", GeomAbs_SurfaceOfExtrusion: "extrusion"}
+    started = time.time()
+    reader = STEPControl_Reader()
+    problems = []
+    if reader.ReadFile(path) != IFSelect_RetDone:
+        return None, ["cannot read"]
+    if not reader.WS().ModelCheckList().IsEmpty(True):
+        problems.append("failed entities on load")
+    roots = reader.NbRootsForTransfer()
+    if reader.TransferRoots() != roots:
+        problems.append("not every root transferred")
+    shape = reader.OneShape()
+    seconds = time.time() - started
+    solids = 0
+    ex = TopExp_Explorer(shape, TopAbs_SOLID)
+    while ex.More():
+        solids += 1
+        ex.Next()
+    kinds = {}
+    ex = TopExp_Explorer(shape, TopAbs_FACE)
+    while ex.More():
+        kind = BRepAdaptor_Surface(TopoDS.Face(ex.Current())).GetType()
+        kinds[names.get(kind, str(kind))] = kinds.get(names.get(kind, str(kind)), 0) + 1
+        ex.Next()
+    if solids != 1:
+        problems.append("%d solids" % solids)
+    if not BRepCheck_Analyzer(shape).IsValid():
+        problems.append("BRepCheck_Analyzer: invalid")
+    if not BRepAlgoAPI_Check(shape).IsValid():
+        problems.append("BRepAlgoAPI_Check: invalid")
+    from OCP.GProp import GProp_GProps
+    from OCP.BRepGProp import BRepGProp
+    props = GProp_GProps()
+    BRepGProp.VolumeProperties_s(shape, props)
+    if not props.Mass() > 0:
+        problems.append("volume %.6g not positive" % props.Mass())
+    return {"seconds": seconds, "faces": sum(kinds.values()), "kinds": kinds, "bytes": os.path.getsize(path), "volume": props.Mass()}, problems
+
+
+def main(paths):
+    bad = 0
+    for path in paths:
+        f, problems = figures(path)
+        if f:
+            print("%s %s %.0f kB, %d faces %s, read %.2f s, volume %.1f %s" % ("FAIL" if problems else "ok  ", os.path.basename(path), f["bytes"] / 1e3, f["faces"], f["kinds"], f["seconds"], f["volume"], "; ".join(problems)))
+        else:
+            print("FAIL %s %s" % (path, problems))
+        bad += bool(problems)
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
