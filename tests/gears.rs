@@ -4,10 +4,10 @@
 mod common;
 
 use ackerforge::design::Design;
-use ackerforge::gears::noncircular::mesh::{Contour, MeshSettings};
 use ackerforge::gears::noncircular::pair::generate;
+use ackerforge::gears::noncircular::roll::{Contour, MeshSettings};
 use ackerforge::gears::noncircular::verify::{verify, VerifySettings};
-use ackerforge::gears::noncircular::ConstantRatio;
+use ackerforge::gears::transmission::ConstantRatio;
 use common::*;
 
 fn involute(x: f64) -> f64 {
@@ -180,8 +180,8 @@ fn thesis_pairs_report_teeth_and_verification() {
 
 /// The two-lobe example: psi = phi - 0.08 sin(2 phi), 24 teeth, module 1.5.
 pub fn two_lobe() -> (
-    ackerforge::gears::noncircular::ExpressionLaw,
-    ackerforge::design::Noncircular,
+    ackerforge::gears::transmission::ExpressionLaw,
+    ackerforge::gears::noncircular::PairSpec,
 ) {
     let design = Design::load(&template()).unwrap();
     let mut p = design.steering.as_ref().unwrap().noncircular.clone();
@@ -191,7 +191,7 @@ pub fn two_lobe() -> (
     p.keyway_depth = 1.4;
     p.normal_backlash = 0.05;
     p.outline_tolerance = 2e-6;
-    let law = ackerforge::gears::noncircular::ExpressionLaw(
+    let law = ackerforge::gears::transmission::ExpressionLaw(
         ackerforge::math::expr::Expr::parse("phi - 0.08*sin(2*phi)").unwrap(),
     );
     (law, p)
@@ -229,4 +229,45 @@ fn a_closed_two_lobe_pair_meshes_all_round() {
     assert!(v.te_forward_deg < 1e-4 && v.te_back_deg < 1e-4, "{v:?}");
     assert!(v.free_play_deg.0 > 0.0);
     assert!(v.contact_ratio.0 > 1.1, "{:?}", v.contact_ratio);
+}
+
+#[test]
+fn a_sector_past_half_a_turn_keeps_its_body_behind_the_teeth() {
+    // 1000 deg of steering-wheel lock: the 4WS drive sector spans 185 deg,
+    // leaving 175 deg for the body arc.
+    let text = template_with("wheel_lock_deg = 540 ", "wheel_lock_deg = 1000 ")
+        .replace("modes = [\"2ws\", \"4ws\"]", "modes = [\"4ws\"]")
+        .replace("reference = \"thesis\"", "reference = \"none\"")
+        .replace("body_radius_mm = 35 ", "body_radius_mm = 22 ")
+        .replace("bore_diameter_mm = 25", "bore_diameter_mm = 20")
+        .replace("keyway_width_mm = 8 ", "keyway_width_mm = 6 ")
+        .replace("keyway_depth_mm = 3.3", "keyway_depth_mm = 2.8");
+    let design = design_from(&text).unwrap();
+    let build = ackerforge::pipeline::run(&design).unwrap();
+    let failed = build.failed_checks();
+    assert!(failed.is_empty(), "{failed:#?}");
+    let part = build
+        .parts
+        .iter()
+        .find(|p| p.id == "front-4ws-drive")
+        .unwrap();
+    let faces = &part.properties["end_faces_deg"];
+    let span = (faces[0].as_f64().unwrap() - faces[1].as_f64().unwrap()).rem_euclid(360.0);
+    assert!(span > 184.0 && span < 186.0, "{span}");
+    // From the written DXF alone: the bore's centre (the gear's axis) lies
+    // inside the outline, and the region and area checks ran on it.
+    let outline = ackerforge::pipeline::mesh_check::outline_of(
+        build.files.get("dxf/front-4ws-drive.dxf").unwrap(),
+        "drive",
+    )
+    .unwrap();
+    let points = outline.sample_closed(1e-3);
+    assert_eq!(
+        ackerforge::geometry::region::winding(&points, [0.0, 0.0]).abs(),
+        1
+    );
+    for id in ["dxf-region-front-4ws-drive", "dxf-area-front-4ws-drive"] {
+        let c = build.checks.iter().find(|c| c.id == id).unwrap();
+        assert!(c.pass, "{c:?}");
+    }
 }

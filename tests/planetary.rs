@@ -170,7 +170,7 @@ fn sun_and_planet_are_written_and_mesh_by_an_independent_roll() {
 
 /// The OUTLINE of a written gear DXF, re-read and sampled (64 points per
 /// element).
-fn written_outline(build: &ackerforge::build::Build, path: &str) -> Vec<[f64; 2]> {
+fn written_outline(build: &ackerforge::pipeline::Outcome, path: &str) -> Vec<[f64; 2]> {
     let bytes = build.files.get(path).expect("gear DXF");
     let read = ackerforge::export::dxf::read(bytes, path).unwrap();
     let outline = &read
@@ -216,8 +216,8 @@ fn over_pins_figure_matches_a_pin_placed_in_the_written_outline() {
 #[test]
 fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
     use ackerforge::gears::internal::{generate, InternalSpec};
-    use ackerforge::gears::noncircular::ConstantRatio;
-    use ackerforge::meshcheck::{self, Limits};
+    use ackerforge::gears::transmission::ConstantRatio;
+    use ackerforge::pipeline::mesh_check::{self, Limits};
     use std::f64::consts::PI;
     let (_, build) = common::thesis_build();
     let ring = &build.rings[0];
@@ -255,7 +255,7 @@ fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
     // The independent roll can fail: the ring with the synthesis's tip
     // (d - 2m, not raised) works on the planet's fillet, and the free play
     // shrinks there.
-    let planet = meshcheck::outline_of(
+    let planet = mesh_check::outline_of(
         build.files.get("dxf/planetary-planet.dxf").unwrap(),
         "planet",
     )
@@ -290,7 +290,7 @@ fn ring_is_cut_by_a_shaper_and_meshes_with_the_planet() {
     };
     let roll = |tip: f64| {
         let g = generate(&spec(tip)).unwrap();
-        meshcheck::check(&g.toothed, &planet, 33.75, &ConstantRatio(-2.5), &limits)
+        mesh_check::check(&g.toothed, &planet, 33.75, &ConstantRatio(-2.5), &limits)
     };
     let nominal = roll(55.0);
     assert!(nominal.max_error_deg > 1e-4, "{}", nominal.max_error_deg);
@@ -313,7 +313,7 @@ fn a_profile_shifted_set_is_cut_and_meshes() {
         "allow_profile_shift = true\nteeth = [13, 26, 65]\nplanets = 3 ",
     );
     let design = common::design_from(&text).unwrap();
-    let build = ackerforge::build::assemble(&design).unwrap();
+    let build = ackerforge::pipeline::run(&design).unwrap();
     let chosen = build.analysis.planetary.as_ref().unwrap().chosen();
     let x = chosen.shifts[0];
     let need = ackerforge::gears::planetary::min_shift(13, 20f64.to_radians());
@@ -378,4 +378,93 @@ fn between_pins_figure_matches_a_pin_placed_in_the_written_ring() {
     }
     let measured = 2.0 * lo - dp; // 90 teeth: pins in opposite spaces
     assert!((measured - want).abs() < 2e-4, "{measured} vs {want}");
+}
+
+#[test]
+fn every_set_the_synthesis_returns_for_ratios_3_to_9_meshes_with_its_ring() {
+    use ackerforge::pipeline::analysis::planetary::PlanetaryAnalysis;
+    use ackerforge::pipeline::{planetary, Solids, Stage};
+    let (mut built, mut refused) = (Vec::new(), Vec::new());
+    for ratio in 3..=9 {
+        let text = common::template_with(
+            "planetary_ratio = 6.0 ",
+            &format!("planetary_ratio = {ratio}.0 "),
+        )
+        .replace("reference = \"thesis\"", "reference = \"none\"");
+        let design = common::design_from(&text).unwrap();
+        let pd = design.planetary.as_ref().unwrap();
+        let (all, best) = search(&pd.spec);
+        if ratio == 4 {
+            let c = &all[best.unwrap()];
+            assert_eq!((c.teeth, c.planets), ([21, 21, 63], 4));
+        }
+        // The chosen set, and every valid set with an odd planet (the
+        // phase a space on -x gives differs from the even planets' there).
+        let mut seen = Vec::new();
+        let chosen = best.map(|b| all[b].teeth);
+        for c in all
+            .iter()
+            .filter(|c| c.violations.is_empty() && (c.teeth[1] % 2 == 1 || Some(c.teeth) == chosen))
+        {
+            if seen.contains(&c.teeth) {
+                continue;
+            }
+            seen.push(c.teeth);
+            let pa = PlanetaryAnalysis {
+                candidates: vec![c.clone()],
+                chosen: 0,
+                forced: false,
+            };
+            let mut stage = Stage::default();
+            match planetary::build(&design, pd, &pa, Solids::Skip, &mut stage) {
+                Ok((_, ring)) => {
+                    let failed: Vec<_> = stage.checks.iter().filter(|k| !k.pass).collect();
+                    assert!(failed.is_empty(), "{:?}: {failed:#?}", c.teeth);
+                    assert_eq!(ring.mesh.crossings, 0, "{:?}", c.teeth);
+                    built.push(c.teeth);
+                }
+                // A refusal must say which limit, and never for a chosen set.
+                Err(e) => {
+                    assert_ne!(Some(c.teeth), chosen, "{e}");
+                    assert!(e.to_string().contains("allowed:"), "{e}");
+                    refused.push((c.teeth, e.to_string()));
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{} sets built: {built:?}; refused: {refused:#?}",
+        built.len()
+    );
+    assert!(built.iter().any(|t| t[1] % 2 == 1));
+    assert!(built.contains(&[21, 21, 63]) && built.contains(&[18, 36, 90]));
+}
+
+#[test]
+fn closed_pairs_build_over_the_documented_pressure_angles() {
+    // The rack's tip radius is ISO 53's 0.38 m up to about 23.2 deg and the
+    // largest the profile allows (less a tenth) above: no cutter existed
+    // at 25 or 30 deg before.
+    let closed =
+        std::fs::read_to_string(common::root().join("templates/closed-two-lobe.toml")).unwrap();
+    for deg in [14.5, 20.0, 25.0, 30.0] {
+        let text = closed.replace(
+            "[[gears.closed]]\n",
+            &format!("[[gears.closed]]\npressure_angle_deg = {deg}\n"),
+        );
+        let design = common::design_from(&text).unwrap();
+        match ackerforge::pipeline::run(&design) {
+            Ok(build) => {
+                assert_eq!(build.closed.len(), 2);
+                let failed = build.failed_checks();
+                assert!(failed.is_empty(), "{deg} deg: {failed:#?}");
+                assert!(deg >= 20.0);
+            }
+            // At 14.5 deg this law's lobes are undercut: a real limit, named.
+            Err(e) => assert!(
+                deg == 14.5 && e.to_string().contains("undercuts"),
+                "{deg} deg: {e}"
+            ),
+        }
+    }
 }

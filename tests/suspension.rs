@@ -20,7 +20,11 @@ fn thesis_tables_reproduce() {
         .collect();
     assert!(rows.len() >= 120, "{} suspension rows", rows.len());
     for c in &rows {
-        assert_eq!(c.status, ackerforge::report::thesis::Status::Pass, "{c:?}");
+        assert_eq!(
+            c.status,
+            ackerforge::pipeline::thesis::Status::Pass,
+            "{c:?}"
+        );
     }
     for id in [
         "t5.4-rest-theta1",
@@ -149,7 +153,7 @@ fn input_error(text: &str) -> String {
     let d = common::design_from(text);
     let err = match d {
         Err(e) => e,
-        Ok(d) => ackerforge::build::assemble(&d).err().expect("an error"),
+        Ok(d) => ackerforge::pipeline::run(&d).err().expect("an error"),
     };
     assert_eq!(err.exit_code(), 2);
     err.to_string()
@@ -245,13 +249,13 @@ fn report_carries_the_sweep_contract() {
     }
 }
 
-fn concept(name: &str) -> (Design, ackerforge::build::Build) {
+fn concept(name: &str) -> (Design, ackerforge::pipeline::Outcome) {
     let d = Design::load(&common::root().join(format!("templates/{name}.toml"))).unwrap();
-    let b = ackerforge::build::assemble(&d).unwrap();
+    let b = ackerforge::pipeline::run(&d).unwrap();
     (d, b)
 }
 
-fn camber_change_range(b: &ackerforge::build::Build) -> (f64, f64) {
+fn camber_change_range(b: &ackerforge::pipeline::Outcome) -> (f64, f64) {
     let f = &b.analysis.suspension.as_ref().unwrap().sweep.figures;
     f.iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
@@ -280,7 +284,7 @@ fn concepts_reproduce_the_camber_and_lateral_curves() {
     );
     // Fig 4.20 and section 4.4: the final design moves the wheel less.
     let (_, fin) = common::thesis_build();
-    let lat = |b: &ackerforge::build::Build| b.analysis.suspension.as_ref().unwrap().lateral;
+    let lat = |b: &ackerforge::pipeline::Outcome| b.analysis.suspension.as_ref().unwrap().lateral;
     let (f, e) = (lat(&fin), lat(&equal));
     assert!(f.0 < 0.6 * e.0 && f.1 < 0.35 * e.1, "{f:?} vs {e:?}");
     assert!((e.0 - 57.5).abs() < 0.5 && (f.1 - 16.6).abs() < 0.1);
@@ -398,7 +402,7 @@ fn solids_are_placed_on_the_solved_pose_and_checked() {
 fn solids_at_a_requested_pose_and_sizes_that_do_not_fit() {
     let text = common::template_with("pose_mm = 0.0 ", "pose_mm = 250.0 ");
     let d = common::design_from(&text).unwrap();
-    let b = ackerforge::build::assemble(&d).unwrap();
+    let b = ackerforge::pipeline::run(&d).unwrap();
     let tyre = b.parts.iter().find(|p| p.id == "tyre").unwrap();
     let z = tyre.properties["axis_start_mm"][2].as_f64().unwrap();
     assert!((z - 250.0).abs() < 1e-6, "{z}");
@@ -475,5 +479,68 @@ fn a_design_pose_at_a_toggle_is_rejected() {
             c > 100.0 * ackerforge::suspension::TOGGLE_CONDITIONING,
             "{c}"
         );
+    }
+}
+
+#[test]
+fn a_knuckle_that_cambers_carries_its_stub_axle_rigidly() {
+    use ackerforge::suspension::layout::{layout, PartKind};
+    // I 10 mm outboard: the arms no longer form a parallelogram, so the
+    // knuckle turns with the travel.
+    let text = common::template_with("I = [-876.0, -351.0]", "I = [-886.0, -351.0]")
+        .replace("closed_form = \"thesis\"", "closed_form = \"none\"")
+        .replace("reference = \"thesis\"", "reference = \"none\"");
+    let design = common::design_from(&text).unwrap();
+    let analysis = ackerforge::pipeline::analysis::analyse_before_clearance(&design).unwrap();
+    let spring_range = analysis.suspension.as_ref().unwrap().spring_range();
+    let s = design.suspension.as_ref().unwrap();
+    let (m, sizes) = (&s.mechanism, &s.solids.as_ref().unwrap().sizes);
+    let zs = [-250.0, -120.0, 0.0, 130.0, 250.0];
+    let poses = m.newton_at_z(&zs).unwrap();
+    let [j, k] = m.roles.kingpin.unwrap();
+    let tilt: Vec<f64> = poses
+        .iter()
+        .map(|p| {
+            let d = [
+                p.points[j][0] - p.points[k][0],
+                p.points[j][1] - p.points[k][1],
+            ];
+            d[0].atan2(d[1]).to_degrees()
+        })
+        .collect();
+    let turn = tilt.iter().cloned().fold(f64::MIN, f64::max)
+        - tilt.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(turn > 0.3, "the knuckle turns only {turn} deg");
+    let stub = |p| {
+        let parts = layout(m, p, sizes, spring_range).unwrap();
+        let c = parts
+            .into_iter()
+            .find(|c| c.kind == PartKind::StubAxle)
+            .unwrap();
+        (c.start, c.end)
+    };
+    let dist = |a: [f64; 3], b: [f64; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    let rest = stub(&poses[2]);
+    // Rigid on the knuckle: its length, and the distance of its inner end
+    // from the kingpin's lower end K, stay as at rest.
+    let iso_k = |p: &ackerforge::suspension::Pose| [sizes.wheel_x, -p.points[k][0], p.points[k][1]];
+    for p in &poses {
+        let (a, b) = stub(p);
+        assert!((dist(a, b) - dist(rest.0, rest.1)).abs() < 1e-9);
+        assert!((dist(a, iso_k(p)) - dist(rest.0, iso_k(&poses[2]))).abs() < 1e-9);
+    }
+    // The clearance model, which checks every part for rigidity over the
+    // travel, can be made (this failed with a stub axle kept horizontal).
+    if let Err(e) = ackerforge::clearance::Quarter::new(
+        m,
+        sizes,
+        spring_range,
+        s.travel,
+        [-0.5, 0.5],
+        Vec::new(),
+    ) {
+        panic!("{e}");
     }
 }

@@ -1,3 +1,8 @@
-//! Plane geometry helpers shared by the exporters.
+//! Plane geometry: vectors, arc fitting of curves, intersections and
+//! distances. Imports only `math`.
 
 pub mod arcfit;
+pub mod intersect;
+pub mod region;
+pub mod round_teeth;
+pub mod vec2;

@@ -1,0 +1,309 @@
+//! Closed non-circular pairs from a transmission law with a whole number
+//! of teeth and the centre distance solved (the `closed-pair` command and
+//! `[[gears.closed]]` in a design): DXF, STEP and STL written and re-read,
+//! the outlines rolled over a full turn, every figure checked.
+
+pub use crate::design::ClosedLaw;
+use crate::error::{Error, Result};
+use crate::export::dxf::DxfDocument;
+use crate::export::OutputSet;
+use crate::gears::noncircular::pair::{closed_pair, ClosedPair};
+use crate::gears::noncircular::roll::Contour;
+use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
+use crate::gears::noncircular::PairSpec;
+use crate::gears::transmission::{PeriodicTableLaw, Transmission};
+use crate::geometry::arcfit::BulgePolyline;
+use crate::math::spline::CubicSpline;
+use crate::pipeline::analysis::Check;
+use crate::pipeline::gear_dxf::{gear_document, r12_copy};
+use crate::pipeline::max_deviation;
+use crate::pipeline::mesh_check::outline_of;
+use crate::pipeline::Part;
+
+/// A generated, written and verified closed pair.
+pub struct ClosedPairBuild {
+    /// The pair.
+    pub pair: ClosedPair,
+    /// Rolling verification of the re-read outlines.
+    pub verification: Verification,
+    /// Largest distance between a written outline and the generated one, mm.
+    pub dxf_deviation: f64,
+    /// Checks of the rolled outlines and of the written STEP and STL files.
+    pub checks: Vec<Check>,
+    /// The drive and driven gears and the assembly drawing, for the
+    /// manifest.
+    pub parts: Vec<Part>,
+    /// The pair's contract and figures (report.json of `closed-pair`).
+    pub report: serde_json::Value,
+    /// Files: the two gears' and the assembly's DXF, step/, stl/.
+    pub files: OutputSet,
+}
+
+/// Where a closed pair's files go and how its checks are named.
+#[derive(Debug, Clone, Copy)]
+pub struct Naming<'a> {
+    /// Directory of the DXF files ("" or "dxf/").
+    pub dxf_dir: &'a str,
+    /// Prefix of every file name and check id ("" or "closed-<id>-").
+    pub prefix: &'a str,
+    /// Also write each gear as R12 (dxf-r12/), for old CAM.
+    pub r12: bool,
+}
+
+impl Naming<'static> {
+    /// The `closed-pair` command's names: drive.dxf, driven.dxf, pair.dxf.
+    pub const ALONE: Naming<'static> = Naming {
+        dxf_dir: "",
+        prefix: "",
+        r12: false,
+    };
+}
+
+/// How the report names a law.
+fn describe(law: &ClosedLaw) -> String {
+    match law {
+        ClosedLaw::Expression(e) => e.text.clone(),
+        ClosedLaw::Table(path) => format!("table {}", path.display()),
+    }
+}
+
+/// A table over one turn as a periodic law: psi - theta through the points
+/// but the last (which must be the first one turn on), by a periodic spline.
+pub fn periodic_table(path: &std::path::Path) -> Result<PeriodicTableLaw> {
+    use std::f64::consts::TAU;
+    let points = crate::pipeline::mesh_check::table_points(path)?;
+    let file = path.display().to_string();
+    let (first, last) = (points[0], points[points.len() - 1]);
+    let turn = |d: f64| (d - TAU).abs() < 1e-9_f64.to_radians();
+    if !turn(last.0 - first.0) || !turn(last.1 - first.1) {
+        return Err(Error::input(
+            &file,
+            (0, 0),
+            "law table",
+            format!(
+                "theta {:.6}..{:.6} deg, psi {:.6}..{:.6} deg",
+                first.0.to_degrees(),
+                last.0.to_degrees(),
+                first.1.to_degrees(),
+                last.1.to_degrees()
+            ),
+            "one turn: the last line 360 deg after the first in both theta and psi",
+        ));
+    }
+    if points.len() < 5 {
+        return Err(Error::input(
+            &file,
+            (0, 0),
+            "law table",
+            format!("{} points", points.len()),
+            "at least 4 points in the turn plus the closing one",
+        ));
+    }
+    let residual: Vec<(f64, f64)> = points[..points.len() - 1]
+        .iter()
+        .map(|(t, p)| (*t, p - t))
+        .collect();
+    Ok(PeriodicTableLaw(CubicSpline::periodic(&residual, TAU)))
+}
+
+/// Build a closed pair with `teeth` teeth each from its law and the gear
+/// sizes and limits in `p` (its centre distance is replaced); `locate`
+/// turns a pair that cannot be made (found, allowed) into the caller's
+/// located error.
+pub fn build(
+    source: &ClosedLaw,
+    teeth: usize,
+    p: &PairSpec,
+    naming: Naming<'_>,
+    locate: &dyn Fn(String, &str) -> Error,
+) -> Result<ClosedPairBuild> {
+    let table;
+    let law: &dyn Transmission = match source {
+        ClosedLaw::Expression(e) => &e.law,
+        ClosedLaw::Table(path) => {
+            table = periodic_table(path)?;
+            &table
+        }
+    };
+    let law_text = describe(source);
+    let pair = closed_pair(law, p, teeth).map_err(|e| {
+        locate(
+            format!("{}: {e}", crate::error::excerpt(&law_text)),
+            "a law that gives two convex closed gears with these teeth",
+        )
+    })?;
+    let a = pair.center_distance;
+    let Naming {
+        dxf_dir,
+        prefix,
+        r12: write_r12,
+    } = naming;
+    let mut files = OutputSet::default();
+    let mut assembly = DxfDocument::new();
+    let mut reread = Vec::new();
+    let mut dxf_deviation: f64 = 0.0;
+    let mut checks = Vec::new();
+    let mut parts = Vec::new();
+    let gears = [
+        ("drive", &pair.drive, &pair.pitch.0, 0.0),
+        ("driven", &pair.driven, &pair.pitch.1, a),
+    ];
+    for (name, gear, pitch, dx) in gears {
+        let mut doc = DxfDocument::new();
+        gear_document(gear, (pitch, true), 0.0, &mut doc, 0.1 * a);
+        gear_document(gear, (pitch, true), dx, &mut assembly, 0.1 * a);
+        let bytes = doc.to_bytes()?;
+        let path = format!("{dxf_dir}{prefix}{name}.dxf");
+        let outline = outline_of(&bytes, &path)?;
+        // The written outline against the generated one, vertex by vertex.
+        let exact = |t: f64| {
+            let n = gear.outline.points.len();
+            let i = (t.floor() as usize).min(n - 1);
+            crate::geometry::arcfit::point_on_segment(
+                gear.outline.points[i],
+                gear.outline.points[(i + 1) % n],
+                gear.outline.bulges[i],
+                t - i as f64,
+            )
+        };
+        let open = BulgePolyline {
+            points: outline
+                .points
+                .iter()
+                .copied()
+                .chain(outline.points.first().copied())
+                .collect(),
+            bulges: outline.bulges.iter().copied().chain([0.0]).collect(),
+        };
+        dxf_deviation = dxf_deviation.max(max_deviation(
+            &open,
+            &exact,
+            0.0,
+            gear.outline.points.len() as f64,
+        ));
+        reread.push(Contour::new(&outline));
+        files.add(&path, bytes);
+        let id = format!("{prefix}{name}");
+        let r12 = if write_r12 {
+            Some(r12_copy(
+                &id,
+                gear,
+                (pitch, true),
+                0.1 * a,
+                &mut files,
+                &mut checks,
+            )?)
+        } else {
+            None
+        };
+        let (step, stl) = crate::pipeline::solids::extruded_part(
+            &id,
+            &gear.outline,
+            &[&gear.bore],
+            p.face_width,
+            None,
+            &mut files,
+            &mut checks,
+        )?;
+        parts.push(Part {
+            id,
+            kind: if name == "drive" {
+                "closed-noncircular-drive-gear"
+            } else {
+                "closed-noncircular-driven-gear"
+            },
+            files: [
+                ("dxf", Some(path)),
+                ("step", Some(step)),
+                ("stl", Some(stl)),
+                ("dxf-r12", r12),
+            ]
+            .into_iter()
+            .filter_map(|(k, v)| Some((k, v?)))
+            .collect(),
+            properties: serde_json::json!({
+                "teeth": teeth,
+                "module_mm": p.module,
+                "center_distance_mm": a,
+                "face_width_mm": p.face_width,
+                "bore_diameter_mm": p.bore_diameter,
+                "outline_arcs": gear.outline.points.len(),
+            }),
+        });
+    }
+    let assembly_path = format!("{dxf_dir}{prefix}pair.dxf");
+    files.add(&assembly_path, assembly.to_bytes()?);
+    parts.push(Part {
+        id: format!("{prefix}pair"),
+        kind: "closed-noncircular-pair-assembly",
+        files: [("dxf", assembly_path)].into_iter().collect(),
+        properties: serde_json::json!({
+            "center_distance_mm": a,
+            "placement": "drive centre at the origin, driven centre at (center_distance_mm, 0), both at theta = 0",
+        }),
+    });
+    let settings = VerifySettings::for_pair(p, a, (0.0, 2.0 * std::f64::consts::PI), 0.1);
+    let real = (reread.remove(0), reread.remove(0));
+    let verification = verify(
+        &real,
+        &Contour::pair(&pair.exact_forward.0, &pair.exact_forward.1),
+        &Contour::pair(&pair.exact_back.0, &pair.exact_back.1),
+        law,
+        &settings,
+    );
+    checks.extend(mesh_checks(&verification, p, dxf_deviation, prefix));
+    for (name, pitch) in [("drive", &pair.pitch.0), ("driven", &pair.pitch.1)] {
+        let length = pitch.closed_length();
+        let whole = teeth as f64 * std::f64::consts::PI * p.module;
+        checks.push(Check::at_most(
+            format!("{prefix}pitch-length-{name}"),
+            format!("{prefix}{name}: length of the arc-fitted pitch curve ({length:.6} mm) against teeth x pi m = {whole:.6} mm (|difference|; the centre distance was solved for it)"),
+            (length - whole).abs(),
+            1e-6 * whole,
+            "mm",
+        ));
+    }
+    let report = serde_json::json!({
+        "law": law_text,
+        "teeth": teeth,
+        "module_mm": p.module,
+        "center_distance_mm": a,
+        "placement": "drive centre at the origin, driven centre at (center_distance_mm, 0), both drawn at theta = 0",
+        "senses": {"drive": "counter-clockwise for positive theta", "driven": "clockwise by psi(theta)"},
+        "normal_backlash_mm": p.normal_backlash,
+        "outline_tolerance_mm": p.outline_tolerance,
+        "dxf_max_deviation_mm": dxf_deviation,
+        "drive_teeth": pair.drive.teeth,
+        "driven_teeth": pair.driven.teeth,
+        "mesh": verification,
+    });
+    Ok(ClosedPairBuild {
+        pair,
+        verification,
+        dxf_deviation,
+        checks,
+        parts,
+        report,
+        files,
+    })
+}
+
+/// The rolled outlines' checks (shared with the sector pairs) and the
+/// written outlines against the generated ones.
+fn mesh_checks(v: &Verification, p: &PairSpec, dxf_deviation: f64, prefix: &str) -> Vec<Check> {
+    let pair = if prefix.is_empty() {
+        "closed pair".to_string()
+    } else {
+        prefix.trim_end_matches('-').to_string()
+    };
+    let mut checks =
+        crate::pipeline::rolled_checks(v, p, &pair, "the turn", &|kind| format!("{prefix}{kind}"));
+    checks.push(Check::at_most(
+        format!("{prefix}dxf-outline-deviation"),
+        format!("{pair}: written DXF outlines against the generated ones (largest distance)"),
+        dxf_deviation,
+        p.outline_tolerance + 1e-9,
+        "mm",
+    ));
+    checks
+}

@@ -1,0 +1,308 @@
+//! Files and verification of the non-circular gears: per gear a DXF with
+//! the outline, bore and pitch curve; an assembled DXF per pair; then the
+//! DXF bytes are parsed again and the re-read outlines are rolled.
+
+use super::gear_dxf::{gear_document, r12_copy};
+use super::max_deviation;
+use crate::design::{Design, Step};
+use crate::error::Result;
+use crate::export::dxf::{self, DxfDocument};
+use crate::gears::noncircular::curve::{ArcLengthCurve, Member};
+use crate::gears::noncircular::pair::{generate, GearPair, PairError};
+use crate::gears::noncircular::roll::Contour;
+use crate::gears::noncircular::verify::{
+    roll_offset, verify, OffsetRoll, Verification, VerifySettings,
+};
+use crate::gears::noncircular::PairSpec;
+use crate::pipeline::analysis::{Check, PairAnalysis};
+use crate::pipeline::Part;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// What the report needs of one pair's gears.
+#[derive(Debug, Clone)]
+pub struct PairGears {
+    /// Pair id.
+    pub id: &'static str,
+    /// The generated pair.
+    pub gears: GearPair,
+    /// Verification of the re-read outlines.
+    pub verification: Verification,
+    /// The same outlines rolled at the housing's centre-distance limits.
+    pub offset_rolls: Vec<OffsetRoll>,
+}
+
+fn pair_error(design: &Design, id: &str, e: &PairError) -> crate::error::Error {
+    let (path, allowed): (&[Step<'_>], &str) = match e {
+        PairError::Concave { .. } | PairError::Corner { .. } => (
+            &[Step::Key("steering"), Step::Key("law")],
+            "a law whose pitch curves are smooth and convex over the toothed range",
+        ),
+        PairError::Undercut { .. } | PairError::Pointed { .. } => (
+            &[Step::Key("noncircular"), Step::Key("module_mm")],
+            "a module (or tooth proportions) that neither undercuts nor points the teeth",
+        ),
+        PairError::Geometry(_) => (
+            &[Step::Key("noncircular")],
+            "sizes that give a buildable sector gear",
+        ),
+    };
+    design.error_at(path, format!("pair {id}: {e}"), allowed)
+}
+
+/// Generate, write (into `files`), re-read and verify every pair.
+pub fn build(
+    design: &Design,
+    pairs: &[PairAnalysis],
+    stage: &mut super::Stage,
+) -> Result<Vec<PairGears>> {
+    let Some(sys) = &design.steering else {
+        return Ok(Vec::new());
+    };
+    // The pairs are independent: built in parallel, merged in order.
+    let built: Vec<Result<(super::Stage, PairGears)>> = pairs
+        .par_iter()
+        .map(|pair| build_pair(design, &sys.noncircular, pair))
+        .collect();
+    let mut out = Vec::new();
+    for b in built {
+        let (pair_stage, gears) = b?;
+        stage.merge(pair_stage);
+        out.push(gears);
+    }
+    Ok(out)
+}
+
+/// Generate, write, re-read and verify one pair.
+fn build_pair(
+    design: &Design,
+    p: &PairSpec,
+    pair: &PairAnalysis,
+) -> Result<(super::Stage, PairGears)> {
+    let a = p.center_distance;
+    let mut stage = super::Stage::default();
+    {
+        let (files, parts, checks) = (&mut stage.files, &mut stage.parts, &mut stage.checks);
+        let t = pair.law.theta_max();
+        let gears = generate(&pair.law, p, -t, t).map_err(|e| pair_error(design, pair.id, &e))?;
+        let mut assembly = DxfDocument::new();
+        let mut reread = Vec::new();
+        for (role, gear, pitch, dx, member) in [
+            ("drive", &gears.drive, &gears.pitch.0, 0.0, Member::Drive),
+            ("driven", &gears.driven, &gears.pitch.1, a, Member::Driven),
+        ] {
+            let id = format!("{}-{role}", pair.id);
+            let path = format!("dxf/{id}.dxf");
+            let mut doc = DxfDocument::new();
+            gear_document(gear, (pitch, false), 0.0, &mut doc, 0.05 * a);
+            gear_document(gear, (pitch, false), dx, &mut assembly, 0.05 * a);
+            let bytes = doc.to_bytes()?;
+            let read = dxf::read(&bytes, &path)?;
+            let on = |layer: &str| {
+                read.polylines
+                    .iter()
+                    .filter(|q| q.layer == layer)
+                    .collect::<Vec<_>>()
+            };
+            let (outline, bore, pitch_read) = (on("OUTLINE"), on("BORE"), on("PITCH"));
+            let problems = [
+                !read.r2000,
+                !read.millimetres,
+                outline.len() != 1 || !outline[0].closed,
+                bore.len() != 1 || !bore[0].closed,
+                pitch_read.len() != 1 || pitch_read[0].closed,
+                read.lines != 2,
+            ]
+            .iter()
+            .filter(|b| **b)
+            .count();
+            checks.push(Check::at_most(
+                format!("dxf-format-{id}"),
+                format!("{path}: R2000, $INSUNITS = mm, closed OUTLINE and BORE, open PITCH, centre mark (problems found)"),
+                problems as f64,
+                0.0,
+                "",
+            ));
+            let curve = ArcLengthCurve::new(&pair.law, a, member, -t - 1.0, t + 1.0);
+            let exact = |s: f64| curve.frame_exact(s).p;
+            let (s_lo, s_hi) = gears.toothed_arc;
+            let deviation = pitch_read.first().map_or(f64::INFINITY, |q| {
+                max_deviation(&q.polyline, &exact, s_lo, s_hi)
+            });
+            checks.push(Check::at_most(
+                format!("dxf-pitch-{id}"),
+                format!(
+                    "{path}: re-read pitch curve within the arc-fit tolerance of the exact curve"
+                ),
+                deviation,
+                p.outline_tolerance,
+                "mm",
+            ));
+            if let (Some(o), Some(b)) = (outline.first(), bore.first()) {
+                let bore_area = super::outline_region::bore_area(
+                    p.bore_diameter / 2.0,
+                    p.keyway_width,
+                    p.keyway_depth,
+                );
+                checks.extend(super::outline_region::checks(
+                    &id,
+                    &path,
+                    &o.polyline,
+                    &b.polyline,
+                    gear.area - bore_area,
+                    p.outline_tolerance,
+                ));
+            }
+            let Some(outline) = outline.first() else {
+                return Err(crate::error::Error::io(
+                    &path,
+                    "no OUTLINE polyline when re-read",
+                ));
+            };
+            reread.push(Contour::new(&outline.polyline));
+            let (step_path, stl_path) = super::solids::extruded_part(
+                &id,
+                &gear.outline,
+                &[&gear.bore],
+                p.face_width,
+                None,
+                files,
+                checks,
+            )?;
+            let r12_path = if design.output.dxf_r12 {
+                Some(r12_copy(
+                    &id,
+                    gear,
+                    (pitch, false),
+                    0.05 * a,
+                    files,
+                    checks,
+                )?)
+            } else {
+                None
+            };
+            let teeth = &gear.teeth;
+            parts.push(Part {
+                id: id.clone(),
+                kind: if role == "driven" {
+                    "noncircular-driven-gear"
+                } else {
+                    "noncircular-drive-gear"
+                },
+                files: [
+                    ("dxf", Some(path.clone())),
+                    ("step", Some(step_path)),
+                    ("stl", Some(stl_path)),
+                    ("dxf-r12", r12_path),
+                ]
+                .into_iter()
+                .filter_map(|(k, v)| v.map(|v| (k, v)))
+                .collect(),
+                properties: serde_json::json!({
+                    "pair": pair.id,
+                    "teeth": teeth.len(),
+                    "module_mm": p.module,
+                    "face_width_mm": p.face_width,
+                    "bore_diameter_mm": p.bore_diameter,
+                    "min_root_radius_mm": gear.min_root_radius,
+                    "end_faces_deg": gear.end_faces.map(|(a, b)| [a.to_degrees(), b.to_degrees()]),
+                    "outline_arcs": outline.polyline.points.len(),
+                    "pitch_dxf_max_deviation_mm": deviation,
+                }),
+            });
+            files.add(&path, bytes);
+        }
+        let assembly_path = format!("dxf/{}-pair.dxf", pair.id);
+        files.add(&assembly_path, assembly.to_bytes()?);
+        parts.push(Part {
+            id: format!("{}-pair", pair.id),
+            kind: "noncircular-pair-assembly",
+            files: BTreeMap::from([("dxf", assembly_path)]),
+            properties: serde_json::json!({"center_distance_mm": a, "drawn_at_theta_deg": 0.0}),
+        });
+        let real = (reread.remove(0), reread.remove(0));
+        let forward = Contour::pair(&gears.exact_forward.0, &gears.exact_forward.1);
+        let back = Contour::pair(&gears.exact_back.0, &gears.exact_back.1);
+        let settings = VerifySettings::for_pair(p, a, (-t, t), 0.05);
+        let v = verify(&real, &forward, &back, &pair.law, &settings);
+        push_mesh_checks(pair.id, &v, &gears, p, checks);
+        let offset_rolls = offset_rolls(design, &real, &pair.law, &settings);
+        let gears = PairGears {
+            id: pair.id,
+            gears,
+            verification: v,
+            offset_rolls,
+        };
+        Ok((stage, gears))
+    }
+}
+
+/// Poses of each roll at a centre-distance limit.
+const OFFSET_ROLL_STEPS: usize = 401;
+
+/// Roll `real` at each non-zero limit of the design's
+/// `clearance.center_distance_tolerance_mm`.
+pub(crate) fn offset_rolls(
+    design: &Design,
+    real: &(Contour, Contour),
+    law: &dyn crate::gears::transmission::Transmission,
+    settings: &VerifySettings,
+) -> Vec<OffsetRoll> {
+    let limits = design
+        .clearance
+        .as_ref()
+        .map_or([0.0, 0.0], |c| c.center_distance_tolerance);
+    limits
+        .iter()
+        .filter(|e| **e != 0.0)
+        .map(|&e| roll_offset(real, law, settings, e, OFFSET_ROLL_STEPS))
+        .collect()
+}
+
+/// Working pressure angle above which a warning is given, deg.
+const PRESSURE_ANGLE_WARNING_DEG: f64 = 40.0;
+
+/// Warnings about a generated pair that do not fail it.
+pub fn warnings(g: &PairGears) -> Vec<String> {
+    let worst = g
+        .gears
+        .drive
+        .teeth
+        .iter()
+        .map(|t| ("drive", t))
+        .chain(g.gears.driven.teeth.iter().map(|t| ("driven", t)))
+        .max_by(|a, b| {
+            a.1.working_pressure_angle_deg
+                .total_cmp(&b.1.working_pressure_angle_deg)
+        });
+    match worst {
+        Some((gear, t)) if t.working_pressure_angle_deg > PRESSURE_ANGLE_WARNING_DEG => vec![format!(
+            "{}: working pressure angle up to {:.1} deg ({gear} tooth {}); the pitch tangent tilts against the radius' normal, so one flank of each tooth carries a large separating force",
+            g.id, t.working_pressure_angle_deg, t.index
+        )],
+        _ => Vec::new(),
+    }
+}
+
+fn push_mesh_checks(
+    id: &str,
+    v: &Verification,
+    gears: &GearPair,
+    p: &PairSpec,
+    checks: &mut Vec<Check>,
+) {
+    checks.extend(super::rolled_checks(v, p, id, "travel", &|kind| {
+        format!("{kind}-{id}")
+    }));
+    let worst_pressure =
+        crate::gears::noncircular::outline::pair_teeth(&gears.drive, &gears.driven)
+            .map(|t| t.working_pressure_angle_deg)
+            .fold(0.0, f64::max);
+    checks.push(Check::at_most(
+        format!("pressure-angle-{id}"),
+        format!("{id}: largest working pressure angle of any tooth"),
+        worst_pressure,
+        p.max_pressure_angle.to_degrees(),
+        "deg",
+    ));
+}
