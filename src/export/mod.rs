@@ -7,6 +7,7 @@ pub mod dxf;
 pub mod json;
 pub mod step;
 pub mod step_brep;
+pub mod step_fit;
 pub mod stl;
 
 use crate::error::{Error, Result};

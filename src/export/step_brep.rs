@@ -3,22 +3,29 @@
 //!
 //! Surfaces are analytic where the geometry is one: PLANE for end faces and
 //! straight sides, CYLINDRICAL_SURFACE for a side on one circle,
-//! CONICAL_SURFACE for a conical band of a solid of revolution. A run of
-//! arcs joined without a corner (a tooth's flank, fillet and root, fitted
-//! with many arcs) becomes one SURFACE_OF_LINEAR_EXTRUSION of one rational
-//! quadratic B-spline curve that holds each arc exactly (a rational Bezier
-//! piece per arc of at most 90 degrees, double knots between pieces), so
-//! the file has few faces and no fitting error beyond the contour's own.
-//! Edges are LINE, CIRCLE or that B-spline; one named MANIFOLD_SOLID_BREP
-//! in millimetres.
+//! CONICAL_SURFACE for a conical band of a solid of revolution. Any other
+//! run of segments joined without a corner (a tooth's flank, fillet and
+//! root, fitted with many arcs) becomes one B_SPLINE_SURFACE_WITH_KNOTS,
+//! the extrusion of one cubic B-spline curve fitted to the run within
+//! [`SPLINE_TOLERANCE`] (see [`super::step_fit`]), so the file has few
+//! faces with few knot spans. Edges are LINE, CIRCLE or that B-spline; one
+//! named MANIFOLD_SOLID_BREP in millimetres.
 
 use super::step::SCHEMA;
+use super::step_fit::{fit, Run, Spline, DEGREE};
 use crate::geometry::arcfit::{arc_centre, BulgePolyline};
 use std::fmt::Write;
 
 /// Tangent turn (rad) above which two segments of a contour meet at a
 /// corner: a side face ends there.
 const CORNER: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// Largest distance (mm) of a B-spline side from the run of lines and
+/// arcs it stands for.
+pub const SPLINE_TOLERANCE: f64 = 1e-4;
+
+/// Knot spans of a B-spline side per bottom or top edge.
+const EDGE_SPANS: usize = 16;
 
 /// Length uncertainty declared in the file, mm.
 const UNCERTAINTY: f64 = 1e-7;
@@ -161,34 +168,53 @@ impl Entities {
         ))
     }
 
-    /// A rational quadratic B-spline curve through `pieces` (control
-    /// points and middle weight of each rational Bezier piece) at height z.
-    fn bspline(&mut self, pieces: &[([[f64; 2]; 3], f64)], z: f64) -> usize {
-        let mut points = Vec::new();
-        let mut weights = Vec::new();
-        for (k, (p, w)) in pieces.iter().enumerate() {
-            let from = usize::from(k > 0);
-            for (j, q) in p.iter().enumerate().skip(from) {
-                points.push(format!("#{}", self.cartesian([q[0], q[1], z])));
-                weights.push(if j == 1 { real(*w) } else { "1.".to_string() });
-            }
-        }
-        let n = pieces.len();
-        let mut multiplicities = vec!["3".to_string()];
-        multiplicities.extend((1..n).map(|_| "2".to_string()));
-        multiplicities.push("3".to_string());
-        let knots: Vec<String> = (0..=n).map(|k| real(k as f64)).collect();
+    /// CARTESIAN_POINTs of the control points of `spline` at height z.
+    fn spline_points(&mut self, spline: &Spline, z: f64) -> Vec<usize> {
+        spline
+            .points
+            .iter()
+            .map(|q| self.cartesian([q[0], q[1], z]))
+            .collect()
+    }
+
+    /// The B-spline curve `spline` on the control points `row`.
+    fn spline_curve(&mut self, spline: &Spline, row: &[usize]) -> usize {
         self.add(format!(
-            "(BOUNDED_CURVE() B_SPLINE_CURVE(2,({}),.UNSPECIFIED.,.F.,.F.) \
-             B_SPLINE_CURVE_WITH_KNOTS(({}),({}),.UNSPECIFIED.) CURVE() \
-             GEOMETRIC_REPRESENTATION_ITEM() RATIONAL_B_SPLINE_CURVE(({})) \
-             REPRESENTATION_ITEM(''))",
-            points.join(","),
-            multiplicities.join(","),
-            knots.join(","),
-            weights.join(",")
+            "B_SPLINE_CURVE_WITH_KNOTS('',{DEGREE},({}),.UNSPECIFIED.,.F.,.F.,({}),({}),.UNSPECIFIED.)",
+            references(row),
+            integers(&spline.multiplicities()),
+            reals(&spline.knots)
         ))
     }
+
+    /// The extrusion of `spline` from z = 0 (control points `rows[0]`) to
+    /// `thickness` (`rows[1]`) as a B-spline surface: u along z (degree
+    /// 1), v along the curve.
+    fn spline_surface(&mut self, spline: &Spline, rows: &[Vec<usize>; 2], thickness: f64) -> usize {
+        self.add(format!(
+            "B_SPLINE_SURFACE_WITH_KNOTS('',1,{DEGREE},(({}),({})),.UNSPECIFIED.,.F.,.F.,.F.,(2,2),({}),(0.,{}),({}),.UNSPECIFIED.)",
+            references(&rows[0]),
+            references(&rows[1]),
+            integers(&spline.multiplicities()),
+            real(thickness),
+            reals(&spline.knots)
+        ))
+    }
+}
+
+fn references(ids: &[usize]) -> String {
+    let text: Vec<String> = ids.iter().map(|i| format!("#{i}")).collect();
+    text.join(",")
+}
+
+fn integers(values: &[usize]) -> String {
+    let text: Vec<String> = values.iter().map(usize::to_string).collect();
+    text.join(",")
+}
+
+fn reals(values: &[f64]) -> String {
+    let text: Vec<String> = values.iter().map(|&x| real(x)).collect();
+    text.join(",")
 }
 
 fn flag(b: bool) -> &'static str {
@@ -221,35 +247,6 @@ impl Segment {
             ]
         };
         (turn(-half), turn(half))
-    }
-
-    /// Rational Bezier pieces (control points, middle weight) of at most
-    /// 90 degrees each.
-    fn pieces(&self) -> Vec<([[f64; 2]; 3], f64)> {
-        let Some((c, r)) = arc_centre(self.a, self.b, self.bulge) else {
-            let m = [0.5 * (self.a[0] + self.b[0]), 0.5 * (self.a[1] + self.b[1])];
-            return vec![([self.a, m, self.b], 1.0)];
-        };
-        let sweep = 4.0 * self.bulge.atan();
-        let count = (sweep.abs() / (0.5 * std::f64::consts::PI) - 1e-9)
-            .ceil()
-            .max(1.0) as usize;
-        let step = sweep / count as f64;
-        let start = (self.a[1] - c[1]).atan2(self.a[0] - c[0]);
-        let at = |t: f64, s: f64| [c[0] + s * t.cos(), c[1] + s * t.sin()];
-        (0..count)
-            .map(|k| {
-                let t0 = start + step * k as f64;
-                let p0 = if k == 0 { self.a } else { at(t0, r) };
-                let p2 = if k + 1 == count {
-                    self.b
-                } else {
-                    at(t0 + step, r)
-                };
-                let w = (0.5 * step).cos();
-                ([p0, at(t0 + 0.5 * step, r / w), p2], w)
-            })
-            .collect()
     }
 }
 
@@ -329,7 +326,7 @@ fn side_of(run: &[Segment]) -> Side {
 }
 
 /// Face counts by surface kind of a written solid.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FaceCounts {
     /// PLANE faces.
     pub planes: usize,
@@ -337,8 +334,10 @@ pub struct FaceCounts {
     pub cylinders: usize,
     /// CONICAL_SURFACE faces.
     pub cones: usize,
-    /// B-spline (linear extrusion) faces.
+    /// B-spline faces.
     pub splines: usize,
+    /// Largest measured distance of a B-spline side from its run, mm.
+    pub spline_deviation: f64,
 }
 
 impl FaceCounts {
@@ -403,7 +402,7 @@ pub fn prism(
             let next = (k + 1) % m;
             let run_segments: Vec<Segment> = run.iter().map(|&i| segments[i]).collect();
             let (a, b) = (corners[k], corners[next]);
-            let (edge_low, edge_high, surface, same_sense) = match side_of(&run_segments) {
+            let (edges_low, edges_high, surface, same_sense) = match side_of(&run_segments) {
                 Side::Plane => {
                     counts.planes += 1;
                     let l0 = e.line([a[0], a[1], 0.0], [b[0], b[1], 0.0]);
@@ -417,8 +416,8 @@ pub fn prism(
                     );
                     let surface = e.add(format!("PLANE('',#{plane})"));
                     (
-                        e.edge(low[k], low[next], l0, true),
-                        e.edge(high[k], high[next], l1, true),
+                        vec![e.edge(low[k], low[next], l0, true)],
+                        vec![e.edge(high[k], high[next], l1, true)],
                         surface,
                         true,
                     )
@@ -439,41 +438,73 @@ pub fn prism(
                     let surface =
                         e.add(format!("CYLINDRICAL_SURFACE('',#{axis},{})", real(radius)));
                     (
-                        e.edge(low[k], low[next], c0, ccw),
-                        e.edge(high[k], high[next], c1, ccw),
+                        vec![e.edge(low[k], low[next], c0, ccw)],
+                        vec![e.edge(high[k], high[next], c1, ccw)],
                         surface,
                         ccw,
                     )
                 }
                 Side::Spline => {
                     counts.splines += 1;
-                    let pieces: Vec<([[f64; 2]; 3], f64)> =
-                        run_segments.iter().flat_map(Segment::pieces).collect();
-                    let s0 = e.bspline(&pieces, 0.0);
-                    let s1 = e.bspline(&pieces, thickness);
-                    let up = e.direction([0.0, 0.0, 1.0]);
-                    let v = e.add(format!("VECTOR('',#{up},{})", real(thickness)));
-                    let surface = e.add(format!("SURFACE_OF_LINEAR_EXTRUSION('',#{s0},#{v})"));
+                    let run = Run::new(
+                        &run_segments
+                            .iter()
+                            .map(|s| (s.a, s.b, s.bulge))
+                            .collect::<Vec<_>>(),
+                    );
+                    let (spline, deviation) = fit(&run, SPLINE_TOLERANCE)?;
+                    counts.spline_deviation = counts.spline_deviation.max(deviation);
+                    let rows = [
+                        e.spline_points(&spline, 0.0),
+                        e.spline_points(&spline, thickness),
+                    ];
+                    let surface = e.spline_surface(&spline, &rows, thickness);
+                    // The bottom and top edges of the run, each a piece of
+                    // EDGE_SPANS knot spans at most (a reader's quadrature
+                    // per edge then sees a few spans only).
+                    let spans = spline.knots.len() - 1;
+                    let count = spans.div_ceil(EDGE_SPANS);
+                    let cuts: Vec<usize> = (0..=count).map(|j| j * spans / count).collect();
+                    let (mut lows, mut highs) = (Vec::new(), Vec::new());
+                    for (j, w) in cuts.windows(2).enumerate() {
+                        let piece = spline.piece(w[0], w[1]);
+                        let (from_low, from_high) = match lows.last() {
+                            Some(&(_, v)) => (v, highs.last().map_or(high[k], |&(_, v)| v)),
+                            None => (low[k], high[k]),
+                        };
+                        let (to_low, to_high) = if j + 1 == count {
+                            (low[next], high[next])
+                        } else {
+                            let p = spline.eval(spline.knots[w[1]])[0];
+                            (
+                                e.vertex([p[0], p[1], 0.0]),
+                                e.vertex([p[0], p[1], thickness]),
+                            )
+                        };
+                        let row = e.spline_points(&piece, 0.0);
+                        let c0 = e.spline_curve(&piece, &row);
+                        let row = e.spline_points(&piece, thickness);
+                        let c1 = e.spline_curve(&piece, &row);
+                        lows.push((e.edge(from_low, to_low, c0, true), to_low));
+                        highs.push((e.edge(from_high, to_high, c1, true), to_high));
+                    }
+                    // The surface's normal (along z, then along the curve)
+                    // points into the material.
                     (
-                        e.edge(low[k], low[next], s0, true),
-                        e.edge(high[k], high[next], s1, true),
+                        lows.iter().map(|&(edge, _)| edge).collect(),
+                        highs.iter().map(|&(edge, _)| edge).collect(),
                         surface,
-                        true,
+                        false,
                     )
                 }
             };
-            faces.push(e.face(
-                surface,
-                same_sense,
-                &[vec![
-                    (edge_low, true),
-                    (uprights[next], true),
-                    (edge_high, false),
-                    (uprights[k], false),
-                ]],
-            ));
-            bottom.push(edge_low);
-            top.push(edge_high);
+            let mut side: Vec<(usize, bool)> = edges_low.iter().map(|&x| (x, true)).collect();
+            side.push((uprights[next], true));
+            side.extend(edges_high.iter().rev().map(|&x| (x, false)));
+            side.push((uprights[k], false));
+            faces.push(e.face(surface, same_sense, &[side]));
+            bottom.extend(edges_low);
+            top.extend(edges_high);
         }
         bottoms.push(bottom);
         tops.push(top);
@@ -665,6 +696,7 @@ fn file(name: &str, mut e: Entities, faces: &[usize]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::export::step_fit::Run;
 
     /// Every edge is used exactly twice, once each way (a closed shell).
     fn edges_paired(text: &str) -> bool {
@@ -713,7 +745,9 @@ mod tests {
         assert_eq!(counts.splines, 2, "{counts:?}");
         assert_eq!(counts.planes, 2 + 2, "{counts:?}");
         assert_eq!(text.matches("ADVANCED_FACE(").count(), counts.total());
-        assert!(text.contains("CYLINDRICAL_SURFACE(") && text.contains("RATIONAL_B_SPLINE_CURVE("));
+        assert!(
+            text.contains("CYLINDRICAL_SURFACE(") && text.contains("B_SPLINE_SURFACE_WITH_KNOTS(")
+        );
         assert_eq!(
             text,
             prism("p", &outline, &[&hole], 3.0, &Frame::IDENTITY)
@@ -736,24 +770,162 @@ mod tests {
         assert!(t1[0].abs() < 1e-12 && (t1[1] + 1.0).abs() < 1e-12, "{t1:?}");
     }
 
-    #[test]
-    fn bezier_pieces_lie_on_their_arc() {
-        let s = Segment {
-            a: [3.0, 0.0],
-            b: [-3.0, 0.0],
-            bulge: 1.0,
+    /// Every B_SPLINE_CURVE_WITH_KNOTS of `text`, re-read: its distinct
+    /// knots and its control points (x, y).
+    fn reread_splines(text: &str) -> Vec<Spline> {
+        let entity = |line: &str| -> Option<(usize, String)> {
+            let (id, rest) = line.strip_prefix('#')?.split_once('=')?;
+            Some((id.parse().ok()?, rest.trim_end_matches(';').to_string()))
         };
-        let pieces = s.pieces();
-        assert_eq!(pieces.len(), 2);
-        for (p, w) in pieces {
-            // The rational Bezier's midpoint (t = 1/2) is on the circle.
-            let den = 0.5 + 0.5 * w;
-            let m = [
-                (0.25 * p[0][0] + 0.5 * w * p[1][0] + 0.25 * p[2][0]) / den,
-                (0.25 * p[0][1] + 0.5 * w * p[1][1] + 0.25 * p[2][1]) / den,
+        let entities: std::collections::HashMap<usize, String> =
+            text.lines().filter_map(entity).collect();
+        let numbers = |list: &str| -> Vec<f64> {
+            list.split(',').map(|x| x.trim().parse().unwrap()).collect()
+        };
+        let groups = |body: &str| -> Vec<String> {
+            // The parenthesised lists of an entity, outermost level only.
+            let mut out = Vec::new();
+            let (mut depth, mut start) = (0, 0);
+            for (i, ch) in body.char_indices() {
+                match ch {
+                    '(' => {
+                        depth += 1;
+                        if depth == 2 {
+                            start = i + 1;
+                        }
+                    }
+                    ')' => {
+                        if depth == 2 {
+                            out.push(body[start..i].to_string());
+                        }
+                        depth -= 1;
+                    }
+                    _ => {}
+                }
+            }
+            out
+        };
+        let mut ids: Vec<&usize> = entities.keys().collect();
+        ids.sort();
+        ids.into_iter()
+            .filter(|id| entities[id].starts_with("B_SPLINE_CURVE_WITH_KNOTS("))
+            .map(|id| {
+                let g = groups(&entities[id]);
+                let points = g[0]
+                    .split(',')
+                    .map(|r| {
+                        let body = &entities[&r.trim_start_matches('#').parse::<usize>().unwrap()];
+                        let xyz = numbers(body.split_once(",(").unwrap().1.trim_end_matches("))"));
+                        [xyz[0], xyz[1]]
+                    })
+                    .collect();
+                Spline {
+                    knots: numbers(&g[2]),
+                    points,
+                }
+            })
+            .collect()
+    }
+
+    /// Largest distance of the re-read splines of `text` from the run of
+    /// `outline` they stand for (sampled densely, projected on the run).
+    fn reread_deviation(text: &str, run: &Run) -> f64 {
+        reread_splines(text)
+            .iter()
+            .map(|s| {
+                let (a, b) = (s.knots[0], s.knots[s.knots.len() - 1]);
+                (0..=4000)
+                    .map(|j| {
+                        let u = a + (b - a) * j as f64 / 4000.0;
+                        let p = s.eval(u)[0];
+                        run.distance_near(p, u, run.length())
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn written_splines_stay_within_the_tolerance_of_the_arcs() {
+        // A closed contour: a corner-free run of 40 tangent arcs of
+        // growing curvature (an involute-like flank), a reversed arc, then
+        // straight sides back to the start with corners.
+        let mut points = vec![[0.0, 0.0]];
+        let mut bulges = Vec::new();
+        let (mut p, mut heading) = ([0.0f64, 0.0f64], 0.0f64);
+        let mut segments = Vec::new();
+        for k in 0..41 {
+            let (radius, sweep): (f64, f64) = if k < 40 {
+                (6.0 - 0.14 * k as f64, 0.02)
+            } else {
+                (1.0, -0.3)
+            };
+            let c = [
+                p[0] - radius * heading.sin() * sweep.signum(),
+                p[1] + radius * heading.cos() * sweep.signum(),
             ];
-            assert!((m[0].hypot(m[1]) - 3.0).abs() < 1e-12, "{m:?}");
+            let start = (p[1] - c[1]).atan2(p[0] - c[0]);
+            let q = [
+                c[0] + radius * (start + sweep).cos(),
+                c[1] + radius * (start + sweep).sin(),
+            ];
+            let bulge = (sweep / 4.0).tan();
+            segments.push((p, q, bulge));
+            bulges.push(bulge);
+            points.push(q);
+            p = q;
+            heading += sweep;
         }
+        let last = *points.last().unwrap();
+        points.push([last[0], -5.0]);
+        bulges.push(0.0);
+        points.push([0.0, -5.0]);
+        bulges.push(0.0);
+        bulges.push(0.0);
+        let outline = BulgePolyline { points, bulges };
+        let (text, counts) = prism("f", &outline, &[], 2.0, &Frame::IDENTITY).unwrap();
+        assert!(edges_paired(&text));
+        assert_eq!(counts.splines, 1, "{counts:?}");
+        let run = Run::new(&segments);
+        let deviation = reread_deviation(&text, &run);
+        assert!(deviation < SPLINE_TOLERANCE, "{deviation:e} mm");
+        assert!(
+            deviation <= counts.spline_deviation * 1.5 + 1e-9,
+            "{deviation:e} vs {counts:?}"
+        );
+        // The same measure finds a control point moved by 1 um.
+        let curve = text
+            .lines()
+            .find(|l| l.contains("=B_SPLINE_CURVE_WITH_KNOTS("))
+            .unwrap();
+        let id = curve
+            .split("#")
+            .nth(4)
+            .unwrap()
+            .split([',', ')'])
+            .next()
+            .unwrap();
+        let moved: String = text
+            .lines()
+            .map(
+                |l| match l.strip_prefix(&format!("#{id}=CARTESIAN_POINT('',(")) {
+                    Some(rest) => {
+                        // Moved 1 um across the run (in y).
+                        let (x, rest) = rest.split_once(',').unwrap();
+                        let (y, rest) = rest.split_once(',').unwrap();
+                        let y: f64 = y.parse().unwrap();
+                        format!("#{id}=CARTESIAN_POINT('',({x},{},{rest}\n", real(y + 1e-3))
+                    }
+                    None => format!("{l}\n"),
+                },
+            )
+            .collect();
+        assert_ne!(moved, text);
+        let moved_deviation = reread_deviation(&moved, &run);
+        assert!(
+            moved_deviation > SPLINE_TOLERANCE,
+            "{moved_deviation:e} {id} {curve}"
+        );
     }
 
     #[test]
