@@ -26,6 +26,11 @@ done
 # A layout drawing with one joint circle moved 1 mm: the layout check alone must catch it.
 "$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken-layout
 "$work/venv/bin/python" tools/interop/check_outputs.py "${dirs[@]}"
+# Every STEP through OpenCascade: one solid, BRepCheck_Analyzer and
+# BRepAlgoAPI_Check valid (read time, size and faces by surface type
+# printed); a solid with one face taken out of its shell must fail.
+"$work/venv/bin/python" tools/interop/step_figures.py --expect-failure tests/fixtures/interop-broken-step
+"$work/venv/bin/python" tools/interop/step_figures.py "${dirs[@]}"
 # Every cutting layer of every DXF through OpenSCAD against its exact area;
 # a contour written as a bulged polyline (arcs OpenSCAD drops) must fail.
 if command -v openscad > /dev/null; then

@@ -4,7 +4,9 @@ solids, faces by surface type, BRepCheck_Analyzer and BRepAlgoAPI_Check
 validity, file size. Exits 1 when a file is invalid, has failed entities
 or is not one solid.
 
-usage: step_figures.py FILE.step [FILE.step ...]
+usage: step_figures.py [--expect-failure] FILE.step|DIR [...]
+(a DIR stands for its step/*.step; with --expect-failure every file must
+fail, for the deliberately broken fixtures)
 """
 
 import os
@@ -61,7 +63,20 @@ def figures(path):
     return {"seconds": seconds, "faces": sum(kinds.values()), "kinds": kinds, "bytes": os.path.getsize(path), "volume": props.Mass()}, problems
 
 
-def main(paths):
+def main(args):
+    expect_failure = "--expect-failure" in args
+    paths = []
+    for a in args:
+        if a == "--expect-failure":
+            continue
+        if os.path.isdir(a):
+            root = os.path.join(a, "step") if os.path.isdir(os.path.join(a, "step")) else a
+            paths += sorted(os.path.join(root, f) for f in os.listdir(root) if f.endswith(".step"))
+        else:
+            paths.append(a)
+    if not paths:
+        print("FAIL no STEP file given")
+        return 1
     bad = 0
     for path in paths:
         f, problems = figures(path)
@@ -69,7 +84,10 @@ def main(paths):
             print("%s %s %.0f kB, %d faces %s, read %.2f s, volume %.1f %s" % ("FAIL" if problems else "ok  ", os.path.basename(path), f["bytes"] / 1e3, f["faces"], f["kinds"], f["seconds"], f["volume"], "; ".join(problems)))
         else:
             print("FAIL %s %s" % (path, problems))
-        bad += bool(problems)
+        bad += bool(problems) if f else 1
+    if expect_failure:
+        print("step_figures: %d of %d broken files rejected" % (bad, len(paths)))
+        return 0 if bad == len(paths) else 1
     return 1 if bad else 0
 
 
