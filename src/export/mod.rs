@@ -9,6 +9,8 @@ pub mod json;
 pub mod sha256;
 pub mod staged;
 pub mod step;
+pub mod step_brep;
+pub mod step_fit;
 pub mod stl;
 
 use crate::error::{Error, Result};
