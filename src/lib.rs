@@ -1,8 +1,8 @@
 //! ackerforge: the steering and suspension design formulas of a doctoral
 //! thesis on a 4x4 terrain vehicle, turned into checked parts and reports.
 //!
-//! Layers import only downward (ARCHITECTURE.md): `math`, `geometry` and
-//! `solid` at the bottom; the kernels `gears`, `steering`, `suspension`,
+//! Layers import only downward (ARCHITECTURE.md): `math` and `geometry` at
+//! the bottom; the kernels `gears`, `steering`, `suspension`,
 //! `clearance`; `design` (TOML -> validated model); `export` (file
 //! formats); `pipeline` (a design -> an in-memory outcome); `report`
 //! (documents from the outcome); the CLI in the binary joins them and the
@@ -19,6 +19,5 @@ pub mod io;
 pub mod math;
 pub mod pipeline;
 pub mod report;
-pub mod solid;
 pub mod steering;
 pub mod suspension;

@@ -474,7 +474,11 @@ fn closed_pair_at_the_largest_tooth_count_passes_every_check() {
     let checks = report["checks"].as_array().unwrap();
     assert!(checks.len() > 20);
     assert!(checks.iter().all(|c| c["pass"] == true), "{report}");
-    for id in ["stl-watertight-drive", "stl-watertight-driven", "mesh-clearance"] {
+    for id in [
+        "stl-watertight-drive",
+        "stl-watertight-driven",
+        "mesh-clearance",
+    ] {
         assert!(checks.iter().any(|c| c["id"] == id), "{id}");
     }
     let (code, _, stderr) = run(&[
@@ -487,7 +491,10 @@ fn closed_pair_at_the_largest_tooth_count_passes_every_check() {
         dir.path().join("too-many").to_str().unwrap(),
     ]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("--teeth") && stderr.contains("[6, 200]"), "{stderr}");
+    assert!(
+        stderr.contains("--teeth") && stderr.contains("[6, 200]"),
+        "{stderr}"
+    );
 }
 
 #[test]

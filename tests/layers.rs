@@ -21,7 +21,7 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
         "suspension",
         "clearance",
     ];
-    let below_pipeline = [below_design.clone(), vec!["solid", "export", "design"]].concat();
+    let below_pipeline = [below_design.clone(), vec!["export", "design"]].concat();
     let below_report = [below_pipeline.clone(), vec!["pipeline"]].concat();
     let below_cli = [below_report.clone(), vec!["report"]].concat();
     BTreeMap::from([
@@ -29,12 +29,11 @@ fn allowed() -> BTreeMap<&'static str, Vec<&'static str>> {
         ("error", vec![]),
         ("io", vec!["error"]),
         ("geometry", geometry.clone()),
-        ("solid", geometry.clone()),
         ("gears", kernel.clone()),
         ("steering", [kernel.clone(), vec!["gears"]].concat()),
         ("suspension", kernel.clone()),
         ("clearance", [kernel.clone(), vec!["suspension"]].concat()),
-        ("export", vec!["math", "geometry", "solid", "error", "io"]),
+        ("export", vec!["math", "geometry", "error", "io"]),
         ("design", below_design),
         ("pipeline", below_pipeline),
         ("report", below_report),
