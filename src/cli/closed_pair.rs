@@ -23,7 +23,7 @@ pub struct Args {
     /// theta interpolated by a periodic cubic spline.
     #[arg(long)]
     pub law_table: Option<PathBuf>,
-    /// Teeth on each gear, in [6, 1000].
+    /// Teeth on each gear, in [6, 200].
     #[arg(long)]
     pub teeth: usize,
     /// Module, mm, in (0, 50].
