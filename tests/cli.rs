@@ -468,7 +468,7 @@ fn closed_pair_at_the_largest_tooth_count_passes_every_check() {
     ]);
     assert_eq!(code, 0, "{stdout}{stderr}");
     let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
-    assert_eq!(summary["failures"], 0, "{stdout}");
+    assert_eq!(summary["failures"], serde_json::json!([]), "{stdout}");
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
     let checks = report["checks"].as_array().unwrap();
