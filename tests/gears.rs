@@ -177,9 +177,16 @@ fn thesis_pairs_report_teeth_and_verification() {
             share = share.max(off / (forward - back));
         }
         assert!(offset <= v.play_centre_offset_deg + 1e-12, "{}", g.id);
-        assert!(offset >= 0.9 * v.play_centre_offset_deg, "{}: {offset}", g.id);
+        assert!(
+            offset >= 0.9 * v.play_centre_offset_deg,
+            "{}: {offset}",
+            g.id
+        );
         assert!(share <= v.play_centre_share + 1e-12 && share >= 0.9 * v.play_centre_share);
-        assert!(v.play_centre_offset_deg > 1e-3 && v.play_centre_share < 0.25, "{v:?}");
+        assert!(
+            v.play_centre_offset_deg > 1e-3 && v.play_centre_share < 0.25,
+            "{v:?}"
+        );
         let check = build
             .checks
             .iter()

@@ -79,10 +79,26 @@ impl<'a> Locator<'a> {
                 } else {
                     format!("{prefix}.{}", key.get_ref())
                 };
-                if let DeValue::Table(inner) = value.get_ref() {
-                    if let Some(found) = search(inner, &name, offset) {
-                        return Some(found);
+                match value.get_ref() {
+                    DeValue::Table(inner) => {
+                        if let Some(found) = search(inner, &name, offset) {
+                            return Some(found);
+                        }
                     }
+                    DeValue::Array(items) => {
+                        for (i, item) in items.iter().enumerate() {
+                            let element = format!("{name}[{i}]");
+                            if let DeValue::Table(inner) = item.get_ref() {
+                                if let Some(found) = search(inner, &element, offset) {
+                                    return Some(found);
+                                }
+                            }
+                            if contains(item.span(), offset) {
+                                return Some(element);
+                            }
+                        }
+                    }
+                    _ => {}
                 }
                 if contains(key.span(), offset) || contains(value.span(), offset) {
                     return Some(name);

@@ -5,7 +5,7 @@
 use super::closed_pair::{self, Naming};
 use super::Stage;
 use crate::design::{ClosedLaw, Design, Step};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gears::noncircular::verify::Verification;
 
 /// One closed pair as built, for the reports.
@@ -49,7 +49,17 @@ pub fn build(design: &Design, stage: &mut Stage) -> Result<Vec<ClosedBuilt>> {
                 r12: design.output.dxf_r12,
             },
             &|found, allowed| design.error_at(&path, found, allowed),
-        )?;
+        )
+        .map_err(|e| match e {
+            Error::Input(mut inner) if inner.file != design.source_file => {
+                inner.file = format!(
+                    "{} gears.closed[{i}].{field} -> {}",
+                    design.source_file, inner.file
+                );
+                Error::Input(inner)
+            }
+            other => other,
+        })?;
         stage.files.append(built.files);
         stage.parts.extend(built.parts);
         stage.checks.extend(built.checks);

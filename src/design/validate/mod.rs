@@ -202,28 +202,37 @@ fn toml_error(ctx: &Ctx<'_>, text: &str, e: &toml::de::Error) -> Error {
 
 /// The key written on the line of `offset` in `text` and the table it is
 /// in as a field prefix (`gears.bevel[1].` for the second `[[gears.bevel]]`,
-/// empty at the top level): how an error the parser could not place is
-/// named.
+/// empty at the top level), or on a table header line the table it names
+/// (`gears.bevel[1]`): how an error the parser could not place is named.
 fn key_written_at(text: &str, offset: usize) -> Option<(String, String)> {
     let offset = offset.min(text.len());
     let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
     let line = text[start..].lines().next().unwrap_or("");
-    let (key, _) = line.split_once('=')?;
-    let key = key.trim().trim_matches('"').to_string();
-    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
-        return None;
-    }
     let mut table = String::new();
     let mut seen: Vec<String> = Vec::new();
-    for header in text[..start].lines().map(str::trim) {
+    let mut header_of = |header: &str| -> Option<String> {
         if let Some(name) = header.strip_prefix("[[").and_then(|h| h.split_once("]]")) {
             let name = name.0.trim().to_string();
             seen.push(name.clone());
             let index = seen.iter().filter(|n| **n == name).count() - 1;
-            table = format!("{name}[{index}].");
-        } else if let Some(name) = header.strip_prefix('[').and_then(|h| h.split_once(']')) {
-            table = format!("{}.", name.0.trim());
+            Some(format!("{name}[{index}]"))
+        } else {
+            let name = header.strip_prefix('[').and_then(|h| h.split_once(']'))?;
+            Some(name.0.trim().to_string())
         }
+    };
+    for header in text[..start].lines().map(str::trim) {
+        if let Some(name) = header_of(header) {
+            table = format!("{name}.");
+        }
+    }
+    if let Some(name) = header_of(line.trim()) {
+        return Some((String::new(), name));
+    }
+    let (key, _) = line.split_once('=')?;
+    let key = key.trim().trim_matches('"').to_string();
+    if key.is_empty() || key.starts_with('#') {
+        return None;
     }
     Some((table, key))
 }

@@ -6,7 +6,7 @@ use crate::design::raw::{RawExcitation, RawSolids, RawSuspension};
 use crate::design::{
     Baseline, Excitation, Step, SuspensionDesign, SuspensionSolids, ThesisTable, Vehicle,
 };
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::math::expr::Expr;
 use crate::suspension::layout::PartSizes;
 use crate::suspension::linkage::{BodySpec, Hardpoint, Linkage, LinkageError};
@@ -507,7 +507,14 @@ fn baseline(ctx: &Ctx<'_>, name: &str) -> Result<Baseline> {
             "a design file with a [suspension] section, named relative to this file",
         )
     })?;
-    let design = super::from_bytes_following(&shown, &bytes, false, false)?;
+    let design =
+        super::from_bytes_following(&shown, &bytes, false, false).map_err(|e| match e {
+            Error::Input(mut inner) => {
+                inner.file = format!("{} suspension.baseline -> {}", ctx.file, inner.file);
+                Error::Input(inner)
+            }
+            other => other,
+        })?;
     let Some(suspension) = design.suspension else {
         return Err(ctx.err(
             &[K("suspension"), K("baseline")],
