@@ -48,7 +48,7 @@ fn cases() -> Vec<Case> {
     vec![
         Case { name: "missing-field", bytes: edit("wheelbase_mm = 2800            # l\n", ""), expect: &["vehicle", "wheelbase_mm", "missing-field.toml:"] },
         Case { name: "wrong-type", bytes: edit("track_mm = 2100", "track_mm = \"2100\""), expect: &["vehicle.track_mm", ":11:", "string"] },
-        Case { name: "negative-module", bytes: edit("module_mm = 3", "module_mm = -3"), expect: &["noncircular.module_mm", "found -3", "(0, 50] mm", ":44:"] },
+        Case { name: "negative-module", bytes: edit("module_mm = 3", "module_mm = -3"), expect: &["noncircular.module_mm", "found -3", "[0.05, 50] mm", ":46:"] },
         Case { name: "unknown-key", bytes: edit("track_mm = 2100", "trak_mm = 2100"), expect: &["trak_mm", "unknown field", ":11:"] },
         Case { name: "machining-scallop", bytes: edit("[output]", "[machining]\nscallop_tolerance_mm = 0.5\n\n[output]"), expect: &["machining.scallop_tolerance_mm", "found 0.5", "mm"] },
         Case { name: "machining-methods", bytes: edit("[output]", "[machining]\nmethods = [\"hobbing\", \"milling\"]\n\n[output]"), expect: &["machining.methods", "milling", "\"hobbing\", \"shaping\""] },
@@ -128,7 +128,7 @@ fn errors_name_line_and_column_of_the_value() {
         panic!("not an input error")
     };
     assert_eq!(e.field, "noncircular.center_distance_mm");
-    assert_eq!((e.line, e.column), (43, 22));
+    assert_eq!((e.line, e.column), (45, 22));
     assert_eq!(e.found, "0");
 }
 

@@ -814,3 +814,39 @@ fn errors_the_parser_cannot_place_name_the_key_and_its_table() {
         "{message}"
     );
 }
+
+#[test]
+fn a_vanishing_module_is_refused_with_its_range() {
+    let dir = tempfile::tempdir().unwrap();
+    for module in ["1e-300", "0.049", "0"] {
+        let r = run_bounded(
+            dir.path(),
+            &[
+                "closed-pair",
+                "--law=phi - 0.08*sin(2*phi)",
+                "--teeth",
+                "24",
+                "--module",
+                module,
+                "--out",
+                "out",
+            ],
+            LIMIT,
+        );
+        assert!(r.2.contains("[0.05, 50] mm"), "{module}: {}", r.2);
+        assert_refused(module, r, "--module");
+        assert!(!dir.path().join("out").exists());
+        let text = std::fs::read_to_string(root().join("templates/closed-two-lobe.toml"))
+            .unwrap()
+            .replacen("module_mm = 1.5 ", &format!("module_mm = {module} "), 1);
+        let e = design_from(&text).unwrap_err().to_string();
+        assert!(
+            e.contains("gears.closed[0].module_mm") && e.contains("[0.05, 50] mm"),
+            "{module}: {e}"
+        );
+    }
+    let text = std::fs::read_to_string(root().join("templates/closed-two-lobe.toml"))
+        .unwrap()
+        .replacen("module_mm = 1.5 ", "module_mm = 0.05 ", 1);
+    assert!(design_from(&text).is_ok(), "the smallest module is refused");
+}

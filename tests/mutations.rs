@@ -374,6 +374,22 @@ fn listed_cases() -> Vec<Case> {
             "shaft_angle_deg",
         ),
         case(
+            c,
+            &closed,
+            "module 1e-300",
+            "module_mm = 1.5 ",
+            "module_mm = 1e-300 ",
+            "[0.05, 50] mm",
+        ),
+        case(
+            t,
+            &tv,
+            "noncircular module 1e-300",
+            "module_mm = 3 ",
+            "module_mm = 1e-300 ",
+            "[0.05, 50] mm",
+        ),
+        case(
             t,
             &tv,
             "1 MB unknown key",

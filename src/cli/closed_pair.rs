@@ -26,7 +26,7 @@ pub struct Args {
     /// Teeth on each gear, in [6, 1000].
     #[arg(long)]
     pub teeth: usize,
-    /// Module, mm, in (0, 50].
+    /// Module, mm, in [0.05, 50].
     #[arg(long, default_value_t = 1.5)]
     pub module: f64,
     /// Normal backlash of the pair, mm, in [0, 2].

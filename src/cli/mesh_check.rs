@@ -42,7 +42,7 @@ pub struct Args {
     /// (0, 90].
     #[arg(long, default_value_t = 0.05)]
     pub max_error_deg: f64,
-    /// Module, mm, in (0, 50] (sets the examined window and contact
+    /// Module, mm, in [0.05, 50] (sets the examined window and contact
     /// clustering).
     #[arg(long, default_value_t = 3.0)]
     pub module: f64,

@@ -95,6 +95,11 @@ impl Count {
     }
 }
 
+/// Module of every gear, mm: from 0.05 mm, the smallest of the fine-pitch
+/// module series (DIN 780), where a tooth's figures are still far above
+/// the outputs' resolution, to 50 mm.
+pub const GEAR_MODULE: Range = Range::closed(0.05, 50.0, "mm");
+
 /// Closed non-circular pairs: `[[gears.closed]]` in a design and the
 /// `closed-pair` command.
 pub mod closed_pair {
@@ -103,7 +108,7 @@ pub mod closed_pair {
     /// Teeth on each gear.
     pub const TEETH: Count = Count { lo: 6, hi: 1000 };
     /// Module, mm.
-    pub const MODULE: Range = Range::open(0.0, 50.0, "mm");
+    pub const MODULE: Range = super::GEAR_MODULE;
     /// Rack pressure angle, deg.
     pub const PRESSURE_ANGLE: Range = Range::closed(14.5, 30.0, "deg");
     /// Normal backlash jn, mm.

@@ -60,7 +60,7 @@ pub(super) fn validate(
             module: ctx.num(
                 &path("module_mm"),
                 r.module_mm,
-                Range::open(0.0, 50.0, "mm"),
+                crate::design::limits::GEAR_MODULE,
             )?,
             pressure_angle: ctx
                 .num(

@@ -8,7 +8,11 @@ use crate::gears::noncircular::PairSpec;
 
 pub(super) fn validate(ctx: &Ctx<'_>, n: &RawNoncircular) -> Result<PairSpec> {
     let np = |k| [K("noncircular"), K(k)];
-    let module = ctx.num(&np("module_mm"), n.module_mm, Range::open(0.0, 50.0, "mm"))?;
+    let module = ctx.num(
+        &np("module_mm"),
+        n.module_mm,
+        crate::design::limits::GEAR_MODULE,
+    )?;
     let opt = |key: &'static str, value: Option<f64>, default: f64, range: Range| {
         ctx.num(&np(key), value.unwrap_or(default), range)
     };

@@ -25,7 +25,7 @@ pub(super) fn validate(
     let module = ctx.num(
         &path("module_mm"),
         r.module_mm,
-        Range::open(0.0, 50.0, "mm"),
+        crate::design::limits::GEAR_MODULE,
     )?;
     let pressure_angle = ctx
         .num(
