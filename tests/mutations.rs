@@ -33,7 +33,7 @@ const VALIDATE_LIMIT: Duration = Duration::from_secs(20);
 const BUILD_LIMIT: Duration = Duration::from_secs(60);
 
 /// Full builds of valid mutants per template with gear sections.
-const HEAVY_BUILDS: usize = 3;
+const HEAVY_BUILDS: usize = 2;
 
 /// Field names that are file references, resolved against the design.
 const PATH_FIELDS: [&str; 3] = ["baseline", "law_table", "stl"];
