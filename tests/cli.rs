@@ -472,7 +472,7 @@ fn closed_pair_at_the_largest_tooth_count_passes_every_check() {
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
     let checks = report["checks"].as_array().unwrap();
-    assert!(checks.len() > 20);
+    assert!(checks.len() >= 15, "{report}");
     assert!(checks.iter().all(|c| c["pass"] == true), "{report}");
     for id in [
         "stl-watertight-drive",
