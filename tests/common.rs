@@ -48,3 +48,49 @@ pub fn design_dir() -> tempfile::TempDir {
     std::fs::copy(root().join("templates").join(name), dir.path().join(name)).unwrap();
     dir
 }
+
+/// Run the binary in `dir` with `args`, killed after `limit` (a failure
+/// naming `what`); the exit code (-1 when killed by a signal), stdout and
+/// stderr. The output is caught in files outside `dir`, so `dir` holds only
+/// what the run itself writes.
+pub fn run_bounded_as(
+    dir: &Path,
+    args: &[&str],
+    limit: std::time::Duration,
+    what: &str,
+) -> (i32, String, String) {
+    use std::process::{Command, Stdio};
+    let logs = tempfile::tempdir().unwrap();
+    let (out_path, err_path) = (logs.path().join("out"), logs.path().join("err"));
+    let mut child = Command::new(binary())
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&out_path).unwrap())
+        .stderr(std::fs::File::create(&err_path).unwrap())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed() > limit {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            panic!("{what}: still running after {limit:?}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    };
+    let read = |p: &Path| String::from_utf8_lossy(&std::fs::read(p).unwrap()).into_owned();
+    (
+        status.code().unwrap_or(-1),
+        read(&out_path),
+        read(&err_path),
+    )
+}
+
+/// [`run_bounded_as`], a failure naming the arguments.
+pub fn run_bounded(dir: &Path, args: &[&str], limit: std::time::Duration) -> (i32, String, String) {
+    run_bounded_as(dir, args, limit, &format!("{args:?}"))
+}

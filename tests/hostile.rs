@@ -11,39 +11,6 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// Run the binary in `dir` with `args`, killed after `limit`; the exit
-/// code (-1 when killed by a signal), stdout and stderr.
-fn run_bounded(dir: &Path, args: &[&str], limit: Duration) -> (i32, String, String) {
-    let logs = tempfile::tempdir().unwrap();
-    let (out_path, err_path) = (logs.path().join("out"), logs.path().join("err"));
-    let mut child = Command::new(binary())
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .stdout(std::fs::File::create(&out_path).unwrap())
-        .stderr(std::fs::File::create(&err_path).unwrap())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
-        }
-        if start.elapsed() > limit {
-            child.kill().unwrap();
-            child.wait().unwrap();
-            panic!("{args:?} still running after {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
-    let read = |p: &Path| String::from_utf8_lossy(&std::fs::read(p).unwrap()).into_owned();
-    (
-        status.code().unwrap_or(-1),
-        read(&out_path),
-        read(&err_path),
-    )
-}
-
 const LIMIT: Duration = Duration::from_secs(60);
 
 /// Expressions that a recursive parser or evaluator cannot survive.

@@ -18,7 +18,6 @@ mod common;
 use common::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 use toml::{Table, Value};
@@ -434,41 +433,6 @@ fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     out
 }
 
-/// Run the binary in `dir`, killed after `limit` (a failure): exit code,
-/// stdout, stderr.
-fn run(dir: &Path, args: &[&str], limit: Duration, what: &str) -> (i32, String, String) {
-    let (out_path, err_path) = (dir.join("stdout.log"), dir.join("stderr.log"));
-    let mut child = Command::new(binary())
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .stdout(std::fs::File::create(&out_path).unwrap())
-        .stderr(std::fs::File::create(&err_path).unwrap())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
-        }
-        if start.elapsed() > limit {
-            child.kill().unwrap();
-            child.wait().unwrap();
-            panic!("{what}: still running after {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(1));
-    };
-    let read = |p: &Path| String::from_utf8_lossy(&std::fs::read(p).unwrap()).into_owned();
-    let r = (
-        status.code().unwrap_or(-1),
-        read(&out_path),
-        read(&err_path),
-    );
-    std::fs::remove_file(out_path).unwrap();
-    std::fs::remove_file(err_path).unwrap();
-    r
-}
-
 /// A fresh directory tree for one case: `design/` holding every template,
 /// files holding the secret, a sub-directory, a symlink leaving the tree
 /// and the mutant as `design/<template>`; `outside/secret.txt` beside it.
@@ -552,7 +516,7 @@ fn validate(case: &Case) -> bool {
     let (_top, dir) = case_dir(case);
     std::fs::write(dir.join("blocker"), "not a directory").unwrap();
     let before = snapshot(&dir);
-    let r = run(
+    let r = run_bounded_as(
         &dir,
         &["build", &case.template, "--out", "blocker"],
         VALIDATE_LIMIT,
@@ -576,7 +540,7 @@ fn build(case: &Case) {
     std::fs::create_dir(&out).unwrap();
     std::fs::write(out.join("sentinel.txt"), "user file").unwrap();
     let before = snapshot(&out);
-    let r = run(
+    let r = run_bounded_as(
         &dir,
         &["build", &case.template, "--out", "out"],
         BUILD_LIMIT,
