@@ -354,8 +354,10 @@ fn add_ring(stage: &mut Stage, ring: &super::ring::RingMesh, ring_stage: Stage, 
 /// tolerance.
 fn sun_planet_spec(s: &PlanetarySpec, centre_distance: f64) -> PairSpec {
     let mut p = PairSpec::with_defaults(centre_distance, s.module);
-    p.pressure_angle = s.pressure_angle;
-    p.tip_radius = crate::gears::rack::tip_radius_for(p.pressure_angle, p.dedendum);
+    // The rack the synthesis holds the set to (undercut, form circle).
+    let rack = crate::gears::planetary::cutting_rack(s.pressure_angle);
+    p.pressure_angle = rack.pressure_angle;
+    (p.addendum, p.dedendum, p.tip_radius) = (rack.addendum, rack.dedendum, rack.tip_radius);
     p.normal_backlash = s.normal_backlash;
     p.min_tip_thickness = s.min_tip_thickness;
     p.face_width = FACE_WIDTH;
