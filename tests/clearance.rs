@@ -421,6 +421,54 @@ fn branch_and_bound_agrees_with_a_dense_grid() {
             }
         }
     }
+    // The pair bounds (relative motion, far below the sum of both groups'
+    // speeds for the wheel and the knuckle) hold for the groups' distance
+    // itself between 0.5 mm and 0.2 deg neighbours.
+    let group_gap = |spec: &ackerforge::clearance::PairSpec, f: &_, d: f64| {
+        let mut g = f64::INFINITY;
+        for &i in &spec.a {
+            for &j in &spec.b {
+                g = g.min(shapes::gap(
+                    &q.parts[i].solid,
+                    &q.place(f, i, d),
+                    &q.parts[j].solid,
+                    &q.place(f, j, d),
+                ));
+            }
+        }
+        g
+    };
+    for (spec, r) in list.iter().zip(&results) {
+        let sum: f64 = [&spec.a, &spec.b]
+            .iter()
+            .map(|g| g.iter().map(|&i| q.parts[i].per_mm).fold(0.0, f64::max))
+            .sum();
+        assert!(
+            r.rates[0] <= sum + 1e-12,
+            "{}: {:?} vs {sum}",
+            spec.id,
+            r.rates
+        );
+        for w in fine_frames.windows(2).step_by(11) {
+            for d in [steer[0], 0.0, 0.5 * steer[1], steer[1]] {
+                let g0 = group_gap(spec, &w[0], d);
+                let dz = (group_gap(spec, &w[1], d) - g0).abs();
+                assert!(
+                    dz <= r.rates[0] * 0.5 + 1e-9,
+                    "{}: {dz} mm over 0.5 mm",
+                    spec.id
+                );
+                let ds = (group_gap(spec, &w[0], d + 0.2f64.to_radians()) - g0).abs();
+                assert!(
+                    ds <= r.rates[1] * 0.2f64.to_radians() + 1e-9,
+                    "{}: {ds} mm over 0.2 deg",
+                    spec.id
+                );
+            }
+        }
+    }
+    let knuckle = &results[list.iter().position(|p| p.id == "wheel/knuckle").unwrap()];
+    assert!(knuckle.rates[0] < 1e-6, "{:?}", knuckle.rates);
 }
 
 #[test]
@@ -453,10 +501,10 @@ fn a_search_stopped_at_its_cell_limit_passes_only_on_its_guarantee() {
     // With a cell limit below what the thesis layout needs, pairs stop
     // before locating their minimum. A stopped pair passes exactly when its
     // guaranteed bound (over the cells that tile the rectangle) still
-    // proves the clearance: at 2000 cells wheel/knuckle does, at 1000 cells
-    // wheel/lower-arm does not.
+    // proves the clearance: at 100 cells wheel/rocker and at 200 cells
+    // wheel/body:wheel-arch do, wheel/lower-arm does not.
     let mut seen = (false, false);
-    for limit in [1000, 2000] {
+    for limit in [100, 200] {
         let (_, stdout, json) = check_edited(
             &[(
                 "tolerance_mm = 0.25 ",

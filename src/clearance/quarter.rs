@@ -8,11 +8,17 @@
 //! keep-outs are fixed.
 //!
 //! Motion bounds: a part's points move at most `per_mm` mm per mm of z and
-//! `per_rad` mm per radian of steer. `per_rad` is exact (the largest
-//! distance of the part's hull from the kingpin axis); `per_mm` is the
-//! largest speed of the hull points between neighbouring poses of a sweep
-//! with [`MOTION_SAMPLES`] poses at five steer angles, times
-//! [`MOTION_MARGIN`].
+//! `per_rad` mm per radian of steer. `per_rad` is the largest distance of
+//! the part's hull from the kingpin axis over the sweep below; `per_mm` is
+//! the largest speed of the hull points between neighbouring poses of a
+//! sweep with [`MOTION_SAMPLES`] poses at [`MOTION_STEERS`] steer angles,
+//! times [`MOTION_MARGIN`].
+//!
+//! The distance of two parts changes no faster than either one's points
+//! move in the other's frame, so [`Quarter::relative_rates`] bounds a pair
+//! by that relative motion: parts carried together (the wheel and the
+//! knuckle over travel) barely move relative to each other, however fast
+//! both move in the body.
 
 use super::shapes::{self, Solid};
 use crate::suspension::layout::{layout, Cylinder, LayoutError, PartKind, PartSizes, WHEEL};
@@ -24,6 +30,9 @@ use rayon::prelude::*;
 pub const MOTION_SAMPLES: usize = 201;
 /// Safety factor on the sampled speeds.
 pub const MOTION_MARGIN: f64 = 1.25;
+/// Steer angles (evenly over the steer range) of the speed sweep for
+/// parts that steer.
+pub const MOTION_STEERS: usize = 5;
 
 /// Where a part is.
 #[derive(Clone)]
@@ -50,6 +59,9 @@ pub struct Part {
     pub per_mm: f64,
     /// Largest speed per radian of steer, mm/rad.
     pub per_rad: f64,
+    /// Largest distance of its hull from the kingpin axis, mm (its speed
+    /// per radian were it turned about the axis).
+    reach: f64,
     mount: Mount,
 }
 
@@ -116,6 +128,8 @@ pub struct Quarter<'a> {
     /// Every part, keep-outs last.
     pub parts: Vec<Part>,
     wheel_oversize: f64,
+    /// The speed sweep's frames, its z step (mm) and steer angles (rad).
+    motion: (Vec<Frame>, f64, Vec<f64>),
 }
 
 fn vector(p: [f64; 3]) -> Vector {
@@ -166,6 +180,7 @@ impl<'a> Quarter<'a> {
             steer,
             parts: Vec::new(),
             wheel_oversize: 0.0,
+            motion: (Vec::new(), 0.0, Vec::new()),
         };
         let rest = quarter.cylinders(0.0_f64.clamp(travel[0], travel[1]))?;
         for (i, c) in rest.iter().enumerate() {
@@ -191,6 +206,7 @@ impl<'a> Quarter<'a> {
                 solid,
                 per_mm: 0.0,
                 per_rad: 0.0,
+                reach: 0.0,
                 mount: Mount::Layout(i, rest_rotation(c)),
             });
         }
@@ -202,6 +218,7 @@ impl<'a> Quarter<'a> {
                 solid: k.solid,
                 per_mm: 0.0,
                 per_rad: 0.0,
+                reach: 0.0,
                 mount: Mount::Fixed(k.pose),
             });
         }
@@ -283,8 +300,8 @@ impl<'a> Quarter<'a> {
         let zs: Vec<f64> = (0..n)
             .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
             .collect();
-        for (z, cyl) in zs.iter().map(|&z| (z, self.cylinders(z))).step_by(50) {
-            for (c, r) in cyl?.iter().zip(rest) {
+        for &z in zs.iter().step_by(50) {
+            for (c, r) in self.cylinders(z)?.iter().zip(rest) {
                 if (c.length() - r.length()).abs() > 1e-6 * (1.0 + r.length()) {
                     return Err(QuarterError::NotRigid(format!(
                         "{} (at z = {z:.1} mm)",
@@ -294,48 +311,91 @@ impl<'a> Quarter<'a> {
             }
         }
         let frames = self.frames(&zs)?;
-        let steers: Vec<f64> = (0..5)
-            .map(|k| self.steer[0] + (self.steer[1] - self.steer[0]) * k as f64 / 4.0)
+        let last = (MOTION_STEERS - 1) as f64;
+        let steers: Vec<f64> = (0..MOTION_STEERS)
+            .map(|k| self.steer[0] + (self.steer[1] - self.steer[0]) * k as f64 / last)
             .collect();
-        let dz = (hi - lo) / (n - 1) as f64;
+        self.motion = (frames, (hi - lo) / (n - 1) as f64, steers);
         let speeds: Vec<(f64, f64)> = (0..self.parts.len())
             .into_par_iter()
-            .map(|i| {
-                let hull = &self.parts[i].solid.hull;
-                let angles: &[f64] = if self.parts[i].steered {
-                    &steers
-                } else {
-                    &[0.0]
-                };
-                let mut per_mm: f64 = 0.0;
-                let mut per_rad: f64 = 0.0;
-                for &s in angles {
-                    let mut prev: Option<Vec<Vector>> = None;
-                    for f in &frames {
-                        let pose = self.place(f, i, s);
-                        let pts: Vec<Vector> = hull.iter().map(|&p| pose * p).collect();
-                        if let Some(q) = &prev {
-                            for (a, b) in pts.iter().zip(q) {
-                                per_mm = per_mm.max((*a - *b).length() / dz);
-                            }
-                        }
-                        if self.parts[i].steered {
-                            let (c, a) = f.axis;
-                            for p in &pts {
-                                let r = *p - c;
-                                per_rad = per_rad.max((r - a * r.dot(a)).length());
-                            }
-                        }
-                        prev = Some(pts);
-                    }
-                }
-                (per_mm * MOTION_MARGIN, per_rad)
-            })
+            .map(|i| (self.speed_of(i, None) * MOTION_MARGIN, self.reach_of(i)))
             .collect();
-        for (p, (m, r)) in self.parts.iter_mut().zip(speeds) {
-            p.per_mm = m;
-            p.per_rad = r;
+        for (p, (per_mm, reach)) in self.parts.iter_mut().zip(speeds) {
+            p.per_mm = per_mm;
+            p.per_rad = if p.steered { reach } else { 0.0 };
+            p.reach = reach;
         }
         Ok(())
+    }
+
+    /// The largest distance of part `i`'s hull from the kingpin axis over
+    /// the speed sweep, mm.
+    fn reach_of(&self, i: usize) -> f64 {
+        let hull = &self.parts[i].solid.hull;
+        let mut reach: f64 = 0.0;
+        for f in &self.motion.0 {
+            let pose = f.poses[i];
+            let (c, a) = f.axis;
+            for &p in hull {
+                let r = pose * p - c;
+                reach = reach.max((r - a * r.dot(a)).length());
+            }
+        }
+        reach
+    }
+
+    /// The largest speed (mm per mm of z, unscaled) of part `i`'s hull
+    /// points over the speed sweep: in the body frame, or in the frame of
+    /// part `j` when given.
+    fn speed_of(&self, i: usize, j: Option<usize>) -> f64 {
+        let (frames, dz, steers) = &self.motion;
+        let steered = self.parts[i].steered || j.is_some_and(|j| self.parts[j].steered);
+        let angles: &[f64] = if steered { steers } else { &[0.0] };
+        let hull = &self.parts[i].solid.hull;
+        let mut speed: f64 = 0.0;
+        let mut prev: Vec<Vector> = Vec::with_capacity(hull.len());
+        for &s in angles {
+            prev.clear();
+            for f in frames {
+                let mut pose = self.place(f, i, s);
+                if let Some(j) = j {
+                    pose = self.place(f, j, s).inverse() * pose;
+                }
+                if prev.is_empty() {
+                    prev.extend(hull.iter().map(|&p| pose * p));
+                    continue;
+                }
+                for (q, &p) in prev.iter_mut().zip(hull) {
+                    let w = pose * p;
+                    speed = speed.max((w - *q).length() / dz);
+                    *q = w;
+                }
+            }
+        }
+        speed
+    }
+
+    /// Motion bounds of the distance between part groups `a` and `b`:
+    /// (mm per mm of z, mm per radian of steer). For each pair of parts the
+    /// smaller of the two relative speeds (one part's hull in the other's
+    /// frame, times [`MOTION_MARGIN`]); steering turns one part relative to
+    /// the other only when exactly one of them steers, at most by the
+    /// smaller reach of the two from the kingpin axis. The groups' distance
+    /// is the smallest of its pairs', so the largest pair bound bounds it.
+    pub fn relative_rates(&self, a: &[usize], b: &[usize]) -> (f64, f64) {
+        let mut out = (0.0f64, 0.0f64);
+        for &i in a {
+            for &j in b {
+                let (pi, pj) = (&self.parts[i], &self.parts[j]);
+                let per_mm = self.speed_of(i, Some(j)).min(self.speed_of(j, Some(i)));
+                let per_rad = if pi.steered != pj.steered {
+                    pi.reach.min(pj.reach)
+                } else {
+                    0.0
+                };
+                out = (out.0.max(per_mm * MOTION_MARGIN), out.1.max(per_rad));
+            }
+        }
+        out
     }
 }

@@ -3,10 +3,10 @@
 //!
 //! A cell of the rectangle is evaluated at its centre: the exact distance
 //! of the two groups there (parry3d, pruned by bounding boxes). Within the
-//! cell no part moves farther from its centre placement than
-//! `per_mm * half_height + per_rad * half_steer`, so the clearance anywhere
-//! in the cell is at least the centre value minus both groups' motion
-//! bounds. A cell is split (along the dimension with the larger bound)
+//! cell the two groups' distance changes by at most
+//! `per_mm * half_height + per_rad * half_steer` (their relative motion,
+//! [`Quarter::relative_rates`]), so the clearance anywhere in the cell is
+//! at least the centre value minus that bound. A cell is split (along the dimension with the larger bound)
 //! until that lower bound proves the requirement and lies within a slack
 //! of the smallest clearance found, or until the bound is below the
 //! tolerance. A pass therefore means: no pose of the rectangle comes
@@ -62,6 +62,9 @@ pub struct PairResult {
     pub spec: PairSpec,
     /// Whether steering moves either group (the rectangle is 2D).
     pub steered: bool,
+    /// Bounds on how fast the groups' distance changes: mm per mm of
+    /// wheel travel and mm per radian of steer.
+    pub rates: [f64; 2],
     /// Smallest clearance at an evaluated pose, mm (negative: overlap).
     pub minimum: f64,
     /// Its pose: wheel-centre z (mm) and steer (rad).
@@ -159,23 +162,13 @@ pub fn search(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<PairResult>, QuarterError> {
     let rates: Vec<Rates> = pairs
-        .iter()
+        .par_iter()
         .map(|p| {
-            let group = |ids: &[usize]| {
-                ids.iter().fold((0.0f64, 0.0f64, false), |acc, &i| {
-                    let part = &q.parts[i];
-                    (
-                        acc.0.max(part.per_mm),
-                        acc.1.max(part.per_rad),
-                        acc.2 || part.steered,
-                    )
-                })
-            };
-            let (a, b) = (group(&p.a), group(&p.b));
+            let (per_mm, per_rad) = q.relative_rates(&p.a, &p.b);
             Rates {
-                per_mm: a.0 + b.0,
-                per_rad: a.1 + b.1,
-                steered: a.2 || b.2,
+                per_mm,
+                per_rad,
+                steered: p.a.iter().chain(&p.b).any(|&i| q.parts[i].steered),
             }
         })
         .collect();
@@ -187,6 +180,7 @@ pub fn search(
         .map(|(p, r)| PairResult {
             spec: p.clone(),
             steered: r.steered,
+            rates: [r.per_mm, r.per_rad],
             minimum: f64::INFINITY,
             at: [0.0, 0.0],
             parts: (String::new(), String::new()),

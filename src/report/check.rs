@@ -8,7 +8,7 @@ use serde_json::{json, Value};
 use std::fmt::Write;
 
 /// How every clearance figure is obtained, for the report.
-pub const METHOD: &str = "branch and bound over wheel travel x steer: parry3d distance (GJK/EPA) of the two part groups at each cell centre, minus the motion bound per_mm*half_height + per_rad*half_steer of both groups; cells split until the bound proves the requirement or falls below the tolerance";
+pub const METHOD: &str = "branch and bound over wheel travel x steer: parry3d distance (GJK/EPA) of the two part groups at each cell centre, minus the bound per_mm*half_height + per_rad*half_steer on how fast the groups' distance changes (each part's hull moving in the other part's frame); cells split until the bound proves the requirement or falls below the tolerance";
 
 /// The `clearance` section of report.json and of `check --report`.
 pub fn clearance_json(ca: &ClearanceAnalysis) -> Value {
@@ -35,6 +35,8 @@ pub fn clearance_json(ca: &ClearanceAnalysis) -> Value {
             "closest_points_mm": p.points.map(|(a, b)| [a, b]),
             "guaranteed_mm": p.guaranteed,
             "steered": p.steered,
+            "distance_rate_mm_per_mm": p.rates[0],
+            "distance_rate_mm_per_rad": p.rates[1],
             "cells_evaluated": p.evaluated,
             "cells_final": p.cells.len(),
             "queries": p.queries,
