@@ -23,7 +23,7 @@
 use super::shapes::{self, Solid};
 use crate::suspension::layout::{layout, Cylinder, LayoutError, PartKind, PartSizes, WHEEL};
 use crate::suspension::Suspension;
-use parry3d_f64::math::{Pose, Rot3, Vector};
+use parry3d_f64::math::{Matrix, Pose, Rot3, Vector};
 use rayon::prelude::*;
 
 /// Poses of the sweep that measures the parts' speeds.
@@ -352,27 +352,28 @@ impl<'a> Quarter<'a> {
         let steered = self.parts[i].steered || j.is_some_and(|j| self.parts[j].steered);
         let angles: &[f64] = if steered { steers } else { &[0.0] };
         let hull = &self.parts[i].solid.hull;
-        let mut speed: f64 = 0.0;
-        let mut prev: Vec<Vector> = Vec::with_capacity(hull.len());
+        let placement = |f: &Frame, s: f64| {
+            let mut pose = self.place(f, i, s);
+            if let Some(j) = j {
+                pose = self.place(f, j, s).inverse() * pose;
+            }
+            (Matrix::from_quat(pose.rotation), pose.translation)
+        };
+        // Between neighbouring poses a hull point p moves by A p + b, with
+        // A and b the differences of the two placements' matrix and shift.
+        let mut largest: f64 = 0.0;
         for &s in angles {
-            prev.clear();
-            for f in frames {
-                let mut pose = self.place(f, i, s);
-                if let Some(j) = j {
-                    pose = self.place(f, j, s).inverse() * pose;
+            let mut prev = placement(&frames[0], s);
+            for f in &frames[1..] {
+                let next = placement(f, s);
+                let (a, b) = (next.0 - prev.0, next.1 - prev.1);
+                for &p in hull {
+                    largest = largest.max((a * p + b).length_squared());
                 }
-                if prev.is_empty() {
-                    prev.extend(hull.iter().map(|&p| pose * p));
-                    continue;
-                }
-                for (q, &p) in prev.iter_mut().zip(hull) {
-                    let w = pose * p;
-                    speed = speed.max((w - *q).length() / dz);
-                    *q = w;
-                }
+                prev = next;
             }
         }
-        speed
+        largest.sqrt() / dz
     }
 
     /// Motion bounds of the distance between part groups `a` and `b`:
