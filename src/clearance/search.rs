@@ -106,22 +106,71 @@ impl PairResult {
 /// smallest value found are not refined further.
 pub const SLACK: f64 = 0.5;
 
+/// A cell waiting to be evaluated.
 struct Pending {
     pair: usize,
     z: [f64; 2],
     steer: [f64; 2],
 }
 
+impl Pending {
+    fn centre(&self) -> [f64; 2] {
+        [
+            0.5 * (self.z[0] + self.z[1]),
+            0.5 * (self.steer[0] + self.steer[1]),
+        ]
+    }
+
+    /// The two halves, split along z or along the steer range.
+    fn halves(self, along_z: bool) -> [Pending; 2] {
+        let [zm, sm] = self.centre();
+        if along_z {
+            [
+                Pending {
+                    z: [self.z[0], zm],
+                    ..self
+                },
+                Pending {
+                    z: [zm, self.z[1]],
+                    ..self
+                },
+            ]
+        } else {
+            [
+                Pending {
+                    steer: [self.steer[0], sm],
+                    ..self
+                },
+                Pending {
+                    steer: [sm, self.steer[1]],
+                    ..self
+                },
+            ]
+        }
+    }
+}
+
+/// The clearance at a cell's centre.
 struct Eval {
     clearance: f64,
     parts: (usize, usize),
     queries: usize,
 }
 
+/// How fast a pair's distance can change, and whether steering moves it.
 struct Rates {
     per_mm: f64,
     per_rad: f64,
     steered: bool,
+}
+
+/// The smallest clearance evaluated so far for one pair: value, pose
+/// (z, steer) and the two parts.
+#[derive(Clone, Copy)]
+struct Best {
+    clearance: f64,
+    at: [f64; 2],
+    parts: (usize, usize),
 }
 
 fn key(z: f64) -> u64 {
@@ -153,6 +202,113 @@ fn evaluate(q: &Quarter<'_>, pair: &PairSpec, frame: &Frame, steer: f64) -> Eval
     best
 }
 
+/// Frames at every z of `zs` not yet in `frames`, added to it.
+fn add_frames(
+    q: &Quarter<'_>,
+    frames: &mut HashMap<u64, Frame>,
+    zs: impl Iterator<Item = f64>,
+) -> Result<(), QuarterError> {
+    let mut missing: Vec<f64> = zs.filter(|z| !frames.contains_key(&key(*z))).collect();
+    missing.sort_by(f64::total_cmp);
+    missing.dedup();
+    for f in q.frames(&missing)? {
+        frames.insert(key(f.z), f);
+    }
+    Ok(())
+}
+
+/// A result with no cell evaluated yet.
+fn empty_result(spec: &PairSpec, rates: &Rates, tolerance: f64) -> PairResult {
+    PairResult {
+        spec: spec.clone(),
+        steered: rates.steered,
+        rates: [rates.per_mm, rates.per_rad],
+        minimum: f64::INFINITY,
+        at: [0.0, 0.0],
+        parts: (String::new(), String::new()),
+        points: None,
+        guaranteed: f64::INFINITY,
+        queries: 0,
+        evaluated: 0,
+        cells: Vec::new(),
+        capped: false,
+        tolerance,
+        worst_pose: Vec::new(),
+    }
+}
+
+/// Settle an evaluated cell (pushing it to its pair's final cells) or
+/// return its two halves, split along the dimension with the larger bound.
+fn settle_or_split(
+    c: Pending,
+    e: &Eval,
+    rate: &Rates,
+    spec: &PairSpec,
+    found: f64,
+    settings: Settings,
+    r: &mut PairResult,
+) -> Option<[Pending; 2]> {
+    let (hz, hs) = (0.5 * (c.z[1] - c.z[0]), 0.5 * (c.steer[1] - c.steer[0]));
+    let (bz, bs) = (rate.per_mm * hz, rate.per_rad * hs);
+    let lower = e.clearance - bz - bs;
+    let slack = settings
+        .tolerance
+        .max(SLACK * (found - spec.required).abs());
+    // A failing pair only needs its worst pose located; a passing one
+    // needs the proof as well.
+    let settled = lower >= found - slack && (found < spec.required || lower >= spec.required);
+    let full = r.evaluated >= settings.max_cells;
+    if bz + bs <= settings.tolerance || settled || full {
+        r.capped |= full && !settled && bz + bs > settings.tolerance;
+        r.cells.push(Cell {
+            z: c.z,
+            steer: c.steer,
+            clearance: e.clearance,
+            lower,
+        });
+        return None;
+    }
+    Some(c.halves(bz >= bs))
+}
+
+/// Fill in each result's smallest clearance, its pose, closest points and
+/// the parts there, the guarantee, and sort its cells.
+fn finish(q: &Quarter<'_>, results: &mut [PairResult], best: &[Best]) -> Result<(), QuarterError> {
+    let mut worst = HashMap::new();
+    add_frames(q, &mut worst, best.iter().map(|b| b.at[0]))?;
+    for (r, b) in results.iter_mut().zip(best) {
+        let (i, j) = b.parts;
+        r.minimum = b.clearance;
+        r.at = b.at;
+        r.parts = (q.parts[i].id.clone(), q.parts[j].id.clone());
+        let frame = &worst[&key(b.at[0])];
+        let steer = b.at[1];
+        let (pi, pj) = (q.place(frame, i, steer), q.place(frame, j, steer));
+        r.points = shapes::closest_points(&q.parts[i].solid, &pi, &q.parts[j].solid, &pj);
+        for (side, ids) in [&r.spec.a, &r.spec.b].into_iter().enumerate() {
+            for &k in ids {
+                let pose = q.place(frame, k, steer);
+                let pts = q.parts[k].solid.hull.iter().map(|&p| {
+                    let w = pose * p;
+                    [w.x, w.y, w.z]
+                });
+                r.worst_pose.push((side, pts.collect()));
+            }
+        }
+        r.guaranteed = r
+            .cells
+            .iter()
+            .map(|c| c.lower)
+            .fold(f64::INFINITY, f64::min);
+        r.cells.sort_by(|a, b| {
+            a.z[0]
+                .total_cmp(&b.z[0])
+                .then(a.steer[0].total_cmp(&b.steer[0]))
+        });
+    }
+    Ok(())
+}
+
 /// Check every pair over the quarter's travel and steer range. `progress`
 /// is told the number of cells evaluated after each round.
 pub fn search(
@@ -172,28 +328,17 @@ pub fn search(
             }
         })
         .collect();
-    let mut best: Vec<(f64, [f64; 2], (usize, usize))> =
-        vec![(f64::INFINITY, [0.0, 0.0], (0, 0)); pairs.len()];
     let mut results: Vec<PairResult> = pairs
         .iter()
         .zip(&rates)
-        .map(|(p, r)| PairResult {
-            spec: p.clone(),
-            steered: r.steered,
-            rates: [r.per_mm, r.per_rad],
-            minimum: f64::INFINITY,
-            at: [0.0, 0.0],
-            parts: (String::new(), String::new()),
-            points: None,
-            guaranteed: f64::INFINITY,
-            queries: 0,
-            evaluated: 0,
-            cells: Vec::new(),
-            capped: false,
-            tolerance: settings.tolerance,
-            worst_pose: Vec::new(),
-        })
+        .map(|(p, r)| empty_result(p, r, settings.tolerance))
         .collect();
+    let unseen = Best {
+        clearance: f64::INFINITY,
+        at: [0.0, 0.0],
+        parts: (0, 0),
+    };
+    let mut best = vec![unseen; pairs.len()];
     let mut pending: Vec<Pending> = (0..pairs.len())
         .map(|pair| Pending {
             pair,
@@ -208,117 +353,41 @@ pub fn search(
     let mut frames: HashMap<u64, Frame> = HashMap::new();
     let mut evaluated = 0;
     while !pending.is_empty() {
-        let mut zs: Vec<f64> = pending
-            .iter()
-            .map(|c| 0.5 * (c.z[0] + c.z[1]))
-            .filter(|z| !frames.contains_key(&key(*z)))
-            .collect();
-        zs.sort_by(f64::total_cmp);
-        zs.dedup();
-        for f in q.frames(&zs)? {
-            frames.insert(key(f.z), f);
-        }
+        add_frames(q, &mut frames, pending.iter().map(|c| c.centre()[0]))?;
         let evals: Vec<Eval> = pending
             .par_iter()
             .map(|c| {
-                let frame = &frames[&key(0.5 * (c.z[0] + c.z[1]))];
-                evaluate(q, &pairs[c.pair], frame, 0.5 * (c.steer[0] + c.steer[1]))
+                let [z, steer] = c.centre();
+                evaluate(q, &pairs[c.pair], &frames[&key(z)], steer)
             })
             .collect();
         evaluated += evals.len();
         progress(evaluated);
         for (c, e) in pending.iter().zip(&evals) {
-            let centre = [0.5 * (c.z[0] + c.z[1]), 0.5 * (c.steer[0] + c.steer[1])];
             let r = &mut results[c.pair];
             r.queries += e.queries;
             r.evaluated += 1;
-            if e.clearance < best[c.pair].0 {
-                best[c.pair] = (e.clearance, centre, e.parts);
+            if e.clearance < best[c.pair].clearance {
+                best[c.pair] = Best {
+                    clearance: e.clearance,
+                    at: c.centre(),
+                    parts: e.parts,
+                };
             }
         }
         let mut next = Vec::new();
         for (c, e) in pending.into_iter().zip(evals) {
-            let rate = &rates[c.pair];
-            let (hz, hs) = (0.5 * (c.z[1] - c.z[0]), 0.5 * (c.steer[1] - c.steer[0]));
-            let (bz, bs) = (rate.per_mm * hz, rate.per_rad * hs);
-            let lower = e.clearance - bz - bs;
-            let required = pairs[c.pair].required;
-            let found = best[c.pair].0;
-            let slack = settings.tolerance.max(SLACK * (found - required).abs());
-            // A failing pair only needs its worst pose located; a passing
-            // one needs the proof as well.
-            let settled = lower >= found - slack && (found < required || lower >= required);
-            let r = &mut results[c.pair];
-            let full = r.evaluated >= settings.max_cells;
-            if bz + bs <= settings.tolerance || settled || full {
-                r.capped |= full && !settled && bz + bs > settings.tolerance;
-                r.cells.push(Cell {
-                    z: c.z,
-                    steer: c.steer,
-                    clearance: e.clearance,
-                    lower,
-                });
-                continue;
-            }
-            let (zm, sm) = (0.5 * (c.z[0] + c.z[1]), 0.5 * (c.steer[0] + c.steer[1]));
-            if bz >= bs {
-                next.push(Pending {
-                    pair: c.pair,
-                    z: [c.z[0], zm],
-                    steer: c.steer,
-                });
-                next.push(Pending {
-                    pair: c.pair,
-                    z: [zm, c.z[1]],
-                    steer: c.steer,
-                });
-            } else {
-                next.push(Pending {
-                    pair: c.pair,
-                    z: c.z,
-                    steer: [c.steer[0], sm],
-                });
-                next.push(Pending {
-                    pair: c.pair,
-                    z: c.z,
-                    steer: [sm, c.steer[1]],
-                });
+            let pair = c.pair;
+            let found = best[pair].clearance;
+            let r = &mut results[pair];
+            if let Some(halves) =
+                settle_or_split(c, &e, &rates[pair], &pairs[pair], found, settings, r)
+            {
+                next.extend(halves);
             }
         }
         pending = next;
     }
-    // The closest points at each pair's worst pose.
-    let mut zs: Vec<f64> = best.iter().map(|b| b.1[0]).collect();
-    zs.sort_by(f64::total_cmp);
-    zs.dedup();
-    let worst: HashMap<u64, Frame> = q.frames(&zs)?.into_iter().map(|f| (key(f.z), f)).collect();
-    for (r, (value, at, (i, j))) in results.iter_mut().zip(best) {
-        r.minimum = value;
-        r.at = at;
-        r.parts = (q.parts[i].id.clone(), q.parts[j].id.clone());
-        let frame = &worst[&key(at[0])];
-        let (pi, pj) = (q.place(frame, i, at[1]), q.place(frame, j, at[1]));
-        r.points = shapes::closest_points(&q.parts[i].solid, &pi, &q.parts[j].solid, &pj);
-        for (side, ids) in [&r.spec.a, &r.spec.b].into_iter().enumerate() {
-            for &k in ids {
-                let pose = q.place(frame, k, at[1]);
-                let pts = q.parts[k].solid.hull.iter().map(|&p| {
-                    let w = pose * p;
-                    [w.x, w.y, w.z]
-                });
-                r.worst_pose.push((side, pts.collect()));
-            }
-        }
-        r.guaranteed = r
-            .cells
-            .iter()
-            .map(|c| c.lower)
-            .fold(f64::INFINITY, f64::min);
-        r.cells.sort_by(|a, b| {
-            a.z[0]
-                .total_cmp(&b.z[0])
-                .then(a.steer[0].total_cmp(&b.steer[0]))
-        });
-    }
+    finish(q, &mut results, &best)?;
     Ok(results)
 }
