@@ -218,6 +218,27 @@ fn bad_spec_and_keep_out_input_exit_2_naming_the_field() {
     let (code, out, _) = check_edited(&[("tolerance_mm = 0.25", "tolerance_mm = -3")], &[]);
     assert_eq!(code, 2, "{out}");
     assert!(out.contains("clearance.tolerance_mm"), "{out}");
+    // An STL keep-out with a non-finite or far-away vertex.
+    for corner in [f32::NAN, f32::INFINITY, 3.0e8] {
+        let dir = common::design_dir();
+        box_stl(
+            &dir.path().join("block.stl"),
+            [0.0; 3],
+            [corner, 10.0, 10.0],
+        );
+        let text = common::template_with(
+            "# The default spec",
+            "[[clearance.keep_out]]\nname = \"block\"\nstl = \"block.stl\"\n\n# The default spec",
+        );
+        let design = dir.path().join("design.toml");
+        std::fs::write(&design, text).unwrap();
+        let (code, out, _) = run(&design, dir.path(), &[]);
+        assert_eq!(code, 2, "{corner}: {out}");
+        assert!(
+            out.contains("clearance.keep_out[3].stl") && out.contains("has a coordinate outside"),
+            "{corner}: {out}"
+        );
+    }
 }
 
 /// A closed box as a binary STL (outward normals, counter-clockwise).

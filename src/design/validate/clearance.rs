@@ -3,7 +3,7 @@
 
 use super::{Ctx, Range, I, K};
 use crate::design::locate::Step;
-use crate::design::raw::{RawClearance, RawKeepOut, RawSpec};
+use crate::design::raw::{RawBox, RawClearance, RawKeepOut, RawKeepOutCylinder, RawSpec};
 use crate::design::{ClearanceDesign, KeepOutShape, KeepOutSpec, Spec, SpecLimits};
 use crate::error::Result;
 use std::collections::BTreeMap;
@@ -151,100 +151,129 @@ fn keep_out(ctx: &Ctx<'_>, i: usize, k: &RawKeepOut) -> Result<KeepOutSpec> {
         ));
     }
     let shape = if let Some(b) = &k.cuboid {
-        let min = point(
-            ctx,
-            &[K("clearance"), K("keep_out"), I(i), K("box"), K("min")],
-            &b.min,
-        )?;
-        let max = point(
-            ctx,
-            &[K("clearance"), K("keep_out"), I(i), K("box"), K("max")],
-            &b.max,
-        )?;
-        if (0..3).any(|a| max[a] - min[a] < 1e-3) {
-            return Err(ctx.err(
-                &at("box"),
-                format!("min {min:?}, max {max:?}"),
-                "max larger than min on every axis",
-            ));
-        }
-        KeepOutShape::Box { min, max }
+        box_shape(ctx, i, b)?
     } else if let Some(c) = &k.cylinder {
-        let p = |key: &'static str| [K("clearance"), K("keep_out"), I(i), K("cylinder"), K(key)];
-        let start = point(ctx, &p("start"), &c.start)?;
-        let end = point(ctx, &p("end"), &c.end)?;
-        let length = (0..3)
-            .map(|a| (end[a] - start[a]).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        if length < 1e-3 {
-            return Err(ctx.err(
-                &p("end"),
-                format!("{end:?}, the same as start"),
-                "an axis end apart from its start",
-            ));
-        }
-        let d = ctx.num(
-            &p("diameter"),
-            c.diameter,
-            Range::open(0.0, 100_000.0, "mm"),
-        )?;
-        KeepOutShape::Cylinder {
-            start,
-            end,
-            radius: 0.5 * d,
-        }
+        cylinder_shape(ctx, i, c)?
     } else if let Some(h) = &k.hull {
-        let mut pts = Vec::new();
-        for (j, v) in h.iter().enumerate() {
-            pts.push(point(
-                ctx,
-                &[K("clearance"), K("keep_out"), I(i), K("hull"), I(j)],
-                v,
-            )?);
-        }
-        if crate::clearance::shapes::hull(&pts).is_none() {
-            return Err(ctx.err(
-                &at("hull"),
-                format!("{} points spanning no volume", pts.len()),
-                "four or more points not in one plane",
-            ));
-        }
-        KeepOutShape::Hull(pts)
+        hull_shape(ctx, i, h)?
     } else {
-        let name = k.stl.clone().unwrap_or_default();
-        let file = ctx.reference(&at("stl"), &name)?;
-        let bad = |why: String| {
-            ctx.err(
-                &at("stl"),
-                format!("{}: {why}", crate::error::excerpt(&name)),
-                "a closed binary or ASCII STL in mm, named relative to this file",
-            )
-        };
-        let bytes = crate::io::read::read(&file, crate::io::read::Kind::Stl)
-            .map_err(|e| bad(format!("cannot be read as {}: {e}", file.display())))?;
-        let mut reader = std::io::Cursor::new(bytes);
-        let mesh = stl_io::read_stl(&mut reader).map_err(|e| bad(format!("not an STL: {e}")))?;
-        let v = |k: usize| {
-            let p = mesh.vertices[k];
-            [p[0] as f64, p[1] as f64, p[2] as f64]
-        };
-        let triangles: Vec<[[f64; 3]; 3]> = mesh
-            .faces
-            .iter()
-            .map(|f| [v(f.vertices[0]), v(f.vertices[1]), v(f.vertices[2])])
-            .collect();
-        if triangles.is_empty() || crate::clearance::shapes::mesh(&triangles).is_none() {
-            return Err(bad("no usable closed triangle mesh".into()));
-        }
-        KeepOutShape::Mesh {
-            file: name,
-            triangles,
-        }
+        stl_shape(ctx, i, k.stl.as_deref().unwrap_or_default())?
     };
     Ok(KeepOutSpec {
         name: k.name.clone(),
         shape,
+    })
+}
+
+/// The path of field `key` of keep-out `i`'s shape table `shape`.
+fn shape_field<'a>(i: usize, shape: &'static str, key: Step<'a>) -> [Step<'a>; 5] {
+    [K("clearance"), K("keep_out"), I(i), K(shape), key]
+}
+
+/// A `box = { min, max }` keep-out.
+fn box_shape(ctx: &Ctx<'_>, i: usize, b: &RawBox) -> Result<KeepOutShape> {
+    let min = point(ctx, &shape_field(i, "box", K("min")), &b.min)?;
+    let max = point(ctx, &shape_field(i, "box", K("max")), &b.max)?;
+    if (0..3).any(|a| max[a] - min[a] < 1e-3) {
+        return Err(ctx.err(
+            &[K("clearance"), K("keep_out"), I(i), K("box")],
+            format!("min {min:?}, max {max:?}"),
+            "max larger than min on every axis",
+        ));
+    }
+    Ok(KeepOutShape::Box { min, max })
+}
+
+/// A `cylinder = { start, end, diameter }` keep-out.
+fn cylinder_shape(ctx: &Ctx<'_>, i: usize, c: &RawKeepOutCylinder) -> Result<KeepOutShape> {
+    let p = |key: &'static str| shape_field(i, "cylinder", K(key));
+    let start = point(ctx, &p("start"), &c.start)?;
+    let end = point(ctx, &p("end"), &c.end)?;
+    let length = (0..3)
+        .map(|a| (end[a] - start[a]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    if length < 1e-3 {
+        return Err(ctx.err(
+            &p("end"),
+            format!("{end:?}, the same as start"),
+            "an axis end apart from its start",
+        ));
+    }
+    let d = ctx.num(
+        &p("diameter"),
+        c.diameter,
+        Range::open(0.0, 100_000.0, "mm"),
+    )?;
+    Ok(KeepOutShape::Cylinder {
+        start,
+        end,
+        radius: 0.5 * d,
+    })
+}
+
+/// A `hull = [[x, y, z], ...]` keep-out: the convex hull of the points.
+fn hull_shape(ctx: &Ctx<'_>, i: usize, h: &[Vec<f64>]) -> Result<KeepOutShape> {
+    let mut pts = Vec::with_capacity(h.len());
+    for (j, v) in h.iter().enumerate() {
+        pts.push(point(
+            ctx,
+            &[K("clearance"), K("keep_out"), I(i), K("hull"), I(j)],
+            v,
+        )?);
+    }
+    if crate::clearance::shapes::hull(&pts).is_none() {
+        return Err(ctx.err(
+            &[K("clearance"), K("keep_out"), I(i), K("hull")],
+            format!("{} points spanning no volume", pts.len()),
+            "four or more points not in one plane",
+        ));
+    }
+    Ok(KeepOutShape::Hull(pts))
+}
+
+/// An `stl = "file.stl"` keep-out: a closed triangle mesh read from a file
+/// named relative to the design file, every vertex within the coordinate
+/// range of the other shapes.
+fn stl_shape(ctx: &Ctx<'_>, i: usize, name: &str) -> Result<KeepOutShape> {
+    let at = [K("clearance"), K("keep_out"), I(i), K("stl")];
+    let file = ctx.reference(&at, name)?;
+    let bad = |why: String| {
+        ctx.err(
+            &at,
+            format!("{}: {why}", crate::error::excerpt(name)),
+            "a closed binary or ASCII STL in mm, named relative to this file",
+        )
+    };
+    let bytes = crate::io::read::read(&file, crate::io::read::Kind::Stl)
+        .map_err(|e| bad(format!("cannot be read as {}: {e}", file.display())))?;
+    let mut reader = std::io::Cursor::new(bytes);
+    let mesh = stl_io::read_stl(&mut reader).map_err(|e| bad(format!("not an STL: {e}")))?;
+    if let Some(k) = mesh
+        .vertices
+        .iter()
+        .position(|v| (0..3).any(|a| !COORD.contains(f64::from(v[a]))))
+    {
+        return Err(bad(format!(
+            "vertex {k} has a coordinate outside {} mm",
+            COORD.interval()
+        )));
+    }
+    let v = |k: usize| {
+        let p = mesh.vertices[k];
+        [p[0] as f64, p[1] as f64, p[2] as f64]
+    };
+    let triangles: Vec<[[f64; 3]; 3]> = mesh
+        .faces
+        .iter()
+        .map(|f| [v(f.vertices[0]), v(f.vertices[1]), v(f.vertices[2])])
+        .collect();
+    if triangles.is_empty() || crate::clearance::shapes::mesh(&triangles).is_none() {
+        return Err(bad("no usable closed triangle mesh".into()));
+    }
+    Ok(KeepOutShape::Mesh {
+        file: name.to_string(),
+        triangles,
     })
 }
 
