@@ -6,6 +6,7 @@
 
 use crate::clearance::PairResult;
 use crate::pipeline::analysis::clearance::ClearanceAnalysis;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// Colour of a clearance relative to the requirement: red at or below it,
@@ -53,11 +54,13 @@ fn hull(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     lower
 }
 
-fn draw(
-    p: &PairResult,
-    ca: &ClearanceAnalysis,
-    out: &mut String,
-) -> Result<(), Box<dyn std::error::Error>> {
+/// A plot panel.
+type Panel<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+/// The result of drawing.
+type Drawn = Result<(), Box<dyn std::error::Error>>;
+
+fn draw(p: &PairResult, ca: &ClearanceAnalysis, out: &mut String) -> Drawn {
     let root = SVGBackend::with_string(out, (1100, 480)).into_drawing_area();
     root.fill(&WHITE)?;
     let (left, right) = root.split_horizontally(620);
@@ -70,6 +73,19 @@ fn draw(
         p.spec.required,
         p.guaranteed
     );
+    if p.steered {
+        heat_map(&left, p, ca, &title)?;
+    } else {
+        travel_curve(&left, p, ca, &title)?;
+    }
+    worst_pose(&right, p)?;
+    root.present()?;
+    Ok(())
+}
+
+/// The final cells over travel x steer coloured by their clearance, the
+/// worst pose crossed.
+fn heat_map(panel: &Panel<'_>, p: &PairResult, ca: &ClearanceAnalysis, title: &str) -> Drawn {
     let span = (p
         .cells
         .iter()
@@ -78,74 +94,83 @@ fn draw(
         - p.spec.required)
         .max(1.0);
     let (z0, z1) = (ca.travel[0], ca.travel[1]);
-    if p.steered {
-        let (s0, s1) = (ca.steer[0].to_degrees(), ca.steer[1].to_degrees());
-        let mut c = ChartBuilder::on(&left)
-            .caption(&title, ("sans-serif", 13))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
-            .build_cartesian_2d(z0..z1, s0..s1)?;
-        c.configure_mesh()
-            .x_desc("wheel-centre z, mm")
-            .y_desc("steer, deg (+ left)")
-            .disable_mesh()
-            .draw()?;
-        c.draw_series(p.cells.iter().map(|cell| {
-            Rectangle::new(
-                [
-                    (cell.z[0], cell.steer[0].to_degrees()),
-                    (cell.z[1], cell.steer[1].to_degrees()),
-                ],
-                colour(cell.clearance, p.spec.required, span).filled(),
-            )
-        }))?;
-        c.draw_series(std::iter::once(Cross::new(
-            (p.at[0], p.at[1].to_degrees()),
-            6,
-            BLACK.stroke_width(2),
-        )))?;
-    } else {
-        let mut pts: Vec<(f64, f64, f64)> = p
-            .cells
-            .iter()
-            .map(|c| (0.5 * (c.z[0] + c.z[1]), c.clearance, c.lower))
-            .collect();
-        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let lo = pts.iter().map(|x| x.2).fold(p.spec.required, f64::min);
-        let hi = pts.iter().map(|x| x.1).fold(p.spec.required, f64::max);
-        let pad = 0.05 * (hi - lo).max(1.0);
-        let mut c = ChartBuilder::on(&left)
-            .caption(&title, ("sans-serif", 13))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
-            .build_cartesian_2d(z0..z1, (lo - pad)..(hi + pad))?;
-        c.configure_mesh()
-            .x_desc("wheel-centre z, mm")
-            .y_desc("clearance, mm")
-            .draw()?;
-        c.draw_series(LineSeries::new(
-            pts.iter().map(|x| (x.0, x.1)),
-            BLUE.stroke_width(2),
-        ))?
-        .label("at cell centres")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
-        c.draw_series(LineSeries::new(pts.iter().map(|x| (x.0, x.2)), RED))?
-            .label("guaranteed within the cell")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-        c.draw_series(LineSeries::new(
-            [(z0, p.spec.required), (z1, p.spec.required)],
-            BLACK,
-        ))?
-        .label("required")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()?;
-    }
-    // Worst pose, front view (y horizontal, z up).
+    let (s0, s1) = (ca.steer[0].to_degrees(), ca.steer[1].to_degrees());
+    let mut c = ChartBuilder::on(panel)
+        .caption(title, ("sans-serif", 13))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(z0..z1, s0..s1)?;
+    c.configure_mesh()
+        .x_desc("wheel-centre z, mm")
+        .y_desc("steer, deg (+ left)")
+        .disable_mesh()
+        .draw()?;
+    c.draw_series(p.cells.iter().map(|cell| {
+        Rectangle::new(
+            [
+                (cell.z[0], cell.steer[0].to_degrees()),
+                (cell.z[1], cell.steer[1].to_degrees()),
+            ],
+            colour(cell.clearance, p.spec.required, span).filled(),
+        )
+    }))?;
+    c.draw_series(std::iter::once(Cross::new(
+        (p.at[0], p.at[1].to_degrees()),
+        6,
+        BLACK.stroke_width(2),
+    )))?;
+    Ok(())
+}
+
+/// Clearance at the cell centres and guaranteed within each cell over
+/// travel, against the requirement.
+fn travel_curve(panel: &Panel<'_>, p: &PairResult, ca: &ClearanceAnalysis, title: &str) -> Drawn {
+    let (z0, z1) = (ca.travel[0], ca.travel[1]);
+    let mut pts: Vec<(f64, f64, f64)> = p
+        .cells
+        .iter()
+        .map(|c| (0.5 * (c.z[0] + c.z[1]), c.clearance, c.lower))
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let lo = pts.iter().map(|x| x.2).fold(p.spec.required, f64::min);
+    let hi = pts.iter().map(|x| x.1).fold(p.spec.required, f64::max);
+    let pad = 0.05 * (hi - lo).max(1.0);
+    let mut c = ChartBuilder::on(panel)
+        .caption(title, ("sans-serif", 13))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(z0..z1, (lo - pad)..(hi + pad))?;
+    c.configure_mesh()
+        .x_desc("wheel-centre z, mm")
+        .y_desc("clearance, mm")
+        .draw()?;
+    c.draw_series(LineSeries::new(
+        pts.iter().map(|x| (x.0, x.1)),
+        BLUE.stroke_width(2),
+    ))?
+    .label("at cell centres")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+    c.draw_series(LineSeries::new(pts.iter().map(|x| (x.0, x.2)), RED))?
+        .label("guaranteed within the cell")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    c.draw_series(LineSeries::new(
+        [(z0, p.spec.required), (z1, p.spec.required)],
+        BLACK,
+    ))?
+    .label("required")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// Both groups' hulls at the worst pose, front view (y horizontal, z up),
+/// and the segment joining their closest points.
+fn worst_pose(panel: &Panel<'_>, p: &PairResult) -> Drawn {
     let shapes: Vec<(usize, Vec<(f64, f64)>)> = p
         .worst_pose
         .iter()
@@ -163,7 +188,7 @@ fn draw(
     }
     let span = (y1 - y0).max(v1 - v0) * 1.05 + 1.0;
     let (cy, cz) = (0.5 * (y0 + y1), 0.5 * (v0 + v1));
-    let mut c = ChartBuilder::on(&right)
+    let mut c = ChartBuilder::on(panel)
         .caption(
             "worst pose, front view from ahead (ISO y to the right, z up; mm)",
             ("sans-serif", 13),
@@ -197,7 +222,6 @@ fn draw(
             BLACK.stroke_width(2),
         )))?;
     }
-    root.present()?;
     Ok(())
 }
 
