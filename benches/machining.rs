@@ -6,8 +6,7 @@ use ackerforge::gears::noncircular::curve::{ArcLengthCurve, Member};
 use ackerforge::gears::noncircular::machining::program::hobbing;
 use ackerforge::gears::noncircular::machining::simulate::{simulate, Cutter};
 use ackerforge::gears::noncircular::machining::WorkGear;
-use ackerforge::gears::noncircular::pair::{closed_pair, rack_of};
-use ackerforge::gears::noncircular::teeth::Thinning;
+use ackerforge::gears::noncircular::pair::closed_pair;
 use ackerforge::gears::noncircular::PairSpec;
 use ackerforge::gears::transmission::ExpressionLaw;
 use ackerforge::math::expr::Expr;
@@ -32,14 +31,7 @@ fn machining(c: &mut Criterion) {
         -PI - 1.0,
         PI + 1.0,
     );
-    let work = WorkGear {
-        curve: &curve,
-        rack: rack_of(&p),
-        tooth_at_zero: true,
-        thinning: Thinning::symmetric(p.normal_backlash, p.pressure_angle),
-        shift: 0.0,
-        spaces: pair.drive.spaces,
-    };
+    let work = WorkGear::of_pair(&curve, &p, Member::Drive, pair.drive.spaces);
     let mut group = c.benchmark_group("machining");
     group.sample_size(10);
     group.bench_function(

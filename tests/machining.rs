@@ -33,14 +33,8 @@ fn work<'c, 'l>(
     gear: &SectorGear,
     drive: bool,
 ) -> WorkGear<'c, 'l> {
-    WorkGear {
-        curve,
-        rack: rack_of(p),
-        tooth_at_zero: drive,
-        thinning: Thinning::symmetric(p.normal_backlash, p.pressure_angle),
-        shift: 0.0,
-        spaces: gear.spaces,
-    }
+    let member = if drive { Member::Drive } else { Member::Driven };
+    WorkGear::of_pair(curve, p, member, gear.spaces)
 }
 
 fn hob_check(

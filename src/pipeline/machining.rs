@@ -16,8 +16,6 @@ use crate::gears::noncircular::machining::program::{
 };
 use crate::gears::noncircular::machining::simulate::{simulate, CutCheck, Cutter};
 use crate::gears::noncircular::machining::{MachiningError, WorkGear};
-use crate::gears::noncircular::pair::rack_of;
-use crate::gears::noncircular::teeth::Thinning;
 use crate::gears::noncircular::PairSpec;
 use crate::gears::transmission::Transmission;
 use crate::geometry::arcfit::BulgePolyline;
@@ -466,14 +464,7 @@ fn machine_gear(
     let p = gear.spec;
     let (lo, hi) = gear.theta_range;
     let curve = ArcLengthCurve::new(gear.law, gear.center_distance, gear.member, lo, hi);
-    let work = WorkGear {
-        curve: &curve,
-        rack: rack_of(p),
-        tooth_at_zero: gear.member == Member::Drive,
-        thinning: Thinning::symmetric(p.normal_backlash, p.pressure_angle),
-        shift: 0.0,
-        spaces: gear.spaces,
-    };
+    let work = WorkGear::of_pair(&curve, p, gear.member, gear.spaces);
     let largest = largest_cutter_radius(&work);
     let fits = standard_cutters(p.module, largest);
     let teeth = cutter_teeth(m, &fits);

@@ -20,8 +20,10 @@ pub mod program;
 pub mod simulate;
 pub mod tool;
 
-use super::curve::ArcLengthCurve;
+use super::curve::{ArcLengthCurve, Member};
+use super::pair::rack_of;
 use super::teeth::{Generator, Thinning};
+use super::PairSpec;
 use crate::gears::rack::BasicRack;
 
 /// The gear to cut: its pitch curve and rack, as the outline was made.
@@ -42,6 +44,26 @@ pub struct WorkGear<'c, 'l> {
 }
 
 impl<'c, 'l> WorkGear<'c, 'l> {
+    /// Gear `member` of a pair made with spec `p`, on its pitch curve
+    /// `curve`, as the pair's generation cuts it: the pair's basic rack,
+    /// the backlash shared equally by both flanks of both gears, no profile
+    /// shift, a tooth at s = 0 on the drive, the tooth spaces `spaces`.
+    pub fn of_pair(
+        curve: &'c ArcLengthCurve<'l>,
+        p: &PairSpec,
+        member: Member,
+        spaces: (i64, i64),
+    ) -> Self {
+        WorkGear {
+            curve,
+            rack: rack_of(p),
+            tooth_at_zero: member == Member::Drive,
+            thinning: Thinning::symmetric(p.normal_backlash, p.pressure_angle),
+            shift: 0.0,
+            spaces,
+        }
+    }
+
     /// The rack generator of the outline.
     pub fn generator(&self) -> Result<Generator<'c, 'l>, String> {
         Ok(
