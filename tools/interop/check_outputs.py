@@ -24,6 +24,7 @@ import sys
 import ezdxf
 from ezdxf import recover
 
+import runner
 from openscad_area import layer_loops
 
 # Per part kind: {(entity type, layer): (count, closed or None)}; CONTOUR
@@ -293,7 +294,7 @@ def check_dir(root):
     results = []
     manifest_path = os.path.join(root, "manifest.json")
     try:
-        manifest = json.load(open(manifest_path))
+        manifest = runner.manifest(root)
     except (IOError, ValueError) as e:
         return [(manifest_path, ["cannot read manifest: %s" % e])]
     for part in manifest.get("parts", []):
@@ -334,31 +335,7 @@ def check_dir(root):
 
 
 def main(argv):
-    expect_failure = "--expect-failure" in argv
-    roots = [a for a in argv if a != "--expect-failure"]
-    if not roots:
-        print(__doc__)
-        return 2
-    passed = failed = 0
-    for root in roots:
-        for path, problems in check_dir(root):
-            if problems:
-                failed += 1
-                print("FAIL %s" % path)
-                for p in problems:
-                    print("     %s" % p)
-            else:
-                passed += 1
-                print("ok   %s" % path)
-    if expect_failure:
-        # Worded so that no runner mistakes it for a failing test count.
-        if failed:
-            print("broken fixture rejected as it must be (%d of %d files flagged)" % (failed, passed + failed))
-            return 0
-        print("ERROR: the broken fixture passed every check: the checks cannot fail")
-        return 1
-    print("interop: %d passed, %d failed" % (passed, failed))
-    return 1 if failed else 0
+    return runner.run(argv, __doc__, check_dir, "interop", "files")
 
 
 if __name__ == "__main__":

@@ -28,6 +28,8 @@ import time
 import ezdxf
 from ezdxf import recover
 
+import runner
+
 CUTTING_LAYERS = ("OUTLINE", "BORE", "RIM", "PINS", "SECTION")
 RELATIVE_TOLERANCE = 1e-4
 CHAIN_TOLERANCE = 1e-6
@@ -225,39 +227,16 @@ def check_file(path, work):
     return results
 
 
+def check_root(root, work):
+    """Every cutting DXF the build in `root` lists (the suspension layout is
+    a drawing, not a cutting file)."""
+    for _, _, path in runner.part_files(root, ("dxf", "dxf-r12"), skip_kinds=("suspension-layout",)):
+        yield from check_file(path, work)
+
+
 def main(argv):
-    expect_failure = "--expect-failure" in argv
-    roots = [a for a in argv if a != "--expect-failure"]
-    if not roots:
-        print(__doc__)
-        return 2
-    passed = failed = 0
     with tempfile.TemporaryDirectory() as work:
-        for root in roots:
-            manifest = json.load(open(os.path.join(root, "manifest.json")))
-            for part in manifest.get("parts", []):
-                if part.get("kind") == "suspension-layout":
-                    continue
-                for fmt, rel in sorted(part.get("files", {}).items()):
-                    if fmt not in ("dxf", "dxf-r12"):
-                        continue
-                    for label, problems in check_file(os.path.join(root, rel), work):
-                        if problems:
-                            failed += 1
-                            print("FAIL %s" % label)
-                            for p in problems:
-                                print("     %s" % p)
-                        else:
-                            passed += 1
-                            print("ok   %s" % label)
-    if expect_failure:
-        if failed:
-            print("broken fixture rejected as it must be (%d of %d layers flagged)" % (failed, passed + failed))
-            return 0
-        print("ERROR: the broken fixture passed every OpenSCAD check: the check cannot fail")
-        return 1
-    print("openscad: %d passed, %d failed" % (passed, failed))
-    return 1 if failed else 0
+        return runner.run(argv, __doc__, lambda root: check_root(root, work), "openscad", "layers")
 
 
 if __name__ == "__main__":
