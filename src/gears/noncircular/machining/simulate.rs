@@ -12,6 +12,7 @@
 use super::program::{Method, Program};
 use super::tool::{RackTool, ShaperCutter};
 use super::{MachiningError, WorkGear};
+use crate::gears::noncircular::teeth::Generator;
 use crate::geometry::arcfit::{point_on_segment, BulgePolyline};
 use crate::geometry::vec2::{dot, norm, rotate, sub, Point};
 use rayon::prelude::*;
@@ -116,6 +117,97 @@ fn lower_bound(program: &Program, cutter: Cutter<'_>, row: usize, w: Point) -> f
     }
 }
 
+/// Points of `outline` in order, at most `spacing` mm apart, with their
+/// distance along it.
+fn outline_points(outline: &BulgePolyline, spacing: f64) -> Vec<(f64, Point)> {
+    let n = outline.points.len();
+    let mut points = Vec::new();
+    let mut along = 0.0;
+    for i in 0..n {
+        let (a, b) = (outline.points[i], outline.points[(i + 1) % n]);
+        let pieces = (norm(sub(b, a)) / spacing).ceil().clamp(1.0, 10_000.0) as usize;
+        let mut prev = a;
+        for k in 0..pieces {
+            let q = point_on_segment(a, b, outline.bulges[i], k as f64 / pieces as f64);
+            along += norm(sub(q, prev));
+            prev = q;
+            points.push((along, q));
+        }
+    }
+    points
+}
+
+/// Where a point's foot on the pitch curve falls: its tooth space and
+/// whether it lies on the flank or in the fillet.
+struct SpaceZones {
+    /// Arc position of space 0's centre, mm.
+    offset: f64,
+    /// Pitch, mm.
+    pitch: f64,
+    /// First space cut.
+    first: i64,
+    /// Height of each space's flank/fillet junction, (+u side, -u side).
+    junction: Vec<(f64, f64)>,
+}
+
+impl SpaceZones {
+    fn new(work: &WorkGear<'_, '_>, generator: &Generator<'_, '_>, first_centre: f64) -> Self {
+        let pitch = work.rack.pitch();
+        let offset = first_centre - work.spaces.0 as f64 * pitch;
+        let cutter_tooth = generator.cutter();
+        let junction = (work.spaces.0..=work.spaces.1)
+            .map(|k| {
+                let centre = offset + k as f64 * pitch;
+                let w = cutter_tooth.flank_length();
+                let h = |w: f64| generator.height(generator.space_point(k, w), centre).0;
+                (h(w), h(cutter_tooth.length() - w))
+            })
+            .collect();
+        SpaceZones {
+            offset,
+            pitch,
+            first: work.spaces.0,
+            junction,
+        }
+    }
+
+    /// The space and zone of a point at `height` above the pitch curve
+    /// whose foot lies at arc position `foot`.
+    fn locate(&self, foot: f64, height: f64) -> (i64, Zone) {
+        let k = ((foot - self.offset) / self.pitch).round() as i64;
+        let index = (k - self.first).clamp(0, self.junction.len() as i64 - 1) as usize;
+        let centre = self.offset + k as f64 * self.pitch;
+        let (plus, minus) = self.junction[index];
+        let limit = if foot >= centre { plus } else { minus };
+        let zone = if height >= limit {
+            Zone::Flank
+        } else {
+            Zone::Fillet
+        };
+        (k, zone)
+    }
+}
+
+/// The smallest signed tool distance at work point `q` over the rows
+/// within `window` mm of roll of its foot at arc position `foot`.
+fn deviation(program: &Program, cutter: Cutter<'_>, q: Point, foot: f64, window: f64) -> f64 {
+    let (roll0, step) = (program.rows[0].roll_mm, program.step_mm);
+    let last = program.rows.len() - 1;
+    let from = (((foot - window - roll0) / step).floor().max(0.0)) as usize;
+    let to = ((((foot + window - roll0) / step).ceil()) as usize).min(last);
+    // Rows nearest the point first, so that the bound below skips most of
+    // the others.
+    let near = (((foot - roll0) / step).round().max(0.0) as usize).clamp(from, to);
+    let mut deviation = f64::INFINITY;
+    for i in (near..=to).chain((from..near).rev()) {
+        if lower_bound(program, cutter, i, q) > deviation {
+            continue;
+        }
+        deviation = deviation.min(tool_distance(program, cutter, i, q));
+    }
+    deviation
+}
+
 /// Simulate `program` run with `cutter` and measure it against `outline`
 /// (the gear's written outline) at points `spacing` mm apart at most.
 pub fn simulate(
@@ -140,24 +232,9 @@ pub fn simulate(
     let p = rack.pitch();
     let (first, last) = work.space_centres();
     let (lo, hi) = (first - p / 2.0, last + p / 2.0);
-    let offset = first - work.spaces.0 as f64 * p;
     let tip = rack.addendum * rack.module + work.shift;
     let root = -rack.dedendum * rack.module + work.shift;
-    // Points of the outline, in order, with their distance along it.
-    let n = outline.points.len();
-    let mut points = Vec::new();
-    let mut along = 0.0;
-    for i in 0..n {
-        let (a, b) = (outline.points[i], outline.points[(i + 1) % n]);
-        let pieces = (norm(sub(b, a)) / spacing).ceil().clamp(1.0, 10_000.0) as usize;
-        let mut prev = a;
-        for k in 0..pieces {
-            let q = point_on_segment(a, b, outline.bulges[i], k as f64 / pieces as f64);
-            along += norm(sub(q, prev));
-            prev = q;
-            points.push((along, q));
-        }
-    }
+    let points = outline_points(outline, spacing);
     // Coarse feet on the pitch curve, for each point's starting guess.
     let coarse: Vec<(f64, Point)> = {
         let m = ((hi - lo) / (p / 16.0)).ceil() as usize;
@@ -168,19 +245,8 @@ pub fn simulate(
             })
             .collect()
     };
-    // Height of each space's flank/fillet junction, (+u side, -u side).
-    let cutter_tooth = generator.cutter();
-    let junction: Vec<(f64, f64)> = (work.spaces.0..=work.spaces.1)
-        .map(|k| {
-            let centre = offset + k as f64 * p;
-            let w = cutter_tooth.flank_length();
-            let h = |w: f64| generator.height(generator.space_point(k, w), centre).0;
-            (h(w), h(cutter_tooth.length() - w))
-        })
-        .collect();
-    let (roll0, step) = (program.rows[0].roll_mm, program.step_mm);
+    let zones = SpaceZones::new(work, &generator, first);
     let window = program.reach_mm + p / 2.0;
-    let rows = program.rows.len();
     let measured: Vec<Option<DeviationSample>> = points
         .par_iter()
         .map(|&(along, q)| {
@@ -192,37 +258,13 @@ pub fn simulate(
             if !(foot >= lo && foot <= hi) || height > tip - TIP_LAND || height < root - 1e-3 {
                 return None;
             }
-            let k = ((foot - offset) / p).round() as i64;
-            let index = (k - work.spaces.0).clamp(0, junction.len() as i64 - 1) as usize;
-            let centre = offset + k as f64 * p;
-            let limit = if foot >= centre {
-                junction[index].0
-            } else {
-                junction[index].1
-            };
-            let zone = if height >= limit {
-                Zone::Flank
-            } else {
-                Zone::Fillet
-            };
-            let from = (((foot - window - roll0) / step).floor().max(0.0)) as usize;
-            let to = ((((foot + window - roll0) / step).ceil()) as usize).min(rows - 1);
-            // Rows nearest the point first, so that the bound below skips
-            // most of the others.
-            let near = (((foot - roll0) / step).round().max(0.0) as usize).clamp(from, to);
-            let mut deviation = f64::INFINITY;
-            for i in (near..=to).chain((from..near).rev()) {
-                if lower_bound(program, cutter, i, q) > deviation {
-                    continue;
-                }
-                deviation = deviation.min(tool_distance(program, cutter, i, q));
-            }
+            let (space, zone) = zones.locate(foot, height);
             Some(DeviationSample {
                 along_mm: along,
                 arc_mm: foot,
-                space: k,
+                space,
                 zone,
-                deviation_mm: deviation,
+                deviation_mm: deviation(program, cutter, q, foot, window),
             })
         })
         .collect();
