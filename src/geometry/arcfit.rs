@@ -70,6 +70,58 @@ pub fn point_on_segment(p0: [f64; 2], p1: [f64; 2], bulge: f64, f: f64) -> [f64;
     }
 }
 
+/// The segments of a polyline with each arc's centre, radius, start angle
+/// and the arctangent of its bulge worked out once: [`Segments::point`]
+/// gives the same bits as [`point_on_segment`] at a fraction of its cost.
+#[derive(Debug, Clone)]
+pub struct Segments {
+    /// Per segment: its ends and, for an arc, its [`ArcTerms`].
+    pieces: Vec<([f64; 2], [f64; 2], Option<ArcTerms>)>,
+}
+
+/// An arc's centre, radius, start angle and the arctangent of its bulge.
+type ArcTerms = ([f64; 2], f64, f64, f64);
+
+impl Segments {
+    /// The segments from vertex i to vertex i + 1 of `poly`, and from the
+    /// last vertex back to the first when `closed`.
+    pub fn new(poly: &BulgePolyline, closed: bool) -> Segments {
+        let n = poly.points.len();
+        let count = if closed { n } else { n.saturating_sub(1) };
+        let pieces = (0..count)
+            .map(|i| {
+                let (p0, p1, bulge) = (poly.points[i], poly.points[(i + 1) % n], poly.bulges[i]);
+                let arc = arc_centre(p0, p1, bulge)
+                    .map(|(c, r)| (c, r, (p0[1] - c[1]).atan2(p0[0] - c[0]), bulge.atan()));
+                (p0, p1, arc)
+            })
+            .collect();
+        Segments { pieces }
+    }
+
+    /// Number of segments.
+    pub fn len(&self) -> usize {
+        self.pieces.len()
+    }
+
+    /// Whether there is no segment.
+    pub fn is_empty(&self) -> bool {
+        self.pieces.is_empty()
+    }
+
+    /// The point at fraction `f` along segment `i`.
+    pub fn point(&self, i: usize, f: f64) -> [f64; 2] {
+        let (p0, p1, arc) = self.pieces[i];
+        match arc {
+            None => [p0[0] + f * (p1[0] - p0[0]), p0[1] + f * (p1[1] - p0[1])],
+            Some((c, r, start, atan_bulge)) => {
+                let angle = start + f * 4.0 * atan_bulge;
+                [c[0] + r * angle.cos(), c[1] + r * angle.sin()]
+            }
+        }
+    }
+}
+
 /// Curve points per interval tried: both ends, the midpoint the arc goes
 /// through, and six probes at eighths between them.
 const POINTS: usize = 9;
@@ -142,16 +194,12 @@ fn fit_interval(
 
 /// Sample a bulge polyline with `per_segment` points per segment.
 pub fn sample(poly: &BulgePolyline, per_segment: usize) -> Vec<[f64; 2]> {
-    let mut out = Vec::new();
-    for i in 0..poly.points.len().saturating_sub(1) {
+    let segments = Segments::new(poly, false);
+    let mut out = Vec::with_capacity(segments.len() * per_segment + 1);
+    for i in 0..segments.len() {
         for k in 0..per_segment {
             let f = k as f64 / per_segment as f64;
-            out.push(point_on_segment(
-                poly.points[i],
-                poly.points[i + 1],
-                poly.bulges[i],
-                f,
-            ));
+            out.push(segments.point(i, f));
         }
     }
     if let Some(last) = poly.points.last() {
@@ -163,6 +211,25 @@ pub fn sample(poly: &BulgePolyline, per_segment: usize) -> Vec<[f64; 2]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn segments_give_the_same_points_as_point_on_segment() {
+        let poly = BulgePolyline {
+            points: vec![[0.0, 0.0], [3.0, 0.5], [4.0, 4.0], [-1.0, 2.0]],
+            bulges: vec![0.3, 0.0, -0.7, 1e-3],
+        };
+        let segments = Segments::new(&poly, true);
+        assert_eq!(segments.len(), 4);
+        for i in 0..4 {
+            for k in 0..=37 {
+                let f = k as f64 / 37.0;
+                let (p0, p1) = (poly.points[i], poly.points[(i + 1) % 4]);
+                let expected = point_on_segment(p0, p1, poly.bulges[i], f);
+                assert_eq!(segments.point(i, f), expected, "{i} {f}");
+            }
+        }
+        assert_eq!(Segments::new(&poly, false).len(), 3);
+    }
 
     #[test]
     fn a_circle_is_fitted_exactly_and_sampled_back() {

@@ -156,15 +156,10 @@ pub fn build(
         let path = format!("{dxf_dir}{prefix}{name}.dxf");
         let outline = outline_of(&bytes, &path)?;
         // The written outline against the generated one, vertex by vertex.
+        let segments = crate::geometry::arcfit::Segments::new(&gear.outline, true);
         let exact = |t: f64| {
-            let n = gear.outline.points.len();
-            let i = (t.floor() as usize).min(n - 1);
-            crate::geometry::arcfit::point_on_segment(
-                gear.outline.points[i],
-                gear.outline.points[(i + 1) % n],
-                gear.outline.bulges[i],
-                t - i as f64,
-            )
+            let i = (t.floor() as usize).min(segments.len() - 1);
+            segments.point(i, t - i as f64)
         };
         let open = BulgePolyline {
             points: outline

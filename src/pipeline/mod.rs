@@ -131,13 +131,15 @@ impl Outcome {
 
 /// Largest distance from the polyline (sampled along its arcs) to the curve
 /// on [t0, t1]: nearest points found by a forward scan and golden-section
-/// refinement, independent of how the polyline was fitted.
+/// refinement, independent of how the polyline was fitted. The scan runs
+/// in order; the refinements, independent of each other, in parallel.
 pub fn max_deviation(
     poly: &BulgePolyline,
-    curve: &dyn Fn(f64) -> [f64; 2],
+    curve: &(dyn Fn(f64) -> [f64; 2] + Sync),
     t0: f64,
     t1: f64,
 ) -> f64 {
+    use rayon::prelude::*;
     let n = 20_000;
     let ts: Vec<f64> = (0..=n)
         .map(|k| t0 + (t1 - t0) * k as f64 / n as f64)
@@ -145,24 +147,32 @@ pub fn max_deviation(
     let pts: Vec<[f64; 2]> = ts.iter().map(|&t| curve(t)).collect();
     let dist2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
     let mut k = 0;
-    let mut worst: f64 = 0.0;
-    for p in arcfit::sample(poly, 16) {
-        while k + 1 < pts.len() && dist2(pts[k + 1], p) <= dist2(pts[k], p) {
-            k += 1;
-        }
-        let (mut lo, mut hi) = (ts[k.saturating_sub(1)], ts[(k + 1).min(n)]);
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        for _ in 0..60 {
-            let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-            if dist2(curve(m1), p) < dist2(curve(m2), p) {
-                hi = m2;
-            } else {
-                lo = m1;
+    let starts: Vec<([f64; 2], usize)> = arcfit::sample(poly, 16)
+        .into_iter()
+        .map(|p| {
+            while k + 1 < pts.len() && dist2(pts[k + 1], p) <= dist2(pts[k], p) {
+                k += 1;
             }
-        }
-        worst = worst.max(dist2(curve(0.5 * (lo + hi)), p).sqrt());
-    }
-    worst
+            (p, k)
+        })
+        .collect();
+    starts
+        .par_iter()
+        .with_min_len(256)
+        .map(|&(p, k)| {
+            let (mut lo, mut hi) = (ts[k.saturating_sub(1)], ts[(k + 1).min(n)]);
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..60 {
+                let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+                if dist2(curve(m1), p) < dist2(curve(m2), p) {
+                    hi = m2;
+                } else {
+                    lo = m1;
+                }
+            }
+            dist2(curve(0.5 * (lo + hi)), p).sqrt()
+        })
+        .reduce(|| 0.0, f64::max)
 }
 
 /// The planetary stage's meshes (when the design has one) and the closed
