@@ -24,6 +24,18 @@ const CORNER: f64 = 5.0 * std::f64::consts::PI / 180.0;
 /// arcs it stands for.
 pub const SPLINE_TOLERANCE: f64 = 1e-4;
 
+/// How many times the median curvature step of its neighbours the step at
+/// a vertex must be for a curvature jump (see [`runs`]).
+const JUMP_RATIO: f64 = 4.0;
+
+/// Vertices on either side compared with one (see [`runs`]).
+const JUMP_WINDOW: usize = 4;
+
+/// A curvature step times the square of the shorter adjacent segment
+/// smaller than this fraction of [`SPLINE_TOLERANCE`] is no jump (a smooth
+/// spline follows it without extra spans).
+const JUMP_SIGNIFICANCE: f64 = 1e-2;
+
 /// Knot spans of a B-spline side per bottom or top edge.
 const EDGE_SPANS: usize = 16;
 
@@ -265,9 +277,24 @@ enum Side {
     Spline,
 }
 
-/// Runs of consecutive segments between corners (indices into the
-/// contour's segments, in order); a contour without a corner is cut at
-/// its first vertex and half-way round.
+/// Signed curvature (1/mm) of a segment, counter-clockwise positive; 0 for
+/// a line.
+fn curvature(s: &Segment) -> f64 {
+    arc_centre(s.a, s.b, s.bulge).map_or(0.0, |(_, r)| s.bulge.signum() / r)
+}
+
+/// Runs of consecutive segments between corners and curvature jumps
+/// (indices into the contour's segments, in order); a contour without
+/// either is cut at its first vertex and half-way round.
+///
+/// A vertex without a corner is a curvature jump (a flank meeting its
+/// fillet, a fillet its root land) when the step of curvature there is more
+/// than [`JUMP_RATIO`] times the median step at the other vertices of its
+/// corner-free run within [`JUMP_WINDOW`] (any step when there is none),
+/// and large enough to matter at the tolerance: a smooth spline across it
+/// would have to halve its spans down to the adjacent segments' length.
+/// A vertex taken for a jump that is none only adds a face; a jump missed
+/// only adds knot spans: the fit's measured deviation holds either way.
 fn runs(segments: &[Segment]) -> Vec<Vec<usize>> {
     let n = segments.len();
     let corner_at = |i: usize| {
@@ -277,7 +304,51 @@ fn runs(segments: &[Segment]) -> Vec<Vec<usize>> {
         let dot = t_in[0] * t_out[0] + t_in[1] * t_out[1];
         cross.atan2(dot).abs() > CORNER
     };
-    let mut starts: Vec<usize> = (0..n).filter(|&i| corner_at(i)).collect();
+    let corners: Vec<usize> = (0..n).filter(|&i| corner_at(i)).collect();
+    let kappa: Vec<f64> = segments.iter().map(curvature).collect();
+    let length = |i: usize| {
+        let s = &segments[i];
+        (s.b[0] - s.a[0]).hypot(s.b[1] - s.a[1])
+    };
+    // Curvature step at vertex i (the start of segment i).
+    let step = |i: usize| (kappa[i] - kappa[(i + n - 1) % n]).abs();
+    let mut starts = corners.clone();
+    // Each corner-free stretch: from a corner to the next (the whole
+    // contour from vertex 0 when there is no corner).
+    let stretches: Vec<(usize, usize)> = if corners.is_empty() {
+        vec![(0, n)]
+    } else {
+        (0..corners.len())
+            .map(|k| {
+                let (from, to) = (corners[k], corners[(k + 1) % corners.len()]);
+                (from, (to + n - from - 1) % n + 1)
+            })
+            .collect()
+    };
+    for (from, count) in stretches {
+        // Interior vertices of the stretch, as offsets 1..count from `from`.
+        let steps: Vec<f64> = (1..count).map(|j| step((from + j) % n)).collect();
+        for j in 1..count {
+            let here = steps[j - 1];
+            let shortest = length((from + j + n - 1) % n).min(length((from + j) % n));
+            if here * shortest * shortest < JUMP_SIGNIFICANCE * SPLINE_TOLERANCE {
+                continue;
+            }
+            let lo = j.saturating_sub(JUMP_WINDOW).max(1);
+            let hi = (j + JUMP_WINDOW).min(count - 1);
+            let mut around: Vec<f64> = (lo..=hi)
+                .filter(|&o| o != j)
+                .map(|o| steps[o - 1])
+                .collect();
+            around.sort_by(f64::total_cmp);
+            let median = around.get(around.len() / 2).copied().unwrap_or(0.0);
+            if here > JUMP_RATIO * median {
+                starts.push((from + j) % n);
+            }
+        }
+    }
+    starts.sort_unstable();
+    starts.dedup();
     if starts.is_empty() {
         starts = vec![0, n / 2];
     }
@@ -462,12 +533,13 @@ pub fn prism(
                     // The bottom and top edges of the run, each a piece of
                     // EDGE_SPANS knot spans at most (a reader's quadrature
                     // per edge then sees a few spans only).
+                    // An edge of the whole curve shares the surface's
+                    // control points.
                     let spans = spline.knots.len() - 1;
                     let count = spans.div_ceil(EDGE_SPANS);
                     let cuts: Vec<usize> = (0..=count).map(|j| j * spans / count).collect();
                     let (mut lows, mut highs) = (Vec::new(), Vec::new());
                     for (j, w) in cuts.windows(2).enumerate() {
-                        let piece = spline.piece(w[0], w[1]);
                         let (from_low, from_high) = match lows.last() {
                             Some(&(_, v)) => (v, highs.last().map_or(high[k], |&(_, v)| v)),
                             None => (low[k], high[k]),
@@ -481,10 +553,18 @@ pub fn prism(
                                 e.vertex([p[0], p[1], thickness]),
                             )
                         };
-                        let row = e.spline_points(&piece, 0.0);
-                        let c0 = e.spline_curve(&piece, &row);
-                        let row = e.spline_points(&piece, thickness);
-                        let c1 = e.spline_curve(&piece, &row);
+                        let (c0, c1) = if count == 1 {
+                            (
+                                e.spline_curve(&spline, &rows[0]),
+                                e.spline_curve(&spline, &rows[1]),
+                            )
+                        } else {
+                            let piece = spline.piece(w[0], w[1]);
+                            let row = e.spline_points(&piece, 0.0);
+                            let c0 = e.spline_curve(&piece, &row);
+                            let row = e.spline_points(&piece, thickness);
+                            (c0, e.spline_curve(&piece, &row))
+                        };
                         lows.push((e.edge(from_low, to_low, c0, true), to_low));
                         highs.push((e.edge(from_high, to_high, c1, true), to_high));
                     }
@@ -716,7 +796,7 @@ mod tests {
     }
 
     #[test]
-    fn a_prism_of_lines_arcs_and_a_smooth_run_has_one_face_per_run() {
+    fn a_prism_has_one_face_per_run_between_corners_and_curvature_jumps() {
         // A square with a rounded corner, a wavy top (two tangent arcs) and
         // a round hole.
         let wave = BulgePolyline {
@@ -739,15 +819,14 @@ mod tests {
         let (text, counts) = prism("p", &outline, &[&hole], 3.0, &Frame::IDENTITY).unwrap();
         assert!(edges_paired(&text));
         assert_eq!(text.matches("MANIFOLD_SOLID_BREP(").count(), 1);
-        // The rounded corner joins its straight side without a corner: one
-        // B-spline face with it; the wave another; the hole two cylinders.
-        assert_eq!(counts.cylinders, 2, "{counts:?}");
-        assert_eq!(counts.splines, 2, "{counts:?}");
-        assert_eq!(counts.planes, 2 + 2, "{counts:?}");
+        // The rounded corner joins its straight side without a corner but
+        // with a curvature jump: a plane and a cylinder; the wave's two
+        // arcs (tangent, curvature reversed) two cylinders; the hole two.
+        assert_eq!(counts.cylinders, 1 + 2 + 2, "{counts:?}");
+        assert_eq!(counts.splines, 0, "{counts:?}");
+        assert_eq!(counts.planes, 2 + 3, "{counts:?}");
         assert_eq!(text.matches("ADVANCED_FACE(").count(), counts.total());
-        assert!(
-            text.contains("CYLINDRICAL_SURFACE(") && text.contains("B_SPLINE_SURFACE_WITH_KNOTS(")
-        );
+        assert!(text.contains("CYLINDRICAL_SURFACE("));
         assert_eq!(
             text,
             prism("p", &outline, &[&hole], 3.0, &Frame::IDENTITY)
@@ -885,7 +964,10 @@ mod tests {
         let outline = BulgePolyline { points, bulges };
         let (text, counts) = prism("f", &outline, &[], 2.0, &Frame::IDENTITY).unwrap();
         assert!(edges_paired(&text));
+        // The 40 arcs of smoothly growing curvature are one B-spline face;
+        // the reversed arc after the curvature jump a cylinder.
         assert_eq!(counts.splines, 1, "{counts:?}");
+        assert_eq!(counts.cylinders, 1, "{counts:?}");
         let run = Run::new(&segments);
         let deviation = reread_deviation(&text, &run);
         assert!(deviation < SPLINE_TOLERANCE, "{deviation:e} mm");
