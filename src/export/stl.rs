@@ -9,7 +9,6 @@
 //! the caps are triangulated by earcut.
 
 use crate::geometry::arcfit::BulgePolyline;
-use std::collections::HashMap;
 
 /// A triangle mesh with shared vertices.
 #[derive(Debug, Clone, PartialEq)]
@@ -128,7 +127,7 @@ pub struct MeshFindings {
 impl Mesh {
     /// Check the mesh (see the module comment).
     pub fn check(&self) -> MeshFindings {
-        let mut directed: HashMap<(usize, usize), i32> = HashMap::new();
+        let mut directed: Vec<(usize, usize)> = Vec::with_capacity(3 * self.triangles.len());
         let mut degenerate = 0;
         let mut volume = 0.0;
         for t in &self.triangles {
@@ -140,13 +139,24 @@ impl Mesh {
             volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
                 + a[2] * (b[0] * c[1] - b[1] * c[0]))
                 / 6.0;
-            for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                *directed.entry((p, q)).or_default() += 1;
+            directed.extend([(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]);
+        }
+        // Each distinct directed edge with the number of its uses.
+        directed.sort_unstable();
+        let mut uses: Vec<((usize, usize), usize)> = Vec::with_capacity(directed.len());
+        for e in directed {
+            match uses.last_mut() {
+                Some((last, count)) if *last == e => *count += 1,
+                _ => uses.push((e, 1)),
             }
         }
-        let open_or_bad_edges = directed
+        let count_of = |e: (usize, usize)| {
+            uses.binary_search_by(|(x, _)| x.cmp(&e))
+                .map_or(0, |i| uses[i].1)
+        };
+        let open_or_bad_edges = uses
             .iter()
-            .filter(|((p, q), count)| **count != 1 || directed.get(&(*q, *p)) != Some(&1))
+            .filter(|&&((p, q), count)| count != 1 || count_of((q, p)) != 1)
             .count();
         MeshFindings {
             triangles: self.triangles.len(),
@@ -160,12 +170,21 @@ impl Mesh {
     /// (flipping neighbours as needed, breadth first) and outward (positive
     /// volume): for meshes assembled from surfaces built separately.
     pub fn orient(&mut self) {
-        let mut by_edge: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+        // (undirected edge, triangle) for every triangle's edges, sorted:
+        // each edge's triangles in increasing order.
+        let mut by_edge: Vec<((usize, usize), usize)> =
+            Vec::with_capacity(3 * self.triangles.len());
         for (k, t) in self.triangles.iter().enumerate() {
             for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                by_edge.entry((p.min(q), p.max(q))).or_default().push(k);
+                by_edge.push(((p.min(q), p.max(q)), k));
             }
         }
+        by_edge.sort_unstable();
+        let sharing = |e: (usize, usize)| {
+            let from = by_edge.partition_point(|(x, _)| *x < e);
+            let to = by_edge.partition_point(|(x, _)| *x <= e);
+            &by_edge[from..to]
+        };
         let has = |t: &[usize; 3], p: usize, q: usize| {
             (t[0], t[1]) == (p, q) || (t[1], t[2]) == (p, q) || (t[2], t[0]) == (p, q)
         };
@@ -179,7 +198,7 @@ impl Mesh {
             while let Some(k) = queue.pop_front() {
                 let t = self.triangles[k];
                 for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                    for &other in &by_edge[&(p.min(q), p.max(q))] {
+                    for &(_, other) in sharing((p.min(q), p.max(q))) {
                         if seen[other] {
                             continue;
                         }
