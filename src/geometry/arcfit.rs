@@ -122,6 +122,34 @@ impl Segments {
     }
 }
 
+/// Largest distance between the points at equal fractions of
+/// corresponding segments of `a` and `b` (`samples` + 1 per segment, both
+/// ends included): how far a copy `b` of `a` (e.g. re-read from a file)
+/// strays from it, measured without any nearest-point search, so never
+/// less than the distance of those points to `a`. Infinite when the two
+/// have different numbers of segments.
+pub fn matched_deviation(
+    a: &BulgePolyline,
+    b: &BulgePolyline,
+    closed: bool,
+    samples: usize,
+) -> f64 {
+    let (sa, sb) = (Segments::new(a, closed), Segments::new(b, closed));
+    if sa.len() != sb.len() {
+        return f64::INFINITY;
+    }
+    let samples = samples.max(1);
+    let mut largest: f64 = 0.0;
+    for i in 0..sa.len() {
+        for k in 0..=samples {
+            let f = k as f64 / samples as f64;
+            let (p, q) = (sa.point(i, f), sb.point(i, f));
+            largest = largest.max((p[0] - q[0]).hypot(p[1] - q[1]));
+        }
+    }
+    largest
+}
+
 /// Curve points per interval tried: both ends, the midpoint the arc goes
 /// through, and six probes at eighths between them.
 const POINTS: usize = 9;
@@ -229,6 +257,30 @@ mod tests {
             }
         }
         assert_eq!(Segments::new(&poly, false).len(), 3);
+    }
+
+    #[test]
+    fn a_moved_vertex_or_bulge_shows_in_the_matched_deviation() {
+        let poly = BulgePolyline {
+            points: vec![[0.0, 0.0], [3.0, 0.5], [4.0, 4.0], [-1.0, 2.0]],
+            bulges: vec![0.3, 0.0, -0.7, 1e-3],
+        };
+        assert_eq!(matched_deviation(&poly, &poly.clone(), true, 16), 0.0);
+        let mut moved = poly.clone();
+        moved.points[2][1] += 1e-3;
+        let d = matched_deviation(&poly, &moved, true, 16);
+        assert!((d - 1e-3).abs() < 1e-12, "{d}");
+        let mut bent = poly.clone();
+        bent.bulges[1] = 1e-4;
+        // The straight segment's midpoint moves by its sagitta, bulge x half
+        // the chord.
+        let chord = (1.0f64 + 3.5 * 3.5).sqrt();
+        let d = matched_deviation(&poly, &bent, true, 16);
+        assert!((d - 1e-4 * chord / 2.0).abs() < 1e-9, "{d}");
+        let mut shorter = poly.clone();
+        shorter.points.pop();
+        shorter.bulges.pop();
+        assert_eq!(matched_deviation(&poly, &shorter, true, 16), f64::INFINITY);
     }
 
     #[test]

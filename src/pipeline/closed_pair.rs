@@ -12,11 +12,9 @@ use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::gears::noncircular::PairSpec;
 use crate::gears::transmission::{PeriodicTableLaw, Transmission};
-use crate::geometry::arcfit::BulgePolyline;
 use crate::math::spline::CubicSpline;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::gear_dxf::{gear_document, r12_copy};
-use crate::pipeline::max_deviation;
 use crate::pipeline::mesh_check::outline_of;
 use crate::pipeline::Part;
 
@@ -155,26 +153,12 @@ pub fn build(
         let bytes = doc.to_bytes()?;
         let path = format!("{dxf_dir}{prefix}{name}.dxf");
         let outline = outline_of(&bytes, &path)?;
-        // The written outline against the generated one, vertex by vertex.
-        let segments = crate::geometry::arcfit::Segments::new(&gear.outline, true);
-        let exact = |t: f64| {
-            let i = (t.floor() as usize).min(segments.len() - 1);
-            segments.point(i, t - i as f64)
-        };
-        let open = BulgePolyline {
-            points: outline
-                .points
-                .iter()
-                .copied()
-                .chain(outline.points.first().copied())
-                .collect(),
-            bulges: outline.bulges.iter().copied().chain([0.0]).collect(),
-        };
-        dxf_deviation = dxf_deviation.max(max_deviation(
-            &open,
-            &exact,
-            0.0,
-            gear.outline.points.len() as f64,
+        // The written outline against the generated one, segment by segment.
+        dxf_deviation = dxf_deviation.max(crate::geometry::arcfit::matched_deviation(
+            &gear.outline,
+            &outline,
+            true,
+            16,
         ));
         reread.push(Contour::new(&outline));
         files.add(&path, bytes);
