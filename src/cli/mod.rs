@@ -6,6 +6,7 @@
 mod build;
 mod check;
 mod closed_pair;
+mod gear;
 mod mesh_check;
 mod paths;
 mod text;
@@ -49,6 +50,10 @@ enum Command {
     /// counter-clockwise and the driven clockwise by psi(theta). Exits 1
     /// when the pair interferes, loses contact, or misses the law.
     MeshCheck(mesh_check::Args),
+    /// One gear (spur, internal, bevel) with its DXF, STEP, STL, data
+    /// sheet and manifest, verified like the gearbox's gears. Exits 1 when
+    /// a check fails, 2 on bad options (nothing is written).
+    Gear(gear::Args),
 }
 
 /// Parse the command line, run the subcommand, map the outcome to an exit
@@ -59,6 +64,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::ClosedPair(args) => closed_pair::run(args),
         Command::MeshCheck(args) => mesh_check::run(args),
+        Command::Gear(args) => gear::run(args),
     };
     exit_code(outcome)
 }

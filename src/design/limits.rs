@@ -166,3 +166,35 @@ pub mod mesh_check {
     /// Largest deviation of the free play's middle from psi, deg.
     pub const MAX_ERROR: Range = Range::open(0.0, 90.0, "deg");
 }
+
+/// The single-gear commands (`gear spur`, `gear internal`, `gear bevel`).
+pub mod single_gear {
+    use super::{Count, Range};
+
+    /// Teeth of the gear and of its mate (as `closed_pair::TEETH`: the
+    /// STL's float32 vertices hold outlines of up to 200 teeth).
+    pub const TEETH: Count = Count { lo: 6, hi: 200 };
+    /// Module, mm.
+    pub const MODULE: Range = super::GEAR_MODULE;
+    /// Basic-rack pressure angle, deg.
+    pub const PRESSURE_ANGLE: Range = super::closed_pair::PRESSURE_ANGLE;
+    /// Profile shift coefficient x.
+    pub const PROFILE_SHIFT: Range = Range::closed(-1.0, 2.0, "");
+    /// Addendum coefficient ha*.
+    pub const ADDENDUM: Range = Range::closed(0.5, 1.5, "");
+    /// Dedendum coefficient hf* (also more than the addendum's).
+    pub const DEDENDUM: Range = Range::closed(0.75, 2.0, "");
+    /// Root fillet radius coefficient rho_f*, in modules (also at most the
+    /// rack's largest, `gears::rack::largest_tip_radius`).
+    pub const FILLET: Range = Range::open(0.0, 0.6, "");
+    /// Face width, mm.
+    pub const FACE_WIDTH: Range = super::closed_pair::FACE_WIDTH;
+    /// Bore diameter, mm (0: none).
+    pub const BORE: Range = Range::closed(0.0, 5000.0, "mm");
+    /// Normal backlash jn, mm.
+    pub const BACKLASH: Range = super::closed_pair::BACKLASH;
+    /// Arc-fit tolerance of the outlines, mm.
+    pub const OUTLINE_TOLERANCE: Range = super::closed_pair::OUTLINE_TOLERANCE;
+    /// Default arc-fit tolerance, mm.
+    pub const DEFAULT_OUTLINE_TOLERANCE: f64 = 1e-5;
+}

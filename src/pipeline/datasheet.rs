@@ -105,11 +105,17 @@ impl SpurSheet {
 
     /// The Markdown data sheet.
     pub fn markdown(&self, checks: &[&Check]) -> String {
+        self.markdown_with(&[], checks)
+    }
+
+    /// The Markdown data sheet with `extra` (figure, value) rows after the
+    /// inspection figures.
+    pub fn markdown_with(&self, extra: &[(&str, String)], checks: &[&Check]) -> String {
         let (k, w) = self.span();
         let (dp, mdk) = self.over_pins();
         let d = self.module * self.teeth as f64;
         let mut s = format!(
-            "# Data sheet: {}\n\n| figure | value |\n|---|---|\n| teeth | {} |\n| module | {} mm |\n| pressure angle | {:.2} deg |\n| profile shift | {:+.4} |\n| pitch diameter | {:.4} mm |\n| base diameter | {:.4} mm |\n| tip diameter | {:.4} mm |\n| root diameter | {:.4} mm |\n| tooth thickness at pitch (as made) | {:.4} mm |\n| face width | {} mm |\n| bore | {:.2} mm |\n| span over {k} teeth | {w:.4} mm |\n| over two pins of {dp:.4} mm | {mdk:.4} mm |\n\n## Checks\n\n",
+            "# Data sheet: {}\n\n| figure | value |\n|---|---|\n| teeth | {} |\n| module | {} mm |\n| pressure angle | {:.2} deg |\n| profile shift | {:+.4} |\n| pitch diameter | {:.4} mm |\n| base diameter | {:.4} mm |\n| tip diameter | {:.4} mm |\n| root diameter | {:.4} mm |\n| tooth thickness at pitch (as made) | {:.4} mm |\n| face width | {} mm |\n| bore | {:.2} mm |\n| span over {k} teeth | {w:.4} mm |\n| over two pins of {dp:.4} mm | {mdk:.4} mm |\n",
             self.id,
             self.teeth,
             self.module,
@@ -123,6 +129,10 @@ impl SpurSheet {
             self.face_width,
             self.bore_diameter
         );
+        for (figure, value) in extra {
+            s.push_str(&format!("| {figure} | {value} |\n"));
+        }
+        s.push_str("\n## Checks\n\n");
         s.push_str(&check_rows(checks));
         s
     }

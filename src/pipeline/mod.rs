@@ -16,6 +16,7 @@ mod noncircular;
 mod outline_region;
 pub mod planetary;
 pub mod ring;
+pub mod single_gear;
 pub(crate) mod solids;
 mod spec;
 mod suspension;

@@ -1,0 +1,237 @@
+//! `ackerforge gear spur | internal | bevel`: one gear with its DXF, STEP,
+//! STL, data sheet and manifest, verified like the gearbox's gears.
+
+use crate::design::limits::{single_gear as limits, Range};
+use crate::error::Error;
+use crate::pipeline::single_gear::{self, spur::SpurParams, GearBuild, Refusal};
+use std::path::{Path, PathBuf};
+
+/// The gear kinds.
+#[derive(clap::Subcommand)]
+pub enum Kind {
+    /// An external spur gear cut by a rack: dxf/spur.dxf, step/spur.step,
+    /// stl/spur.stl, datasheets/spur.{md,json}, manifest.json. Verified:
+    /// the re-read flanks against the analytic involute, tip and root
+    /// diameters on the re-read outline, a roll against a mate cut by the
+    /// same rack. Exits 1 when a check fails, 2 on bad options.
+    Spur(SpurArgs),
+}
+
+/// `gear`'s options: the kind.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    kind: Kind,
+}
+
+/// The tooth options every gear kind shares.
+#[derive(clap::Args)]
+pub struct Tooth {
+    /// Module m, mm, in [0.05, 50].
+    #[arg(long)]
+    pub module: f64,
+    /// Teeth z, in [6, 200].
+    #[arg(long)]
+    pub teeth: usize,
+    /// Pressure angle of the basic rack alpha, deg, in [14.5, 30].
+    #[arg(long, default_value_t = 20.0)]
+    pub pressure_angle: f64,
+    /// Profile shift coefficient x (positive away from the axis), in [-1, 2].
+    #[arg(long, default_value_t = 0.0)]
+    pub profile_shift: f64,
+    /// Addendum coefficient ha*, in [0.5, 1.5].
+    #[arg(long, default_value_t = 1.0)]
+    pub addendum: f64,
+    /// Dedendum coefficient hf*, in [0.75, 2], more than the addendum.
+    #[arg(long, default_value_t = 1.25)]
+    pub dedendum: f64,
+    /// Root fillet radius coefficient rho_f* (the cutter's tip radius over
+    /// m), in (0, 0.6] and at most what the rack tooth carries [default:
+    /// 0.38 (ISO 53 A), 90 % of the largest where that is smaller].
+    #[arg(long)]
+    pub fillet: Option<f64>,
+    /// Face width b, mm, in (0, 1000].
+    #[arg(long)]
+    pub face_width: f64,
+    /// Bore diameter, mm, in [0, 5000] (0: none).
+    #[arg(long, default_value_t = 0.0)]
+    pub bore: f64,
+    /// Normal backlash jn of a pair, mm, in [0, 2]: the teeth are thinned
+    /// by jn / 2 normal.
+    #[arg(long, default_value_t = 0.0)]
+    pub backlash: f64,
+    /// Arc-fit tolerance of the outline, mm, in [1e-9, 0.01].
+    #[arg(long, default_value_t = limits::DEFAULT_OUTLINE_TOLERANCE)]
+    pub tolerance: f64,
+    /// Output directory [default: outputs/gear-<kind>].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `gear spur`'s options.
+#[derive(clap::Args)]
+pub struct SpurArgs {
+    #[command(flatten)]
+    tooth: Tooth,
+    /// Teeth of the mate the gear is rolled against (cut by the same rack,
+    /// shift -x), in [6, 200] [default: the gear's teeth].
+    #[arg(long)]
+    mate_teeth: Option<usize>,
+}
+
+/// An option's value outside its range, named by the option.
+fn bad(flag: &str, found: String, allowed: &str) -> Error {
+    Error::input(flag, (0, 0), flag, found, allowed)
+}
+
+/// `value` if `range` holds it, else an error naming `flag`.
+fn within(flag: &str, value: f64, range: Range) -> Result<f64, Error> {
+    if range.contains(value) {
+        Ok(value)
+    } else {
+        Err(bad(flag, value.to_string(), &range.describe()))
+    }
+}
+
+/// `n` if the teeth range holds it, else an error naming `flag`.
+fn teeth(flag: &str, n: usize) -> Result<usize, Error> {
+    if limits::TEETH.contains(i64::try_from(n).unwrap_or(i64::MAX)) {
+        Ok(n)
+    } else {
+        Err(bad(flag, n.to_string(), &limits::TEETH.describe()))
+    }
+}
+
+/// The spur gear's parameters, each checked against its range.
+fn spur_params(args: &SpurArgs) -> Result<SpurParams, Error> {
+    let t = &args.tooth;
+    let alpha = within("--pressure-angle", t.pressure_angle, limits::PRESSURE_ANGLE)?.to_radians();
+    let addendum = within("--addendum", t.addendum, limits::ADDENDUM)?;
+    let dedendum = within("--dedendum", t.dedendum, limits::DEDENDUM)?;
+    if dedendum <= addendum {
+        return Err(bad(
+            "--dedendum",
+            dedendum.to_string(),
+            &format!("more than the addendum coefficient {addendum} (a root clearance)"),
+        ));
+    }
+    let largest = crate::gears::rack::largest_tip_radius(alpha, dedendum);
+    let fillet = match t.fillet {
+        Some(f) => {
+            let f = within("--fillet", f, limits::FILLET)?;
+            if f > largest {
+                return Err(bad(
+                    "--fillet",
+                    f.to_string(),
+                    &format!("at most {largest:.4} (the fillets of the rack tooth meet on its centre line at {:.2} deg, hf* {dedendum})", alpha.to_degrees()),
+                ));
+            }
+            f
+        }
+        None => crate::gears::rack::tip_radius_for(alpha, dedendum),
+    };
+    let z = teeth("--teeth", t.teeth)?;
+    Ok(SpurParams {
+        teeth: z,
+        module: within("--module", t.module, limits::MODULE)?,
+        pressure_angle: alpha,
+        profile_shift: within("--profile-shift", t.profile_shift, limits::PROFILE_SHIFT)?,
+        addendum,
+        dedendum,
+        fillet,
+        face_width: within("--face-width", t.face_width, limits::FACE_WIDTH)?,
+        bore: within("--bore", t.bore, limits::BORE)?,
+        backlash: within("--backlash", t.backlash, limits::BACKLASH)?,
+        mate_teeth: teeth("--mate-teeth", args.mate_teeth.unwrap_or(z))?,
+        tolerance: within("--tolerance", t.tolerance, limits::OUTLINE_TOLERANCE)?,
+    })
+}
+
+/// Run `gear`: true when every check passed.
+pub fn run(args: Args) -> Result<bool, Error> {
+    match args.kind {
+        Kind::Spur(a) => {
+            let p = spur_params(&a)?;
+            let dir = out_dir(&a.tooth, "spur")?;
+            let built = single_gear::spur::build(&p).map_err(made)?;
+            finish("spur", &dir, built, a.tooth.json)
+        }
+    }
+}
+
+/// The output directory, refused before anything is made.
+fn out_dir(t: &Tooth, kind: &str) -> Result<PathBuf, Error> {
+    let dir = t
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("outputs").join(format!("gear-{kind}")));
+    super::paths::check_out_dir(&dir)?;
+    Ok(dir)
+}
+
+/// A refusal or a failure of the build as the command's error.
+fn made(e: Result<Refusal, Error>) -> Error {
+    match e {
+        Ok(refusal) => single_gear::refused(refusal),
+        Err(e) => e,
+    }
+}
+
+/// Write the files and manifest.json as one set, print the summary.
+fn finish(kind: &str, dir: &Path, built: GearBuild, json: bool) -> Result<bool, Error> {
+    let GearBuild {
+        mut files,
+        parts,
+        checks,
+        sheet,
+    } = built;
+    let mut listed = crate::export::staged::record_of(files.files());
+    listed.sort_by(|a, b| a.path.cmp(&b.path));
+    let mut manifest = crate::report::manifest(
+        &format!("gear {kind}"),
+        "(command line)",
+        &parts,
+        &Default::default(),
+    );
+    manifest["files"] = serde_json::json!(listed);
+    manifest["checks"] = serde_json::json!(checks);
+    files.add(
+        "manifest.json",
+        crate::export::json::to_text(&manifest).into_bytes(),
+    );
+    files.replace_dir(dir)?;
+    let failures: Vec<String> = checks
+        .iter()
+        .filter(|c| !c.pass)
+        .map(|c| {
+            format!(
+                "{}: {} = {} (limit {} {})",
+                c.id, c.description, c.value, c.relation, c.limit
+            )
+        })
+        .collect();
+    let f = |key: &str| sheet[key].as_f64().unwrap_or(f64::NAN);
+    if json {
+        let summary = serde_json::json!({
+            "gear": kind,
+            "sheet": sheet,
+            "checks_passed": checks.len() - failures.len(),
+            "failures": failures,
+            "output_dir": dir.display().to_string(),
+        });
+        println!("{}", crate::export::json::to_text(&summary).trim_end());
+    } else {
+        println!(
+            "gear {kind}: {} teeth, m = {}; pitch / base / tip / root diameters {:.4} / {:.4} / {:.4} / {:.4} mm; {} of {} checks passed; written to {}",
+            sheet["teeth"], f("module_mm"), f("pitch_diameter_mm"), f("base_diameter_mm"), f("tip_diameter_mm"), f("root_diameter_mm"),
+            checks.len() - failures.len(), checks.len(), dir.display()
+        );
+        for failure in &failures {
+            println!("FAIL  {failure}");
+        }
+    }
+    Ok(failures.is_empty())
+}

@@ -1,0 +1,577 @@
+//! `gear spur`: one external spur gear cut by a rack (the planetary sun's
+//! route: `spur_pair` with a mate cut by the same rack), written as DXF,
+//! re-read and compared with the analytic involute, its tip and root
+//! circles measured on the re-read outline, rolled against the mate over
+//! two of its pitches, and extruded to STEP/STL with a data sheet.
+
+use super::{gear_drawing, own_checks, radius_range, GearBuild, Refusal};
+use crate::error::Result;
+use crate::export::OutputSet;
+use crate::gears::noncircular::outline::BodySpec;
+use crate::gears::noncircular::pair::{rack_of, spur_pair, ClosedPair, PairError};
+use crate::gears::noncircular::roll::Contour;
+use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
+use crate::gears::noncircular::PairSpec;
+use crate::gears::planetary::tip_thickness;
+use crate::gears::transmission::ConstantRatio;
+use crate::geometry::arcfit::BulgePolyline;
+use crate::pipeline::analysis::Check;
+use crate::pipeline::datasheet::SpurSheet;
+use crate::pipeline::planetary::{involute_deviation, ExactTooth};
+use crate::pipeline::{rolled_checks, Part, Solids};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+/// The gear's part id (file names, check ids).
+pub const ID: &str = "spur";
+/// Smallest tooth thickness on the tip circle, in modules (a gear or mate
+/// thinner there is refused as pointed).
+pub const MIN_TIP_THICKNESS: f64 = 0.25;
+/// Smallest contact ratio, against the reference rack and (rolled) with
+/// the mate.
+pub const MIN_CONTACT_RATIO: f64 = 1.1;
+/// Largest transmission error of the roll with the mate, deg.
+pub const MAX_TE_DEG: f64 = 1e-4;
+/// Smallest normal backlash of the roll with the mate, in modules (the
+/// mate is thinned by what the gear's own thinning leaves of it).
+pub const ROLL_BACKLASH: f64 = 0.02;
+/// Poses of the roll with the mate over two of the gear's pitches.
+pub const ROLL_STEPS: usize = 400;
+/// What `gear spur` is asked for (mm, radians, coefficients in modules).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpurParams {
+    /// Teeth z.
+    pub teeth: usize,
+    /// Module m, mm.
+    pub module: f64,
+    /// Pressure angle of the basic rack, rad.
+    pub pressure_angle: f64,
+    /// Profile shift coefficient x.
+    pub profile_shift: f64,
+    /// Addendum coefficient ha*.
+    pub addendum: f64,
+    /// Dedendum coefficient hf*.
+    pub dedendum: f64,
+    /// Root fillet (rack tip) radius coefficient rho_f*.
+    pub fillet: f64,
+    /// Face width b, mm.
+    pub face_width: f64,
+    /// Bore diameter, mm (0: none).
+    pub bore: f64,
+    /// Normal backlash jn of a pair of such gears, mm: the teeth are
+    /// thinned by jn / 2 normal.
+    pub backlash: f64,
+    /// Teeth of the mate it is rolled against (cut by the same rack, shift
+    /// -x).
+    pub mate_teeth: usize,
+    /// Arc-fit tolerance of the outline, mm.
+    pub tolerance: f64,
+}
+
+/// Closed-form figures of a rack-cut gear, mm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Figures {
+    r: f64,
+    rb: f64,
+    ra: f64,
+    rf: f64,
+    /// Tooth thickness on the pitch circle, thinned.
+    s: f64,
+    /// Smallest shift against undercut.
+    x_min: f64,
+    /// Tooth thickness on the tip circle, thinned.
+    tip_thickness: f64,
+    /// Start of the involute (form circle).
+    form: f64,
+}
+
+fn figures(p: &SpurParams, z: usize, x: f64) -> Figures {
+    let (m, alpha) = (p.module, p.pressure_angle);
+    let r = 0.5 * m * z as f64;
+    let rb = r * alpha.cos();
+    let ra = r + (p.addendum + x) * m;
+    let rf = r - (p.dedendum - x) * m;
+    let rack = rack_of(&pair_spec(p));
+    let flank = rack.straight_flank_depth() / m;
+    let x_min = flank - z as f64 * alpha.sin().powi(2) / 2.0;
+    let depth = (flank - x) * m;
+    let form = (rb * rb + (r * alpha.sin() - depth / alpha.sin()).powi(2)).sqrt();
+    Figures {
+        r,
+        rb,
+        ra,
+        rf,
+        s: PI * m / 2.0 + 2.0 * x * m * alpha.tan() - p.backlash / (2.0 * alpha.cos()),
+        x_min,
+        tip_thickness: tip_thickness(z as u32, m, alpha, x, 2.0 * ra, p.backlash),
+        form,
+    }
+}
+
+/// The rack-generation settings.
+fn pair_spec(p: &SpurParams) -> PairSpec {
+    let mut s = PairSpec::with_defaults(0.0, p.module);
+    s.pressure_angle = p.pressure_angle;
+    (s.addendum, s.dedendum, s.tip_radius) = (p.addendum, p.dedendum, p.fillet);
+    s.normal_backlash = p.backlash;
+    s.face_width = p.face_width;
+    s.outline_tolerance = p.tolerance;
+    s.mesh_steps = ROLL_STEPS;
+    s.max_pressure_angle = p.pressure_angle + 1e-9;
+    s.max_transmission_error_deg = MAX_TE_DEG;
+    s.min_contact_ratio = MIN_CONTACT_RATIO;
+    s.min_tip_thickness = MIN_TIP_THICKNESS;
+    s
+}
+
+/// The rules a gear is refused by before it is cut (exit 2): undercut
+/// (x below the rack's limit), pointed (tip thickness under
+/// [`MIN_TIP_THICKNESS`] m), the same for the mate (shift -x), and a bore
+/// leaving less than one module of wall under the root circle.
+fn refusal(p: &SpurParams, gear: &Figures, mate: &Figures) -> Option<Refusal> {
+    let (z, zm, x, m) = (p.teeth, p.mate_teeth, p.profile_shift, p.module);
+    if x < gear.x_min {
+        return Some((
+            "--profile-shift",
+            format!("{x} with {z} teeth: the rack undercuts the flank"),
+            format!(
+                "at least {:.4} for {z} teeth (rack straight flank to {:.4} m below the pitch line: x >= that - z sin^2(alpha) / 2)",
+                gear.x_min,
+                gear.x_min + z as f64 * p.pressure_angle.sin().powi(2) / 2.0
+            ),
+        ));
+    }
+    if gear.tip_thickness.is_nan() || gear.tip_thickness < MIN_TIP_THICKNESS * m {
+        return Some((
+            "--profile-shift",
+            format!(
+                "{x} with {z} teeth and addendum {}: tooth tip {:.4} mm thick (pointed)",
+                p.addendum, gear.tip_thickness
+            ),
+            format!("a shift or --addendum leaving at least {MIN_TIP_THICKNESS} m on the tip"),
+        ));
+    }
+    if -x < mate.x_min || mate.tip_thickness.is_nan() || mate.tip_thickness < MIN_TIP_THICKNESS * m
+    {
+        let needed = (1..=crate::design::limits::single_gear::TEETH.hi as usize)
+            .find(|&n| {
+                let f = figures(p, n, -x);
+                -x >= f.x_min && f.tip_thickness >= MIN_TIP_THICKNESS * m
+            })
+            .map_or("none".to_string(), |n| n.to_string());
+        return Some((
+            "--mate-teeth",
+            format!("{zm}: the mate (shift {:+}) undercuts or is pointed", -x),
+            format!("at least {needed} teeth for the mate with shift {:+}", -x),
+        ));
+    }
+    if p.bore > 0.0 && 0.5 * p.bore >= gear.rf - m {
+        return Some((
+            "--bore",
+            format!("{} mm", p.bore),
+            format!(
+                "0 (none) or less than {:.4} mm (one module of wall under the root circle)",
+                2.0 * (gear.rf - m)
+            ),
+        ));
+    }
+    None
+}
+
+/// Build the gear: `Err(Ok(refusal))` when it cannot be made with these
+/// options, `Err(Err(e))` when writing or re-reading a file failed.
+pub fn build(p: &SpurParams) -> std::result::Result<GearBuild, Result<Refusal>> {
+    let gear = figures(p, p.teeth, p.profile_shift);
+    let mate = figures(p, p.mate_teeth, -p.profile_shift);
+    if let Some(r) = refusal(p, &gear, &mate) {
+        return Err(Ok(r));
+    }
+    make(p, &gear, &mate).map_err(Err)?.map_err(Ok)
+}
+
+/// Cut, write and verify the gear.
+fn make(
+    p: &SpurParams,
+    gear: &Figures,
+    mate: &Figures,
+) -> Result<std::result::Result<GearBuild, Refusal>> {
+    let (z, zm, x, m, alpha) = (
+        p.teeth,
+        p.mate_teeth,
+        p.profile_shift,
+        p.module,
+        p.pressure_angle,
+    );
+    let spec = pair_spec(p);
+    let body = |bore: f64| BodySpec {
+        body_radius: 0.0,
+        bore_radius: bore,
+        key_width: 0.0,
+        key_depth: 0.0,
+        key_angle: 0.0,
+    };
+    // The roll needs play between the flanks to find each side's contact:
+    // the mate takes what the gear's thinning leaves of the roll's backlash.
+    let roll_backlash = p.backlash.max(ROLL_BACKLASH * m);
+    let cut = |backlash: f64| {
+        let spec = PairSpec {
+            normal_backlash: backlash,
+            ..spec.clone()
+        };
+        spur_pair(&spec, [z, zm], [x, -x], [body(0.5 * p.bore), body(0.0)])
+    };
+    let mate_backlash = 2.0 * roll_backlash - p.backlash;
+    let (pair, mate_pair) = if mate_backlash == p.backlash {
+        (cut(p.backlash), None)
+    } else {
+        let (a, b) = rayon::join(|| cut(p.backlash), || cut(mate_backlash));
+        (a, Some(b))
+    };
+    let pairs = pair.and_then(|pair| Ok((mate_pair.transpose()?, pair)));
+    let (mate_pair, pair) = match pairs {
+        Ok(pairs) => pairs,
+        Err(e) => {
+            let flag = match e {
+                PairError::Undercut { gear: "driven", .. }
+                | PairError::Pointed { gear: "driven", .. } => "--mate-teeth",
+                _ => "--profile-shift",
+            };
+            return Ok(Err((
+                flag,
+                format!("{z} teeth, x = {x}, mate {zm} teeth: {e}"),
+                "a gear and mate the rack can cut".to_string(),
+            )));
+        }
+    };
+    let a = pair.center_distance;
+    let mut files = OutputSet::default();
+    let mut checks = Vec::new();
+    let path = format!("dxf/{ID}.dxf");
+    let hole = (p.bore > 0.0).then(|| BulgePolyline::circle([0.0, 0.0], 0.5 * p.bore).reversed());
+    let others: Vec<(&str, &BulgePolyline)> = hole.iter().map(|h| ("BORE", h)).collect();
+    let (bytes, outline) = gear_drawing(&path, &pair.drive.outline, &others, gear.r, p.tolerance)?;
+    checks.extend(outline_checks(p, gear, &path, &outline));
+    let roll_spec = PairSpec {
+        normal_backlash: roll_backlash,
+        center_distance: a,
+        ..spec.clone()
+    };
+    let v = roll(
+        &roll_spec,
+        (p.teeth, p.mate_teeth),
+        &outline,
+        (&pair, mate_pair.as_ref().unwrap_or(&pair)),
+    );
+    checks.extend(rolled_checks(
+        &v,
+        &roll_spec,
+        &format!("{ID} ({z} teeth) with its mate ({zm} teeth)"),
+        "two pitches",
+        &|kind| format!("{kind}-{ID}"),
+    ));
+    let pb = PI * m * alpha.cos();
+    let path_of = |f: &Figures| (f.ra * f.ra - f.rb * f.rb).sqrt();
+    let contact_pair = (path_of(gear) + path_of(mate) - a * alpha.sin()) / pb;
+    let contact_rack =
+        (path_of(gear) - gear.r * alpha.sin() + (p.addendum - x) * m / alpha.sin()) / pb;
+    checks.push(Check::at_least(
+        format!("contact-ratio-rack-{ID}"),
+        format!("{ID}: contact ratio against its reference rack (closed form: path of contact over the base pitch)"),
+        contact_rack,
+        MIN_CONTACT_RATIO,
+        "",
+    ));
+    let holes: Vec<&BulgePolyline> = hole.iter().collect();
+    let solid_files = Solids::Make.extruded(
+        ID,
+        &pair.drive.outline,
+        &holes,
+        p.face_width,
+        &mut files,
+        &mut checks,
+    )?;
+    files.add(&path, bytes);
+    let sheet = SpurSheet {
+        id: ID.to_string(),
+        teeth: z,
+        module: m,
+        pressure_angle: alpha,
+        shift: x,
+        thickness: gear.s,
+        tip_diameter: 2.0 * gear.ra,
+        root_diameter: 2.0 * gear.rf,
+        face_width: p.face_width,
+        bore_diameter: p.bore,
+    };
+    let volume = (pair.drive.area - PI * 0.25 * p.bore * p.bore) * p.face_width;
+    let own = own_checks(&checks, ID);
+    let mut json = sheet.json(&own);
+    let extra = serde_json::json!({
+        "kind": "external spur gear, rack cut",
+        "addendum_coefficient": p.addendum,
+        "dedendum_coefficient": p.dedendum,
+        "root_fillet_radius_coefficient": p.fillet,
+        "normal_backlash_mm": p.backlash,
+        "form_diameter_mm": 2.0 * gear.form,
+        "tip_thickness_mm": gear.tip_thickness,
+        "undercut": {"smallest_shift": gear.x_min, "margin": x - gear.x_min},
+        "pointed": {"tip_thickness_mm": gear.tip_thickness, "smallest_mm": MIN_TIP_THICKNESS * m},
+        "contact_ratio_rack": contact_rack,
+        "mate": {"teeth": zm, "profile_shift": 0.0 - x, "center_distance_mm": a, "contact_ratio": contact_pair, "contact_ratio_rolled": [v.contact_ratio.0, v.contact_ratio.1], "transmission_error_deg": [v.te_forward_deg, v.te_back_deg], "free_play_deg": [v.free_play_deg.0, v.free_play_deg.1]},
+        "outline_tolerance_mm": p.tolerance,
+        "outline_arcs": pair.drive.outline.points.len(),
+        "volume_mm3": volume,
+        "drawn": "tooth centred on +x",
+    });
+    if let (Some(map), serde_json::Value::Object(more)) = (json.as_object_mut(), extra) {
+        map.extend(more);
+    }
+    let rows = [
+        (
+            "addendum / dedendum coefficients",
+            format!("{} / {}", p.addendum, p.dedendum),
+        ),
+        (
+            "root fillet radius",
+            format!("{:.4} mm ({} m)", p.fillet * m, p.fillet),
+        ),
+        ("form diameter", format!("{:.4} mm", 2.0 * gear.form)),
+        (
+            "tooth thickness at tip",
+            format!(
+                "{:.4} mm (at least {} m)",
+                gear.tip_thickness, MIN_TIP_THICKNESS
+            ),
+        ),
+        (
+            "undercut limit",
+            format!("x >= {:+.4} (margin {:.4})", gear.x_min, x - gear.x_min),
+        ),
+        (
+            "contact ratio against the rack",
+            format!("{contact_rack:.4}"),
+        ),
+        (
+            "mate",
+            format!(
+                "{zm} teeth, x = {:+.4}, a = {a:.4} mm, contact ratio {contact_pair:.4}",
+                -x
+            ),
+        ),
+        ("normal backlash of a pair", format!("{} mm", p.backlash)),
+        ("outline arc-fit tolerance", format!("{:e} mm", p.tolerance)),
+        ("volume", format!("{volume:.1} mm^3")),
+    ];
+    let md = sheet.markdown_with(&rows, &own);
+    let (sheet_json, sheet_md) = (
+        format!("datasheets/{ID}.json"),
+        format!("datasheets/{ID}.md"),
+    );
+    files.add(
+        &sheet_json,
+        crate::export::json::to_text(&json).into_bytes(),
+    );
+    files.add(&sheet_md, md.into_bytes());
+    let part = Part {
+        id: ID.into(),
+        kind: "spur-gear",
+        files: BTreeMap::from([
+            ("dxf", path),
+            ("datasheet-json", sheet_json),
+            ("datasheet-md", sheet_md),
+        ])
+        .into_iter()
+        .chain(solid_files)
+        .collect(),
+        properties: json.clone(),
+    };
+    Ok(Ok(GearBuild {
+        files,
+        parts: vec![part],
+        checks,
+        sheet: json,
+    }))
+}
+
+/// The re-read outline's checks: flanks against the analytic involute
+/// from the form circle to the tip, and its largest and smallest radius
+/// against the closed-form tip and root circles.
+fn outline_checks(
+    p: &SpurParams,
+    gear: &Figures,
+    path: &str,
+    outline: &BulgePolyline,
+) -> Vec<Check> {
+    let m = p.module;
+    let exact = ExactTooth {
+        z: p.teeth,
+        first: 0.0,
+        thickness: gear.s,
+        r: gear.r,
+        rb: gear.rb,
+    };
+    let zone = (gear.form + 0.05 * m, gear.ra - 0.05 * m);
+    let deviation = involute_deviation(outline, &exact, zone);
+    let (lo, hi) = radius_range(outline);
+    vec![
+        Check::at_most(
+            format!("involute-{ID}"),
+            format!("{path}: re-read flanks against the analytic involute (base diameter {:.4} mm) from the form circle to the tip, within the declared arc-fit tolerance", 2.0 * gear.rb),
+            deviation,
+            p.tolerance + 1e-9,
+            "mm",
+        ),
+        Check::at_most(
+            format!("tip-diameter-{ID}"),
+            format!("{path}: largest diameter of the re-read outline against d + 2 m (ha* + x) = {:.6} mm (|difference|)", 2.0 * gear.ra),
+            (2.0 * hi - 2.0 * gear.ra).abs(),
+            2.0 * p.tolerance + 1e-9,
+            "mm",
+        ),
+        Check::at_most(
+            format!("root-diameter-{ID}"),
+            format!("{path}: smallest diameter of the re-read outline against d - 2 m (hf* - x) = {:.6} mm (|difference|)", 2.0 * gear.rf),
+            (2.0 * lo - 2.0 * gear.rf).abs(),
+            2.0 * p.tolerance + 1e-9,
+            "mm",
+        ),
+    ]
+}
+
+/// Roll the re-read outline of the gear (`pair.0`'s drive) against the
+/// mate (`pair.1`'s driven, cut by the same rack) at the centre distance
+/// of `spec` over two of the gear's pitches; the exact-flank variants of
+/// the same pairs give the transmission error.
+fn roll(
+    spec: &PairSpec,
+    (z, zm): (usize, usize),
+    outline: &BulgePolyline,
+    pair: (&ClosedPair, &ClosedPair),
+) -> Verification {
+    let pitch = 2.0 * PI / z as f64;
+    let settings = VerifySettings::for_pair(spec, spec.center_distance, (-pitch, pitch), 0.05);
+    let law = ConstantRatio(z as f64 / zm as f64);
+    let (gear, mate) = pair;
+    let real = (Contour::new(outline), Contour::new(&mate.driven.outline));
+    let forward = Contour::pair(&gear.exact_forward.0, &mate.exact_forward.1);
+    let back = Contour::pair(&gear.exact_back.0, &mate.exact_back.1);
+    verify(&real, &forward, &back, &law, &settings)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small gear, quick to cut.
+    fn params() -> SpurParams {
+        SpurParams {
+            teeth: 20,
+            module: 2.0,
+            pressure_angle: 20f64.to_radians(),
+            profile_shift: 0.0,
+            addendum: 1.0,
+            dedendum: 1.25,
+            fillet: 0.38,
+            face_width: 10.0,
+            bore: 10.0,
+            backlash: 0.05,
+            mate_teeth: 20,
+            tolerance: 1e-5,
+        }
+    }
+
+    fn cut(p: &SpurParams) -> ClosedPair {
+        let body = BodySpec {
+            body_radius: 0.0,
+            bore_radius: 0.0,
+            key_width: 0.0,
+            key_depth: 0.0,
+            key_angle: 0.0,
+        };
+        spur_pair(
+            &pair_spec(p),
+            [p.teeth, p.mate_teeth],
+            [0.0, 0.0],
+            [body, body],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_tampered_outline_fails_the_involute_and_tip_checks() {
+        let p = params();
+        let gear = figures(&p, p.teeth, 0.0);
+        let pair = cut(&p);
+        let path = "dxf/spur.dxf";
+        let (_, outline) =
+            gear_drawing(path, &pair.drive.outline, &[], gear.r, p.tolerance).unwrap();
+        assert!(outline_checks(&p, &gear, path, &outline)
+            .iter()
+            .all(|c| c.pass));
+        // One vertex on a flank moved 5 um outward, then the tip circle
+        // made 0.01 mm larger by scaling the outline.
+        let mut moved = outline.clone();
+        let k = (0..moved.points.len())
+            .find(|&k| {
+                let q = moved.points[k];
+                let rho = q[0].hypot(q[1]);
+                rho > gear.form + 0.2 && rho < gear.ra - 0.2
+            })
+            .unwrap();
+        moved.points[k] = moved.points[k].map(|c| c * (1.0 + 5e-3 / gear.r));
+        let checks = outline_checks(&p, &gear, path, &moved);
+        assert!(!checks[0].pass, "{:?}", checks[0]);
+        let scale = 1.0 + 0.01 / gear.ra;
+        let mut larger = outline.clone();
+        for q in &mut larger.points {
+            *q = q.map(|c| c * scale);
+        }
+        assert!(!outline_checks(&p, &gear, path, &larger)[1].pass);
+    }
+
+    #[test]
+    fn a_wrong_centre_distance_fails_the_roll() {
+        let p = params();
+        let pair = cut(&p);
+        let spec = PairSpec {
+            center_distance: pair.center_distance,
+            ..pair_spec(&p)
+        };
+        let right = roll(&spec, (20, 20), &pair.drive.outline, (&pair, &pair));
+        assert_eq!(right.crossings, 0);
+        let checks = rolled_checks(&right, &spec, "t", "two pitches", &|k| k.to_string());
+        assert!(checks.iter().all(|c| c.pass), "{checks:?}");
+        // 0.2 mm closer: the flanks overlap.
+        let close = PairSpec {
+            center_distance: pair.center_distance - 0.2,
+            ..spec.clone()
+        };
+        let wrong = roll(&close, (20, 20), &pair.drive.outline, (&pair, &pair));
+        let failed: Vec<String> =
+            rolled_checks(&wrong, &close, "t", "two pitches", &|k| k.to_string())
+                .into_iter()
+                .filter(|c| !c.pass)
+                .map(|c| c.id)
+                .collect();
+        assert!(failed.contains(&"mesh-overlap".to_string()), "{failed:?}");
+    }
+
+    #[test]
+    fn undercut_is_refused_by_the_closed_form_rule() {
+        let mut p = params();
+        p.teeth = 17;
+        let gear = figures(&p, 17, 0.0);
+        let mate = figures(&p, 20, 0.0);
+        // 1 - 17 sin^2(20 deg) / 2 with the 0.38 fillet's straight flank.
+        let flank = 1.25 - 0.38 * (1.0 - 20f64.to_radians().sin());
+        assert!(
+            (gear.x_min - (flank - 17.0 * 20f64.to_radians().sin().powi(2) / 2.0)).abs() < 1e-12
+        );
+        let refused = refusal(&p, &gear, &mate).unwrap();
+        assert_eq!(refused.0, "--profile-shift");
+        p.profile_shift = gear.x_min + 1e-3;
+        let gear = figures(&p, 17, p.profile_shift);
+        let mate = figures(&p, 40, -p.profile_shift);
+        assert!(refusal(&p, &gear, &mate).is_none());
+    }
+}

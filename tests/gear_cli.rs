@@ -1,0 +1,195 @@
+//! The single-gear commands end to end: files, figures against closed
+//! forms, exit codes, refusals that write nothing.
+
+mod common;
+
+use common::*;
+use std::path::Path;
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(binary()).args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn sheet(dir: &Path, id: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join(format!("datasheets/{id}.json"))).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+#[test]
+fn spur_90_teeth_builds_with_every_check_passing_and_closed_form_diameters() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g");
+    let (code, stdout, stderr) = run(&[
+        "gear",
+        "spur",
+        "--module",
+        "1.5",
+        "--teeth",
+        "90",
+        "--pressure-angle",
+        "20",
+        "--face-width",
+        "20",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(summary["failures"].as_array().unwrap().len(), 0);
+    for f in [
+        "dxf/spur.dxf",
+        "step/spur.step",
+        "stl/spur.stl",
+        "datasheets/spur.md",
+        "manifest.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let s = sheet(&out, "spur");
+    let (m, z) = (1.5, 90.0);
+    let f = |k: &str| s[k].as_f64().unwrap();
+    assert!((f("pitch_diameter_mm") - m * z).abs() < 1e-12);
+    assert!((f("tip_diameter_mm") - (m * z + 2.0 * m)).abs() < 1e-12);
+    assert!((f("root_diameter_mm") - (m * z - 2.5 * m)).abs() < 1e-12);
+    assert!((f("base_diameter_mm") - m * z * 20f64.to_radians().cos()).abs() < 1e-12);
+    // The checks measured on the re-read DXF: tip and root within the fit.
+    let checks = s["checks"].as_array().unwrap();
+    assert!(checks.len() >= 14);
+    assert!(checks.iter().all(|c| c["pass"] == true));
+    for id in [
+        "tip-diameter-spur",
+        "root-diameter-spur",
+        "involute-spur",
+        "mesh-te-drive-side-spur",
+        "stl-volume-spur",
+    ] {
+        assert!(checks.iter().any(|c| c["id"] == id), "{id}");
+    }
+    // The STL volume check held the mesh to the exact contours' area x b.
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["files"].as_array().unwrap().len(), 5);
+}
+
+#[test]
+fn seventeen_teeth_without_shift_are_refused_as_undercut_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g");
+    let (code, _, stderr) = run(&[
+        "gear",
+        "spur",
+        "--module",
+        "2",
+        "--teeth",
+        "17",
+        "--face-width",
+        "10",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--profile-shift") && stderr.contains("undercuts"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+    // With the shift the message names, it is cut (a larger mate for -x).
+    let (code, stdout, stderr) = run(&[
+        "gear",
+        "spur",
+        "--module",
+        "2",
+        "--teeth",
+        "17",
+        "--face-width",
+        "10",
+        "--profile-shift",
+        "0.006",
+        "--mate-teeth",
+        "30",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let s = sheet(&out, "spur");
+    assert!(s["undercut"]["margin"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn bad_options_exit_2_naming_the_flag_and_leave_the_directory_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("keep.txt"), "mine").unwrap();
+    for (extra, flag, allowed) in [
+        (&["--module", "0.01"][..], "--module", "[0.05, 50] mm"),
+        (&["--teeth", "5"][..], "--teeth", "[6, 200]"),
+        (
+            &["--pressure-angle", "45"][..],
+            "--pressure-angle",
+            "[14.5, 30] deg",
+        ),
+        (&["--fillet", "0.55"][..], "--fillet", "at most"),
+        (
+            &["--dedendum", "0.9"][..],
+            "--dedendum",
+            "more than the addendum",
+        ),
+        (&["--bore", "100"][..], "--bore", "one module of wall"),
+        (&["--backlash=-1"][..], "--backlash", "[0, 2] mm"),
+    ] {
+        let mut args = vec!["gear", "spur", "--face-width", "10"];
+        args.extend_from_slice(extra);
+        for (name, value) in [("--module", "2"), ("--teeth", "30")] {
+            if !extra.contains(&name) {
+                args.extend_from_slice(&[name, value]);
+            }
+        }
+        args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+        let (code, _, stderr) = run(&args);
+        assert_eq!(code, 2, "{extra:?}: {stderr}");
+        assert!(
+            stderr.contains(flag) && stderr.contains(allowed),
+            "{extra:?}: {stderr}"
+        );
+        let names: Vec<_> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(
+            names,
+            vec![std::ffi::OsString::from("keep.txt")],
+            "{extra:?}"
+        );
+    }
+}
+
+#[test]
+fn a_thin_addendum_fails_the_rack_contact_ratio_and_exits_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g");
+    let (code, stdout, _) = run(&[
+        "gear",
+        "spur",
+        "--module",
+        "2",
+        "--teeth",
+        "20",
+        "--face-width",
+        "10",
+        "--addendum",
+        "0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("FAIL  contact-ratio-rack-spur"), "{stdout}");
+    assert!(out.join("step/spur.step").is_file());
+}
