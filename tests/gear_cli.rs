@@ -193,3 +193,57 @@ fn a_thin_addendum_fails_the_rack_contact_ratio_and_exits_1() {
     assert!(stdout.contains("FAIL  contact-ratio-rack-spur"), "{stdout}");
     assert!(out.join("step/spur.step").is_file());
 }
+
+#[test]
+fn an_internal_gear_builds_and_a_full_addendum_fails_on_the_pinions_fillet() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g");
+    let base = [
+        "gear",
+        "internal",
+        "--module",
+        "1.5",
+        "--teeth",
+        "72",
+        "--face-width",
+        "15",
+        "--mate-teeth",
+        "24",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let (code, stdout, stderr) = run(&base);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let s = sheet(&out, "internal");
+    let f = |k: &str| s[k].as_f64().unwrap();
+    assert!((f("pitch_diameter_mm") - 108.0).abs() < 1e-12);
+    // The default tip: d - 2 m (ha* - x) with ha* lowered below 1 so that
+    // the ring's tip meets the pinion on its involute.
+    let ha = f("addendum_coefficient");
+    assert!(ha < 1.0 && ha > 0.8, "{ha}");
+    assert!((f("tip_diameter_mm") - (108.0 - 2.0 * 1.5 * ha)).abs() < 1e-9);
+    let checks = s["checks"].as_array().unwrap();
+    for id in [
+        "involute-internal",
+        "tip-diameter-internal",
+        "root-diameter-internal",
+        "ring-mesh-outline-internal",
+        "stl-volume-internal",
+    ] {
+        assert!(
+            checks.iter().any(|c| c["id"] == id && c["pass"] == true),
+            "{id}"
+        );
+    }
+    // The standard tip d - 2 m works on the pinion's root fillet: the form
+    // check and the roll (crossings) fail, exit 1, files written.
+    let mut full = base.to_vec();
+    full.extend_from_slice(&["--addendum", "1"]);
+    let (code, stdout, _) = run(&full);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("FAIL  pinion-form-internal"), "{stdout}");
+    assert!(
+        stdout.contains("FAIL  ring-mesh-outline-internal"),
+        "{stdout}"
+    );
+}

@@ -3,6 +3,7 @@
 
 use crate::design::limits::{single_gear as limits, Range};
 use crate::error::Error;
+use crate::pipeline::single_gear::internal::InternalParams;
 use crate::pipeline::single_gear::{self, spur::SpurParams, GearBuild, Refusal};
 use std::path::{Path, PathBuf};
 
@@ -15,6 +16,13 @@ pub enum Kind {
     /// diameters on the re-read outline, a roll against a mate cut by the
     /// same rack. Exits 1 when a check fails, 2 on bad options.
     Spur(SpurArgs),
+    /// An internal spur gear (ring) cut by a pinion-type shaper:
+    /// dxf/internal.dxf (OUTLINE: the toothed hole, RIM), step/, stl/,
+    /// datasheets/internal.{md,json}, manifest.json. Verified: the re-read
+    /// flanks against the analytic involute, tip and root diameters on the
+    /// re-read outline, a roll with a pinion cut by the rack. Exits 1 when a
+    /// check fails, 2 on bad options.
+    Internal(InternalArgs),
 }
 
 /// `gear`'s options: the kind.
@@ -39,30 +47,31 @@ pub struct Tooth {
     /// Profile shift coefficient x (positive away from the axis), in [-1, 2].
     #[arg(long, default_value_t = 0.0)]
     pub profile_shift: f64,
-    /// Addendum coefficient ha*, in [0.5, 1.5].
-    #[arg(long, default_value_t = 1.0)]
-    pub addendum: f64,
+    /// Addendum coefficient ha*, in [0.5, 1.5] [default: 1.0; internal:
+    /// 1.0, or less where the ring's tip would meet the pinion below its
+    /// form circle].
+    #[arg(long)]
+    pub addendum: Option<f64>,
     /// Dedendum coefficient hf*, in [0.75, 2], more than the addendum.
     #[arg(long, default_value_t = 1.25)]
     pub dedendum: f64,
     /// Root fillet radius coefficient rho_f* (the cutter's tip radius over
-    /// m), in (0, 0.6] and at most what the rack tooth carries [default:
-    /// 0.38 (ISO 53 A), 90 % of the largest where that is smaller].
+    /// m), in (0, 0.6] and at most what the cutter's tooth carries
+    /// [default: spur 0.38 (ISO 53 A), internal 0.25; 90 % of the largest
+    /// where that is smaller].
     #[arg(long)]
     pub fillet: Option<f64>,
     /// Face width b, mm, in (0, 1000].
     #[arg(long)]
     pub face_width: f64,
-    /// Bore diameter, mm, in [0, 5000] (0: none).
-    #[arg(long, default_value_t = 0.0)]
-    pub bore: f64,
     /// Normal backlash jn of a pair, mm, in [0, 2]: the teeth are thinned
     /// by jn / 2 normal.
     #[arg(long, default_value_t = 0.0)]
     pub backlash: f64,
-    /// Arc-fit tolerance of the outline, mm, in [1e-9, 0.01].
-    #[arg(long, default_value_t = limits::DEFAULT_OUTLINE_TOLERANCE)]
-    pub tolerance: f64,
+    /// Arc-fit tolerance of the outline, mm, in [1e-9, 0.01] [default:
+    /// spur 1e-5, internal 4e-6].
+    #[arg(long)]
+    pub tolerance: Option<f64>,
     /// Output directory [default: outputs/gear-<kind>].
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -76,8 +85,30 @@ pub struct Tooth {
 pub struct SpurArgs {
     #[command(flatten)]
     tooth: Tooth,
+    /// Bore diameter, mm, in [0, 5000] (0: none).
+    #[arg(long, default_value_t = 0.0)]
+    bore: f64,
     /// Teeth of the mate the gear is rolled against (cut by the same rack,
     /// shift -x), in [6, 200] [default: the gear's teeth].
+    #[arg(long)]
+    mate_teeth: Option<usize>,
+}
+
+/// `gear internal`'s options.
+#[derive(clap::Args)]
+pub struct InternalArgs {
+    #[command(flatten)]
+    tooth: Tooth,
+    /// Rim outside diameter, mm, at least the root diameter + 2 m
+    /// [default: root diameter + 10 m].
+    #[arg(long)]
+    rim_diameter: Option<f64>,
+    /// Teeth of the pinion-type shaper cutter, in [6, 200].
+    #[arg(long, default_value_t = crate::pipeline::ring::CUTTER_TEETH)]
+    cutter_teeth: usize,
+    /// Teeth of the pinion the ring is rolled with (cut by the rack, the
+    /// ring's shift), in [6, 200], fewer than the ring's [default: half the
+    /// ring's].
     #[arg(long)]
     mate_teeth: Option<usize>,
 }
@@ -105,19 +136,92 @@ fn teeth(flag: &str, n: usize) -> Result<usize, Error> {
     }
 }
 
-/// The spur gear's parameters, each checked against its range.
-fn spur_params(args: &SpurArgs) -> Result<SpurParams, Error> {
-    let t = &args.tooth;
+/// The options every kind checks alike: pressure angle (rad), addendum,
+/// dedendum, module, shift, face width, backlash, tolerance.
+struct Common {
+    alpha: f64,
+    addendum: Option<f64>,
+    dedendum: f64,
+    module: f64,
+    shift: f64,
+    face_width: f64,
+    backlash: f64,
+    tolerance: f64,
+}
+
+fn common(t: &Tooth, default_tolerance: f64) -> Result<Common, Error> {
     let alpha = within("--pressure-angle", t.pressure_angle, limits::PRESSURE_ANGLE)?.to_radians();
-    let addendum = within("--addendum", t.addendum, limits::ADDENDUM)?;
+    let addendum = t
+        .addendum
+        .map(|a| within("--addendum", a, limits::ADDENDUM))
+        .transpose()?;
     let dedendum = within("--dedendum", t.dedendum, limits::DEDENDUM)?;
-    if dedendum <= addendum {
+    let highest = addendum.unwrap_or(1.0);
+    if dedendum <= highest {
         return Err(bad(
             "--dedendum",
             dedendum.to_string(),
-            &format!("more than the addendum coefficient {addendum} (a root clearance)"),
+            &format!("more than the addendum coefficient {highest} (a root clearance)"),
         ));
     }
+    Ok(Common {
+        alpha,
+        addendum,
+        dedendum,
+        module: within("--module", t.module, limits::MODULE)?,
+        shift: within("--profile-shift", t.profile_shift, limits::PROFILE_SHIFT)?,
+        face_width: within("--face-width", t.face_width, limits::FACE_WIDTH)?,
+        backlash: within("--backlash", t.backlash, limits::BACKLASH)?,
+        tolerance: within(
+            "--tolerance",
+            t.tolerance.unwrap_or(default_tolerance),
+            limits::OUTLINE_TOLERANCE,
+        )?,
+    })
+}
+
+/// The internal gear's parameters, each checked against its range.
+fn internal_params(args: &InternalArgs) -> Result<InternalParams, Error> {
+    let t = &args.tooth;
+    let c = common(t, crate::pipeline::ring::RING_TOLERANCE)?;
+    let z = teeth("--teeth", t.teeth)?;
+    let mate = teeth("--mate-teeth", args.mate_teeth.unwrap_or(z / 2))?;
+    if mate >= z {
+        return Err(bad(
+            "--mate-teeth",
+            mate.to_string(),
+            &format!("fewer than the ring's {z} teeth"),
+        ));
+    }
+    let rim_diameter = match args.rim_diameter {
+        Some(d) => Some(within("--rim-diameter", d, limits::RIM_DIAMETER)?),
+        None => None,
+    };
+    Ok(InternalParams {
+        teeth: z,
+        module: c.module,
+        pressure_angle: c.alpha,
+        profile_shift: c.shift,
+        addendum: c.addendum,
+        dedendum: c.dedendum,
+        fillet: t
+            .fillet
+            .map(|f| within("--fillet", f, limits::FILLET))
+            .transpose()?,
+        face_width: c.face_width,
+        rim_diameter,
+        backlash: c.backlash,
+        cutter_teeth: teeth("--cutter-teeth", args.cutter_teeth)?,
+        mate_teeth: mate,
+        tolerance: c.tolerance,
+    })
+}
+
+/// The spur gear's parameters, each checked against its range.
+fn spur_params(args: &SpurArgs) -> Result<SpurParams, Error> {
+    let t = &args.tooth;
+    let c = common(t, limits::DEFAULT_OUTLINE_TOLERANCE)?;
+    let (alpha, dedendum) = (c.alpha, c.dedendum);
     let largest = crate::gears::rack::largest_tip_radius(alpha, dedendum);
     let fillet = match t.fillet {
         Some(f) => {
@@ -136,17 +240,17 @@ fn spur_params(args: &SpurArgs) -> Result<SpurParams, Error> {
     let z = teeth("--teeth", t.teeth)?;
     Ok(SpurParams {
         teeth: z,
-        module: within("--module", t.module, limits::MODULE)?,
+        module: c.module,
         pressure_angle: alpha,
-        profile_shift: within("--profile-shift", t.profile_shift, limits::PROFILE_SHIFT)?,
-        addendum,
+        profile_shift: c.shift,
+        addendum: c.addendum.unwrap_or(1.0),
         dedendum,
         fillet,
-        face_width: within("--face-width", t.face_width, limits::FACE_WIDTH)?,
-        bore: within("--bore", t.bore, limits::BORE)?,
-        backlash: within("--backlash", t.backlash, limits::BACKLASH)?,
+        face_width: c.face_width,
+        bore: within("--bore", args.bore, limits::BORE)?,
+        backlash: c.backlash,
         mate_teeth: teeth("--mate-teeth", args.mate_teeth.unwrap_or(z))?,
-        tolerance: within("--tolerance", t.tolerance, limits::OUTLINE_TOLERANCE)?,
+        tolerance: c.tolerance,
     })
 }
 
@@ -158,6 +262,12 @@ pub fn run(args: Args) -> Result<bool, Error> {
             let dir = out_dir(&a.tooth, "spur")?;
             let built = single_gear::spur::build(&p).map_err(made)?;
             finish("spur", &dir, built, a.tooth.json)
+        }
+        Kind::Internal(a) => {
+            let p = internal_params(&a)?;
+            let dir = out_dir(&a.tooth, "internal")?;
+            let built = single_gear::internal::build(&p).map_err(made)?;
+            finish("internal", &dir, built, a.tooth.json)
         }
     }
 }

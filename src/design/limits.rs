@@ -193,6 +193,9 @@ pub mod single_gear {
     pub const BORE: Range = Range::closed(0.0, 5000.0, "mm");
     /// Normal backlash jn, mm.
     pub const BACKLASH: Range = super::closed_pair::BACKLASH;
+    /// Rim outside diameter of an internal gear, mm (also at least its
+    /// root diameter + 2 m).
+    pub const RIM_DIAMETER: Range = Range::open(0.0, 20_000.0, "mm");
     /// Arc-fit tolerance of the outlines, mm.
     pub const OUTLINE_TOLERANCE: Range = super::closed_pair::OUTLINE_TOLERANCE;
     /// Default arc-fit tolerance, mm.

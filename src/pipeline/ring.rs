@@ -111,6 +111,78 @@ fn planet_phase(planet: &BulgePolyline, zp: usize) -> f64 {
     }
 }
 
+/// Roll `pinion` (drawn with a tooth or a space on +x, `zp` teeth) at
+/// (a, 0) inside the re-read ring `ring` (`zr` teeth, a space on +x) over
+/// two ring pitches, turned so that one of its teeth faces that space, and
+/// add the roll's checks (crossings, contact on both sides, transmission
+/// error, free play) named after `id`, the pinion called `mate`; returns the placed pinion, the law,
+/// the roll's limits and the roll.
+pub(crate) fn roll_in_ring(
+    ring: &BulgePolyline,
+    pinion: &BulgePolyline,
+    (zr, zp): (usize, usize),
+    a: f64,
+    module: f64,
+    (id, mate): (&str, &str),
+    checks: &mut Vec<Check>,
+) -> (BulgePolyline, ConstantRatio, Limits, MeshCheck) {
+    // Roll: the ring as drawn at the origin (a space on +x), the planet at
+    // (a, 0) turned so that one of its teeth, found on its drawn outline,
+    // faces that space.
+    let planet_placed = rotated(pinion, planet_phase(pinion, zp));
+    let law = ConstantRatio(-(zr as f64) / zp as f64);
+    let limits = Limits {
+        theta_range: (-2.0 * PI / zr as f64, 2.0 * PI / zr as f64),
+        steps: STEPS,
+        max_free_play_deg: 1.0,
+        max_error_deg: MAX_TE_DEG,
+        module,
+    };
+    let mesh = mesh_check::check(ring, &planet_placed, a, &law, &limits);
+    for (what, value, limit, pass) in [
+        (
+            "outline crossings at the law's position",
+            mesh.crossings as f64,
+            0.0,
+            mesh.crossings == 0,
+        ),
+        (
+            "pose sides without a contact",
+            mesh.sides_without_contact as f64,
+            0.0,
+            mesh.sides_without_contact == 0,
+        ),
+        (
+            "transmission error (free-play centre against the ratio)",
+            mesh.max_error_deg,
+            MAX_TE_DEG,
+            mesh.max_error_deg <= MAX_TE_DEG,
+        ),
+        (
+            "smallest free play",
+            mesh.free_play_deg.0,
+            0.0,
+            mesh.free_play_deg.0 > 0.0,
+        ),
+    ] {
+        let mut c = Check::at_most(
+            format!("ring-mesh-{}-{id}", what.split(' ').next().unwrap_or("mesh")),
+            format!("{mate} in ring rolled over two ring pitches ({STEPS} poses, re-read outlines): {what}"),
+            value,
+            limit,
+            if what.contains("error") || what.contains("play") { "deg" } else { "" },
+        );
+        c.relation = if what == "smallest free play" {
+            ">"
+        } else {
+            "<="
+        };
+        c.pass = pass;
+        checks.push(c);
+    }
+    (planet_placed, law, limits, mesh)
+}
+
 /// Build the ring of `teeth` = [ring, planet] of the stage `stage`
 /// (profile shifts `shifts`, tip diameter `tip_diameter`) meshing with the
 /// re-read `planet` outline at centre distance `a`.
@@ -274,61 +346,16 @@ pub fn build(
         planet_form,
         "mm",
     ));
-    // Roll: the ring as drawn at the origin (a space on +x), the planet at
-    // (a, 0) turned so that one of its teeth, found on its drawn outline,
-    // faces that space.
-    let phase = planet_phase(planet, zp);
-    let planet_placed = rotated(planet, phase);
-    let law = ConstantRatio(-(zr as f64) / zp as f64);
-    let limits = Limits {
-        theta_range: (-2.0 * PI / zr as f64, 2.0 * PI / zr as f64),
-        steps: STEPS,
-        max_free_play_deg: 1.0,
-        max_error_deg: MAX_TE_DEG,
+    let (planet_placed, law, limits, mesh) = roll_in_ring(
+        &teeth_read,
+        planet,
+        (zr, zp),
+        a,
         module,
-    };
-    let mesh = mesh_check::check(&teeth_read, &planet_placed, a, &law, &limits);
-    for (what, value, limit, pass) in [
-        (
-            "outline crossings at the law's position",
-            mesh.crossings as f64,
-            0.0,
-            mesh.crossings == 0,
-        ),
-        (
-            "pose sides without a contact",
-            mesh.sides_without_contact as f64,
-            0.0,
-            mesh.sides_without_contact == 0,
-        ),
-        (
-            "transmission error (free-play centre against the ratio)",
-            mesh.max_error_deg,
-            MAX_TE_DEG,
-            mesh.max_error_deg <= MAX_TE_DEG,
-        ),
-        (
-            "smallest free play",
-            mesh.free_play_deg.0,
-            0.0,
-            mesh.free_play_deg.0 > 0.0,
-        ),
-    ] {
-        let mut c = Check::at_most(
-            format!("ring-mesh-{}-{id}", what.split(' ').next().unwrap_or("mesh")),
-            format!("planet in ring rolled over two ring pitches ({STEPS} poses, re-read outlines): {what}"),
-            value,
-            limit,
-            if what.contains("error") || what.contains("play") { "deg" } else { "" },
-        );
-        c.relation = if what == "smallest free play" {
-            ">"
-        } else {
-            "<="
-        };
-        c.pass = pass;
-        checks.push(c);
-    }
+        (id, "planet"),
+        checks,
+    );
+    let phase = planet_phase(planet, zp);
     let offsets = design
         .clearance
         .as_ref()

@@ -70,22 +70,27 @@ pub struct SpurParams {
 
 /// Closed-form figures of a rack-cut gear, mm.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Figures {
-    r: f64,
-    rb: f64,
-    ra: f64,
-    rf: f64,
+pub(crate) struct Figures {
+    /// Pitch radius.
+    pub(crate) r: f64,
+    /// Base radius.
+    pub(crate) rb: f64,
+    /// Tip radius.
+    pub(crate) ra: f64,
+    /// Root radius.
+    pub(crate) rf: f64,
     /// Tooth thickness on the pitch circle, thinned.
-    s: f64,
+    pub(crate) s: f64,
     /// Smallest shift against undercut.
-    x_min: f64,
+    pub(crate) x_min: f64,
     /// Tooth thickness on the tip circle, thinned.
-    tip_thickness: f64,
+    pub(crate) tip_thickness: f64,
     /// Start of the involute (form circle).
-    form: f64,
+    pub(crate) form: f64,
 }
 
-fn figures(p: &SpurParams, z: usize, x: f64) -> Figures {
+/// The closed-form figures of a gear of `z` teeth, shift `x`, cut by `p`'s rack.
+pub(crate) fn figures(p: &SpurParams, z: usize, x: f64) -> Figures {
     let (m, alpha) = (p.module, p.pressure_angle);
     let r = 0.5 * m * z as f64;
     let rb = r * alpha.cos();
@@ -153,12 +158,7 @@ fn refusal(p: &SpurParams, gear: &Figures, mate: &Figures) -> Option<Refusal> {
     }
     if -x < mate.x_min || mate.tip_thickness.is_nan() || mate.tip_thickness < MIN_TIP_THICKNESS * m
     {
-        let needed = (1..=crate::design::limits::single_gear::TEETH.hi as usize)
-            .find(|&n| {
-                let f = figures(p, n, -x);
-                -x >= f.x_min && f.tip_thickness >= MIN_TIP_THICKNESS * m
-            })
-            .map_or("none".to_string(), |n| n.to_string());
+        let needed = smallest_teeth(p, -x).map_or("none".to_string(), |n| n.to_string());
         return Some((
             "--mate-teeth",
             format!("{zm}: the mate (shift {:+}) undercuts or is pointed", -x),
@@ -176,6 +176,34 @@ fn refusal(p: &SpurParams, gear: &Figures, mate: &Figures) -> Option<Refusal> {
         ));
     }
     None
+}
+
+/// The fewest teeth (up to the command's largest count) a gear of `p`'s
+/// rack with shift `x` can have without undercut or a pointed tip.
+pub(crate) fn smallest_teeth(p: &SpurParams, x: f64) -> Option<usize> {
+    (1..=crate::design::limits::single_gear::TEETH.hi as usize).find(|&n| {
+        let f = figures(p, n, x);
+        x >= f.x_min && f.tip_thickness >= MIN_TIP_THICKNESS * p.module
+    })
+}
+
+/// A gear of `p` (its teeth, shift, thinning by `p.backlash`) cut by the
+/// rack as the drive of a pair with the fewest-teeth mate that the rack
+/// cuts with shift -x (at least as many as the gear's): the pair, or the
+/// kernel's reason.
+pub(crate) fn cut_alone(p: &SpurParams) -> std::result::Result<ClosedPair, String> {
+    let x = p.profile_shift;
+    let mate = smallest_teeth(p, -x)
+        .ok_or_else(|| format!("no mate of up to 200 teeth takes shift {:+}", -x))?
+        .max(p.teeth);
+    let body = BodySpec {
+        body_radius: 0.0,
+        bore_radius: 0.0,
+        key_width: 0.0,
+        key_depth: 0.0,
+        key_angle: 0.0,
+    };
+    spur_pair(&pair_spec(p), [p.teeth, mate], [x, -x], [body, body]).map_err(|e| e.to_string())
 }
 
 /// Build the gear: `Err(Ok(refusal))` when it cannot be made with these

@@ -1,0 +1,370 @@
+//! `gear internal`: one internal spur gear cut by a pinion-type shaper
+//! (the planetary ring's route, `gears::internal`), written as DXF
+//! (OUTLINE: the toothed hole; RIM: the outside), re-read and compared
+//! with the analytic involute, its tip and root circles measured on the
+//! re-read outline, rolled with a pinion cut by the rack (the ring's roll,
+//! `ring::roll_in_ring`), and extruded to STEP/STL with a data sheet.
+
+use super::spur::{self, SpurParams};
+use super::{gear_drawing, own_checks, radius_range, GearBuild, Refusal};
+use crate::error::Result;
+use crate::export::OutputSet;
+use crate::gears::internal::{between_pins, generate, largest_cutter_tip_radius, InternalSpec};
+use crate::geometry::arcfit::BulgePolyline;
+use crate::pipeline::analysis::Check;
+use crate::pipeline::datasheet::check_rows;
+use crate::pipeline::planetary::{involute_deviation, ExactTooth};
+use crate::pipeline::ring::{roll_in_ring, PIN_MODULES, RIM_MODULES};
+use crate::pipeline::{Part, Solids};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+/// The gear's part id (file names, check ids).
+pub const ID: &str = "internal";
+/// Radial margin of the default tip over the lowest that meets the pinion
+/// on its involute, in modules.
+const TIP_MARGIN: f64 = 0.01;
+
+/// What `gear internal` is asked for (mm, radians, coefficients in
+/// modules).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InternalParams {
+    /// Teeth z.
+    pub teeth: usize,
+    /// Module m, mm.
+    pub module: f64,
+    /// Pressure angle, rad.
+    pub pressure_angle: f64,
+    /// Profile shift coefficient x (positive: away from the axis, the
+    /// tooth spaces widen); the pinion takes the same shift.
+    pub profile_shift: f64,
+    /// Addendum coefficient ha*: tip circle d - 2 m (ha* - x); None: 1,
+    /// or less where the ring's tip would meet the pinion below its form
+    /// circle (as the gearbox's ring is cut).
+    pub addendum: Option<f64>,
+    /// Dedendum coefficient hf* (the cutter's addendum).
+    pub dedendum: f64,
+    /// Cutter tip rounding (the root fillet) coefficient, None: the ring's
+    /// default.
+    pub fillet: Option<f64>,
+    /// Face width, mm.
+    pub face_width: f64,
+    /// Rim outside diameter, mm (None: the root circle plus 5 m each side).
+    pub rim_diameter: Option<f64>,
+    /// Normal backlash jn with the pinion, mm: the spaces widen by jn / 2
+    /// normal.
+    pub backlash: f64,
+    /// Teeth of the shaper cutter.
+    pub cutter_teeth: usize,
+    /// Teeth of the pinion it is rolled with.
+    pub mate_teeth: usize,
+    /// Arc-fit tolerance, mm.
+    pub tolerance: f64,
+}
+
+/// The pinion's parameters: the rack of the same proportions and the
+/// ring's shift, thinned by what the ring leaves of the roll's backlash.
+fn pinion(p: &InternalParams) -> SpurParams {
+    let roll_backlash = p.backlash.max(spur::ROLL_BACKLASH * p.module);
+    SpurParams {
+        teeth: p.mate_teeth,
+        module: p.module,
+        pressure_angle: p.pressure_angle,
+        profile_shift: p.profile_shift,
+        addendum: 1.0,
+        dedendum: 1.25,
+        fillet: crate::gears::rack::tip_radius_for(p.pressure_angle, 1.25),
+        face_width: p.face_width,
+        bore: 0.0,
+        backlash: 2.0 * roll_backlash - p.backlash,
+        mate_teeth: p.mate_teeth,
+        tolerance: p.tolerance,
+    }
+}
+
+/// Build the ring: `Err(Ok(refusal))` when it cannot be made with these
+/// options, `Err(Err(e))` when writing or re-reading a file failed.
+pub fn build(p: &InternalParams) -> std::result::Result<GearBuild, Result<Refusal>> {
+    let (z, m, alpha, x) = (p.teeth, p.module, p.pressure_angle, p.profile_shift);
+    let r = 0.5 * m * z as f64;
+    let a = 0.5 * m * (z as f64 - p.mate_teeth as f64);
+    let pin_params = pinion(p);
+    let pinion_figures = spur::figures(&pin_params, p.mate_teeth, x);
+    // The lowest ring tip that meets the pinion on or above its form
+    // circle: along the line of action, a sin(alpha) beyond the pinion's.
+    let rb = r * alpha.cos();
+    let (form_p, rbp) = (pinion_figures.form, pinion_figures.rb);
+    let tip_needed =
+        (rb * rb + ((form_p * form_p - rbp * rbp).sqrt() + a * alpha.sin()).powi(2)).sqrt();
+    let addendum = p
+        .addendum
+        .unwrap_or_else(|| ((r - tip_needed) / m - TIP_MARGIN + x).min(1.0));
+    let sharp = InternalSpec {
+        teeth: z,
+        module: m,
+        pressure_angle: alpha,
+        addendum: addendum - x,
+        dedendum: p.dedendum,
+        tip_radius: 0.0,
+        cutter_teeth: p.cutter_teeth,
+        space_width: PI * m / 2.0 + p.backlash / (2.0 * alpha.cos()),
+        shift: x,
+        tolerance: p.tolerance,
+    };
+    let largest = largest_cutter_tip_radius(&sharp);
+    let tip_radius = match p.fillet {
+        Some(f) if f > largest => {
+            return Err(Ok((
+                "--fillet",
+                f.to_string(),
+                format!(
+                    "at most {largest:.4} (larger, the {}-tooth cutter's tip roundings overlap)",
+                    p.cutter_teeth
+                ),
+            )))
+        }
+        Some(f) => f,
+        None => crate::pipeline::ring::CUTTER_TIP_RADIUS.min(0.9 * largest),
+    };
+    let spec = InternalSpec {
+        tip_radius,
+        ..sharp
+    };
+    let ring = generate(&spec).map_err(|e| {
+        Ok((
+            "--addendum",
+            format!("{addendum} with x = {x}: {e}"),
+            "a ring a shaper cutter can generate (tip circle outside the base circle, a cutter tooth that is not pointed)".to_string(),
+        ))
+    })?;
+    let rim_radius = 0.5
+        * p.rim_diameter
+            .unwrap_or(2.0 * (ring.root_radius + RIM_MODULES * m));
+    if rim_radius < ring.root_radius + m {
+        return Err(Ok((
+            "--rim-diameter",
+            format!("{} mm", 2.0 * rim_radius),
+            format!(
+                "at least {:.4} mm (one module of wall outside the root circle)",
+                2.0 * (ring.root_radius + m)
+            ),
+        )));
+    }
+    if x < pinion_figures.x_min || pinion_figures.tip_thickness < spur::MIN_TIP_THICKNESS * m {
+        return Err(Ok((
+            "--mate-teeth",
+            format!(
+                "{}: the pinion (shift {x:+}) undercuts or is pointed",
+                p.mate_teeth
+            ),
+            format!(
+                "at least {} teeth for a pinion with shift {x:+}",
+                spur::smallest_teeth(&pin_params, x).map_or("none".to_string(), |n| n.to_string())
+            ),
+        )));
+    }
+    let pair = spur::cut_alone(&pin_params).map_err(|e| {
+        Ok((
+            "--mate-teeth",
+            format!("{}: {e}", p.mate_teeth),
+            "a pinion the rack can cut".to_string(),
+        ))
+    })?;
+    let mut files = OutputSet::default();
+    let mut checks = Vec::new();
+    let path = format!("dxf/{ID}.dxf");
+    let rim = BulgePolyline::circle([0.0, 0.0], rim_radius);
+    let (bytes, read) =
+        gear_drawing(&path, &ring.toothed, &[("RIM", &rim)], r, p.tolerance).map_err(Err)?;
+    let exact = ExactTooth {
+        z,
+        first: 0.0,
+        thickness: ring.space_width,
+        r,
+        rb: ring.base_radius,
+    };
+    let zone = (ring.tip_radius + 0.05 * m, ring.form_radius - 0.05 * m);
+    let tip_closed = r - (addendum - x) * m;
+    let (lo, hi) = radius_range(&read);
+    checks.push(Check::at_most(
+        format!("involute-{ID}"),
+        format!("{path}: re-read flanks of the tooth spaces against the analytic involute (base diameter {:.4} mm) from the tip to the form circle ({:.4} mm), within the declared arc-fit tolerance", 2.0 * ring.base_radius, 2.0 * ring.form_radius),
+        involute_deviation(&read, &exact, zone),
+        p.tolerance + 1e-9,
+        "mm",
+    ));
+    checks.push(Check::at_most(
+        format!("tip-diameter-{ID}"),
+        format!("{path}: smallest diameter of the re-read outline against d - 2 m (ha* - x) = {:.6} mm (|difference|)", 2.0 * tip_closed),
+        (2.0 * lo - 2.0 * tip_closed).abs(),
+        2.0 * p.tolerance + 1e-9,
+        "mm",
+    ));
+    checks.push(Check::at_most(
+        format!("root-diameter-{ID}"),
+        format!("{path}: largest diameter of the re-read outline against the shaper's tip circle at its generating centre distance, {:.6} mm (|difference|)", 2.0 * ring.root_radius),
+        (2.0 * hi - 2.0 * ring.root_radius).abs(),
+        2.0 * p.tolerance + 1e-9,
+        "mm",
+    ));
+    // The pinion's tip meets the ring on its involute (inside its form
+    // circle), and the ring's tip meets the pinion on its involute (at or
+    // above its form circle): along the line of action.
+    let rp = pinion_figures.r;
+    let u_pinion_tip = (pinion_figures.ra.powi(2) - rbp * rbp).sqrt() + a * alpha.sin();
+    let active = (rb * rb + u_pinion_tip * u_pinion_tip).sqrt();
+    checks.push(Check::at_most(
+        format!("form-circle-{ID}"),
+        format!("{ID}: ring radius where the pinion's tip meets it ({active:.4} mm) inside the ring's form circle"),
+        active,
+        ring.form_radius,
+        "mm",
+    ));
+    let u_ring_tip = (ring.tip_radius.powi(2) - rb * rb).sqrt();
+    let on_pinion = ((u_ring_tip - a * alpha.sin()).powi(2) + rbp * rbp).sqrt();
+    checks.push(Check::at_least(
+        format!("pinion-form-{ID}"),
+        format!("{ID}: pinion radius where the ring's tip meets it, at or above the pinion's form circle ({:.4} mm)", pinion_figures.form),
+        on_pinion,
+        pinion_figures.form,
+        "mm",
+    ));
+    let contact_ratio = (u_pinion_tip - u_ring_tip) / (PI * m * alpha.cos());
+    checks.push(Check::at_least(
+        format!("contact-ratio-{ID}"),
+        format!("{ID}: contact ratio with the pinion (closed form: the path of contact from the ring's tip to the pinion's over the base pitch)"),
+        contact_ratio,
+        spur::MIN_CONTACT_RATIO,
+        "",
+    ));
+    let (_, _, _, mesh) = roll_in_ring(
+        &read,
+        &pair.drive.outline,
+        (z, p.mate_teeth),
+        a,
+        m,
+        (ID, "pinion"),
+        &mut checks,
+    );
+    let pin = PIN_MODULES * m;
+    let (pin_centre, between, pin_contact) = between_pins(z, m, alpha, ring.space_width, pin);
+    checks.push(Check::at_least(
+        format!("pin-contact-{ID}"),
+        format!("{ID}: pins of {pin:.4} mm touch the flanks between the tip and form circles (smaller margin, mm; contact radius {pin_contact:.4} mm)"),
+        (pin_contact - ring.tip_radius).min(ring.form_radius - pin_contact),
+        0.0,
+        "mm",
+    ));
+    let solid_files = Solids::Make
+        .extruded(
+            ID,
+            &rim,
+            &[&ring.toothed.reversed()],
+            p.face_width,
+            &mut files,
+            &mut checks,
+        )
+        .map_err(Err)?;
+    files.add(&path, bytes);
+    let h_tip = crate::gears::involute::half_angle(
+        ring.space_width,
+        r,
+        alpha,
+        ring.base_radius,
+        ring.tip_radius,
+    );
+    let tip_thickness = ring.tip_radius * (2.0 * PI / z as f64 - 2.0 * h_tip);
+    let volume = (PI * rim_radius * rim_radius - ring.toothed.signed_area()) * p.face_width;
+    let own = own_checks(&checks, ID);
+    let sheet = serde_json::json!({
+        "id": ID,
+        "kind": "internal spur gear, shaper cut",
+        "teeth": z,
+        "module_mm": m,
+        "pressure_angle_deg": alpha.to_degrees(),
+        "profile_shift": x,
+        "addendum_coefficient": addendum,
+        "dedendum_coefficient": p.dedendum,
+        "pitch_diameter_mm": 2.0 * r,
+        "base_diameter_mm": 2.0 * rb,
+        "tip_diameter_mm": 2.0 * ring.tip_radius,
+        "root_diameter_mm": 2.0 * ring.root_radius,
+        "form_diameter_mm": 2.0 * ring.form_radius,
+        "space_width_at_pitch_mm": ring.space_width,
+        "tooth_tip_thickness_mm": tip_thickness,
+        "rim_diameter_mm": 2.0 * rim_radius,
+        "face_width_mm": p.face_width,
+        "normal_backlash_mm": p.backlash,
+        "outline_tolerance_mm": p.tolerance,
+        "volume_mm3": volume,
+        "inspection": {
+            "pin_diameter_mm": pin,
+            "between_pins_mm": between,
+            "pin_centre_radius_mm": pin_centre,
+            "pin_contact_diameter_mm": 2.0 * pin_contact,
+        },
+        "cutter": {"teeth": p.cutter_teeth, "tip_radius_coefficient": tip_radius, "tip_radius_mm": tip_radius * m, "addendum_mm": p.dedendum * m},
+        "mate": {"teeth": p.mate_teeth, "profile_shift": x, "center_distance_mm": a, "pitch_diameter_mm": 2.0 * rp, "contact_ratio": contact_ratio,
+                 "transmission_error_deg": mesh.max_error_deg, "free_play_deg": [mesh.free_play_deg.0, mesh.free_play_deg.1], "crossings": mesh.crossings},
+        "drawn": "tooth space centred on +x",
+        "checks": own,
+    });
+    let mut md = format!(
+        "# Data sheet: {ID}\n\nInternal spur gear, {z} teeth, m = {m} mm, cut by a shaper of {} teeth (tip rounding {:.4} mm).\n\n| figure | value |\n|---|---:|\n",
+        p.cutter_teeth,
+        tip_radius * m
+    );
+    for key in [
+        "pitch_diameter_mm",
+        "base_diameter_mm",
+        "tip_diameter_mm",
+        "root_diameter_mm",
+        "form_diameter_mm",
+        "space_width_at_pitch_mm",
+        "tooth_tip_thickness_mm",
+        "rim_diameter_mm",
+        "face_width_mm",
+        "volume_mm3",
+    ] {
+        md.push_str(&format!(
+            "| {key} | {:.4} |\n",
+            sheet[key].as_f64().unwrap_or(f64::NAN)
+        ));
+    }
+    md.push_str(&format!(
+        "| between two pins of {pin:.4} mm | {between:.4} |\n"
+    ));
+    md.push_str(&format!(
+        "| pinion | {} teeth, x = {x:+.4}, a = {a:.4} mm, contact ratio {contact_ratio:.4} |\n\n## Checks\n\n",
+        p.mate_teeth
+    ));
+    md.push_str(&check_rows(&own));
+    let (sheet_json, sheet_md) = (
+        format!("datasheets/{ID}.json"),
+        format!("datasheets/{ID}.md"),
+    );
+    files.add(
+        &sheet_json,
+        crate::export::json::to_text(&sheet).into_bytes(),
+    );
+    files.add(&sheet_md, md.into_bytes());
+    let part = Part {
+        id: ID.into(),
+        kind: "internal-gear",
+        files: BTreeMap::from([
+            ("dxf", path),
+            ("datasheet-json", sheet_json),
+            ("datasheet-md", sheet_md),
+        ])
+        .into_iter()
+        .chain(solid_files)
+        .collect(),
+        properties: sheet.clone(),
+    };
+    Ok(GearBuild {
+        files,
+        parts: vec![part],
+        checks,
+        sheet,
+    })
+}
