@@ -247,3 +247,61 @@ fn an_internal_gear_builds_and_a_full_addendum_fails_on_the_pinions_fillet() {
         "{stdout}"
     );
 }
+
+#[test]
+fn a_bevel_pair_builds_both_members_with_their_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g");
+    let (code, stdout, stderr) = run(&[
+        "gear",
+        "bevel",
+        "--module",
+        "2",
+        "--teeth",
+        "40",
+        "--mate-teeth",
+        "16",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let s = &summary["sheet"];
+    // Gleason, 90 deg: pitch angles atan(16/40) and its complement.
+    let delta = (16.0f64 / 40.0).atan().to_degrees();
+    assert!((s["pinion"]["pitch_angle_deg"].as_f64().unwrap() - delta).abs() < 1e-9);
+    assert!((s["gear"]["pitch_angle_deg"].as_f64().unwrap() - (90.0 - delta)).abs() < 1e-9);
+    assert!(
+        (s["cone_distance_mm"].as_f64().unwrap()
+            - 0.5 * 2.0 * (16.0f64.powi(2) + 40.0f64.powi(2)).sqrt())
+        .abs()
+            < 1e-9
+    );
+    for f in [
+        "dxf/bevel-pinion-blank.dxf",
+        "step/bevel-gear-blank.step",
+        "stl/bevel-gear-toothed.stl",
+        "datasheets/bevel-pinion-blank.md",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // A face width beyond min(Re / 3, 10 m) is refused naming the flag.
+    let (code, _, stderr) = run(&[
+        "gear",
+        "bevel",
+        "--module",
+        "2",
+        "--teeth",
+        "40",
+        "--mate-teeth",
+        "16",
+        "--face-width",
+        "100",
+        "--out",
+        dir.path().join("h").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("--face-width"), "{stderr}");
+    assert!(!dir.path().join("h").exists());
+}

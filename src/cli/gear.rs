@@ -23,6 +23,62 @@ pub enum Kind {
     /// re-read outline, a roll with a pinion cut by the rack. Exits 1 when a
     /// check fails, 2 on bad options.
     Internal(InternalArgs),
+    /// A straight bevel pair (Gleason) as the gearbox's bevels are made:
+    /// each member's blank as a DXF half-section, the blank as exact STEP
+    /// and STL, the toothed gear (spherical involute flanks) as STL,
+    /// datasheets, manifest.json; every file re-read and checked. Exits 1
+    /// when a check fails, 2 on bad options.
+    Bevel(BevelArgs),
+}
+
+/// `gear bevel`'s options.
+#[derive(clap::Args)]
+pub struct BevelArgs {
+    /// Module at the heel m, mm, in [0.05, 50].
+    #[arg(long)]
+    module: f64,
+    /// Teeth z of the gear, in [6, 200].
+    #[arg(long)]
+    teeth: usize,
+    /// Teeth of its mate, in [6, 200] (the smaller of the two is the
+    /// pinion).
+    #[arg(long)]
+    mate_teeth: usize,
+    /// Pressure angle alpha, deg, in [14.5, 30].
+    #[arg(long, default_value_t = 20.0)]
+    pressure_angle: f64,
+    /// Shaft angle Sigma, deg, in [30, 150].
+    #[arg(long, default_value_t = 90.0)]
+    shaft_angle: f64,
+    /// Face width b, mm, in (0, 1000], at most min(Re / 3, 10 m) [default:
+    /// that largest].
+    #[arg(long)]
+    face_width: Option<f64>,
+    /// Output directory [default: outputs/gear-bevel].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The bevel pair's request, each option checked against its range.
+fn bevel_spec(a: &BevelArgs) -> Result<crate::gears::bevel::BevelSpec, Error> {
+    let (z, zm) = (
+        teeth("--teeth", a.teeth)?,
+        teeth("--mate-teeth", a.mate_teeth)?,
+    );
+    Ok(crate::gears::bevel::BevelSpec {
+        teeth: [z.min(zm) as u32, z.max(zm) as u32],
+        module: within("--module", a.module, limits::MODULE)?,
+        pressure_angle: within("--pressure-angle", a.pressure_angle, limits::PRESSURE_ANGLE)?
+            .to_radians(),
+        shaft_angle: within("--shaft-angle", a.shaft_angle, limits::SHAFT_ANGLE)?.to_radians(),
+        face_width: a
+            .face_width
+            .map(|b| within("--face-width", b, limits::FACE_WIDTH))
+            .transpose()?,
+    })
 }
 
 /// `gear`'s options: the kind.
@@ -269,6 +325,16 @@ pub fn run(args: Args) -> Result<bool, Error> {
             let built = single_gear::internal::build(&p).map_err(made)?;
             finish("internal", &dir, built, a.tooth.json)
         }
+        Kind::Bevel(a) => {
+            let spec = bevel_spec(&a)?;
+            let dir = a
+                .out
+                .clone()
+                .unwrap_or_else(|| Path::new("outputs").join("gear-bevel"));
+            super::paths::check_out_dir(&dir)?;
+            let built = single_gear::bevel::build(&spec).map_err(made)?;
+            finish("bevel", &dir, built, a.json)
+        }
     }
 }
 
@@ -334,10 +400,30 @@ fn finish(kind: &str, dir: &Path, built: GearBuild, json: bool) -> Result<bool, 
         });
         println!("{}", crate::export::json::to_text(&summary).trim_end());
     } else {
+        let figures = if kind == "bevel" {
+            format!(
+                "ratio {:.4}, cone distance {:.4} mm, face width {:.4} mm, contact ratio {:.4}",
+                f("ratio"),
+                f("cone_distance_mm"),
+                f("face_width_mm"),
+                f("contact_ratio")
+            )
+        } else {
+            format!(
+                "pitch / base / tip / root diameters {:.4} / {:.4} / {:.4} / {:.4} mm",
+                f("pitch_diameter_mm"),
+                f("base_diameter_mm"),
+                f("tip_diameter_mm"),
+                f("root_diameter_mm")
+            )
+        };
         println!(
-            "gear {kind}: {} teeth, m = {}; pitch / base / tip / root diameters {:.4} / {:.4} / {:.4} / {:.4} mm; {} of {} checks passed; written to {}",
-            sheet["teeth"], f("module_mm"), f("pitch_diameter_mm"), f("base_diameter_mm"), f("tip_diameter_mm"), f("root_diameter_mm"),
-            checks.len() - failures.len(), checks.len(), dir.display()
+            "gear {kind}: {} teeth, m = {}; {figures}; {} of {} checks passed; written to {}",
+            sheet["teeth"],
+            f("module_mm"),
+            checks.len() - failures.len(),
+            checks.len(),
+            dir.display()
         );
         for failure in &failures {
             println!("FAIL  {failure}");

@@ -198,6 +198,8 @@ pub mod single_gear {
     pub const RIM_DIAMETER: Range = Range::open(0.0, 20_000.0, "mm");
     /// Arc-fit tolerance of the outlines, mm.
     pub const OUTLINE_TOLERANCE: Range = super::closed_pair::OUTLINE_TOLERANCE;
+    /// Shaft angle of a bevel pair, deg (as `[[gears.bevel]]`).
+    pub const SHAFT_ANGLE: Range = Range::closed(30.0, 150.0, "deg");
     /// Default arc-fit tolerance, mm.
     pub const DEFAULT_OUTLINE_TOLERANCE: f64 = 1e-5;
 }

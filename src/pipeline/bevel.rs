@@ -83,142 +83,161 @@ pub fn build(design: &Design, solids: super::Solids, stage: &mut super::Stage) -
         ..
     } = stage;
     for (i, b) in design.bevels.iter().enumerate() {
-        for (k, g) in b.pair.gears.iter().enumerate() {
-            let id = format!("{}-{}", b.id, ["pinion", "gear"][k]);
-            let path = format!("dxf/{id}-blank.dxf");
-            let mut points = section(
-                g,
-                b.pair.face_width,
-                b.pair.whole_depth,
-                b.pair.cone_distance,
-            );
-            if points.iter().any(|p| p[1] <= 0.0) || signed_area(&points).abs() < 1e-6 {
-                return Err(design.error_at(
-                    &[
-                        Step::Key("gears"),
-                        Step::Key("bevel"),
-                        Step::Index(i),
-                        Step::Key("teeth"),
-                    ],
-                    format!("{id}: a blank section that crosses the axis"),
-                    "a pair whose blank leaves room for the bore",
-                ));
-            }
-            if signed_area(&points) < 0.0 {
-                points.reverse();
-            }
-            let mut doc = DxfDocument::new();
-            doc.polyline(
-                "SECTION",
-                &BulgePolyline {
-                    bulges: vec![0.0; points.len()],
-                    points: points.clone(),
-                },
-                true,
-            );
-            let x = g.apex_to_crown;
-            let extent = x.max(points.iter().map(|p| p[0].abs()).fold(0.0, f64::max));
-            doc.polyline(
-                "AXIS",
-                &BulgePolyline::line([-extent, 0.0], [x + 5.0, 0.0]),
-                false,
-            );
-            let heel = [-g.addendum * g.pitch_angle.sin(), 0.5 * g.pitch_diameter];
-            doc.polyline("PITCH", &BulgePolyline::line(heel, [x, 0.0]), false);
-            let h = 0.04 * g.outside_diameter.max(20.0);
-            let labels = [
-                format!("da = {:.3}", g.outside_diameter),
-                format!("delta = {:.4} deg", g.pitch_angle.to_degrees()),
-                format!(
-                    "delta_a = {:.4} deg, delta_f = {:.4} deg",
-                    g.face_angle.to_degrees(),
-                    g.root_angle.to_degrees()
-                ),
-                format!(
-                    "Re = {:.3}, b = {:.3}",
-                    b.pair.cone_distance, b.pair.face_width
-                ),
-                format!("apex to crown X = {:.3}", g.apex_to_crown),
-                format!("z = {}, m = {}", g.teeth, b.spec.module),
-            ];
-            for (j, text) in labels.iter().enumerate() {
-                doc.text("DIMS", [-extent, -(j as f64 + 1.5) * 1.6 * h], h, text);
-            }
-            let bytes = doc.to_bytes()?;
-            let read = dxf::read(&bytes, &path)?;
-            let sections: Vec<_> = read
-                .polylines
-                .iter()
-                .filter(|p| p.layer == "SECTION")
-                .collect();
-            let worst = match sections.as_slice() {
-                [s] if s.closed && s.polyline.points.len() == points.len() => s
-                    .polyline
-                    .points
-                    .iter()
-                    .zip(&points)
-                    .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
-                    .fold(0.0, f64::max),
-                _ => f64::INFINITY,
+        for k in 0..2 {
+            let refuse = |teeth: bool, found: String, allowed: &str| {
+                let mut path = vec![Step::Key("gears"), Step::Key("bevel"), Step::Index(i)];
+                if !teeth {
+                    path.push(Step::Key("teeth"));
+                }
+                design.error_at(&path, found, allowed)
             };
-            checks.push(Check::at_most(
-                format!("bevel-section-{id}"),
-                format!("{path}: re-read closed half-section against the computed blank"),
-                worst,
-                1e-9,
-                "mm",
-            ));
-            files.add(&path, bytes);
-            // The blank solid: the section revolved about the gear axis
-            // (z along the axis, towards the apex).
-            let profile = revolution_profile(&points);
-            let part_id = format!("{id}-blank");
-            let solid_files = solids.revolved(&part_id, &profile, files, checks)?;
-            let (sheet_json, sheet_md) = datasheet(b, k, g, &part_id, checks, files);
-            parts.push(Part {
-                id: part_id.clone(),
-                kind: "bevel-blank-section",
-                files: BTreeMap::from([
-                    ("dxf", path),
-                    ("datasheet-json", sheet_json),
-                    ("datasheet-md", sheet_md),
-                ])
-                .into_iter()
-                .chain(solid_files)
-                .collect(),
-                properties: serde_json::json!({
-                    "frame": "half-section: x along the gear axis from the crown plane towards the pitch apex, y radius, mm",
-                    "outside_diameter_mm": g.outside_diameter,
-                    "apex_to_crown_mm": g.apex_to_crown,
-                }),
-            });
-            if solids == super::Solids::Make {
-                let toothed_id = format!("{id}-toothed");
-                let alpha = b.spec.pressure_angle;
-                let (mesh, lower, upper) =
-                    super::bevel_teeth::toothed_mesh(g, &b.pair, (b.spec.module, alpha, k))
-                        .map_err(|e| {
-                            design.error_at(
-                                &[Step::Key("gears"), Step::Key("bevel"), Step::Index(i)],
-                                format!("{id}: {e}"),
-                                "a pair whose teeth a bevel generator can cut",
-                            )
-                        })?;
-                let stl =
-                    super::bevel_teeth::write(&toothed_id, &mesh, (lower, upper), files, checks)?;
-                parts.push(Part {
-                    id: toothed_id,
-                    kind: "bevel-gear-toothed",
-                    files: BTreeMap::from([("stl", stl)]),
-                    properties: serde_json::json!({
-                        "frame": "gear axis z from the crown plane towards the pitch apex (as the blank), mm",
-                        "flanks": "spherical involutes (base cone sin(delta_b) = sin(delta) cos(alpha)), radial below the base cone, no root fillet",
-                        "heel_circular_thickness_mm": super::bevel_teeth::thickness(&b.pair, b.spec.module, alpha, k),
-                        "tooth_0_centred_on": "+x",
-                    }),
-                });
-            }
+            gear(b, k, solids, (files, parts, checks), &refuse)?;
         }
+    }
+    Ok(())
+}
+
+/// Gear `k` (0 pinion, 1 gear) of the pair `b`: its blank's DXF
+/// half-section re-read and checked, the blank revolved to STEP/STL, its
+/// data sheet and (making solids) the toothed gear's STL; `refuse` turns a
+/// gear that cannot be made into the caller's error (true: its teeth,
+/// false: its blank).
+pub(crate) fn gear(
+    b: &BevelDesign,
+    k: usize,
+    solids: super::Solids,
+    (files, parts, checks): (&mut OutputSet, &mut Vec<Part>, &mut Vec<Check>),
+    refuse: &dyn Fn(bool, String, &str) -> crate::error::Error,
+) -> Result<()> {
+    let g = &b.pair.gears[k];
+    let id = format!("{}-{}", b.id, ["pinion", "gear"][k]);
+    let path = format!("dxf/{id}-blank.dxf");
+    let mut points = section(
+        g,
+        b.pair.face_width,
+        b.pair.whole_depth,
+        b.pair.cone_distance,
+    );
+    if points.iter().any(|p| p[1] <= 0.0) || signed_area(&points).abs() < 1e-6 {
+        return Err(refuse(
+            false,
+            format!("{id}: a blank section that crosses the axis"),
+            "a pair whose blank leaves room for the bore",
+        ));
+    }
+    if signed_area(&points) < 0.0 {
+        points.reverse();
+    }
+    let mut doc = DxfDocument::new();
+    doc.polyline(
+        "SECTION",
+        &BulgePolyline {
+            bulges: vec![0.0; points.len()],
+            points: points.clone(),
+        },
+        true,
+    );
+    let x = g.apex_to_crown;
+    let extent = x.max(points.iter().map(|p| p[0].abs()).fold(0.0, f64::max));
+    doc.polyline(
+        "AXIS",
+        &BulgePolyline::line([-extent, 0.0], [x + 5.0, 0.0]),
+        false,
+    );
+    let heel = [-g.addendum * g.pitch_angle.sin(), 0.5 * g.pitch_diameter];
+    doc.polyline("PITCH", &BulgePolyline::line(heel, [x, 0.0]), false);
+    let h = 0.04 * g.outside_diameter.max(20.0);
+    let labels = [
+        format!("da = {:.3}", g.outside_diameter),
+        format!("delta = {:.4} deg", g.pitch_angle.to_degrees()),
+        format!(
+            "delta_a = {:.4} deg, delta_f = {:.4} deg",
+            g.face_angle.to_degrees(),
+            g.root_angle.to_degrees()
+        ),
+        format!(
+            "Re = {:.3}, b = {:.3}",
+            b.pair.cone_distance, b.pair.face_width
+        ),
+        format!("apex to crown X = {:.3}", g.apex_to_crown),
+        format!("z = {}, m = {}", g.teeth, b.spec.module),
+    ];
+    for (j, text) in labels.iter().enumerate() {
+        doc.text("DIMS", [-extent, -(j as f64 + 1.5) * 1.6 * h], h, text);
+    }
+    let bytes = doc.to_bytes()?;
+    let read = dxf::read(&bytes, &path)?;
+    let sections: Vec<_> = read
+        .polylines
+        .iter()
+        .filter(|p| p.layer == "SECTION")
+        .collect();
+    let worst = match sections.as_slice() {
+        [s] if s.closed && s.polyline.points.len() == points.len() => s
+            .polyline
+            .points
+            .iter()
+            .zip(&points)
+            .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+            .fold(0.0, f64::max),
+        _ => f64::INFINITY,
+    };
+    checks.push(Check::at_most(
+        format!("bevel-section-{id}"),
+        format!("{path}: re-read closed half-section against the computed blank"),
+        worst,
+        1e-9,
+        "mm",
+    ));
+    files.add(&path, bytes);
+    // The blank solid: the section revolved about the gear axis
+    // (z along the axis, towards the apex).
+    let profile = revolution_profile(&points);
+    let part_id = format!("{id}-blank");
+    let solid_files = solids.revolved(&part_id, &profile, files, checks)?;
+    let (sheet_json, sheet_md) = datasheet(b, k, g, &part_id, checks, files);
+    parts.push(Part {
+        id: part_id.clone(),
+        kind: "bevel-blank-section",
+        files: BTreeMap::from([
+            ("dxf", path),
+            ("datasheet-json", sheet_json),
+            ("datasheet-md", sheet_md),
+        ])
+        .into_iter()
+        .chain(solid_files)
+        .collect(),
+        properties: serde_json::json!({
+            "frame": "half-section: x along the gear axis from the crown plane towards the pitch apex, y radius, mm",
+            "outside_diameter_mm": g.outside_diameter,
+            "apex_to_crown_mm": g.apex_to_crown,
+        }),
+    });
+    if solids == super::Solids::Make {
+        let toothed_id = format!("{id}-toothed");
+        let alpha = b.spec.pressure_angle;
+        let (mesh, lower, upper) =
+            super::bevel_teeth::toothed_mesh(g, &b.pair, (b.spec.module, alpha, k)).map_err(
+                |e| {
+                    refuse(
+                        true,
+                        format!("{id}: {e}"),
+                        "a pair whose teeth a bevel generator can cut",
+                    )
+                },
+            )?;
+        let stl = super::bevel_teeth::write(&toothed_id, &mesh, (lower, upper), files, checks)?;
+        parts.push(Part {
+            id: toothed_id,
+            kind: "bevel-gear-toothed",
+            files: BTreeMap::from([("stl", stl)]),
+            properties: serde_json::json!({
+                "frame": "gear axis z from the crown plane towards the pitch apex (as the blank), mm",
+                "flanks": "spherical involutes (base cone sin(delta_b) = sin(delta) cos(alpha)), radial below the base cone, no root fillet",
+                "heel_circular_thickness_mm": super::bevel_teeth::thickness(&b.pair, b.spec.module, alpha, k),
+                "tooth_0_centred_on": "+x",
+            }),
+        });
     }
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! and verified like the gearbox's gears (re-read flanks against the
 //! analytic involute, a roll against a mating gear).
 
+pub mod bevel;
 pub mod internal;
 pub mod spur;
 
