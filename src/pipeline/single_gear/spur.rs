@@ -161,8 +161,14 @@ fn refusal(p: &SpurParams, gear: &Figures, mate: &Figures) -> Option<Refusal> {
         let needed = smallest_teeth(p, -x).map_or("none".to_string(), |n| n.to_string());
         return Some((
             "--mate-teeth",
-            format!("{zm}: the mate (shift {:+}) undercuts or is pointed", -x),
-            format!("at least {needed} teeth for the mate with shift {:+}", -x),
+            format!(
+                "{zm}: the mate (shift {:+}) undercuts or is pointed",
+                0.0 - x
+            ),
+            format!(
+                "at least {needed} teeth for the mate with shift {:+}",
+                0.0 - x
+            ),
         ));
     }
     if p.bore > 0.0 && 0.5 * p.bore >= gear.rf - m {
@@ -194,7 +200,7 @@ pub(crate) fn smallest_teeth(p: &SpurParams, x: f64) -> Option<usize> {
 pub(crate) fn cut_alone(p: &SpurParams) -> std::result::Result<ClosedPair, String> {
     let x = p.profile_shift;
     let mate = smallest_teeth(p, -x)
-        .ok_or_else(|| format!("no mate of up to 200 teeth takes shift {:+}", -x))?
+        .ok_or_else(|| format!("no mate of up to 200 teeth takes shift {:+}", 0.0 - x))?
         .max(p.teeth);
     let body = BodySpec {
         body_radius: 0.0,
@@ -383,7 +389,7 @@ fn make(
             "mate",
             format!(
                 "{zm} teeth, x = {:+.4}, a = {a:.4} mm, contact ratio {contact_pair:.4}",
-                -x
+                0.0 - x
             ),
         ),
         ("normal backlash of a pair", format!("{} mm", p.backlash)),
