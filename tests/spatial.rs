@@ -1,6 +1,7 @@
 //! Spatial suspension kinematics: the front-view mapping equals the planar
 //! solver, the body and natural-coordinate formulations agree on an
-//! inclined-axis corner, both analytic Jacobians equal central differences,
+//! inclined-axis corner and on the thesis linkage with tilted pivot axes
+//! (point-on-line loop closures), both analytic Jacobians equal central differences,
 //! and designs with a known camber gain, roll centre, caster, trail and
 //! bump-steer sign give them.
 
@@ -240,21 +241,29 @@ fn analytic_jacobians_equal_central_differences() {
             assert!(err < 1e-6, "body Jacobian differs by {err}");
         }
     }
-    let natural = NaturalSolver::new(&corner, corner_roles.wheel_centre).unwrap();
-    let solved = natural.track(&natural.design_state(), 380.0, 2.0).unwrap();
-    let n = natural.unknowns();
-    let x: Vec<f64> = solved
-        .x
-        .iter()
-        .enumerate()
-        .map(|(k, v)| v + 0.3 * ((k * 5 % 7) as f64 - 3.0))
-        .collect();
-    let analytic = natural.jacobian(&x);
-    let err = worst_column_error(n, &analytic, &|d| {
-        let moved: Vec<f64> = x.iter().zip(d).map(|(a, b)| a + b).collect();
-        natural.assemble(&moved, 380.0).0
-    });
-    assert!(err < 1e-6, "natural Jacobian differs by {err}");
+    let (tilted, tilted_roles) =
+        tilted_thesis(&design.suspension.as_ref().unwrap().mechanism, [0.05, 0.03]);
+    let cases = [
+        (&corner, corner_roles.wheel_centre, 380.0),
+        (&tilted, tilted_roles.wheel_centre, 100.0),
+    ];
+    for (model, driver, target) in cases {
+        let natural = NaturalSolver::new(model, driver).unwrap();
+        let solved = natural.track(&natural.design_state(), target, 2.0).unwrap();
+        let n = natural.unknowns();
+        let x: Vec<f64> = solved
+            .x
+            .iter()
+            .enumerate()
+            .map(|(k, v)| v + 0.3 * ((k * 5 % 7) as f64 - 3.0))
+            .collect();
+        let analytic = natural.jacobian(&x);
+        let err = worst_column_error(n, &analytic, &|d| {
+            let moved: Vec<f64> = x.iter().zip(d).map(|(a, b)| a + b).collect();
+            natural.assemble(&moved, target).0
+        });
+        assert!(err < 1e-6, "natural Jacobian differs by {err}");
+    }
 }
 
 /// Poses of a corner at the wheel-centre heights `zs`, with the rest pose
@@ -382,9 +391,56 @@ fn bad_models_are_rejected_with_a_reason() {
     };
     let err = Model::new(model.points.clone(), model.bodies.clone(), 0, joints).unwrap_err();
     assert!(matches!(err, ModelError::NotCarried { .. }), "{err}");
+}
+
+/// The thesis linkage with its pins `tilt` from x: each pin's rear point
+/// 400 mm behind the front one, moved up by `tilt[0]` and inboard by
+/// `tilt[1]` per unit length (the rocker's and knuckle's pins stay along x).
+fn tilted_thesis(s: &ackerforge::suspension::Suspension, tilt: [f64; 2]) -> (Model, Roles) {
+    use ackerforge::suspension::spatial::planar::{from_hardpoints, Placed};
+    let mut placed = std::collections::BTreeMap::new();
+    for (k, name) in ["A", "B", "C", "D", "E"].iter().enumerate() {
+        let p = s.linkage.point(name).unwrap();
+        let at = s.linkage.points[p].at;
+        let front = [1230.0, -at[0], at[1]];
+        let t = 1.0 + 0.3 * k as f64;
+        let rear = [
+            front[0] - 400.0,
+            front[1] - 400.0 * tilt[1] * t,
+            front[2] + 400.0 * tilt[0] * t,
+        ];
+        placed.insert(p, Placed::Axis { front, rear });
+    }
+    from_hardpoints(s, 1230.0, &placed).unwrap()
+}
+
+#[test]
+fn both_formulations_agree_on_the_thesis_linkage_parallel_and_tilted() {
     let design = load("terrain-vehicle.toml");
-    let (thesis, thesis_roles) =
-        from_planar(&design.suspension.as_ref().unwrap().mechanism, 0.0).unwrap();
-    let err = NaturalSolver::new(&thesis, thesis_roles.wheel_centre).unwrap_err();
-    assert!(matches!(err, ModelError::Unsupported { .. }), "{err}");
+    let sd = design.suspension.as_ref().unwrap();
+    let zs = travel_points(sd.travel, 41);
+    for tilt in [[0.0, 0.0], [0.05, 0.03]] {
+        let (model, roles) = tilted_thesis(&sd.mechanism, tilt);
+        let by_body = body_poses(&model, &roles, &zs);
+        let natural = NaturalSolver::new(&model, roles.wheel_centre).unwrap();
+        let by_natural = march(&natural, &zs, 2.0).unwrap();
+        let mut moved: f64 = 0.0;
+        for (a, b) in by_body.iter().zip(&by_natural) {
+            for (k, (p, q)) in a.points.iter().zip(&b.points).enumerate() {
+                for i in 0..3 {
+                    assert_close(&format!("{} {i}", model.points[k].name), p[i], q[i], 1e-7);
+                    assert_close("rate", a.rates[k][i], b.rates[k][i], 1e-7);
+                }
+            }
+            moved = moved.max((a.points[roles.wheel_centre][0] - 1230.0).abs());
+        }
+        if tilt[0] == 0.0 {
+            assert!(moved < 1e-9, "parallel axes: x moved {moved}");
+        } else {
+            assert!(
+                moved > 1.0,
+                "tilted axes move the wheel centre in x: {moved}"
+            );
+        }
+    }
 }

@@ -86,6 +86,11 @@ impl Joint {
         }
     }
 
+    /// Whether the joint makes hardpoint `point` common to both bodies.
+    pub fn shares(&self, point: usize) -> bool {
+        self.shared().contains(&point)
+    }
+
     /// Hardpoints the joint makes common to both bodies.
     fn shared(&self) -> Vec<usize> {
         match *self {

@@ -4,8 +4,11 @@
 //! distance. A body is rigid through the distances of a tetrahedron of its
 //! points and three distances from each further point; a revolute joint is
 //! two hardpoints shared by both bodies, a spherical joint one; a distance
-//! link is one more distance. No rotation appears, so this formulation
-//! shares no equation with [`super::body`].
+//! link is one more distance. A point-on-line joint gives the point's body
+//! its own copy of the point and the line's body a second point on the
+//! line; the copy is held on the line through the two by three linear
+//! equations in one more unknown, the slide along it. No rotation appears,
+//! so this formulation shares no equation with [`super::body`].
 
 use super::model::{Joint, Model, ModelError};
 use super::{vec3, Formulation, Pose, SolveError, MAX_ITERATIONS, TOLERANCE};
@@ -15,6 +18,20 @@ use std::collections::BTreeSet;
 /// Distance, relative to a body's size, below which its points count as
 /// collinear or coplanar.
 const FLAT: f64 = 1e-6;
+
+/// Distance from a point-on-line joint's point to the second point added on
+/// its line, mm.
+const LINE_LENGTH: f64 = 100.0;
+
+/// A point-on-line joint in natural coordinates: the copy of the point on
+/// the second body stays on the line through `from` and `to` (both fixed
+/// in the first body, `LINE_LENGTH` apart).
+#[derive(Debug, Clone, Copy)]
+struct Line {
+    copy: usize,
+    from: usize,
+    to: usize,
+}
 
 /// A solved (or trial) state of the natural-coordinates formulation.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,29 +56,74 @@ pub struct NaturalSolver<'a> {
     column: Vec<Option<usize>>,
     /// Constant distances: two point indices and the length, mm.
     distances: Vec<(usize, usize, f64)>,
+    /// Point-on-line joints; the slide of the k-th is unknown
+    /// `3 * point_unknowns + k`.
+    lines: Vec<Line>,
+    /// Number of unknown points.
+    point_unknowns: usize,
+    /// The point each hardpoint's pose is read from: itself, or its copy
+    /// when the body it is read from in the model (see [`Model::owner`]) is
+    /// the one a point-on-line joint gave a copy.
+    shown: Vec<usize>,
 }
 
 impl<'a> NaturalSolver<'a> {
     /// A solver of `model` driven by the z of hardpoint `driver`. Fails on
-    /// point-on-line joints (not distances), a body with three or more
-    /// ground points or collinear points, or a count that is not square.
+    /// a point-on-line joint whose point the second body shares through
+    /// another joint too, a body with three or more ground points or
+    /// collinear points, or a count that is not square.
     pub fn new(model: &'a Model, driver: usize) -> Result<Self, ModelError> {
-        if model
-            .joints
-            .iter()
-            .any(|j| matches!(j, Joint::PointOnLine { .. }))
-        {
-            return Err(ModelError::Unsupported {
-                what: "natural coordinates have no point-on-line joint".into(),
+        let mut design: Vec<Vector3<f64>> = model.points.iter().map(|p| vec3(p.at)).collect();
+        let mut carried: Vec<Vec<usize>> = model.bodies.iter().map(|b| b.points.clone()).collect();
+        let mut lines = Vec::new();
+        let mut shown: Vec<usize> = (0..model.points.len()).collect();
+        for (k, j) in model.joints.iter().enumerate() {
+            let Joint::PointOnLine {
+                bodies: [a, b],
+                point,
+                direction,
+            } = *j
+            else {
+                continue;
+            };
+            let elsewhere = model
+                .joints
+                .iter()
+                .enumerate()
+                .any(|(i, other)| i != k && other.bodies().contains(&b) && other.shares(point));
+            if elsewhere {
+                return Err(ModelError::Unsupported {
+                    what: format!(
+                        "natural coordinates need point-on-line joint {k}'s point `{}` joined to \
+                         body `{}` by that joint alone",
+                        model.points[point].name, model.bodies[b].name
+                    ),
+                });
+            }
+            design.push(design[point]);
+            let copy = design.len() - 1;
+            design.push(design[point] + vec3(direction).normalize() * LINE_LENGTH);
+            let to = design.len() - 1;
+            for p in carried[b].iter_mut().filter(|p| **p == point) {
+                *p = copy;
+            }
+            carried[a].push(to);
+            if model.owner(point) == b {
+                shown[point] = copy;
+            }
+            lines.push(Line {
+                copy,
+                from: point,
+                to,
             });
         }
-        let fixed = |p: usize| model.carries(model.ground, p);
+        let ground_points = carried[model.ground].clone();
+        let fixed = |p: usize| ground_points.contains(&p);
         if driver >= model.points.len() || fixed(driver) {
             return Err(ModelError::Unsupported {
                 what: "the driver point must be a hardpoint of a moving body".into(),
             });
         }
-        let mut design: Vec<Vector3<f64>> = model.points.iter().map(|p| vec3(p.at)).collect();
         let mut column: Vec<Option<usize>> = Vec::with_capacity(design.len());
         let mut next = 0;
         for p in 0..design.len() {
@@ -77,7 +139,7 @@ impl<'a> NaturalSolver<'a> {
             if b == model.ground {
                 continue;
             }
-            let mut pts: Vec<usize> = body.points.iter().copied().filter(|&p| fixed(p)).collect();
+            let mut pts: Vec<usize> = carried[b].iter().copied().filter(|&p| fixed(p)).collect();
             let grounded = pts.len();
             if grounded >= 3 {
                 return Err(ModelError::Degenerate {
@@ -87,7 +149,7 @@ impl<'a> NaturalSolver<'a> {
                     ),
                 });
             }
-            pts.extend(body.points.iter().copied().filter(|&p| !fixed(p)));
+            pts.extend(carried[b].iter().copied().filter(|&p| !fixed(p)));
             for (p, q) in
                 rigid_pairs(&mut design, &mut column, &mut next, &pts, grounded).map_err(|why| {
                     ModelError::Degenerate {
@@ -108,11 +170,13 @@ impl<'a> NaturalSolver<'a> {
                 distances.push((p, q, (design[p] - design[q]).norm()));
             }
         }
-        let unknowns = 3 * next;
-        if distances.len() + 1 != unknowns {
+        let unknowns = 3 * next + lines.len();
+        let equations = distances.len() + 3 * lines.len();
+        if equations + 1 != unknowns {
             return Err(ModelError::Mobility {
-                dof: unknowns as i64 - distances.len() as i64,
-                count: "natural coordinates: 3 per unknown point, less 1 per distance",
+                dof: unknowns as i64 - equations as i64,
+                count: "natural coordinates: 3 per unknown point and 1 per slide, less 1 per \
+                        distance and 3 per point-on-line joint",
             });
         }
         let solver = NaturalSolver {
@@ -121,6 +185,9 @@ impl<'a> NaturalSolver<'a> {
             design,
             column,
             distances,
+            lines,
+            point_unknowns: next,
+            shown,
         };
         let design_state = solver.design_state();
         if design_state.branch == 0.0 {
@@ -131,7 +198,7 @@ impl<'a> NaturalSolver<'a> {
 
     /// Number of unknowns.
     pub fn unknowns(&self) -> usize {
-        self.distances.len() + 1
+        3 * self.point_unknowns + self.lines.len()
     }
 
     fn at(&self, x: &[f64], p: usize) -> Vector3<f64> {
@@ -171,6 +238,27 @@ impl<'a> NaturalSolver<'a> {
                     }
                 }
             }
+        }
+        let mut row = self.distances.len();
+        for (k, line) in self.lines.iter().enumerate() {
+            let slide = 3 * self.point_unknowns + k;
+            let s = x[slide] / LINE_LENGTH;
+            let (copy, from, to) = (
+                self.at(x, line.copy),
+                self.at(x, line.from),
+                self.at(x, line.to),
+            );
+            let e = to - from;
+            for i in 0..3 {
+                r[row + i] = copy[i] - from[i] - s * e[i];
+                for (point, d) in [(line.copy, 1.0), (line.from, s - 1.0), (line.to, -s)] {
+                    if let Some(c) = self.column[point] {
+                        jac[(row + i, 3 * c + i)] += d;
+                    }
+                }
+                jac[(row + i, slide)] = -e[i] / LINE_LENGTH;
+            }
+            row += 3;
         }
         let last = n - 1;
         r[last] = self.at(x, self.driver).z - target;
@@ -271,6 +359,7 @@ impl Formulation for NaturalSolver<'_> {
         let tangent = self.tangent(&state.x)?;
         let (points, rates) = (0..self.model.points.len())
             .map(|p| {
+                let p = self.shown[p];
                 let at = self.at(&state.x, p);
                 let v = self.at(&tangent, p);
                 let v = if self.column[p].is_some() {

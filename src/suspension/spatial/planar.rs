@@ -7,29 +7,67 @@
 //! leaves the same single degree of freedom without redundant equations
 //! (5 per tree pin and 2 per loop pin: 6 per body less their sum is the
 //! planar mobility 3 per body less 2 per pin).
-
+//!
+//! [`from_hardpoints`] keeps that topology but places hardpoints anywhere
+//! in space: a pin given a front and a rear point turns about the axis
+//! through them (its loop closure slides along that axis), so inclined
+//! pivot axes are the same mechanism with moved points.
 use super::figures::Roles;
 use super::model::{Body, Joint, Model, ModelError, Point};
 use crate::suspension::Suspension;
+use std::collections::BTreeMap;
 
 /// Length of the added revolute axes, mm.
 const AXIS_LENGTH: f64 = 100.0;
+
+/// Where a hardpoint of the planar linkage sits in space, ISO 8855, mm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Placed {
+    /// One point (a pin given so turns about x through it).
+    Point([f64; 3]),
+    /// A pin's pivot axis: the front point (the hardpoint itself) and the
+    /// rear point (named with a trailing `'`).
+    Axis {
+        /// The hardpoint.
+        front: [f64; 3],
+        /// The axis' second point.
+        rear: [f64; 3],
+    },
+}
 
 /// The spatial model of a planar suspension at longitudinal position `x0`
 /// (mm), with its roles: the spin axis is the normal to the wheel plane
 /// (the plane through the wheel centre, the contact point and x) through
 /// the wheel centre, its inner point 100 mm inboard.
 pub fn from_planar(s: &Suspension, x0: f64) -> Result<(Model, Roles), ModelError> {
+    from_hardpoints(s, x0, &BTreeMap::new())
+}
+
+/// The spatial model of a planar suspension with the hardpoints of
+/// `placed` (by linkage point index) where it puts them and every other
+/// one mapped as [`from_planar`] does at `x0`. The spin axis is the normal
+/// through the wheel centre to the plane of x and the wheel centre and
+/// contact point.
+pub fn from_hardpoints(
+    s: &Suspension,
+    x0: f64,
+    placed: &BTreeMap<usize, Placed>,
+) -> Result<(Model, Roles), ModelError> {
     let l = &s.linkage;
     let iso = |p: [f64; 2]| [x0, -p[0], p[1]];
     let mut points: Vec<Point> = l
         .points
         .iter()
-        .map(|p| Point {
+        .enumerate()
+        .map(|(k, p)| Point {
             name: p.name.clone(),
-            at: iso(p.at),
+            at: match placed.get(&k) {
+                None => iso(p.at),
+                Some(Placed::Point(at)) | Some(Placed::Axis { front: at, .. }) => *at,
+            },
         })
         .collect();
+    let mut rear_of: BTreeMap<usize, usize> = BTreeMap::new();
     let mut bodies: Vec<Body> = l
         .bodies
         .iter()
@@ -50,24 +88,46 @@ pub fn from_planar(s: &Suspension, x0: f64) -> Result<(Model, Roles), ModelError
                         *c = ca;
                     }
                 }
-                let at = points[pin.point].at;
-                let name = format!("{}'{}", points[pin.point].name, joints.len());
-                points.push(Point {
-                    name,
-                    at: [at[0] + AXIS_LENGTH, at[1], at[2]],
-                });
-                let ahead = points.len() - 1;
-                bodies[a].points.push(ahead);
-                bodies[b].points.push(ahead);
+                let ahead = match placed.get(&pin.point) {
+                    Some(&Placed::Axis { rear, .. }) => {
+                        *rear_of.entry(pin.point).or_insert_with(|| {
+                            points.push(Point {
+                                name: format!("{}'", points[pin.point].name),
+                                at: rear,
+                            });
+                            points.len() - 1
+                        })
+                    }
+                    _ => {
+                        let at = points[pin.point].at;
+                        let name = format!("{}'{}", points[pin.point].name, joints.len());
+                        points.push(Point {
+                            name,
+                            at: [at[0] + AXIS_LENGTH, at[1], at[2]],
+                        });
+                        points.len() - 1
+                    }
+                };
+                for body in [a, b] {
+                    if !bodies[body].points.contains(&ahead) {
+                        bodies[body].points.push(ahead);
+                    }
+                }
                 joints.push(Joint::Revolute {
                     bodies: [a, b],
                     axis: [pin.point, ahead],
                 });
             } else {
+                let direction = match placed.get(&pin.point) {
+                    Some(&Placed::Axis { front, rear }) => {
+                        [rear[0] - front[0], rear[1] - front[1], rear[2] - front[2]]
+                    }
+                    _ => [1.0, 0.0, 0.0],
+                };
                 joints.push(Joint::PointOnLine {
                     bodies: [a, b],
                     point: pin.point,
-                    direction: [1.0, 0.0, 0.0],
+                    direction,
                 });
             }
         }
@@ -85,7 +145,7 @@ pub fn from_planar(s: &Suspension, x0: f64) -> Result<(Model, Roles), ModelError
     points.push(Point {
         name: "spin-axis-inner".into(),
         at: [
-            x0,
+            pm[0],
             pm[1] - AXIS_LENGTH * normal[0],
             pm[2] - AXIS_LENGTH * normal[1],
         ],
