@@ -198,6 +198,41 @@ pub struct SuspensionDesign {
     pub baseline: Option<Box<Baseline>>,
     /// Part sizes and the pose to build the solids at, if solids are asked for.
     pub solids: Option<SuspensionSolids>,
+    /// The linkage in space (`[suspension.spatial]`, else the front view
+    /// mapped with every pivot axis along x).
+    pub spatial: SpatialDesign,
+    /// The tyre force and the material the joint loads are checked with.
+    pub loads: SuspensionLoads,
+}
+
+/// The `[suspension.spatial]` section: the linkage's hardpoints in space,
+/// ISO 8855 (x forward, y left, z up), mm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpatialDesign {
+    /// Whether the design file gives the section.
+    pub given: bool,
+    /// x of every hardpoint the section does not place, mm.
+    pub x: f64,
+    /// The hardpoints it places, by linkage point index.
+    pub placed: std::collections::BTreeMap<usize, crate::suspension::spatial::planar::Placed>,
+    /// The spatial model (both formulations set up on it at validation).
+    pub model: crate::suspension::spatial::model::Model,
+    /// What its points mean.
+    pub roles: crate::suspension::spatial::figures::Roles,
+}
+
+/// The `[suspension.loads]` section (defaults when absent).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuspensionLoads {
+    /// Force of the road on the tyre at the contact point, ISO 8855
+    /// [longitudinal, lateral, vertical], N.
+    pub tyre_force: [f64; 3],
+    /// Yield strength of the tubes, MPa.
+    pub yield_strength: f64,
+    /// Safety factor on the yield strength.
+    pub safety_factor: f64,
+    /// Young's modulus of the tubes, MPa.
+    pub youngs_modulus: f64,
 }
 
 /// The `[clearance]` section: what the clearance checks cover, and the

@@ -252,6 +252,34 @@ pub struct RawSuspension {
     pub thesis_table: Option<String>,
     pub baseline: Option<String>,
     pub solids: Option<RawSolids>,
+    pub spatial: Option<RawSpatial>,
+    pub loads: Option<RawLoads>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpatial {
+    pub x_mm: Option<f64>,
+    pub hardpoints: Option<BTreeMap<String, RawPlaced>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPlaced {
+    pub at: Option<Vec<f64>>,
+    pub front: Option<Vec<f64>>,
+    pub rear: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawLoads {
+    pub vertical_n: Option<f64>,
+    pub lateral_n: Option<f64>,
+    pub longitudinal_n: Option<f64>,
+    pub yield_strength_mpa: Option<f64>,
+    pub safety_factor: Option<f64>,
+    pub youngs_modulus_mpa: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

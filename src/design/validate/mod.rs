@@ -18,6 +18,7 @@ mod machining;
 mod noncircular;
 mod output;
 mod planetary;
+mod spatial;
 mod steering;
 mod suspension;
 mod trapezoid;

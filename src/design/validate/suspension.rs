@@ -72,7 +72,12 @@ pub(super) fn validate(
         None => None,
         Some(raw) => Some(solids(ctx, raw, &mechanism, travel, vehicle)?),
     };
+    let default_x = solids.as_ref().map_or(0.0, |x| x.sizes.wheel_x);
+    let spatial = super::spatial::spatial(ctx, r.spatial.as_ref(), &mechanism, default_x)?;
+    let loads = super::spatial::loads(ctx, r.loads.as_ref())?;
     Ok(SuspensionDesign {
+        spatial,
+        loads,
         solids,
         thesis_table,
         baseline,

@@ -4,6 +4,7 @@
 
 pub mod clearance;
 pub mod planetary;
+pub mod spatial;
 pub mod suspension;
 
 pub use suspension::SuspensionAnalysis;

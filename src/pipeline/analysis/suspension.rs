@@ -28,6 +28,8 @@ pub struct SuspensionAnalysis {
     pub lateral: (f64, f64),
     /// The baseline design's sweep over the same travel, if one is named.
     pub baseline: Option<BaselineAnalysis>,
+    /// The linkage in space over the same travel.
+    pub spatial: super::spatial::SpatialAnalysis,
 }
 
 /// A baseline suspension swept for comparison.
@@ -162,7 +164,9 @@ pub fn analyse(
             })
         }
     };
+    let spatial = super::spatial::analyse(design, s, &sweep, checks)?;
     Ok(SuspensionAnalysis {
+        spatial,
         baseline,
         sweep,
         drive,

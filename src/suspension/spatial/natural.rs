@@ -6,7 +6,7 @@
 //! two hardpoints shared by both bodies, a spherical joint one; a distance
 //! link is one more distance. A point-on-line joint gives the point's body
 //! its own copy of the point and the line's body a second point on the
-//! line; the copy is held on the line through the two by three linear
+//! line (one it already carries there, else an added one); the copy is held on the line through the two by three linear
 //! equations in one more unknown, the slide along it. No rotation appears,
 //! so this formulation shares no equation with [`super::body`].
 
@@ -20,17 +20,18 @@ use std::collections::BTreeSet;
 const FLAT: f64 = 1e-6;
 
 /// Distance from a point-on-line joint's point to the second point added on
-/// its line, mm.
+/// its line when the line's body carries no other point on it, mm.
 const LINE_LENGTH: f64 = 100.0;
 
 /// A point-on-line joint in natural coordinates: the copy of the point on
 /// the second body stays on the line through `from` and `to` (both fixed
-/// in the first body, `LINE_LENGTH` apart).
+/// in the first body, `length` apart).
 #[derive(Debug, Clone, Copy)]
 struct Line {
     copy: usize,
     from: usize,
     to: usize,
+    length: f64,
 }
 
 /// A solved (or trial) state of the natural-coordinates formulation.
@@ -102,12 +103,23 @@ impl<'a> NaturalSolver<'a> {
             }
             design.push(design[point]);
             let copy = design.len() - 1;
-            design.push(design[point] + vec3(direction).normalize() * LINE_LENGTH);
-            let to = design.len() - 1;
+            let u = vec3(direction).normalize();
+            let on_line = carried[a].iter().copied().find(|&q| {
+                let d = design[q] - design[point];
+                d.norm() > FLAT * LINE_LENGTH && (d - u * d.dot(&u)).norm() < FLAT * d.norm()
+            });
+            let to = match on_line {
+                Some(q) => q,
+                None => {
+                    design.push(design[point] + u * LINE_LENGTH);
+                    carried[a].push(design.len() - 1);
+                    design.len() - 1
+                }
+            };
+            let length = (design[to] - design[point]).norm();
             for p in carried[b].iter_mut().filter(|p| **p == point) {
                 *p = copy;
             }
-            carried[a].push(to);
             if model.owner(point) == b {
                 shown[point] = copy;
             }
@@ -115,6 +127,7 @@ impl<'a> NaturalSolver<'a> {
                 copy,
                 from: point,
                 to,
+                length,
             });
         }
         let ground_points = carried[model.ground].clone();
@@ -134,6 +147,14 @@ impl<'a> NaturalSolver<'a> {
                 next += 1;
             }
         }
+        let axis_pairs: BTreeSet<(usize, usize)> = model
+            .joints
+            .iter()
+            .filter_map(|j| match *j {
+                Joint::Revolute { axis: [p, q], .. } => Some((p.min(q), p.max(q))),
+                _ => None,
+            })
+            .collect();
         let mut pairs: BTreeSet<(usize, usize)> = BTreeSet::new();
         for (b, body) in model.bodies.iter().enumerate() {
             if b == model.ground {
@@ -150,13 +171,17 @@ impl<'a> NaturalSolver<'a> {
                 });
             }
             pts.extend(carried[b].iter().copied().filter(|&p| !fixed(p)));
-            for (p, q) in
-                rigid_pairs(&mut design, &mut column, &mut next, &pts, grounded).map_err(|why| {
-                    ModelError::Degenerate {
-                        why: format!("body `{}` {why}", body.name),
-                    }
-                })?
-            {
+            for (p, q) in rigid_pairs(
+                &mut design,
+                &mut column,
+                &mut next,
+                &pts,
+                grounded,
+                &axis_pairs,
+            )
+            .map_err(|why| ModelError::Degenerate {
+                why: format!("body `{}` {why}", body.name),
+            })? {
                 pairs.insert((p.min(q), p.max(q)));
             }
         }
@@ -242,7 +267,7 @@ impl<'a> NaturalSolver<'a> {
         let mut row = self.distances.len();
         for (k, line) in self.lines.iter().enumerate() {
             let slide = 3 * self.point_unknowns + k;
-            let s = x[slide] / LINE_LENGTH;
+            let s = x[slide] / line.length;
             let (copy, from, to) = (
                 self.at(x, line.copy),
                 self.at(x, line.from),
@@ -256,7 +281,7 @@ impl<'a> NaturalSolver<'a> {
                         jac[(row + i, 3 * c + i)] += d;
                     }
                 }
-                jac[(row + i, slide)] = -e[i] / LINE_LENGTH;
+                jac[(row + i, slide)] = -e[i] / line.length;
             }
             row += 3;
         }
@@ -381,13 +406,17 @@ impl Formulation for NaturalSolver<'_> {
 /// The point pairs whose constant distances make one body rigid. `pts` has
 /// the body's ground points first (`grounded` of them, at most two); an
 /// auxiliary point is appended to `design`/`column` when the body's points
-/// are coplanar and there are four or more of them.
+/// are coplanar and there are four or more of them. Every pair of
+/// `axis_pairs` (a revolute axis, shared with another body) among the
+/// points is listed itself, so the bodies sharing it count its distance
+/// once.
 fn rigid_pairs(
     design: &mut Vec<Vector3<f64>>,
     column: &mut Vec<Option<usize>>,
     next: &mut usize,
     pts: &[usize],
     grounded: usize,
+    axis_pairs: &BTreeSet<(usize, usize)>,
 ) -> Result<Vec<(usize, usize)>, &'static str> {
     if pts.len() < 2 {
         return Ok(Vec::new());
@@ -447,18 +476,35 @@ fn rigid_pairs(
     };
     pairs.extend([(p0, p3), (p1, p3), (p2, p3)]);
     let base = [p0, p1, p2, p3];
+    let mut placed: Vec<usize> = base.to_vec();
     for e in others {
         let unit = |b: usize| (design[e] - design[b]).normalize();
-        let best = (0..4)
-            .map(|skip| {
-                let t: Vec<usize> = (0..4).filter(|&i| i != skip).map(|i| base[i]).collect();
-                let volume = unit(t[0]).dot(&unit(t[1]).cross(&unit(t[2]))).abs();
-                (volume, t)
-            })
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, t)| t)
-            .ok_or("has too few points")?;
+        let must: Vec<usize> = placed
+            .iter()
+            .copied()
+            .filter(|&q| axis_pairs.contains(&(e.min(q), e.max(q))))
+            .take(3)
+            .collect();
+        let pool: Vec<usize> = base.iter().copied().filter(|b| !must.contains(b)).collect();
+        let mut best: Option<(f64, Vec<usize>)> = None;
+        for mask in 0u32..(1 << pool.len()) {
+            if mask.count_ones() as usize + must.len() != 3 {
+                continue;
+            }
+            let mut t = must.clone();
+            t.extend(
+                (0..pool.len())
+                    .filter(|i| mask & (1 << i) != 0)
+                    .map(|i| pool[i]),
+            );
+            let volume = unit(t[0]).dot(&unit(t[1]).cross(&unit(t[2]))).abs();
+            if best.as_ref().is_none_or(|(v, _)| volume > *v) {
+                best = Some((volume, t));
+            }
+        }
+        let (_, best) = best.ok_or("has too few points")?;
         pairs.extend(best.into_iter().map(|b| (e, b)));
+        placed.push(e);
     }
     Ok(pairs)
 }

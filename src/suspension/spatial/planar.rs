@@ -2,7 +2,8 @@
 //! parallel to x. The planar frame (y lateral, z up, the thesis' left
 //! quarter at y < 0) maps to ISO 8855 as (y, z) -> (x0, -y, z), so the
 //! quarter lies at y > 0. The pins of a spanning tree of the bodies become
-//! revolute joints (axis from the pin to an added point 100 mm ahead); every
+//! revolute joints (axis from the pin to one added point 100 mm ahead,
+//! named with a trailing `'`, shared by every body pinned there); every
 //! other pin closes a loop and becomes a point-on-line joint along x, which
 //! leaves the same single degree of freedom without redundant equations
 //! (5 per tree pin and 2 per loop pin: 6 per body less their sum is the
@@ -88,26 +89,18 @@ pub fn from_hardpoints(
                         *c = ca;
                     }
                 }
-                let ahead = match placed.get(&pin.point) {
-                    Some(&Placed::Axis { rear, .. }) => {
-                        *rear_of.entry(pin.point).or_insert_with(|| {
-                            points.push(Point {
-                                name: format!("{}'", points[pin.point].name),
-                                at: rear,
-                            });
-                            points.len() - 1
-                        })
-                    }
-                    _ => {
-                        let at = points[pin.point].at;
-                        let name = format!("{}'{}", points[pin.point].name, joints.len());
-                        points.push(Point {
-                            name,
-                            at: [at[0] + AXIS_LENGTH, at[1], at[2]],
-                        });
-                        points.len() - 1
-                    }
-                };
+                let ahead = *rear_of.entry(pin.point).or_insert_with(|| {
+                    let front = points[pin.point].at;
+                    let at = match placed.get(&pin.point) {
+                        Some(&Placed::Axis { rear, .. }) => rear,
+                        _ => [front[0] + AXIS_LENGTH, front[1], front[2]],
+                    };
+                    points.push(Point {
+                        name: format!("{}'", points[pin.point].name),
+                        at,
+                    });
+                    points.len() - 1
+                });
                 for body in [a, b] {
                     if !bodies[body].points.contains(&ahead) {
                         bodies[body].points.push(ahead);

@@ -1,0 +1,206 @@
+//! `[suspension.spatial]` (the linkage's hardpoints in space) and
+//! `[suspension.loads]` (the tyre force and the tubes' material), with
+//! located errors.
+
+use super::{Ctx, Range, I, K};
+use crate::design::raw::{RawLoads, RawPlaced, RawSpatial};
+use crate::design::{SpatialDesign, Step, SuspensionLoads};
+use crate::error::Result;
+use crate::suspension::spatial::body::BodySolver;
+use crate::suspension::spatial::model::Driver;
+use crate::suspension::spatial::natural::NaturalSolver;
+use crate::suspension::spatial::planar::{from_hardpoints, Placed};
+use crate::suspension::Suspension;
+use std::collections::BTreeMap;
+
+const COORDINATE: Range = Range::closed(-20_000.0, 20_000.0, "mm");
+
+/// Shortest pivot axis (front to rear point), mm.
+const SHORTEST_AXIS: f64 = 1.0;
+
+/// The thesis' largest vertical tyre force, 3 g in bound (Table 5.5), N.
+pub const THESIS_TYRE_FORCE: f64 = 8461.0;
+
+fn hardpoint_path(name: &str) -> [Step<'_>; 4] {
+    [K("suspension"), K("spatial"), K("hardpoints"), K(name)]
+}
+
+/// Three coordinates at `path`, each in range.
+fn triple(ctx: &Ctx<'_>, path: &[Step<'_>], v: &[f64]) -> Result<[f64; 3]> {
+    if v.len() != 3 {
+        return Err(ctx.err(
+            path,
+            format!("{} numbers", v.len()),
+            "three numbers [x, y, z] in mm (ISO 8855: x forward, y left, z up)",
+        ));
+    }
+    let mut out = [0.0; 3];
+    for (k, x) in v.iter().enumerate() {
+        let mut p = path.to_vec();
+        p.push(I(k));
+        out[k] = ctx.num(&p, *x, COORDINATE)?;
+    }
+    Ok(out)
+}
+
+/// One placed hardpoint: `at`, or `front` and `rear` for a pin.
+fn placed(ctx: &Ctx<'_>, name: &str, raw: &RawPlaced, pin: bool) -> Result<Placed> {
+    let path = hardpoint_path(name);
+    let key = |k: &'static str| {
+        let mut p = path.to_vec();
+        p.push(K(k));
+        p
+    };
+    match (&raw.at, &raw.front, &raw.rear) {
+        (Some(at), None, None) => Ok(Placed::Point(triple(ctx, &key("at"), at)?)),
+        (None, Some(front), Some(rear)) => {
+            if !pin {
+                return Err(ctx.err(
+                    &path,
+                    format!("a pivot axis for `{name}`, which only one body carries"),
+                    "front and rear points only for a pin (a hardpoint two or more bodies carry); `at` for any hardpoint",
+                ));
+            }
+            let front = triple(ctx, &key("front"), front)?;
+            let rear = triple(ctx, &key("rear"), rear)?;
+            let length = (0..3)
+                .map(|i| (rear[i] - front[i]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if length < SHORTEST_AXIS {
+                return Err(ctx.err(
+                    &key("rear"),
+                    format!("a point {length:.3e} mm from the front point"),
+                    format!("a rear point at least {SHORTEST_AXIS} mm from the front point"),
+                ));
+            }
+            Ok(Placed::Axis { front, rear })
+        }
+        _ => Err(ctx.err(
+            &path,
+            "neither `at` alone nor `front` and `rear` together",
+            "{ at = [x, y, z] } or, for a pin, { front = [x, y, z], rear = [x, y, z] }, mm",
+        )),
+    }
+}
+
+/// The spatial linkage: the section's hardpoints over the front view's
+/// mapping at `x`, set up (and checked) for both formulations.
+pub(super) fn spatial(
+    ctx: &Ctx<'_>,
+    raw: Option<&RawSpatial>,
+    mechanism: &Suspension,
+    default_x: f64,
+) -> Result<SpatialDesign> {
+    let x = match raw.and_then(|r| r.x_mm) {
+        None => default_x,
+        Some(v) => ctx.num(&[K("suspension"), K("spatial"), K("x_mm")], v, COORDINATE)?,
+    };
+    let l = &mechanism.linkage;
+    let mut placed_points = BTreeMap::new();
+    for (name, p) in raw
+        .and_then(|r| r.hardpoints.as_ref())
+        .into_iter()
+        .flatten()
+    {
+        let Some(point) = l.point(name) else {
+            return Err(ctx.err(
+                &hardpoint_path(name),
+                format!("{name:?}"),
+                "the name of a hardpoint of [suspension.hardpoints]",
+            ));
+        };
+        let pin = l.joints.iter().any(|j| j.point == point);
+        placed_points.insert(point, placed(ctx, name, p, pin)?);
+    }
+    let section = [K("suspension"), K("spatial"), K("hardpoints")];
+    let (model, roles) = from_hardpoints(mechanism, x, &placed_points).map_err(|e| {
+        ctx.err(
+            &section,
+            e.to_string(),
+            "hardpoints and pivot axes that leave the linkage one degree of freedom",
+        )
+    })?;
+    let at = |p: usize| model.points[p].at;
+    let (m, n) = (at(roles.wheel_centre), at(roles.contact));
+    if (m[1] - n[1]).hypot(m[2] - n[2]) < SHORTEST_AXIS {
+        return Err(ctx.err(
+            &section,
+            "the wheel centre and contact point at the same y and z",
+            "a wheel centre above the contact point in the front view (the spin axis is the normal to x and that line)",
+        ));
+    }
+    if let Some([j, k]) = roles.kingpin {
+        if at(j)[2] <= at(k)[2] {
+            return Err(ctx.err(
+                &section,
+                "the upper kingpin point not above the lower one",
+                "the first point of suspension.roles.kingpin above the second",
+            ));
+        }
+    }
+    let driver = Driver::PointZ {
+        point: roles.wheel_centre,
+    };
+    let solvable = BodySolver::new(&model, driver)
+        .map(|_| ())
+        .and_then(|()| NaturalSolver::new(&model, roles.wheel_centre).map(|_| ()));
+    if let Err(e) = solvable {
+        return Err(ctx.err(
+            &section,
+            e.to_string(),
+            "hardpoints away from a dead-centre pose that both spatial formulations can set up",
+        ));
+    }
+    Ok(SpatialDesign {
+        given: raw.is_some(),
+        x,
+        placed: placed_points,
+        model,
+        roles,
+    })
+}
+
+/// `[suspension.loads]`, each field defaulted when absent.
+pub(super) fn loads(ctx: &Ctx<'_>, raw: Option<&RawLoads>) -> Result<SuspensionLoads> {
+    let path = |k: &'static str| [K("suspension"), K("loads"), K(k)];
+    let force = Range::closed(-1e6, 1e6, "N");
+    let get = |v: Option<f64>, default: f64| v.unwrap_or(default);
+    let r = |f: fn(&RawLoads) -> Option<f64>| raw.and_then(f);
+    let vertical = ctx.num(
+        &path("vertical_n"),
+        get(r(|x| x.vertical_n), THESIS_TYRE_FORCE),
+        force,
+    )?;
+    let lateral = ctx.num(&path("lateral_n"), get(r(|x| x.lateral_n), 0.0), force)?;
+    let longitudinal = ctx.num(
+        &path("longitudinal_n"),
+        get(r(|x| x.longitudinal_n), 0.0),
+        force,
+    )?;
+    if vertical == 0.0 && lateral == 0.0 && longitudinal == 0.0 {
+        return Err(ctx.err(
+            &path("vertical_n"),
+            "a tyre force of zero in every direction",
+            "a non-zero tyre force in at least one direction, N",
+        ));
+    }
+    Ok(SuspensionLoads {
+        tyre_force: [longitudinal, lateral, vertical],
+        yield_strength: ctx.num(
+            &path("yield_strength_mpa"),
+            get(r(|x| x.yield_strength_mpa), 355.0),
+            Range::open(0.0, 5000.0, "MPa"),
+        )?,
+        safety_factor: ctx.num(
+            &path("safety_factor"),
+            get(r(|x| x.safety_factor), 1.5),
+            Range::closed(1.0, 20.0, ""),
+        )?,
+        youngs_modulus: ctx.num(
+            &path("youngs_modulus_mpa"),
+            get(r(|x| x.youngs_modulus_mpa), 210_000.0),
+            Range::open(0.0, 1e7, "MPa"),
+        )?,
+    })
+}

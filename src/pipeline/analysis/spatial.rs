@@ -1,0 +1,154 @@
+//! The suspension in space: the travel sweep of the spatial linkage by the
+//! body formulation, the same sweep by natural coordinates (the largest
+//! hardpoint difference is a check), and, where every pivot axis is
+//! parallel to x and the hardpoints are the front view's, the largest
+//! difference from the planar sweep (a check too).
+
+use super::Check;
+use crate::design::{Design, SpatialDesign, Step, SuspensionDesign};
+use crate::error::{Error, Result};
+use crate::suspension::spatial::body::BodySolver;
+use crate::suspension::spatial::figures::{figures, Figures};
+use crate::suspension::spatial::model::Driver;
+use crate::suspension::spatial::natural::NaturalSolver;
+use crate::suspension::spatial::planar::Placed;
+use crate::suspension::spatial::{march, Pose, SolveError};
+use crate::suspension::sweep::{travel_points, Sweep};
+
+/// Largest hardpoint difference between the two spatial formulations, mm.
+pub const FORMULATIONS_AGREE: f64 = 1e-6;
+/// Largest hardpoint difference between the spatial and the planar sweep
+/// where the two describe the same mechanism, mm.
+pub const PLANAR_AGREES: f64 = 1e-9;
+/// Largest continuation step of the spatial sweep, mm of wheel travel.
+pub const STEP: f64 = 2.0;
+
+/// The spatial sweep and its cross-checks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpatialAnalysis {
+    /// Poses over the travel (body formulation), in sweep order.
+    pub poses: Vec<Pose>,
+    /// Their figures against the rest pose.
+    pub figures: Vec<Figures>,
+    /// The rest pose (wheel centre at z = 0).
+    pub rest: Pose,
+    /// Largest hardpoint difference, body vs natural coordinates, mm.
+    pub formulation_difference: f64,
+    /// Largest hardpoint difference from the planar sweep, mm, where every
+    /// pivot axis is along x and the hardpoints are the front view's.
+    pub planar_difference: Option<f64>,
+}
+
+fn sweep_error(design: &Design, e: SolveError) -> Error {
+    let (kind, at) = match e {
+        SolveError::NoAssembly { at } => ("the spatial linkage cannot assemble", at),
+        SolveError::Toggle { at } => ("the spatial linkage reaches a toggle (singular) pose", at),
+    };
+    design.error_at(
+        &[Step::Key("suspension"), Step::Key("travel_mm")],
+        format!("{kind} near wheel-centre z = {at:.3} mm"),
+        "a travel the spatial linkage reaches from the design pose without a toggle",
+    )
+}
+
+/// Whether the spatial model is the front view mapped: every placed point
+/// and pivot axis at the planar hardpoint's y and z (x free), so every
+/// axis is along x.
+pub fn is_front_view(s: &SuspensionDesign) -> bool {
+    let l = &s.mechanism.linkage;
+    let same = |k: usize, p: [f64; 3]| {
+        let q = l.points[k].at;
+        p[1] == -q[0] && p[2] == q[1]
+    };
+    s.spatial.placed.iter().all(|(&k, placed)| match *placed {
+        Placed::Point(p) => same(k, p),
+        Placed::Axis { front, rear } => same(k, front) && same(k, rear),
+    })
+}
+
+fn largest_difference(a: &[Pose], b: &[Pose]) -> f64 {
+    a.iter()
+        .zip(b)
+        .flat_map(|(p, q)| p.points.iter().zip(&q.points))
+        .map(|(u, v)| (0..3).map(|i| (u[i] - v[i]).powi(2)).sum::<f64>().sqrt())
+        .fold(0.0, f64::max)
+}
+
+/// Largest difference of every hardpoint of the front view from its
+/// planar position (y = -y, z = z, x at its design value), mm.
+fn planar_difference(sp: &SpatialDesign, poses: &[Pose], planar: &Sweep) -> f64 {
+    let model = &sp.model;
+    poses
+        .iter()
+        .zip(&planar.poses)
+        .flat_map(|(p, q)| {
+            q.points.iter().enumerate().map(move |(k, at)| {
+                let got = p.points[k];
+                let x = model.points[k].at[0];
+                (got[0] - x)
+                    .abs()
+                    .max((got[1] + at[0]).abs())
+                    .max((got[2] - at[1]).abs())
+            })
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Sweep the spatial linkage over the design's travel (the planar sweep's
+/// wheel-centre heights); push the cross-checks.
+pub fn analyse(
+    design: &Design,
+    s: &SuspensionDesign,
+    planar: &Sweep,
+    checks: &mut Vec<Check>,
+) -> Result<SpatialAnalysis> {
+    let sp = &s.spatial;
+    let (model, roles) = (&sp.model, &sp.roles);
+    let zs = travel_points(s.travel, s.sweep_poses);
+    let setup = |e: crate::suspension::spatial::model::ModelError| {
+        design.error_at(
+            &[Step::Key("suspension"), Step::Key("spatial")],
+            e.to_string(),
+            "hardpoints both spatial formulations can set up",
+        )
+    };
+    let body = BodySolver::new(
+        model,
+        Driver::PointZ {
+            point: roles.wheel_centre,
+        },
+    )
+    .map_err(setup)?;
+    let natural = NaturalSolver::new(model, roles.wheel_centre).map_err(setup)?;
+    let poses = march(&body, &zs, STEP).map_err(|e| sweep_error(design, e))?;
+    let rest = march(&body, &[0.0], STEP)
+        .map_err(|e| sweep_error(design, e))?
+        .remove(0);
+    let by_natural = march(&natural, &zs, STEP).map_err(|e| sweep_error(design, e))?;
+    let formulation_difference = largest_difference(&poses, &by_natural);
+    checks.push(Check::at_most(
+        "suspension-spatial-formulations-agree".into(),
+        "largest hardpoint difference over the sweep, spatial body formulation vs natural coordinates".into(),
+        formulation_difference,
+        FORMULATIONS_AGREE,
+        "mm",
+    ));
+    let planar_difference = is_front_view(s).then(|| planar_difference(sp, &poses, planar));
+    if let Some(d) = planar_difference {
+        checks.push(Check::at_most(
+            "suspension-spatial-equals-planar".into(),
+            "every pivot axis along x: largest hardpoint difference over the sweep, spatial vs front-view solver".into(),
+            d,
+            PLANAR_AGREES,
+            "mm",
+        ));
+    }
+    let figures = poses.iter().map(|p| figures(roles, p, &rest)).collect();
+    Ok(SpatialAnalysis {
+        poses,
+        figures,
+        rest,
+        formulation_difference,
+        planar_difference,
+    })
+}
