@@ -168,3 +168,62 @@ fn a_refused_spatial_section_exits_2_and_writes_nothing() {
     );
     assert!(!dir.path().join("out").exists());
 }
+
+fn check_of<'a>(a: &'a Analysis, id: &str) -> &'a ackerforge::pipeline::analysis::Check {
+    a.checks.iter().find(|c| c.id == id).expect(id)
+}
+
+#[test]
+fn joint_loads_balance_and_a_thin_wall_fails_the_stress_check() {
+    let lateral = common::template_with(
+        "vertical_n = 8461.0",
+        "vertical_n = 8461.0\nlateral_n = -3000.0\nlongitudinal_n = 1500.0",
+    );
+    for text in [
+        std::fs::read_to_string(common::template()).unwrap(),
+        lateral,
+        tilted_text(),
+    ] {
+        let (_, a) = analysis(&text);
+        for id in [
+            "suspension-loads-free-bodies",
+            "suspension-loads-spring-power",
+            "suspension-tube-stress",
+            "suspension-tube-buckling",
+        ] {
+            let c = check_of(&a, id);
+            assert!(c.pass, "{id}: {c:?}");
+        }
+        assert!(check_of(&a, "suspension-loads-free-bodies").value <= 1e-6);
+        let loads = a.suspension.as_ref().unwrap().loads.as_ref().unwrap();
+        assert_eq!(loads.links.len(), 5);
+        assert!(loads
+            .links
+            .iter()
+            .all(|k| k.tension + k.compression > 100.0));
+        assert!(
+            loads.poses.iter().all(|p| p.spring_tension < 0.0),
+            "the spring is compressed in bound"
+        );
+    }
+    let (_, thin) = analysis(&common::template_with(
+        "tube_wall_mm = 3.0",
+        "tube_wall_mm = 0.2",
+    ));
+    let stress = check_of(&thin, "suspension-tube-stress");
+    assert!(!stress.pass && stress.value > stress.limit, "{stress:?}");
+    let (_, slender) = analysis(&common::template_with(
+        "youngs_modulus_mpa = 210000.0",
+        "youngs_modulus_mpa = 1000.0",
+    ));
+    let buckling = check_of(&slender, "suspension-tube-buckling");
+    assert!(!buckling.pass && buckling.value < 1.0, "{buckling:?}");
+    let err = refusal(&common::template_with(
+        "safety_factor = 1.5",
+        "safety_factor = 0.5",
+    ));
+    assert!(
+        err.contains("suspension.loads.safety_factor") && err.contains("[1, 20]"),
+        "{err}"
+    );
+}

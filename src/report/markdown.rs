@@ -68,6 +68,10 @@ pub fn report(design: &Design, outcome: &Outcome, plots: &[(String, String)]) ->
     }
     if let (Some(s), Some(sa)) = (&design.suspension, &a.suspension) {
         suspension_section(w, s, sa);
+        super::spatial_markdown::section(w, s, &sa.spatial);
+        if let Some(l) = &sa.loads {
+            super::spatial_markdown::loads_section(w, s, l);
+        }
     }
     if let Some(pa) = &a.planetary {
         planetary_section(w, pa);

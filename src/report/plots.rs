@@ -18,6 +18,10 @@ pub fn all(design: &Design, outcome: &Outcome) -> Vec<(String, String)> {
     };
     if let (Some(s), Some(sa)) = (&design.suspension, &outcome.analysis.suspension) {
         out.extend(super::suspension_plots::plots(s, sa));
+        out.extend(super::spatial_plots::plots(
+            &sa.spatial,
+            s.spatial.roles.wheel_centre,
+        ));
     }
     if let Some(ca) = &outcome.analysis.clearance {
         out.extend(super::clearance_plots::plots(ca));

@@ -111,5 +111,7 @@ pub fn suspension_json(s: &SuspensionDesign, a: &SuspensionAnalysis) -> Value {
             "road_mm": x.road_text,
             "instants": a.instants.iter().map(|i| instant_json(m, i)).collect::<Vec<_>>(),
         })),
+        "spatial": super::spatial_json::spatial_json(s, &a.spatial),
+        "loads": a.loads.as_ref().map(|l| super::spatial_json::loads_json(s, l)),
     })
 }

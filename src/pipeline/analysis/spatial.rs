@@ -152,3 +152,189 @@ pub fn analyse(
         planar_difference,
     })
 }
+
+/// Largest relative free-body and power-balance residual of the loads.
+pub const LOADS_AGREE: f64 = 1e-6;
+
+/// The axial load of a link with two pins, over the sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkLoad {
+    /// The body.
+    pub body: String,
+    /// Its pins (from, to).
+    pub pins: [String; 2],
+    /// Pin to pin, mm.
+    pub length: f64,
+    /// Largest tension and largest compression (positive), N.
+    pub tension: f64,
+    /// Largest compression, N (positive).
+    pub compression: f64,
+    /// Largest axial stress in the tube, MPa (None without tube sizes).
+    pub stress: Option<f64>,
+    /// Euler buckling load (pinned ends) over the largest compression
+    /// (None without tube sizes; infinite without compression).
+    pub buckling_margin: Option<f64>,
+}
+
+/// The joint loads over the sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadsAnalysis {
+    /// Per pose, in sweep order.
+    pub poses: Vec<crate::suspension::spatial::loads::PoseLoads>,
+    /// Two-pin links' axial loads.
+    pub links: Vec<LinkLoad>,
+    /// Largest free-body residual (relative).
+    pub equilibrium: f64,
+    /// Largest spring-tension difference, power balance vs solve (relative).
+    pub power: f64,
+}
+
+/// The joint loads over the travel for the design's tyre force; None
+/// without a spring (nothing holds the linkage's degree of freedom).
+pub fn analyse_loads(
+    design: &Design,
+    s: &SuspensionDesign,
+    checks: &mut Vec<Check>,
+) -> Result<Option<LoadsAnalysis>> {
+    use crate::suspension::spatial::loads::{sweep_loads, LoadCase};
+    let sp = &s.spatial;
+    let (model, roles) = (&sp.model, &sp.roles);
+    let Some(spring) = roles.spring else {
+        return Ok(None);
+    };
+    let body = BodySolver::new(
+        model,
+        Driver::PointZ {
+            point: roles.wheel_centre,
+        },
+    )
+    .map_err(|e| {
+        design.error_at(
+            &[Step::Key("suspension"), Step::Key("spatial")],
+            e.to_string(),
+            "hardpoints both spatial formulations can set up",
+        )
+    })?;
+    let knuckle = model.owner(roles.contact);
+    let case = LoadCase {
+        contact: (knuckle, roles.contact),
+        tyre_force: s.loads.tyre_force,
+        spring,
+    };
+    let zs = travel_points(s.travel, s.sweep_poses);
+    let poses = sweep_loads(&body, &zs, STEP, &case).map_err(|e| sweep_error(design, e))?;
+    let equilibrium = poses.iter().map(|p| p.equilibrium).fold(0.0, f64::max);
+    let power = poses.iter().map(|p| p.power).fold(0.0, f64::max);
+    checks.push(Check::at_most(
+        "suspension-loads-free-bodies".into(),
+        "joint reactions by virtual work (Jacobian): largest free-body residual of any link over the sweep, relative to the tyre force".into(),
+        equilibrium,
+        LOADS_AGREE,
+        "",
+    ));
+    checks.push(Check::at_most(
+        "suspension-loads-spring-power".into(),
+        "spring tension by virtual work vs by power balance over the pose rates, largest relative difference over the sweep".into(),
+        power,
+        LOADS_AGREE,
+        "",
+    ));
+    let tube = s
+        .solids
+        .as_ref()
+        .map(|x| (x.sizes.tube_diameter, x.sizes.tube_wall));
+    let l = &s.mechanism.linkage;
+    let mut links = Vec::new();
+    for (b, spec) in model.bodies.iter().enumerate() {
+        if b == model.ground || b == knuckle || b >= l.bodies.len() {
+            continue;
+        }
+        let pins: Vec<usize> = l.bodies[b]
+            .points
+            .iter()
+            .copied()
+            .filter(|&p| l.joints.iter().any(|j| j.point == p))
+            .collect();
+        let [from, to] = pins[..] else { continue };
+        let length = model.distance(from, to);
+        let (mut tension, mut compression) = (0.0f64, 0.0f64);
+        for pl in &poses {
+            let at = |p: usize| {
+                pl.reactions
+                    .iter()
+                    .find(|r| r.body == b && r.point == p)
+                    .map(|r| nalgebra::Vector3::from(r.at))
+            };
+            let (Some(pa), Some(pb)) = (at(from), at(to)) else {
+                continue;
+            };
+            let u = (pb - pa).normalize();
+            let axial: f64 = pl
+                .reactions
+                .iter()
+                .filter(|r| r.body == b && r.point == to)
+                .map(|r| nalgebra::Vector3::from(r.force).dot(&u))
+                .sum();
+            tension = tension.max(axial);
+            compression = compression.max(-axial);
+        }
+        let (stress, buckling_margin) = match tube {
+            None => (None, None),
+            Some((d, wall)) => {
+                let inner = d - 2.0 * wall;
+                let area = std::f64::consts::PI / 4.0 * (d * d - inner * inner);
+                let second_moment = std::f64::consts::PI / 64.0 * (d.powi(4) - inner.powi(4));
+                let euler = std::f64::consts::PI.powi(2) * s.loads.youngs_modulus * second_moment
+                    / (length * length);
+                let margin = if compression > 0.0 {
+                    euler / compression
+                } else {
+                    f64::INFINITY
+                };
+                (Some(tension.max(compression) / area), Some(margin))
+            }
+        };
+        links.push(LinkLoad {
+            body: spec.name.clone(),
+            pins: [
+                model.points[from].name.clone(),
+                model.points[to].name.clone(),
+            ],
+            length,
+            tension,
+            compression,
+            stress,
+            buckling_margin,
+        });
+    }
+    if tube.is_some() {
+        let allowed = s.loads.yield_strength / s.loads.safety_factor;
+        let worst_stress = links.iter().filter_map(|k| k.stress).fold(0.0, f64::max);
+        let worst_margin = links
+            .iter()
+            .filter_map(|k| k.buckling_margin)
+            .fold(f64::INFINITY, f64::min);
+        checks.push(Check::at_most(
+            "suspension-tube-stress".into(),
+            format!("largest axial stress of a two-pin link tube over the sweep, against yield {} MPa / safety factor {}", s.loads.yield_strength, s.loads.safety_factor),
+            worst_stress,
+            allowed,
+            "MPa",
+        ));
+        if worst_margin.is_finite() {
+            checks.push(Check::above(
+                "suspension-tube-buckling".into(),
+                "smallest Euler buckling margin (pinned ends) of a compressed two-pin link tube over the sweep".into(),
+                worst_margin,
+                1.0,
+                "",
+            ));
+        }
+    }
+    Ok(Some(LoadsAnalysis {
+        poses,
+        links,
+        equilibrium,
+        power,
+    }))
+}

@@ -30,6 +30,8 @@ pub struct SuspensionAnalysis {
     pub baseline: Option<BaselineAnalysis>,
     /// The linkage in space over the same travel.
     pub spatial: super::spatial::SpatialAnalysis,
+    /// Its joint loads for the design's tyre force (None without a spring).
+    pub loads: Option<super::spatial::LoadsAnalysis>,
 }
 
 /// A baseline suspension swept for comparison.
@@ -165,7 +167,9 @@ pub fn analyse(
         }
     };
     let spatial = super::spatial::analyse(design, s, &sweep, checks)?;
+    let loads = super::spatial::analyse_loads(design, s, checks)?;
     Ok(SuspensionAnalysis {
+        loads,
         spatial,
         baseline,
         sweep,

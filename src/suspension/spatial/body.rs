@@ -315,6 +315,62 @@ impl<'a> BodySolver<'a> {
         }
     }
 
+    /// d(point as carried by `body`)/d(state), 3 x unknowns: the virtual
+    /// displacement of the point, so a force F there does the generalised
+    /// force `J^T F`.
+    pub fn point_jacobian(&self, state: &BodyState, body: usize, point: usize) -> DMatrix<f64> {
+        let mut jac = DMatrix::zeros(3, self.unknowns());
+        let (_, w) = self.carried(state, body, point);
+        for (i, e) in [Vector3::x(), Vector3::y(), Vector3::z()]
+            .iter()
+            .enumerate()
+        {
+            self.add_point(&mut jac, i, body, &w, e, 1.0);
+        }
+        jac
+    }
+
+    /// A hardpoint's position as carried by `body`, mm.
+    pub fn carried_point(&self, state: &BodyState, body: usize, point: usize) -> Vector3<f64> {
+        self.carried(state, body, point).0
+    }
+
+    /// The revolute joint's rotation-row directions `ua x nb` (two per
+    /// revolute) at `state`: the moment axes the joint carries.
+    pub fn revolute_moment_axes(
+        &self,
+        state: &BodyState,
+        joint: usize,
+    ) -> Option<[Vector3<f64>; 2]> {
+        let Joint::Revolute {
+            bodies: [a, b],
+            axis,
+        } = self.model.joints[joint]
+        else {
+            return None;
+        };
+        let (n1, n2) = self.rotation_axis(axis);
+        let ua = self.frame(state, a).1 * n1.cross(&n2);
+        let rot_b = self.frame(state, b).1;
+        Some([ua.cross(&(rot_b * n1)), ua.cross(&(rot_b * n2))])
+    }
+
+    /// The point-on-line joint's two line normals at `state` (fixed in
+    /// its first body).
+    pub fn line_normals(&self, state: &BodyState, joint: usize) -> Option<[Vector3<f64>; 2]> {
+        let Joint::PointOnLine {
+            bodies: [a, _],
+            direction,
+            ..
+        } = self.model.joints[joint]
+        else {
+            return None;
+        };
+        let (n1, n2) = perpendiculars(&vec3(direction).normalize());
+        let rot_a = self.frame(state, a).1;
+        Some([rot_a * n1, rot_a * n2])
+    }
+
     /// The constraint residual (joint equations, then the driver's).
     pub fn residual(&self, state: &BodyState, target: f64) -> DVector<f64> {
         self.assemble(state, target).0

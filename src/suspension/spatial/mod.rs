@@ -17,6 +17,7 @@
 
 pub mod body;
 pub mod figures;
+pub mod loads;
 pub mod model;
 pub mod natural;
 pub mod planar;
