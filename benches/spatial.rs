@@ -8,6 +8,7 @@ mod designs;
 
 use ackerforge::design::Design;
 use ackerforge::suspension::spatial::body::BodySolver;
+use ackerforge::suspension::spatial::loads::{sweep_loads, LoadCase};
 use ackerforge::suspension::spatial::model::Driver;
 use ackerforge::suspension::spatial::natural::NaturalSolver;
 use ackerforge::suspension::spatial::planar::from_planar;
@@ -55,6 +56,31 @@ fn benches(c: &mut Criterion) {
     c.bench_function(
         "spatial sweep 101 poses over -250..250 mm, thesis linkage (7 bodies)",
         |b| b.iter(|| march(&thesis_solver, black_box(&thesis_zs), 5.0)),
+    );
+    // The template as the pipeline solves it: [suspension.spatial]'s model,
+    // steps of at most 2 mm, with the tyre-force loads at every pose.
+    let sp = &sd.spatial;
+    let driver = Driver::PointZ {
+        point: sp.roles.wheel_centre,
+    };
+    let designed = BodySolver::new(&sp.model, driver).unwrap();
+    let near = designed.track(&designed.design_state(), -1.0, 2.0).unwrap();
+    c.bench_function(
+        "spatial pose, thesis template as designed (tangent predictor + Newton, 1 mm)",
+        |b| b.iter(|| designed.track(black_box(&near), black_box(0.0), 2.0)),
+    );
+    c.bench_function(
+        "spatial sweep 101 poses, thesis template as designed (the pipeline's sweep)",
+        |b| b.iter(|| march(&designed, black_box(&thesis_zs), 2.0)),
+    );
+    let case = LoadCase {
+        contact: (sp.model.owner(sp.roles.contact), sp.roles.contact),
+        tyre_force: sd.loads.tyre_force,
+        spring: sp.roles.spring.unwrap(),
+    };
+    c.bench_function(
+        "spatial joint loads 101 poses, thesis template as designed",
+        |b| b.iter(|| sweep_loads(&designed, black_box(&thesis_zs), 2.0, &case)),
     );
 }
 
