@@ -518,3 +518,25 @@ fn closed_pairs_build_over_the_documented_pressure_angles() {
         }
     }
 }
+
+/// The planetary gears' STEP files stay lean: at most 8 faces per tooth
+/// plus 8 for the body (end planes, bore, keyway, rim), and the 90-tooth
+/// ring under 1.5 MB.
+#[test]
+fn planetary_step_files_have_few_faces_and_the_ring_is_small() {
+    let (_, build) = common::thesis_build();
+    let chosen = build.analysis.planetary.as_ref().unwrap().chosen();
+    for (name, teeth) in ["sun", "planet", "ring"].into_iter().zip(chosen.teeth) {
+        let path = format!("step/planetary-{name}.step");
+        let bytes = build.files.get(&path).expect("STEP file");
+        let text = std::str::from_utf8(bytes).unwrap();
+        let faces = text.matches("ADVANCED_FACE(").count();
+        assert!(
+            faces <= 8 * teeth as usize + 8,
+            "{path}: {faces} faces for {teeth} teeth"
+        );
+        if name == "ring" {
+            assert!(bytes.len() < 1_500_000, "{path}: {} bytes", bytes.len());
+        }
+    }
+}
