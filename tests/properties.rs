@@ -113,3 +113,103 @@ proptest! {
         }
     }
 }
+
+/// The template with its gear trains changed: the non-circular pairs'
+/// module, pressure angle and backlash, the planetary ratio and module, and
+/// the kingpin bevels' ratio (with their tooth counts). The sector body is
+/// made smaller (a module below the roots of the smallest module's teeth)
+/// and the arc fit tighter: a profile error e on a pitch radius r is a
+/// transmission error of about e / r, and kingpin bevels of 2:1 behind a
+/// planetary 7:1 or 8:1 shrink the smallest pitch radii until the
+/// template's 0.1 um fit gives up to 1.05e-4 deg against the 1e-4 deg
+/// limit.
+fn gearbox_text(
+    module: f64,
+    pressure_angle: f64,
+    backlash: f64,
+    planetary: (f64, f64),
+    kingpin_ratio: f64,
+) -> String {
+    let text = std::fs::read_to_string(template()).unwrap();
+    let edits = [
+        ("module_mm = 3 ", format!("module_mm = {module} ")),
+        ("body_radius_mm = 35", "body_radius_mm = 26".to_string()),
+        (
+            "outline_tolerance_mm = 0.0001",
+            "outline_tolerance_mm = 0.00005".to_string(),
+        ),
+        (
+            "pressure_angle_deg = 20        # basic rack",
+            format!("pressure_angle_deg = {pressure_angle} # basic rack"),
+        ),
+        (
+            "normal_backlash_mm = 0.10",
+            format!("normal_backlash_mm = {backlash}"),
+        ),
+        (
+            "planetary_ratio = 6.0",
+            format!("planetary_ratio = {}", planetary.0),
+        ),
+        ("module_mm = 1.25", format!("module_mm = {}", planetary.1)),
+        (
+            "kingpin_bevel_ratio = 1.0",
+            format!("kingpin_bevel_ratio = {kingpin_ratio}"),
+        ),
+        (
+            "ratio_of = \"kingpin_bevel_ratio\"\nteeth = [20, 20]",
+            format!(
+                "ratio_of = \"kingpin_bevel_ratio\"\nteeth = [20, {}]",
+                (20.0 * kingpin_ratio).round()
+            ),
+        ),
+    ];
+    let mut text = text.replace("reference = \"thesis\"", "reference = \"none\"");
+    for (from, to) in edits {
+        assert!(text.contains(from), "template lacks {from:?}");
+        text = text.replacen(from, &to, 1);
+    }
+    text
+}
+
+proptest! {
+    // A fixed seed: CI runs the cases run here.
+    #![proptest_config(ProptestConfig {
+        cases: 16,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_217),
+        ..ProptestConfig::default()
+    })]
+
+    /// Gear trains other than the thesis' (modules 2-4 mm, pressure angles
+    /// 17.5-22.5 deg, backlash 0.06-0.2 mm, planetary 4:1 to 8:1, kingpin
+    /// bevels 1:1 to 2:1): accepted, built, every check passing; or, for
+    /// 8:1 behind 1:1 kingpin bevels, refused because the front-2ws drive
+    /// pitch curve turns concave, as it must be. (Also refused, and left
+    /// out of the ranges: 25 deg, where the rack's 0.38 m tip radius no
+    /// longer fits its tooth; backlash below about 0.05 mm, which the
+    /// spec's centre-distance tolerance closes.)
+    #[test]
+    fn gearbox_variants_pass_every_check(
+        module in prop::sample::select(vec![2.0, 2.5, 3.0, 4.0]),
+        pressure_angle in 17.5f64..22.5,
+        backlash in 0.06f64..0.2,
+        planetary in prop::sample::select(vec![(4.0, 1.25), (5.0, 1.0), (6.0, 1.5), (7.0, 1.25), (8.0, 1.0)]),
+        kingpin_ratio in prop::sample::select(vec![1.0, 1.5, 2.0]),
+    ) {
+        let text = gearbox_text(module, pressure_angle, backlash, planetary, kingpin_ratio);
+        let design = design_from(&text);
+        if planetary.0 == 8.0 && kingpin_ratio == 1.0 {
+            let refused = match &design {
+                Err(e) => e.to_string(),
+                Ok(d) => run(d).err().map(|e| e.to_string()).unwrap_or_default(),
+            };
+            prop_assert!(refused.contains("concave"), "{refused}");
+            return Ok(());
+        }
+        prop_assert!(design.is_ok(), "refused: {:?}", design.err());
+        let build = run(&design.unwrap());
+        prop_assert!(build.is_ok(), "{:?}", build.err());
+        let build = build.unwrap();
+        let failed: Vec<_> = build.failed_checks().iter().map(|c| format!("{} = {}", c.id, c.value)).collect();
+        prop_assert!(failed.is_empty(), "{:?}", failed);
+    }
+}

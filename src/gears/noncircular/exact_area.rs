@@ -8,8 +8,8 @@ use super::teeth::Generator;
 use crate::geometry::region::{polar_turn, polygon_area};
 
 /// Points of the toothed run (as the outline's: tip land from `s_start`,
-/// spaces first..=last with their lands, tip land to `s_end`), each piece
-/// sampled at `per_piece` equal steps of its parameter.
+/// spaces first..=last with their lands, tip land to `s_end`), each smooth
+/// piece sampled at `per_piece` equal steps of its parameter.
 fn run_points(
     generator: &Generator<'_, '_>,
     (first, last): (i64, i64),
@@ -23,12 +23,21 @@ fn run_points(
         }
     };
     let tip = |s: f64| generator.tip_point(s);
+    // The cutter profile's joints (flank, tip rounding, tip land), where
+    // the space's curvature jumps: each space is sampled in smooth pieces
+    // between them, so that the extrapolation's error expansion holds.
+    let breaks = generator.cutter().breaks();
     let mut s_prev = s_start;
     for k in first..=last {
         let (w_left, s_left) = generator.flank_top(k, false);
         let (w_right, s_right) = generator.flank_top(k, true);
         piece(&tip, s_prev, s_left);
-        piece(&|t: f64| generator.space_point(k, -t), -w_left, -w_right);
+        let mut joints = vec![w_left];
+        joints.extend(breaks.iter().rev().filter(|&&b| b < w_left && b > w_right));
+        joints.push(w_right);
+        for pair in joints.windows(2) {
+            piece(&|t: f64| generator.space_point(k, -t), -pair[0], -pair[1]);
+        }
         s_prev = s_right;
     }
     piece(&tip, s_prev, s_end);
@@ -75,7 +84,7 @@ pub fn closed_area(generator: &Generator<'_, '_>, spaces: (i64, i64), run: (f64,
 }
 
 /// Steps per piece of the coarser sampling.
-const PER_PIECE: usize = 48;
+const PER_PIECE: usize = 16;
 
 /// Chord areas fall short by O(h^2): extrapolate from two samplings.
 fn richardson(area: impl Fn(usize) -> f64) -> f64 {
