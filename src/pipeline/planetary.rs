@@ -139,15 +139,18 @@ pub(crate) fn round_gear_dxf(
     );
     doc.centre_mark("CENTER", [0.0, 0.0], centre_size);
     let bytes = doc.to_bytes()?;
-    let read = dxf::read(&bytes, path)?;
-    let Some(outline) = read
-        .polylines
+    let outline = reread_outline(&bytes, path)?;
+    Ok((bytes, outline))
+}
+
+/// The closed OUTLINE polyline of a gear drawing, re-read from its bytes.
+pub(crate) fn reread_outline(bytes: &[u8], path: &str) -> Result<BulgePolyline> {
+    let read = dxf::read(bytes, path)?;
+    read.polylines
         .into_iter()
         .find(|q| q.layer == "OUTLINE" && q.closed)
-    else {
-        return Err(Error::io(path, "no closed OUTLINE polyline when re-read"));
-    };
-    Ok((bytes, outline.polyline))
+        .map(|q| q.polyline)
+        .ok_or_else(|| Error::io(path, "no closed OUTLINE polyline when re-read"))
 }
 
 /// Carrier plate thickness, mm (assumption).

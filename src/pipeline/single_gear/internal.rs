@@ -15,8 +15,7 @@ use crate::pipeline::analysis::Check;
 use crate::pipeline::datasheet::check_rows;
 use crate::pipeline::planetary::{involute_deviation, ExactTooth};
 use crate::pipeline::ring::{roll_in_ring, PIN_MODULES, RIM_MODULES};
-use crate::pipeline::{Part, Solids};
-use std::collections::BTreeMap;
+use crate::pipeline::Solids;
 use std::f64::consts::PI;
 
 /// The gear's part id (file names, check ids).
@@ -339,28 +338,14 @@ pub fn build(p: &InternalParams) -> std::result::Result<GearBuild, Result<Refusa
         p.mate_teeth
     ));
     md.push_str(&check_rows(&own));
-    let (sheet_json, sheet_md) = (
-        format!("datasheets/{ID}.json"),
-        format!("datasheets/{ID}.md"),
+    let part = super::sheet_part(
+        &mut files,
+        (ID, "internal-gear"),
+        path,
+        sheet.clone(),
+        md,
+        solid_files,
     );
-    files.add(
-        &sheet_json,
-        crate::export::json::to_text(&sheet).into_bytes(),
-    );
-    files.add(&sheet_md, md.into_bytes());
-    let part = Part {
-        id: ID.into(),
-        kind: "internal-gear",
-        files: BTreeMap::from([
-            ("dxf", path),
-            ("datasheet-json", sheet_json),
-            ("datasheet-md", sheet_md),
-        ])
-        .into_iter()
-        .chain(solid_files)
-        .collect(),
-        properties: sheet.clone(),
-    };
     Ok(GearBuild {
         files,
         parts: vec![part],

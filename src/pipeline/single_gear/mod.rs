@@ -8,11 +8,12 @@ pub mod internal;
 pub mod spur;
 
 use crate::error::{Error, Result};
-use crate::export::dxf::{self, DxfDocument};
+use crate::export::dxf::DxfDocument;
 use crate::export::OutputSet;
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::pipeline::analysis::Check;
 use crate::pipeline::Part;
+use std::collections::BTreeMap;
 
 /// A built single gear: its files, manifest entries, checks and the data
 /// sheet's figures (also the command's summary).
@@ -64,15 +65,8 @@ pub(crate) fn gear_drawing(
         &format!("OUTLINE arc-fitted to {tolerance:e} mm; mm"),
     );
     let bytes = doc.to_bytes()?;
-    let read = dxf::read(&bytes, path)?;
-    let Some(outline) = read
-        .polylines
-        .into_iter()
-        .find(|q| q.layer == "OUTLINE" && q.closed)
-    else {
-        return Err(Error::io(path, "no closed OUTLINE polyline when re-read"));
-    };
-    Ok((bytes, outline.polyline))
+    let outline = crate::pipeline::planetary::reread_outline(&bytes, path)?;
+    Ok((bytes, outline))
 }
 
 /// Smallest and largest distance from the centre of the outline's points
@@ -89,4 +83,39 @@ pub(crate) fn radius_range(outline: &BulgePolyline) -> (f64, f64) {
 /// The data sheet's checks: those whose id ends with the part id.
 pub(crate) fn own_checks<'a>(checks: &'a [Check], id: &str) -> Vec<&'a Check> {
     checks.iter().filter(|c| c.id.ends_with(id)).collect()
+}
+
+/// Write gear `id`'s data sheet (`sheet` as JSON, `markdown`) into `files`
+/// and return its manifest part: the DXF at `dxf_path`, both data sheets
+/// and the `solid_files` (STEP, STL) by format.
+pub(crate) fn sheet_part(
+    files: &mut OutputSet,
+    (id, kind): (&str, &'static str),
+    dxf_path: String,
+    sheet: serde_json::Value,
+    markdown: String,
+    solid_files: impl IntoIterator<Item = (&'static str, String)>,
+) -> Part {
+    let (sheet_json, sheet_md) = (
+        format!("datasheets/{id}.json"),
+        format!("datasheets/{id}.md"),
+    );
+    files.add(
+        &sheet_json,
+        crate::export::json::to_text(&sheet).into_bytes(),
+    );
+    files.add(&sheet_md, markdown.into_bytes());
+    Part {
+        id: id.into(),
+        kind,
+        files: BTreeMap::from([
+            ("dxf", dxf_path),
+            ("datasheet-json", sheet_json),
+            ("datasheet-md", sheet_md),
+        ])
+        .into_iter()
+        .chain(solid_files)
+        .collect(),
+        properties: sheet,
+    }
 }

@@ -18,8 +18,7 @@ use crate::geometry::arcfit::BulgePolyline;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::datasheet::SpurSheet;
 use crate::pipeline::planetary::{involute_deviation, ExactTooth};
-use crate::pipeline::{rolled_checks, Part, Solids};
-use std::collections::BTreeMap;
+use crate::pipeline::{rolled_checks, Solids};
 use std::f64::consts::PI;
 
 /// The gear's part id (file names, check ids).
@@ -397,28 +396,14 @@ fn make(
         ("volume", format!("{volume:.1} mm^3")),
     ];
     let md = sheet.markdown_with(&rows, &own);
-    let (sheet_json, sheet_md) = (
-        format!("datasheets/{ID}.json"),
-        format!("datasheets/{ID}.md"),
+    let part = super::sheet_part(
+        &mut files,
+        (ID, "spur-gear"),
+        path,
+        json.clone(),
+        md,
+        solid_files,
     );
-    files.add(
-        &sheet_json,
-        crate::export::json::to_text(&json).into_bytes(),
-    );
-    files.add(&sheet_md, md.into_bytes());
-    let part = Part {
-        id: ID.into(),
-        kind: "spur-gear",
-        files: BTreeMap::from([
-            ("dxf", path),
-            ("datasheet-json", sheet_json),
-            ("datasheet-md", sheet_md),
-        ])
-        .into_iter()
-        .chain(solid_files)
-        .collect(),
-        properties: json.clone(),
-    };
     Ok(Ok(GearBuild {
         files,
         parts: vec![part],
