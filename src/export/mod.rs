@@ -4,6 +4,7 @@
 //! renamed into place only when every file was written, so a failure
 //! leaves no half-written file under a final name.
 
+pub mod cap_flip;
 pub mod dxf;
 pub mod json;
 pub mod sha256;

@@ -6,7 +6,9 @@
 //! truck-meshalgo 0.4.0 left 1104 unmatched edges on a gear solid (not
 //! watertight) and took 1.8 s. Here both caps share one ring of vertices
 //! per contour with the side walls, so the mesh is closed by construction;
-//! the caps are triangulated by earcut.
+//! the caps are triangulated by earcut, then flipped to the constrained
+//! Delaunay triangulation ([`super::cap_flip`]) so that no needle is left
+//! where the contour points allow a better triangle.
 
 use crate::geometry::arcfit::BulgePolyline;
 
@@ -41,14 +43,28 @@ pub fn prism(
     let n = flat.len();
     let mut positions: Vec<[f64; 3]> = flat.iter().map(|p| [p[0], p[1], 0.0]).collect();
     positions.extend(flat.iter().map(|p| [p[0], p[1], thickness]));
-    let mut triangles = Vec::with_capacity(2 * cap.len() / 3 + 2 * n);
-    for t in cap.chunks(3) {
-        let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
-        // Orient each cap triangle by its own winding: bottom faces -z,
-        // top faces +z.
-        let (p, q, r) = (flat[a], flat[b], flat[c]);
-        let ccw = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) > 0.0;
-        let (a, b) = if ccw { (a, b) } else { (b, a) };
+    // Each cap triangle counter-clockwise, then flipped to the constrained
+    // Delaunay triangulation (no needles where the points allow better).
+    let mut caps: Vec<[usize; 3]> = cap
+        .chunks(3)
+        .map(|t| {
+            let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
+            let (p, q, r) = (flat[a], flat[b], flat[c]);
+            let ccw = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) > 0.0;
+            if ccw {
+                [a, b, c]
+            } else {
+                [b, a, c]
+            }
+        })
+        .collect();
+    let ring_starts: Vec<usize> = std::iter::once(0)
+        .chain(hole_starts.iter().map(|&s| s as usize))
+        .collect();
+    super::cap_flip::delaunay_flips(&flat, &ring_starts, &mut caps);
+    let mut triangles = Vec::with_capacity(2 * caps.len() + 2 * n);
+    for [a, b, c] in caps {
+        // Bottom faces -z, top faces +z.
         triangles.push([a, c, b]);
         triangles.push([a + n, b + n, c + n]);
     }
@@ -224,10 +240,13 @@ impl Mesh {
             .triangles
             .iter()
             .map(|t| {
-                let [a, b, c] = t.map(|i| self.positions[i]);
-                let n = area_normal(a, b, c);
+                // The normal of the triangle as stored (single precision
+                // vertices), so that a reader computing it finds the same.
+                let [a, b, c] = t.map(|i| self.positions[i].map(|x| x as f32));
+                let wide = |p: [f32; 3]| p.map(f64::from);
+                let n = area_normal(wide(a), wide(b), wide(c));
                 let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(1e-300);
-                let f = |p: [f64; 3]| stl_io::Vector::new([p[0] as f32, p[1] as f32, p[2] as f32]);
+                let f = stl_io::Vector::new;
                 stl_io::Triangle {
                     normal: stl_io::Vector::new([
                         (n[0] / len) as f32,
@@ -242,5 +261,146 @@ impl Mesh {
         // Writing to memory cannot fail.
         let _ = stl_io::write_stl(&mut out, triangles.iter());
         out
+    }
+}
+
+/// A facet counts as a needle when its height over its longest edge is
+/// below this share of that edge.
+pub const NEEDLE_RATIO: f64 = 1e-4;
+
+/// Largest difference in any component between a stored unit normal and
+/// the one computed from the stored vertices (admesh rewrites normals off
+/// by 1e-3).
+pub const NORMAL_TOLERANCE: f64 = 1e-4;
+
+/// What a reader finds facet by facet in a binary STL.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FacetAudit {
+    /// Facets.
+    pub facets: usize,
+    /// Facets whose stored normal differs from the one of their vertices
+    /// (right-hand rule) by more than [`NORMAL_TOLERANCE`] in a component.
+    pub normal_mismatches: usize,
+    /// Facets thinner than [`NEEDLE_RATIO`] of their longest edge.
+    pub needles: usize,
+    /// The smallest height over longest edge of any facet.
+    pub thinnest: f64,
+}
+
+/// Audit the binary STL `bytes` facet by facet as stored (single
+/// precision), independently of how it was made; `None` when the bytes
+/// are not a binary STL of the length its header declares.
+pub fn audit_facets(bytes: &[u8]) -> Option<FacetAudit> {
+    let count = u32::from_le_bytes(bytes.get(80..84)?.try_into().ok()?) as usize;
+    if bytes.len() != 84 + 50 * count {
+        return None;
+    }
+    let mut audit = FacetAudit {
+        facets: count,
+        normal_mismatches: 0,
+        needles: 0,
+        thinnest: f64::INFINITY,
+    };
+    for facet in bytes[84..].chunks_exact(50) {
+        let value = |k: usize| {
+            let at = 4 * k;
+            f64::from(f32::from_le_bytes([
+                facet[at],
+                facet[at + 1],
+                facet[at + 2],
+                facet[at + 3],
+            ]))
+        };
+        let stored = [value(0), value(1), value(2)];
+        let [a, b, c] = [1, 2, 3].map(|v| [value(3 * v), value(3 * v + 1), value(3 * v + 2)]);
+        let n = area_normal(a, b, c);
+        let len = |w: [f64; 3]| (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+        let area2 = len(n);
+        let edge = |p: [f64; 3], q: [f64; 3]| len([q[0] - p[0], q[1] - p[1], q[2] - p[2]]);
+        let longest = edge(a, b).max(edge(b, c)).max(edge(c, a));
+        let ratio = area2 / (longest * longest).max(1e-300);
+        audit.thinnest = audit.thinnest.min(ratio);
+        if ratio < NEEDLE_RATIO {
+            audit.needles += 1;
+        }
+        let unit = n.map(|x| x / area2.max(1e-300));
+        if (0..3).any(|i| (unit[i] - stored[i]).abs() > NORMAL_TOLERANCE) {
+            audit.normal_mismatches += 1;
+        }
+    }
+    Some(audit)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tube's section: a circle of radius 10 round a hole of radius 8,
+    /// the cap ear clipping fans with needles.
+    fn tube() -> Mesh {
+        let circle = |r: f64| BulgePolyline {
+            points: vec![[r, 0.0], [-r, 0.0]],
+            bulges: vec![1.0, 1.0],
+        };
+        let hole = circle(8.0).reversed();
+        prism(&circle(10.0), &[&hole], 300.0, 0.001)
+    }
+
+    #[test]
+    fn stored_normals_are_the_facets_own_and_caps_hold_no_needle() {
+        let mut mesh = tube();
+        // Far from the origin, where single precision rounds the vertices.
+        for p in &mut mesh.positions {
+            *p = [p[0] + 1515.3, p[1] + 917.1, p[2] - 81.4];
+        }
+        let bytes = mesh.stl_bytes();
+        let audit = audit_facets(&bytes).unwrap();
+        assert_eq!(audit.facets, mesh.triangles.len());
+        assert_eq!(
+            (audit.normal_mismatches, audit.needles),
+            (0, 0),
+            "{audit:?}"
+        );
+        // Ear clipping alone leaves needles in this cap.
+        let rings = [10.0, 8.0].map(|r: f64| {
+            let m = 2 * (std::f64::consts::PI / (2.0 * (1.0 - 0.001 / r).acos())).ceil() as usize;
+            (0..m).map(move |k| {
+                let t = 2.0 * std::f64::consts::PI * k as f64 / m as f64;
+                [r * t.cos(), r * t.sin()]
+            })
+        });
+        let [outer, inner] = rings;
+        let outer: Vec<[f64; 2]> = outer.collect();
+        let flat: Vec<[f64; 2]> = outer.iter().copied().chain(inner.rev()).collect();
+        let mut cap = Vec::new();
+        earcut::Earcut::new().earcut(flat.iter().copied(), &[outer.len() as u32], &mut cap);
+        let thinnest = cap
+            .chunks(3)
+            .map(|t| {
+                let [a, b, c] = [0, 1, 2].map(|k| {
+                    let p = flat[t[k] as usize];
+                    [p[0], p[1], 0.0]
+                });
+                let d = |p: [f64; 3], q: [f64; 3]| (q[0] - p[0]).hypot(q[1] - p[1]);
+                let longest = d(a, b).max(d(b, c)).max(d(c, a));
+                let n = area_normal(a, b, c);
+                n[2].abs() / (longest * longest)
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(thinnest < NEEDLE_RATIO, "{thinnest}");
+    }
+
+    #[test]
+    fn a_flipped_facet_and_a_short_file_are_found() {
+        let mut bytes = tube().stl_bytes();
+        // Swap the second and third vertex of facet 7, normal kept.
+        let at = 84 + 50 * 7;
+        let (second, third) = (at + 24, at + 36);
+        for k in 0..12 {
+            bytes.swap(second + k, third + k);
+        }
+        let audit = audit_facets(&bytes).unwrap();
+        assert_eq!(audit.normal_mismatches, 1, "{audit:?}");
+        assert!(audit_facets(&bytes[..bytes.len() - 1]).is_none());
     }
 }

@@ -45,6 +45,13 @@ pub struct BevelTeethSpec {
     pub flank_points: usize,
 }
 
+/// Flank points are evenly spaced in roll^ROLL_POWER: the involute's arc
+/// length grows as roll^2 from the base cone, so even roll steps crowd
+/// the points there (a first chord 1.4 um long, whose faces are needles)
+/// and even arc steps put the largest chord error at the base; 1.5 lies
+/// between.
+const ROLL_POWER: f64 = 1.5;
+
 /// A point of the spherical involute of base cone angle `base` at roll `psi`.
 pub fn spherical_involute(base: f64, psi: f64) -> [f64; 3] {
     let (sb, cb) = base.sin_cos();
@@ -78,7 +85,10 @@ pub fn profile(s: &BevelTeethSpec) -> Result<Vec<Direction>, String> {
     let n = s.flank_points.max(2);
     let left: Vec<Direction> = (0..n)
         .map(|k| {
-            let psi = psi_low + (psi_tip - psi_low) * k as f64 / (n - 1) as f64;
+            let t = k as f64 / (n - 1) as f64;
+            let psi = (psi_low.powf(ROLL_POWER)
+                + (psi_tip.powf(ROLL_POWER) - psi_low.powf(ROLL_POWER)) * t)
+                .powf(1.0 / ROLL_POWER);
             let d = direction_of(spherical_involute(base, psi));
             [d[0], d[1] + turn]
         })
@@ -176,9 +186,9 @@ mod tests {
     #[test]
     fn profile_has_the_thickness_and_is_monotone() {
         // Linear interpolation between flank points errs as the step
-        // squared: 9e-5 mm at 40 points, 1.4e-8 mm at 4000, so the
+        // squared: 2.3e-4 mm at 40 points, 2.2e-8 mm at 4000, so the
         // construction itself puts the flank exactly at the thickness.
-        for (points, within) in [(40, 1e-4), (4000, 3e-8)] {
+        for (points, within) in [(40, 3e-4), (4000, 3e-8)] {
             thickness_within(points, within);
         }
         let mut pointed = spec();

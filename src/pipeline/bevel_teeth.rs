@@ -4,10 +4,11 @@
 //!
 //! Every flank is a cone through the pitch apex, so each quad between two
 //! profile rays (heel to toe) is planar: the mesh is exact across the face
-//! and the only approximation is the profile's chords (flank points every
-//! 1/47 of the flank, tip and root arcs to 1 um sagitta at the heel). The
-//! back and front cones are fanned between the profile and the cones'
-//! lower circles, the rest of the blank revolved at the same azimuths. No
+//! and the only approximation is the profile's chords (48 flank points
+//! evenly spaced in roll^1.5, tip and root arcs to 1 um sagitta at the
+//! heel). The back and front cones are triangulated between the profile
+//! and the cones' lower circles in their projection on the xy plane, the
+//! rest of the blank revolved at the same azimuths. No
 //! STEP: the flanks are not surfaces truck can represent exactly, and a
 //! faceted STEP would only repeat the STL.
 
@@ -50,32 +51,37 @@ fn point(zr: [f64; 2], azimuth: f64) -> [f64; 3] {
     [zr[1] * azimuth.cos(), zr[1] * azimuth.sin(), zr[0]]
 }
 
-/// Triangles between a closed loop of points `a` (azimuths `az`, non
-/// decreasing, spanning one turn from az[0]) and a ring `c` of SEGMENTS
-/// points starting half a step past az[0], by azimuth order.
-fn zipper(a: &[usize], az: &[f64], c: &[usize], out: &mut Vec<[usize; 3]>) {
-    let (n, m) = (a.len(), c.len());
-    let next_a = |i: usize| {
-        if i + 1 < n {
-            az[i + 1]
-        } else {
-            az[0] + 2.0 * PI
-        }
-    };
-    let next_c = |j: usize| az[0] + 2.0 * PI * (j as f64 + 1.5) / m as f64;
-    let (mut i, mut j) = (0, 0);
-    // The ring's point before the first one closes the fan at the start.
-    let mut last_c = c[m - 1];
-    while i < n || j < m {
-        if j == m || (i < n && next_a(i) <= next_c(j)) {
-            out.push([a[i % n], a[(i + 1) % n], last_c]);
-            i += 1;
-        } else {
-            out.push([a[i % n], c[j], last_c]);
-            last_c = c[j];
-            j += 1;
-        }
-    }
+/// Triangles of the cone face between a closed loop of vertices `outline`
+/// and a ring `ring` (indices into `positions`): the back and front cones
+/// project one to one on the xy plane, so the face is triangulated there,
+/// as the region between the two polygons (ear clipping, then Delaunay
+/// flips so that no needle is left where the points allow better). Every
+/// triangle stays inside the face: none spans a tooth space.
+fn cone_face(positions: &[[f64; 3]], outline: &[usize], ring: &[usize]) -> Vec<[usize; 3]> {
+    let vertices: Vec<usize> = outline.iter().chain(ring).copied().collect();
+    let flat: Vec<[f64; 2]> = vertices
+        .iter()
+        .map(|&v| [positions[v][0], positions[v][1]])
+        .collect();
+    let mut cap: Vec<u32> = Vec::new();
+    earcut::Earcut::new().earcut(flat.iter().copied(), &[outline.len() as u32], &mut cap);
+    let mut triangles: Vec<[usize; 3]> = cap
+        .chunks(3)
+        .map(|t| {
+            let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
+            let (p, q, r) = (flat[a], flat[b], flat[c]);
+            if (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) > 0.0 {
+                [a, b, c]
+            } else {
+                [b, a, c]
+            }
+        })
+        .collect();
+    crate::export::cap_flip::delaunay_flips(&flat, &[0, outline.len()], &mut triangles);
+    triangles
+        .into_iter()
+        .map(|t| t.map(|k| vertices[k]))
+        .collect()
 }
 
 /// The toothed gear `k` of a pair as a closed, outward-oriented mesh, and
@@ -139,8 +145,10 @@ pub fn toothed_mesh(
         mesh.triangles.push([back[i], back[j], fore[j]]);
         mesh.triangles.push([back[i], fore[j], fore[i]]);
     }
-    zipper(&back, &az, &rings[0], &mut mesh.triangles);
-    zipper(&fore, &az, &rings[chain.len() - 1], &mut mesh.triangles);
+    let heel_face = cone_face(&mesh.positions, &back, &rings[0]);
+    let toe_face = cone_face(&mesh.positions, &fore, &rings[chain.len() - 1]);
+    mesh.triangles.extend(heel_face);
+    mesh.triangles.extend(toe_face);
     for w in rings.windows(2) {
         for j in 0..SEGMENTS {
             let l = (j + 1) % SEGMENTS;
