@@ -7,11 +7,16 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-# OpenSCAD (the DXF importers' reference) comes from Debian; without root
-# it cannot be installed and its checks are skipped, said loudly.
-if ! command -v openscad > /dev/null && [ "$(id -u)" -eq 0 ]; then
+# OpenSCAD (the DXF importers' reference) and admesh (the STL checker)
+# come from Debian; without root they cannot be installed and their checks
+# are skipped, said loudly.
+missing=()
+for tool in openscad admesh; do
+    command -v "$tool" > /dev/null || missing+=("$tool")
+done
+if [ "${#missing[@]}" -gt 0 ] && [ "$(id -u)" -eq 0 ]; then
     apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openscad > /dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" > /dev/null
 fi
 python3 -m venv "$work/venv"
 "$work/venv/bin/pip" install --quiet --disable-pip-version-check -r tools/interop/requirements.txt
@@ -38,6 +43,15 @@ if command -v openscad > /dev/null; then
     "$work/venv/bin/python" tools/interop/openscad_area.py "${dirs[@]}"
 else
     echo "interop: SKIPPED the OpenSCAD DXF checks: openscad is not installed and this is not root (apt-get install openscad)" >&2
+fi
+# Every STL through admesh: nothing to fix (normals, orientation, open or
+# degenerate facets); a cube with one facet flipped and one with a wrong
+# stored normal must fail.
+if command -v admesh > /dev/null; then
+    "$work/venv/bin/python" tools/interop/admesh_check.py --expect-failure tests/fixtures/interop-broken-admesh
+    "$work/venv/bin/python" tools/interop/admesh_check.py "${dirs[@]}"
+else
+    echo "interop: SKIPPED the admesh STL checks: admesh is not installed and this is not root (apt-get install admesh)" >&2
 fi
 # JUnit output of `check` (passing and failing runs) against the JUnit
 # schema; a broken file must be rejected.
