@@ -34,7 +34,8 @@ fn in_circle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
 /// `triangles` of `points` until it is constrained Delaunay; edges between
 /// consecutive points of a ring (`ring_starts`: the first index of each
 /// ring, the rings laid end to end up to `points.len()`) stay. Flips are
-/// capped at 50 per triangle, so cocircular points cannot make it cycle.
+/// capped at 50 times the triangle count, so that rounding on cocircular
+/// points cannot make them cycle.
 pub fn delaunay_flips(points: &[[f64; 2]], ring_starts: &[usize], triangles: &mut [[usize; 3]]) {
     let ring_of = |i: usize| ring_starts.partition_point(|&s| s <= i) - 1;
     let ring_end = |r: usize| ring_starts.get(r + 1).copied().unwrap_or(points.len());
