@@ -8,6 +8,7 @@ mod check;
 mod closed_pair;
 mod gear;
 mod mesh_check;
+mod optimise;
 mod paths;
 mod text;
 
@@ -54,6 +55,12 @@ enum Command {
     /// sheet and manifest, verified like the gearbox's gears. Exits 1 when
     /// a check fails, 2 on bad options (nothing is written).
     Gear(gear::Args),
+    /// Optimise the suspension hardpoints ([suspension.optimise], default
+    /// the thesis' 24 variables, objective the wheel centre's lateral
+    /// displacement over the travel): writes optimised.toml, optimise.json,
+    /// optimise.md and the wheel-path plot. Exits 1 when a check of the
+    /// optimised design fails, 2 on bad input (nothing is written).
+    Optimise(optimise::Args),
 }
 
 /// Parse the command line, run the subcommand, map the outcome to an exit
@@ -65,6 +72,7 @@ pub fn main() -> ExitCode {
         Command::ClosedPair(args) => closed_pair::run(args),
         Command::MeshCheck(args) => mesh_check::run(args),
         Command::Gear(args) => gear::run(args),
+        Command::Optimise(args) => optimise::run(args),
     };
     exit_code(outcome)
 }

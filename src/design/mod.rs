@@ -203,6 +203,9 @@ pub struct SuspensionDesign {
     pub spatial: SpatialDesign,
     /// The tyre force and the material the joint loads are checked with.
     pub loads: SuspensionLoads,
+    /// The hardpoint optimisation (`[suspension.optimise]`, else the
+    /// thesis' 24 variables where the design has their hardpoints).
+    pub optimise: Option<crate::suspension::spatial::optimise::OptimiseSpec>,
 }
 
 /// The `[suspension.spatial]` section: the linkage's hardpoints in space,

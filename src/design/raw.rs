@@ -254,6 +254,31 @@ pub struct RawSuspension {
     pub solids: Option<RawSolids>,
     pub spatial: Option<RawSpatial>,
     pub loads: Option<RawLoads>,
+    pub optimise: Option<RawOptimise>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawOptimise {
+    pub objective: Option<String>,
+    pub travel_mm: Option<Vec<f64>>,
+    pub poses: Option<i64>,
+    pub max_link_change_mm: Option<f64>,
+    pub max_iterations: Option<i64>,
+    pub simplex_step: Option<f64>,
+    pub tolerance: Option<f64>,
+    pub variables: Option<Vec<RawVariable>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawVariable {
+    pub name: String,
+    pub point: String,
+    pub axis: String,
+    pub step_mm: Option<f64>,
+    pub initial: Option<f64>,
+    pub bounds: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -13,6 +13,7 @@ pub(crate) mod gear_dxf;
 pub mod machining;
 pub mod mesh_check;
 mod noncircular;
+pub mod optimise;
 mod outline_region;
 pub mod planetary;
 pub mod ring;

@@ -7,6 +7,7 @@ pub mod clearance_plots;
 pub mod json;
 pub mod junit;
 pub mod markdown;
+pub mod optimise;
 pub mod planetary_json;
 pub mod plots;
 pub mod spatial_json;

@@ -16,6 +16,7 @@ mod identity;
 mod law;
 mod machining;
 mod noncircular;
+mod optimise;
 mod output;
 mod planetary;
 mod spatial;

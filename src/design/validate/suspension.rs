@@ -75,7 +75,9 @@ pub(super) fn validate(
     let default_x = solids.as_ref().map_or(0.0, |x| x.sizes.wheel_x);
     let spatial = super::spatial::spatial(ctx, r.spatial.as_ref(), &mechanism, default_x)?;
     let loads = super::spatial::loads(ctx, r.loads.as_ref())?;
+    let optimise = super::optimise::optimise(ctx, r.optimise.as_ref(), &mechanism, travel)?;
     Ok(SuspensionDesign {
+        optimise,
         spatial,
         loads,
         solids,

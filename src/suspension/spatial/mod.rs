@@ -20,6 +20,7 @@ pub mod figures;
 pub mod loads;
 pub mod model;
 pub mod natural;
+pub mod optimise;
 pub mod planar;
 
 use nalgebra::Vector3;

@@ -1,0 +1,82 @@
+//! `ackerforge optimise`: optimise a design's hardpoints, write the
+//! optimised design file and the comparison report.
+
+use super::paths::check_out_dir;
+use crate::design::Design;
+use crate::error::Error;
+use std::path::{Path, PathBuf};
+
+/// The options of `optimise`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The design file (TOML), e.g. templates/terrain-vehicle.toml.
+    pub design: PathBuf,
+    /// Output directory [default: outputs/<design name>-optimised/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Nelder-Mead iterations at most, instead of
+    /// `suspension.optimise.max_iterations`.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub max_iterations: Option<u64>,
+    /// No progress lines on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Run `optimise`: true when every check of the optimised design passed.
+pub fn run(args: Args) -> Result<bool, Error> {
+    let mut design = Design::load(&args.design)?;
+    let dir = args
+        .out
+        .unwrap_or_else(|| Path::new("outputs").join(format!("{}-optimised", design.name)));
+    check_out_dir(&dir)?;
+    if let Some(n) = args.max_iterations {
+        if let Some(spec) = design.suspension.as_mut().and_then(|s| s.optimise.as_mut()) {
+            spec.max_iterations = n;
+        }
+    }
+    let quiet = args.quiet;
+    let progress = Box::new(move |p: crate::suspension::spatial::optimise::Progress| {
+        if !quiet && (p.iteration % 50 == 0 || p.iteration == 1) {
+            eprintln!(
+                "optimise: iteration {:>5}, best objective {:.6}",
+                p.iteration, p.best
+            );
+        }
+    });
+    let outcome = crate::pipeline::optimise::optimise(&design, progress)?;
+    let files = crate::report::optimise::documents(&design, &outcome);
+    files.replace_dir(&dir)?;
+    let unit = outcome.spec.objective.unit();
+    println!(
+        "{}: {} {:.4} {unit} -> {:.4} {unit} after {} iterations ({} evaluations)",
+        design.source_file,
+        outcome.spec.objective.name(),
+        outcome.run.initial.objective,
+        outcome.written.objective,
+        outcome.run.iterations,
+        outcome.run.evaluations
+    );
+    if let Some(t) = &outcome.thesis {
+        println!("thesis Table 5.12 in this model: {:.4} {unit}", t.objective);
+    }
+    let failed: Vec<&str> = outcome
+        .optimum_checks
+        .iter()
+        .filter(|c| !c.pass)
+        .map(|c| c.id.as_str())
+        .collect();
+    println!(
+        "optimised design {}: {} of {} checks pass{}",
+        dir.join(crate::pipeline::optimise::OPTIMISED_FILE)
+            .display(),
+        outcome.optimum_checks.len() - failed.len(),
+        outcome.optimum_checks.len(),
+        if failed.is_empty() {
+            String::new()
+        } else {
+            format!(" (failing: {})", failed.join(", "))
+        }
+    );
+    Ok(failed.is_empty())
+}

@@ -1,0 +1,197 @@
+//! `ackerforge optimise`: on the thesis template (its default 24 variables)
+//! and on a deliberately poor copy (a pivot moved so the track changes a
+//! lot; a `[suspension.optimise]` section of its own) the objective falls;
+//! the optimised design file loads and builds; the output is byte-identical
+//! on a second run; a bad `[suspension.optimise]` field exits 2 naming it
+//! and writes nothing. Budgets are small (20 to 60 Nelder-Mead iterations)
+//! to keep the run short: the tests prove improvement, not convergence.
+
+mod common;
+
+use serde_json::Value;
+use std::path::Path;
+use std::time::Duration;
+
+const LIMIT: Duration = Duration::from_secs(300);
+
+fn report(dir: &Path) -> Value {
+    serde_json::from_slice(&std::fs::read(dir.join("optimise.json")).unwrap()).unwrap()
+}
+
+fn objective(v: &Value, which: &str) -> f64 {
+    v[which]["objective"].as_f64().unwrap()
+}
+
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let name = p.strip_prefix(dir).unwrap().display().to_string();
+                out.push((name, std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn template_improves_rebuilds_and_repeats_byte_for_byte() {
+    let work = tempfile::tempdir().unwrap();
+    let template = common::template().display().to_string();
+    let run = |out: &str| {
+        common::run_bounded(
+            work.path(),
+            &[
+                "optimise",
+                &template,
+                "--out",
+                out,
+                "--max-iterations",
+                "40",
+                "--quiet",
+            ],
+            LIMIT,
+        )
+    };
+    let (code, stdout, stderr) = run("first");
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    let first = work.path().join("first");
+    let v = report(&first);
+    let (initial, optimum) = (
+        objective(&v, "initial"),
+        objective(&v, "optimum_as_written"),
+    );
+    // The thesis' initial path spans YM -1050 .. -1017.5 mm (Fig 5.24).
+    assert!((initial - 32.5).abs() < 1.0, "initial {initial}");
+    assert!(optimum < 0.8 * initial, "{initial} -> {optimum}");
+    assert!(
+        v["optimum_as_written"]["largest_link_change_mm"]
+            .as_f64()
+            .unwrap()
+            <= 25.0
+    );
+    let thesis = objective(&v, "table_5_12");
+    assert!(thesis > 0.0 && thesis < initial, "Table 5.12: {thesis}");
+    assert_eq!(v["variables"].as_array().unwrap().len(), 24);
+    assert_eq!(v["checks"]["optimum"]["failed"], Value::Array(vec![]));
+    assert!(first.join("plots/optimise-wheel-path.svg").is_file());
+    assert!(first.join("concept-equal-arms.toml").is_file());
+
+    let optimised = first.join("optimised.toml");
+    let design = ackerforge::design::Design::load(&optimised).unwrap();
+    let placed = &design.suspension.as_ref().unwrap().spatial.placed;
+    assert!(!placed.is_empty());
+    let (code, stdout, stderr) = common::run_bounded(
+        work.path(),
+        &["build", &optimised.display().to_string(), "--out", "built"],
+        LIMIT,
+    );
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    assert!(work.path().join("built/report.json").is_file());
+
+    let (code, _, stderr) = run("second");
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        files(&first) == files(&work.path().join("second")),
+        "two runs differ"
+    );
+}
+
+/// The template with the lower wishbone's outer pivot D 40 mm inboard at
+/// both ends, so A-B-D-C is no parallelogram and the track changes a lot,
+/// and an optimisation of the track change over D's and C's y and z.
+fn poor_text() -> String {
+    let text = common::template_with(
+        "D = { front = [1515.0, 351.0, -59.0], rear = [945.0, 351.0, -59.0] }",
+        "D = { front = [1515.0, 311.0, -59.0], rear = [945.0, 311.0, -59.0] }",
+    );
+    format!(
+        "{text}\n[suspension.optimise]\nobjective = \"track-change\"\nmax_iterations = 60\n\
+         max_link_change_mm = 60.0\nvariables = [\n\
+         {{ name = \"dy\", point = \"D\", axis = \"y\", step_mm = 20.0, initial = 0.0, bounds = [-3.0, 3.0] }},\n\
+         {{ name = \"dz\", point = \"D\", axis = \"z\", step_mm = 20.0, initial = 0.0, bounds = [-3.0, 3.0] }},\n\
+         {{ name = \"dy'\", point = \"D'\", axis = \"y\", step_mm = 20.0, initial = 0.0, bounds = [-3.0, 3.0] }},\n\
+         {{ name = \"dz'\", point = \"D'\", axis = \"z\", step_mm = 20.0, initial = 0.0, bounds = [-3.0, 3.0] }},\n\
+         ]\n"
+    )
+}
+
+#[test]
+fn a_poor_design_improves_a_lot() {
+    let dir = common::design_dir();
+    std::fs::write(dir.path().join("poor.toml"), poor_text()).unwrap();
+    let (code, stdout, stderr) = common::run_bounded(
+        dir.path(),
+        &["optimise", "poor.toml", "--out", "out", "--quiet"],
+        LIMIT,
+    );
+    assert!(code == 0 || code == 1, "{stdout}\n{stderr}");
+    let v = report(&dir.path().join("out"));
+    assert_eq!(v["objective"]["name"], "track-change");
+    let (initial, optimum) = (
+        objective(&v, "initial"),
+        objective(&v, "optimum_as_written"),
+    );
+    let template = {
+        let d = ackerforge::design::Design::load(&common::template()).unwrap();
+        let a = ackerforge::pipeline::analysis::analyse_before_clearance(&d).unwrap();
+        let f = &a.suspension.as_ref().unwrap().spatial.figures;
+        let t: Vec<f64> = f.iter().map(|f| f.track_change).collect();
+        t.iter().copied().fold(f64::MIN, f64::max) - t.iter().copied().fold(f64::MAX, f64::min)
+    };
+    assert!(
+        initial > template + 20.0,
+        "the poor design's track change {initial} mm is not worse than the template's {template} mm"
+    );
+    assert!(optimum < 0.5 * initial, "{initial} -> {optimum}");
+    assert!(v["table_5_12"].is_null());
+}
+
+#[test]
+fn a_bad_optimise_field_exits_2_naming_it_and_writes_nothing() {
+    let cases = [
+        ("objective = \"nonsense\"", "suspension.optimise.objective"),
+        ("poses = 2", "suspension.optimise.poses"),
+        (
+            "travel_mm = [-300.0, 250.0]",
+            "suspension.optimise.travel_mm",
+        ),
+        (
+            "variables = [{ name = \"a\", point = \"Q\", axis = \"y\" }]",
+            "suspension.optimise.variables[0].point",
+        ),
+        (
+            "variables = [{ name = \"a\", point = \"A\", axis = \"w\" }]",
+            "suspension.optimise.variables[0].axis",
+        ),
+        (
+            "variables = [{ name = \"a\", point = \"A\", axis = \"y\", bounds = [2.0, 3.0] }]",
+            "suspension.optimise.variables[0].bounds",
+        ),
+        (
+            "variables = [{ name = \"a\", point = \"M'\", axis = \"y\" }]",
+            "suspension.optimise.variables[0].point",
+        ),
+        ("colour = 1", "colour"),
+    ];
+    for (line, field) in cases {
+        let dir = common::design_dir();
+        let text = format!(
+            "{}\n[suspension.optimise]\n{line}\n",
+            std::fs::read_to_string(common::template()).unwrap()
+        );
+        std::fs::write(dir.path().join("bad.toml"), text).unwrap();
+        let (code, stdout, stderr) =
+            common::run_bounded(dir.path(), &["optimise", "bad.toml", "--out", "out"], LIMIT);
+        assert_eq!(code, 2, "{line}: {stdout}\n{stderr}");
+        assert!(stderr.contains("bad.toml"), "{line}: {stderr}");
+        assert!(stderr.contains(field), "{line}: {stderr}");
+        assert!(!dir.path().join("out").exists(), "{line}: wrote output");
+    }
+}
