@@ -195,3 +195,38 @@ fn a_bad_optimise_field_exits_2_naming_it_and_writes_nothing() {
         assert!(!dir.path().join("out").exists(), "{line}: wrote output");
     }
 }
+
+#[test]
+fn the_build_report_evaluates_table_5_12_in_3d() {
+    let design = ackerforge::design::Design::load(&common::template()).unwrap();
+    let a = ackerforge::pipeline::analysis::analyse_before_clearance(&design).unwrap();
+    let spatial = &a.suspension.as_ref().unwrap().spatial;
+    let (initial, thesis) = spatial.table_5_12.as_ref().unwrap();
+    assert!(
+        (initial.objective - 32.5).abs() < 1.0,
+        "{}",
+        initial.objective
+    );
+    assert!(thesis.objective < initial.objective);
+    assert_eq!(
+        thesis.values,
+        ackerforge::pipeline::optimise::TABLE_5_12.to_vec()
+    );
+    // Each b moves its coordinate by 20 mm x (b - 1): b1 (A's y) 0.78433204.
+    let s = design.suspension.as_ref().unwrap();
+    let a_point = s.mechanism.linkage.point("A").unwrap();
+    let ackerforge::suspension::spatial::planar::Placed::Axis { front, .. } =
+        thesis.placed[&a_point]
+    else {
+        panic!("A has a pivot axis")
+    };
+    assert!((front[1] - (273.0 + 20.0 * (0.78433204 - 1.0))).abs() < 1e-9);
+    // A design whose optimisation is not the thesis' gets no comparison.
+    let other = common::design_from(&format!(
+        "{}\n[suspension.optimise]\nobjective = \"camber\"\n",
+        std::fs::read_to_string(common::template()).unwrap()
+    ))
+    .unwrap();
+    let b = ackerforge::pipeline::analysis::analyse_before_clearance(&other).unwrap();
+    assert!(b.suspension.unwrap().spatial.table_5_12.is_none());
+}

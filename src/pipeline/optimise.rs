@@ -10,7 +10,8 @@ use crate::design::{Design, Step, SuspensionDesign, ThesisTable};
 use crate::error::{Error, Result};
 use crate::export::OutputSet;
 use crate::suspension::spatial::optimise::{
-    optimise as minimise, Evaluation, OptimiseError, OptimiseSpec, Optimised, Problem, Progress,
+    optimise as minimise, Evaluation, Objective, OptimiseError, OptimiseSpec, Optimised, Problem,
+    Progress,
 };
 use crate::suspension::spatial::planar::Placed;
 use std::collections::BTreeMap;
@@ -161,7 +162,10 @@ pub fn optimise(design: &Design, progress: Box<dyn FnMut(Progress)>) -> Result<O
 /// design is the thesis' (Table 4.5) with the thesis' variables.
 pub fn thesis_optimum(s: &SuspensionDesign) -> Option<(Evaluation, Evaluation)> {
     let spec = s.optimise.as_ref()?;
-    if s.thesis_table != Some(ThesisTable::Final) || !thesis_variables(spec, s) {
+    if s.thesis_table != Some(ThesisTable::Final)
+        || !thesis_variables(spec, s)
+        || spec.objective != Objective::WheelCentreLateral
+    {
         return None;
     }
     let problem = Problem::new(&s.mechanism, s.spatial.x, &s.spatial.placed, spec).ok()?;

@@ -4,6 +4,7 @@
 use crate::design::SuspensionDesign;
 use crate::pipeline::analysis::spatial::SpatialAnalysis;
 use crate::suspension::spatial::figures::Figures;
+use crate::suspension::spatial::optimise::{spans, Evaluation};
 use serde_json::{json, Value};
 
 fn deg(v: Option<f64>) -> Option<f64> {
@@ -43,7 +44,7 @@ pub fn spatial_json(s: &SuspensionDesign, a: &SpatialAnalysis) -> Value {
         .iter()
         .map(|p| (p.name.clone(), json!(p.at)))
         .collect();
-    json!({
+    let mut out = json!({
         "frame": "ISO 8855: x forward, y left, z up (z origin: the wheel centre at rest); mm, deg",
         "source": if sp.given { "[suspension.spatial]" } else { "the front view mapped, every pivot axis along x" },
         "steering": STEERING,
@@ -61,6 +62,36 @@ pub fn spatial_json(s: &SuspensionDesign, a: &SpatialAnalysis) -> Value {
         "formulation_difference_mm": a.formulation_difference,
         "planar_difference_mm": a.planar_difference,
         "sweep": a.poses.iter().zip(&a.figures).map(|(p, f)| pose_json(p.driver, f)).collect::<Vec<_>>(),
+    });
+    if let Some((initial, optimum)) = &a.table_5_12 {
+        out["table_5_12"] = table_5_12_json(s, initial, optimum);
+    }
+    out
+}
+
+/// The thesis' Table 5.12 optimum against the design's hardpoints, both
+/// evaluated in this model: the objective and every figure's span.
+fn table_5_12_json(s: &SuspensionDesign, initial: &Evaluation, optimum: &Evaluation) -> Value {
+    let spans = |e: &Evaluation| {
+        spans(&e.figures)
+            .iter()
+            .map(|x| json!({"figure": x.name, "unit": x.unit, "min": x.min, "max": x.max, "range": x.max - x.min}))
+            .collect::<Vec<_>>()
+    };
+    let objective = s.optimise.as_ref().map(|o| o.objective);
+    json!({
+        "what": "Table 5.12's optimal b1..b24 (Table 5.11: each applied as 20 mm x (b - 1) to the design's y or z of A, B, A', B', C, D, C', D', E, E', G, F), evaluated in this 3D model",
+        "objective": objective.map(|o| o.name()),
+        "objective_unit": objective.map(|o| o.unit()),
+        "travel_mm": s.optimise.as_ref().map(|o| o.travel),
+        "poses": s.optimise.as_ref().map(|o| o.poses),
+        "design_objective": initial.objective,
+        "table_5_12_objective": optimum.objective,
+        "reduction_percent": if initial.objective > 0.0 { 100.0 * (initial.objective - optimum.objective) / initial.objective } else { 0.0 },
+        "largest_link_change_mm": optimum.link_change,
+        "values": optimum.values,
+        "design_spans": spans(initial),
+        "table_5_12_spans": spans(optimum),
     })
 }
 

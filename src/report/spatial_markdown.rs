@@ -4,6 +4,7 @@
 use crate::design::SuspensionDesign;
 use crate::pipeline::analysis::spatial::SpatialAnalysis;
 use crate::suspension::spatial::figures::Figures;
+use crate::suspension::spatial::optimise::{spans, Evaluation};
 use std::fmt::Write;
 
 fn range(a: &SpatialAnalysis, f: impl Fn(&Figures) -> Option<f64>) -> Option<(f64, f64)> {
@@ -67,6 +68,37 @@ pub fn section(w: &mut String, s: &SuspensionDesign, a: &SpatialAnalysis) {
         if let Some((lo, hi)) = r {
             let _ = writeln!(w, "| {name} | {lo:.4} | {hi:.4} |");
         }
+    }
+    if let Some((initial, optimum)) = &a.table_5_12 {
+        table_5_12(w, initial, optimum);
+    }
+}
+
+/// The thesis' Table 5.12 optimum evaluated in this model.
+fn table_5_12(w: &mut String, initial: &Evaluation, optimum: &Evaluation) {
+    let reduction = if initial.objective > 0.0 {
+        100.0 * (initial.objective - optimum.objective) / initial.objective
+    } else {
+        0.0
+    };
+    let _ = writeln!(
+        w,
+        "\n### The thesis' optimum (Table 5.12) in this model\n\nTable 5.12's b1..b24 moved the pivots as Table 5.11 defines them (20 mm x (b - 1) in y or z from these hardpoints); swept in 3D, the wheel centre's lateral range is {:.3} mm against {:.3} mm for these hardpoints ({reduction:.1} % less), with link lengths changed by up to {:.3} mm. `ackerforge optimise` minimises the same objective.\n\n| figure | unit | these hardpoints: range | Table 5.12: min .. max (range) |\n|---|---|---:|---:|",
+        optimum.objective, initial.objective, optimum.link_change
+    );
+    let before = spans(&initial.figures);
+    for s in spans(&optimum.figures) {
+        let b = before.iter().find(|x| x.name == s.name);
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {:.3} .. {:.3} ({:.3}) |",
+            s.name,
+            s.unit,
+            b.map_or("-".into(), |b| format!("{:.3}", b.max - b.min)),
+            s.min + 0.0,
+            s.max + 0.0,
+            s.max - s.min
+        );
     }
 }
 

@@ -11,6 +11,7 @@ use crate::suspension::spatial::body::BodySolver;
 use crate::suspension::spatial::figures::{figures, Figures};
 use crate::suspension::spatial::model::Driver;
 use crate::suspension::spatial::natural::NaturalSolver;
+use crate::suspension::spatial::optimise::Evaluation;
 use crate::suspension::spatial::planar::Placed;
 use crate::suspension::spatial::{march, Pose, SolveError};
 use crate::suspension::sweep::{travel_points, Sweep};
@@ -37,6 +38,10 @@ pub struct SpatialAnalysis {
     /// Largest hardpoint difference from the planar sweep, mm, where every
     /// pivot axis is along x and the hardpoints are the front view's.
     pub planar_difference: Option<f64>,
+    /// The thesis design's hardpoints and Table 5.12's optimum of the
+    /// thesis' 24 variables, each evaluated by the optimisation's objective
+    /// in this model (the thesis design only).
+    pub table_5_12: Option<(Evaluation, Evaluation)>,
 }
 
 fn sweep_error(design: &Design, e: SolveError) -> Error {
@@ -150,6 +155,7 @@ pub fn analyse(
         rest,
         formulation_difference,
         planar_difference,
+        table_5_12: crate::pipeline::optimise::thesis_optimum(s),
     })
 }
 
