@@ -24,6 +24,9 @@ pub struct BodyState {
     pub driver: f64,
     /// Sign of the Jacobian determinant (the assembly branch).
     pub branch: f64,
+    /// The state rates per unit driver rate at this state, when Newton
+    /// left them (from its last, converged Jacobian).
+    pub rates: Option<Vec<f64>>,
 }
 
 /// Newton solver of one model and driver by the body formulation.
@@ -144,6 +147,7 @@ impl<'a> BodySolver<'a> {
             rotation: vec![Matrix3::identity(); self.moving],
             driver: 0.0,
             branch: 0.0,
+            rates: None,
         };
         state.driver = self.driver_value(&state);
         state.branch = self.jacobian(&state).determinant().signum();
@@ -153,6 +157,7 @@ impl<'a> BodySolver<'a> {
     /// The state moved by `delta` (`[dr, dtheta]` per moving body).
     pub fn displaced(&self, state: &BodyState, delta: &[f64]) -> BodyState {
         let mut next = state.clone();
+        next.rates = None;
         for k in 0..self.moving {
             let d = &delta[6 * k..6 * k + 6];
             next.position[k] += Vector3::new(d[0], d[1], d[2]);
@@ -418,11 +423,13 @@ impl<'a> BodySolver<'a> {
                 return Err(SolveError::NoAssembly { at: target });
             }
             if r.amax() < TOLERANCE {
+                let lu = jac.lu();
                 state.driver = target;
                 state.branch = match branch {
                     Some(b) => b,
-                    None => jac.determinant().signum(),
+                    None => lu.determinant().signum(),
                 };
+                state.rates = Self::rates_from(&lu, self.unknowns());
                 return Ok(state);
             }
             let lu = jac.lu();
@@ -436,15 +443,23 @@ impl<'a> BodySolver<'a> {
         Err(SolveError::NoAssembly { at: target })
     }
 
-    /// State rates `[dr, dtheta]` per unit driver rate.
+    /// State rates `[dr, dtheta]` per unit driver rate (Newton's, when it
+    /// left them with the state: the same Jacobian, factorised once).
     pub fn tangent(&self, state: &BodyState) -> Option<Vec<f64>> {
-        let n = self.unknowns();
+        if let Some(rates) = &state.rates {
+            return Some(rates.clone());
+        }
+        Self::rates_from(&self.jacobian(state).lu(), self.unknowns())
+    }
+
+    /// The rates from a factorised Jacobian: J t = e_driver.
+    fn rates_from(
+        lu: &nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+        n: usize,
+    ) -> Option<Vec<f64>> {
         let mut rhs = DVector::zeros(n);
         rhs[n - 1] = 1.0;
-        self.jacobian(state)
-            .lu()
-            .solve(&rhs)
-            .map(|v| v.iter().copied().collect())
+        lu.solve(&rhs).map(|v| v.iter().copied().collect())
     }
 
     /// Hardpoints and their rates per unit driver from a state's tangent.
