@@ -82,6 +82,26 @@ impl<'c, 'l> WorkGear<'c, 'l> {
         )
     }
 
+    /// How deep this gear's tips work into its mate's flanks: the largest
+    /// rack height (above the pitch line, shift included) at which this
+    /// gear's flanks meet its tip curve, mm. Both gears of a pair are
+    /// conjugate to the same rack at the same pitch point, so a mate's
+    /// flank point contacted at rack depth d lies d / sin(alpha) from the
+    /// pitch point on the line of action: the mate's working flank reaches
+    /// down to this depth.
+    pub fn tip_contact_height(&self) -> Result<f64, MachiningError> {
+        let generator = self.generator().map_err(MachiningError::Geometry)?;
+        let cutter = generator.cutter();
+        let mut highest = f64::NEG_INFINITY;
+        for k in self.spaces.0..=self.spaces.1 {
+            for right in [true, false] {
+                let (w, _) = generator.flank_top(k, right);
+                highest = highest.max(cutter.point(w).v + self.shift);
+            }
+        }
+        Ok(highest)
+    }
+
     /// Arc positions of the first and last tooth-space centres, mm.
     pub fn space_centres(&self) -> (f64, f64) {
         let offset = if self.tooth_at_zero {

@@ -14,7 +14,7 @@ use super::tool::{RackTool, ShaperCutter};
 use super::{MachiningError, WorkGear};
 use crate::gears::noncircular::teeth::Generator;
 use crate::geometry::arcfit::{point_on_segment, BulgePolyline};
-use crate::geometry::vec2::{dot, norm, rotate, sub, Point};
+use crate::geometry::vec2::{norm, sub, Point};
 use rayon::prelude::*;
 
 /// Points within this of the tip curve (mm) are taken as the blank's tip
@@ -48,6 +48,8 @@ pub struct DeviationSample {
     pub along_mm: f64,
     /// Arc position of the point's foot on the pitch curve, mm.
     pub arc_mm: f64,
+    /// The outline point, work frame, mm.
+    pub point: Point,
     /// Tooth-space index.
     pub space: i64,
     /// Flank or fillet.
@@ -71,6 +73,13 @@ pub struct CutCheck {
     pub fillet_gouge_mm: f64,
     /// Outline points not cut by the gear tool (tip curve, body, end faces).
     pub unmeasured: usize,
+    /// Depth below the pitch curve, measured as the rack's straight flank
+    /// reaches it (mm), down to which the tool's own flank generates the
+    /// outline's flank: the rack's straight-flank depth for the hob, the
+    /// contact of the cutter's form point for the shaper (the shallower of
+    /// its two flanks). Below it the tool's tip rounding generates its own
+    /// fillet and the points count as fillet.
+    pub form_depth_mm: f64,
 }
 
 impl CutCheck {
@@ -83,37 +92,75 @@ impl CutCheck {
     }
 }
 
-/// The tool's signed distance at work point `w` for one row.
-fn tool_distance(program: &Program, cutter: Cutter<'_>, row: usize, w: Point) -> f64 {
-    let r = &program.rows[row];
-    let m = rotate(w, r.c);
-    match cutter {
-        Cutter::Hob(rack) => {
-            let v = m[0] - (r.x - program.tool_pitch_radius_mm);
-            let u =
-                program.handedness * (m[1] - r.y) - program.lead_mm * r.b / std::f64::consts::TAU;
-            rack.signed_distance(u, v)
-        }
-        Cutter::Shaper(shaper) => {
-            let d = [m[0] - r.x, m[1]];
-            let (sb, cb) = r.b.sin_cos();
-            let e1 = [cb, sb];
-            let e2 = [-sb * program.handedness, cb * program.handedness];
-            shaper.signed_distance([dot(d, e1), dot(d, e2)])
-        }
+/// The tool's placement at every row: the affine map from the work frame
+/// to the tool's frame (rack (u, v) or cutter-centred), z = M q + t, from
+/// the axis values alone.
+struct Placements {
+    /// Per row: M (row-major) and t.
+    maps: Vec<([f64; 4], Point)>,
+}
+
+impl Placements {
+    fn new(program: &Program, cutter: Cutter<'_>) -> Self {
+        let h = program.handedness;
+        let maps = program
+            .rows
+            .iter()
+            .map(|r| {
+                // Machine coordinates m = R(c) q.
+                let (sc, cc) = r.c.sin_cos();
+                match cutter {
+                    Cutter::Hob(_) => {
+                        // v = m0 - (x - r_hob); u = h (m1 - y) - lead b / 2 pi.
+                        let m = [h * sc, h * cc, cc, -sc];
+                        let t = [
+                            -h * r.y - program.lead_mm * r.b / std::f64::consts::TAU,
+                            -(r.x - program.tool_pitch_radius_mm),
+                        ];
+                        (m, t)
+                    }
+                    Cutter::Shaper(_) => {
+                        // d = m - (x, 0); z = (d.e1, d.e2), e1 = (cos b,
+                        // sin b), e2 = h (-sin b, cos b).
+                        let (sb, cb) = r.b.sin_cos();
+                        let e1 = [cb, sb];
+                        let e2 = [-sb * h, cb * h];
+                        // d.e = (R(c) q).e - x e[0] = q.(R(-c) e) - x e[0].
+                        let back = |e: Point| [cc * e[0] + sc * e[1], -sc * e[0] + cc * e[1]];
+                        let (a, b) = (back(e1), back(e2));
+                        ([a[0], a[1], b[0], b[1]], [-r.x * e1[0], -r.x * e2[0]])
+                    }
+                }
+            })
+            .collect();
+        Placements { maps }
+    }
+
+    /// Work point `q` in the tool frame of row `i`.
+    fn at(&self, i: usize, q: Point) -> Point {
+        let (m, t) = &self.maps[i];
+        [
+            m[0] * q[0] + m[1] * q[1] + t[0],
+            m[2] * q[0] + m[3] * q[1] + t[1],
+        ]
     }
 }
 
-/// A lower bound of [`tool_distance`]: for the shaper, the distance to
-/// its tip circle (the body lies inside it); for the hob none.
-fn lower_bound(program: &Program, cutter: Cutter<'_>, row: usize, w: Point) -> f64 {
+/// The tool's signed distance at tool-frame point `z`.
+fn tool_distance(cutter: Cutter<'_>, z: Point) -> f64 {
     match cutter {
-        Cutter::Hob(_) => f64::NEG_INFINITY,
-        Cutter::Shaper(shaper) => {
-            let r = &program.rows[row];
-            let m = rotate(w, r.c);
-            norm([m[0] - r.x, m[1]]) - shaper.tip_circle
-        }
+        Cutter::Hob(rack) => rack.signed_distance(z[0], z[1]),
+        Cutter::Shaper(shaper) => shaper.signed_distance(z),
+    }
+}
+
+/// A cheap lower bound of [`tool_distance`] at `z`: the distance outside
+/// the shaper's tip circle, or below the rack's tip line (the body lies
+/// inside, above).
+fn lower_bound(cutter: Cutter<'_>, z: Point) -> f64 {
+    match cutter {
+        Cutter::Hob(rack) => rack.tip_line() - z[1],
+        Cutter::Shaper(shaper) => norm(z) - shaper.tip_circle,
     }
 }
 
@@ -137,6 +184,24 @@ fn outline_points(outline: &BulgePolyline, spacing: f64) -> Vec<(f64, Point)> {
     points
 }
 
+/// Depth below the pitch curve (as the rack's straight flank reaches it)
+/// down to which `cutter`'s own flanks generate the work's flanks, (+u,
+/// -u), mm: the rack's straight flank for the hob; for the shaper the
+/// contact of each flank's form point, at its reach along the line of
+/// action times sin(alpha), never deeper than the rack's straight flank
+/// (the outline's involute ends there).
+fn form_depths(rack: &crate::gears::rack::BasicRack, cutter: Cutter<'_>) -> (f64, f64) {
+    let straight = rack.straight_flank_depth();
+    match cutter {
+        Cutter::Hob(_) => (straight, straight),
+        Cutter::Shaper(shaper) => {
+            let (plus, minus) = shaper.form_reach();
+            let sa = rack.pressure_angle.sin();
+            ((plus * sa).min(straight), (minus * sa).min(straight))
+        }
+    }
+}
+
 /// Where a point's foot on the pitch curve falls: its tooth space and
 /// whether it lies on the flank or in the fillet.
 struct SpaceZones {
@@ -151,16 +216,30 @@ struct SpaceZones {
 }
 
 impl SpaceZones {
-    fn new(work: &WorkGear<'_, '_>, generator: &Generator<'_, '_>, first_centre: f64) -> Self {
+    /// The zones of every space cut, the flanks generated down to
+    /// `depths` (+u, -u) below the pitch line (rack-equivalent, mm).
+    fn new(
+        work: &WorkGear<'_, '_>,
+        generator: &Generator<'_, '_>,
+        first_centre: f64,
+        depths: (f64, f64),
+    ) -> Self {
         let pitch = work.rack.pitch();
         let offset = first_centre - work.spaces.0 as f64 * pitch;
         let cutter_tooth = generator.cutter();
+        // The rack profile parameter of the straight-flank point at a
+        // depth: v = top - w cos(alpha), the shift carried as the
+        // generator carries it.
+        let top = work.rack.addendum * work.rack.module;
+        let ca = work.rack.pressure_angle.cos();
+        let flank = cutter_tooth.flank_length();
+        let w_of = |depth: f64| ((top + depth + work.shift) / ca).min(flank);
+        let (w_plus, w_minus) = (w_of(depths.0), w_of(depths.1));
         let junction = (work.spaces.0..=work.spaces.1)
             .map(|k| {
                 let centre = offset + k as f64 * pitch;
-                let w = cutter_tooth.flank_length();
                 let h = |w: f64| generator.height(generator.space_point(k, w), centre).0;
-                (h(w), h(cutter_tooth.length() - w))
+                (h(w_plus), h(cutter_tooth.length() - w_minus))
             })
             .collect();
         SpaceZones {
@@ -190,22 +269,47 @@ impl SpaceZones {
 
 /// The smallest signed tool distance at work point `q` over the rows
 /// within `window` mm of roll of its foot at arc position `foot`.
-fn deviation(program: &Program, cutter: Cutter<'_>, q: Point, foot: f64, window: f64) -> f64 {
+///
+/// Exact, with most rows skipped unevaluated: the signed distance is
+/// 1-Lipschitz in the tool frame, so a row whose tool-frame image of `q`
+/// lies z away from that of the last row evaluated in the same sweep
+/// (distance d there) is at least d - z from the tool, and at least as far
+/// as the tool's outer bound; a row whose bound is not below the smallest
+/// distance found so far cannot lower it.
+fn deviation(
+    program: &Program,
+    placements: &Placements,
+    cutter: Cutter<'_>,
+    q: Point,
+    foot: f64,
+    window: f64,
+) -> f64 {
     let (roll0, step) = (program.rows[0].roll_mm, program.step_mm);
     let last = program.rows.len() - 1;
     let from = (((foot - window - roll0) / step).floor().max(0.0)) as usize;
     let to = ((((foot + window - roll0) / step).ceil()) as usize).min(last);
-    // Rows nearest the point first, so that the bound below skips most of
-    // the others.
+    // Rows nearest the point first, so that the bound skips most others.
     let near = (((foot - roll0) / step).round().max(0.0) as usize).clamp(from, to);
-    let mut deviation = f64::INFINITY;
-    for i in (near..=to).chain((from..near).rev()) {
-        if lower_bound(program, cutter, i, q) > deviation {
-            continue;
+    let mut best = f64::INFINITY;
+    let mut sweep = |rows: &mut dyn Iterator<Item = usize>| {
+        let mut anchor: Option<(Point, f64)> = None;
+        for i in rows {
+            let z = placements.at(i, q);
+            let mut bound = lower_bound(cutter, z);
+            if let Some((za, da)) = anchor {
+                bound = bound.max(da - norm(sub(z, za)));
+            }
+            if bound >= best {
+                continue;
+            }
+            let d = tool_distance(cutter, z);
+            best = best.min(d);
+            anchor = Some((z, d));
         }
-        deviation = deviation.min(tool_distance(program, cutter, i, q));
-    }
-    deviation
+    };
+    sweep(&mut (near..=to));
+    sweep(&mut (from..near).rev());
+    best
 }
 
 /// Simulate `program` run with `cutter` and measure it against `outline`
@@ -245,8 +349,10 @@ pub fn simulate(
             })
             .collect()
     };
-    let zones = SpaceZones::new(work, &generator, first);
+    let depths = form_depths(&rack, cutter);
+    let zones = SpaceZones::new(work, &generator, first, depths);
     let window = program.reach_mm + p / 2.0;
+    let placements = Placements::new(program, cutter);
     let measured: Vec<Option<DeviationSample>> = points
         .par_iter()
         .map(|&(along, q)| {
@@ -261,10 +367,11 @@ pub fn simulate(
             let (space, zone) = zones.locate(foot, height);
             Some(DeviationSample {
                 along_mm: along,
+                point: q,
                 arc_mm: foot,
                 space,
                 zone,
-                deviation_mm: deviation(program, cutter, q, foot, window),
+                deviation_mm: deviation(program, &placements, cutter, q, foot, window),
             })
         })
         .collect();
@@ -284,5 +391,6 @@ pub fn simulate(
         fillet_gouge_mm: extreme(Zone::Fillet, -1.0),
         samples,
         unmeasured,
+        form_depth_mm: depths.0.min(depths.1),
     })
 }

@@ -137,16 +137,65 @@ impl Piece {
     }
 }
 
-/// Signed distance to the boundary made of `pieces` (the nearest piece's).
-fn nearest(pieces: &[Piece], q: Point) -> f64 {
-    let mut best = f64::INFINITY;
-    for piece in pieces {
-        let d = piece.signed_distance(q);
-        if d.abs() < best.abs() {
-            best = d;
+/// A piece with a disc that holds it: centred on the point halfway along
+/// it, of radius half its length (every point of a curve lies within half
+/// its length, along it, of that point).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Bounded {
+    piece: Piece,
+    centre: Point,
+    radius: f64,
+}
+
+impl Bounded {
+    fn new(piece: Piece) -> Self {
+        let (centre, radius) = match piece {
+            Piece::Segment { a, b, .. } => (
+                [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0],
+                norm(sub(b, a)) / 2.0,
+            ),
+            Piece::Arc {
+                c, r, from, sweep, ..
+            } => (add_scaled(c, unit(from + sweep / 2.0), r), r * sweep / 2.0),
+            Piece::Involute {
+                rb,
+                base,
+                side,
+                t0,
+                t1,
+            } => {
+                // Arc length along an involute from the base circle: rb t^2 / 2.
+                let t = ((t0 * t0 + t1 * t1) / 2.0).sqrt();
+                let p = rotate(
+                    [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())],
+                    base,
+                );
+                (
+                    if side > 0.0 { p } else { mirror(p) },
+                    rb * (t1 * t1 - t0 * t0) / 4.0,
+                )
+            }
+        };
+        Bounded {
+            piece,
+            centre,
+            radius: radius * (1.0 + 1e-9) + 1e-12,
         }
     }
-    best
+}
+
+/// The signed distance to the nearest of `pieces` at q, if nearer than
+/// |best|, into `best` (pieces whose disc is not nearer are skipped).
+fn nearest_into(pieces: &[Bounded], q: Point, best: &mut f64) {
+    for b in pieces {
+        if norm(sub(q, b.centre)) - b.radius >= best.abs() {
+            continue;
+        }
+        let d = b.piece.signed_distance(q);
+        if d.abs() < best.abs() {
+            *best = d;
+        }
+    }
 }
 
 /// The hob's generating rack: the basic-rack cutter tooth repeated every
@@ -155,8 +204,9 @@ fn nearest(pieces: &[Piece], q: Point) -> f64 {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RackTool {
     pitch: f64,
+    tip: f64,
     offset: f64,
-    pieces: Vec<Piece>,
+    pieces: Vec<Bounded>,
 }
 
 impl RackTool {
@@ -223,21 +273,24 @@ impl RackTool {
         ];
         RackTool {
             pitch,
+            tip: -rack.dedendum * m,
             offset,
-            pieces,
+            pieces: pieces.into_iter().map(Bounded::new).collect(),
         }
+    }
+
+    /// The tip line's v, mm: the rack body lies at v above it.
+    pub fn tip_line(&self) -> f64 {
+        self.tip
     }
 
     /// Signed distance from rack point (u, v) to the rack body.
     pub fn signed_distance(&self, u: f64, v: f64) -> f64 {
         let j = ((u - self.offset) / self.pitch).round();
         let mut best = f64::INFINITY;
-        for dj in [-1.0, 0.0, 1.0] {
+        for dj in [0.0, -1.0, 1.0] {
             let local = [u - self.offset - (j + dj) * self.pitch, v];
-            let d = nearest(&self.pieces, local);
-            if d.abs() < best.abs() {
-                best = d;
-            }
+            nearest_into(&self.pieces, local, &mut best);
         }
         best
     }
@@ -259,9 +312,15 @@ pub struct ShaperCutter {
     pub tip_circle: f64,
     /// Root radius, mm.
     pub root_circle: f64,
-    /// Radius where each flank's involute meets its tip rounding, mm.
+    /// Radius where each flank's involute meets its tip rounding, mm (the
+    /// smaller of the two flanks').
     pub form_radius: f64,
-    pieces: Vec<Piece>,
+    /// Base-circle roll parameter (tan of the pressure angle) of each
+    /// flank's form point, (+u flank, -u flank).
+    form_roll: [f64; 2],
+    /// cos and sin of the tooth angle 2 pi / z0.
+    turn: (f64, f64),
+    pieces: Vec<Bounded>,
 }
 
 /// Why a shaper cutter cannot be made.
@@ -299,6 +358,7 @@ impl ShaperCutter {
         let mut pieces = Vec::new();
         let mut form_radius = ra;
         let mut tip_angles = [0.0; 2];
+        let mut form_roll = [0.0; 2];
         let mut bottoms = [0.0; 2];
         for (k, (side, half)) in [(1.0, plus), (-1.0, minus)].into_iter().enumerate() {
             let base = half / r0 + inv(alpha);
@@ -378,6 +438,7 @@ impl ShaperCutter {
                 pieces.push(if side > 0.0 { piece } else { mirrored(piece) });
             }
             tip_angles[k] = tip_angle;
+            form_roll[k] = t1;
             bottoms[k] = bottom;
         }
         pieces.push(Piece::Arc {
@@ -406,21 +467,42 @@ impl ShaperCutter {
             tip_circle: ra,
             root_circle: rf,
             form_radius,
-            pieces,
+            form_roll,
+            turn: (gap.cos(), gap.sin()),
+            pieces: pieces.into_iter().map(Bounded::new).collect(),
         })
+    }
+
+    /// Distance from the pitch point along the line of action to the
+    /// contact of each flank's form point (the end of its involute), (+u
+    /// flank, -u flank), mm, while the pitch circle touches the work's
+    /// pitch curve: rb t_form - r0 sin(alpha). The involute contacts of a
+    /// cutter and of a rack of the same basic profile lie on the same line
+    /// through the pitch point at the same distance, so a work flank point
+    /// reached by the rack's straight flank at depth d (d / sin(alpha)
+    /// along that line) is the cutter's involute contact when d /
+    /// sin(alpha) is below this reach; deeper, the cutter's tip rounding
+    /// generates it (its own fillet).
+    pub fn form_reach(&self) -> (f64, f64) {
+        let sin_alpha = (1.0 - (self.base_radius / self.pitch_radius).powi(2)).sqrt();
+        let reach = |t: f64| self.base_radius * t - self.pitch_radius * sin_alpha;
+        (reach(self.form_roll[0]), reach(self.form_roll[1]))
     }
 
     /// Signed distance from cutter-frame point q to the cutter body.
     pub fn signed_distance(&self, q: Point) -> f64 {
         let gap = TAU / self.teeth as f64;
         let j = (q[1].atan2(q[0]) / gap).round();
+        let local = rotate(q, -j * gap);
+        let (c, s) = self.turn;
         let mut best = f64::INFINITY;
-        for dj in [-1.0, 0.0, 1.0] {
-            let local = rotate(q, -(j + dj) * gap);
-            let d = nearest(&self.pieces, local);
-            if d.abs() < best.abs() {
-                best = d;
-            }
+        // Tooth j, then j + 1 (the point turned back a tooth), then j - 1.
+        for z in [
+            local,
+            [c * local[0] + s * local[1], -s * local[0] + c * local[1]],
+            [c * local[0] - s * local[1], s * local[0] + c * local[1]],
+        ] {
+            nearest_into(&self.pieces, z, &mut best);
         }
         best
     }
@@ -536,7 +618,7 @@ mod tests {
             .pieces
             .iter()
             .flat_map(|p| {
-                let (a, b) = piece_ends(p);
+                let (a, b) = piece_ends(&p.piece);
                 [a, b]
             })
             .collect();
@@ -562,5 +644,92 @@ mod tests {
         assert!(d > 0.0 && d < 0.01, "{d}");
         assert!(ShaperCutter::new(&rack, 4, quarter, quarter).is_err());
         assert!(ShaperCutter::new(&rack, 34, 0.3, 0.3).is_err());
+    }
+
+    /// A point of a piece at fraction f of its parameter range.
+    fn piece_point(piece: &Piece, f: f64) -> Point {
+        match *piece {
+            Piece::Segment { a, b, .. } => add_scaled(a, sub(b, a), f),
+            Piece::Arc {
+                c, r, from, sweep, ..
+            } => add_scaled(c, unit(from + f * sweep), r),
+            Piece::Involute {
+                rb,
+                base,
+                side,
+                t0,
+                t1,
+            } => {
+                let t = t0 + f * (t1 - t0);
+                let p = rotate(
+                    [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())],
+                    base,
+                );
+                if side > 0.0 {
+                    p
+                } else {
+                    mirror(p)
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn pruned_distances_equal_the_full_search() {
+        let rack = BasicRack::iso53a(3.0);
+        let quarter = rack.pitch() / 4.0;
+        let shaper = ShaperCutter::new(&rack, 33, quarter + 0.02, quarter + 0.01).unwrap();
+        let cutter = rack.cutter(rack.pitch() / 2.0).unwrap();
+        let hob = RackTool::new(&rack, &cutter, 0.3);
+        for pieces in [&shaper.pieces, &hob.pieces] {
+            // Every piece lies inside its disc.
+            for b in pieces.iter() {
+                for k in 0..=200 {
+                    let p = piece_point(&b.piece, k as f64 / 200.0);
+                    assert!(norm(sub(p, b.centre)) <= b.radius, "{b:?}");
+                }
+            }
+        }
+        // The pruned search over the teeth near a point gives the nearest
+        // piece of every tooth's.
+        let full = |pieces: &[Bounded], teeth: &dyn Fn(i32, Point) -> Point, q: Point| {
+            let mut best = f64::INFINITY;
+            for j in -3..=3 {
+                for b in pieces {
+                    let d = b.piece.signed_distance(teeth(j, q));
+                    if d.abs() < best.abs() {
+                        best = d;
+                    }
+                }
+            }
+            best
+        };
+        let gap = TAU / 33.0;
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let (r, a) = (45.0 + 12.0 * next(), (next() - 0.5) * 0.8);
+            let q = rotate([r, 0.0], a);
+            let reference = full(&shaper.pieces, &|j, q| rotate(q, -(j as f64) * gap), q);
+            assert!(
+                (shaper.signed_distance(q) - reference).abs() < 1e-12,
+                "{q:?}"
+            );
+            let (u, v) = ((next() - 0.5) * 40.0, (next() - 0.5) * 12.0);
+            let reference = full(
+                &hob.pieces,
+                &|j, q| [q[0] - 0.3 - (j as f64) * rack.pitch(), q[1]],
+                [u, v],
+            );
+            assert!(
+                (hob.signed_distance(u, v) - reference).abs() < 1e-12,
+                "{u} {v}"
+            );
+        }
     }
 }
