@@ -158,13 +158,32 @@ fn hobbing_reproduces_the_thesis_front_2ws_pair() {
         let curve = ArcLengthCurve::new(&pair.law, p.center_distance, member, -t - 1.0, t + 1.0);
         let w = work(&curve, p, gear, drive);
         hobbed_gear_matches(name, &w, &gear.outline);
-        let (program, check) = shaper_check(&w, 34, &gear.outline);
-        summary(&format!("{name}, shaper z0 = 34"), &program, &check);
+        // The default cutter at m 3: the 100 mm standard size, 33 teeth.
+        let (program, check) = shaper_check(&w, 33, &gear.outline);
+        summary(&format!("{name}, shaper z0 = 33"), &program, &check);
+        assert!(check.passes(FLANK), "{name}: {check:?}");
+        assert!(check.flank_stock_mm <= SCALLOP * 1.5, "{name}");
+        // Its involute ends at 2.634 mm depth, the mate's tips work
+        // deeper: that strip is the cutter's own fillet (measured, and
+        // failed by the pipeline's form check).
+        let other = if drive { Member::Driven } else { Member::Drive };
+        let mate_gear = if drive { &gears.driven } else { &gears.drive };
+        let mate_curve =
+            ArcLengthCurve::new(&pair.law, p.center_distance, other, -t - 1.0, t + 1.0);
+        let mate = work(&mate_curve, p, mate_gear, !drive);
+        let contact = mate.tip_contact_height().unwrap();
+        eprintln!(
+            "{name}: shaper form depth {:.4} mm, mate's tips to {contact:.4} mm",
+            check.form_depth_mm
+        );
+        assert!((check.form_depth_mm - 2.6339).abs() < 1e-3);
+        assert!(contact > check.form_depth_mm && contact < 3.0);
     }
 }
 
 #[test]
-fn shaping_a_circular_gear_gives_the_rack_cut_involute() {
+fn shaping_a_circular_gear_reproduces_the_analytic_involute_above_its_form_point() {
+    use ackerforge::gears::involute::inv;
     let mut p = PairSpec::with_defaults(0.0, 2.0);
     p.outline_tolerance = 2e-6;
     let body = ackerforge::gears::noncircular::outline::BodySpec {
@@ -178,56 +197,138 @@ fn shaping_a_circular_gear_gives_the_rack_cut_involute() {
     let law = ConstantRatio(1.0);
     let curve = ArcLengthCurve::new(&law, 60.0, Member::Drive, -PI - 1.0, PI + 1.0);
     let w = work(&curve, &p, &pair.drive, true);
+    // The analytic gear: z 30, m 2, pitch radius 30, teeth centred at
+    // s = k p (a tooth at s = 0 on the drive), half thickness p / 4 less
+    // the backlash share.
+    let alpha = p.pressure_angle;
+    let (r, pitch) = (30.0, PI * 2.0);
+    let rb = r * alpha.cos();
+    let half = pitch / 4.0 - p.normal_backlash / (4.0 * alpha.cos());
+    let involute_offset = |q: [f64; 2], foot: f64| {
+        let centre = curve.frame((foot / pitch).round() * pitch).p;
+        let phi = (centre[0] * q[1] - centre[1] * q[0])
+            .atan2(centre[0] * q[0] + centre[1] * q[1])
+            .abs();
+        let radius = q[0].hypot(q[1]);
+        rb * (phi - (half / r + inv(alpha) - inv((rb / radius).acos())))
+    };
     for teeth in [25, 40] {
-        let (program, check) = shaper_check(&w, teeth, &pair.drive.outline);
+        let (program, cutter) = shaping(&w, teeth, SCALLOP).unwrap();
+        let check = simulate(
+            &w,
+            &program,
+            Cutter::Shaper(&cutter),
+            &pair.drive.outline,
+            SPACING,
+        )
+        .unwrap();
         summary(&format!("spur z 30, shaper z0 = {teeth}"), &program, &check);
         assert_eq!(program.method, Method::Shaping);
-        // No gouge anywhere; the shaper's involute ends higher than the
-        // rack's (its own trochoid fillet starts above the rack's
-        // straight-flank end), so stock is left low on the flank and in
-        // the fillet: a measured finding, printed above.
+        assert!(check.passes(FLANK), "z0 {teeth}: {check:?}");
+        // The gear's form circle, by the line of action: the cutter's
+        // involute ends at its form radius, L from the pitch point.
+        let r0 = cutter.pitch_radius;
+        let reach =
+            (cutter.form_radius.powi(2) - cutter.base_radius.powi(2)).sqrt() - r0 * alpha.sin();
+        let form = (rb * rb + (r * alpha.sin() - reach).powi(2)).sqrt();
+        let flank: Vec<_> = check
+            .samples
+            .iter()
+            .filter(|s| s.zone == Zone::Flank)
+            .collect();
+        assert!(flank.len() > 5000, "{}", flank.len());
+        let lowest = flank
+            .iter()
+            .map(|s| s.point[0].hypot(s.point[1]))
+            .fold(f64::INFINITY, f64::min);
+        eprintln!("z0 {teeth}: gear form radius {form:.4} mm, lowest flank sample {lowest:.4} mm");
         assert!(
-            check.flank_gouge_mm <= FLANK && check.fillet_gouge_mm <= FLANK,
+            lowest >= form - 1e-6 && lowest < form + 0.02,
+            "{lowest} {form}"
+        );
+        // The written flank is the analytic involute (to the arc fit), so
+        // the simulated cut is too, within the scallop.
+        for s in &flank {
+            let off = involute_offset(s.point, s.arc_mm);
+            assert!(
+                off.abs() < 0.5e-3,
+                "outline off the involute by {off} at {:?}",
+                s.point
+            );
+            assert!(s.deviation_mm.abs() <= FLANK, "{s:?}");
+        }
+        // Between the two form circles the cutter's tip rounding cuts its
+        // own fillet: stock, no gouge.
+        assert!(
+            check.fillet_stock_mm > FLANK && check.fillet_gouge_mm <= FLANK,
             "{check:?}"
         );
-        assert!(check.fillet_stock_mm > FLANK, "{check:?}");
     }
     let (program, cutter) = shaping(&w, 40, SCALLOP).unwrap();
-    let wrong = simulate(
-        &w,
-        &program.with_x_offset(-0.05),
-        Cutter::Shaper(&cutter),
-        &pair.drive.outline,
-        SPACING,
-    )
-    .unwrap();
-    assert!(
-        !wrong.passes(FLANK) && wrong.flank_gouge_mm > 0.01,
-        "{wrong:?}"
-    );
+    for dx in [0.05, -0.05] {
+        let wrong = simulate(
+            &w,
+            &program.with_x_offset(dx),
+            Cutter::Shaper(&cutter),
+            &pair.drive.outline,
+            SPACING,
+        )
+        .unwrap();
+        let seen = if dx > 0.0 {
+            wrong.flank_stock_mm
+        } else {
+            wrong.flank_gouge_mm
+        };
+        assert!(!wrong.passes(FLANK) && seen > 0.01, "X {dx:+}: {wrong:?}");
+    }
 }
 
 #[test]
-fn shaping_the_two_lobe_pair_is_measured_against_the_rack_cut_outline() {
+fn shaping_reproduces_the_two_lobe_pair_and_a_wrong_x_fails() {
     let (law, p) = two_lobe();
     let pair = closed_pair(&law, &p, 24).unwrap();
-    let curve = ArcLengthCurve::new(
-        &law,
-        pair.center_distance,
-        Member::Drive,
-        -PI - 1.0,
-        PI + 1.0,
-    );
+    let a = pair.center_distance;
+    let curve = ArcLengthCurve::new(&law, a, Member::Drive, -PI - 1.0, PI + 1.0);
     let w = work(&curve, &p, &pair.drive, true);
-    let (program, check) = shaper_check(&w, 34, &pair.drive.outline);
-    summary("two-lobe drive, shaper z0 = 34", &program, &check);
-    assert!(check.samples.len() > 1000);
-    // A non-circular flank cut by a shaper is not the rack-cut flank: the
-    // difference is a measured finding, bounded here so that a broken
-    // program (a tooth off, a wrong sense) cannot pass as one.
+    let mate_curve = ArcLengthCurve::new(&law, a, Member::Driven, -PI - 1.0, PI + 1.0);
+    let contact = work(&mate_curve, &p, &pair.driven, false)
+        .tip_contact_height()
+        .unwrap();
+    // The default cutter at m 1.5 (100 mm, 67 teeth) and a smaller one.
+    for teeth in [67, 34] {
+        let (program, check) = shaper_check(&w, teeth, &pair.drive.outline);
+        summary(
+            &format!("two-lobe drive, shaper z0 = {teeth}"),
+            &program,
+            &check,
+        );
+        assert!(check.passes(FLANK), "z0 {teeth}: {check:?}");
+        assert!(
+            check
+                .samples
+                .iter()
+                .filter(|s| s.zone == Zone::Flank)
+                .count()
+                > 5000
+        );
+        eprintln!(
+            "z0 {teeth}: form depth {:.4} mm, mate's tips to {contact:.4} mm",
+            check.form_depth_mm
+        );
+        assert!(check.form_depth_mm > contact, "z0 {teeth}");
+    }
+    let (program, cutter) = shaping(&w, 67, SCALLOP).unwrap();
+    let wrong = simulate(
+        &w,
+        &program.with_x_offset(0.05),
+        Cutter::Shaper(&cutter),
+        &pair.drive.outline,
+        0.05,
+    )
+    .unwrap();
     assert!(
-        check.flank_stock_mm < 0.02 && check.flank_gouge_mm < 0.02,
-        "{check:?}"
+        !wrong.passes(FLANK) && wrong.flank_stock_mm > 0.01,
+        "{wrong:?}"
     );
 }
 
@@ -332,7 +433,7 @@ fn build_writes_verified_deterministic_programs_for_a_closed_pair() {
         }
         let report: serde_json::Value = serde_json::from_str(&read("report.json")).unwrap();
         let checks = report["checks"].as_array().unwrap();
-        for kind in ["flank-stock", "gouge", "wrong-x-fails"] {
+        for kind in ["flank-stock", "gouge", "form", "wrong-x-fails"] {
             let id = format!("machining-hobbing-{kind}-{gear}");
             let c = checks.iter().find(|c| c["id"] == id.as_str()).unwrap();
             assert_eq!(c["pass"], true, "{c}");
