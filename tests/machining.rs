@@ -451,3 +451,48 @@ fn build_writes_verified_deterministic_programs_for_a_closed_pair() {
     }
     assert!(read("report.md").contains("## Machining programs"));
 }
+
+/// `closed-pair --machining` writes both gears' programs, verified, and
+/// without the flag none.
+#[test]
+fn closed_pair_command_makes_the_programs_on_request() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let status = std::process::Command::new(common::binary())
+            .args([
+                "closed-pair",
+                "--law",
+                "phi - 0.08*sin(2*phi)",
+                "--teeth",
+                "24",
+            ])
+            .args(extra)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(status.status.code(), Some(0), "{status:?}");
+        out
+    };
+    let with = run("with", &["--machining"]);
+    let without = run("without", &[]);
+    assert!(!without.join("machining").exists());
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(with.join("report.json")).unwrap()).unwrap();
+    let checks = report["checks"].as_array().unwrap();
+    for gear in ["drive", "driven"] {
+        for method in ["hobbing", "shaping"] {
+            let csv = std::fs::read_to_string(with.join(format!("machining/{gear}-{method}.csv")))
+                .unwrap();
+            assert!(csv.starts_with("roll,C,X,Y,B\nmm,deg,mm,mm,deg\n"));
+            assert!(with.join(format!("machining/{gear}-{method}.nc")).exists());
+            for kind in ["flank-stock", "gouge", "form", "wrong-x-fails"] {
+                let id = format!("machining-{method}-{kind}-{gear}");
+                let c = checks.iter().find(|c| c["id"] == id.as_str()).unwrap();
+                assert_eq!(c["pass"], true, "{c}");
+            }
+        }
+    }
+    assert_eq!(report["machining"].as_array().unwrap().len(), 2);
+}

@@ -51,6 +51,11 @@ pub struct Args {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Also make both gears' hobbing and shaping programs (machining/,
+    /// docs/machining.md: the defaults of an empty `[machining]`), each
+    /// verified by simulating its cut against the written DXF.
+    #[arg(long)]
+    pub machining: bool,
 }
 
 /// An option's value outside its range, named by the option.
@@ -101,6 +106,7 @@ pub fn run(args: Args) -> Result<bool, Error> {
         module,
         out,
         json,
+        machining,
         ..
     } = args;
     let (source, field) = match (law, law_table) {
@@ -121,13 +127,18 @@ pub fn run(args: Args) -> Result<bool, Error> {
     if !limits::TEETH.contains(i64::try_from(teeth).unwrap_or(i64::MAX)) {
         return Err(bad("--teeth", teeth.to_string(), &limits::TEETH.describe()));
     }
-    let built = crate::pipeline::closed_pair::build(
+    let mut built = crate::pipeline::closed_pair::build(
         &source,
         teeth,
         &p,
         crate::pipeline::closed_pair::Naming::ALONE,
         &|found, allowed| Error::input(field, (0, 0), field, found, allowed),
     )?;
+    let programs = if machining {
+        crate::pipeline::machining::closed_pair_programs(&source, &p, &mut built)?
+    } else {
+        Vec::new()
+    };
     let dir = out.unwrap_or_else(|| Path::new("outputs").join("closed-pair"));
     super::paths::check_out_dir(&dir)?;
     let mut files = built.files;
@@ -136,6 +147,9 @@ pub fn run(args: Args) -> Result<bool, Error> {
         map.insert("tool".into(), "ackerforge".into());
         map.insert("version".into(), env!("CARGO_PKG_VERSION").into());
         map.insert("checks".into(), serde_json::json!(built.checks));
+        if machining {
+            map.insert("machining".into(), serde_json::json!(programs));
+        }
     }
     files.add(
         "report.json",

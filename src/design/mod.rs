@@ -132,6 +132,24 @@ pub struct MachiningDesign {
     pub verification_tolerance: f64,
 }
 
+impl Default for MachiningDesign {
+    /// An empty `[machining]` section: both methods, a hob of 30 mm pitch
+    /// radius, the largest standard shaper cutter that rolls with the
+    /// gear's dedendum and tip radius, 0.5 um scallop, 1 um verification.
+    fn default() -> Self {
+        MachiningDesign {
+            hobbing: true,
+            shaping: true,
+            hob_pitch_radius: 30.0,
+            cutter_teeth: None,
+            cutter_addendum: None,
+            cutter_tip_radius: None,
+            scallop_tolerance: 5e-4,
+            verification_tolerance: 1e-3,
+        }
+    }
+}
+
 /// One `[[gears.bevel]]` pair, designed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BevelDesign {

@@ -668,6 +668,50 @@ pub fn run(
     build(m, &list, stage)
 }
 
+/// The programs of the `closed-pair` command's two gears (`drive.dxf`,
+/// `driven.dxf` among `built.files`) with the default `[machining]`:
+/// machining/ files added to `built.files`, their checks to
+/// `built.checks`; the gears' machining for the report.
+pub fn closed_pair_programs(
+    source: &crate::design::ClosedLaw,
+    p: &PairSpec,
+    built: &mut crate::pipeline::closed_pair::ClosedPairBuild,
+) -> Result<Vec<GearMachining>> {
+    let table;
+    let law: &dyn Transmission = match source {
+        crate::design::ClosedLaw::Expression(e) => &e.law,
+        crate::design::ClosedLaw::Table(path) => {
+            table = crate::pipeline::closed_pair::periodic_table(path)?;
+            &table
+        }
+    };
+    let half = std::f64::consts::PI + 1.0;
+    let spaces = [built.pair.drive.spaces, built.pair.driven.spaces];
+    let gears: Vec<GearToCut<'_>> = [("drive", Member::Drive), ("driven", Member::Driven)]
+        .into_iter()
+        .enumerate()
+        .map(|(k, (role, member))| GearToCut {
+            id: role.to_string(),
+            law,
+            center_distance: built.pair.center_distance,
+            member,
+            theta_range: (-half, half),
+            spec: p,
+            spaces: spaces[k],
+            mate_spaces: spaces[1 - k],
+            dxf_path: format!("{role}.dxf"),
+        })
+        .collect();
+    let mut stage = Stage {
+        files: std::mem::take(&mut built.files),
+        ..Stage::default()
+    };
+    let made = build(&MachiningDesign::default(), &gears, &mut stage);
+    built.files = stage.files;
+    built.checks.extend(stage.checks);
+    made
+}
+
 /// Machine every gear of `gears` (their DXFs in `stage.files`) into
 /// `stage`: files under machining/, a manifest part per gear, checks.
 pub fn build(

@@ -11,6 +11,7 @@ use crate::error::Result;
 const CUTTER_TEETH: std::ops::RangeInclusive<i64> = 8..=400;
 
 pub(super) fn validate(ctx: &Ctx<'_>, m: &RawMachining) -> Result<MachiningDesign> {
+    let d = MachiningDesign::default();
     let at = |k| [K("machining"), K(k)];
     let methods = m
         .methods
@@ -46,7 +47,7 @@ pub(super) fn validate(ctx: &Ctx<'_>, m: &RawMachining) -> Result<MachiningDesig
         shaping: methods.iter().any(|x| x == "shaping"),
         hob_pitch_radius: ctx.num(
             &at("hob_pitch_radius_mm"),
-            m.hob_pitch_radius_mm.unwrap_or(30.0),
+            m.hob_pitch_radius_mm.unwrap_or(d.hob_pitch_radius),
             Range::closed(5.0, 200.0, "mm"),
         )?,
         cutter_teeth,
@@ -62,12 +63,13 @@ pub(super) fn validate(ctx: &Ctx<'_>, m: &RawMachining) -> Result<MachiningDesig
         )?,
         scallop_tolerance: ctx.num(
             &at("scallop_tolerance_mm"),
-            m.scallop_tolerance_mm.unwrap_or(5e-4),
+            m.scallop_tolerance_mm.unwrap_or(d.scallop_tolerance),
             Range::closed(1e-5, 0.01, "mm"),
         )?,
         verification_tolerance: ctx.num(
             &at("verification_tolerance_mm"),
-            m.verification_tolerance_mm.unwrap_or(1e-3),
+            m.verification_tolerance_mm
+                .unwrap_or(d.verification_tolerance),
             Range::closed(1e-4, 0.1, "mm"),
         )?,
     })
