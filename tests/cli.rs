@@ -538,6 +538,59 @@ fn closed_pair_from_a_table_over_one_turn() {
 }
 
 #[test]
+fn a_dense_law_table_is_fitted_and_a_scattered_one_refused() {
+    let dir = design_dir();
+    let write = |name: &str, rows: usize, decimals: usize| {
+        let path = dir.path().join(name);
+        let mut text = String::with_capacity(rows * 24);
+        for k in 0..rows {
+            let t = std::f64::consts::TAU * k as f64 / (rows - 1) as f64;
+            let psi = t - 0.08 * (2.0 * t).sin();
+            text.push_str(&format!(
+                "{:.d$}, {:.d$}\n",
+                t.to_degrees(),
+                psi.to_degrees(),
+                d = decimals
+            ));
+        }
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    // A million rows at 1e-6 deg: a spline through every row turns the
+    // rounding into curvature (the pitch curve read as concave); the
+    // least-squares fit on 720 knots gives the expression's pair.
+    let dense = write("dense.csv", 1_000_001, 6);
+    let out = dir.path().join("dense-out");
+    let summary = closed_pair_summary(["--law-table", dense.to_str().unwrap()], &out);
+    let a = summary["center_distance_mm"].as_f64().unwrap();
+    assert!((a - 35.880912).abs() < 2e-6, "{a}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    let fit = &report["law_table_fit"];
+    assert_eq!(fit["knots"], 720, "{fit}");
+    assert!(fit["max_deviation_deg"].as_f64().unwrap() < 1e-6, "{fit}");
+    // Rows at 1e-4 deg scatter 6e-5 deg about any smooth law: refused with
+    // the limit named, nothing written.
+    let rough = write("rough.csv", 3001, 4);
+    let other = dir.path().join("rough-out");
+    let (code, _, stderr) = run(&[
+        "closed-pair",
+        "--law-table",
+        rough.to_str().unwrap(),
+        "--teeth",
+        "24",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("rough.csv") && stderr.contains("1e-5 deg"),
+        "{stderr}"
+    );
+    assert!(!other.exists());
+}
+
+#[test]
 fn a_design_file_builds_closed_pairs_from_an_expression_and_a_table() {
     let dir = design_dir();
     let out = dir.path().join("closed");

@@ -5,4 +5,5 @@ pub mod expr;
 pub mod jet;
 pub mod quadrature;
 pub mod spline;
+pub mod spline_fit;
 pub mod tol;

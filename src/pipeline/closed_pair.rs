@@ -12,7 +12,7 @@ use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::gears::noncircular::PairSpec;
 use crate::gears::transmission::{PeriodicTableLaw, Transmission};
-use crate::math::spline::CubicSpline;
+use crate::math::spline_fit::{self, PeriodicFit};
 use crate::pipeline::analysis::Check;
 use crate::pipeline::gear_dxf::{gear_document, r12_copy};
 use crate::pipeline::mesh_check::outline_of;
@@ -65,9 +65,21 @@ fn describe(law: &ClosedLaw) -> String {
     }
 }
 
+/// Largest distance allowed between a fitted table law and any of its
+/// rows, radians (1e-5 deg: a tenth of the default transmission-error
+/// limit).
+const TABLE_FIT_LIMIT: f64 = 1e-5 * std::f64::consts::PI / 180.0;
+
 /// A table over one turn as a periodic law: psi - theta through the points
 /// but the last (which must be the first one turn on), by a periodic spline.
 pub fn periodic_table(path: &std::path::Path) -> Result<PeriodicTableLaw> {
+    periodic_table_fit(path).map(|(law, _)| law)
+}
+
+/// [`periodic_table`] with how its spline follows the rows: tables of more
+/// than [`spline_fit::MAX_KNOTS`] rows are fitted by least squares (and
+/// refused when a row lies more than [`TABLE_FIT_LIMIT`] off the fit).
+pub fn periodic_table_fit(path: &std::path::Path) -> Result<(PeriodicTableLaw, PeriodicFit)> {
     use std::f64::consts::TAU;
     let points = crate::pipeline::mesh_check::table_points(path)?;
     let file = path.display().to_string();
@@ -88,20 +100,42 @@ pub fn periodic_table(path: &std::path::Path) -> Result<PeriodicTableLaw> {
             "one turn: the last line 360 deg after the first in both theta and psi",
         ));
     }
-    if points.len() < 5 {
-        return Err(Error::input(
+    let too_few = || {
+        Error::input(
             &file,
             (0, 0),
             "law table",
             format!("{} points", points.len()),
             "at least 4 points in the turn plus the closing one",
-        ));
+        )
+    };
+    if points.len() < 5 {
+        return Err(too_few());
     }
     let residual: Vec<(f64, f64)> = points[..points.len() - 1]
         .iter()
         .map(|(t, p)| (*t, p - t))
         .collect();
-    Ok(PeriodicTableLaw(CubicSpline::periodic(&residual, TAU)))
+    let fit = spline_fit::fit_periodic(&residual, TAU).ok_or_else(too_few)?;
+    if fit.max_deviation > TABLE_FIT_LIMIT {
+        return Err(Error::input(
+            &file,
+            (0, 0),
+            "law table",
+            format!(
+                "{} rows fitted on {} knots lie up to {:.3e} deg off the fit",
+                residual.len(),
+                fit.knots,
+                fit.max_deviation.to_degrees()
+            ),
+            format!(
+                "rows within {:.0e} deg of a smooth law (the fit of a table of more than {} rows); give the angles with more digits or fewer rows",
+                TABLE_FIT_LIMIT.to_degrees(),
+                spline_fit::MAX_KNOTS
+            ),
+        ));
+    }
+    Ok((PeriodicTableLaw(fit.spline.clone()), fit))
 }
 
 /// Build a closed pair with `teeth` teeth each from its law and the gear
@@ -116,10 +150,13 @@ pub fn build(
     locate: &dyn Fn(String, &str) -> Error,
 ) -> Result<ClosedPairBuild> {
     let table;
+    let mut table_fit = None;
     let law: &dyn Transmission = match source {
         ClosedLaw::Expression(e) => &e.law,
         ClosedLaw::Table(path) => {
-            table = periodic_table(path)?;
+            let (law, fit) = periodic_table_fit(path)?;
+            table = law;
+            table_fit = (fit.stride > 1).then_some(fit);
             &table
         }
     };
@@ -242,7 +279,7 @@ pub fn build(
             "mm",
         ));
     }
-    let report = serde_json::json!({
+    let mut report = serde_json::json!({
         "law": law_text,
         "teeth": teeth,
         "module_mm": p.module,
@@ -256,6 +293,16 @@ pub fn build(
         "driven_teeth": pair.driven.teeth,
         "mesh": verification,
     });
+    if let Some(fit) = &table_fit {
+        report["law_table_fit"] = serde_json::json!({
+            "method": "least squares, periodic cubic spline, a knot on every stride-th row",
+            "knots": fit.knots,
+            "stride_rows": fit.stride,
+            "rms_deviation_deg": fit.rms_deviation.to_degrees(),
+            "max_deviation_deg": fit.max_deviation.to_degrees(),
+            "limit_deg": TABLE_FIT_LIMIT.to_degrees(),
+        });
+    }
     Ok(ClosedPairBuild {
         pair,
         verification,
