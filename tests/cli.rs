@@ -538,6 +538,49 @@ fn closed_pair_from_a_table_over_one_turn() {
 }
 
 #[test]
+fn closed_pair_backlash_is_bounded_by_the_module() {
+    // At m 0.1 the default 0.05 mm is half a module: the thinned teeth's
+    // tip corners would set the clearance at psi (0.0233 mm, not jn/2 =
+    // 0.025), so it is refused naming the bound; at the bound (0.3 m) every
+    // check passes with the clearance at jn/2.
+    let dir = design_dir();
+    let args = |out: &std::path::Path, extra: &[&'static str]| {
+        let mut v = vec![
+            "closed-pair".to_string(),
+            "--law".into(),
+            "phi - 0.08*sin(2*phi)".into(),
+            "--teeth".into(),
+            "60".into(),
+            "--module".into(),
+            "0.1".into(),
+            "--bore".into(),
+            "2".into(),
+            "--keyway".into(),
+            "0.5:0.2".into(),
+            "--out".into(),
+            out.display().to_string(),
+        ];
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let call = |v: Vec<String>| run(&v.iter().map(String::as_str).collect::<Vec<_>>());
+    let refused = dir.path().join("refused");
+    let (code, _, stderr) = call(args(&refused, &[]));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--backlash") && stderr.contains("0.3 x module"),
+        "{stderr}"
+    );
+    assert!(!refused.exists());
+    let out = dir.path().join("at-the-bound");
+    let (code, stdout, stderr) = call(args(&out, &["--backlash", "0.03", "--json"]));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let clearance = summary["min_clearance_mm"].as_f64().unwrap();
+    assert!((clearance - 0.015).abs() < 1e-5, "{clearance}");
+}
+
+#[test]
 fn a_dense_law_table_is_fitted_and_a_scattered_one_refused() {
     let dir = design_dir();
     let write = |name: &str, rows: usize, decimals: usize| {

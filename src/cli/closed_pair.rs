@@ -29,7 +29,7 @@ pub struct Args {
     /// Module, mm, in [0.05, 50].
     #[arg(long, default_value_t = 1.5)]
     pub module: f64,
-    /// Normal backlash of the pair, mm, in [0, 2].
+    /// Normal backlash of the pair, mm, in [0, 2] and at most 0.3 x module.
     #[arg(long, default_value_t = limits::DEFAULT_BACKLASH)]
     pub backlash: f64,
     /// Bore diameter, mm, in (0, 5000].
@@ -73,7 +73,7 @@ fn gear(args: &Args) -> Result<PairSpec, Error> {
     let mut p = PairSpec::with_defaults(0.0, within("--module", args.module, limits::MODULE)?);
     p.pressure_angle = limits::DEFAULT_PRESSURE_ANGLE_DEG.to_radians();
     p.face_width = limits::DEFAULT_FACE_WIDTH;
-    p.normal_backlash = within("--backlash", args.backlash, limits::BACKLASH)?;
+    p.normal_backlash = within("--backlash", args.backlash, limits::backlash(p.module))?;
     p.bore_diameter = within("--bore", args.bore, limits::BORE)?;
     p.outline_tolerance = within("--tolerance", args.tolerance, limits::OUTLINE_TOLERANCE)?;
     p.max_transmission_error_deg = within(

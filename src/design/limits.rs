@@ -113,8 +113,26 @@ pub mod closed_pair {
     pub const MODULE: Range = super::GEAR_MODULE;
     /// Rack pressure angle, deg.
     pub const PRESSURE_ANGLE: Range = Range::closed(14.5, 30.0, "deg");
-    /// Normal backlash jn, mm.
+    /// Normal backlash jn, mm (and at most [`BACKLASH_PER_MODULE`] of
+    /// the module: [`backlash`]).
     pub const BACKLASH: Range = Range::closed(0.0, 2.0, "mm");
+    /// Largest normal backlash of a non-circular pair as a share of its
+    /// module. The teeth are thinned on the flanks but not on the tip
+    /// circle, so near the ends of engagement a thinned tooth's tip corner
+    /// passes nearer the mate than jn/2; from about 0.35 m on (measured on
+    /// 24- and 60-tooth pairs) that corner, not the flanks, sets the
+    /// clearance at psi and the jn/2 the rolled check holds no longer
+    /// describes the pair (docs/design-notes.md).
+    pub const BACKLASH_PER_MODULE: f64 = 0.3;
+
+    /// Normal backlash jn of a non-circular pair of module `module`, mm.
+    pub fn backlash(module: f64) -> Range {
+        Range::closed(
+            0.0,
+            BACKLASH.hi.min(BACKLASH_PER_MODULE * module),
+            "mm (at most 2 mm and 0.3 x module)",
+        )
+    }
     /// Bore diameter, mm.
     pub const BORE: Range = Range::open(0.0, 5000.0, "mm");
     /// Keyway depth, mm.

@@ -93,7 +93,7 @@ fn gear<'p>(
         "normal_backlash_mm",
         r.normal_backlash_mm,
         limits::DEFAULT_BACKLASH,
-        limits::BACKLASH,
+        limits::backlash(module),
     )?;
     gear.bore_diameter = opt(
         "bore_diameter_mm",

@@ -61,7 +61,7 @@ pub(super) fn validate(ctx: &Ctx<'_>, n: &RawNoncircular) -> Result<PairSpec> {
             "normal_backlash_mm",
             n.normal_backlash_mm,
             d.normal_backlash,
-            Range::closed(0.0, 2.0, "mm"),
+            crate::design::limits::closed_pair::backlash(module),
         )?,
         face_width: opt(
             "face_width_mm",
