@@ -91,6 +91,16 @@ fn cases() -> Vec<Case> {
         Case { name: "outer-linear-corner", bytes: edit("kind = \"mean-linear\"", "kind = \"outer-linear\""), expect: &["steering.law", "corner"] },
         Case { name: "schema-version", bytes: edit("schema_version = 1", "schema_version = 7"), expect: &["schema_version", "found 7"] },
         Case { name: "nan", bytes: edit("track_mm = 2100", "track_mm = nan"), expect: &["vehicle.track_mm", "NaN"] },
+        Case {
+            name: "bevel-past-crown",
+            bytes: edit("teeth = [16, 40]\nmodule_mm = 2.0", "teeth = [16, 40]\nmodule_mm = 2.0\nshaft_angle_deg = 150"),
+            expect: &["gears.bevel[0].shaft_angle_deg", "found 150", "[30, 113.57] deg", "crown gear"],
+        },
+        Case {
+            name: "backlash-over-module",
+            bytes: edit("normal_backlash_mm = 0.10", "normal_backlash_mm = 0.95"),
+            expect: &["noncircular.normal_backlash_mm", "found 0.95", "[0, 0.9] mm", "0.3 x module"],
+        },
     ]
 }
 

@@ -47,7 +47,7 @@ pub struct BevelArgs {
     /// Pressure angle alpha, deg, in [14.5, 30].
     #[arg(long, default_value_t = 20.0)]
     pressure_angle: f64,
-    /// Shaft angle Sigma, deg, in [30, 150].
+    /// Shaft angle Sigma, deg, in [30, 150] and at most acos(-z_small / z_large) (a crown gear).
     #[arg(long, default_value_t = 90.0)]
     shaft_angle: f64,
     /// Face width b, mm, in (0, 1000], at most min(Re / 3, 10 m) [default:
@@ -68,12 +68,18 @@ fn bevel_spec(a: &BevelArgs) -> Result<crate::gears::bevel::BevelSpec, Error> {
         teeth("--teeth", a.teeth)?,
         teeth("--mate-teeth", a.mate_teeth)?,
     );
+    let pair = [z.min(zm) as u32, z.max(zm) as u32];
     Ok(crate::gears::bevel::BevelSpec {
-        teeth: [z.min(zm) as u32, z.max(zm) as u32],
+        teeth: pair,
         module: within("--module", a.module, limits::MODULE)?,
         pressure_angle: within("--pressure-angle", a.pressure_angle, limits::PRESSURE_ANGLE)?
             .to_radians(),
-        shaft_angle: within("--shaft-angle", a.shaft_angle, limits::SHAFT_ANGLE)?.to_radians(),
+        shaft_angle: within(
+            "--shaft-angle",
+            a.shaft_angle,
+            crate::design::limits::bevel_shaft_angle(pair),
+        )?
+        .to_radians(),
         face_width: a
             .face_width
             .map(|b| within("--face-width", b, limits::FACE_WIDTH))

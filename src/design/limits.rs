@@ -100,6 +100,21 @@ impl Count {
 /// the outputs' resolution, to 50 mm.
 pub const GEAR_MODULE: Range = Range::closed(0.05, 50.0, "mm");
 
+/// Shaft angle of a bevel pair with `teeth` [z1, z2], deg: [30, 150], and
+/// at most acos(-z_small / z_large), where the larger gear's pitch cone
+/// reaches 90 deg (a crown gear); beyond it the gear would be an internal
+/// bevel, which is not made.
+pub fn bevel_shaft_angle(teeth: [u32; 2]) -> Range {
+    let (small, large) = (teeth[0].min(teeth[1]), teeth[0].max(teeth[1]));
+    let crown = (-(small as f64) / large.max(1) as f64).acos().to_degrees();
+    let crown = (crown * 100.0).floor() / 100.0;
+    Range::closed(
+        30.0,
+        crown.min(150.0),
+        "deg (at most acos(-z_small / z_large): there the larger gear becomes a crown gear)",
+    )
+}
+
 /// Closed non-circular pairs: `[[gears.closed]]` in a design and the
 /// `closed-pair` command.
 pub mod closed_pair {
@@ -129,7 +144,10 @@ pub mod closed_pair {
     pub fn backlash(module: f64) -> Range {
         Range::closed(
             0.0,
-            BACKLASH.hi.min(BACKLASH_PER_MODULE * module),
+            // Rounded to a nanometre (1e-6 mm) so that the bound prints as 0.3 m does.
+            BACKLASH
+                .hi
+                .min((BACKLASH_PER_MODULE * module * 1e6).round() / 1e6),
             "mm (at most 2 mm and 0.3 x module)",
         )
     }
@@ -216,8 +234,36 @@ pub mod single_gear {
     pub const RIM_DIAMETER: Range = Range::open(0.0, 20_000.0, "mm");
     /// Arc-fit tolerance of the outlines, mm.
     pub const OUTLINE_TOLERANCE: Range = super::closed_pair::OUTLINE_TOLERANCE;
-    /// Shaft angle of a bevel pair, deg (as `[[gears.bevel]]`).
-    pub const SHAFT_ANGLE: Range = Range::closed(30.0, 150.0, "deg");
     /// Default arc-fit tolerance, mm.
     pub const DEFAULT_OUTLINE_TOLERANCE: f64 = 1e-5;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bevel_shaft_angle_stops_at_the_crown_gear() {
+        // 16/40: cos(Sigma) = -16/40 puts the 40-tooth gear's cone at 90 deg.
+        let r = bevel_shaft_angle([16, 40]);
+        assert!(r.contains(113.57) && !r.contains(113.58));
+        let crown = |sigma: f64| {
+            let d1 = sigma.sin().atan2(40.0 / 16.0 + sigma.cos());
+            (sigma - d1).to_degrees()
+        };
+        assert!((crown(113.578_f64.to_radians()) - 90.0).abs() < 1e-3);
+        // Equal gears reach 90 deg cones only at 180 deg: the 150 deg cap holds.
+        assert!(bevel_shaft_angle([20, 20]).contains(150.0));
+    }
+
+    #[test]
+    fn the_backlash_bound_follows_the_module() {
+        assert!(closed_pair::backlash(0.1).contains(0.03));
+        assert!(!closed_pair::backlash(0.1).contains(0.031));
+        assert!(closed_pair::backlash(10.0).contains(2.0));
+        assert!(!closed_pair::backlash(10.0).contains(2.01));
+        assert!(closed_pair::backlash(3.0)
+            .describe()
+            .contains("[0, 0.9] mm"));
+    }
 }

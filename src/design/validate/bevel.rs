@@ -73,7 +73,7 @@ pub(super) fn validate(
                 .num(
                     &path("shaft_angle_deg"),
                     r.shaft_angle_deg.unwrap_or(90.0),
-                    Range::closed(30.0, 150.0, "deg"),
+                    crate::design::limits::bevel_shaft_angle(teeth),
                 )?
                 .to_radians(),
             face_width: match r.face_width_mm {
