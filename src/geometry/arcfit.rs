@@ -328,6 +328,19 @@ impl BulgePolyline {
         self.bulges.extend_from_slice(&piece.bulges[1..]);
     }
 
+    /// The polyline turned counter-clockwise by `angle` (rad) about the
+    /// origin (a rotation keeps every bulge).
+    pub fn rotated(&self, angle: f64) -> Self {
+        BulgePolyline {
+            points: self
+                .points
+                .iter()
+                .map(|&q| crate::geometry::vec2::rotate(q, angle))
+                .collect(),
+            bulges: self.bulges.clone(),
+        }
+    }
+
     /// A full circle as two counter-clockwise semicircular arcs (closed).
     pub fn circle(centre: [f64; 2], r: f64) -> Self {
         BulgePolyline {

@@ -83,6 +83,18 @@ pub fn closed_area(generator: &Generator<'_, '_>, spaces: (i64, i64), run: (f64,
     .abs()
 }
 
+/// Area of a round gear's outline, mm^2: `teeth` times the fan from the
+/// centre over one period (space `space` and the land after it, the run
+/// from its left flank top to the next space's).
+pub fn round_area(generator: &Generator<'_, '_>, space: i64, run: (f64, f64), teeth: usize) -> f64 {
+    richardson(|per_piece| {
+        let mut fan = vec![[0.0, 0.0]];
+        fan.extend(run_points(generator, (space, space), run, per_piece));
+        teeth as f64 * polygon_area(&fan)
+    })
+    .abs()
+}
+
 /// Steps per piece of the coarser sampling.
 const PER_PIECE: usize = 16;
 

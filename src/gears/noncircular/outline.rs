@@ -2,7 +2,7 @@
 //! plus extension pitches, the end faces (which act as end stops), the body
 //! arc, and the bore with its keyway. Pure geometry.
 
-use super::exact_area::{closed_area, sector_area};
+use super::exact_area::{closed_area, round_area, sector_area};
 use super::teeth::{Generator, ToothFigures};
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::geometry::region;
@@ -142,7 +142,8 @@ pub fn sector(
     let (_, s_start) = generator.flank_top(first - 1, true);
     let (_, s_end) = generator.flank_top(last + 1, false);
     let tip = |s: f64| generator.tip_point(s);
-    let (mut outline, min_root) = toothed_run(generator, first, last, s_start, s_end, tolerance);
+    let (mut outline, min_root) =
+        toothed_run(generator, (first, last), (s_start, s_end), tolerance, false);
     let teeth = if figures {
         tooth_table(generator, s_lo, s_hi)?
     } else {
@@ -239,14 +240,15 @@ fn generator_zero_index(generator: &Generator<'_, '_>) -> i64 {
 
 /// Tip land from `s_start`, then tooth spaces first..=last with the tip
 /// lands between them, then the tip land to `s_end`; with the smallest
-/// root radius.
+/// root radius. `round`: the pitch curve is a circle about the centre and
+/// `s_end` one turn on, so the first space and the land after it are
+/// fitted once and turned into the rest.
 fn toothed_run(
     generator: &Generator<'_, '_>,
-    first: i64,
-    last: i64,
-    s_start: f64,
-    s_end: f64,
+    (first, last): (i64, i64),
+    (s_start, s_end): (f64, f64),
     tolerance: f64,
+    round: bool,
 ) -> (BulgePolyline, f64) {
     let tip = |s: f64| generator.tip_point(s);
     let cutter_breaks: Vec<f64> = generator.cutter().breaks().iter().map(|b| -b).collect();
@@ -266,15 +268,23 @@ fn toothed_run(
         let (w_right, s_right) = generator.flank_top(k, true);
         land(&mut outline, s_prev, s_left);
         let space = |t: f64| generator.space_point(k, -t);
-        outline.append(&arcfit::fit(
-            &space,
-            -w_left,
-            -w_right,
-            &cutter_breaks,
-            tolerance,
-        ));
+        let fitted = arcfit::fit(&space, -w_left, -w_right, &cutter_breaks, tolerance);
         let root = generator.space_point(k, generator.cutter().length() / 2.0);
         min_root = min_root.min(root[0].hypot(root[1]));
+        if round {
+            // On a circle about the centre every space and the land after
+            // it are the first ones turned by a pitch angle: fit them once.
+            let (_, s_next) = generator.flank_top(k + 1, false);
+            let mut period = fitted;
+            land(&mut period, s_right, s_next);
+            let (from, to) = (tip(s_left), tip(s_next));
+            let step = (from[0] * to[1] - from[1] * to[0]).atan2(from[0] * to[0] + from[1] * to[1]);
+            for n in 0..=(last - k) {
+                outline.append(&period.rotated(n as f64 * step));
+            }
+            return (outline, min_root);
+        }
+        outline.append(&fitted);
         s_prev = s_right;
     }
     land(&mut outline, s_prev, s_end);
@@ -283,14 +293,16 @@ fn toothed_run(
 
 /// A closed gear: `teeth` tooth spaces all round a pitch curve of arc
 /// length `period` (= teeth x pitch), with the bore and keyway of `body`;
-/// with the tooth table when `figures`.
+/// with the tooth table when `figures`. `round`: the pitch curve is a
+/// circle about the gear's centre, so one space and land are fitted and
+/// turned into the others.
 pub fn closed(
     generator: &Generator<'_, '_>,
-    period: f64,
-    teeth: usize,
+    (period, teeth): (f64, usize),
     body: &BodySpec,
     tolerance: f64,
     figures: bool,
+    round: bool,
 ) -> Result<SectorGear, String> {
     let pitch = generator.rack().pitch();
     if ((period / pitch) - teeth as f64).abs() > 1e-9 {
@@ -304,7 +316,8 @@ pub fn closed(
     let last = first + teeth as i64 - 1;
     let (_, s_start) = generator.flank_top(first, false);
     let (_, s_end) = generator.flank_top(last + 1, false);
-    let (outline, min_root) = toothed_run(generator, first, last, s_start, s_end, tolerance);
+    let (outline, min_root) =
+        toothed_run(generator, (first, last), (s_start, s_end), tolerance, round);
     let (a, b) = (
         outline.points[0],
         *outline.points.last().unwrap_or(&outline.points[0]),
@@ -333,6 +346,11 @@ pub fn closed(
         spaces: (first, last),
         end_faces: None,
         min_root_radius: min_root,
-        area: closed_area(generator, (first, last), (s_start, s_end)),
+        area: if round {
+            let (_, s_next) = generator.flank_top(first + 1, false);
+            round_area(generator, first, (s_start, s_next), teeth)
+        } else {
+            closed_area(generator, (first, last), (s_start, s_end))
+        },
     })
 }

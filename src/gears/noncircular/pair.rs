@@ -372,6 +372,7 @@ pub fn closed_pair(
         [PI, PI],
         [0.0, 0.0],
         [body(0.0), body(PI)],
+        false,
     )
 }
 
@@ -398,12 +399,14 @@ pub fn spur_pair(
     };
     let law = crate::gears::transmission::ConstantRatio(teeth[0] as f64 / teeth[1] as f64);
     let driven_span = PI * teeth[1] as f64 / teeth[0] as f64;
-    closed_gears(&law, &p, teeth, [PI, driven_span], shifts, bodies)
+    closed_gears(&law, &p, teeth, [PI, driven_span], shifts, bodies, true)
 }
 
 /// Both gears of a pair all round: gear i has `teeth[i]` teeth over drive
 /// angles +-`spans[i]` (half its full turn in drive radians), profile shift
-/// coefficient `shifts[i]`, at `p.center_distance`.
+/// coefficient `shifts[i]`, at `p.center_distance`; `round` when the law
+/// is a constant ratio (both pitch curves circles: each outline is one
+/// fitted space turned all round).
 fn closed_gears(
     law: &dyn Transmission,
     p: &PairSpec,
@@ -411,6 +414,7 @@ fn closed_gears(
     spans: [f64; 2],
     shifts: [f64; 2],
     bodies: [BodySpec; 2],
+    round: bool,
 ) -> Result<ClosedPair, PairError> {
     let a = p.center_distance;
     let rack = rack_of(p);
@@ -435,11 +439,11 @@ fn closed_gears(
             .shifted(shifts[index] * p.module);
         let gear = closed(
             &generator,
-            periods[index],
-            teeth[index],
+            (periods[index], teeth[index]),
             &bodies[index],
             p.outline_tolerance,
             figures,
+            round,
         )
         .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))?;
         check_teeth(&gear.teeth, m.1, p)?;
@@ -460,4 +464,47 @@ fn closed_gears(
         exact_forward,
         exact_back,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn a_round_gear_turned_from_one_fitted_space_matches_one_fitted_space_by_space() {
+        let mut p = PairSpec::with_defaults(0.0, 1.5);
+        p.center_distance = 1.5 * (24 + 37) as f64 / 2.0;
+        let law = crate::gears::transmission::ConstantRatio(24.0 / 37.0);
+        let body = BodySpec {
+            body_radius: 0.0,
+            bore_radius: 4.0,
+            key_width: 0.0,
+            key_depth: 0.0,
+            key_angle: 0.0,
+        };
+        let pair = |round: bool| {
+            let spans = [PI, PI * 37.0 / 24.0];
+            closed_gears(&law, &p, [24, 37], spans, [0.0, 0.0], [body, body], round).unwrap()
+        };
+        let (turned, fitted) = (pair(true), pair(false));
+        for (a, b) in [
+            (&turned.drive, &fitted.drive),
+            (&turned.driven, &fitted.driven),
+        ] {
+            let deviation = arcfit::matched_deviation(&a.outline, &b.outline, true, 16);
+            assert!(deviation < 1e-9, "{deviation}");
+            assert!(
+                (a.area - b.area).abs() < 1e-9 * b.area,
+                "{} {}",
+                a.area,
+                b.area
+            );
+        }
+        // A wrong pitch angle would leave the copies apart: the last turned
+        // space must close on the first one (checked by `closed`), and a
+        // rotated outline differs.
+        let off = turned.drive.outline.rotated(1e-6);
+        assert!(arcfit::matched_deviation(&off, &fitted.drive.outline, true, 16) > 1e-5);
+    }
 }
