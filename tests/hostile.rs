@@ -812,8 +812,14 @@ fn a_vanishing_module_is_refused_with_its_range() {
             "{module}: {e}"
         );
     }
+    // The smallest module, with a backlash within its bound (0.3 m).
     let text = std::fs::read_to_string(root().join("templates/closed-two-lobe.toml"))
         .unwrap()
-        .replacen("module_mm = 1.5 ", "module_mm = 0.05 ", 1);
+        .replacen("module_mm = 1.5 ", "module_mm = 0.05 ", 1)
+        .replacen(
+            "normal_backlash_mm = 0.05 ",
+            "normal_backlash_mm = 0.015 ",
+            1,
+        );
     assert!(design_from(&text).is_ok(), "the smallest module is refused");
 }

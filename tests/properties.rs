@@ -117,12 +117,11 @@ proptest! {
 /// The template with its gear trains changed: the non-circular pairs'
 /// module, pressure angle and backlash, the planetary ratio and module, and
 /// the kingpin bevels' ratio (with their tooth counts). The sector body is
-/// made smaller (a module below the roots of the smallest module's teeth)
-/// and the arc fit tighter: a profile error e on a pitch radius r is a
-/// transmission error of about e / r, and kingpin bevels of 2:1 behind a
-/// planetary 7:1 or 8:1 shrink the smallest pitch radii until the
-/// template's 0.1 um fit gives up to 1.05e-4 deg against the 1e-4 deg
-/// limit.
+/// made smaller (a module below the roots of the smallest module's teeth).
+/// The template's 0.1 um arc fit stays: kingpin bevels of 2:1 behind a
+/// planetary 7:1 or 8:1 shrink the driven pitch radii until it would give
+/// up to 1.05e-4 deg against the 1e-4 deg limit, and the pipeline tightens
+/// those pairs' fit.
 fn gearbox_text(
     module: f64,
     pressure_angle: f64,
@@ -134,10 +133,6 @@ fn gearbox_text(
     let edits = [
         ("module_mm = 3 ", format!("module_mm = {module} ")),
         ("body_radius_mm = 35", "body_radius_mm = 26".to_string()),
-        (
-            "outline_tolerance_mm = 0.0001",
-            "outline_tolerance_mm = 0.00005".to_string(),
-        ),
         (
             "pressure_angle_deg = 20        # basic rack",
             format!("pressure_angle_deg = {pressure_angle} # basic rack"),

@@ -8,7 +8,7 @@ use crate::design::{Design, Step};
 use crate::error::Result;
 use crate::export::dxf::{self, DxfDocument};
 use crate::gears::noncircular::curve::{ArcLengthCurve, Member};
-use crate::gears::noncircular::pair::{generate, GearPair, PairError};
+use crate::gears::noncircular::pair::{generate, largest_fit_tolerance, GearPair, PairError};
 use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{
     roll_offset, verify, OffsetRoll, Verification, VerifySettings,
@@ -81,9 +81,28 @@ fn build_pair(
 ) -> Result<(super::Stage, PairGears)> {
     let a = p.center_distance;
     let mut stage = super::Stage::default();
+    // The fit is tightened where the design's tolerance could give the
+    // pair more transmission error than its limit.
+    let t = pair.law.theta_max();
+    let (largest, radius, working) = largest_fit_tolerance(&pair.law, p, -t, t);
+    let tightened = PairSpec {
+        outline_tolerance: p.outline_tolerance.min(largest),
+        ..p.clone()
+    };
+    if tightened.outline_tolerance < p.outline_tolerance {
+        stage.warnings.push(format!(
+            "{}: outlines fitted to {:.3e} mm, not the design's {:e} mm: a flank e off its profile turns the driven gear by about e / (r2 cos alpha_w), and r2 cos alpha_w falls to {:.1} mm (r2 {radius:.1} mm, alpha_w {:.1} deg) against the {:e} deg limit",
+            pair.id,
+            largest,
+            p.outline_tolerance,
+            radius * working.cos(),
+            working.to_degrees(),
+            p.max_transmission_error_deg
+        ));
+    }
+    let p = &tightened;
     {
         let (files, parts, checks) = (&mut stage.files, &mut stage.parts, &mut stage.checks);
-        let t = pair.law.theta_max();
         let gears = generate(&pair.law, p, -t, t).map_err(|e| pair_error(design, pair.id, &e))?;
         let mut assembly = DxfDocument::new();
         let mut reread = Vec::new();
@@ -204,6 +223,7 @@ fn build_pair(
                     "module_mm": p.module,
                     "face_width_mm": p.face_width,
                     "bore_diameter_mm": p.bore_diameter,
+                    "outline_tolerance_mm": p.outline_tolerance,
                     "min_root_radius_mm": gear.min_root_radius,
                     "end_faces_deg": gear.end_faces.map(|(a, b)| [a.to_degrees(), b.to_degrees()]),
                     "outline_arcs": outline.polyline.points.len(),

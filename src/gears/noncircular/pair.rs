@@ -402,6 +402,46 @@ pub fn spur_pair(
     closed_gears(&law, &p, teeth, [PI, driven_span], shifts, bodies, true)
 }
 
+/// Share of a pair's transmission-error limit that one flank's arc-fit
+/// error may take (the two flanks' errors add only in part: measured at
+/// 0.6-0.95 of one flank's bound).
+pub const FIT_SHARE: f64 = 0.9;
+
+/// The largest arc-fit tolerance of a pair whose law runs over drive
+/// angles [`theta_lo`, `theta_hi`], with the pose that sets it (the driven
+/// gear's pitch radius r2 and the working pressure angle there, rad).
+///
+/// A flank that lies e off its exact profile moves the contact by e along
+/// the line of action and turns the driven gear by about e / (r2 cos
+/// alpha_w), alpha_w being the pressure angle plus the tilt of the pitch
+/// tangent against the radius' normal (the drive flank's error, scaled by
+/// psi' = r1 / r2, gives the same). So the fit keeps one flank's share of
+/// the transmission error within [`FIT_SHARE`] of the limit when
+/// e <= share x limit x min(r2 cos alpha_w) over the travel.
+pub fn largest_fit_tolerance(
+    law: &dyn Transmission,
+    p: &PairSpec,
+    theta_lo: f64,
+    theta_hi: f64,
+) -> (f64, f64, f64) {
+    let limit = p.max_transmission_error_deg.to_radians();
+    (0..=400)
+        .map(|i| theta_lo + (theta_hi - theta_lo) * i as f64 / 400.0)
+        .map(|t| {
+            let j = law.psi(variable(t));
+            let r2 = p.center_distance / (1.0 + j.v1);
+            // The drive curve r1 = a psi' / (1 + psi') in polar form: its
+            // tangent tilts by atan(r1' / r1) = atan(psi'' / (psi' (1 + psi'))).
+            let tilt = (j.v2 / (j.v1 * (1.0 + j.v1))).atan().abs();
+            let working = p.pressure_angle + tilt;
+            (FIT_SHARE * limit * r2 * working.cos(), r2, working)
+        })
+        .fold(
+            (f64::INFINITY, 0.0, 0.0),
+            |a, b| if b.0 < a.0 { b } else { a },
+        )
+}
+
 /// Both gears of a pair all round: gear i has `teeth[i]` teeth over drive
 /// angles +-`spans[i]` (half its full turn in drive radians), profile shift
 /// coefficient `shifts[i]`, at `p.center_distance`; `round` when the law
