@@ -372,6 +372,7 @@ pub fn closed_pair(
         [PI, PI],
         [0.0, 0.0],
         [body(0.0), body(PI)],
+        false,
     )
 }
 
@@ -398,12 +399,54 @@ pub fn spur_pair(
     };
     let law = crate::gears::transmission::ConstantRatio(teeth[0] as f64 / teeth[1] as f64);
     let driven_span = PI * teeth[1] as f64 / teeth[0] as f64;
-    closed_gears(&law, &p, teeth, [PI, driven_span], shifts, bodies)
+    closed_gears(&law, &p, teeth, [PI, driven_span], shifts, bodies, true)
+}
+
+/// Share of a pair's transmission-error limit that one flank's arc-fit
+/// error may take (the two flanks' errors add only in part: measured at
+/// 0.6-0.95 of one flank's bound).
+pub const FIT_SHARE: f64 = 0.9;
+
+/// The largest arc-fit tolerance of a pair whose law runs over drive
+/// angles [`theta_lo`, `theta_hi`], with the pose that sets it (the driven
+/// gear's pitch radius r2 and the working pressure angle there, rad).
+///
+/// A flank that lies e off its exact profile moves the contact by e along
+/// the line of action and turns the driven gear by about e / (r2 cos
+/// alpha_w), alpha_w being the pressure angle plus the tilt of the pitch
+/// tangent against the radius' normal (the drive flank's error, scaled by
+/// psi' = r1 / r2, gives the same). So the fit keeps one flank's share of
+/// the transmission error within [`FIT_SHARE`] of the limit when
+/// e <= share x limit x min(r2 cos alpha_w) over the travel.
+pub fn largest_fit_tolerance(
+    law: &dyn Transmission,
+    p: &PairSpec,
+    theta_lo: f64,
+    theta_hi: f64,
+) -> (f64, f64, f64) {
+    let limit = p.max_transmission_error_deg.to_radians();
+    (0..=400)
+        .map(|i| theta_lo + (theta_hi - theta_lo) * i as f64 / 400.0)
+        .map(|t| {
+            let j = law.psi(variable(t));
+            let r2 = p.center_distance / (1.0 + j.v1);
+            // The drive curve r1 = a psi' / (1 + psi') in polar form: its
+            // tangent tilts by atan(r1' / r1) = atan(psi'' / (psi' (1 + psi'))).
+            let tilt = (j.v2 / (j.v1 * (1.0 + j.v1))).atan().abs();
+            let working = p.pressure_angle + tilt;
+            (FIT_SHARE * limit * r2 * working.cos(), r2, working)
+        })
+        .fold(
+            (f64::INFINITY, 0.0, 0.0),
+            |a, b| if b.0 < a.0 { b } else { a },
+        )
 }
 
 /// Both gears of a pair all round: gear i has `teeth[i]` teeth over drive
 /// angles +-`spans[i]` (half its full turn in drive radians), profile shift
-/// coefficient `shifts[i]`, at `p.center_distance`.
+/// coefficient `shifts[i]`, at `p.center_distance`; `round` when the law
+/// is a constant ratio (both pitch curves circles: each outline is one
+/// fitted space turned all round).
 fn closed_gears(
     law: &dyn Transmission,
     p: &PairSpec,
@@ -411,6 +454,7 @@ fn closed_gears(
     spans: [f64; 2],
     shifts: [f64; 2],
     bodies: [BodySpec; 2],
+    round: bool,
 ) -> Result<ClosedPair, PairError> {
     let a = p.center_distance;
     let rack = rack_of(p);
@@ -435,11 +479,11 @@ fn closed_gears(
             .shifted(shifts[index] * p.module);
         let gear = closed(
             &generator,
-            periods[index],
-            teeth[index],
+            (periods[index], teeth[index]),
             &bodies[index],
             p.outline_tolerance,
             figures,
+            round,
         )
         .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))?;
         check_teeth(&gear.teeth, m.1, p)?;
@@ -460,4 +504,47 @@ fn closed_gears(
         exact_forward,
         exact_back,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn a_round_gear_turned_from_one_fitted_space_matches_one_fitted_space_by_space() {
+        let mut p = PairSpec::with_defaults(0.0, 1.5);
+        p.center_distance = 1.5 * (24 + 37) as f64 / 2.0;
+        let law = crate::gears::transmission::ConstantRatio(24.0 / 37.0);
+        let body = BodySpec {
+            body_radius: 0.0,
+            bore_radius: 4.0,
+            key_width: 0.0,
+            key_depth: 0.0,
+            key_angle: 0.0,
+        };
+        let pair = |round: bool| {
+            let spans = [PI, PI * 37.0 / 24.0];
+            closed_gears(&law, &p, [24, 37], spans, [0.0, 0.0], [body, body], round).unwrap()
+        };
+        let (turned, fitted) = (pair(true), pair(false));
+        for (a, b) in [
+            (&turned.drive, &fitted.drive),
+            (&turned.driven, &fitted.driven),
+        ] {
+            let deviation = arcfit::matched_deviation(&a.outline, &b.outline, true, 16);
+            assert!(deviation < 1e-9, "{deviation}");
+            assert!(
+                (a.area - b.area).abs() < 1e-9 * b.area,
+                "{} {}",
+                a.area,
+                b.area
+            );
+        }
+        // A wrong pitch angle would leave the copies apart: the last turned
+        // space must close on the first one (checked by `closed`), and a
+        // rotated outline differs.
+        let off = turned.drive.outline.rotated(1e-6);
+        assert!(arcfit::matched_deviation(&off, &fitted.drive.outline, true, 16) > 1e-5);
+    }
 }
