@@ -239,14 +239,15 @@ fn check_exit_codes_and_json_summary() {
         stderr.contains("steering.law") && stderr.contains("corner"),
         "{stderr}"
     );
-    // A limit the gears cannot meet: the check fails, exit 1, and build
+    // A limit the gears cannot meet (the fit it needs lies below the
+    // smallest tolerance, 1e-6 mm): the check fails, exit 1, and build
     // still writes everything.
     let file = dir.path().join("tight.toml");
     std::fs::write(
         &file,
         template_with(
             "max_transmission_error_deg = 0.0001",
-            "max_transmission_error_deg = 0.000001",
+            "max_transmission_error_deg = 0.0000001",
         ),
     )
     .unwrap();

@@ -100,6 +100,14 @@ impl Count {
 /// the outputs' resolution, to 50 mm.
 pub const GEAR_MODULE: Range = Range::closed(0.05, 50.0, "mm");
 
+/// Smallest arc-fit tolerance of the sector pairs' outlines, mm (also the
+/// floor of the fit the pipeline tightens for a pair's
+/// transmission-error limit).
+pub const SECTOR_FIT_TOLERANCE_MIN: f64 = 1e-6;
+
+/// Arc-fit tolerance of the sector pairs' outlines, mm.
+pub const SECTOR_FIT_TOLERANCE: Range = Range::closed(SECTOR_FIT_TOLERANCE_MIN, 0.01, "mm");
+
 /// Shaft angle of a bevel pair with `teeth` [z1, z2], deg: [30, 150], and
 /// at most acos(-z_small / z_large), where the larger gear's pitch cone
 /// reaches 90 deg (a crown gear); beyond it the gear would be an internal

@@ -82,9 +82,11 @@ fn build_pair(
     let a = p.center_distance;
     let mut stage = super::Stage::default();
     // The fit is tightened where the design's tolerance could give the
-    // pair more transmission error than its limit.
+    // pair more transmission error than its limit, down to the smallest
+    // tolerance a design may ask (below it the limit's own check fails).
     let t = pair.law.theta_max();
     let (largest, radius, working) = largest_fit_tolerance(&pair.law, p, -t, t);
+    let largest = largest.max(crate::design::limits::SECTOR_FIT_TOLERANCE_MIN);
     let tightened = PairSpec {
         outline_tolerance: p.outline_tolerance.min(largest),
         ..p.clone()

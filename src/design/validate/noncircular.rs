@@ -103,7 +103,7 @@ pub(super) fn validate(ctx: &Ctx<'_>, n: &RawNoncircular) -> Result<PairSpec> {
             "outline_tolerance_mm",
             n.outline_tolerance_mm,
             d.outline_tolerance,
-            Range::closed(1e-6, 0.01, "mm"),
+            crate::design::limits::SECTOR_FIT_TOLERANCE,
         )?,
         mesh_steps: mesh_steps as usize,
         max_transmission_error_deg: opt(
