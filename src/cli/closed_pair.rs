@@ -243,7 +243,7 @@ mod tests {
             (
                 ["--backlash=-0.0000000001", "--json"],
                 "--backlash",
-                "[0, 2] mm",
+                "[0, 0.45] mm (at most 2 mm and 0.3 x module)",
             ),
             (
                 ["--tolerance", "0.0000000005"],
