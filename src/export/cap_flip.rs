@@ -8,7 +8,7 @@
 //! fixed, without adding points: every interior edge whose opposite vertex
 //! lies inside the neighbour's circumcircle is flipped until none does.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 /// Twice the signed area of (a, b, c): positive when counter-clockwise.
 fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
@@ -50,7 +50,7 @@ pub fn delaunay_flips(points: &[[f64; 2]], ring_starts: &[usize], triangles: &mu
     };
     let key = |p: usize, q: usize| (p.min(q), p.max(q));
     // Undirected interior edge -> the (up to two) triangles holding it.
-    let mut edges: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+    let mut edges: HashMap<(usize, usize), Vec<usize>> = HashMap::default();
     for (k, t) in triangles.iter().enumerate() {
         for e in 0..3 {
             let (p, q) = (t[e], t[(e + 1) % 3]);
