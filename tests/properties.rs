@@ -208,3 +208,86 @@ proptest! {
         prop_assert!(failed.is_empty(), "{:?}", failed);
     }
 }
+
+/// The template with its planar hardpoints A..G each moved by `moves`
+/// (mm, y and z), the 3D section dropped (so the linkage is the front
+/// view's, every pivot axis along x), the thesis comparisons and the
+/// closed-form route (which needs the thesis' parallelograms) off.
+fn hardpoint_text(moves: &[(f64, f64)]) -> String {
+    let text = std::fs::read_to_string(template()).unwrap();
+    let mut kept = Vec::new();
+    let mut in_spatial = false;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            in_spatial = line.starts_with("[suspension.spatial");
+        }
+        if !in_spatial {
+            kept.push(line.to_string());
+        }
+    }
+    let mut text = kept.join("\n");
+    for (from, to) in [
+        ("reference = \"thesis\"", "reference = \"none\""),
+        ("closed_form = \"thesis\"", "closed_form = \"none\""),
+    ] {
+        assert!(text.contains(from), "template lacks {from:?}");
+        text = text.replacen(from, to, 1);
+    }
+    for (name, (dy, dz)) in "ABCDEFG".chars().zip(moves) {
+        let start = text
+            .find(&format!("\n{name} = ["))
+            .unwrap_or_else(|| panic!("no hardpoint {name}"))
+            + 1;
+        let end = start + text[start..].find(']').unwrap() + 1;
+        let (y, z) = text[start + 5..end - 1].split_once(',').unwrap();
+        let (y, z): (f64, f64) = (y.trim().parse().unwrap(), z.trim().parse().unwrap());
+        text.replace_range(
+            start..end,
+            &format!("{name} = [{:.2}, {:.2}]", y + dy, z + dz),
+        );
+    }
+    text
+}
+
+/// Checks of what the design asks of the vehicle (its limits, clearances
+/// and tube strength): a moved hardpoint may honestly miss them. Every
+/// other check verifies our own geometry, files and cross-checks.
+fn is_requirement(id: &str) -> bool {
+    ["limits.", "clearance.", "suspension-tube-"]
+        .iter()
+        .any(|p| id.starts_with(p))
+}
+
+proptest! {
+    // A fixed seed: CI runs the cases run here.
+    #![proptest_config(ProptestConfig {
+        cases: 6,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_218),
+        ..ProptestConfig::default()
+    })]
+
+    /// Hardpoints A..G moved up to 10 mm each in y and z: refused with a
+    /// located input error, or built with every verification check
+    /// passing (the design's own requirements may fail).
+    #[test]
+    fn moved_hardpoints_pass_every_verification(
+        moves in prop::collection::vec((-10.0f64..10.0, -10.0f64..10.0), 7),
+    ) {
+        let text = hardpoint_text(&moves);
+        match design_from(&text) {
+            Err(e) => prop_assert!(matches!(e, ackerforge::error::Error::Input(_)), "{e}"),
+            Ok(design) => match run(&design) {
+                Err(e) => prop_assert!(matches!(e, ackerforge::error::Error::Input(_)), "{e}"),
+                Ok(build) => {
+                    let failed: Vec<_> = build
+                        .failed_checks()
+                        .iter()
+                        .filter(|c| !is_requirement(&c.id))
+                        .map(|c| format!("{} = {}", c.id, c.value))
+                        .collect();
+                    prop_assert!(failed.is_empty(), "{:?}", failed);
+                }
+            },
+        }
+    }
+}
