@@ -1,6 +1,7 @@
 //! `ackerforge closed-pair`: one closed non-circular pair from a law.
 
-use crate::design::limits::{closed_pair as limits, Range};
+use super::options::{bad, within};
+use crate::design::limits::closed_pair as limits;
 use crate::design::{ClosedLaw, LawExpression};
 use crate::error::Error;
 use crate::gears::noncircular::PairSpec;
@@ -56,20 +57,6 @@ pub struct Args {
     /// verified by simulating its cut against the written DXF.
     #[arg(long)]
     pub machining: bool,
-}
-
-/// An option's value outside its range, named by the option.
-fn bad(flag: &str, found: String, allowed: &str) -> Error {
-    Error::input(flag, (0, 0), flag, found, allowed)
-}
-
-/// `value` if `range` holds it, else an error naming `flag`.
-fn within(flag: &str, value: f64, range: Range) -> Result<f64, Error> {
-    if range.contains(value) {
-        Ok(value)
-    } else {
-        Err(bad(flag, value.to_string(), &range.describe()))
-    }
 }
 
 /// The gear sizes and limits of the options, each checked against the

@@ -1,7 +1,8 @@
 //! `ackerforge gear spur | internal | bevel`: one gear with its DXF, STEP,
 //! STL, data sheet and manifest, verified like the gearbox's gears.
 
-use crate::design::limits::{single_gear as limits, Range};
+use super::options::{bad, within};
+use crate::design::limits::single_gear as limits;
 use crate::error::Error;
 use crate::pipeline::single_gear::internal::InternalParams;
 use crate::pipeline::single_gear::{self, spur::SpurParams, GearBuild, Refusal};
@@ -173,20 +174,6 @@ pub struct InternalArgs {
     /// ring's].
     #[arg(long)]
     mate_teeth: Option<usize>,
-}
-
-/// An option's value outside its range, named by the option.
-fn bad(flag: &str, found: String, allowed: &str) -> Error {
-    Error::input(flag, (0, 0), flag, found, allowed)
-}
-
-/// `value` if `range` holds it, else an error naming `flag`.
-fn within(flag: &str, value: f64, range: Range) -> Result<f64, Error> {
-    if range.contains(value) {
-        Ok(value)
-    } else {
-        Err(bad(flag, value.to_string(), &range.describe()))
-    }
 }
 
 /// `n` if the teeth range holds it, else an error naming `flag`.

@@ -1,7 +1,8 @@
 //! `ackerforge mesh-check`: roll two gear outlines from DXF files against
 //! a law.
 
-use crate::design::limits::{mesh_check as ranges, Range};
+use super::options::within;
+use crate::design::limits::mesh_check as ranges;
 use crate::design::LawExpression;
 use crate::error::Error;
 use std::path::{Path, PathBuf};
@@ -92,19 +93,6 @@ fn mesh_check(
     json: bool,
 ) -> Result<bool, Error> {
     use crate::gears::transmission::Transmission;
-    let within = |flag: &str, v: f64, range: Range| {
-        if range.contains(v) {
-            Ok(v)
-        } else {
-            Err(Error::input(
-                flag,
-                (0, 0),
-                flag,
-                v.to_string(),
-                range.describe(),
-            ))
-        }
-    };
     let center_distance = within(
         "--center-distance",
         center_distance,

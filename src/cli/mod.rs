@@ -9,6 +9,7 @@ mod closed_pair;
 mod gear;
 mod mesh_check;
 mod optimise;
+mod options;
 mod paths;
 mod text;
 
