@@ -58,6 +58,24 @@ fn mirror(p: Point) -> Point {
     [p[0], -p[1]]
 }
 
+/// `p`, given on a tooth's +side, on its `side` (mirrored for -1).
+fn on_side(p: Point, side: f64) -> Point {
+    if side > 0.0 {
+        p
+    } else {
+        mirror(p)
+    }
+}
+
+/// The point of roll `t` on the involute of base radius `rb` that leaves
+/// the base circle at polar angle `base` (a tooth's +side flank).
+fn involute_point(rb: f64, base: f64, t: f64) -> Point {
+    rotate(
+        [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())],
+        base,
+    )
+}
+
 impl Piece {
     /// Signed distance from q (its magnitude is the distance to the piece).
     fn signed_distance(&self, q: Point) -> f64 {
@@ -108,7 +126,7 @@ impl Piece {
                 // with outward normal R(base) (sin t, cos t); a point on the
                 // base tangent of parameter t lies rb (inv(gamma) + phi)
                 // from the involute along that normal.
-                let local = if side > 0.0 { q } else { mirror(q) };
+                let local = on_side(q, side);
                 let qq = rotate(local, -base);
                 let rq = norm(qq);
                 let phi = qq[1].atan2(qq[0]);
@@ -166,12 +184,8 @@ impl Bounded {
             } => {
                 // Arc length along an involute from the base circle: rb t^2 / 2.
                 let t = ((t0 * t0 + t1 * t1) / 2.0).sqrt();
-                let p = rotate(
-                    [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())],
-                    base,
-                );
                 (
-                    if side > 0.0 { p } else { mirror(p) },
+                    on_side(involute_point(rb, base, t), side),
                     rb * (t1 * t1 - t0 * t0) / 4.0,
                 )
             }
@@ -362,12 +376,7 @@ impl ShaperCutter {
         let mut bottoms = [0.0; 2];
         for (k, (side, half)) in [(1.0, plus), (-1.0, minus)].into_iter().enumerate() {
             let base = half / r0 + inv(alpha);
-            let involute = |t: f64| {
-                rotate(
-                    [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())],
-                    base,
-                )
-            };
+            let involute = |t: f64| involute_point(rb, base, t);
             let normal = |t: f64| rotate([t.sin(), t.cos()], base);
             // The rounding's centre, rho inside the flank, lies on the
             // circle ra - rho: bisection on the roll parameter.
@@ -548,34 +557,24 @@ fn mirrored(piece: Piece) -> Piece {
 /// The two ends of a piece.
 #[cfg(test)]
 fn piece_ends(piece: &Piece) -> (Point, Point) {
+    (piece_point(piece, 0.0), piece_point(piece, 1.0))
+}
+
+/// The point a fraction `f` along a piece's parameter.
+#[cfg(test)]
+fn piece_point(piece: &Piece, f: f64) -> Point {
     match *piece {
-        Piece::Segment { a, b, .. } => (a, b),
+        Piece::Segment { a, b, .. } => add_scaled(a, sub(b, a), f),
         Piece::Arc {
             c, r, from, sweep, ..
-        } => (
-            add_scaled(c, unit(from), r),
-            add_scaled(c, unit(from + sweep), r),
-        ),
+        } => add_scaled(c, unit(from + f * sweep), r),
         Piece::Involute {
             rb,
             base,
             side,
             t0,
             t1,
-        } => {
-            let at = |t: f64| {
-                let p = rotate(
-                    [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())],
-                    base,
-                );
-                if side > 0.0 {
-                    p
-                } else {
-                    mirror(p)
-                }
-            };
-            (at(t0), at(t1))
-        }
+        } => on_side(involute_point(rb, base, t0 + f * (t1 - t0)), side),
     }
 }
 
@@ -644,34 +643,6 @@ mod tests {
         assert!(d > 0.0 && d < 0.01, "{d}");
         assert!(ShaperCutter::new(&rack, 4, quarter, quarter).is_err());
         assert!(ShaperCutter::new(&rack, 34, 0.3, 0.3).is_err());
-    }
-
-    /// A point of a piece at fraction f of its parameter range.
-    fn piece_point(piece: &Piece, f: f64) -> Point {
-        match *piece {
-            Piece::Segment { a, b, .. } => add_scaled(a, sub(b, a), f),
-            Piece::Arc {
-                c, r, from, sweep, ..
-            } => add_scaled(c, unit(from + f * sweep), r),
-            Piece::Involute {
-                rb,
-                base,
-                side,
-                t0,
-                t1,
-            } => {
-                let t = t0 + f * (t1 - t0);
-                let p = rotate(
-                    [rb * (t.cos() + t * t.sin()), rb * (-t.sin() + t * t.cos())],
-                    base,
-                );
-                if side > 0.0 {
-                    p
-                } else {
-                    mirror(p)
-                }
-            }
-        }
     }
 
     #[test]
