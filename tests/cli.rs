@@ -520,22 +520,28 @@ fn closed_pair_from_a_table_over_one_turn() {
     // A table that stops short of a full turn: exit 2, the file named, no output.
     let short = dir.path().join("short.csv");
     std::fs::write(&short, "0, 0\n90, 85\n180, 180\n270, 275\n350, 350\n").unwrap();
-    let other = dir.path().join("short-out");
+    assert_table_refused(
+        &short,
+        &dir.path().join("short-out"),
+        &["short.csv", "one turn"],
+    );
+}
+
+/// `closed-pair --law-table table --teeth 24 --out out` exits 2 with every
+/// one of `expect` in its message and writes nothing.
+fn assert_table_refused(table: &std::path::Path, out: &std::path::Path, expect: &[&str]) {
     let (code, _, stderr) = run(&[
         "closed-pair",
         "--law-table",
-        short.to_str().unwrap(),
+        table.to_str().unwrap(),
         "--teeth",
         "24",
         "--out",
-        other.to_str().unwrap(),
+        out.to_str().unwrap(),
     ]);
     assert_eq!(code, 2, "{stderr}");
-    assert!(
-        stderr.contains("short.csv") && stderr.contains("one turn"),
-        "{stderr}"
-    );
-    assert!(!other.exists());
+    assert!(expect.iter().all(|e| stderr.contains(e)), "{stderr}");
+    assert!(!out.exists());
 }
 
 #[test]
@@ -616,22 +622,11 @@ fn a_dense_law_table_is_fitted_and_a_scattered_one_refused() {
     // Rows at 1e-4 deg scatter 6e-5 deg about any smooth law: refused with
     // the limit named, nothing written.
     let rough = write("rough.csv", 3001, 4);
-    let other = dir.path().join("rough-out");
-    let (code, _, stderr) = run(&[
-        "closed-pair",
-        "--law-table",
-        rough.to_str().unwrap(),
-        "--teeth",
-        "24",
-        "--out",
-        other.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 2, "{stderr}");
-    assert!(
-        stderr.contains("rough.csv") && stderr.contains("1e-5 deg"),
-        "{stderr}"
+    assert_table_refused(
+        &rough,
+        &dir.path().join("rough-out"),
+        &["rough.csv", "1e-5 deg"],
     );
-    assert!(!other.exists());
 }
 
 #[test]
