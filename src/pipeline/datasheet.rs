@@ -31,6 +31,31 @@ pub struct SpurSheet {
     pub bore_diameter: f64,
 }
 
+/// The figures of an internal gear's data sheet, in their Markdown order.
+pub const INTERNAL_GEAR_FIGURES: [&str; 9] = [
+    "pitch_diameter_mm",
+    "base_diameter_mm",
+    "tip_diameter_mm",
+    "root_diameter_mm",
+    "form_diameter_mm",
+    "space_width_at_pitch_mm",
+    "tooth_tip_thickness_mm",
+    "rim_diameter_mm",
+    "face_width_mm",
+];
+
+/// Markdown rows `| key | value |` of the JSON sheet's numbers at `keys`.
+pub fn figure_rows(sheet: &Value, keys: &[&str]) -> String {
+    keys.iter()
+        .map(|key| {
+            format!(
+                "| {key} | {:.4} |\n",
+                sheet[*key].as_f64().unwrap_or(f64::NAN)
+            )
+        })
+        .collect()
+}
+
 /// A data sheet's checks as a Markdown table.
 pub fn check_rows(checks: &[&Check]) -> String {
     let mut s = String::from("| check | value | limit | result |\n|---|---:|---:|---|\n");

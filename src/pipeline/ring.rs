@@ -444,22 +444,10 @@ pub fn build(
     let mut md = format!(
         "# Data sheet: {id}\n\nInternal spur gear, {zr} teeth, m = {module} mm.\n\n| figure | value |\n|---|---:|\n"
     );
-    for key in [
-        "pitch_diameter_mm",
-        "base_diameter_mm",
-        "tip_diameter_mm",
-        "root_diameter_mm",
-        "form_diameter_mm",
-        "space_width_at_pitch_mm",
-        "tooth_tip_thickness_mm",
-        "rim_diameter_mm",
-        "face_width_mm",
-    ] {
-        md.push_str(&format!(
-            "| {key} | {:.4} |\n",
-            sheet[key].as_f64().unwrap_or(f64::NAN)
-        ));
-    }
+    md.push_str(&crate::pipeline::datasheet::figure_rows(
+        &sheet,
+        &crate::pipeline::datasheet::INTERNAL_GEAR_FIGURES,
+    ));
     md.push_str(&format!(
         "| between two pins of {pin:.4} mm | {between:.4} |\n"
     ));

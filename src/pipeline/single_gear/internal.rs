@@ -12,7 +12,7 @@ use crate::export::OutputSet;
 use crate::gears::internal::{between_pins, generate, largest_cutter_tip_radius, InternalSpec};
 use crate::geometry::arcfit::BulgePolyline;
 use crate::pipeline::analysis::Check;
-use crate::pipeline::datasheet::check_rows;
+use crate::pipeline::datasheet::{check_rows, figure_rows, INTERNAL_GEAR_FIGURES};
 use crate::pipeline::planetary::{involute_deviation, ExactTooth};
 use crate::pipeline::ring::{roll_in_ring, PIN_MODULES, RIM_MODULES};
 use crate::pipeline::Solids;
@@ -313,23 +313,8 @@ pub fn build(p: &InternalParams) -> std::result::Result<GearBuild, Result<Refusa
         p.cutter_teeth,
         tip_radius * m
     );
-    for key in [
-        "pitch_diameter_mm",
-        "base_diameter_mm",
-        "tip_diameter_mm",
-        "root_diameter_mm",
-        "form_diameter_mm",
-        "space_width_at_pitch_mm",
-        "tooth_tip_thickness_mm",
-        "rim_diameter_mm",
-        "face_width_mm",
-        "volume_mm3",
-    ] {
-        md.push_str(&format!(
-            "| {key} | {:.4} |\n",
-            sheet[key].as_f64().unwrap_or(f64::NAN)
-        ));
-    }
+    md.push_str(&figure_rows(&sheet, &INTERNAL_GEAR_FIGURES));
+    md.push_str(&figure_rows(&sheet, &["volume_mm3"]));
     md.push_str(&format!(
         "| between two pins of {pin:.4} mm | {between:.4} |\n"
     ));
