@@ -199,14 +199,7 @@ pub(crate) fn gear(
     parts.push(Part {
         id: part_id.clone(),
         kind: "bevel-blank-section",
-        files: BTreeMap::from([
-            ("dxf", path),
-            ("datasheet-json", sheet_json),
-            ("datasheet-md", sheet_md),
-        ])
-        .into_iter()
-        .chain(solid_files)
-        .collect(),
+        files: crate::pipeline::gear_files(path, (sheet_json, sheet_md), solid_files),
         properties: serde_json::json!({
             "frame": "half-section: x along the gear axis from the crown plane towards the pitch apex, y radius, mm",
             "outside_diameter_mm": g.outside_diameter,

@@ -48,6 +48,23 @@ pub struct Part {
     pub properties: serde_json::Value,
 }
 
+/// A drawn gear's files for its manifest part: the DXF, the data sheet
+/// (JSON and Markdown) and the solids.
+pub(crate) fn gear_files(
+    dxf: String,
+    (sheet_json, sheet_md): (String, String),
+    solids: impl IntoIterator<Item = (&'static str, String)>,
+) -> BTreeMap<&'static str, String> {
+    BTreeMap::from([
+        ("dxf", dxf),
+        ("datasheet-json", sheet_json),
+        ("datasheet-md", sheet_md),
+    ])
+    .into_iter()
+    .chain(solids)
+    .collect()
+}
+
 /// What a build stage adds: files, manifest parts, checks and warnings.
 #[derive(Default)]
 pub struct Stage {

@@ -582,14 +582,7 @@ impl CutGear {
         Part {
             id: id.to_string(),
             kind: "spur-gear",
-            files: BTreeMap::from([
-                ("dxf", path),
-                ("datasheet-json", sheet_json),
-                ("datasheet-md", sheet_md),
-            ])
-            .into_iter()
-            .chain(solid_files)
-            .collect(),
+            files: crate::pipeline::gear_files(path, (sheet_json, sheet_md), solid_files),
             properties: serde_json::json!({
                 "teeth": z,
                 "module_mm": s.module,

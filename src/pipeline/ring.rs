@@ -20,7 +20,6 @@ use crate::geometry::arcfit::BulgePolyline;
 use crate::geometry::round_teeth::tooth_centre_angle;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::Part;
-use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 /// Teeth of the shaper cutter (an assumption; the thesis gives none).
@@ -470,14 +469,7 @@ pub fn build(
     parts.push(Part {
         id: id.into(),
         kind: "internal-gear",
-        files: BTreeMap::from([
-            ("dxf", path),
-            ("datasheet-json", sheet_json),
-            ("datasheet-md", sheet_md),
-        ])
-        .into_iter()
-        .chain(solid_files)
-        .collect(),
+        files: crate::pipeline::gear_files(path, (sheet_json, sheet_md), solid_files),
         properties: sheet,
     });
     let tip_as_cut = 2.0 * ring.tip_radius;

@@ -13,7 +13,6 @@ use crate::export::OutputSet;
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::pipeline::analysis::Check;
 use crate::pipeline::Part;
-use std::collections::BTreeMap;
 
 /// A built single gear: its files, manifest entries, checks and the data
 /// sheet's figures (also the command's summary).
@@ -108,14 +107,7 @@ pub(crate) fn sheet_part(
     Part {
         id: id.into(),
         kind,
-        files: BTreeMap::from([
-            ("dxf", dxf_path),
-            ("datasheet-json", sheet_json),
-            ("datasheet-md", sheet_md),
-        ])
-        .into_iter()
-        .chain(solid_files)
-        .collect(),
+        files: crate::pipeline::gear_files(dxf_path, (sheet_json, sheet_md), solid_files),
         properties: sheet,
     }
 }
