@@ -144,6 +144,9 @@ fn bad_options_exit_2_naming_the_flag_and_leave_the_directory_alone() {
         ),
         (&["--bore", "100"][..], "--bore", "one module of wall"),
         (&["--backlash=-1"][..], "--backlash", "[0, 2] mm"),
+        // Module 2: beyond 0.6 mm the tip corners, not the flanks, set the
+        // clearance at psi.
+        (&["--backlash", "0.7"][..], "--backlash", "0.3 x module"),
     ] {
         let mut args = vec!["gear", "spur", "--face-width", "10"];
         args.extend_from_slice(extra);

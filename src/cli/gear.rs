@@ -127,8 +127,8 @@ pub struct Tooth {
     /// Face width b, mm, in (0, 1000].
     #[arg(long)]
     pub face_width: f64,
-    /// Normal backlash jn of a pair, mm, in [0, 2]: the teeth are thinned
-    /// by jn / 2 normal.
+    /// Normal backlash jn of a pair, mm, in [0, 2] (spur: and at most
+    /// 0.3 x module): the teeth are thinned by jn / 2 normal.
     #[arg(long, default_value_t = 0.0)]
     pub backlash: f64,
     /// Arc-fit tolerance of the outline, mm, in [1e-9, 0.01] [default:
@@ -297,7 +297,12 @@ fn spur_params(args: &SpurArgs) -> Result<SpurParams, Error> {
         fillet,
         face_width: c.face_width,
         bore: within("--bore", args.bore, limits::BORE)?,
-        backlash: c.backlash,
+        // Rack-cut and rolled like the non-circular pairs: the same bound.
+        backlash: within(
+            "--backlash",
+            c.backlash,
+            crate::design::limits::closed_pair::backlash(c.module),
+        )?,
         mate_teeth: teeth("--mate-teeth", args.mate_teeth.unwrap_or(z))?,
         tolerance: c.tolerance,
     })

@@ -148,7 +148,8 @@ pub mod closed_pair {
     /// describes the pair (docs/design-notes.md).
     pub const BACKLASH_PER_MODULE: f64 = 0.3;
 
-    /// Normal backlash jn of a non-circular pair of module `module`, mm.
+    /// Normal backlash jn of a rack-cut pair of module `module` that is
+    /// rolled against jn/2 (the non-circular pairs and `gear spur`), mm.
     pub fn backlash(module: f64) -> Range {
         Range::closed(
             0.0,
