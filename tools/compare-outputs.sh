@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Build every template, `check` the thesis template and make the two-lobe
-# closed pair with two ackerforge binaries, and compare every file they
-# write byte for byte (output-directory paths in stdout normalised).
+# Build every template, `check` the thesis template, make the two-lobe
+# closed pair and one spur, internal and bevel gear with two ackerforge
+# binaries, and compare every file they write byte for byte (output-directory
+# paths in stdout normalised).
 # Usage: tools/compare-outputs.sh OLD_BINARY NEW_BINARY [WORKDIR]
 set -uo pipefail
 old=$(realpath "$1"); new=$(realpath "$2"); work=${3:-$(mktemp -d)}
@@ -22,6 +23,13 @@ run() {
     "$bin" closed-pair --law "phi - 0.08*sin(2*phi)" --teeth 24 --out "$out/closed-pair" \
         > "$out/closed-pair.stdout" 2>&1
     echo "closed-pair exit $?" >> "$out/exits"
+    for g in "spur --module 1.5 --teeth 90 --face-width 20 --bore 20 --profile-shift 0.2" \
+             "internal --module 1.25 --teeth 90 --face-width 20 --mate-teeth 18" \
+             "bevel --module 2 --teeth 16 --mate-teeth 40 --face-width 12"; do
+        k=${g%% *}
+        "$bin" gear $g --out "$out/gear-$k" > "$out/gear-$k.stdout" 2>&1
+        echo "gear $k exit $?" >> "$out/exits"
+    done
     sed -i "s|$out|OUT|g" "$out"/*.stdout "$out"/check.json "$out"/check-report.json 2>/dev/null
     sed -i "s|\"output_dir\": \"[^\"]*\"|\"output_dir\": \"OUT\"|" "$out"/closed-pair/report.json 2>/dev/null
 }

@@ -256,6 +256,175 @@ pub fn largest_cutter_tip_radius(s: &InternalSpec) -> f64 {
     lo
 }
 
+/// Generating centre distance of the cutter of `s`: the unshifted cutter
+/// meshes tight with the shifted ring at the working pressure angle of
+/// inv(alpha_w) = inv(alpha) + 2 tan(alpha) x / (z - z0).
+fn generating_centre_distance(s: &InternalSpec) -> f64 {
+    let (z, alpha) = (s.teeth as f64, s.pressure_angle);
+    let (r2, r0) = (s.module * z / 2.0, s.module * s.cutter_teeth as f64 / 2.0);
+    if s.shift == 0.0 {
+        r2 - r0
+    } else {
+        let target = inv(alpha) + 2.0 * alpha.tan() * s.shift / (z - s.cutter_teeth as f64);
+        (r2 - r0) * alpha.cos() / inv_inverse(target).cos()
+    }
+}
+
+/// The path of the cutter's tip rounding in the ring's frame and the
+/// envelope it cuts, as the cutter rolls by `tau` (the turn of the line of
+/// centres, rad).
+struct FilletEnvelope {
+    /// Generating centre distance, mm.
+    centre_distance: f64,
+    /// Cutter rotation per radian of the line of centres (the tooth ratio).
+    rate: f64,
+    /// The cutter's tip rounding.
+    rounding: Rounding,
+}
+
+impl FilletEnvelope {
+    /// Centre of the rounding.
+    fn centre(&self, tau: f64) -> P {
+        let c = rotate(self.rounding.centre, self.rate * tau);
+        let a0 = self.centre_distance;
+        [a0 * tau.cos() + c[0], a0 * tau.sin() + c[1]]
+    }
+
+    /// Velocity of the rounding's centre, per radian of `tau`.
+    fn velocity(&self, tau: f64) -> P {
+        let c = rotate(self.rounding.centre, self.rate * tau + PI / 2.0);
+        let a0 = self.centre_distance;
+        [
+            -a0 * tau.sin() + self.rate * c[0],
+            a0 * tau.cos() + self.rate * c[1],
+        ]
+    }
+
+    /// Envelope normal: perpendicular to the centre's path, away from the
+    /// cutter's centre.
+    fn normal(&self, tau: f64) -> P {
+        let v = self.velocity(tau);
+        let l = length(v);
+        let n = [-v[1] / l, v[0] / l];
+        let c = self.centre(tau);
+        let a0 = self.centre_distance;
+        let o = [a0 * tau.cos(), a0 * tau.sin()];
+        if n[0] * (c[0] - o[0]) + n[1] * (c[1] - o[1]) > 0.0 {
+            n
+        } else {
+            [-n[0], -n[1]]
+        }
+    }
+
+    /// Point of the envelope (the ring's fillet).
+    fn point(&self, tau: f64) -> P {
+        let (c, n) = (self.centre(tau), self.normal(tau));
+        let rho = self.rounding.radius;
+        [c[0] + rho * n[0], c[1] + rho * n[1]]
+    }
+
+    /// Contact direction on the rounding, in the cutter's frame.
+    fn contact(&self, tau: f64) -> f64 {
+        let n = rotate(self.normal(tau), -self.rate * tau);
+        n[1].atan2(n[0])
+    }
+
+    /// The roll positions where the contact leaves the rounding for the tip
+    /// circle (the root) and for the flank (the form point), stepping by
+    /// `step`. The contact sits on the tip circle when the tooth is centred
+    /// on the line of centres (tau near 0), and moves towards the flank as
+    /// the cutter rolls on one way: the tip contact nearest 0, then the
+    /// first flank contact from there in the direction the contact moves.
+    fn fillet_ends(&self, step: f64) -> Result<(f64, f64), InternalError> {
+        let crossing = |target: f64, from: f64, dir: f64| -> Option<f64> {
+            let g = |t: f64| turn(target, self.contact(t));
+            let mut t = from;
+            for _ in 0..40_000 {
+                let next = t + dir * step;
+                let (a, b) = (g(t), g(next));
+                if (a <= 0.0) != (b <= 0.0) && (a - b).abs() < PI {
+                    return Some(bisect(&g, t.min(next), t.max(next)));
+                }
+                t = next;
+            }
+            None
+        };
+        let (tip, flank) = (self.rounding.tip_direction, self.rounding.flank_direction);
+        let t_root = [1.0, -1.0]
+            .iter()
+            .filter_map(|&d| crossing(tip, 0.0, d))
+            .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .ok_or(InternalError::CutterPointed)?;
+        let towards = {
+            let (ahead, behind) = (self.contact(t_root + step), self.contact(t_root - step));
+            if turn(ahead, flank).abs() < turn(behind, flank).abs() {
+                1.0
+            } else {
+                -1.0
+            }
+        };
+        let t_flank = crossing(flank, t_root + towards * step, towards)
+            .ok_or(InternalError::CutterPointed)?;
+        Ok((t_root, t_flank))
+    }
+}
+
+/// Arc of radius `r` about the origin from polar angle `from` to `to`.
+fn arc(r: f64, from: f64, to: f64) -> BulgePolyline {
+    BulgePolyline {
+        points: vec![
+            [r * from.cos(), r * from.sin()],
+            [r * to.cos(), r * to.sin()],
+        ],
+        bulges: vec![((to - from) / 4.0).tan(), 0.0],
+    }
+}
+
+/// One tooth space as polar angle grows, from the upper halves of its
+/// `fillet` (root -> form) and `involute` (tip -> form): lower flank (tip
+/// -> form), lower fillet (form -> root), root arc on `root_radius` over
+/// +-`root_half_angle`, upper fillet, upper flank (form -> tip).
+fn space_outline(
+    involute: &BulgePolyline,
+    fillet: &BulgePolyline,
+    root_radius: f64,
+    root_half_angle: f64,
+) -> BulgePolyline {
+    let mut space = involute.mirrored();
+    space.append(&fillet.mirrored().reversed());
+    space.append(&arc(root_radius, -root_half_angle, root_half_angle));
+    space.append(fillet);
+    space.append(&involute.reversed());
+    space
+}
+
+/// The closed contour of `teeth` copies of `space`, each followed by the
+/// tooth tip land on `tip_radius` to the next (the space's flanks end at
+/// +-`tip_half_angle`).
+fn toothed_contour(
+    space: &BulgePolyline,
+    teeth: usize,
+    tip_radius: f64,
+    tip_half_angle: f64,
+) -> BulgePolyline {
+    let step = 2.0 * PI / teeth as f64;
+    let mut toothed = BulgePolyline::default();
+    for k in 0..teeth {
+        let phi = step * k as f64;
+        let placed = BulgePolyline {
+            points: space.points.iter().map(|&p| rotate(p, phi)).collect(),
+            bulges: space.bulges.clone(),
+        };
+        toothed.append(&placed);
+        toothed.append(&arc(
+            tip_radius,
+            phi + tip_half_angle,
+            phi + step - tip_half_angle,
+        ));
+    }
+    toothed.close()
+}
+
 /// Generate the ring.
 pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     let m = s.module;
@@ -271,166 +440,48 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
         });
     }
     let r0 = m * s.cutter_teeth as f64 / 2.0;
-    // Generating centre distance: the unshifted cutter meshes tight with
-    // the shifted ring at the working pressure angle of
-    // inv(alpha_w) = inv(alpha) + 2 tan(alpha) x / (z - z0).
-    let a0 = if s.shift == 0.0 {
-        r2 - r0
-    } else {
-        let target = inv(alpha) + 2.0 * alpha.tan() * s.shift / (z - s.cutter_teeth as f64);
-        (r2 - r0) * alpha.cos() / inv_inverse(target).cos()
-    };
+    let a0 = generating_centre_distance(s);
     let rf2 = a0 + r0 + s.dedendum * m;
     // The ring's tooth-space width on its pitch circle.
     let ring_space = s.space_width + 2.0 * s.shift * m * alpha.tan();
-    let rd = rounding(s)?;
-    // Cutter rotation per radian of the line of centres (the tooth ratio).
-    let rate = -(r2 - r0) / r0;
-    let centre = |tau: f64| -> P {
-        let c = rotate(rd.centre, rate * tau);
-        [a0 * tau.cos() + c[0], a0 * tau.sin() + c[1]]
+    let envelope = FilletEnvelope {
+        centre_distance: a0,
+        rate: -(r2 - r0) / r0,
+        rounding: rounding(s)?,
     };
-    let velocity = |tau: f64| -> P {
-        let c = rotate(rd.centre, rate * tau + PI / 2.0);
-        [-a0 * tau.sin() + rate * c[0], a0 * tau.cos() + rate * c[1]]
-    };
-    // Envelope normal: perpendicular to the centre's path, away from the
-    // cutter's centre.
-    let envelope_normal = |tau: f64| -> P {
-        let v = velocity(tau);
-        let l = length(v);
-        let n = [-v[1] / l, v[0] / l];
-        let c = centre(tau);
-        let o = [a0 * tau.cos(), a0 * tau.sin()];
-        if n[0] * (c[0] - o[0]) + n[1] * (c[1] - o[1]) > 0.0 {
-            n
-        } else {
-            [-n[0], -n[1]]
-        }
-    };
-    let point = |tau: f64| -> P {
-        let (c, n) = (centre(tau), envelope_normal(tau));
-        [c[0] + rd.radius * n[0], c[1] + rd.radius * n[1]]
-    };
-    // Contact direction on the rounding, in the cutter's frame.
-    let contact = |tau: f64| {
-        let n = rotate(envelope_normal(tau), -rate * tau);
-        n[1].atan2(n[0])
-    };
-    // The contact sits on the tip circle when the tooth is centred on the
-    // line of centres (tau near 0), and moves towards the flank as the
-    // cutter rolls on one way; find the tip contact nearest 0, then the
-    // first flank contact from there in the direction the contact moves.
-    let step = PI / z / 2000.0;
-    let crossing = |target: f64, from: f64, dir: f64| -> Option<f64> {
-        let g = |t: f64| turn(target, contact(t));
-        let mut t = from;
-        for _ in 0..40_000 {
-            let next = t + dir * step;
-            let (a, b) = (g(t), g(next));
-            if (a <= 0.0) != (b <= 0.0) && (a - b).abs() < PI {
-                return Some(bisect(&g, t.min(next), t.max(next)));
-            }
-            t = next;
-        }
-        None
-    };
-    let t_root = [1.0, -1.0]
-        .iter()
-        .filter_map(|&d| crossing(rd.tip_direction, 0.0, d))
-        .min_by(|a, b| a.abs().total_cmp(&b.abs()));
-    let Some(t_root) = t_root else {
-        return Err(InternalError::CutterPointed);
-    };
-    let towards = {
-        let (ahead, behind) = (contact(t_root + step), contact(t_root - step));
-        if turn(ahead, rd.flank_direction).abs() < turn(behind, rd.flank_direction).abs() {
-            1.0
-        } else {
-            -1.0
-        }
-    };
-    let Some(t_flank) = crossing(rd.flank_direction, t_root + towards * step, towards) else {
-        return Err(InternalError::CutterPointed);
-    };
-    let root_point = point(t_root);
+    let (t_root, t_flank) = envelope.fillet_ends(PI / z / 2000.0)?;
+    let root_point = envelope.point(t_root);
     let root_half_angle = root_point[1].atan2(root_point[0]);
     if root_half_angle < 0.0 || (length(root_point) - rf2).abs() > 1e-6 {
         return Err(InternalError::FilletMismatch {
             gap: (length(root_point) - rf2).abs(),
         });
     }
-    let form = point(t_flank);
+    let form = envelope.point(t_flank);
     let form_radius = length(form);
     let h_form = half_angle(ring_space, r2, rb2, form_radius);
     let gap = form_radius * turn(h_form, form[1].atan2(form[0])).abs();
     if gap > 1e-6 {
         return Err(InternalError::FilletMismatch { gap });
     }
-    // One space's upper half, from the root to the tip: root arc half,
-    // fillet, involute.
+    // One space's upper half: the fillet from the root to the form point
+    // (whichever way tau runs), the involute from the tip to the form
+    // circle parameterised by its roll angle (smooth at every radius;
+    // arcfit runs with the parameter growing).
     let tol = s.tolerance;
-    // Root to form, whichever way tau runs.
-    let along = |u: f64| point(t_root + u * (t_flank - t_root));
+    let along = |u: f64| envelope.point(t_root + u * (t_flank - t_root));
     let fillet = arcfit::fit(&along, 0.0, 1.0, &[], tol);
     let flank = |r: f64| -> P {
         let h = half_angle(ring_space, r2, rb2, r);
         [r * h.cos(), r * h.sin()]
     };
-    // Parameterise the involute by its roll angle (smooth at every radius).
     let roll = |r: f64| ((r / rb2).powi(2) - 1.0).max(0.0).sqrt();
     let by_roll = |u: f64| flank(rb2 * (1.0 + u * u).sqrt());
-    // Tip to form (arcfit runs with the parameter growing).
     let involute = arcfit::fit(&by_roll, roll(ra2), roll(form_radius), &[], tol);
-    let reflect = |poly: &BulgePolyline| BulgePolyline {
-        points: poly.points.iter().map(|p| [p[0], -p[1]]).collect(),
-        bulges: poly.bulges.iter().map(|b| -b).collect(),
-    };
-    let reverse = |poly: &BulgePolyline| {
-        let n = poly.points.len();
-        BulgePolyline {
-            points: poly.points.iter().rev().copied().collect(),
-            bulges: (0..n)
-                .map(|j| {
-                    if j + 1 < n {
-                        -poly.bulges[n - 2 - j]
-                    } else {
-                        0.0
-                    }
-                })
-                .collect(),
-        }
-    };
-    let arc = |r: f64, from: f64, to: f64| BulgePolyline {
-        points: vec![
-            [r * from.cos(), r * from.sin()],
-            [r * to.cos(), r * to.sin()],
-        ],
-        bulges: vec![((to - from) / 4.0).tan(), 0.0],
-    };
-    // The space as polar angle grows: lower flank (tip -> form), lower
-    // fillet (form -> root), root arc, upper fillet, upper flank (form ->
-    // tip).
-    let mut space = reflect(&involute);
-    space.append(&reverse(&reflect(&fillet)));
-    space.append(&arc(rf2, -root_half_angle, root_half_angle));
-    space.append(&fillet);
-    space.append(&reverse(&involute));
+    let space = space_outline(&involute, &fillet, rf2, root_half_angle);
     let h_tip = half_angle(ring_space, r2, rb2, ra2);
-    let step = 2.0 * PI / z;
-    let mut toothed = BulgePolyline::default();
-    for k in 0..s.teeth {
-        let phi = step * k as f64;
-        let placed = BulgePolyline {
-            points: space.points.iter().map(|&p| rotate(p, phi)).collect(),
-            bulges: space.bulges.clone(),
-        };
-        toothed.append(&placed);
-        // The tooth tip land to the next space.
-        toothed.append(&arc(ra2, phi + h_tip, phi + step - h_tip));
-    }
     Ok(InternalGear {
-        toothed: toothed.close(),
+        toothed: toothed_contour(&space, s.teeth, ra2, h_tip),
         pitch_radius: r2,
         base_radius: rb2,
         tip_radius: ra2,

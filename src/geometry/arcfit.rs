@@ -417,6 +417,14 @@ impl BulgePolyline {
         BulgePolyline { points, bulges }
     }
 
+    /// The polyline reflected in the x axis (the bulges change sign).
+    pub fn mirrored(&self) -> Self {
+        BulgePolyline {
+            points: self.points.iter().map(|p| [p[0], -p[1]]).collect(),
+            bulges: self.bulges.iter().map(|b| -b).collect(),
+        }
+    }
+
     /// Sample a closed loop with chord sagitta at most `sagitta` on arcs.
     pub fn sample_closed(&self, sagitta: f64) -> Vec<[f64; 2]> {
         let n = self.points.len();
