@@ -154,6 +154,72 @@ pub fn between_pins(
     (centre, measurement, rb * (1.0 + roll * roll).sqrt())
 }
 
+/// The line of action of an internal mesh: a ring of base radius
+/// `ring_base` and a pinion of base radius `pinion_base` at centre
+/// distance `centre_distance`, pressure angle `pressure_angle` (rad).
+/// Positions along it are measured from the ring's base-circle tangent
+/// point; the pinion's lies `centre_distance sin(pressure_angle)` inward.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineOfAction {
+    /// Ring base radius, mm.
+    pub ring_base: f64,
+    /// Pinion base radius, mm.
+    pub pinion_base: f64,
+    /// Centre distance, mm.
+    pub centre_distance: f64,
+    /// Pressure angle, rad.
+    pub pressure_angle: f64,
+}
+
+impl LineOfAction {
+    /// Where the pinion's circle of `radius` crosses the line, mm.
+    fn along_pinion(&self, radius: f64) -> f64 {
+        let rbp = self.pinion_base;
+        (radius * radius - rbp * rbp).sqrt() + self.centre_distance * self.pressure_angle.sin()
+    }
+
+    /// Where the ring's circle of `radius` crosses the line, mm.
+    fn along_ring(&self, radius: f64) -> f64 {
+        (radius.powi(2) - self.ring_base * self.ring_base).sqrt()
+    }
+
+    /// The ring radius met by the pinion's circle of `radius`, mm.
+    pub fn ring_radius_meeting(&self, pinion_radius: f64) -> f64 {
+        let u = self.along_pinion(pinion_radius);
+        (self.ring_base * self.ring_base + u * u).sqrt()
+    }
+
+    /// The pinion radius met by the ring's circle of `radius`, mm.
+    pub fn pinion_radius_meeting(&self, ring_radius: f64) -> f64 {
+        let u = self.along_ring(ring_radius);
+        let rbp = self.pinion_base;
+        ((u - self.centre_distance * self.pressure_angle.sin()).powi(2) + rbp * rbp).sqrt()
+    }
+
+    /// Contact ratio of tip radii `ring_tip` and `pinion_tip` at module
+    /// `module`: the path of contact from the ring's tip to the pinion's
+    /// over the base pitch.
+    pub fn contact_ratio(&self, ring_tip: f64, pinion_tip: f64, module: f64) -> f64 {
+        (self.along_pinion(pinion_tip) - self.along_ring(ring_tip))
+            / (PI * module * self.pressure_angle.cos())
+    }
+}
+
+impl InternalGear {
+    /// Tooth thickness on the tip circle of this ring of `teeth` teeth cut
+    /// at `pressure_angle` (rad), mm.
+    pub fn tip_thickness(&self, teeth: usize, pressure_angle: f64) -> f64 {
+        let h_tip = involute::half_angle(
+            self.space_width,
+            self.pitch_radius,
+            pressure_angle,
+            self.base_radius,
+            self.tip_radius,
+        );
+        self.tip_radius * (2.0 * PI / teeth as f64 - 2.0 * h_tip)
+    }
+}
+
 /// Bisection for a sign change of `f` on [lo, hi].
 fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     let flo = f(lo);

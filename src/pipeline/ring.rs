@@ -11,7 +11,7 @@ use crate::design::{Design, Step};
 use crate::error::Result;
 use crate::export::OutputSet;
 use crate::gears::internal::{
-    generate, largest_cutter_tip_radius, InternalError, InternalGear, InternalSpec,
+    generate, largest_cutter_tip_radius, InternalError, InternalGear, InternalSpec, LineOfAction,
 };
 use crate::gears::noncircular::verify::OffsetRoll;
 use crate::gears::planetary::{cutting_rack, PlanetarySpec};
@@ -182,80 +182,69 @@ pub(crate) fn roll_in_ring(
     (planet_placed, law, limits, mesh)
 }
 
-/// Build the ring of `teeth` = [ring, planet] of the stage `stage`
-/// (profile shifts `shifts`, tip diameter `tip_diameter`) meshing with the
-/// re-read `planet` outline at centre distance `a`.
-#[allow(clippy::too_many_arguments)]
-pub fn build(
-    design: &Design,
-    stage: &PlanetarySpec,
-    teeth: [usize; 2],
-    shifts: [f64; 2],
-    tip_diameter: f64,
-    a: f64,
-    planet: &BulgePolyline,
-    solids: super::Solids,
-    files: &mut OutputSet,
-    parts: &mut Vec<Part>,
-    checks: &mut Vec<Check>,
-) -> Result<RingMesh> {
-    let (zr, zp) = (teeth[0], teeth[1]);
-    let (module, pressure_angle) = (stage.module, stage.pressure_angle);
-    let r = 0.5 * module * zr as f64;
-    let alpha = pressure_angle;
-    let rb = r * alpha.cos();
+/// Radius of the form circle of a planet of `teeth` and profile shift
+/// `shift` cut by the stage's rack: where the rack's straight flank stops
+/// generating its involute, mm.
+fn planet_form_radius(stage: &PlanetarySpec, teeth: usize, shift: f64) -> f64 {
+    let (module, alpha) = (stage.module, stage.pressure_angle);
     let (rp, rbp) = (
-        0.5 * module * zp as f64,
-        0.5 * module * zp as f64 * alpha.cos(),
+        0.5 * module * teeth as f64,
+        0.5 * module * teeth as f64 * alpha.cos(),
     );
-    // The planet's involute starts at its form circle (where the rack's
-    // straight flank stops generating). The ring's tip must
-    // meet the planet on or above it, else it works on the planet's fillet
-    // (the free play shrinks there): its contact on the line of action
-    // lies a sin(alpha) beyond the planet's.
-    let form_depth = (cutting_rack(alpha).straight_flank_depth() - shifts[1]) * module;
-    let planet_form = (rbp * rbp + (rp * alpha.sin() - form_depth / alpha.sin()).powi(2)).sqrt();
-    let tip_needed = (rb * rb
-        + ((planet_form * planet_form - rbp * rbp).sqrt() + a * alpha.sin()).powi(2))
-    .sqrt();
-    let nominal_tip = 0.5 * tip_diameter;
-    let ring_tip = nominal_tip.max(tip_needed + TIP_MARGIN * module);
-    let space_width = PI * module / 2.0 + stage.normal_backlash / (2.0 * pressure_angle.cos());
-    let spec = InternalSpec {
-        teeth: zr,
+    let form_depth = (cutting_rack(alpha).straight_flank_depth() - shift) * module;
+    (rbp * rbp + (rp * alpha.sin() - form_depth / alpha.sin()).powi(2)).sqrt()
+}
+
+/// The ring to cut for a stage of `teeth` ring teeth and profile `shift`:
+/// tip circle the synthesis' `tip_diameter`, raised where needed so that
+/// it meets the planet at or above `tip_needed` (mm) plus a margin; spaces
+/// widened by the stage's backlash; the standard cutter.
+fn ring_spec(
+    stage: &PlanetarySpec,
+    teeth: usize,
+    shift: f64,
+    tip_diameter: f64,
+    tip_needed: f64,
+) -> InternalSpec {
+    let module = stage.module;
+    let r = 0.5 * module * teeth as f64;
+    let ring_tip = (0.5 * tip_diameter).max(tip_needed + TIP_MARGIN * module);
+    InternalSpec {
+        teeth,
         module,
-        pressure_angle,
+        pressure_angle: stage.pressure_angle,
         addendum: (r - ring_tip) / module,
         dedendum: 1.25,
         tip_radius: CUTTER_TIP_RADIUS,
         cutter_teeth: CUTTER_TEETH,
-        space_width,
-        shift: shifts[0],
+        space_width: PI * module / 2.0 + stage.normal_backlash / (2.0 * stage.pressure_angle.cos()),
+        shift,
         tolerance: RING_TOLERANCE,
-    };
-    // The planet's tip must meet the ring on its involute: the ring radius
-    // where the planet's tip circle crosses the line of action.
-    let planet_tip = planet
-        .points
-        .iter()
-        .map(|p| p[0].hypot(p[1]))
-        .fold(0.0, f64::max);
-    let active = {
-        let along = (planet_tip * planet_tip - rbp * rbp).sqrt() + a * alpha.sin();
-        (rb * rb + along * along).sqrt()
-    };
-    // A shaper with fewer teeth than the planet ends the ring's involute
-    // lower (the more so with a negative ring shift), and at high pressure
-    // angles a small cutter's tooth is pointed: take the smallest cutter
-    // from CUTTER_TEETH up, in steps of 2, that cuts the ring with its form
-    // circle beyond `active`; where none does with the standard tip
-    // rounding, the same with smaller roundings (CUTTER_TIP_STEPS); else
-    // the largest tried (the form-circle check then fails and says so).
-    let largest = (zr.saturating_sub(12)).max(CUTTER_TEETH);
+    }
+}
+
+/// Cut the ring of `spec` with a cutter whose form circle lies beyond
+/// `active` (the ring radius the planet's tip reaches). A shaper with fewer
+/// teeth than the planet ends the ring's involute lower (the more so with a
+/// negative ring shift), and at high pressure angles a small cutter's tooth
+/// is pointed: the smallest cutter from [`CUTTER_TEETH`] up, in steps of 2,
+/// that reaches `active`; where none does with the standard tip rounding,
+/// the same with smaller roundings ([`CUTTER_TIP_STEPS`]); else the closest
+/// miss (the reachable ring with the highest form circle, else the first
+/// refusal; the form-circle check then fails and says so). Returns the cut
+/// and the cutter used.
+fn cut_ring(
+    spec: &InternalSpec,
+    active: f64,
+) -> (
+    std::result::Result<InternalGear, InternalError>,
+    InternalSpec,
+) {
+    let largest = (spec.teeth.saturating_sub(12)).max(CUTTER_TEETH);
     let cutter_spec = |cutter_teeth: usize, tip_cap: f64| {
         let sharp = InternalSpec {
             cutter_teeth,
-            ..spec
+            ..*spec
         };
         let tip_radius = tip_cap.min(CUTTER_TIP_SHARE * largest_cutter_tip_radius(&sharp));
         InternalSpec {
@@ -263,8 +252,6 @@ pub fn build(
             ..sharp
         }
     };
-    // The ring cut, or the closest miss: the reachable ring with the
-    // highest form circle, else the first refusal.
     let mut best: Option<(
         std::result::Result<InternalGear, InternalError>,
         InternalSpec,
@@ -287,27 +274,219 @@ pub fn build(
             }
         }
     }
-    let Some((cut, cutter)) = best else {
+    let Some(best) = best else {
         unreachable!("CUTTER_TIP_STEPS and the cutter teeth are not empty")
     };
-    let (cutter_teeth, cutter_tip_radius) = (cutter.cutter_teeth, cutter.tip_radius);
+    best
+}
+
+/// The measurement between two pins in an internal gear's spaces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Pins {
+    /// Pin diameter, mm.
+    pub diameter: f64,
+    /// Radius of the pin centres, mm.
+    pub centre_radius: f64,
+    /// Measurement between the pins, mm.
+    pub between: f64,
+    /// Radius of the pins' contact with the flanks, mm.
+    pub contact_radius: f64,
+}
+
+/// Inspection of `ring` (`teeth`, `module`, `pressure_angle`) between two
+/// pins of [`PIN_MODULES`], and the check (named after `id`) that they
+/// touch its involute between the tip and form circles.
+pub(crate) fn pins_check(
+    id: &str,
+    ring: &InternalGear,
+    (teeth, module, pressure_angle): (usize, f64, f64),
+    checks: &mut Vec<Check>,
+) -> Pins {
+    let pin = PIN_MODULES * module;
+    let (centre, between, contact) =
+        crate::gears::internal::between_pins(teeth, module, pressure_angle, ring.space_width, pin);
+    checks.push(Check::at_least(
+        format!("pin-contact-{id}"),
+        format!("{id}: pins of {pin:.4} mm touch the flanks between the tip and form circles (smaller margin, mm; contact radius {contact:.4} mm)"),
+        (contact - ring.tip_radius).min(ring.form_radius - contact),
+        0.0,
+        "mm",
+    ));
+    Pins {
+        diameter: pin,
+        centre_radius: centre,
+        between,
+        contact_radius: contact,
+    }
+}
+
+/// The re-read ring against the placed `planet` at the housing's
+/// centre-distance limits (none without a clearance section).
+fn offset_rolls(
+    design: &Design,
+    ring: &BulgePolyline,
+    planet: &BulgePolyline,
+    a: f64,
+    law: &ConstantRatio,
+    limits: &Limits,
+) -> Vec<OffsetRoll> {
+    let offsets = design
+        .clearance
+        .as_ref()
+        .map_or([0.0, 0.0], |c| c.center_distance_tolerance);
+    offsets
+        .iter()
+        .filter(|e| **e != 0.0)
+        .map(|&e| {
+            let m = mesh_check::check(
+                ring,
+                planet,
+                a + e,
+                law,
+                &Limits {
+                    steps: 401,
+                    ..*limits
+                },
+            );
+            OffsetRoll {
+                offset_mm: e,
+                free_play_min_deg: m.free_play_deg.0,
+                crossings: m.crossings,
+            }
+        })
+        .collect()
+}
+
+/// The ring's figures as cut, for its data sheet.
+struct RingFigures<'a> {
+    ring: &'a InternalGear,
+    cutter: &'a InternalSpec,
+    tip_diameter_of_synthesis: f64,
+    contact_ratio: f64,
+    tip_thickness: f64,
+    pins: Pins,
+}
+
+/// The ring's data sheet `id` (JSON and Markdown) with its own `checks`.
+fn data_sheet(id: &str, f: &RingFigures, checks: &[Check]) -> (serde_json::Value, String) {
+    let (ring, cutter) = (f.ring, f.cutter);
+    let (zr, module) = (cutter.teeth, cutter.module);
+    let own = || checks.iter().filter(|c| c.id.ends_with(id));
+    let sheet = serde_json::json!({
+        "id": id,
+        "kind": "internal spur gear, shaper cut",
+        "teeth": zr,
+        "module_mm": module,
+        "pressure_angle_deg": cutter.pressure_angle.to_degrees(),
+        "pitch_diameter_mm": 2.0 * (0.5 * module * zr as f64),
+        "base_diameter_mm": 2.0 * ring.base_radius,
+        "tip_diameter_mm": 2.0 * ring.tip_radius,
+        "tip_diameter_of_synthesis_mm": f.tip_diameter_of_synthesis,
+        "contact_ratio_with_planet": f.contact_ratio,
+        "root_diameter_mm": 2.0 * ring.root_radius,
+        "form_diameter_mm": 2.0 * ring.form_radius,
+        "space_width_at_pitch_mm": ring.space_width,
+        "profile_shift": cutter.shift,
+        "tooth_tip_thickness_mm": f.tip_thickness,
+        "rim_diameter_mm": 2.0 * (ring.root_radius + RIM_MODULES * module),
+        "face_width_mm": FACE_WIDTH,
+        "inspection": {
+            "pin_diameter_mm": f.pins.diameter,
+            "between_pins_mm": f.pins.between,
+            "pin_centre_radius_mm": f.pins.centre_radius,
+            "pin_contact_diameter_mm": 2.0 * f.pins.contact_radius,
+        },
+        "cutter": {"teeth": cutter.cutter_teeth, "tip_radius_mm": cutter.tip_radius * module, "addendum_mm": 1.25 * module},
+        "drawn": "tooth space centred on +x",
+        "checks": own().collect::<Vec<_>>(),
+    });
+    let mut md = format!(
+        "# Data sheet: {id}\n\nInternal spur gear, {zr} teeth, m = {module} mm.\n\n| figure | value |\n|---|---:|\n"
+    );
+    md.push_str(&crate::pipeline::datasheet::figure_rows(
+        &sheet,
+        &crate::pipeline::datasheet::INTERNAL_GEAR_FIGURES,
+    ));
+    md.push_str(&format!(
+        "| between two pins of {:.4} mm | {:.4} |\n",
+        f.pins.diameter, f.pins.between
+    ));
+    md.push_str(&format!("\nCut by a shaper of {} teeth, tip rounding {:.4} mm.\n\n| check | value | limit | result |\n|---|---:|---:|---|\n", cutter.cutter_teeth, cutter.tip_radius * module));
+    for c in own() {
+        md.push_str(&format!(
+            "| {} | {:.3e} | {} {:.3e} | {} |\n",
+            c.id,
+            c.value,
+            c.relation,
+            c.limit,
+            if c.pass { "pass" } else { "FAIL" }
+        ));
+    }
+    (sheet, md)
+}
+
+/// Build the ring of `teeth` = [ring, planet] of the stage `stage`
+/// (profile shifts `shifts`, tip diameter `tip_diameter`) meshing with the
+/// re-read `planet` outline at centre distance `a`.
+#[allow(clippy::too_many_arguments)]
+pub fn build(
+    design: &Design,
+    stage: &PlanetarySpec,
+    teeth: [usize; 2],
+    shifts: [f64; 2],
+    tip_diameter: f64,
+    a: f64,
+    planet: &BulgePolyline,
+    solids: super::Solids,
+    files: &mut OutputSet,
+    parts: &mut Vec<Part>,
+    checks: &mut Vec<Check>,
+) -> Result<RingMesh> {
+    let (zr, zp) = (teeth[0], teeth[1]);
+    let (module, alpha) = (stage.module, stage.pressure_angle);
+    let r = 0.5 * module * zr as f64;
+    let line = LineOfAction {
+        ring_base: r * alpha.cos(),
+        pinion_base: 0.5 * module * zp as f64 * alpha.cos(),
+        centre_distance: a,
+        pressure_angle: alpha,
+    };
+    // The ring's tip must meet the planet on or above the planet's form
+    // circle, else it works on the planet's fillet (the free play shrinks
+    // there); the planet's tip must meet the ring on its involute.
+    let planet_form = planet_form_radius(stage, zp, shifts[1]);
+    let planet_tip = planet
+        .points
+        .iter()
+        .map(|p| p[0].hypot(p[1]))
+        .fold(0.0, f64::max);
+    let active = line.ring_radius_meeting(planet_tip);
+    let spec = ring_spec(
+        stage,
+        zr,
+        shifts[0],
+        tip_diameter,
+        line.ring_radius_meeting(planet_form),
+    );
+    let (cut, cutter) = cut_ring(&spec, active);
     let ring = cut.map_err(|e| {
         design.error_at(
             &[Step::Key("gears"), Step::Key("planetary")],
-            format!("ring of {zr} teeth, shaper of {cutter_teeth} teeth: {e}"),
+            format!(
+                "ring of {zr} teeth, shaper of {} teeth: {e}",
+                cutter.cutter_teeth
+            ),
             "a ring a shaper cutter can generate",
         )
     })?;
     let id = "planetary-ring";
     let path = format!("dxf/{id}.dxf");
-    // The ring's space on its pitch circle (the cutter's tooth, shifted).
-    let ring_space = ring.space_width;
     let rim = BulgePolyline::circle([0.0, 0.0], ring.root_radius + RIM_MODULES * module);
     let (bytes, teeth_read) = round_gear_dxf(&path, &ring.toothed, ("RIM", &rim), r, 0.1 * a)?;
     let exact = ExactTooth {
         z: zr,
         first: 0.0,
-        thickness: ring_space,
+        thickness: ring.space_width,
         r,
         rb: ring.base_radius,
     };
@@ -323,8 +502,6 @@ pub fn build(
         0.5e-3,
         "mm",
     ));
-    // The planet's tip must work on the involute only: its tip circle
-    // reaches ring radius a + r_tip at most along the line of action.
     checks.push(Check::at_most(
         format!("form-circle-{id}"),
         format!("{id}: ring radius where the planet's tip meets it ({active:.4} mm) inside the ring's form circle"),
@@ -332,16 +509,11 @@ pub fn build(
         ring.form_radius,
         "mm",
     ));
-    // Contact ratio as cut: the path of contact from the ring's tip to the
-    // planet's tip along the line of action, over the base pitch.
-    let u_ring_tip = (ring.tip_radius.powi(2) - rb * rb).sqrt();
-    let u_planet_tip = (planet_tip * planet_tip - rbp * rbp).sqrt() + a * alpha.sin();
-    let contact_ratio = (u_planet_tip - u_ring_tip) / (PI * module * alpha.cos());
-    let on_planet = ((u_ring_tip - a * alpha.sin()).powi(2) + rbp * rbp).sqrt();
+    let contact_ratio = line.contact_ratio(ring.tip_radius, planet_tip, module);
     checks.push(Check::at_least(
         format!("planet-form-{id}"),
         format!("{id}: planet radius where the ring's tip meets it, at or above the planet's form circle ({planet_form:.4} mm)"),
-        on_planet,
+        line.pinion_radius_meeting(ring.tip_radius),
         planet_form,
         "mm",
     ));
@@ -354,32 +526,7 @@ pub fn build(
         (id, "planet"),
         checks,
     );
-    let phase = planet_phase(planet, zp);
-    let offsets = design
-        .clearance
-        .as_ref()
-        .map_or([0.0, 0.0], |c| c.center_distance_tolerance);
-    let offset_rolls = offsets
-        .iter()
-        .filter(|e| **e != 0.0)
-        .map(|&e| {
-            let m = mesh_check::check(
-                &teeth_read,
-                &planet_placed,
-                a + e,
-                &law,
-                &Limits {
-                    steps: 401,
-                    ..limits
-                },
-            );
-            OffsetRoll {
-                offset_mm: e,
-                free_play_min_deg: m.free_play_deg.0,
-                crossings: m.crossings,
-            }
-        })
-        .collect();
+    let offset_rolls = offset_rolls(design, &teeth_read, &planet_placed, a, &law, &limits);
     let solid_files = solids.extruded(
         id,
         &rim,
@@ -389,78 +536,21 @@ pub fn build(
         checks,
     )?;
     files.add(&path, bytes);
-    let h_tip = crate::gears::involute::half_angle(
-        ring_space,
-        r,
-        pressure_angle,
-        ring.base_radius,
-        ring.tip_radius,
-    );
-    let tip_thickness = ring.tip_radius * (2.0 * PI / zr as f64 - 2.0 * h_tip);
-    // Inspection between two pins of 1.44 m (they must touch the involute).
-    let pin = PIN_MODULES * module;
-    let (pin_centre, between, pin_contact) =
-        crate::gears::internal::between_pins(zr, module, alpha, ring_space, pin);
-    checks.push(Check::at_least(
-        format!("pin-contact-{id}"),
-        format!("{id}: pins of {pin:.4} mm touch the flanks between the tip and form circles (smaller margin, mm; contact radius {pin_contact:.4} mm)"),
-        (pin_contact - ring.tip_radius).min(ring.form_radius - pin_contact),
-        0.0,
-        "mm",
-    ));
-    let sheet = serde_json::json!({
-        "id": id,
-        "kind": "internal spur gear, shaper cut",
-        "teeth": zr,
-        "module_mm": module,
-        "pressure_angle_deg": pressure_angle.to_degrees(),
-        "pitch_diameter_mm": 2.0 * r,
-        "base_diameter_mm": 2.0 * ring.base_radius,
-        "tip_diameter_mm": 2.0 * ring.tip_radius,
-        "tip_diameter_of_synthesis_mm": tip_diameter,
-        "contact_ratio_with_planet": contact_ratio,
-        "root_diameter_mm": 2.0 * ring.root_radius,
-        "form_diameter_mm": 2.0 * ring.form_radius,
-        "space_width_at_pitch_mm": ring_space,
-        "profile_shift": shifts[0],
-        "tooth_tip_thickness_mm": tip_thickness,
-        "rim_diameter_mm": 2.0 * (ring.root_radius + RIM_MODULES * module),
-        "face_width_mm": FACE_WIDTH,
-        "inspection": {
-            "pin_diameter_mm": pin,
-            "between_pins_mm": between,
-            "pin_centre_radius_mm": pin_centre,
-            "pin_contact_diameter_mm": 2.0 * pin_contact,
-        },
-        "cutter": {"teeth": cutter_teeth, "tip_radius_mm": cutter_tip_radius * module, "addendum_mm": 1.25 * module},
-        "drawn": "tooth space centred on +x",
-        "checks": checks.iter().filter(|c| c.id.ends_with(id)).collect::<Vec<_>>(),
-    });
+    let tip_thickness = ring.tip_thickness(zr, alpha);
+    let pins = pins_check(id, &ring, (zr, module, alpha), checks);
+    let figures = RingFigures {
+        ring: &ring,
+        cutter: &cutter,
+        tip_diameter_of_synthesis: tip_diameter,
+        contact_ratio,
+        tip_thickness,
+        pins,
+    };
+    let (sheet, md) = data_sheet(id, &figures, checks);
     let (sheet_json, sheet_md) = (
         format!("datasheets/{id}.json"),
         format!("datasheets/{id}.md"),
     );
-    let mut md = format!(
-        "# Data sheet: {id}\n\nInternal spur gear, {zr} teeth, m = {module} mm.\n\n| figure | value |\n|---|---:|\n"
-    );
-    md.push_str(&crate::pipeline::datasheet::figure_rows(
-        &sheet,
-        &crate::pipeline::datasheet::INTERNAL_GEAR_FIGURES,
-    ));
-    md.push_str(&format!(
-        "| between two pins of {pin:.4} mm | {between:.4} |\n"
-    ));
-    md.push_str(&format!("\nCut by a shaper of {cutter_teeth} teeth, tip rounding {:.4} mm.\n\n| check | value | limit | result |\n|---|---:|---:|---|\n", cutter_tip_radius * module));
-    for c in checks.iter().filter(|c| c.id.ends_with(id)) {
-        md.push_str(&format!(
-            "| {} | {:.3e} | {} {:.3e} | {} |\n",
-            c.id,
-            c.value,
-            c.relation,
-            c.limit,
-            if c.pass { "pass" } else { "FAIL" }
-        ));
-    }
     files.add(
         &sheet_json,
         crate::export::json::to_text(&sheet).into_bytes(),
@@ -472,20 +562,19 @@ pub fn build(
         files: crate::pipeline::gear_files(path, (sheet_json, sheet_md), solid_files),
         properties: sheet,
     });
-    let tip_as_cut = 2.0 * ring.tip_radius;
     Ok(RingMesh {
         id: "ring-planet".into(),
         gears: [id.into(), "planetary-planet".into()],
         center_distance: a,
         ratio: zr as f64 / zp as f64,
-        phase,
+        phase: planet_phase(planet, zp),
+        tip_diameters: (tip_diameter, 2.0 * ring.tip_radius),
         ring,
         involute_deviation: deviation,
         mesh,
         offset_rolls,
         tip_thickness,
         module,
-        tip_diameters: (tip_diameter, tip_as_cut),
         contact_ratio,
     })
 }
