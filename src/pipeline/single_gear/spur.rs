@@ -222,20 +222,15 @@ pub fn build(p: &SpurParams) -> std::result::Result<GearBuild, Result<Refusal>> 
     make(p, &gear, &mate).map_err(Err)?.map_err(Ok)
 }
 
-/// Cut, write and verify the gear.
-fn make(
+/// The gear cut with the asked backlash and, where the roll needs more
+/// play than that leaves, the mate cut with what the gear's thinning
+/// leaves of the roll's backlash; or the option they cannot be cut with.
+fn cut_pairs(
     p: &SpurParams,
-    gear: &Figures,
-    mate: &Figures,
-) -> Result<std::result::Result<GearBuild, Refusal>> {
-    let (z, zm, x, m, alpha) = (
-        p.teeth,
-        p.mate_teeth,
-        p.profile_shift,
-        p.module,
-        p.pressure_angle,
-    );
-    let spec = pair_spec(p);
+    spec: &PairSpec,
+    roll_backlash: f64,
+) -> std::result::Result<(ClosedPair, Option<ClosedPair>), Refusal> {
+    let (z, zm, x) = (p.teeth, p.mate_teeth, p.profile_shift);
     let body = |bore: f64| BodySpec {
         body_radius: 0.0,
         bore_radius: bore,
@@ -243,9 +238,6 @@ fn make(
         key_depth: 0.0,
         key_angle: 0.0,
     };
-    // The roll needs play between the flanks to find each side's contact:
-    // the mate takes what the gear's thinning leaves of the roll's backlash.
-    let roll_backlash = p.backlash.max(ROLL_BACKLASH * m);
     let cut = |backlash: f64| {
         let spec = PairSpec {
             normal_backlash: backlash,
@@ -260,75 +252,49 @@ fn make(
         let (a, b) = rayon::join(|| cut(p.backlash), || cut(mate_backlash));
         (a, Some(b))
     };
-    let pairs = pair.and_then(|pair| Ok((mate_pair.transpose()?, pair)));
-    let (mate_pair, pair) = match pairs {
-        Ok(pairs) => pairs,
-        Err(e) => {
+    pair.and_then(|pair| Ok((pair, mate_pair.transpose()?)))
+        .map_err(|e| {
             let flag = match e {
                 PairError::Undercut { gear: "driven", .. }
                 | PairError::Pointed { gear: "driven", .. } => "--mate-teeth",
                 _ => "--profile-shift",
             };
-            return Ok(Err((
+            (
                 flag,
                 format!("{z} teeth, x = {x}, mate {zm} teeth: {e}"),
                 "a gear and mate the rack can cut".to_string(),
-            )));
-        }
-    };
-    let a = pair.center_distance;
-    let mut files = OutputSet::default();
-    let mut checks = Vec::new();
-    let path = format!("dxf/{ID}.dxf");
-    let hole = (p.bore > 0.0).then(|| BulgePolyline::circle([0.0, 0.0], 0.5 * p.bore).reversed());
-    let others: Vec<(&str, &BulgePolyline)> = hole.iter().map(|h| ("BORE", h)).collect();
-    let (bytes, outline) = gear_drawing(&path, &pair.drive.outline, &others, gear.r, p.tolerance)?;
-    checks.extend(outline_checks(p, gear, &path, &outline));
-    let roll_spec = PairSpec {
-        normal_backlash: roll_backlash,
-        center_distance: a,
-        ..spec.clone()
-    };
-    let v = roll(
-        &roll_spec,
-        (p.teeth, p.mate_teeth),
-        &outline,
-        (&pair, mate_pair.as_ref().unwrap_or(&pair)),
-    );
-    checks.extend(rolled_checks(
-        &v,
-        &roll_spec,
-        &format!("{ID} ({z} teeth) with its mate ({zm} teeth)"),
-        "two pitches",
-        &|kind| format!("{kind}-{ID}"),
-    ));
+            )
+        })
+}
+
+/// Closed-form contact ratios (path of contact over the base pitch): with
+/// the mate at centre distance `a`, and against the reference rack.
+fn contact_ratios(p: &SpurParams, gear: &Figures, mate: &Figures, a: f64) -> (f64, f64) {
+    let (x, m, alpha) = (p.profile_shift, p.module, p.pressure_angle);
     let pb = PI * m * alpha.cos();
     let path_of = |f: &Figures| (f.ra * f.ra - f.rb * f.rb).sqrt();
-    let contact_pair = (path_of(gear) + path_of(mate) - a * alpha.sin()) / pb;
-    let contact_rack =
-        (path_of(gear) - gear.r * alpha.sin() + (p.addendum - x) * m / alpha.sin()) / pb;
-    checks.push(Check::at_least(
-        format!("contact-ratio-rack-{ID}"),
-        format!("{ID}: contact ratio against its reference rack (closed form: path of contact over the base pitch)"),
-        contact_rack,
-        MIN_CONTACT_RATIO,
-        "",
-    ));
-    let holes: Vec<&BulgePolyline> = hole.iter().collect();
-    let solid_files = Solids::Make.extruded(
-        ID,
-        &pair.drive.outline,
-        &holes,
-        p.face_width,
-        &mut files,
-        &mut checks,
-    )?;
-    files.add(&path, bytes);
+    let pair = (path_of(gear) + path_of(mate) - a * alpha.sin()) / pb;
+    let rack = (path_of(gear) - gear.r * alpha.sin() + (p.addendum - x) * m / alpha.sin()) / pb;
+    (pair, rack)
+}
+
+/// The data sheet (JSON and Markdown) of the gear cut as `pair`, rolled
+/// as `v`, with contact ratios `(pair, rack)` and its own checks.
+fn data_sheet(
+    p: &SpurParams,
+    gear: &Figures,
+    pair: &ClosedPair,
+    v: &Verification,
+    (contact_pair, contact_rack): (f64, f64),
+    own: &[&Check],
+) -> (serde_json::Value, String) {
+    let (zm, x, m) = (p.mate_teeth, p.profile_shift, p.module);
+    let a = pair.center_distance;
     let sheet = SpurSheet {
         id: ID.to_string(),
-        teeth: z,
+        teeth: p.teeth,
         module: m,
-        pressure_angle: alpha,
+        pressure_angle: p.pressure_angle,
         shift: x,
         thickness: gear.s,
         tip_diameter: 2.0 * gear.ra,
@@ -337,8 +303,7 @@ fn make(
         bore_diameter: p.bore,
     };
     let volume = (pair.drive.area - PI * 0.25 * p.bore * p.bore) * p.face_width;
-    let own = own_checks(&checks, ID);
-    let mut json = sheet.json(&own);
+    let mut json = sheet.json(own);
     let extra = serde_json::json!({
         "kind": "external spur gear, rack cut",
         "addendum_coefficient": p.addendum,
@@ -395,7 +360,70 @@ fn make(
         ("outline arc-fit tolerance", format!("{:e} mm", p.tolerance)),
         ("volume", format!("{volume:.1} mm^3")),
     ];
-    let md = sheet.markdown_with(&rows, &own);
+    let md = sheet.markdown_with(&rows, own);
+    (json, md)
+}
+
+/// Cut, write and verify the gear.
+fn make(
+    p: &SpurParams,
+    gear: &Figures,
+    mate: &Figures,
+) -> Result<std::result::Result<GearBuild, Refusal>> {
+    let (z, zm) = (p.teeth, p.mate_teeth);
+    let spec = pair_spec(p);
+    // The roll needs play between the flanks to find each side's contact.
+    let roll_backlash = p.backlash.max(ROLL_BACKLASH * p.module);
+    let (pair, mate_pair) = match cut_pairs(p, &spec, roll_backlash) {
+        Ok(pairs) => pairs,
+        Err(refusal) => return Ok(Err(refusal)),
+    };
+    let a = pair.center_distance;
+    let mut files = OutputSet::default();
+    let mut checks = Vec::new();
+    let path = format!("dxf/{ID}.dxf");
+    let hole = (p.bore > 0.0).then(|| BulgePolyline::circle([0.0, 0.0], 0.5 * p.bore).reversed());
+    let others: Vec<(&str, &BulgePolyline)> = hole.iter().map(|h| ("BORE", h)).collect();
+    let (bytes, outline) = gear_drawing(&path, &pair.drive.outline, &others, gear.r, p.tolerance)?;
+    checks.extend(outline_checks(p, gear, &path, &outline));
+    let roll_spec = PairSpec {
+        normal_backlash: roll_backlash,
+        center_distance: a,
+        ..spec.clone()
+    };
+    let v = roll(
+        &roll_spec,
+        (z, zm),
+        &outline,
+        (&pair, mate_pair.as_ref().unwrap_or(&pair)),
+    );
+    checks.extend(rolled_checks(
+        &v,
+        &roll_spec,
+        &format!("{ID} ({z} teeth) with its mate ({zm} teeth)"),
+        "two pitches",
+        &|kind| format!("{kind}-{ID}"),
+    ));
+    let contact = contact_ratios(p, gear, mate, a);
+    checks.push(Check::at_least(
+        format!("contact-ratio-rack-{ID}"),
+        format!("{ID}: contact ratio against its reference rack (closed form: path of contact over the base pitch)"),
+        contact.1,
+        MIN_CONTACT_RATIO,
+        "",
+    ));
+    let holes: Vec<&BulgePolyline> = hole.iter().collect();
+    let solid_files = Solids::Make.extruded(
+        ID,
+        &pair.drive.outline,
+        &holes,
+        p.face_width,
+        &mut files,
+        &mut checks,
+    )?;
+    files.add(&path, bytes);
+    let own = own_checks(&checks, ID);
+    let (json, md) = data_sheet(p, gear, &pair, &v, contact, &own);
     let part = super::sheet_part(
         &mut files,
         (ID, "spur-gear"),
