@@ -7,7 +7,7 @@
 //! Frame: the hardpoints' frame (the thesis' -yOz: y lateral, z up, origin
 //! at the wheel centre at rest). Wheel travel z is the wheel centre's z.
 
-pub mod closed_form;
+pub mod carriage_rocker;
 pub mod layout;
 pub mod linkage;
 pub mod motion;
@@ -15,7 +15,7 @@ pub mod solver;
 pub mod spatial;
 pub mod sweep;
 
-use closed_form::{wrap, CarriageRocker};
+use carriage_rocker::{wrap, CarriageRocker};
 use linkage::{Driver, Linkage};
 use solver::{SolveError, Solver, State};
 

@@ -75,7 +75,7 @@ pub fn newton_motion(
             let now = (c[1] - a[1]).atan2(c[0] - a[0]);
             let centre = link.local(b, body.centre);
             bodies.push(BodyMotion {
-                angle: design + super::closed_form::wrap(now - design),
+                angle: design + super::carriage_rocker::wrap(now - design),
                 omega: qd[3 * k + 2],
                 epsilon: qdd[3 * k + 2],
                 velocity: solver.velocity_at(q, &qd, b, centre),

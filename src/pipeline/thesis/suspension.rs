@@ -12,7 +12,7 @@
 use super::{row, Reference, Row};
 use crate::design::{SuspensionDesign, ThesisTable};
 use crate::pipeline::analysis::SuspensionAnalysis;
-use crate::suspension::closed_form::CarriageRocker;
+use crate::suspension::carriage_rocker::CarriageRocker;
 use crate::suspension::motion::{ClosedInstant, Instant};
 
 const ANGLE_TOL: f64 = 0.2;
