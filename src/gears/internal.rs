@@ -20,6 +20,18 @@ use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::geometry::vec2::{length, rotate, Point as P};
 use std::f64::consts::PI;
 
+/// Largest gap allowed where the generated fillet meets the involute and
+/// the root circle, mm: a test of the construction itself.
+const FILLET_JOIN: f64 = 1e-6;
+/// Resolution of the largest tip rounding a cutter carries, modules.
+const TIP_RADIUS_RESOLUTION: f64 = 1e-6;
+/// Step of the central difference for the cutter flank's normal, relative
+/// to the radius.
+const NORMAL_STEP: f64 = 1e-6;
+/// Width at which the bisections stop (rad or mm: below f64 resolution of
+/// the figures they find).
+const BISECTION_WIDTH: f64 = 1e-15;
+
 /// What to cut.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InternalSpec {
@@ -230,7 +242,7 @@ fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
         } else {
             hi = mid;
         }
-        if hi - lo < 1e-15 {
+        if hi - lo < BISECTION_WIDTH {
             break;
         }
     }
@@ -258,7 +270,7 @@ fn rounding(s: &InternalSpec) -> Result<Rounding, InternalError> {
     };
     // Outward normal of the upper flank (towards larger polar angles).
     let normal = |r: f64| -> P {
-        let d = 1e-6 * r;
+        let d = NORMAL_STEP * r;
         let (a, b) = (flank(r - d), flank(r + d));
         let t = [b[0] - a[0], b[1] - a[1]];
         let l = length(t);
@@ -308,10 +320,10 @@ pub fn largest_cutter_tip_radius(s: &InternalSpec) -> f64 {
     if fits(hi) {
         return hi;
     }
-    if !fits(1e-6) {
+    if !fits(TIP_RADIUS_RESOLUTION) {
         return 0.0;
     }
-    while hi - lo > 1e-6 {
+    while hi - lo > TIP_RADIUS_RESOLUTION {
         let mid = 0.5 * (lo + hi);
         if fits(mid) {
             lo = mid;
@@ -518,7 +530,7 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     let (t_root, t_flank) = envelope.fillet_ends(PI / z / 2000.0)?;
     let root_point = envelope.point(t_root);
     let root_half_angle = root_point[1].atan2(root_point[0]);
-    if root_half_angle < 0.0 || (length(root_point) - rf2).abs() > 1e-6 {
+    if root_half_angle < 0.0 || (length(root_point) - rf2).abs() > FILLET_JOIN {
         return Err(InternalError::FilletMismatch {
             gap: (length(root_point) - rf2).abs(),
         });
@@ -527,7 +539,7 @@ pub fn generate(s: &InternalSpec) -> Result<InternalGear, InternalError> {
     let form_radius = length(form);
     let h_form = half_angle(ring_space, r2, rb2, form_radius);
     let gap = form_radius * turn(h_form, form[1].atan2(form[0])).abs();
-    if gap > 1e-6 {
+    if gap > FILLET_JOIN {
         return Err(InternalError::FilletMismatch { gap });
     }
     // One space's upper half: the fillet from the root to the form point

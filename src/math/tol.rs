@@ -22,3 +22,22 @@ pub const RELATIVE_ROUNDING: f64 = 1e-9;
 
 /// A point this close to an element's end point is that end point, mm.
 pub const SAME_POINT: f64 = 1e-9;
+
+/// Limit of a check that two exact routes to one figure agree (a closed
+/// form against Newton, a formula against its geometry, a re-read file
+/// against what was written), in the figure's unit (mm, deg, rad or none).
+pub const ROUTES_AGREE: f64 = 1e-9;
+
+/// Limit of a check that two routes agree where one integrates or
+/// differentiates numerically (arc lengths, central differences), in the
+/// figure's unit.
+pub const NUMERIC_ROUTES_AGREE: f64 = 1e-6;
+
+/// Slack added to a tolerance a written file declares when the re-read
+/// file is checked against it, mm: the file's decimal coordinates and the
+/// re-reading round far below it.
+pub const FILE_ROUNDING: f64 = 1e-9;
+
+/// Slack on a check of a figure against a limit it may equal in exact
+/// arithmetic (a contact ratio, a margin, a ratio), in the figure's unit.
+pub const LIMIT_ROUNDING: f64 = 1e-12;

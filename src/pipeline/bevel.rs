@@ -10,6 +10,7 @@ use crate::export::dxf::{self, DxfDocument};
 use crate::export::OutputSet;
 use crate::gears::bevel::BevelGear;
 use crate::geometry::arcfit::BulgePolyline;
+use crate::math::tol;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::Part;
 use std::collections::BTreeMap;
@@ -186,7 +187,7 @@ pub(crate) fn gear(
         format!("bevel-section-{id}"),
         format!("{path}: re-read closed half-section against the computed blank"),
         worst,
-        1e-9,
+        tol::ROUTES_AGREE,
         "mm",
     ));
     files.add(&path, bytes);

@@ -13,6 +13,7 @@ use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::gears::noncircular::PairSpec;
 use crate::gears::transmission::{PeriodicTableLaw, Transmission};
 use crate::math::spline_fit::{self, PeriodicFit};
+use crate::math::tol;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::gear_dxf::{gear_document, r12_copy};
 use crate::pipeline::mesh_check::outline_of;
@@ -328,7 +329,7 @@ fn mesh_checks(v: &Verification, p: &PairSpec, dxf_deviation: f64, prefix: &str)
         format!("{prefix}dxf-outline-deviation"),
         format!("{pair}: written DXF outlines against the generated ones (largest distance)"),
         dxf_deviation,
-        p.outline_tolerance + 1e-9,
+        p.outline_tolerance + tol::FILE_ROUNDING,
         "mm",
     ));
     checks

@@ -29,6 +29,7 @@ use crate::design::{Design, Reference};
 use crate::error::Result;
 use crate::export::OutputSet;
 use crate::geometry::arcfit::{self, BulgePolyline};
+use crate::math::tol;
 use analysis::{analyse_before_clearance, clearance_of, Analysis, Check};
 use serde::Serialize;
 pub use solids::Solids;
@@ -301,7 +302,7 @@ pub(crate) fn clearance_check(
             normal_backlash / 2.0
         ),
         (clearance - normal_backlash / 2.0).abs(),
-        2.0 * tolerance + 1e-9,
+        2.0 * tolerance + tol::FILE_ROUNDING,
         "mm",
     )
 }
@@ -388,7 +389,7 @@ pub(crate) fn rolled_checks(
                 "{what}: smallest local contact ratio over {span} (mean {:.3}), at least {}",
                 v.contact_ratio.1, p.min_contact_ratio
             ),
-            v.contact_ratio.0 + 1e-12,
+            v.contact_ratio.0 + tol::LIMIT_ROUNDING,
             p.min_contact_ratio,
             "",
         ),

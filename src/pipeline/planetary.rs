@@ -18,6 +18,7 @@ use crate::gears::noncircular::PairSpec;
 use crate::gears::planetary::{Candidate, PlanetarySpec};
 use crate::gears::transmission::ConstantRatio;
 use crate::geometry::arcfit::{self, BulgePolyline};
+use crate::math::tol;
 use crate::pipeline::analysis::planetary::PlanetaryAnalysis;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::datasheet::SpurSheet;
@@ -213,7 +214,7 @@ fn carrier(
         format!("carrier-pins-{id}"),
         format!("{path}: re-read pin holes ({} found) at the {planets} assembly positions on the centre-distance circle", found.len()),
         worst,
-        1e-9,
+        tol::ROUTES_AGREE,
         "mm",
     ));
     let mut holes: Vec<&BulgePolyline> = vec![&centre];

@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::export::dxf::{self, DxfDocument};
 use crate::export::OutputSet;
 use crate::geometry::arcfit::BulgePolyline;
+use crate::math::tol;
 use crate::pipeline::analysis::{Analysis, Check};
 use crate::pipeline::Part;
 use crate::suspension::layout::{layout, Cylinder};
@@ -145,7 +146,7 @@ pub fn build(
         "suspension-layout-dxf".into(),
         format!("{LAYOUT_DXF}: re-read joint circles at rebound, rest and bound against the solved joints ({found} of {expected} circles)"),
         if found == expected { worst } else { f64::INFINITY },
-        1e-9,
+        tol::ROUTES_AGREE,
         "mm",
     ));
     files.add(LAYOUT_DXF, bytes);

@@ -12,6 +12,7 @@ pub use suspension::SuspensionAnalysis;
 use crate::design::{Design, SteeringSystem, Step};
 use crate::error::Result;
 use crate::gears::noncircular::pitch::{pitch_curves, PitchCurves};
+use crate::math::tol;
 use crate::steering::ackermann::{Axle, ModeGeometry, Radii};
 use crate::steering::chain::{Chain, ChainPair, Ratios};
 use crate::steering::law::{min_slope, AxleRole, FrontLaw, LawSpec, PairLaw};
@@ -334,7 +335,7 @@ fn analyse_steering(
                     a.track_ratio
                 ),
                 a.max_inner_error_deg,
-                1e-9,
+                tol::ROUTES_AGREE,
                 "deg",
             ));
         }
@@ -350,7 +351,7 @@ fn analyse_steering(
                     m.mode.id()
                 ),
                 (reached - m.lock.front_inner).abs().to_degrees(),
-                1e-9,
+                tol::ROUTES_AGREE,
                 "deg",
             ));
         }
@@ -360,7 +361,7 @@ fn analyse_steering(
                 "4WS: front and rear axles turn about one centre (lateral position mismatch)"
                     .into(),
                 mismatch,
-                1e-6,
+                tol::NUMERIC_ROUTES_AGREE,
                 "mm",
             ));
         }
@@ -370,7 +371,7 @@ fn analyse_steering(
             format!("eq-7.34-{}", p.id),
             format!("{}: integrating r1/(a - r1) returns psi (eq 7.34)", p.id),
             p.pitch.max_integration_error,
-            1e-9,
+            tol::ROUTES_AGREE,
             "rad",
         ));
         checks.push(Check::at_most(
@@ -380,7 +381,7 @@ fn analyse_steering(
                 p.id
             ),
             p.pitch.max_arc_mismatch,
-            1e-6,
+            tol::NUMERIC_ROUTES_AGREE,
             "mm",
         ));
         if p.pitch.tangent_jump_at_zero_deg > 1e-6 {
@@ -410,7 +411,7 @@ fn analyse_steering(
                 c.beta.to_degrees()
             ),
             c.max_route_difference.to_degrees(),
-            1e-9,
+            tol::ROUTES_AGREE,
             "deg",
         ));
     }

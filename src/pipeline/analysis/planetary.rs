@@ -6,6 +6,7 @@ use super::Check;
 use crate::design::{Design, PlanetaryDesign, Step};
 use crate::error::Result;
 use crate::gears::planetary::{evaluate, search, Candidate};
+use crate::math::tol;
 
 /// The planetary stage's analysis.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,14 +124,14 @@ pub fn analyse(
                 s.min_contact_ratio
             ),
             c.contact_ratios[k],
-            s.min_contact_ratio - 1e-12,
+            s.min_contact_ratio - tol::LIMIT_ROUNDING,
             "",
         ));
         checks.push(Check::at_most(
             format!("planetary-contact-ratio-route-{mesh}"),
             format!("planetary {mesh} mesh: contact ratio by formula against the path of contact cut by the tip circles as geometry"),
             (c.contact_ratios[k] - geometric[k]).abs(),
-            1e-9,
+            tol::ROUTES_AGREE,
             "",
         ));
     }
@@ -141,7 +142,7 @@ pub fn analyse(
             s.neighbour_margin
         ),
         c.neighbour_clearance,
-        s.neighbour_margin - 1e-12,
+        s.neighbour_margin - tol::LIMIT_ROUNDING,
         "mm",
     ));
     let quotient = (c.teeth[0] + c.teeth[2]) as f64 / c.planets as f64;
@@ -149,7 +150,7 @@ pub fn analyse(
         "planetary-assembly".into(),
         format!("planetary: (Zs + Zr) / N = {quotient} is whole (distance from the nearest whole number)"),
         (quotient - quotient.round()).abs(),
-        1e-9,
+        tol::ROUTES_AGREE,
         "",
     ));
     checks.push(Check::at_most(
@@ -159,7 +160,7 @@ pub fn analyse(
             c.ratio, s.target_ratio
         ),
         ((c.ratio - s.target_ratio) / s.target_ratio).abs(),
-        s.ratio_tolerance + 1e-12,
+        s.ratio_tolerance + tol::LIMIT_ROUNDING,
         "",
     ));
     Ok(PlanetaryAnalysis {

@@ -5,6 +5,7 @@
 use super::Check;
 use crate::design::{Design, Step, SuspensionDesign};
 use crate::error::{Error, Result};
+use crate::math::tol;
 use crate::suspension::motion::{closed_motion, newton_motion, ClosedInstant, Instant};
 use crate::suspension::solver::SolveError;
 use crate::suspension::sweep::{self, lateral_extent, Figures, Sweep};
@@ -111,7 +112,7 @@ pub fn analyse(
             "suspension-routes-agree".into(),
             "largest joint-position difference, Newton vs closed form (eqs 5.17, 5.23, 5.30), over the sweep and drive poses".into(),
             d,
-            1e-9,
+            tol::ROUTES_AGREE,
             "mm",
         ));
     }
@@ -132,7 +133,7 @@ pub fn analyse(
         "suspension-rates-finite-difference".into(),
         "velocity equations at rest against central differences of two Newton poses (dY/dz of the wheel centre, dLs/dz)".into(),
         fd_error,
-        1e-6,
+        tol::NUMERIC_ROUTES_AGREE,
         "mm/mm",
     ));
     let (instants, closed_instants) = match &s.excitation {

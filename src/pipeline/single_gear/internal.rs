@@ -14,6 +14,7 @@ use crate::gears::internal::{
 };
 use crate::gears::noncircular::pair::ClosedPair;
 use crate::geometry::arcfit::BulgePolyline;
+use crate::math::tol;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::datasheet::{check_rows, figure_rows, INTERNAL_GEAR_FIGURES};
 use crate::pipeline::mesh_check::MeshCheck;
@@ -240,21 +241,21 @@ fn outline_checks(
         format!("involute-{ID}"),
         format!("{path}: re-read flanks of the tooth spaces against the analytic involute (base diameter {:.4} mm) from the tip to the form circle ({:.4} mm), within the declared arc-fit tolerance", 2.0 * ring.base_radius, 2.0 * ring.form_radius),
         involute_deviation(read, &exact, zone),
-        p.tolerance + 1e-9,
+        p.tolerance + tol::FILE_ROUNDING,
         "mm",
     ));
     checks.push(Check::at_most(
         format!("tip-diameter-{ID}"),
         format!("{path}: smallest diameter of the re-read outline against d - 2 m (ha* - x) = {:.6} mm (|difference|)", 2.0 * tip_closed),
         (2.0 * lo - 2.0 * tip_closed).abs(),
-        2.0 * p.tolerance + 1e-9,
+        2.0 * p.tolerance + tol::FILE_ROUNDING,
         "mm",
     ));
     checks.push(Check::at_most(
         format!("root-diameter-{ID}"),
         format!("{path}: largest diameter of the re-read outline against the shaper's tip circle at its generating centre distance, {:.6} mm (|difference|)", 2.0 * ring.root_radius),
         (2.0 * hi - 2.0 * ring.root_radius).abs(),
-        2.0 * p.tolerance + 1e-9,
+        2.0 * p.tolerance + tol::FILE_ROUNDING,
         "mm",
     ));
 }

@@ -15,6 +15,7 @@ use crate::gears::noncircular::PairSpec;
 use crate::gears::planetary::tip_thickness;
 use crate::gears::transmission::ConstantRatio;
 use crate::geometry::arcfit::BulgePolyline;
+use crate::math::tol;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::datasheet::SpurSheet;
 use crate::pipeline::planetary::{involute_deviation, ExactTooth};
@@ -465,21 +466,21 @@ fn outline_checks(
             format!("involute-{ID}"),
             format!("{path}: re-read flanks against the analytic involute (base diameter {:.4} mm) from the form circle to the tip, within the declared arc-fit tolerance", 2.0 * gear.rb),
             deviation,
-            p.tolerance + 1e-9,
+            p.tolerance + tol::FILE_ROUNDING,
             "mm",
         ),
         Check::at_most(
             format!("tip-diameter-{ID}"),
             format!("{path}: largest diameter of the re-read outline against d + 2 m (ha* + x) = {:.6} mm (|difference|)", 2.0 * gear.ra),
             (2.0 * hi - 2.0 * gear.ra).abs(),
-            2.0 * p.tolerance + 1e-9,
+            2.0 * p.tolerance + tol::FILE_ROUNDING,
             "mm",
         ),
         Check::at_most(
             format!("root-diameter-{ID}"),
             format!("{path}: smallest diameter of the re-read outline against d - 2 m (hf* - x) = {:.6} mm (|difference|)", 2.0 * gear.rf),
             (2.0 * lo - 2.0 * gear.rf).abs(),
-            2.0 * p.tolerance + 1e-9,
+            2.0 * p.tolerance + tol::FILE_ROUNDING,
             "mm",
         ),
     ]
