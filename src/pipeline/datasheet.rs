@@ -56,17 +56,17 @@ pub fn figure_rows(sheet: &Value, keys: &[&str]) -> String {
         .collect()
 }
 
-/// A data sheet's checks as a Markdown table.
+/// A data sheet's checks as a Markdown table (value and limit to five
+/// significant digits, the limit with its unit).
 pub fn check_rows(checks: &[&Check]) -> String {
     let mut s = String::from("| check | value | limit | result |\n|---|---:|---:|---|\n");
     for c in checks {
+        let limit = format!("{} {:.4e} {}", c.relation, c.limit, c.unit);
         s.push_str(&format!(
-            "| {} | {:.4e} | {} {:.1e} {} | {} |\n",
+            "| {} | {:.4e} | {} | {} |\n",
             c.id,
             c.value,
-            c.relation,
-            c.limit,
-            c.unit,
+            limit.trim_end(),
             if c.pass { "pass" } else { "FAIL" }
         ));
     }

@@ -411,17 +411,14 @@ fn data_sheet(id: &str, f: &RingFigures, checks: &[Check]) -> (serde_json::Value
         "| between two pins of {:.4} mm | {:.4} |\n",
         f.pins.diameter, f.pins.between
     ));
-    md.push_str(&format!("\nCut by a shaper of {} teeth, tip rounding {:.4} mm.\n\n| check | value | limit | result |\n|---|---:|---:|---|\n", cutter.cutter_teeth, cutter.tip_radius * module));
-    for c in own() {
-        md.push_str(&format!(
-            "| {} | {:.3e} | {} {:.3e} | {} |\n",
-            c.id,
-            c.value,
-            c.relation,
-            c.limit,
-            if c.pass { "pass" } else { "FAIL" }
-        ));
-    }
+    md.push_str(&format!(
+        "\nCut by a shaper of {} teeth, tip rounding {:.4} mm.\n\n## Checks\n\n",
+        cutter.cutter_teeth,
+        cutter.tip_radius * module
+    ));
+    md.push_str(&crate::pipeline::datasheet::check_rows(
+        &own().collect::<Vec<_>>(),
+    ));
     (sheet, md)
 }
 
