@@ -7,8 +7,13 @@ use common::*;
 use std::path::Path;
 use std::process::Command;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(binary()).args(args).output().unwrap();
+/// `ackerforge gear KIND OPTIONS --out OUT` (the options separated by
+/// spaces): exit code, stdout, stderr.
+fn gear(kind: &str, options: &str, out: &Path) -> (i32, String, String) {
+    let mut args = vec!["gear", kind];
+    args.extend(options.split_whitespace());
+    args.extend(["--out", out.to_str().unwrap()]);
+    let out = Command::new(binary()).args(&args).output().unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -25,21 +30,11 @@ fn sheet(dir: &Path, id: &str) -> serde_json::Value {
 fn spur_90_teeth_builds_with_every_check_passing_and_closed_form_diameters() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("g");
-    let (code, stdout, stderr) = run(&[
-        "gear",
+    let (code, stdout, stderr) = gear(
         "spur",
-        "--module",
-        "1.5",
-        "--teeth",
-        "90",
-        "--pressure-angle",
-        "20",
-        "--face-width",
-        "20",
-        "--json",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+        "--module 1.5 --teeth 90 --pressure-angle 20 --face-width 20 --json",
+        &out,
+    );
     assert_eq!(code, 0, "{stdout}{stderr}");
     let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(summary["failures"].as_array().unwrap().len(), 0);
@@ -82,18 +77,7 @@ fn spur_90_teeth_builds_with_every_check_passing_and_closed_form_diameters() {
 fn seventeen_teeth_without_shift_are_refused_as_undercut_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("g");
-    let (code, _, stderr) = run(&[
-        "gear",
-        "spur",
-        "--module",
-        "2",
-        "--teeth",
-        "17",
-        "--face-width",
-        "10",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, _, stderr) = gear("spur", "--module 2 --teeth 17 --face-width 10", &out);
     assert_eq!(code, 2, "{stderr}");
     assert!(
         stderr.contains("--profile-shift") && stderr.contains("undercuts"),
@@ -101,22 +85,11 @@ fn seventeen_teeth_without_shift_are_refused_as_undercut_and_write_nothing() {
     );
     assert!(!out.exists());
     // With the shift the message names, it is cut (a larger mate for -x).
-    let (code, stdout, stderr) = run(&[
-        "gear",
+    let (code, stdout, stderr) = gear(
         "spur",
-        "--module",
-        "2",
-        "--teeth",
-        "17",
-        "--face-width",
-        "10",
-        "--profile-shift",
-        "0.006",
-        "--mate-teeth",
-        "30",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+        "--module 2 --teeth 17 --face-width 10 --profile-shift 0.006 --mate-teeth 30",
+        &out,
+    );
     assert_eq!(code, 0, "{stdout}{stderr}");
     let s = sheet(&out, "spur");
     assert!(s["undercut"]["margin"].as_f64().unwrap() > 0.0);
@@ -148,15 +121,13 @@ fn bad_options_exit_2_naming_the_flag_and_leave_the_directory_alone() {
         // clearance at psi.
         (&["--backlash", "0.7"][..], "--backlash", "0.3 x module"),
     ] {
-        let mut args = vec!["gear", "spur", "--face-width", "10"];
-        args.extend_from_slice(extra);
+        let mut options = format!("--face-width 10 {}", extra.join(" "));
         for (name, value) in [("--module", "2"), ("--teeth", "30")] {
             if !extra.contains(&name) {
-                args.extend_from_slice(&[name, value]);
+                options += &format!(" {name} {value}");
             }
         }
-        args.extend_from_slice(&["--out", out.to_str().unwrap()]);
-        let (code, _, stderr) = run(&args);
+        let (code, _, stderr) = gear("spur", &options, &out);
         assert_eq!(code, 2, "{extra:?}: {stderr}");
         assert!(
             stderr.contains(flag) && stderr.contains(allowed),
@@ -178,20 +149,11 @@ fn bad_options_exit_2_naming_the_flag_and_leave_the_directory_alone() {
 fn a_thin_addendum_fails_the_rack_contact_ratio_and_exits_1() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("g");
-    let (code, stdout, _) = run(&[
-        "gear",
+    let (code, stdout, _) = gear(
         "spur",
-        "--module",
-        "2",
-        "--teeth",
-        "20",
-        "--face-width",
-        "10",
-        "--addendum",
-        "0.5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+        "--module 2 --teeth 20 --face-width 10 --addendum 0.5",
+        &out,
+    );
     assert_eq!(code, 1, "{stdout}");
     assert!(stdout.contains("FAIL  contact-ratio-rack-spur"), "{stdout}");
     assert!(out.join("step/spur.step").is_file());
@@ -201,21 +163,8 @@ fn a_thin_addendum_fails_the_rack_contact_ratio_and_exits_1() {
 fn an_internal_gear_builds_and_a_full_addendum_fails_on_the_pinions_fillet() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("g");
-    let base = [
-        "gear",
-        "internal",
-        "--module",
-        "1.5",
-        "--teeth",
-        "72",
-        "--face-width",
-        "15",
-        "--mate-teeth",
-        "24",
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    let (code, stdout, stderr) = run(&base);
+    let base = "--module 1.5 --teeth 72 --face-width 15 --mate-teeth 24";
+    let (code, stdout, stderr) = gear("internal", base, &out);
     assert_eq!(code, 0, "{stdout}{stderr}");
     let s = sheet(&out, "internal");
     let f = |k: &str| s[k].as_f64().unwrap();
@@ -240,9 +189,7 @@ fn an_internal_gear_builds_and_a_full_addendum_fails_on_the_pinions_fillet() {
     }
     // The standard tip d - 2 m works on the pinion's root fillet: the form
     // check and the roll (crossings) fail, exit 1, files written.
-    let mut full = base.to_vec();
-    full.extend_from_slice(&["--addendum", "1"]);
-    let (code, stdout, _) = run(&full);
+    let (code, stdout, _) = gear("internal", &format!("{base} --addendum 1"), &out);
     assert_eq!(code, 1, "{stdout}");
     assert!(stdout.contains("FAIL  pinion-form-internal"), "{stdout}");
     assert!(
@@ -255,19 +202,11 @@ fn an_internal_gear_builds_and_a_full_addendum_fails_on_the_pinions_fillet() {
 fn a_bevel_pair_builds_both_members_with_their_checks() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("g");
-    let (code, stdout, stderr) = run(&[
-        "gear",
+    let (code, stdout, stderr) = gear(
         "bevel",
-        "--module",
-        "2",
-        "--teeth",
-        "40",
-        "--mate-teeth",
-        "16",
-        "--json",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+        "--module 2 --teeth 40 --mate-teeth 16 --json",
+        &out,
+    );
     assert_eq!(code, 0, "{stdout}{stderr}");
     let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let s = &summary["sheet"];
@@ -290,20 +229,11 @@ fn a_bevel_pair_builds_both_members_with_their_checks() {
         assert!(out.join(f).is_file(), "{f}");
     }
     // A face width beyond min(Re / 3, 10 m) is refused naming the flag.
-    let (code, _, stderr) = run(&[
-        "gear",
+    let (code, _, stderr) = gear(
         "bevel",
-        "--module",
-        "2",
-        "--teeth",
-        "40",
-        "--mate-teeth",
-        "16",
-        "--face-width",
-        "100",
-        "--out",
-        dir.path().join("h").to_str().unwrap(),
-    ]);
+        "--module 2 --teeth 40 --mate-teeth 16 --face-width 100",
+        &dir.path().join("h"),
+    );
     assert_eq!(code, 2);
     assert!(stderr.contains("--face-width"), "{stderr}");
     assert!(!dir.path().join("h").exists());
