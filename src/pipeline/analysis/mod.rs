@@ -273,58 +273,51 @@ type SteeringParts = (
     Option<f64>,
 );
 
-/// The steering system's analysis: modes, pairs, trapezoid.
-fn analyse_steering(
+/// The pitch curves and figures of the steering gear pair `pair` of
+/// `mode` on `axle` (steer sign `sign`, axle base `base`, mm); refused where
+/// the law is not increasing.
+fn analyse_pair(
     design: &Design,
     sys: &SteeringSystem,
-    checks: &mut Vec<Check>,
-    warnings: &mut Vec<String>,
-) -> Result<SteeringParts> {
-    let mut modes = Vec::new();
-    let mut pairs = Vec::new();
+    pair: &ChainPair,
+    (mode, axle, sign, base): (Mode, &'static str, f64, f64),
+) -> Result<PairAnalysis> {
     let samples = design.output.table_samples;
-    for &mode in &sys.requirements.modes {
-        let geometry = mode_geometry(design, sys, mode);
-        let (front, rear) = mode_pairs(design, sys, &geometry, &sys.requirements.law);
-        for (pair, axle, sign, base) in [
-            (Some(&front), "front", 1.0, geometry.c),
-            (rear.as_ref(), "rear", -1.0, geometry.d),
-        ] {
-            let Some(pair) = pair else { continue };
-            let slope = min_slope(&pair.law, samples);
-            if slope.1.is_nan() || slope.1 <= 0.0 {
-                return Err(design.error_at(
-                    &[Step::Key("steering"), Step::Key("law")],
-                    format!(
-                        "a law whose psi' is {:.4} at drive angle {:.3} deg on pair {}",
-                        slope.1,
-                        slope.0.to_degrees(),
-                        pair.id
-                    ),
-                    "a law with psi' > 0 and finite psi'' over the whole travel",
-                ));
-            }
-            let pitch = pitch_curves(
-                &pair.law,
-                sys.noncircular.center_distance,
-                pair.law.theta_max(),
-                samples,
-            );
-            pairs.push(PairAnalysis {
-                id: pair.id,
-                mode,
-                axle,
-                law: pair.law.clone(),
-                pitch,
-                track_over_base: design.vehicle.track / base,
-                steer_sign: sign,
-                min_slope: slope,
-            });
-        }
-        let chain = Chain::new(mode, ratios(sys), front, rear);
-        modes.push(analyse_mode(design, sys, geometry, chain));
+    let slope = min_slope(&pair.law, samples);
+    if slope.1.is_nan() || slope.1 <= 0.0 {
+        return Err(design.error_at(
+            &[Step::Key("steering"), Step::Key("law")],
+            format!(
+                "a law whose psi' is {:.4} at drive angle {:.3} deg on pair {}",
+                slope.1,
+                slope.0.to_degrees(),
+                pair.id
+            ),
+            "a law with psi' > 0 and finite psi'' over the whole travel",
+        ));
     }
-    for m in &modes {
+    let pitch = pitch_curves(
+        &pair.law,
+        sys.noncircular.center_distance,
+        pair.law.theta_max(),
+        samples,
+    );
+    Ok(PairAnalysis {
+        id: pair.id,
+        mode,
+        axle,
+        law: pair.law.clone(),
+        pitch,
+        track_over_base: design.vehicle.track / base,
+        steer_sign: sign,
+        min_slope: slope,
+    })
+}
+
+/// Checks of each steering mode through its chain: exact Ackermann on
+/// every axle, full lock reached, one turning centre (4WS).
+fn mode_checks(modes: &[ModeAnalysis], checks: &mut Vec<Check>) {
+    for m in modes {
         for a in &m.ackermann {
             checks.push(Check::at_most(
                 format!("ackermann-{}-{}", m.mode.id(), a.axle),
@@ -366,7 +359,17 @@ fn analyse_steering(
             ));
         }
     }
-    for p in &pairs {
+}
+
+/// Checks of each pair's pitch curves (eq 7.34, rolling without slip),
+/// and warnings for a corner at theta = 0 or a concave pitch curve.
+fn pair_checks(
+    sys: &SteeringSystem,
+    pairs: &[PairAnalysis],
+    checks: &mut Vec<Check>,
+    warnings: &mut Vec<String>,
+) {
+    for p in pairs {
         checks.push(Check::at_most(
             format!("eq-7.34-{}", p.id),
             format!("{}: integrating r1/(a - r1) returns psi (eq 7.34)", p.id),
@@ -399,11 +402,12 @@ fn analyse_steering(
             ));
         }
     }
-    let (trapezoid, trapezoid_arm) = match &sys.trapezoid {
-        None => (Vec::new(), None),
-        Some(t) => (analyse_trapezoid(design, sys, t)?, Some(t.arm_length)),
-    };
-    for c in &trapezoid {
+}
+
+/// Checks that the trapezoid's closed form and Newton agree for each base
+/// angle.
+fn trapezoid_checks(trapezoid: &[TrapezoidCurve], checks: &mut Vec<Check>) {
+    for c in trapezoid {
         checks.push(Check::at_most(
             format!("trapezoid-routes-beta-{:.0}", c.beta.to_degrees()),
             format!(
@@ -415,6 +419,38 @@ fn analyse_steering(
             "deg",
         ));
     }
+}
+
+/// The steering system's analysis: modes, pairs, trapezoid.
+fn analyse_steering(
+    design: &Design,
+    sys: &SteeringSystem,
+    checks: &mut Vec<Check>,
+    warnings: &mut Vec<String>,
+) -> Result<SteeringParts> {
+    let mut modes = Vec::new();
+    let mut pairs = Vec::new();
+    for &mode in &sys.requirements.modes {
+        let geometry = mode_geometry(design, sys, mode);
+        let (front, rear) = mode_pairs(design, sys, &geometry, &sys.requirements.law);
+        for (pair, axle, sign, base) in [
+            (Some(&front), "front", 1.0, geometry.c),
+            (rear.as_ref(), "rear", -1.0, geometry.d),
+        ] {
+            if let Some(pair) = pair {
+                pairs.push(analyse_pair(design, sys, pair, (mode, axle, sign, base))?);
+            }
+        }
+        let chain = Chain::new(mode, ratios(sys), front, rear);
+        modes.push(analyse_mode(design, sys, geometry, chain));
+    }
+    mode_checks(&modes, checks);
+    pair_checks(sys, &pairs, checks, warnings);
+    let (trapezoid, trapezoid_arm) = match &sys.trapezoid {
+        None => (Vec::new(), None),
+        Some(t) => (analyse_trapezoid(design, sys, t)?, Some(t.arm_length)),
+    };
+    trapezoid_checks(&trapezoid, checks);
     Ok((modes, pairs, trapezoid, trapezoid_arm))
 }
 
