@@ -7,10 +7,11 @@
 use super::planetary::SpurMesh;
 use super::ring::RingMesh;
 use super::PairGears;
-use crate::design::{Design, Spec};
+use crate::design::{Design, Spec, SpecLimits};
 use crate::gears::noncircular::outline::pair_teeth;
 use crate::gears::noncircular::verify::OffsetRoll;
-use crate::pipeline::analysis::{Analysis, Check};
+use crate::pipeline::analysis::clearance::ClearanceAnalysis;
+use crate::pipeline::analysis::{Analysis, Check, SuspensionAnalysis};
 
 /// One gear pair's figures, whatever made it.
 struct GearFigures<'a> {
@@ -137,6 +138,107 @@ fn gear_checks(g: &GearFigures<'_>, spec: &Spec, out: &mut Vec<Check>) {
     }
 }
 
+/// Every clearance pair's smallest clearance against its requirement.
+fn clearance_checks(ca: &ClearanceAnalysis, out: &mut Vec<Check>) {
+    for p in &ca.pairs {
+        let mut check = Check::at_least(
+            format!("clearance.{}", p.spec.id),
+            format!(
+                "{}: smallest clearance over travel {:.0}..{:.0} mm{} ({} to {}; guaranteed >= {:.3} mm anywhere)",
+                p.spec.id,
+                ca.travel[0],
+                ca.travel[1],
+                if p.steered { format!(" x steer {:.2}..{:.2} deg", ca.steer[0].to_degrees(), ca.steer[1].to_degrees()) } else { String::new() },
+                p.parts.0,
+                p.parts.1,
+                p.guaranteed
+            ),
+            p.minimum,
+            p.spec.required,
+            "mm",
+        );
+        check.pass = p.pass();
+        out.push(check);
+    }
+}
+
+/// The suspension's camber, track-change and kingpin-offset limits over
+/// the travel.
+fn suspension_checks(l: &SpecLimits, sa: &SuspensionAnalysis, out: &mut Vec<Check>) {
+    let f = &sa.sweep.figures;
+    let range = |v: &mut dyn Iterator<Item = f64>| {
+        v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        })
+    };
+    if let Some([lo, hi]) = l.camber_deg {
+        let (a, b) = range(&mut f.iter().map(|x| x.camber.to_degrees()));
+        out.push(Check::at_least(
+            "limits.camber-min".into(),
+            "smallest camber over the travel".into(),
+            a,
+            lo,
+            "deg",
+        ));
+        out.push(Check::at_most(
+            "limits.camber-max".into(),
+            "largest camber over the travel".into(),
+            b,
+            hi,
+            "deg",
+        ));
+    }
+    if let Some(t) = l.track_change_mm {
+        let (a, b) = range(&mut f.iter().map(|x| 2.0 * x.lateral_contact));
+        out.push(Check::at_most(
+            "limits.track-change".into(),
+            "largest track change over the travel (twice the contact point's lateral motion)"
+                .into(),
+            a.abs().max(b.abs()),
+            t,
+            "mm",
+        ));
+    }
+    if let Some([lo, hi]) = l.kingpin_offset_mm {
+        let (a, b) = range(&mut f.iter().filter_map(|x| x.kingpin_offset));
+        if a.is_finite() {
+            out.push(Check::at_least(
+                "limits.kingpin-offset-min".into(),
+                "smallest kingpin offset at the ground over the travel".into(),
+                a,
+                lo,
+                "mm",
+            ));
+            out.push(Check::at_most(
+                "limits.kingpin-offset-max".into(),
+                "largest kingpin offset at the ground over the travel".into(),
+                b,
+                hi,
+                "mm",
+            ));
+        }
+    }
+}
+
+/// The largest inner-wheel angle error against Ackermann on every axle.
+fn ackermann_checks(e: f64, analysis: &Analysis, out: &mut Vec<Check>) {
+    for m in &analysis.modes {
+        for a in &m.ackermann {
+            out.push(Check::at_most(
+                format!("limits.ackermann-error.{}-{}", m.mode.id(), a.axle),
+                format!(
+                    "{} {} axle: largest inner-wheel angle error against Ackermann",
+                    m.mode.id(),
+                    a.axle
+                ),
+                a.max_inner_error_deg,
+                e,
+                "deg",
+            ));
+        }
+    }
+}
+
 /// The spec's checks.
 pub fn checks(
     design: &Design,
@@ -152,98 +254,13 @@ pub fn checks(
     let l = &spec.limits;
     let mut out = Vec::new();
     if let Some(ca) = &analysis.clearance {
-        for p in &ca.pairs {
-            let mut check = Check::at_least(
-                format!("clearance.{}", p.spec.id),
-                format!(
-                    "{}: smallest clearance over travel {:.0}..{:.0} mm{} ({} to {}; guaranteed >= {:.3} mm anywhere)",
-                    p.spec.id,
-                    ca.travel[0],
-                    ca.travel[1],
-                    if p.steered { format!(" x steer {:.2}..{:.2} deg", ca.steer[0].to_degrees(), ca.steer[1].to_degrees()) } else { String::new() },
-                    p.parts.0,
-                    p.parts.1,
-                    p.guaranteed
-                ),
-                p.minimum,
-                p.spec.required,
-                "mm",
-            );
-            check.pass = p.pass();
-            out.push(check);
-        }
+        clearance_checks(ca, &mut out);
     }
     if let Some(sa) = &analysis.suspension {
-        let f = &sa.sweep.figures;
-        let range = |v: &mut dyn Iterator<Item = f64>| {
-            v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-                (a.min(x), b.max(x))
-            })
-        };
-        if let Some([lo, hi]) = l.camber_deg {
-            let (a, b) = range(&mut f.iter().map(|x| x.camber.to_degrees()));
-            out.push(Check::at_least(
-                "limits.camber-min".into(),
-                "smallest camber over the travel".into(),
-                a,
-                lo,
-                "deg",
-            ));
-            out.push(Check::at_most(
-                "limits.camber-max".into(),
-                "largest camber over the travel".into(),
-                b,
-                hi,
-                "deg",
-            ));
-        }
-        if let Some(t) = l.track_change_mm {
-            let (a, b) = range(&mut f.iter().map(|x| 2.0 * x.lateral_contact));
-            out.push(Check::at_most(
-                "limits.track-change".into(),
-                "largest track change over the travel (twice the contact point's lateral motion)"
-                    .into(),
-                a.abs().max(b.abs()),
-                t,
-                "mm",
-            ));
-        }
-        if let Some([lo, hi]) = l.kingpin_offset_mm {
-            let (a, b) = range(&mut f.iter().filter_map(|x| x.kingpin_offset));
-            if a.is_finite() {
-                out.push(Check::at_least(
-                    "limits.kingpin-offset-min".into(),
-                    "smallest kingpin offset at the ground over the travel".into(),
-                    a,
-                    lo,
-                    "mm",
-                ));
-                out.push(Check::at_most(
-                    "limits.kingpin-offset-max".into(),
-                    "largest kingpin offset at the ground over the travel".into(),
-                    b,
-                    hi,
-                    "mm",
-                ));
-            }
-        }
+        suspension_checks(l, sa, &mut out);
     }
     if let Some(e) = l.ackermann_error_deg {
-        for m in &analysis.modes {
-            for a in &m.ackermann {
-                out.push(Check::at_most(
-                    format!("limits.ackermann-error.{}-{}", m.mode.id(), a.axle),
-                    format!(
-                        "{} {} axle: largest inner-wheel angle error against Ackermann",
-                        m.mode.id(),
-                        a.axle
-                    ),
-                    a.max_inner_error_deg,
-                    e,
-                    "deg",
-                ));
-            }
-        }
+        ackermann_checks(e, analysis, &mut out);
     }
     let module = design
         .steering
