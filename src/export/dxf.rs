@@ -718,102 +718,80 @@ fn check_numbers(name: &str, order: usize, layer: &str, entity: &EntityType) -> 
     }
 }
 
-/// Read a DXF file back (an independent parse of what was written).
-pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
-    let drawing =
-        Drawing::load(&mut std::io::Cursor::new(bytes)).map_err(|e| Error::io(name, e))?;
-    // (order, contour) and, per layer, the LINE/ARC pieces with their order.
-    let mut found: Vec<(usize, ReadPolyline)> = Vec::new();
-    let mut layers: Vec<(String, Vec<(usize, Piece)>)> = Vec::new();
-    for (order, entity) in drawing.entities().enumerate() {
-        let layer = entity.common.layer.clone();
-        check_numbers(name, order, &layer, &entity.specific)?;
-        let piece = match &entity.specific {
-            EntityType::LwPolyline(lw) => {
-                let polyline = BulgePolyline {
-                    points: lw.vertices.iter().map(|v| [v.x, v.y]).collect(),
-                    bulges: lw.vertices.iter().map(|v| v.bulge).collect(),
-                };
-                found.push((
-                    order,
-                    ReadPolyline {
-                        layer,
-                        closed: lw.is_closed(),
-                        polyline,
-                    },
-                ));
-                None
-            }
-            EntityType::Polyline(pl) => {
-                let vertices: Vec<&Vertex> = pl.vertices().collect();
-                found.push((
-                    order,
-                    ReadPolyline {
-                        layer,
-                        closed: pl.is_closed(),
-                        polyline: BulgePolyline {
-                            points: vertices
-                                .iter()
-                                .map(|v| [v.location.x, v.location.y])
-                                .collect(),
-                            bulges: vertices.iter().map(|v| v.bulge).collect(),
-                        },
-                    },
-                ));
-                None
-            }
-            EntityType::Circle(c) => {
-                found.push((
-                    order,
-                    ReadPolyline {
-                        layer,
-                        closed: true,
-                        polyline: BulgePolyline::circle([c.center.x, c.center.y], c.radius),
-                    },
-                ));
-                None
-            }
-            EntityType::Line(l) => Some(Piece {
-                a: [l.p1.x, l.p1.y],
-                b: [l.p2.x, l.p2.y],
-                bulge: 0.0,
-                is_line: true,
-            }),
-            EntityType::Arc(arc) => {
-                let (c, r) = ([arc.center.x, arc.center.y], arc.radius);
-                let sweep = (arc.end_angle - arc.start_angle).rem_euclid(360.0);
-                let at = |deg: f64| {
-                    let t = deg.to_radians();
-                    [c[0] + r * t.cos(), c[1] + r * t.sin()]
-                };
-                if sweep == 0.0 {
-                    found.push((
-                        order,
-                        ReadPolyline {
-                            layer,
-                            closed: true,
-                            polyline: BulgePolyline::circle(c, r),
-                        },
-                    ));
-                    None
-                } else {
-                    Some(Piece {
-                        a: at(arc.start_angle),
-                        b: at(arc.end_angle),
-                        bulge: (sweep.to_radians() / 4.0).tan(),
-                        is_line: false,
-                    })
-                }
-            }
-            _ => None,
-        };
-        if let Some(piece) = piece {
-            match layers.iter_mut().find(|(l, _)| *l == entity.common.layer) {
-                Some((_, list)) => list.push((order, piece)),
-                None => layers.push((entity.common.layer.clone(), vec![(order, piece)])),
+/// What one entity contributes: a whole contour, a LINE/ARC piece to be
+/// chained with its layer's others, or nothing.
+enum EntityGeometry {
+    Contour {
+        closed: bool,
+        polyline: BulgePolyline,
+    },
+    Piece(Piece),
+    Nothing,
+}
+
+/// The geometry of one entity's data.
+fn entity_geometry(specific: &EntityType) -> EntityGeometry {
+    let contour = |closed, polyline| EntityGeometry::Contour { closed, polyline };
+    match specific {
+        EntityType::LwPolyline(lw) => contour(
+            lw.is_closed(),
+            BulgePolyline {
+                points: lw.vertices.iter().map(|v| [v.x, v.y]).collect(),
+                bulges: lw.vertices.iter().map(|v| v.bulge).collect(),
+            },
+        ),
+        EntityType::Polyline(pl) => {
+            let vertices: Vec<&Vertex> = pl.vertices().collect();
+            contour(
+                pl.is_closed(),
+                BulgePolyline {
+                    points: vertices
+                        .iter()
+                        .map(|v| [v.location.x, v.location.y])
+                        .collect(),
+                    bulges: vertices.iter().map(|v| v.bulge).collect(),
+                },
+            )
+        }
+        EntityType::Circle(c) => contour(
+            true,
+            BulgePolyline::circle([c.center.x, c.center.y], c.radius),
+        ),
+        EntityType::Line(l) => EntityGeometry::Piece(Piece {
+            a: [l.p1.x, l.p1.y],
+            b: [l.p2.x, l.p2.y],
+            bulge: 0.0,
+            is_line: true,
+        }),
+        EntityType::Arc(arc) => {
+            let (c, r) = ([arc.center.x, arc.center.y], arc.radius);
+            let sweep = (arc.end_angle - arc.start_angle).rem_euclid(360.0);
+            let at = |deg: f64| {
+                let t = deg.to_radians();
+                [c[0] + r * t.cos(), c[1] + r * t.sin()]
+            };
+            if sweep == 0.0 {
+                contour(true, BulgePolyline::circle(c, r))
+            } else {
+                EntityGeometry::Piece(Piece {
+                    a: at(arc.start_angle),
+                    b: at(arc.end_angle),
+                    bulge: (sweep.to_radians() / 4.0).tan(),
+                    is_line: false,
+                })
             }
         }
+        _ => EntityGeometry::Nothing,
     }
+}
+
+/// Chain each layer's LINE/ARC pieces (with their entity order) into
+/// contours, added to `found` at their first piece's order; returns the
+/// number of pieces left as open runs of lines only (not a contour).
+fn chain_layers(
+    layers: Vec<(String, Vec<(usize, Piece)>)>,
+    found: &mut Vec<(usize, ReadPolyline)>,
+) -> usize {
     let mut lines = 0;
     for (layer, list) in layers {
         let pieces: Vec<Piece> = list.iter().map(|(_, p)| *p).collect();
@@ -832,6 +810,36 @@ pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
             ));
         }
     }
+    lines
+}
+
+/// Read a DXF file back (an independent parse of what was written).
+pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
+    let drawing =
+        Drawing::load(&mut std::io::Cursor::new(bytes)).map_err(|e| Error::io(name, e))?;
+    // (order, contour) and, per layer, the LINE/ARC pieces with their order.
+    let mut found: Vec<(usize, ReadPolyline)> = Vec::new();
+    let mut layers: Vec<(String, Vec<(usize, Piece)>)> = Vec::new();
+    for (order, entity) in drawing.entities().enumerate() {
+        let layer = &entity.common.layer;
+        check_numbers(name, order, layer, &entity.specific)?;
+        match entity_geometry(&entity.specific) {
+            EntityGeometry::Contour { closed, polyline } => found.push((
+                order,
+                ReadPolyline {
+                    layer: layer.clone(),
+                    closed,
+                    polyline,
+                },
+            )),
+            EntityGeometry::Piece(piece) => match layers.iter_mut().find(|(l, _)| l == layer) {
+                Some((_, list)) => list.push((order, piece)),
+                None => layers.push((layer.clone(), vec![(order, piece)])),
+            },
+            EntityGeometry::Nothing => {}
+        }
+    }
+    let lines = chain_layers(layers, &mut found);
     found.sort_by_key(|(order, _)| *order);
     let xy = |p: &Point| [p.x, p.y];
     let h = &drawing.header;
