@@ -205,6 +205,42 @@ pub fn tip_thickness(z: u32, m: f64, alpha: f64, x: f64, da: f64, backlash: f64)
     da * (s / d + inv(alpha) - inv(alpha_a))
 }
 
+/// Interference of the internal mesh of a planet and a ring (`teeth`, tip
+/// radii `tip`, base radii `base`) at centre distance `a` and working
+/// pressure angle `alpha` (KHK technical reference, internal gears):
+/// involute interference z_p/z_r >= 1 - tan(alpha_a2)/tan(alpha_w);
+/// trochoid interference z_p (theta1 + inv alpha_a1) - z_r (theta2 + inv
+/// alpha_a2) + (z_r - z_p) inv alpha_w >= 0. Adds the violations found and
+/// returns the trochoid margin (NaN where the tip circles do not cross).
+fn internal_interference(
+    [zp, zr]: [u32; 2],
+    tip: [f64; 2],
+    base: [f64; 2],
+    a: f64,
+    alpha: f64,
+    violations: &mut Vec<Violation>,
+) -> f64 {
+    let alpha_a1 = (base[0] / tip[0]).acos();
+    let alpha_a2 = (base[1] / tip[1]).acos();
+    if (zp as f64 / zr as f64) < 1.0 - alpha_a2.tan() / alpha.tan() {
+        violations.push(Violation::InternalInvolute);
+    }
+    let c1 = (tip[1].powi(2) - tip[0].powi(2) - a * a) / (2.0 * a * tip[0]);
+    let c2 = (a * a + tip[1].powi(2) - tip[0].powi(2)) / (2.0 * a * tip[1]);
+    if c1.abs() <= 1.0 && c2.abs() <= 1.0 {
+        let (t1, t2) = (c1.acos(), c2.acos());
+        let margin = zp as f64 * (t1 + inv(alpha_a1)) - zr as f64 * (t2 + inv(alpha_a2))
+            + (zr - zp) as f64 * inv(alpha);
+        if margin < 0.0 {
+            violations.push(Violation::InternalTrochoid);
+        }
+        margin
+    } else {
+        violations.push(Violation::InternalTrochoid);
+        f64::NAN
+    }
+}
+
 /// Evaluate one set of counts.
 pub fn evaluate(spec: &PlanetarySpec, teeth: [u32; 3], planets: u32) -> Candidate {
     let [zs, zp, zr] = teeth;
@@ -285,30 +321,18 @@ pub fn evaluate(spec: &PlanetarySpec, teeth: [u32; 3], planets: u32) -> Candidat
             violations.push(Violation::ContactRatio { mesh, value });
         }
     }
-    // Internal mesh (KHK technical reference, internal gears): involute
-    // interference z_p/z_r >= 1 - tan(alpha_a2)/tan(alpha_w); trochoid
-    // interference z_p (theta1 + inv alpha_a1) - z_r (theta2 + inv alpha_a2)
-    // + (z_r - z_p) inv alpha_w >= 0.
-    let mut trochoid_margin = f64::NAN;
-    if ring_tip_ok {
-        let alpha_a1 = (rb[1] / ra[1]).acos();
-        let alpha_a2 = (rb[2] / ra[2]).acos();
-        if (zp as f64 / zr as f64) < 1.0 - alpha_a2.tan() / alpha.tan() {
-            violations.push(Violation::InternalInvolute);
-        }
-        let c1 = (ra[2].powi(2) - ra[1].powi(2) - a * a) / (2.0 * a * ra[1]);
-        let c2 = (a * a + ra[2].powi(2) - ra[1].powi(2)) / (2.0 * a * ra[2]);
-        if c1.abs() <= 1.0 && c2.abs() <= 1.0 {
-            let (t1, t2) = (c1.acos(), c2.acos());
-            trochoid_margin = zp as f64 * (t1 + inv(alpha_a1)) - zr as f64 * (t2 + inv(alpha_a2))
-                + (zr - zp) as f64 * inv(alpha);
-            if trochoid_margin < 0.0 {
-                violations.push(Violation::InternalTrochoid);
-            }
-        } else {
-            violations.push(Violation::InternalTrochoid);
-        }
-    }
+    let trochoid_margin = if ring_tip_ok {
+        internal_interference(
+            [zp, zr],
+            [ra[1], ra[2]],
+            [rb[1], rb[2]],
+            a,
+            alpha,
+            &mut violations,
+        )
+    } else {
+        f64::NAN
+    };
     let neighbour_clearance = 2.0 * a * (PI / planets as f64).sin() - da[1];
     if neighbour_clearance < spec.neighbour_margin {
         violations.push(Violation::Neighbour {
