@@ -4,14 +4,26 @@
 //! Newton steps are `(dr, dtheta)` per body, `dtheta` a small rotation in
 //! the vehicle frame applied as `R <- exp(dtheta) R`, so the Jacobian is
 //! analytic: d(r + R s) = dr + dtheta x (R s).
+//!
+//! Along the travel each Newton solve starts from a second-order predictor
+//! (the rates and their change since the previous pose) and takes chord
+//! steps with the previous pose's factorised Jacobian while they contract
+//! fast, a freshly factorised one otherwise; the Jacobian of the converged
+//! pose is factorised once (in the sparse pivot order of [`super::factor`])
+//! for its branch, its rates and the next pose's chord.
 
+use super::factor::{Factor, Order};
 use super::model::{Driver, Joint, Model, ModelError};
 use super::{perpendiculars, vec3, Formulation, Pose, SolveError, MAX_ITERATIONS, TOLERANCE};
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
+use std::sync::Arc;
 
 /// Smallest over largest singular value below which the design pose counts
 /// as singular.
 const SINGULAR_CONDITIONING: f64 = 1e-10;
+/// A chord step is taken again only while the residual it left is at most
+/// this fraction of the one before; else the Jacobian is factorised afresh.
+const CHORD_CONTRACTION: f64 = 0.25;
 
 /// A solved (or trial) state of the body formulation.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,8 +37,28 @@ pub struct BodyState {
     /// Sign of the Jacobian determinant (the assembly branch).
     pub branch: f64,
     /// The state rates per unit driver rate at this state, when Newton
-    /// left them (from its last, converged Jacobian).
+    /// left them (from its converged Jacobian).
     pub rates: Option<Vec<f64>>,
+    /// The converged Jacobian factorised, when Newton left it (the next
+    /// pose's chord).
+    pub factor: Option<Arc<Factor>>,
+    /// How the rates changed over the poses before, when the continuation
+    /// left it (the predictor's higher-order terms).
+    pub history: Option<RateHistory>,
+}
+
+/// Divided differences of the rates over the last poses of a continuation:
+/// the rates between poses are taken as the quadratic through the rates of
+/// the last three.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RateHistory {
+    /// Driver step from the pose before to this one.
+    pub step: f64,
+    /// First divided difference of the rates over those two poses.
+    pub first: Vec<f64>,
+    /// Second divided difference over the last three poses, when there
+    /// were three.
+    pub second: Option<Vec<f64>>,
 }
 
 /// Newton solver of one model and driver by the body formulation.
@@ -40,6 +72,31 @@ pub struct BodySolver<'a> {
     /// origin, so its offsets are absolute positions).
     origin: Vec<Vector3<f64>>,
     moving: usize,
+    /// The two unit normals `(n1, n2)` of each revolute's axis and each
+    /// point-on-line joint's line at the design pose (zero for the others).
+    normals: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// Where the Jacobian can be nonzero (row-major).
+    pattern: Vec<bool>,
+    /// The pivot order chosen at the design pose.
+    order: Arc<Order>,
+}
+
+/// Where Jacobian entries go: their values (row-major), or the pattern of
+/// entries touched.
+enum Entries<'e> {
+    Values(&'e mut [f64]),
+    Pattern(&'e mut [bool]),
+    None,
+}
+
+impl Entries<'_> {
+    fn add(&mut self, n: usize, row: usize, col: usize, value: f64) {
+        match self {
+            Entries::Values(v) => v[row * n + col] += value,
+            Entries::Pattern(p) => p[row * n + col] = true,
+            Entries::None => {}
+        }
+    }
 }
 
 impl<'a> BodySolver<'a> {
@@ -85,16 +142,44 @@ impl<'a> BodySolver<'a> {
                 }
             }
         }
-        let solver = BodySolver {
+        let normals = model
+            .joints
+            .iter()
+            .map(|joint| match *joint {
+                Joint::Revolute { axis, .. } => {
+                    let [p, q] = axis.map(|k| vec3(model.points[k].at));
+                    perpendiculars(&(q - p).normalize())
+                }
+                Joint::PointOnLine { direction, .. } => {
+                    perpendiculars(&vec3(direction).normalize())
+                }
+                _ => (Vector3::zeros(), Vector3::zeros()),
+            })
+            .collect();
+        let n = 6 * moving;
+        let mut solver = BodySolver {
             model,
             driver,
             slot,
             origin,
             moving,
+            normals,
+            pattern: vec![false; n * n],
+            order: Arc::new(Order::natural(n)),
         };
-        if solver.conditioning(&solver.design_state()) < SINGULAR_CONDITIONING {
+        let design = solver.unfactorised_design_state();
+        let mut r = vec![0.0; n];
+        let mut pattern = vec![false; n * n];
+        solver.evaluate(&design, 0.0, &mut r, Entries::Pattern(&mut pattern));
+        solver.pattern = pattern;
+        if solver.conditioning(&design) < SINGULAR_CONDITIONING {
             return Err(ModelError::SingularDesignPose);
         }
+        let mut jac = vec![0.0; n * n];
+        solver.evaluate(&design, 0.0, &mut r, Entries::Values(&mut jac));
+        solver.order = Arc::new(
+            Order::choose(&jac, &solver.pattern, n).ok_or(ModelError::SingularDesignPose)?,
+        );
         Ok(solver)
     }
 
@@ -137,8 +222,8 @@ impl<'a> BodySolver<'a> {
         self.carried(state, self.model.owner(point), point).0
     }
 
-    /// The design pose.
-    pub fn design_state(&self) -> BodyState {
+    /// The design pose, its driver value set, nothing factorised.
+    fn unfactorised_design_state(&self) -> BodyState {
         let mut state = BodyState {
             position: (0..self.model.bodies.len())
                 .filter(|&b| b != self.model.ground)
@@ -148,23 +233,41 @@ impl<'a> BodySolver<'a> {
             driver: 0.0,
             branch: 0.0,
             rates: None,
+            factor: None,
+            history: None,
         };
         state.driver = self.driver_value(&state);
-        state.branch = self.jacobian(&state).determinant().signum();
+        state
+    }
+
+    /// The design pose (its Jacobian factorised: branch and rates).
+    pub fn design_state(&self) -> BodyState {
+        let mut state = self.unfactorised_design_state();
+        if let Some(factor) = self.factorise(&state, state.driver, &self.order).1 {
+            self.settle(&mut state, factor);
+        }
         state
     }
 
     /// The state moved by `delta` (`[dr, dtheta]` per moving body).
     pub fn displaced(&self, state: &BodyState, delta: &[f64]) -> BodyState {
         let mut next = state.clone();
-        next.rates = None;
+        self.displace(&mut next, delta, 1.0);
+        next
+    }
+
+    /// Move `state` by `scale * delta`; what Newton left there no longer
+    /// applies.
+    fn displace(&self, state: &mut BodyState, delta: &[f64], scale: f64) {
+        state.rates = None;
+        state.factor = None;
+        state.history = None;
         for k in 0..self.moving {
             let d = &delta[6 * k..6 * k + 6];
-            next.position[k] += Vector3::new(d[0], d[1], d[2]);
-            let turn = Rotation3::new(Vector3::new(d[3], d[4], d[5]));
-            next.rotation[k] = turn.matrix() * next.rotation[k];
+            state.position[k] += Vector3::new(d[0], d[1], d[2]) * scale;
+            let turn = Rotation3::new(Vector3::new(d[3], d[4], d[5]) * scale);
+            state.rotation[k] = turn.matrix() * state.rotation[k];
         }
-        next
     }
 
     fn rotation_axis(&self, axis: [usize; 2]) -> (Vector3<f64>, Vector3<f64>) {
@@ -187,18 +290,22 @@ impl<'a> BodySolver<'a> {
     /// Add `sign * g . d(point)` to a row: the point at offset `w = R s`.
     fn add_point(
         &self,
-        jac: &mut DMatrix<f64>,
+        jac: &mut Entries<'_>,
         row: usize,
         body: usize,
         w: &Vector3<f64>,
         g: &Vector3<f64>,
         sign: f64,
     ) {
+        if matches!(jac, Entries::None) {
+            return;
+        }
         if let Some(k) = self.slot[body] {
+            let n = self.unknowns();
             let c = w.cross(g);
             for i in 0..3 {
-                jac[(row, 6 * k + i)] += sign * g[i];
-                jac[(row, 6 * k + 3 + i)] += sign * c[i];
+                jac.add(n, row, 6 * k + i, sign * g[i]);
+                jac.add(n, row, 6 * k + 3 + i, sign * c[i]);
             }
         }
     }
@@ -206,15 +313,16 @@ impl<'a> BodySolver<'a> {
     /// Add `sign * c . dtheta(body)` to a row.
     fn add_turn(
         &self,
-        jac: &mut DMatrix<f64>,
+        jac: &mut Entries<'_>,
         row: usize,
         body: usize,
         c: &Vector3<f64>,
         sign: f64,
     ) {
         if let Some(k) = self.slot[body] {
+            let n = self.unknowns();
             for i in 0..3 {
-                jac[(row, 6 * k + 3 + i)] += sign * c[i];
+                jac.add(n, row, 6 * k + 3 + i, sign * c[i]);
             }
         }
     }
@@ -223,17 +331,24 @@ impl<'a> BodySolver<'a> {
     /// `target`.
     pub fn assemble(&self, state: &BodyState, target: f64) -> (DVector<f64>, DMatrix<f64>) {
         let n = self.unknowns();
-        let mut r = DVector::zeros(n);
-        let mut jac = DMatrix::zeros(n, n);
+        let mut r = vec![0.0; n];
+        let mut jac = vec![0.0; n * n];
+        self.evaluate(state, target, &mut r, Entries::Values(&mut jac));
+        (DVector::from_vec(r), DMatrix::from_row_slice(n, n, &jac))
+    }
+
+    /// The residual at `state` for the driver value `target` into `r`, and
+    /// the Jacobian's entries into `jac` (values added to a zeroed matrix).
+    fn evaluate(&self, state: &BodyState, target: f64, r: &mut [f64], mut jac: Entries<'_>) {
+        let jac = &mut jac;
         let mut row = 0;
         let unit = [Vector3::x(), Vector3::y(), Vector3::z()];
-        for joint in &self.model.joints {
+        for (joint, &(n1, n2)) in self.model.joints.iter().zip(&self.normals) {
             let [a, b] = joint.bodies();
             match *joint {
                 Joint::Revolute { axis, .. } => {
-                    self.coincide(state, [a, b], axis[0], row, &mut r, &mut jac, &unit);
+                    self.coincide(state, [a, b], axis[0], row, r, jac, &unit);
                     row += 3;
-                    let (n1, n2) = self.rotation_axis(axis);
                     let u = n1.cross(&n2);
                     let ua = self.frame(state, a).1 * u;
                     let rot_b = self.frame(state, b).1;
@@ -241,19 +356,16 @@ impl<'a> BodySolver<'a> {
                         let nb = rot_b * n;
                         r[row] = ua.dot(&nb);
                         let c = ua.cross(&nb);
-                        self.add_turn(&mut jac, row, a, &c, 1.0);
-                        self.add_turn(&mut jac, row, b, &c, -1.0);
+                        self.add_turn(jac, row, a, &c, 1.0);
+                        self.add_turn(jac, row, b, &c, -1.0);
                         row += 1;
                     }
                 }
                 Joint::Spherical { point, .. } => {
-                    self.coincide(state, [a, b], point, row, &mut r, &mut jac, &unit);
+                    self.coincide(state, [a, b], point, row, r, jac, &unit);
                     row += 3;
                 }
-                Joint::PointOnLine {
-                    point, direction, ..
-                } => {
-                    let (n1, n2) = perpendiculars(&vec3(direction).normalize());
+                Joint::PointOnLine { point, .. } => {
                     let (pa, wa) = self.carried(state, a, point);
                     let (pb, wb) = self.carried(state, b, point);
                     let d = pb - pa;
@@ -261,9 +373,9 @@ impl<'a> BodySolver<'a> {
                     for n in [n1, n2] {
                         let na = rot_a * n;
                         r[row] = d.dot(&na);
-                        self.add_point(&mut jac, row, b, &wb, &na, 1.0);
-                        self.add_point(&mut jac, row, a, &wa, &na, -1.0);
-                        self.add_turn(&mut jac, row, a, &na.cross(&d), 1.0);
+                        self.add_point(jac, row, b, &wb, &na, 1.0);
+                        self.add_point(jac, row, a, &wa, &na, -1.0);
+                        self.add_turn(jac, row, a, &na.cross(&d), 1.0);
                         row += 1;
                     }
                 }
@@ -274,8 +386,8 @@ impl<'a> BodySolver<'a> {
                     let length = d.norm();
                     let g = d / length;
                     r[row] = length - self.model.distance(ends[0], ends[1]);
-                    self.add_point(&mut jac, row, b, &w1, &g, 1.0);
-                    self.add_point(&mut jac, row, a, &w0, &g, -1.0);
+                    self.add_point(jac, row, b, &w1, &g, 1.0);
+                    self.add_point(jac, row, a, &w0, &g, -1.0);
                     row += 1;
                 }
             }
@@ -285,17 +397,16 @@ impl<'a> BodySolver<'a> {
             Driver::PointZ { point } => {
                 let owner = self.model.owner(point);
                 let (_, w) = self.carried(state, owner, point);
-                self.add_point(&mut jac, row, owner, &w, &unit[2], 1.0);
+                self.add_point(jac, row, owner, &w, &unit[2], 1.0);
             }
             Driver::BodyRotation { body, axis } => {
                 let (n1, n2) = self.rotation_axis(axis);
                 let w = self.frame(state, body).1 * n1;
                 let (c, s) = (w.dot(&n1), w.dot(&n2));
                 let g = (w.cross(&n2) * c - w.cross(&n1) * s) / (c * c + s * s);
-                self.add_turn(&mut jac, row, body, &g, 1.0);
+                self.add_turn(jac, row, body, &g, 1.0);
             }
         }
-        (r, jac)
     }
 
     /// Three rows: the point as carried by `bodies[0]` minus as carried by
@@ -307,8 +418,8 @@ impl<'a> BodySolver<'a> {
         [a, b]: [usize; 2],
         point: usize,
         row: usize,
-        r: &mut DVector<f64>,
-        jac: &mut DMatrix<f64>,
+        r: &mut [f64],
+        jac: &mut Entries<'_>,
         unit: &[Vector3<f64>; 3],
     ) {
         let (pa, wa) = self.carried(state, a, point);
@@ -324,15 +435,16 @@ impl<'a> BodySolver<'a> {
     /// displacement of the point, so a force F there does the generalised
     /// force `J^T F`.
     pub fn point_jacobian(&self, state: &BodyState, body: usize, point: usize) -> DMatrix<f64> {
-        let mut jac = DMatrix::zeros(3, self.unknowns());
+        let n = self.unknowns();
+        let mut jac = vec![0.0; 3 * n];
         let (_, w) = self.carried(state, body, point);
         for (i, e) in [Vector3::x(), Vector3::y(), Vector3::z()]
             .iter()
             .enumerate()
         {
-            self.add_point(&mut jac, i, body, &w, e, 1.0);
+            self.add_point(&mut Entries::Values(&mut jac), i, body, &w, e, 1.0);
         }
-        jac
+        DMatrix::from_row_slice(3, n, &jac)
     }
 
     /// A hardpoint's position as carried by `body`, mm.
@@ -412,35 +524,102 @@ impl<'a> BodySolver<'a> {
         }
     }
 
-    /// Newton from `guess` to the pose with driver value `target`; the
-    /// branch is the determinant sign of the last factorised Jacobian.
+    /// Newton from `guess` to the pose with driver value `target` (chord
+    /// steps with the guess' own factorised Jacobian, when it has one); the
+    /// branch is the determinant sign of the converged Jacobian.
     pub fn newton(&self, guess: &BodyState, target: f64) -> Result<BodyState, SolveError> {
-        let mut state = guess.clone();
-        let mut branch = None;
+        let chord = guess.factor.clone();
+        self.solve_from(guess.clone(), target, chord)
+    }
+
+    /// Newton from `state` to driver value `target`: chord steps with
+    /// `chord` (a factorised Jacobian near the state) while each leaves at
+    /// most [`CHORD_CONTRACTION`] of the residual before it, steps with a
+    /// Jacobian factorised afresh otherwise. Chord steps converge linearly,
+    /// so once the residual is within [`TOLERANCE`] one more step is taken
+    /// (kept when its residual is within it too), leaving the state about as
+    /// accurate as Newton's quadratic last step; the converged state's
+    /// Jacobian is factorised once more (branch, rates, the next chord).
+    fn solve_from(
+        &self,
+        mut state: BodyState,
+        target: f64,
+        mut chord: Option<Arc<Factor>>,
+    ) -> Result<BodyState, SolveError> {
+        let n = self.unknowns();
+        let mut r = vec![0.0; n];
+        let mut order = chord
+            .as_ref()
+            .map_or_else(|| Arc::clone(&self.order), |f| Arc::clone(f.order()));
+        let mut before = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
-            let (r, jac) = self.assemble(&state, target);
+            self.evaluate(&state, target, &mut r, Entries::None);
             if !r.iter().all(|v| v.is_finite()) {
                 return Err(SolveError::NoAssembly { at: target });
             }
-            if r.amax() < TOLERANCE {
-                let lu = jac.lu();
+            let size = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if size < TOLERANCE {
                 state.driver = target;
-                state.branch = match branch {
-                    Some(b) => b,
-                    None => lu.determinant().signum(),
-                };
-                state.rates = Self::rates_from(&lu, self.unknowns());
+                if let Some(matrix) = &chord {
+                    let mut polished = state.clone();
+                    self.displace(&mut polished, &matrix.solve(&r), -1.0);
+                    let (left, factor) = self.factorise(&polished, target, &order);
+                    if left < TOLERANCE {
+                        let factor = factor.ok_or(SolveError::Toggle { at: target })?;
+                        self.settle(&mut polished, factor);
+                        return Ok(polished);
+                    }
+                }
+                let factor = self
+                    .factorise(&state, target, &order)
+                    .1
+                    .ok_or(SolveError::Toggle { at: target })?;
+                self.settle(&mut state, factor);
                 return Ok(state);
             }
-            let lu = jac.lu();
-            branch = Some(lu.determinant().signum());
-            let Some(step) = lu.solve(&r) else {
-                return Err(SolveError::Toggle { at: target });
+            let matrix = match chord {
+                Some(f) if size <= CHORD_CONTRACTION * before => f,
+                _ => {
+                    let fresh = Arc::new(
+                        self.factorise(&state, target, &order)
+                            .1
+                            .ok_or(SolveError::Toggle { at: target })?,
+                    );
+                    order = Arc::clone(fresh.order());
+                    fresh
+                }
             };
-            let delta: Vec<f64> = step.iter().map(|v| -v).collect();
-            state = self.displaced(&state, &delta);
+            before = size;
+            let step = matrix.solve(&r);
+            chord = Some(matrix);
+            self.displace(&mut state, &step, -1.0);
         }
         Err(SolveError::NoAssembly { at: target })
+    }
+
+    /// The largest residual at `state` for the driver value `target`, and
+    /// the Jacobian there factorised, in `order` unless that refuses it
+    /// (None when it is singular).
+    fn factorise(
+        &self,
+        state: &BodyState,
+        target: f64,
+        order: &Arc<Order>,
+    ) -> (f64, Option<Factor>) {
+        let n = self.unknowns();
+        let mut r = vec![0.0; n];
+        let mut jac = vec![0.0; n * n];
+        self.evaluate(state, target, &mut r, Entries::Values(&mut jac));
+        let size = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        (size, Factor::new_or_reordered(order, &jac, &self.pattern))
+    }
+
+    /// Leave the factorised Jacobian of a solved state with it: its branch
+    /// and its rates.
+    fn settle(&self, state: &mut BodyState, factor: Factor) {
+        state.branch = factor.determinant_sign();
+        state.rates = Some(Self::rates_from(&factor, self.unknowns()));
+        state.factor = Some(Arc::new(factor));
     }
 
     /// State rates `[dr, dtheta]` per unit driver rate (Newton's, when it
@@ -449,17 +628,49 @@ impl<'a> BodySolver<'a> {
         if let Some(rates) = &state.rates {
             return Some(rates.clone());
         }
-        Self::rates_from(&self.jacobian(state).lu(), self.unknowns())
+        let factor = self.factorise(state, state.driver, &self.order).1?;
+        Some(Self::rates_from(&factor, self.unknowns()))
     }
 
     /// The rates from a factorised Jacobian: J t = e_driver.
-    fn rates_from(
-        lu: &nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
-        n: usize,
-    ) -> Option<Vec<f64>> {
-        let mut rhs = DVector::zeros(n);
+    fn rates_from(factor: &Factor, n: usize) -> Vec<f64> {
+        let mut rhs = vec![0.0; n];
         rhs[n - 1] = 1.0;
-        lu.solve(&rhs).map(|v| v.iter().copied().collect())
+        factor.solve(&rhs)
+    }
+
+    /// The predictor's state step over a driver step `h` from a state with
+    /// rates `tangent`: the rates' quadratic through the last poses
+    /// integrated over the step, and for each rotation the first Magnus
+    /// term of rates that turn (`-h^3/12 omega x omega'`).
+    fn predicted_step(&self, tangent: &[f64], history: Option<&RateHistory>, h: f64) -> Vec<f64> {
+        let mut step: Vec<f64> = tangent.iter().map(|t| t * h).collect();
+        let Some(history) = history else {
+            return step;
+        };
+        for (s, d) in step.iter_mut().zip(&history.first) {
+            *s += 0.5 * h * h * d;
+        }
+        if let Some(second) = &history.second {
+            let weight = h * h * h / 3.0 + 0.5 * history.step * h * h;
+            for (s, d) in step.iter_mut().zip(second) {
+                *s += weight * d;
+            }
+        }
+        for k in 0..self.moving {
+            let at = 6 * k + 3;
+            let omega = Vector3::new(tangent[at], tangent[at + 1], tangent[at + 2]);
+            let turn = Vector3::new(
+                history.first[at],
+                history.first[at + 1],
+                history.first[at + 2],
+            );
+            let magnus = omega.cross(&turn) * (-h * h * h / 12.0);
+            for i in 0..3 {
+                step[at + i] += magnus[i];
+            }
+        }
+        step
     }
 
     /// Hardpoints and their rates per unit driver from a state's tangent.
@@ -508,11 +719,31 @@ impl Formulation for BodySolver<'_> {
             let tangent = self
                 .tangent(&state)
                 .ok_or(SolveError::Toggle { at: state.driver })?;
-            let step: Vec<f64> = tangent.iter().map(|t| t * h).collect();
-            let guess = self.displaced(&state, &step);
-            let solved = self.newton(&guess, next)?;
+            let step = self.predicted_step(&tangent, state.history.as_ref(), h);
+            let mut guess = state.clone();
+            self.displace(&mut guess, &step, 1.0);
+            let mut solved = self.solve_from(guess, next, state.factor.clone())?;
             if solved.branch != from.branch || solved.branch == 0.0 {
                 return Err(SolveError::Toggle { at: next });
+            }
+            if let (Some(rates), true) = (&solved.rates, h != 0.0) {
+                let first: Vec<f64> = rates
+                    .iter()
+                    .zip(&tangent)
+                    .map(|(now, then)| (now - then) / h)
+                    .collect();
+                let second = state.history.as_ref().map(|before| {
+                    first
+                        .iter()
+                        .zip(&before.first)
+                        .map(|(now, then)| (now - then) / (h + before.step))
+                        .collect()
+                });
+                solved.history = Some(RateHistory {
+                    step: h,
+                    first,
+                    second,
+                });
             }
             state = solved;
         }

@@ -16,6 +16,7 @@
 //! Pure math: no I/O.
 
 pub mod body;
+pub mod factor;
 pub mod figures;
 pub mod loads;
 pub mod model;
