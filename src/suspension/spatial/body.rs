@@ -75,6 +75,8 @@ pub struct BodySolver<'a> {
     /// The two unit normals `(n1, n2)` of each revolute's axis and each
     /// point-on-line joint's line at the design pose (zero for the others).
     normals: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// The body each hardpoint's position is read from ([`Model::owner`]).
+    owner: Vec<usize>,
     /// Where the Jacobian can be nonzero (row-major).
     pattern: Vec<bool>,
     /// The pivot order chosen at the design pose.
@@ -164,6 +166,7 @@ impl<'a> BodySolver<'a> {
             origin,
             moving,
             normals,
+            owner: (0..model.points.len()).map(|p| model.owner(p)).collect(),
             pattern: vec![false; n * n],
             order: Arc::new(Order::natural(n)),
         };
@@ -219,7 +222,7 @@ impl<'a> BodySolver<'a> {
 
     /// Position of a hardpoint (read from its owner body), mm.
     pub fn point(&self, state: &BodyState, point: usize) -> Vector3<f64> {
-        self.carried(state, self.model.owner(point), point).0
+        self.carried(state, self.owner[point], point).0
     }
 
     /// The design pose, its driver value set, nothing factorised.
@@ -395,9 +398,11 @@ impl<'a> BodySolver<'a> {
         r[row] = self.driver_value(state) - target;
         match self.driver {
             Driver::PointZ { point } => {
-                let owner = self.model.owner(point);
-                let (_, w) = self.carried(state, owner, point);
-                self.add_point(jac, row, owner, &w, &unit[2], 1.0);
+                if !matches!(jac, Entries::None) {
+                    let owner = self.owner[point];
+                    let (_, w) = self.carried(state, owner, point);
+                    self.add_point(jac, row, owner, &w, &unit[2], 1.0);
+                }
             }
             Driver::BodyRotation { body, axis } => {
                 let (n1, n2) = self.rotation_axis(axis);
@@ -529,15 +534,16 @@ impl<'a> BodySolver<'a> {
     /// branch is the determinant sign of the converged Jacobian.
     pub fn newton(&self, guess: &BodyState, target: f64) -> Result<BodyState, SolveError> {
         let chord = guess.factor.clone();
-        self.solve_from(guess.clone(), target, chord)
+        self.solve_from(guess.clone(), target, chord, true)
     }
 
     /// Newton from `state` to driver value `target`: chord steps with
     /// `chord` (a factorised Jacobian near the state) while each leaves at
     /// most [`CHORD_CONTRACTION`] of the residual before it, steps with a
     /// Jacobian factorised afresh otherwise. Chord steps converge linearly,
-    /// so once the residual is within [`TOLERANCE`] one more step is taken
-    /// (kept when its residual is within it too), leaving the state about as
+    /// so with `polish` (a pose handed out, not one on the way to it) once
+    /// the residual is within [`TOLERANCE`] one more step is taken (kept
+    /// when its residual is within it too), leaving the state about as
     /// accurate as Newton's quadratic last step; the converged state's
     /// Jacobian is factorised once more (branch, rates, the next chord).
     fn solve_from(
@@ -545,6 +551,7 @@ impl<'a> BodySolver<'a> {
         mut state: BodyState,
         target: f64,
         mut chord: Option<Arc<Factor>>,
+        polish: bool,
     ) -> Result<BodyState, SolveError> {
         let n = self.unknowns();
         let mut r = vec![0.0; n];
@@ -560,7 +567,7 @@ impl<'a> BodySolver<'a> {
             let size = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             if size < TOLERANCE {
                 state.driver = target;
-                if let Some(matrix) = &chord {
+                if let (Some(matrix), true) = (&chord, polish) {
                     let mut polished = state.clone();
                     self.displace(&mut polished, &matrix.solve(&r), -1.0);
                     let (left, factor) = self.factorise(&polished, target, &order);
@@ -678,7 +685,7 @@ impl<'a> BodySolver<'a> {
         let mut points = Vec::with_capacity(self.model.points.len());
         let mut rates = Vec::with_capacity(self.model.points.len());
         for p in 0..self.model.points.len() {
-            let owner = self.model.owner(p);
+            let owner = self.owner[p];
             let (at, w) = self.carried(state, owner, p);
             let v = match self.slot[owner] {
                 None => Vector3::zeros(),
@@ -722,7 +729,7 @@ impl Formulation for BodySolver<'_> {
             let step = self.predicted_step(&tangent, state.history.as_ref(), h);
             let mut guess = state.clone();
             self.displace(&mut guess, &step, 1.0);
-            let mut solved = self.solve_from(guess, next, state.factor.clone())?;
+            let mut solved = self.solve_from(guess, next, state.factor.clone(), k == steps)?;
             if solved.branch != from.branch || solved.branch == 0.0 {
                 return Err(SolveError::Toggle { at: next });
             }
