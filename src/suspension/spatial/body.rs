@@ -5,12 +5,13 @@
 //! the vehicle frame applied as `R <- exp(dtheta) R`, so the Jacobian is
 //! analytic: d(r + R s) = dr + dtheta x (R s).
 //!
-//! Along the travel each Newton solve starts from a second-order predictor
-//! (the rates and their change since the previous pose) and takes chord
-//! steps with the previous pose's factorised Jacobian while they contract
-//! fast, a freshly factorised one otherwise; the Jacobian of the converged
-//! pose is factorised once (in the sparse pivot order of [`super::factor`])
-//! for its branch, its rates and the next pose's chord.
+//! Along the travel each Newton solve starts from a predictor (the rates of
+//! the last three poses as a quadratic in the driver, integrated over the
+//! step) and takes chord steps with the previous pose's factorised Jacobian
+//! while they contract fast, a freshly factorised one otherwise; the
+//! Jacobian of the converged pose is factorised once (in the sparse pivot
+//! order of [`super::factor`]) for its branch, its rates and the next
+//! pose's chord.
 
 use super::factor::{Factor, Order};
 use super::model::{Driver, Joint, Model, ModelError};
