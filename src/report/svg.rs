@@ -36,6 +36,12 @@ const COLOURS: [RGBColor; 6] = [
     RGBColor(23, 190, 207),
 ];
 
+/// Values closer than this to each other plot as one level (the axis
+/// does not zoom into rounding noise), in the axis' unit.
+const FLAT_SPAN: f64 = 1e-9;
+
+/// An axis range around `values` with 5 % margins; a flat set of values
+/// (spread below [`FLAT_SPAN`]) gets +-5 % of its level, at least +-1.
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
@@ -45,7 +51,12 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
-    let pad = ((hi - lo) * 0.05).max(1e-9);
+    if hi - lo < FLAT_SPAN {
+        let level = if hi.abs() < FLAT_SPAN { 0.0 } else { hi };
+        let pad = (level.abs() * 0.05).max(1.0);
+        return (level - pad, level + pad);
+    }
+    let pad = (hi - lo) * 0.05;
     (lo - pad, hi + pad)
 }
 
