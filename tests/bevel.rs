@@ -123,7 +123,7 @@ fn toothed_gears_are_closed_meshes_with_every_tooth_in_place() {
     for b in &design.bevels {
         for (k, g) in b.pair.gears.iter().enumerate() {
             let id = format!("{}-{}-toothed", b.id, ["pinion", "gear"][k]);
-            for check in ["stl-watertight-", "stl-volume-"] {
+            for check in ["stl-watertight-", "stl-volume-", "step-", "step-flanks-"] {
                 let c = build
                     .checks
                     .iter()

@@ -285,6 +285,7 @@ fn a_bevel_pair_builds_both_members_with_their_checks() {
         "dxf/bevel-pinion-blank.dxf",
         "step/bevel-gear-blank.step",
         "stl/bevel-gear-toothed.stl",
+        "step/bevel-gear-toothed.step",
         "datasheets/bevel-pinion-blank.md",
     ] {
         assert!(out.join(f).is_file(), "{f}");

@@ -10,6 +10,7 @@ pub mod json;
 pub mod sha256;
 pub mod staged;
 pub mod step;
+pub mod step_bevel;
 pub mod step_brep;
 pub mod step_fit;
 pub mod stl;

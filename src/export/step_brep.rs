@@ -70,7 +70,7 @@ impl Frame {
 }
 
 /// A STEP real: always with a decimal point, 13 significant digits.
-fn real(x: f64) -> String {
+pub(super) fn real(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return "0.".to_string();
     }
@@ -85,18 +85,18 @@ fn real(x: f64) -> String {
 }
 
 /// The entity list of a file being written.
-struct Entities {
-    lines: Vec<String>,
-    frame: Frame,
+pub(super) struct Entities {
+    pub(super) lines: Vec<String>,
+    pub(super) frame: Frame,
 }
 
 impl Entities {
-    fn add(&mut self, entity: String) -> usize {
+    pub(super) fn add(&mut self, entity: String) -> usize {
         self.lines.push(entity);
         self.lines.len()
     }
 
-    fn cartesian(&mut self, p: [f64; 3]) -> usize {
+    pub(super) fn cartesian(&mut self, p: [f64; 3]) -> usize {
         let p = self.frame.point(p);
         self.add(format!(
             "CARTESIAN_POINT('',({},{},{}))",
@@ -106,7 +106,7 @@ impl Entities {
         ))
     }
 
-    fn direction(&mut self, d: [f64; 3]) -> usize {
+    pub(super) fn direction(&mut self, d: [f64; 3]) -> usize {
         let d = self.frame.direction(d);
         self.add(format!(
             "DIRECTION('',({},{},{}))",
@@ -116,7 +116,12 @@ impl Entities {
         ))
     }
 
-    fn placement(&mut self, origin: [f64; 3], axis: [f64; 3], reference: [f64; 3]) -> usize {
+    pub(super) fn placement(
+        &mut self,
+        origin: [f64; 3],
+        axis: [f64; 3],
+        reference: [f64; 3],
+    ) -> usize {
         let (o, z, x) = (
             self.cartesian(origin),
             self.direction(axis),
@@ -125,12 +130,12 @@ impl Entities {
         self.add(format!("AXIS2_PLACEMENT_3D('',#{o},#{z},#{x})"))
     }
 
-    fn vertex(&mut self, p: [f64; 3]) -> usize {
+    pub(super) fn vertex(&mut self, p: [f64; 3]) -> usize {
         let c = self.cartesian(p);
         self.add(format!("VERTEX_POINT('',#{c})"))
     }
 
-    fn line(&mut self, from: [f64; 3], to: [f64; 3]) -> usize {
+    pub(super) fn line(&mut self, from: [f64; 3], to: [f64; 3]) -> usize {
         let d = [to[0] - from[0], to[1] - from[1], to[2] - from[2]];
         let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         let p = self.cartesian(from);
@@ -139,12 +144,12 @@ impl Entities {
         self.add(format!("LINE('',#{p},#{v})"))
     }
 
-    fn circle(&mut self, centre: [f64; 3], radius: f64) -> usize {
+    pub(super) fn circle(&mut self, centre: [f64; 3], radius: f64) -> usize {
         let a = self.placement(centre, [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
         self.add(format!("CIRCLE('',#{a},{})", real(radius)))
     }
 
-    fn edge(&mut self, from: usize, to: usize, curve: usize, same_sense: bool) -> usize {
+    pub(super) fn edge(&mut self, from: usize, to: usize, curve: usize, same_sense: bool) -> usize {
         self.add(format!(
             "EDGE_CURVE('',#{from},#{to},#{curve},{})",
             flag(same_sense)
@@ -153,7 +158,12 @@ impl Entities {
 
     /// An ADVANCED_FACE on `surface` bounded by `loops` (the first outer),
     /// each a list of (edge, orientation).
-    fn face(&mut self, surface: usize, same_sense: bool, loops: &[Vec<(usize, bool)>]) -> usize {
+    pub(super) fn face(
+        &mut self,
+        surface: usize,
+        same_sense: bool,
+        loops: &[Vec<(usize, bool)>],
+    ) -> usize {
         let mut bounds = Vec::new();
         for (k, edges) in loops.iter().enumerate() {
             let oriented: Vec<String> = edges
@@ -214,17 +224,17 @@ impl Entities {
     }
 }
 
-fn references(ids: &[usize]) -> String {
+pub(super) fn references(ids: &[usize]) -> String {
     let text: Vec<String> = ids.iter().map(|i| format!("#{i}")).collect();
     text.join(",")
 }
 
-fn integers(values: &[usize]) -> String {
+pub(super) fn integers(values: &[usize]) -> String {
     let text: Vec<String> = values.iter().map(usize::to_string).collect();
     text.join(",")
 }
 
-fn reals(values: &[f64]) -> String {
+pub(super) fn reals(values: &[f64]) -> String {
     let text: Vec<String> = values.iter().map(|&x| real(x)).collect();
     text.join(",")
 }
@@ -637,83 +647,101 @@ pub fn revolution(name: &str, profile: &[[f64; 2]]) -> Result<(String, FaceCount
     let mut faces = Vec::new();
     for i in 0..n {
         let j = (i + 1) % n;
-        let (p, q) = (profile[i], profile[j]);
-        let (dr, dz) = (q[0] - p[0], q[1] - p[1]);
-        if dr.hypot(dz) == 0.0 {
-            return Err("a profile with a repeated point".to_string());
-        }
-        // The profile runs counter-clockwise in (r, z): material on its
-        // left, so the outward normal in the (r, z) plane is (dz, -dr).
-        if dz.abs() < 1e-12 * dr.abs() {
-            counts.planes += 1;
-            let axis = if dr > 0.0 { -1.0 } else { 1.0 };
-            let place = e.placement([0.0, 0.0, p[1]], [0.0, 0.0, axis], [1.0, 0.0, 0.0]);
-            let plane = e.add(format!("PLANE('',#{place})"));
-            // The plane's normal is the outward one; the circles turn
-            // counter-clockwise about +z, so about the normal -z they run
-            // clockwise: the outer circle is used reversed there.
-            let (outer, inner) = if p[0] > q[0] { (i, j) } else { (j, i) };
-            let sense = axis > 0.0;
-            faces.push(e.face(
-                plane,
-                true,
-                &[
-                    vec![(circles[outer], sense)],
-                    vec![(circles[inner], !sense)],
-                ],
-            ));
-            continue;
-        }
-        let seam_line = e.line([p[0], 0.0, p[1]], [q[0], 0.0, q[1]]);
-        let seam = e.edge(vertices[i], vertices[j], seam_line, true);
-        // The outward normal (dz, -dr) points away from the axis when
-        // dz > 0; the cylinder's and the cone's own normals always do.
-        let away = dz > 0.0;
-        let surface = if dr.abs() < 1e-12 * dz.abs() {
-            counts.cylinders += 1;
-            let place = e.placement([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
-            e.add(format!("CYLINDRICAL_SURFACE('',#{place},{})", real(p[0])))
-        } else {
-            counts.cones += 1;
-            // The cone's axis points the way its radius grows.
-            let axis = if (dr > 0.0) == (dz > 0.0) { 1.0 } else { -1.0 };
-            let place = e.placement([0.0, 0.0, p[1]], [0.0, 0.0, axis], [1.0, 0.0, 0.0]);
-            e.add(format!(
-                "CONICAL_SURFACE('',#{place},{},{})",
-                real(p[0]),
-                real((dr.abs() / dz.abs()).atan())
-            ))
-        };
-        // Counter-clockwise about the outward normal: with it pointing away
-        // from the axis, the lower circle forwards (circles turn
-        // counter-clockwise about +z), the seam up, the upper circle back,
-        // the seam down; pointing towards the axis, the reverse.
-        let (lower, upper) = if away { (i, j) } else { (j, i) };
-        // Whether the seam (p to q) runs up.
-        let up = away;
-        let edges = if away {
-            vec![
-                (circles[lower], true),
-                (seam, up),
-                (circles[upper], false),
-                (seam, !up),
-            ]
-        } else {
-            vec![
-                (seam, up),
-                (circles[upper], true),
-                (seam, !up),
-                (circles[lower], false),
-            ]
-        };
-        faces.push(e.face(surface, away, &[edges]));
+        faces.push(band(
+            &mut e,
+            &mut counts,
+            (profile[i], profile[j]),
+            [vertices[i], vertices[j]],
+            [circles[i], circles[j]],
+        )?);
     }
     Ok((file(name, e, &faces), counts))
 }
 
+/// The face swept about z by the edge `p` to `q` of a counter-clockwise
+/// (r, z) profile, between the profile vertices `vertices` (at azimuth 0)
+/// and their full circles `circles`: a PLANE annulus, a
+/// CYLINDRICAL_SURFACE or a CONICAL_SURFACE band with a seam LINE.
+pub(super) fn band(
+    e: &mut Entities,
+    counts: &mut FaceCounts,
+    (p, q): ([f64; 2], [f64; 2]),
+    vertices: [usize; 2],
+    circles: [usize; 2],
+) -> Result<usize, String> {
+    let (dr, dz) = (q[0] - p[0], q[1] - p[1]);
+    if dr.hypot(dz) == 0.0 {
+        return Err("a profile with a repeated point".to_string());
+    }
+    // The profile runs counter-clockwise in (r, z): material on its
+    // left, so the outward normal in the (r, z) plane is (dz, -dr).
+    if dz.abs() < 1e-12 * dr.abs() {
+        counts.planes += 1;
+        let axis = if dr > 0.0 { -1.0 } else { 1.0 };
+        let place = e.placement([0.0, 0.0, p[1]], [0.0, 0.0, axis], [1.0, 0.0, 0.0]);
+        let plane = e.add(format!("PLANE('',#{place})"));
+        // The plane's normal is the outward one; the circles turn
+        // counter-clockwise about +z, so about the normal -z they run
+        // clockwise: the outer circle is used reversed there.
+        let (outer, inner) = if p[0] > q[0] { (0, 1) } else { (1, 0) };
+        let sense = axis > 0.0;
+        return Ok(e.face(
+            plane,
+            true,
+            &[
+                vec![(circles[outer], sense)],
+                vec![(circles[inner], !sense)],
+            ],
+        ));
+    }
+    let seam_line = e.line([p[0], 0.0, p[1]], [q[0], 0.0, q[1]]);
+    let seam = e.edge(vertices[0], vertices[1], seam_line, true);
+    // The outward normal (dz, -dr) points away from the axis when
+    // dz > 0; the cylinder's and the cone's own normals always do.
+    let away = dz > 0.0;
+    let surface = if dr.abs() < 1e-12 * dz.abs() {
+        counts.cylinders += 1;
+        let place = e.placement([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+        e.add(format!("CYLINDRICAL_SURFACE('',#{place},{})", real(p[0])))
+    } else {
+        counts.cones += 1;
+        // The cone's axis points the way its radius grows.
+        let axis = if (dr > 0.0) == (dz > 0.0) { 1.0 } else { -1.0 };
+        let place = e.placement([0.0, 0.0, p[1]], [0.0, 0.0, axis], [1.0, 0.0, 0.0]);
+        e.add(format!(
+            "CONICAL_SURFACE('',#{place},{},{})",
+            real(p[0]),
+            real((dr.abs() / dz.abs()).atan())
+        ))
+    };
+    // Counter-clockwise about the outward normal: with it pointing away
+    // from the axis, the lower circle forwards (circles turn
+    // counter-clockwise about +z), the seam up, the upper circle back,
+    // the seam down; pointing towards the axis, the reverse.
+    let (lower, upper) = if away { (0, 1) } else { (1, 0) };
+    // Whether the seam (p to q) runs up.
+    let up = away;
+    let edges = if away {
+        vec![
+            (circles[lower], true),
+            (seam, up),
+            (circles[upper], false),
+            (seam, !up),
+        ]
+    } else {
+        vec![
+            (seam, up),
+            (circles[upper], true),
+            (seam, !up),
+            (circles[lower], false),
+        ]
+    };
+    Ok(e.face(surface, away, &[edges]))
+}
+
 /// The whole file: header, product and context entities, the shell of
 /// `faces`.
-fn file(name: &str, mut e: Entities, faces: &[usize]) -> String {
+pub(super) fn file(name: &str, mut e: Entities, faces: &[usize]) -> String {
     let list: Vec<String> = faces.iter().map(|f| format!("#{f}")).collect();
     let shell = e.add(format!("CLOSED_SHELL('',({}))", list.join(",")));
     let brep = e.add(format!("MANIFOLD_SOLID_BREP('{name}',#{shell})"));

@@ -69,19 +69,66 @@ fn roll_at(base: f64, gamma: f64) -> f64 {
     (gamma.cos() / base.cos()).clamp(-1.0, 1.0).acos() / base.sin()
 }
 
+/// The left flank of tooth 0 (centred on azimuth 0): the spherical
+/// involute of base cone `base` turned about the axis by `turn`, from roll
+/// `psi_low` (on the root cone, or on the base cone when the root lies
+/// below it) to `psi_tip` (on the face cone). The right flank is its mirror
+/// in the plane of azimuth 0, tooth k both turned by k 2 pi / z.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Flank {
+    /// Base cone angle, rad.
+    pub base: f64,
+    /// Turn of the involute about the axis, rad.
+    pub turn: f64,
+    /// Roll at the flank's lower end.
+    pub psi_low: f64,
+    /// Roll at the face cone.
+    pub psi_tip: f64,
+}
+
+impl Flank {
+    /// The flank of the teeth `s`.
+    pub fn of(s: &BevelTeethSpec) -> Flank {
+        let base = (s.pitch_angle.sin() * s.pressure_angle.cos()).asin();
+        let half = s.thickness / (2.0 * s.cone_distance * s.pitch_angle.sin());
+        // The left flank: the involute turned so it crosses the pitch cone at
+        // azimuth -half; its azimuth grows with the polar angle.
+        let azimuth = |psi: f64| direction_of(spherical_involute(base, psi))[1];
+        let turn = -half - azimuth(roll_at(base, s.pitch_angle));
+        let low = s.root_angle.max(base);
+        Flank {
+            base,
+            turn,
+            psi_low: roll_at(base, low),
+            psi_tip: roll_at(base, s.face_angle),
+        }
+    }
+
+    /// The unit direction of the left flank at roll `psi` (axis +z).
+    pub fn point(&self, psi: f64) -> [f64; 3] {
+        let p = spherical_involute(self.base, psi);
+        let (s, c) = self.turn.sin_cos();
+        [c * p[0] - s * p[1], s * p[0] + c * p[1], p[2]]
+    }
+
+    /// The roll at which the flank reaches polar angle `gamma`, clamped to
+    /// the flank's rolls.
+    pub fn roll_at(&self, gamma: f64) -> f64 {
+        roll_at(self.base, gamma.max(self.base)).clamp(self.psi_low, self.psi_tip)
+    }
+}
+
 /// The closed tooth profile of the whole gear on the unit sphere, azimuth
 /// non-decreasing: for each tooth, root arc, left flank (up), tip arc,
 /// right flank (down). Tooth 0 is centred on azimuth 0.
 pub fn profile(s: &BevelTeethSpec) -> Result<Vec<Direction>, String> {
     let z = s.teeth as f64;
-    let base = (s.pitch_angle.sin() * s.pressure_angle.cos()).asin();
-    let half = s.thickness / (2.0 * s.cone_distance * s.pitch_angle.sin());
-    // The left flank: the involute turned so it crosses the pitch cone at
-    // azimuth -half; its azimuth grows with the polar angle.
-    let azimuth = |psi: f64| direction_of(spherical_involute(base, psi))[1];
-    let turn = -half - azimuth(roll_at(base, s.pitch_angle));
-    let low = s.root_angle.max(base);
-    let (psi_low, psi_tip) = (roll_at(base, low), roll_at(base, s.face_angle));
+    let Flank {
+        base,
+        turn,
+        psi_low,
+        psi_tip,
+    } = Flank::of(s);
     let n = s.flank_points.max(2);
     let left: Vec<Direction> = (0..n)
         .map(|k| {

@@ -2,7 +2,7 @@
 //! half-section (face cone, back cone, front cone, bore, back face) with
 //! its dimensions, re-read and checked closed, and the blank as a solid of
 //! revolution (STEP exact, STL meshed), and the toothed gear as an STL
-//! (`bevel_teeth`).
+//! and an exact STEP (`bevel_teeth`).
 
 use crate::design::{BevelDesign, Design, Step};
 use crate::error::Result;
@@ -220,15 +220,26 @@ pub(crate) fn gear(
                 },
             )?;
         let stl = super::bevel_teeth::write(&toothed_id, &mesh, (lower, upper), files, checks)?;
+        let (step, faces) = super::bevel_teeth::write_step(
+            &toothed_id,
+            g,
+            &b.pair,
+            (b.spec.module, alpha, k),
+            files,
+            checks,
+        )?;
         parts.push(Part {
             id: toothed_id,
             kind: "bevel-gear-toothed",
-            files: BTreeMap::from([("stl", stl)]),
+            files: BTreeMap::from([("stl", stl), ("step", step)]),
             properties: serde_json::json!({
                 "frame": "gear axis z from the crown plane towards the pitch apex (as the blank), mm",
                 "flanks": "spherical involutes (base cone sin(delta_b) = sin(delta) cos(alpha)), radial below the base cone, no root fillet",
                 "heel_circular_thickness_mm": super::bevel_teeth::thickness(&b.pair, b.spec.module, alpha, k),
                 "tooth_0_centred_on": "+x",
+                "step_faces": faces.total(),
+                "step_flank_fit_mm": faces.spline_deviation,
+                "step_flank_tolerance_mm": crate::export::step_bevel::FLANK_TOLERANCE,
             }),
         });
     }

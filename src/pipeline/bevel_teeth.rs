@@ -8,14 +8,15 @@
 //! evenly spaced in roll^1.5, tip and root arcs to 1 um sagitta at the
 //! heel). The back and front cones are triangulated between the profile
 //! and the cones' lower circles in their projection on the xy plane, the
-//! rest of the blank revolved at the same azimuths. No
-//! STEP: the flanks are not surfaces truck can represent exactly, and a
-//! faceted STEP would only repeat the STL.
+//! rest of the blank revolved at the same azimuths. The same gear as an
+//! exact STEP B-rep: `export::step_bevel`.
 
+use crate::export::step_bevel::{flank_deviation, toothed, ToothedBevel, FLANK_TOLERANCE};
+use crate::export::step_brep::FaceCounts;
 use crate::export::stl::Mesh;
 use crate::export::OutputSet;
 use crate::gears::bevel::{BevelGear, BevelPair};
-use crate::gears::bevel_teeth::{profile, BevelTeethSpec, Direction};
+use crate::gears::bevel_teeth::{profile, BevelTeethSpec, Direction, Flank};
 use crate::pipeline::analysis::Check;
 use std::f64::consts::PI;
 
@@ -84,6 +85,68 @@ fn cone_face(positions: &[[f64; 3]], outline: &[usize], ring: &[usize]) -> Vec<[
         .collect()
 }
 
+/// What the teeth of gear `k` of a pair are cut to.
+fn teeth_spec(
+    g: &BevelGear,
+    pair: &BevelPair,
+    (module, alpha, k): (f64, f64, usize),
+) -> BevelTeethSpec {
+    BevelTeethSpec {
+        teeth: g.teeth,
+        pitch_angle: g.pitch_angle,
+        face_angle: g.face_angle,
+        root_angle: g.root_angle,
+        pressure_angle: alpha,
+        thickness: thickness(pair, module, alpha, k),
+        cone_distance: pair.cone_distance,
+        flank_points: FLANK_POINTS,
+    }
+}
+
+/// Write `step/<id>.step` for the toothed gear `k` of a pair (the exact
+/// B-rep of `export::step_bevel`: the same teeth and blank as the mesh),
+/// checked as written: AP214, one named closed solid, and every flank
+/// surface re-read from the text within `FLANK_TOLERANCE` of the exact
+/// spherical involute; return the path and the face counts.
+pub fn write_step(
+    id: &str,
+    g: &BevelGear,
+    pair: &BevelPair,
+    (module, alpha, k): (f64, f64, usize),
+    files: &mut OutputSet,
+    checks: &mut Vec<Check>,
+) -> crate::error::Result<(String, FaceCounts)> {
+    let spec = teeth_spec(g, pair, (module, alpha, k));
+    let section = super::bevel::section(g, pair.face_width, pair.whole_depth, pair.cone_distance);
+    let section: [[f64; 2]; 7] = std::array::from_fn(|i| section[i]);
+    let gear = ToothedBevel {
+        teeth: g.teeth,
+        flank: Flank::of(&spec),
+        root_angle: g.root_angle,
+        face_angle: g.face_angle,
+        pitch_angle: g.pitch_angle,
+        apex: g.apex_to_crown,
+        section: &section,
+    };
+    let path = format!("step/{id}.step");
+    let io = |e: String| crate::error::Error::io(&path, e);
+    let (text, counts) = toothed(id, &gear).map_err(io)?;
+    checks.push(super::solids::step_structure(id, &text));
+    let (surfaces, deviation) = flank_deviation(&text, &gear).map_err(io)?;
+    let flanks = 2 * g.teeth as usize;
+    checks.push(Check::at_most(
+        format!("step-flanks-{id}"),
+        format!(
+            "{path}: the {surfaces} B-spline flank surfaces re-read (of {flanks}) against the exact spherical involutes (largest distance, 3 x 24 points per knot span)"
+        ),
+        if surfaces == flanks { deviation } else { f64::INFINITY },
+        FLANK_TOLERANCE,
+        "mm",
+    ));
+    files.add(&path, text.into_bytes());
+    Ok((path, counts))
+}
+
 /// The toothed gear `k` of a pair as a closed, outward-oriented mesh, and
 /// the two volumes it must lie between (the blank cut at the root cone and
 /// the whole blank), mm^3.
@@ -96,16 +159,7 @@ pub fn toothed_mesh(
     let [crown, toe, front, bore_front, bore_back, back_face, back_foot] = [
         section[0], section[1], section[2], section[3], section[4], section[5], section[6],
     ];
-    let spec = BevelTeethSpec {
-        teeth: g.teeth,
-        pitch_angle: g.pitch_angle,
-        face_angle: g.face_angle,
-        root_angle: g.root_angle,
-        pressure_angle: alpha,
-        thickness: thickness(pair, module, alpha, k),
-        cone_distance: pair.cone_distance,
-        flank_points: FLANK_POINTS,
-    };
+    let spec = teeth_spec(g, pair, (module, alpha, k));
     let loop_dirs: Vec<Direction> = profile(&spec)?;
     let (apex, delta) = (g.apex_to_crown, g.pitch_angle);
     let mut mesh = Mesh {

@@ -89,23 +89,7 @@ fn write_part(
     checks: &mut Vec<Check>,
 ) -> Result<(String, String)> {
     let step_path = format!("step/{id}.step");
-    let step_problems = [
-        !step.contains(&format!("FILE_SCHEMA(('{SCHEMA}'));")),
-        step.matches("MANIFOLD_SOLID_BREP(").count() != 1,
-        step.matches("CLOSED_SHELL(").count() != 1,
-        !step.contains(&format!("PRODUCT('{id}','{id}',")),
-        !step.trim_end().ends_with("END-ISO-10303-21;"),
-    ]
-    .iter()
-    .filter(|b| **b)
-    .count();
-    checks.push(Check::at_most(
-        format!("step-{id}"),
-        format!("{step_path}: AP214 schema, one named closed manifold solid (problems found)"),
-        step_problems as f64,
-        0.0,
-        "",
-    ));
+    checks.push(step_structure(id, &step));
     let bytes = mesh.stl_bytes();
     let stl_path = format!("stl/{id}.stl");
     let findings = reread_stl(&bytes, &stl_path)?.check();
@@ -126,6 +110,28 @@ fn write_part(
     files.add(&step_path, step.into_bytes());
     files.add(&stl_path, bytes);
     Ok((step_path, stl_path))
+}
+
+/// The check of the STEP text `step` of part `id` (file `step/<id>.step`):
+/// AP214 schema, one named closed manifold solid.
+pub fn step_structure(id: &str, step: &str) -> Check {
+    let step_problems = [
+        !step.contains(&format!("FILE_SCHEMA(('{SCHEMA}'));")),
+        step.matches("MANIFOLD_SOLID_BREP(").count() != 1,
+        step.matches("CLOSED_SHELL(").count() != 1,
+        !step.contains(&format!("PRODUCT('{id}','{id}',")),
+        !step.trim_end().ends_with("END-ISO-10303-21;"),
+    ]
+    .iter()
+    .filter(|b| **b)
+    .count();
+    Check::at_most(
+        format!("step-{id}"),
+        format!("step/{id}.step: AP214 schema, one named closed manifold solid (problems found)"),
+        step_problems as f64,
+        0.0,
+        "",
+    )
 }
 
 /// The STL `bytes` (file `path`) read back as a mesh (stl_io merges equal

@@ -1,0 +1,939 @@
+//! AP214 STEP of a toothed straight bevel gear as an exact B-rep.
+//!
+//! Frame: the gear axis z from the crown plane towards the pitch apex (the
+//! frame of the blank's half-section), mm. Every tooth surface is a cone
+//! through the pitch apex: the flanks (spherical involutes), the tip land
+//! (polar angle = face angle) and the root land (root angle), and, where
+//! the root lies below the base cone, a radial plane from the root to the
+//! base cone. The back and front cones are perpendicular to the pitch cone
+//! at the outer and inner cone distances, so the front cone is the back
+//! cone scaled about the pitch apex by their ratio; so is every flank's
+//! section by it. Each flank is therefore written as one ruled
+//! B_SPLINE_SURFACE_WITH_KNOTS of degree 1 heel to toe: its heel row is a
+//! quintic B-spline fitted to the flank's exact section by the back cone
+//! (parameter: the involute's roll), its toe row the same control points
+//! scaled about the apex, which makes the surface exactly the cone through
+//! the apex over the heel curve: its distance from the exact flank is at
+//! most the heel curve's (scaled down towards the toe). The lands are
+//! CONICAL_SURFACEs about the axis, the heel and toe faces CONICAL_SURFACEs
+//! (the back and front cones, bounded by the tooth profile: CIRCLE arcs,
+//! LINEs and the flanks' B-spline edges), the rest of the blank planes,
+//! cylinders and cones of revolution. One named MANIFOLD_SOLID_BREP.
+
+use super::step_brep::Frame;
+use super::step_brep::{band, file, integers, real, reals, references, Entities, FaceCounts};
+use crate::gears::bevel_teeth::Flank;
+use nalgebra::DMatrix;
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+/// Degree of the flanks' B-spline curves along the profile.
+const DEGREE: usize = 5;
+
+/// Largest distance (mm) of a written flank from the exact spherical
+/// involute flank.
+pub const FLANK_TOLERANCE: f64 = 1e-4;
+
+/// What the fit aims at: the heel curve's edge is shared with the back
+/// cone, on which it lies only within its fit, so it is fitted well inside
+/// the tolerance (a reader then heals no edge tolerance to speak of).
+const FIT_TARGET: f64 = 1e-6;
+
+/// Most knot spans a flank's curve may have.
+const MAX_SPANS: usize = 64;
+
+/// A toothed straight bevel gear in the section frame.
+#[derive(Debug, Clone, Copy)]
+pub struct ToothedBevel<'a> {
+    /// Teeth.
+    pub teeth: u32,
+    /// The left flank of tooth 0 (tooth 0 centred on azimuth 0).
+    pub flank: Flank,
+    /// Root cone angle, rad.
+    pub root_angle: f64,
+    /// Face (tip) cone angle, rad.
+    pub face_angle: f64,
+    /// Pitch cone angle, rad.
+    pub pitch_angle: f64,
+    /// Axial position of the pitch apex, mm.
+    pub apex: f64,
+    /// The blank's half-section (z, r): crown, toe, front-cone foot, bore
+    /// front, bore back, back face, back-cone foot.
+    pub section: &'a [[f64; 2]; 7],
+}
+
+impl ToothedBevel<'_> {
+    /// Distance from the apex along the ray at polar angle `gamma` to the
+    /// cone perpendicular to the pitch cone through `at` (z, r).
+    fn ray(&self, at: [f64; 2], gamma: f64) -> f64 {
+        let delta = self.pitch_angle;
+        (at[1] * delta.sin() - (at[0] - self.apex) * delta.cos()) / (gamma - delta).cos()
+    }
+
+    /// Where the ray of unit direction `p` (axis +z, polar angle from it)
+    /// meets the back cone.
+    fn heel(&self, p: [f64; 3]) -> [f64; 3] {
+        let t = self.ray(self.section[0], p[2].clamp(-1.0, 1.0).acos());
+        [t * p[0], t * p[1], self.apex - t * p[2]]
+    }
+
+    /// Front cone over back cone: the scale about the apex.
+    fn scale(&self) -> f64 {
+        let delta = self.pitch_angle;
+        self.ray(self.section[1], delta) / self.ray(self.section[0], delta)
+    }
+
+    /// The heel point `x` scaled about the apex onto the front cone.
+    fn toe(&self, x: [f64; 3]) -> [f64; 3] {
+        let k = self.scale();
+        [k * x[0], k * x[1], self.apex + k * (x[2] - self.apex)]
+    }
+
+    /// Distance (mm, first order) of `x` from the nearest exact flank of
+    /// any tooth.
+    fn flank_distance(&self, x: [f64; 3]) -> f64 {
+        let d = [x[0], x[1], self.apex - x[2]];
+        let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let p = d.map(|c| c / length);
+        let pitch = 2.0 * PI / self.teeth as f64;
+        let k = (p[1].atan2(p[0]) / pitch).round();
+        let mut p = rotate(p, -k * pitch);
+        if p[1] > 0.0 {
+            p[1] = -p[1];
+        }
+        let f = &self.flank;
+        let guess = f.roll_at(p[2].clamp(-1.0, 1.0).acos());
+        let reach = 0.05 * (f.psi_tip - f.psi_low).max(1e-3);
+        let (mut a, mut b) = (
+            (guess - reach).max(f.psi_low),
+            (guess + reach).min(f.psi_tip),
+        );
+        let gap = |psi: f64| {
+            let q = f.point(psi);
+            ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+        };
+        let ratio = (5f64.sqrt() - 1.0) / 2.0;
+        for _ in 0..60 {
+            let (c, e) = (b - ratio * (b - a), a + ratio * (b - a));
+            if gap(c) < gap(e) {
+                b = e;
+            } else {
+                a = c;
+            }
+        }
+        length * gap(0.5 * (a + b))
+    }
+}
+
+fn rotate(p: [f64; 3], angle: f64) -> [f64; 3] {
+    let (s, c) = angle.sin_cos();
+    [c * p[0] - s * p[1], s * p[0] + c * p[1], p[2]]
+}
+
+fn mirror(p: [f64; 3]) -> [f64; 3] {
+    [p[0], -p[1], p[2]]
+}
+
+/// A clamped B-spline curve in space: distinct knots (the end ones of
+/// multiplicity degree + 1, the others single) and control points.
+#[derive(Debug, Clone, PartialEq)]
+struct Curve {
+    degree: usize,
+    knots: Vec<f64>,
+    points: Vec<[f64; 3]>,
+}
+
+impl Curve {
+    fn multiplicities(&self) -> Vec<usize> {
+        let n = self.knots.len();
+        (0..n)
+            .map(|i| {
+                if i == 0 || i + 1 == n {
+                    self.degree + 1
+                } else {
+                    1
+                }
+            })
+            .collect()
+    }
+
+    fn eval(&self, u: f64) -> [f64; 3] {
+        let full = full_knots(&self.knots, &self.multiplicities());
+        let (span, basis) = basis(&full, self.degree, self.points.len(), u);
+        let mut p = [0.0; 3];
+        for (j, b) in basis.iter().enumerate() {
+            let q = self.points[span - self.degree + j];
+            for c in 0..3 {
+                p[c] += b * q[c];
+            }
+        }
+        p
+    }
+}
+
+fn full_knots(knots: &[f64], multiplicities: &[usize]) -> Vec<f64> {
+    knots
+        .iter()
+        .zip(multiplicities)
+        .flat_map(|(&k, &m)| std::iter::repeat_n(k, m))
+        .collect()
+}
+
+/// The knot span of `u` in the full knot vector `t` of a curve of `count`
+/// control points, and the `degree + 1` basis functions not zero there.
+fn basis(t: &[f64], degree: usize, count: usize, u: f64) -> (usize, Vec<f64>) {
+    let mut span = degree;
+    while span + 1 < count && u >= t[span + 1] {
+        span += 1;
+    }
+    let mut n = vec![0.0; degree + 1];
+    let (mut left, mut right) = (vec![0.0; degree + 1], vec![0.0; degree + 1]);
+    n[0] = 1.0;
+    for j in 1..=degree {
+        left[j] = u - t[span + 1 - j];
+        right[j] = t[span + j] - u;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] / (right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+    (span, n)
+}
+
+/// The quintic B-spline through `f(a)` and `f(b)` fitted to `f` on
+/// [a, b] by least squares with uniform knots in the parameter, the knot
+/// spans doubled until the largest distance from `f` at the same
+/// parameter (an upper bound of the distance between the curves) is at
+/// most `target`; and that distance.
+fn fit(
+    f: &dyn Fn(f64) -> [f64; 3],
+    (a, b): (f64, f64),
+    target: f64,
+) -> Result<(Curve, f64), String> {
+    let mut spans = 2;
+    loop {
+        let knots: Vec<f64> = (0..=spans)
+            .map(|k| a + (b - a) * k as f64 / spans as f64)
+            .collect();
+        let count = spans + DEGREE;
+        let mut curve = Curve {
+            degree: DEGREE,
+            knots,
+            points: vec![[0.0; 3]; count],
+        };
+        let full = full_knots(&curve.knots, &curve.multiplicities());
+        let (first, last) = (f(a), f(b));
+        let samples = 16 * spans;
+        let unknowns = count - 2;
+        let mut matrix = DMatrix::<f64>::zeros(samples - 1, unknowns);
+        let mut rhs = DMatrix::<f64>::zeros(samples - 1, 3);
+        for s in 1..samples {
+            let u = a + (b - a) * s as f64 / samples as f64;
+            let (span, n) = basis(&full, DEGREE, count, u);
+            let mut target_point = f(u);
+            for (j, value) in n.iter().enumerate() {
+                let i = span - DEGREE + j;
+                if i == 0 {
+                    (0..3).for_each(|c| target_point[c] -= value * first[c]);
+                } else if i == count - 1 {
+                    (0..3).for_each(|c| target_point[c] -= value * last[c]);
+                } else {
+                    matrix[(s - 1, i - 1)] = *value;
+                }
+            }
+            (0..3).for_each(|c| rhs[(s - 1, c)] = target_point[c]);
+        }
+        let normal = matrix.transpose() * &matrix;
+        let cholesky = normal
+            .cholesky()
+            .ok_or("the flank fit's normal equations are singular")?;
+        let solution = cholesky.solve(&(matrix.transpose() * rhs));
+        curve.points[0] = first;
+        curve.points[count - 1] = last;
+        for i in 1..count - 1 {
+            curve.points[i] = [
+                solution[(i - 1, 0)],
+                solution[(i - 1, 1)],
+                solution[(i - 1, 2)],
+            ];
+        }
+        let dense = 40 * spans;
+        let deviation = (0..=dense)
+            .map(|s| {
+                let u = a + (b - a) * s as f64 / dense as f64;
+                let (p, q) = (curve.eval(u), f(u));
+                ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+            })
+            .fold(0.0, f64::max);
+        if deviation <= target {
+            return Ok((curve, deviation));
+        }
+        if spans >= MAX_SPANS {
+            return Err(format!(
+                "a bevel flank needs more than {MAX_SPANS} knot spans to stay within {target:e} mm (reached {deviation:e} mm)"
+            ));
+        }
+        spans *= 2;
+    }
+}
+
+/// The STEP entities of one tooth's vertices: heel and toe of the flanks'
+/// ends (low and tip, left and right) and of the radial faces' root ends.
+struct ToothVertices {
+    heel: [usize; 6],
+    toe: [usize; 6],
+}
+
+/// Index into [`ToothVertices`]: left low, left tip, right tip, right low,
+/// left root, right root.
+const L_LOW: usize = 0;
+const L_TIP: usize = 1;
+const R_TIP: usize = 2;
+const R_LOW: usize = 3;
+const L_ROOT: usize = 4;
+const R_ROOT: usize = 5;
+
+/// STEP text of the toothed bevel `gear`, named `name`; its face counts
+/// (the largest fitted flank's distance from the exact flank in
+/// `spline_deviation`).
+pub fn toothed(name: &str, gear: &ToothedBevel) -> Result<(String, FaceCounts), String> {
+    let z = gear.teeth as usize;
+    let pitch = 2.0 * PI / z as f64;
+    let f = gear.flank;
+    let low = f.point(f.psi_low);
+    let tip = f.point(f.psi_tip);
+    let (root_half, tip_half) = (-low[1].atan2(low[0]), -tip[1].atan2(tip[0]));
+    if tip_half <= 0.0 || root_half >= pitch / 2.0 || z < 2 {
+        return Err(format!(
+            "the bevel teeth ({z} teeth) are pointed or their spaces close"
+        ));
+    }
+    let section = gear.section;
+    let area: f64 = (0..7)
+        .map(|i| {
+            let (p, q) = (section[i], section[(i + 1) % 7]);
+            p[1] * q[0] - q[1] * p[0]
+        })
+        .sum();
+    if area <= 0.0 {
+        return Err("the bevel's half-section must run counter-clockwise in (r, z)".to_string());
+    }
+    let radial = gear.root_angle < f.base;
+    let heel_flank = |psi: f64| gear.heel(f.point(psi));
+    let (left, deviation) = fit(&heel_flank, (f.psi_low, f.psi_tip), FIT_TARGET)?;
+    let right = Curve {
+        points: left.points.iter().map(|&p| mirror(p)).collect(),
+        ..left.clone()
+    };
+    let unit = |gamma: f64, phi: f64| {
+        [
+            gamma.sin() * phi.cos(),
+            gamma.sin() * phi.sin(),
+            gamma.cos(),
+        ]
+    };
+    let local = [
+        left.points[0],
+        left.points[left.points.len() - 1],
+        right.points[right.points.len() - 1],
+        right.points[0],
+        gear.heel(unit(gear.root_angle, -root_half)),
+        gear.heel(unit(gear.root_angle, root_half)),
+    ];
+    // Which way each flank's surface normal (heel to toe, then up the
+    // profile) points: out of the tooth (same sense) or into it.
+    let outward_sense = |curve: &Curve, outward: [f64; 3]| {
+        let mid = 0.5 * (curve.knots[0] + curve.knots[curve.knots.len() - 1]);
+        let h = 1e-3 * (curve.knots[curve.knots.len() - 1] - curve.knots[0]);
+        let x = curve.eval(mid);
+        let (x0, x1) = (curve.eval(mid - h), curve.eval(mid + h));
+        let du = {
+            let t = gear.toe(x);
+            [t[0] - x[0], t[1] - x[1], t[2] - x[2]]
+        };
+        let dv = [x1[0] - x0[0], x1[1] - x0[1], x1[2] - x0[2]];
+        let n = [
+            du[1] * dv[2] - du[2] * dv[1],
+            du[2] * dv[0] - du[0] * dv[2],
+            du[0] * dv[1] - du[1] * dv[0],
+        ];
+        n[0] * outward[0] + n[1] * outward[1] + n[2] * outward[2] > 0.0
+    };
+    let left_phi = (-root_half - tip_half) / 2.0;
+    let senses = [
+        outward_sense(&left, [left_phi.sin(), -left_phi.cos(), 0.0]),
+        outward_sense(&right, [left_phi.sin(), left_phi.cos(), 0.0]),
+    ];
+    let mut e = Entities {
+        lines: Vec::new(),
+        frame: Frame::IDENTITY,
+    };
+    let mut counts = FaceCounts {
+        spline_deviation: deviation,
+        ..FaceCounts::default()
+    };
+    // Heel and toe arc circles at a polar angle.
+    let circle_at = |e: &mut Entities, gamma: f64, at: [f64; 2]| {
+        let t = gear.ray(at, gamma);
+        e.circle([0.0, 0.0, gear.apex - t * gamma.cos()], t * gamma.sin())
+    };
+    let root_circles = [
+        circle_at(&mut e, gear.root_angle, section[0]),
+        circle_at(&mut e, gear.root_angle, section[1]),
+    ];
+    let tip_circles = [
+        circle_at(&mut e, gear.face_angle, section[0]),
+        circle_at(&mut e, gear.face_angle, section[1]),
+    ];
+    let vertices: Vec<ToothVertices> = (0..z)
+        .map(|k| {
+            let heel = local.map(|p| rotate(p, k as f64 * pitch));
+            ToothVertices {
+                heel: heel.map(|p| e.vertex(p)),
+                toe: heel.map(|p| e.vertex(gear.toe(p))),
+            }
+        })
+        .collect();
+    let middle_heel = gear.heel(unit(gear.face_angle, 0.0));
+    let middle = [e.vertex(middle_heel), e.vertex(gear.toe(middle_heel))];
+    // Per tooth: the edges of its faces.
+    let mut profiles: [Vec<(usize, bool)>; 2] = [Vec::new(), Vec::new()];
+    let mut tooth_edges = Vec::new();
+    for (k, v) in vertices.iter().enumerate() {
+        let angle = k as f64 * pitch;
+        let heel_points = local.map(|p| rotate(p, angle));
+        let ray = |e: &mut Entities, i: usize| {
+            let (a, b) = (heel_points[i], gear.toe(heel_points[i]));
+            let line = e.line(a, b);
+            e.edge(v.heel[i], v.toe[i], line, true)
+        };
+        let rays: Vec<usize> = (0..if radial { 6 } else { 4 })
+            .map(|i| ray(&mut e, i))
+            .collect();
+        // Flank surfaces and their heel and toe curves.
+        let mut flanks = Vec::new();
+        for (side, curve) in [&left, &right].into_iter().enumerate() {
+            let heel_row: Vec<[f64; 3]> = curve.points.iter().map(|&p| rotate(p, angle)).collect();
+            let rows = [
+                heel_row.iter().map(|&p| e.cartesian(p)).collect::<Vec<_>>(),
+                heel_row
+                    .iter()
+                    .map(|&p| e.cartesian(gear.toe(p)))
+                    .collect::<Vec<_>>(),
+            ];
+            let (lo, hi) = if side == 0 {
+                (L_LOW, L_TIP)
+            } else {
+                (R_LOW, R_TIP)
+            };
+            let mut ends = [0; 2];
+            for (end, row) in rows.iter().enumerate() {
+                let c = e.add(format!(
+                    "B_SPLINE_CURVE_WITH_KNOTS('',{DEGREE},({}),.UNSPECIFIED.,.F.,.F.,({}),({}),.UNSPECIFIED.)",
+                    references(row),
+                    integers(&curve.multiplicities()),
+                    reals(&curve.knots)
+                ));
+                let (from, to) = if end == 0 {
+                    (v.heel[lo], v.heel[hi])
+                } else {
+                    (v.toe[lo], v.toe[hi])
+                };
+                ends[end] = e.edge(from, to, c, true);
+            }
+            let surface = e.add(format!(
+                "B_SPLINE_SURFACE_WITH_KNOTS('',1,{DEGREE},(({}),({})),.UNSPECIFIED.,.F.,.F.,.F.,(2,2),({}),(0.,1.),({}),.UNSPECIFIED.)",
+                references(&rows[0]),
+                references(&rows[1]),
+                integers(&curve.multiplicities()),
+                reals(&curve.knots)
+            ));
+            flanks.push((surface, ends, [rays[lo], rays[hi]]));
+        }
+        // Heel and toe tip arcs (tooth 0's split at azimuth 0) and radial
+        // lines.
+        let mut tips: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
+        let mut radials: [[usize; 2]; 2] = [[0; 2]; 2];
+        for end in 0..2 {
+            let at = if end == 0 { &v.heel } else { &v.toe };
+            if k == 0 {
+                tips[end].push(e.edge(at[L_TIP], middle[end], tip_circles[end], true));
+                tips[end].push(e.edge(middle[end], at[R_TIP], tip_circles[end], true));
+            } else {
+                tips[end].push(e.edge(at[L_TIP], at[R_TIP], tip_circles[end], true));
+            }
+            if radial {
+                let points = if end == 0 {
+                    heel_points
+                } else {
+                    heel_points.map(|p| gear.toe(p))
+                };
+                for (j, (from, to)) in [(L_ROOT, L_LOW), (R_ROOT, R_LOW)].into_iter().enumerate() {
+                    let line = e.line(points[from], points[to]);
+                    radials[end][j] = e.edge(at[from], at[to], line, true);
+                }
+            }
+        }
+        tooth_edges.push((rays, flanks, tips, radials));
+    }
+    // Root arcs from each tooth's right end to the next one's left end.
+    let start = if radial {
+        [L_ROOT, R_ROOT]
+    } else {
+        [L_LOW, R_LOW]
+    };
+    let roots: Vec<[usize; 2]> = (0..z)
+        .map(|k| {
+            let (a, b) = (&vertices[k], &vertices[(k + 1) % z]);
+            [
+                e.edge(a.heel[start[1]], b.heel[start[0]], root_circles[0], true),
+                e.edge(a.toe[start[1]], b.toe[start[0]], root_circles[1], true),
+            ]
+        })
+        .collect();
+    // Tooth faces; the heel and toe profiles in increasing azimuth from
+    // tooth 0's tip middle.
+    let mut faces = Vec::new();
+    let root_cone = cone_about_axis(&mut e, gear, gear.root_angle);
+    let tip_cone = cone_about_axis(&mut e, gear, gear.face_angle);
+    for k in 0..z {
+        let (rays, flanks, tips, radials) = &tooth_edges[k];
+        let ray_of = |i: usize| rays[i];
+        for (side, (surface, ends, side_rays)) in flanks.iter().enumerate() {
+            let [heel, toe] = *ends;
+            let [lo, hi] = *side_rays;
+            let edges = if senses[side] {
+                vec![(lo, true), (toe, true), (hi, false), (heel, false)]
+            } else {
+                vec![(heel, true), (hi, true), (toe, false), (lo, false)]
+            };
+            faces.push(e.face(*surface, senses[side], &[edges]));
+            counts.splines += 1;
+        }
+        let mut land: Vec<(usize, bool)> = tips[0].iter().map(|&x| (x, true)).collect();
+        land.push((ray_of(R_TIP), true));
+        land.extend(tips[1].iter().rev().map(|&x| (x, false)));
+        land.push((ray_of(L_TIP), false));
+        faces.push(e.face(tip_cone, true, &[land]));
+        counts.cones += 1;
+        let next = &tooth_edges[(k + 1) % z].0;
+        let root = vec![
+            (roots[k][0], true),
+            (next[start[0]], true),
+            (roots[k][1], false),
+            (ray_of(start[1]), false),
+        ];
+        faces.push(e.face(root_cone, true, &[root]));
+        counts.cones += 1;
+        if radial {
+            let (phi_left, phi_right) =
+                (k as f64 * pitch - root_half, k as f64 * pitch + root_half);
+            // Normals out of the tooth: -e_phi on the left, +e_phi on the right.
+            let planes = [
+                radial_plane(
+                    &mut e,
+                    gear,
+                    phi_left,
+                    [phi_left.sin(), -phi_left.cos(), 0.0],
+                ),
+                radial_plane(
+                    &mut e,
+                    gear,
+                    phi_right,
+                    [-phi_right.sin(), phi_right.cos(), 0.0],
+                ),
+            ];
+            faces.push(e.face(
+                planes[0],
+                true,
+                &[vec![
+                    (radials[0][0], true),
+                    (ray_of(L_LOW), true),
+                    (radials[1][0], false),
+                    (ray_of(L_ROOT), false),
+                ]],
+            ));
+            faces.push(e.face(
+                planes[1],
+                true,
+                &[vec![
+                    (ray_of(R_ROOT), true),
+                    (radials[1][1], true),
+                    (ray_of(R_LOW), false),
+                    (radials[0][1], false),
+                ]],
+            ));
+            counts.planes += 2;
+        }
+        for end in 0..2 {
+            let profile = &mut profiles[end];
+            let tip_from = usize::from(k == 0);
+            profile.extend(tips[end][tip_from..].iter().map(|&x| (x, true)));
+            profile.push((flanks[1].1[end], false));
+            if radial {
+                profile.push((radials[end][1], false));
+            }
+            profile.push((roots[k][end], true));
+            let (_, next_flanks, next_tips, next_radials) = &tooth_edges[(k + 1) % z];
+            if radial {
+                profile.push((next_radials[end][0], true));
+            }
+            profile.push((next_flanks[0].1[end], true));
+            if k + 1 == z {
+                profile.push((next_tips[end][0], true));
+            }
+        }
+    }
+    // The rest of the blank: circles at the section's lower vertices
+    // (azimuth 0), the bands between them, the back and front cones.
+    let lower: Vec<[f64; 2]> = section[2..].iter().map(|p| [p[1], p[0]]).collect();
+    let body_vertices: Vec<usize> = lower.iter().map(|p| e.vertex([p[0], 0.0, p[1]])).collect();
+    let circles: Vec<usize> = lower
+        .iter()
+        .zip(&body_vertices)
+        .map(|(p, &v)| {
+            let c = e.circle([0.0, 0.0, p[1]], p[0]);
+            e.edge(v, v, c, true)
+        })
+        .collect();
+    for i in 0..lower.len() - 1 {
+        faces.push(band(
+            &mut e,
+            &mut counts,
+            (lower[i], lower[i + 1]),
+            [body_vertices[i], body_vertices[i + 1]],
+            [circles[i], circles[i + 1]],
+        )?);
+    }
+    let (front_foot, back_foot) = (lower[0], lower[lower.len() - 1]);
+    let seam = |e: &mut Entities, foot: [f64; 2], vertex: usize, end: usize, top: [f64; 3]| {
+        let line = e.line([foot[0], 0.0, foot[1]], top);
+        e.edge(vertex, middle[end], line, true)
+    };
+    let heel_seam = seam(
+        &mut e,
+        back_foot,
+        body_vertices[lower.len() - 1],
+        0,
+        middle_heel,
+    );
+    let toe_seam = seam(
+        &mut e,
+        front_foot,
+        body_vertices[0],
+        1,
+        gear.toe(middle_heel),
+    );
+    let conical = |e: &mut Entities, foot: [f64; 2], top: [f64; 2]| {
+        let (dr, dz) = (top[0] - foot[0], top[1] - foot[1]);
+        let axis = if (dr > 0.0) == (dz > 0.0) { 1.0 } else { -1.0 };
+        let place = e.placement([0.0, 0.0, foot[1]], [0.0, 0.0, axis], [1.0, 0.0, 0.0]);
+        e.add(format!(
+            "CONICAL_SURFACE('',#{place},{},{})",
+            real(foot[0]),
+            real((dr.abs() / dz.abs()).atan())
+        ))
+    };
+    let back = conical(&mut e, back_foot, [section[0][1], section[0][0]]);
+    let mut heel_loop = vec![(circles[lower.len() - 1], true), (heel_seam, true)];
+    heel_loop.extend(profiles[0].iter().rev().map(|&(x, o)| (x, !o)));
+    heel_loop.push((heel_seam, false));
+    faces.push(e.face(back, true, &[heel_loop]));
+    let front = conical(&mut e, front_foot, [section[1][1], section[1][0]]);
+    let mut toe_loop = profiles[1].clone();
+    toe_loop.extend([(toe_seam, false), (circles[0], false), (toe_seam, true)]);
+    faces.push(e.face(front, false, &[toe_loop]));
+    counts.cones += 2;
+    Ok((file(name, e, &faces), counts))
+}
+
+/// The CONICAL_SURFACE of the rays from the pitch apex at polar angle
+/// `gamma`, placed at the heel.
+fn cone_about_axis(e: &mut Entities, gear: &ToothedBevel, gamma: f64) -> usize {
+    let t = gear.ray(gear.section[0], gamma);
+    let place = e.placement(
+        [0.0, 0.0, gear.apex - t * gamma.cos()],
+        [0.0, 0.0, -1.0],
+        [1.0, 0.0, 0.0],
+    );
+    e.add(format!(
+        "CONICAL_SURFACE('',#{place},{},{})",
+        real(t * gamma.sin()),
+        real(gamma)
+    ))
+}
+
+/// The PLANE through the axis at azimuth `phi` with the normal `normal`.
+fn radial_plane(e: &mut Entities, gear: &ToothedBevel, phi: f64, normal: [f64; 3]) -> usize {
+    let place = e.placement([0.0, 0.0, gear.apex], normal, [phi.cos(), phi.sin(), 0.0]);
+    e.add(format!("PLANE('',#{place})"))
+}
+
+/// The entities of a STEP text by id.
+fn entities(text: &str) -> HashMap<usize, &str> {
+    text.lines()
+        .filter_map(|line| {
+            let (id, rest) = line.strip_prefix('#')?.split_once('=')?;
+            Some((id.parse().ok()?, rest.trim_end_matches(';')))
+        })
+        .collect()
+}
+
+/// The parts of `body` between its top-level commas.
+fn split_top(body: &str) -> Vec<&str> {
+    let (mut out, mut depth, mut from) = (Vec::new(), 0usize, 0);
+    for (i, ch) in body.char_indices() {
+        match ch {
+            '(' => depth += 1,
+            ')' => depth = depth.saturating_sub(1),
+            ',' if depth == 0 => {
+                out.push(&body[from..i]);
+                from = i + 1;
+            }
+            _ => {}
+        }
+    }
+    out.push(&body[from..]);
+    out
+}
+
+/// The top-level arguments of an entity `NAME(a,b,(c,d),...)`.
+fn arguments(entity: &str) -> Vec<&str> {
+    match (entity.find('('), entity.rfind(')')) {
+        (Some(open), Some(close)) if open < close => split_top(&entity[open + 1..close]),
+        _ => Vec::new(),
+    }
+}
+
+/// The items of a parenthesised list `(a,b,c)`.
+fn items(list: &str) -> Vec<&str> {
+    let list = list.trim();
+    split_top(
+        list.strip_prefix('(')
+            .and_then(|l| l.strip_suffix(')'))
+            .unwrap_or(list),
+    )
+}
+
+/// Re-read `text` (a file of [`toothed`]): the number of B-spline surfaces
+/// and the largest distance (mm) of any of them, sampled on 3 rows heel to
+/// toe and 24 points per knot span, from the nearest exact flank of
+/// `gear`.
+pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), String> {
+    let all = entities(text);
+    let number = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("not a number: {s}"))
+    };
+    let point = |reference: &str| -> Result<[f64; 3], String> {
+        let id: usize = reference
+            .trim()
+            .trim_start_matches('#')
+            .parse()
+            .map_err(|_| format!("not a reference: {reference}"))?;
+        let body = all.get(&id).ok_or(format!("no entity #{id}"))?;
+        let xyz = arguments(body);
+        let c: Vec<f64> = items(xyz.get(1).ok_or("a point without coordinates")?)
+            .into_iter()
+            .map(number)
+            .collect::<Result<_, _>>()?;
+        match c.as_slice() {
+            [x, y, z] => Ok([*x, *y, *z]),
+            _ => Err("a point without three coordinates".to_string()),
+        }
+    };
+    let mut ids: Vec<&usize> = all.keys().collect();
+    ids.sort();
+    let (mut surfaces, mut worst) = (0, 0.0f64);
+    for id in ids {
+        let body = all[id];
+        if !body.starts_with("B_SPLINE_SURFACE_WITH_KNOTS(") {
+            continue;
+        }
+        surfaces += 1;
+        let a = arguments(body);
+        if a.len() < 12 {
+            return Err(format!(
+                "#{id}: a B-spline surface with {} arguments",
+                a.len()
+            ));
+        }
+        let degree = |s: &str| {
+            s.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("#{id}: bad degree"))
+        };
+        let (du, dv) = (degree(a[1])?, degree(a[2])?);
+        let rows: Vec<Vec<[f64; 3]>> = items(a[3])
+            .into_iter()
+            .map(|row| items(row).into_iter().map(point).collect())
+            .collect::<Result<_, _>>()?;
+        let ints = |s: &str| -> Result<Vec<usize>, String> {
+            items(s)
+                .into_iter()
+                .map(|x| {
+                    x.trim()
+                        .parse()
+                        .map_err(|_| format!("#{id}: bad multiplicity"))
+                })
+                .collect()
+        };
+        let floats =
+            |s: &str| -> Result<Vec<f64>, String> { items(s).into_iter().map(number).collect() };
+        let (mu, mv, ku, kv) = (ints(a[8])?, ints(a[9])?, floats(a[10])?, floats(a[11])?);
+        let (tu, tv) = (full_knots(&ku, &mu), full_knots(&kv, &mv));
+        let columns = rows.first().map_or(0, Vec::len);
+        if rows.is_empty()
+            || rows.iter().any(|r| r.len() != columns)
+            || tu.len() != rows.len() + du + 1
+            || tv.len() != columns + dv + 1
+        {
+            return Err(format!("#{id}: control points and knots do not agree"));
+        }
+        let (u0, u1) = (ku[0], ku[ku.len() - 1]);
+        let spans = kv.len() - 1;
+        let dense = 24 * spans;
+        for i in 0..=2 {
+            let u = u0 + (u1 - u0) * i as f64 / 2.0;
+            let (su, nu) = basis(&tu, du, rows.len(), u);
+            for j in 0..=dense {
+                let v = kv[0] + (kv[spans] - kv[0]) * j as f64 / dense as f64;
+                let (sv, nv) = basis(&tv, dv, columns, v);
+                let mut x = [0.0; 3];
+                for (p, bu) in nu.iter().enumerate() {
+                    for (q, bv) in nv.iter().enumerate() {
+                        let c = rows[su - du + p][sv - dv + q];
+                        (0..3).for_each(|m| x[m] += bu * bv * c[m]);
+                    }
+                }
+                worst = worst.max(gear.flank_distance(x));
+            }
+        }
+    }
+    Ok((surfaces, worst))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gears::bevel_teeth::BevelTeethSpec;
+
+    /// A gear of `teeth` with its root `below` the base cone or above it,
+    /// and its section (the proportions of the blank's).
+    fn gear(teeth: u32, below: bool) -> (BevelTeethSpec, [[f64; 2]; 7], f64) {
+        let delta = 0.7f64;
+        let re = 60.0;
+        let m = 2.0 * re * delta.sin() / teeth as f64;
+        let spec = BevelTeethSpec {
+            teeth,
+            pitch_angle: delta,
+            face_angle: delta + m / re,
+            root_angle: delta - if below { 0.12 } else { 1.188 * m / re },
+            pressure_angle: 20f64.to_radians(),
+            thickness: PI * m / 2.0,
+            cone_distance: re,
+            flank_points: 48,
+        };
+        let apex = re * delta.cos();
+        let b = re / 3.0;
+        let heel = |t: f64, depth: f64| {
+            [
+                apex - t * delta.cos() - depth * delta.sin(),
+                t * delta.sin() - depth * delta.cos(),
+            ]
+        };
+        let crown = heel(re, -m);
+        let toe = heel(re - b, -m * (re - b) / re);
+        let front = heel(re - b, 3.0 * m * (re - b) / re);
+        let back_foot = heel(re, 3.0 * m);
+        let back = back_foot[0] - 5.0;
+        let section = [
+            crown,
+            toe,
+            front,
+            [front[0], 8.0],
+            [back, 8.0],
+            [back, back_foot[1]],
+            back_foot,
+        ];
+        (spec, section, apex)
+    }
+
+    fn edges_paired(text: &str) -> bool {
+        let mut uses: HashMap<String, (usize, usize)> = HashMap::new();
+        for line in text.lines() {
+            if let Some(rest) = line.split_once("=ORIENTED_EDGE('',*,*,") {
+                let (edge, flag) = rest.1.split_once(',').unwrap();
+                let entry = uses.entry(edge.to_string()).or_default();
+                if flag.starts_with(".T.") {
+                    entry.0 += 1;
+                } else {
+                    entry.1 += 1;
+                }
+            }
+        }
+        !uses.is_empty() && uses.values().all(|&(t, f)| t == 1 && f == 1)
+    }
+
+    #[test]
+    fn toothed_bevel_is_closed_with_flanks_on_the_spherical_involute() {
+        for (teeth, below) in [(40, false), (13, true)] {
+            let (spec, section, apex) = gear(teeth, below);
+            let g = ToothedBevel {
+                teeth,
+                flank: Flank::of(&spec),
+                root_angle: spec.root_angle,
+                face_angle: spec.face_angle,
+                pitch_angle: spec.pitch_angle,
+                apex,
+                section: &section,
+            };
+            assert_eq!(below, spec.root_angle < g.flank.base);
+            let (text, counts) = toothed("t", &g).unwrap();
+            assert!(edges_paired(&text), "{teeth}");
+            let per_tooth = if below { 6 } else { 4 };
+            assert_eq!(counts.total(), per_tooth * teeth as usize + 6, "{counts:?}");
+            assert_eq!(counts.splines, 2 * teeth as usize);
+            assert!(counts.spline_deviation <= FIT_TARGET, "{counts:?}");
+            let (surfaces, deviation) = flank_deviation(&text, &g).unwrap();
+            assert_eq!(surfaces, 2 * teeth as usize);
+            assert!(deviation <= FLANK_TOLERANCE, "{deviation:e}");
+            // The measure sees a flank control point moved by 1 um.
+            let line = text
+                .lines()
+                .find(|l| l.contains("=B_SPLINE_SURFACE_WITH_KNOTS("))
+                .unwrap();
+            let target = line
+                .split('#')
+                .nth(4)
+                .unwrap()
+                .split([',', ')'])
+                .next()
+                .unwrap();
+            let prefix = format!("#{target}=CARTESIAN_POINT('',(");
+            let moved: String = text
+                .lines()
+                .map(|l| match l.strip_prefix(&prefix) {
+                    Some(rest) => {
+                        let (x, rest) = rest.split_once(',').unwrap();
+                        let (y, rest) = rest.split_once(',').unwrap();
+                        let y: f64 = y.parse().unwrap();
+                        format!("{prefix}{x},{},{rest}\n", real(y + 1e-3))
+                    }
+                    None => format!("{l}\n"),
+                })
+                .collect();
+            assert_ne!(moved, text);
+            let (_, moved_deviation) = flank_deviation(&moved, &g).unwrap();
+            assert!(
+                moved_deviation > 2.0 * FLANK_TOLERANCE,
+                "{moved_deviation:e}"
+            );
+            assert_eq!(text, toothed("t", &g).unwrap().0);
+        }
+    }
+}
