@@ -32,10 +32,18 @@ done
 "$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken-layout
 "$work/venv/bin/python" tools/interop/check_outputs.py "${dirs[@]}"
 # Every STEP through OpenCascade: one solid, BRepCheck_Analyzer and
-# BRepAlgoAPI_Check valid (read time, size and faces by surface type
-# printed); a solid with one face taken out of its shell must fail.
+# BRepAlgoAPI_Check valid, read + transfer within the budget (1 s, best of
+# 3, times $STEP_BUDGET_FACTOR; size and faces by surface type printed); a
+# solid with one face taken out of its shell must fail, and so must a file
+# held to a budget no reader meets.
 "$work/venv/bin/python" tools/interop/step_figures.py --expect-failure tests/fixtures/interop-broken-step
+"$work/venv/bin/python" tools/interop/step_figures.py --expect-failure --budget 0.001 tests/fixtures/interop-broken-bevel/step
 "$work/venv/bin/python" tools/interop/step_figures.py "${dirs[@]}"
+# Every toothed bevel's B-spline flanks, as OpenCascade reads them, against
+# the exact spherical involute (1e-4 mm), two per tooth, at most 8 faces
+# per tooth plus the body's; a flank control point moved 5 um must fail.
+"$work/venv/bin/python" tools/interop/bevel_flanks.py --expect-failure tests/fixtures/interop-broken-bevel
+"$work/venv/bin/python" tools/interop/bevel_flanks.py "${dirs[@]}"
 # Every cutting layer of every DXF through OpenSCAD against its exact area;
 # a contour written as a bulged polyline (arcs OpenSCAD drops) must fail.
 if command -v openscad > /dev/null; then

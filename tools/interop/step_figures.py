@@ -1,10 +1,16 @@
 #!/usr/bin/env python3
 """OpenCascade's view of STEP files: read + transfer time, failed entities,
 solids, faces by surface type, BRepCheck_Analyzer and BRepAlgoAPI_Check
-validity, file size. Exits 1 when a file is invalid, has failed entities
-or is not one solid.
+validity, file size. Exits 1 when a file is invalid, has failed entities,
+is not one solid, or takes longer to read + transfer than the budget.
 
-usage: step_figures.py [--expect-failure] FILE.step|DIR [...]
+The read time is machine noise aware: a file over the budget is read again
+up to READS times in all and judged by its best time (a loaded machine
+slows single reads by a factor 2-3; the best of three rarely). The budget
+is BUDGET_S seconds times the factor in $STEP_BUDGET_FACTOR (default 1),
+or --budget SECONDS.
+
+usage: step_figures.py [--expect-failure] [--budget SECONDS] FILE.step|DIR [...]
 (a DIR stands for its step/*.step; with --expect-failure every file must
 fail, for the deliberately broken fixtures)
 """
@@ -12,6 +18,20 @@ fail, for the deliberately broken fixtures)
 import os
 import sys
 import time
+
+BUDGET_S = 1.0
+READS = 3
+
+
+def read_seconds(path):
+    """Wall time of one STEPControl_Reader ReadFile + TransferRoots."""
+    from OCP.STEPControl import STEPControl_Reader
+    started = time.time()
+    reader = STEPControl_Reader()
+    reader.ReadFile(path)
+    reader.TransferRoots()
+    reader.OneShape()
+    return time.time() - started
 
 
 def figures(path):
@@ -65,6 +85,11 @@ def figures(path):
 
 def main(args):
     expect_failure = "--expect-failure" in args
+    budget = BUDGET_S * float(os.environ.get("STEP_BUDGET_FACTOR", "1"))
+    if "--budget" in args:
+        at = args.index("--budget")
+        budget = float(args[at + 1])
+        args = args[:at] + args[at + 2:]
     paths = []
     for a in args:
         if a == "--expect-failure":
@@ -81,7 +106,13 @@ def main(args):
     for path in paths:
         f, problems = figures(path)
         if f:
-            print("%s %s %.0f kB, %d faces %s, read %.2f s, volume %.1f %s" % ("FAIL" if problems else "ok  ", os.path.basename(path), f["bytes"] / 1e3, f["faces"], f["kinds"], f["seconds"], f["volume"], "; ".join(problems)))
+            times = [f["seconds"]]
+            while min(times) > budget and len(times) < READS:
+                times.append(read_seconds(path))
+            f["seconds"] = min(times)
+            if f["seconds"] > budget:
+                problems.append("read + transfer %.2f s (best of %d) over the %.2f s budget" % (f["seconds"], len(times), budget))
+            print("%s %s %.0f kB, %d faces %s, read %.2f s (best of %d), volume %.1f %s" % ("FAIL" if problems else "ok  ", os.path.basename(path), f["bytes"] / 1e3, f["faces"], f["kinds"], f["seconds"], len(times), f["volume"], "; ".join(problems)))
         else:
             print("FAIL %s %s" % (path, problems))
         bad += bool(problems) if f else 1
