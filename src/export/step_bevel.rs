@@ -34,10 +34,12 @@ const DEGREE: usize = 5;
 /// involute flank.
 pub const FLANK_TOLERANCE: f64 = 1e-4;
 
-/// What the fit aims at: the heel curve's edge is shared with the back
-/// cone, on which it lies only within its fit, so it is fitted well inside
-/// the tolerance (a reader then heals no edge tolerance to speak of).
-const FIT_TARGET: f64 = 1e-6;
+/// What the fit aims at: the heel and toe curves' edges are shared with
+/// the back and front cones, on which they lie only within the fit, so the
+/// fit stays a tenth of the file's declared length uncertainty (1e-7 mm)
+/// inside it: a reader's curve-on-surface check (OpenCascade's
+/// BOPAlgo_ArgumentAnalyzer) then finds every edge within its tolerance.
+const FIT_TARGET: f64 = 1e-8;
 
 /// Most knot spans a flank's curve may have.
 const MAX_SPANS: usize = 64;
