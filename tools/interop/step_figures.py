@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """OpenCascade's view of STEP files: read + transfer time, failed entities,
-solids, faces by surface type, BRepCheck_Analyzer and BRepAlgoAPI_Check
-validity, file size. Exits 1 when a file is invalid, has failed entities,
+solids, faces by surface type, BRepCheck_Analyzer, BRepAlgoAPI_Check and
+BOPAlgo_ArgumentAnalyzer (FreeCAD's check(True): curve on surface,
+self-interference, small edges, ...) validity, file size. Exits 1 when a file is invalid, has failed entities,
 is not one solid, or takes longer to read + transfer than the budget.
 
 The read time is machine noise aware: a file over the budget is read again
@@ -32,6 +33,29 @@ def read_seconds(path):
     reader.TransferRoots()
     reader.OneShape()
     return time.time() - started
+
+
+def argument_analyzer(shape):
+    """BOPAlgo_ArgumentAnalyzer with FreeCAD's check(True) modes but the
+    self-interference one (BRepAlgoAPI_Check has run it; 29 s on the ring at
+    load 7 against 0.6 s for all the others): on top of BRepAlgoAPI_Check,
+    the curve-on-surface test (every edge's 3D curve within its tolerance
+    of its curve on each face, what booleans need), small edges, faces
+    that cannot be rebuilt, tangencies, vertices and edges to merge,
+    continuity."""
+    from OCP.BOPAlgo import BOPAlgo_ArgumentAnalyzer
+    analyzer = BOPAlgo_ArgumentAnalyzer()
+    analyzer.SetShape1(shape)
+    for mode in ("ArgumentTypeMode", "SmallEdgeMode", "RebuildFaceMode", "TangentMode", "MergeVertexMode", "MergeEdgeMode", "ContinuityMode", "CurveOnSurfaceMode"):
+        setattr(analyzer, mode, True)
+    analyzer.Perform()
+    if not analyzer.HasFaulty():
+        return []
+    statuses = {}
+    for result in analyzer.GetCheckResult():
+        name = str(result.GetCheckStatus()).split(".")[-1]
+        statuses[name] = statuses.get(name, 0) + 1
+    return ["BOPAlgo_ArgumentAnalyzer: " + ", ".join("%s x %d" % kv for kv in sorted(statuses.items()))]
 
 
 def figures(path):
@@ -74,6 +98,7 @@ def figures(path):
         problems.append("BRepCheck_Analyzer: invalid")
     if not BRepAlgoAPI_Check(shape).IsValid():
         problems.append("BRepAlgoAPI_Check: invalid")
+    problems += argument_analyzer(shape)
     from OCP.GProp import GProp_GProps
     from OCP.BRepGProp import BRepGProp
     props = GProp_GProps()
