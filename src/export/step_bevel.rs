@@ -22,7 +22,6 @@
 
 use super::step_brep::Frame;
 use super::step_brep::{band, file, integers, real, reals, references, Entities, FaceCounts};
-use crate::gears::bevel_teeth::Flank;
 use nalgebra::DMatrix;
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -39,18 +38,32 @@ pub const FLANK_TOLERANCE: f64 = 1e-4;
 /// fit stays a tenth of the file's declared length uncertainty (1e-7 mm)
 /// inside it: a reader's curve-on-surface check (OpenCascade's
 /// BOPAlgo_ArgumentAnalyzer) then finds every edge within its tolerance.
-const FIT_TARGET: f64 = 1e-8;
+pub const FIT_TARGET: f64 = 1e-8;
 
 /// Most knot spans a flank's curve may have.
 const MAX_SPANS: usize = 64;
 
+/// The left flank of tooth 0 (centred on azimuth 0) on the unit sphere
+/// about the pitch apex, axis +z, as a curve in its roll psi (the gear
+/// kernel's spherical involute).
+pub trait FlankCurve {
+    /// The unit direction at roll `psi`.
+    fn point(&self, psi: f64) -> [f64; 3];
+    /// The roll at polar angle `gamma`, clamped to the flank's rolls.
+    fn roll_at(&self, gamma: f64) -> f64;
+    /// The rolls at the flank's lower end and at the face cone.
+    fn rolls(&self) -> (f64, f64);
+    /// The base cone angle, rad (the flank is radial below it).
+    fn base(&self) -> f64;
+}
+
 /// A toothed straight bevel gear in the section frame.
-#[derive(Debug, Clone, Copy)]
+#[derive(Clone, Copy)]
 pub struct ToothedBevel<'a> {
     /// Teeth.
     pub teeth: u32,
-    /// The left flank of tooth 0 (tooth 0 centred on azimuth 0).
-    pub flank: Flank,
+    /// The left flank of tooth 0.
+    pub flank: &'a dyn FlankCurve,
     /// Root cone angle, rad.
     pub root_angle: f64,
     /// Face (tip) cone angle, rad.
@@ -103,13 +116,11 @@ impl ToothedBevel<'_> {
         if p[1] > 0.0 {
             p[1] = -p[1];
         }
-        let f = &self.flank;
+        let f = self.flank;
+        let (psi_low, psi_tip) = f.rolls();
         let guess = f.roll_at(p[2].clamp(-1.0, 1.0).acos());
-        let reach = 0.05 * (f.psi_tip - f.psi_low).max(1e-3);
-        let (mut a, mut b) = (
-            (guess - reach).max(f.psi_low),
-            (guess + reach).min(f.psi_tip),
-        );
+        let reach = 0.05 * (psi_tip - psi_low).max(1e-3);
+        let (mut a, mut b) = ((guess - reach).max(psi_low), (guess + reach).min(psi_tip));
         let gap = |psi: f64| {
             let q = f.point(psi);
             ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
@@ -305,8 +316,9 @@ pub fn toothed(name: &str, gear: &ToothedBevel) -> Result<(String, FaceCounts), 
     let z = gear.teeth as usize;
     let pitch = 2.0 * PI / z as f64;
     let f = gear.flank;
-    let low = f.point(f.psi_low);
-    let tip = f.point(f.psi_tip);
+    let (psi_low, psi_tip) = f.rolls();
+    let low = f.point(psi_low);
+    let tip = f.point(psi_tip);
     let (root_half, tip_half) = (-low[1].atan2(low[0]), -tip[1].atan2(tip[0]));
     if tip_half <= 0.0 || root_half >= pitch / 2.0 || z < 2 {
         return Err(format!(
@@ -323,9 +335,9 @@ pub fn toothed(name: &str, gear: &ToothedBevel) -> Result<(String, FaceCounts), 
     if area <= 0.0 {
         return Err("the bevel's half-section must run counter-clockwise in (r, z)".to_string());
     }
-    let radial = gear.root_angle < f.base;
+    let radial = gear.root_angle < f.base();
     let heel_flank = |psi: f64| gear.heel(f.point(psi));
-    let (left, deviation) = fit(&heel_flank, (f.psi_low, f.psi_tip), FIT_TARGET)?;
+    let (left, deviation) = fit(&heel_flank, (psi_low, psi_tip), FIT_TARGET)?;
     let right = Curve {
         points: left.points.iter().map(|&p| mirror(p)).collect(),
         ..left.clone()
@@ -817,125 +829,4 @@ pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), 
         }
     }
     Ok((surfaces, worst))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::gears::bevel_teeth::BevelTeethSpec;
-
-    /// A gear of `teeth` with its root `below` the base cone or above it,
-    /// and its section (the proportions of the blank's).
-    fn gear(teeth: u32, below: bool) -> (BevelTeethSpec, [[f64; 2]; 7], f64) {
-        let delta = 0.7f64;
-        let re = 60.0;
-        let m = 2.0 * re * delta.sin() / teeth as f64;
-        let spec = BevelTeethSpec {
-            teeth,
-            pitch_angle: delta,
-            face_angle: delta + m / re,
-            root_angle: delta - if below { 0.12 } else { 1.188 * m / re },
-            pressure_angle: 20f64.to_radians(),
-            thickness: PI * m / 2.0,
-            cone_distance: re,
-            flank_points: 48,
-        };
-        let apex = re * delta.cos();
-        let b = re / 3.0;
-        let heel = |t: f64, depth: f64| {
-            [
-                apex - t * delta.cos() - depth * delta.sin(),
-                t * delta.sin() - depth * delta.cos(),
-            ]
-        };
-        let crown = heel(re, -m);
-        let toe = heel(re - b, -m * (re - b) / re);
-        let front = heel(re - b, 3.0 * m * (re - b) / re);
-        let back_foot = heel(re, 3.0 * m);
-        let back = back_foot[0] - 5.0;
-        let section = [
-            crown,
-            toe,
-            front,
-            [front[0], 8.0],
-            [back, 8.0],
-            [back, back_foot[1]],
-            back_foot,
-        ];
-        (spec, section, apex)
-    }
-
-    fn edges_paired(text: &str) -> bool {
-        let mut uses: HashMap<String, (usize, usize)> = HashMap::new();
-        for line in text.lines() {
-            if let Some(rest) = line.split_once("=ORIENTED_EDGE('',*,*,") {
-                let (edge, flag) = rest.1.split_once(',').unwrap();
-                let entry = uses.entry(edge.to_string()).or_default();
-                if flag.starts_with(".T.") {
-                    entry.0 += 1;
-                } else {
-                    entry.1 += 1;
-                }
-            }
-        }
-        !uses.is_empty() && uses.values().all(|&(t, f)| t == 1 && f == 1)
-    }
-
-    #[test]
-    fn toothed_bevel_is_closed_with_flanks_on_the_spherical_involute() {
-        for (teeth, below) in [(40, false), (13, true)] {
-            let (spec, section, apex) = gear(teeth, below);
-            let g = ToothedBevel {
-                teeth,
-                flank: Flank::of(&spec),
-                root_angle: spec.root_angle,
-                face_angle: spec.face_angle,
-                pitch_angle: spec.pitch_angle,
-                apex,
-                section: &section,
-            };
-            assert_eq!(below, spec.root_angle < g.flank.base);
-            let (text, counts) = toothed("t", &g).unwrap();
-            assert!(edges_paired(&text), "{teeth}");
-            let per_tooth = if below { 6 } else { 4 };
-            assert_eq!(counts.total(), per_tooth * teeth as usize + 6, "{counts:?}");
-            assert_eq!(counts.splines, 2 * teeth as usize);
-            assert!(counts.spline_deviation <= FIT_TARGET, "{counts:?}");
-            let (surfaces, deviation) = flank_deviation(&text, &g).unwrap();
-            assert_eq!(surfaces, 2 * teeth as usize);
-            assert!(deviation <= FLANK_TOLERANCE, "{deviation:e}");
-            // The measure sees a flank control point moved by 1 um.
-            let line = text
-                .lines()
-                .find(|l| l.contains("=B_SPLINE_SURFACE_WITH_KNOTS("))
-                .unwrap();
-            let target = line
-                .split('#')
-                .nth(4)
-                .unwrap()
-                .split([',', ')'])
-                .next()
-                .unwrap();
-            let prefix = format!("#{target}=CARTESIAN_POINT('',(");
-            let moved: String = text
-                .lines()
-                .map(|l| match l.strip_prefix(&prefix) {
-                    Some(rest) => {
-                        let (x, rest) = rest.split_once(',').unwrap();
-                        let (y, rest) = rest.split_once(',').unwrap();
-                        let y: f64 = y.parse().unwrap();
-                        format!("{prefix}{x},{},{rest}\n", real(y + 1e-3))
-                    }
-                    None => format!("{l}\n"),
-                })
-                .collect();
-            assert_ne!(moved, text);
-            let (_, moved_deviation) = flank_deviation(&moved, &g).unwrap();
-            assert!(
-                moved_deviation > 2.0 * FLANK_TOLERANCE,
-                "{moved_deviation:e}"
-            );
-            assert_eq!(text, toothed("t", &g).unwrap().0);
-        }
-    }
 }

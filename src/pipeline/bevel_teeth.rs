@@ -11,7 +11,9 @@
 //! rest of the blank revolved at the same azimuths. The same gear as an
 //! exact STEP B-rep: `export::step_bevel`.
 
-use crate::export::step_bevel::{flank_deviation, toothed, ToothedBevel, FLANK_TOLERANCE};
+use crate::export::step_bevel::{
+    flank_deviation, toothed, FlankCurve, ToothedBevel, FLANK_TOLERANCE,
+};
 use crate::export::step_brep::FaceCounts;
 use crate::export::stl::Mesh;
 use crate::export::OutputSet;
@@ -85,6 +87,24 @@ fn cone_face(positions: &[[f64; 3]], outline: &[usize], ring: &[usize]) -> Vec<[
         .collect()
 }
 
+impl FlankCurve for Flank {
+    fn point(&self, psi: f64) -> [f64; 3] {
+        Flank::point(self, psi)
+    }
+
+    fn roll_at(&self, gamma: f64) -> f64 {
+        Flank::roll_at(self, gamma)
+    }
+
+    fn rolls(&self) -> (f64, f64) {
+        (self.psi_low, self.psi_tip)
+    }
+
+    fn base(&self) -> f64 {
+        self.base
+    }
+}
+
 /// What the teeth of gear `k` of a pair are cut to.
 fn teeth_spec(
     g: &BevelGear,
@@ -119,9 +139,10 @@ pub fn write_step(
     let spec = teeth_spec(g, pair, (module, alpha, k));
     let section = super::bevel::section(g, pair.face_width, pair.whole_depth, pair.cone_distance);
     let section: [[f64; 2]; 7] = std::array::from_fn(|i| section[i]);
+    let flank = Flank::of(&spec);
     let gear = ToothedBevel {
         teeth: g.teeth,
-        flank: Flank::of(&spec),
+        flank: &flank,
         root_angle: g.root_angle,
         face_angle: g.face_angle,
         pitch_angle: g.pitch_angle,
@@ -264,4 +285,127 @@ pub fn write(
     ));
     files.add(&path, bytes);
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::export::step_bevel::FIT_TARGET;
+    use std::collections::HashMap;
+
+    /// A gear of `teeth` with its root `below` the base cone or above it,
+    /// and its section (the proportions of the blank's).
+    fn gear(teeth: u32, below: bool) -> (BevelTeethSpec, [[f64; 2]; 7], f64) {
+        let delta = 0.7f64;
+        let re = 60.0;
+        let m = 2.0 * re * delta.sin() / teeth as f64;
+        let spec = BevelTeethSpec {
+            teeth,
+            pitch_angle: delta,
+            face_angle: delta + m / re,
+            root_angle: delta - if below { 0.12 } else { 1.188 * m / re },
+            pressure_angle: 20f64.to_radians(),
+            thickness: PI * m / 2.0,
+            cone_distance: re,
+            flank_points: 48,
+        };
+        let apex = re * delta.cos();
+        let b = re / 3.0;
+        let heel = |t: f64, depth: f64| {
+            [
+                apex - t * delta.cos() - depth * delta.sin(),
+                t * delta.sin() - depth * delta.cos(),
+            ]
+        };
+        let crown = heel(re, -m);
+        let toe = heel(re - b, -m * (re - b) / re);
+        let front = heel(re - b, 3.0 * m * (re - b) / re);
+        let back_foot = heel(re, 3.0 * m);
+        let back = back_foot[0] - 5.0;
+        let section = [
+            crown,
+            toe,
+            front,
+            [front[0], 8.0],
+            [back, 8.0],
+            [back, back_foot[1]],
+            back_foot,
+        ];
+        (spec, section, apex)
+    }
+
+    fn edges_paired(text: &str) -> bool {
+        let mut uses: HashMap<String, (usize, usize)> = HashMap::new();
+        for line in text.lines() {
+            if let Some(rest) = line.split_once("=ORIENTED_EDGE('',*,*,") {
+                let (edge, flag) = rest.1.split_once(',').unwrap();
+                let entry = uses.entry(edge.to_string()).or_default();
+                if flag.starts_with(".T.") {
+                    entry.0 += 1;
+                } else {
+                    entry.1 += 1;
+                }
+            }
+        }
+        !uses.is_empty() && uses.values().all(|&(t, f)| t == 1 && f == 1)
+    }
+
+    #[test]
+    fn toothed_bevel_is_closed_with_flanks_on_the_spherical_involute() {
+        for (teeth, below) in [(40, false), (13, true)] {
+            let (spec, section, apex) = gear(teeth, below);
+            let flank = Flank::of(&spec);
+            let g = ToothedBevel {
+                teeth,
+                flank: &flank,
+                root_angle: spec.root_angle,
+                face_angle: spec.face_angle,
+                pitch_angle: spec.pitch_angle,
+                apex,
+                section: &section,
+            };
+            assert_eq!(below, spec.root_angle < flank.base);
+            let (text, counts) = toothed("t", &g).unwrap();
+            assert!(edges_paired(&text), "{teeth}");
+            let per_tooth = if below { 6 } else { 4 };
+            assert_eq!(counts.total(), per_tooth * teeth as usize + 6, "{counts:?}");
+            assert_eq!(counts.splines, 2 * teeth as usize);
+            assert!(counts.spline_deviation <= FIT_TARGET, "{counts:?}");
+            let (surfaces, deviation) = flank_deviation(&text, &g).unwrap();
+            assert_eq!(surfaces, 2 * teeth as usize);
+            assert!(deviation <= FLANK_TOLERANCE, "{deviation:e}");
+            // The measure sees a flank control point moved by 1 um.
+            let line = text
+                .lines()
+                .find(|l| l.contains("=B_SPLINE_SURFACE_WITH_KNOTS("))
+                .unwrap();
+            let target = line
+                .split('#')
+                .nth(4)
+                .unwrap()
+                .split([',', ')'])
+                .next()
+                .unwrap();
+            let prefix = format!("#{target}=CARTESIAN_POINT('',(");
+            let moved: String = text
+                .lines()
+                .map(|l| match l.strip_prefix(&prefix) {
+                    Some(rest) => {
+                        let (x, rest) = rest.split_once(',').unwrap();
+                        let (y, rest) = rest.split_once(',').unwrap();
+                        let y: f64 = y.parse().unwrap();
+                        format!("{prefix}{x},{:?},{rest}\n", y + 1e-3)
+                    }
+                    None => format!("{l}\n"),
+                })
+                .collect();
+            assert_ne!(moved, text);
+            let (_, moved_deviation) = flank_deviation(&moved, &g).unwrap();
+            assert!(
+                moved_deviation > 2.0 * FLANK_TOLERANCE,
+                "{moved_deviation:e}"
+            );
+            assert_eq!(text, toothed("t", &g).unwrap().0);
+        }
+    }
 }
