@@ -14,7 +14,9 @@ use crate::gears::noncircular::machining::interference::{
 use crate::gears::noncircular::machining::program::{
     hobbing, shaping_with, AxisRow, Method, Program,
 };
-use crate::gears::noncircular::machining::simulate::{simulate, CutCheck, Cutter};
+use crate::gears::noncircular::machining::simulate::{
+    simulate_at, CutCheck, Cutter, OutlineSamples,
+};
 use crate::gears::noncircular::machining::{MachiningError, WorkGear};
 use crate::gears::noncircular::PairSpec;
 use crate::gears::transmission::Transmission;
@@ -366,7 +368,7 @@ fn one_method(
     m: &MachiningDesign,
     gear: &GearToCut<'_>,
     work: &WorkGear<'_, '_>,
-    outline: &BulgePolyline,
+    samples: &[OutlineSamples; 2],
     method: Method,
     teeth: Option<usize>,
     contact_depth: f64,
@@ -424,13 +426,12 @@ fn one_method(
         Ok(shaper) => Cutter::Shaper(shaper),
     };
     let geometry = |e: MachiningError| Error::io(&gear.dxf_path, e.to_string());
-    let check = simulate(work, &written, cutter, outline, SPACING_MM).map_err(geometry)?;
-    let wrong = simulate(
+    let check = simulate_at(work, &written, cutter, &samples[0]).map_err(geometry)?;
+    let wrong = simulate_at(
         work,
         &written.with_x_offset(WRONG_X_MM),
         cutter,
-        outline,
-        WRONG_SPACING_MM,
+        &samples[1],
     )
     .map_err(geometry)?;
     let gouge = check.flank_gouge_mm.max(check.fillet_gouge_mm);
@@ -494,13 +495,18 @@ fn machine_gear(
     let mate = WorkGear::of_pair(&mate_curve, p, mate_member, gear.mate_spaces);
     let geometry = |e: MachiningError| Error::io(&gear.dxf_path, e.to_string());
     let contact_depth = mate.tip_contact_height().map_err(geometry)?;
+    // The outline points and their feet, for every program of the gear.
+    let samples = [
+        OutlineSamples::new(&work, outline, SPACING_MM).map_err(geometry)?,
+        OutlineSamples::new(&work, outline, WRONG_SPACING_MM).map_err(geometry)?,
+    ];
     let methods: Vec<Method> = [(m.hobbing, Method::Hobbing), (m.shaping, Method::Shaping)]
         .into_iter()
         .filter_map(|(on, method)| on.then_some(method))
         .collect();
     let done: Vec<Result<(MethodOutcome, Files)>> = methods
         .par_iter()
-        .map(|&method| one_method(m, gear, &work, outline, method, teeth, contact_depth))
+        .map(|&method| one_method(m, gear, &work, &samples, method, teeth, contact_depth))
         .collect();
     let mut outcomes = Vec::new();
     let mut files = Vec::new();

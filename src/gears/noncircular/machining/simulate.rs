@@ -268,29 +268,35 @@ impl SpaceZones {
 }
 
 /// The smallest signed tool distance at work point `q` over the rows
-/// within `window` mm of roll of its foot at arc position `foot`.
+/// within `window` mm of roll of its foot at arc position `foot`, and the
+/// row where it is found.
 ///
 /// Exact, with most rows skipped unevaluated: the signed distance is
 /// 1-Lipschitz in the tool frame, so a row whose tool-frame image of `q`
 /// lies z away from that of the last row evaluated in the same sweep
 /// (distance d there) is at least d - z from the tool, and at least as far
 /// as the tool's outer bound; a row whose bound is not below the smallest
-/// distance found so far cannot lower it.
+/// distance found so far cannot lower it. The walk starts at `start` (a
+/// row near the contact, such as the previous outline point's: the
+/// smallest distance found early lets the bound skip the most rows) or,
+/// without one, at the row of the foot, and goes outwards both ways.
 fn deviation(
     program: &Program,
     placements: &Placements,
     cutter: Cutter<'_>,
     q: Point,
-    foot: f64,
-    window: f64,
-) -> f64 {
+    (foot, window): (f64, f64),
+    start: Option<usize>,
+) -> (f64, usize) {
     let (roll0, step) = (program.rows[0].roll_mm, program.step_mm);
     let last = program.rows.len() - 1;
     let from = (((foot - window - roll0) / step).floor().max(0.0)) as usize;
     let to = ((((foot + window - roll0) / step).ceil()) as usize).min(last);
-    // Rows nearest the point first, so that the bound skips most others.
-    let near = (((foot - roll0) / step).round().max(0.0) as usize).clamp(from, to);
+    let near = start
+        .unwrap_or_else(|| ((foot - roll0) / step).round().max(0.0) as usize)
+        .clamp(from, to);
     let mut best = f64::INFINITY;
+    let mut at = near;
     let mut sweep = |rows: &mut dyn Iterator<Item = usize>| {
         let mut anchor: Option<(Point, f64)> = None;
         for i in rows {
@@ -303,13 +309,131 @@ fn deviation(
                 continue;
             }
             let d = tool_distance(cutter, z);
-            best = best.min(d);
+            if d < best {
+                (best, at) = (d, i);
+            }
             anchor = Some((z, d));
         }
     };
     sweep(&mut (near..=to));
     sweep(&mut (from..near).rev());
-    best
+    (best, at)
+}
+
+/// One measured outline point: where it is, its foot on the pitch curve.
+#[derive(Debug, Clone, Copy)]
+struct OutlinePoint {
+    along: f64,
+    q: Point,
+    foot: f64,
+    height: f64,
+}
+
+/// The outline points a simulated cut measures, with their feet on the
+/// pitch curve: what does not depend on the tool, made once per gear and
+/// sampling and shared by all its programs.
+pub struct OutlineSamples {
+    points: Vec<OutlinePoint>,
+    unmeasured: usize,
+    spacing: f64,
+}
+
+/// Outline points handled one after the other (each walk starting at the
+/// previous point's contact row); the chunks run in parallel.
+const CHUNK: usize = 256;
+
+impl OutlineSamples {
+    /// The points of `outline` (the gear's written outline) at most
+    /// `spacing` mm apart that the gear tool cuts: those whose foot lies
+    /// on the cut part of the pitch curve, between the root and the tip
+    /// land.
+    pub fn new(
+        work: &WorkGear<'_, '_>,
+        outline: &BulgePolyline,
+        spacing: f64,
+    ) -> Result<Self, MachiningError> {
+        if spacing.is_nan() || spacing <= 0.0 {
+            return Err(MachiningError::Geometry(
+                "the simulation needs a spacing > 0".into(),
+            ));
+        }
+        let generator = work.generator().map_err(MachiningError::Geometry)?;
+        let rack = work.rack;
+        let p = rack.pitch();
+        let (first, last) = work.space_centres();
+        let (lo, hi) = (first - p / 2.0, last + p / 2.0);
+        let tip = rack.addendum * rack.module + work.shift;
+        let root = -rack.dedendum * rack.module + work.shift;
+        let all = outline_points(outline, spacing);
+        let coarse = Coarse::new(work, (lo, hi), p / 16.0);
+        let measured: Vec<Option<OutlinePoint>> = all
+            .par_iter()
+            .map(|&(along, q)| {
+                let (height, foot) = generator.height(q, coarse.nearest(q));
+                let cut =
+                    foot >= lo && foot <= hi && height <= tip - TIP_LAND && height >= root - 1e-3;
+                cut.then_some(OutlinePoint {
+                    along,
+                    q,
+                    foot,
+                    height,
+                })
+            })
+            .collect();
+        let unmeasured = measured.iter().filter(|m| m.is_none()).count();
+        Ok(OutlineSamples {
+            points: measured.into_iter().flatten().collect(),
+            unmeasured,
+            spacing,
+        })
+    }
+}
+
+/// Points of the pitch curve at equal arc steps, for each outline point's
+/// starting guess of its foot: the nearest of them.
+struct Coarse {
+    points: Vec<(f64, Point)>,
+    /// At least the largest distance between consecutive points, mm.
+    gap: f64,
+}
+
+impl Coarse {
+    fn new(work: &WorkGear<'_, '_>, (lo, hi): (f64, f64), step: f64) -> Self {
+        let m = ((hi - lo) / step).ceil() as usize;
+        let points: Vec<(f64, Point)> = (0..=m)
+            .map(|i| {
+                let s = lo + (hi - lo) * i as f64 / m as f64;
+                (s, work.curve.frame(s).p)
+            })
+            .collect();
+        let gap = points
+            .windows(2)
+            .map(|w| norm(sub(w[1].1, w[0].1)))
+            .fold(0.0, f64::max);
+        Coarse {
+            points,
+            gap: gap * (1.0 + 1e-9) + 1e-12,
+        }
+    }
+
+    /// Arc position of the first point nearest `q`. Exact, skipping
+    /// points: from a point at distance d the next k points are at least
+    /// d - k gap away, so none of them is nearer than the best b while
+    /// k gap <= d - b.
+    fn nearest(&self, q: Point) -> f64 {
+        let mut best = (f64::INFINITY, 0.0);
+        let mut i = 0;
+        while i < self.points.len() {
+            let (s, c) = self.points[i];
+            let d = norm(sub(c, q));
+            if d < best.0 {
+                best = (d, s);
+            }
+            let skip = ((d - best.0) / self.gap).floor();
+            i += if skip >= 2.0 { skip as usize } else { 1 };
+        }
+        best.1
+    }
 }
 
 /// Simulate `program` run with `cutter` and measure it against `outline`
@@ -321,64 +445,72 @@ pub fn simulate(
     outline: &BulgePolyline,
     spacing: f64,
 ) -> Result<CutCheck, MachiningError> {
+    check_program(program, cutter)?;
+    let samples = OutlineSamples::new(work, outline, spacing)?;
+    simulate_at(work, program, cutter, &samples)
+}
+
+/// Whether `program` can be simulated with `cutter`.
+fn check_program(program: &Program, cutter: Cutter<'_>) -> Result<(), MachiningError> {
     let matches = matches!(
         (program.method, cutter),
         (Method::Hobbing, Cutter::Hob(_)) | (Method::Shaping, Cutter::Shaper(_))
     );
-    if !matches || program.rows.len() < 2 || spacing.is_nan() || spacing <= 0.0 {
+    if !matches || program.rows.len() < 2 {
         return Err(MachiningError::Geometry(
-            "the simulation needs the program's own tool, two rows or more and a spacing > 0"
-                .into(),
+            "the simulation needs the program's own tool and two rows or more".into(),
         ));
     }
+    Ok(())
+}
+
+/// [`simulate`] at the outline points `samples` (made for this `work`).
+pub fn simulate_at(
+    work: &WorkGear<'_, '_>,
+    program: &Program,
+    cutter: Cutter<'_>,
+    samples: &OutlineSamples,
+) -> Result<CutCheck, MachiningError> {
+    check_program(program, cutter)?;
     let generator = work.generator().map_err(MachiningError::Geometry)?;
-    let rack = work.rack;
-    let p = rack.pitch();
-    let (first, last) = work.space_centres();
-    let (lo, hi) = (first - p / 2.0, last + p / 2.0);
-    let tip = rack.addendum * rack.module + work.shift;
-    let root = -rack.dedendum * rack.module + work.shift;
-    let points = outline_points(outline, spacing);
-    // Coarse feet on the pitch curve, for each point's starting guess.
-    let coarse: Vec<(f64, Point)> = {
-        let m = ((hi - lo) / (p / 16.0)).ceil() as usize;
-        (0..=m)
-            .map(|i| {
-                let s = lo + (hi - lo) * i as f64 / m as f64;
-                (s, work.curve.frame(s).p)
-            })
-            .collect()
-    };
-    let depths = form_depths(&rack, cutter);
+    let p = work.rack.pitch();
+    let (first, _) = work.space_centres();
+    let depths = form_depths(&work.rack, cutter);
     let zones = SpaceZones::new(work, &generator, first, depths);
     let window = program.reach_mm + p / 2.0;
     let placements = Placements::new(program, cutter);
-    let measured: Vec<Option<DeviationSample>> = points
-        .par_iter()
-        .map(|&(along, q)| {
-            let guess = coarse
+    // Consecutive points closer than this continue the previous walk.
+    let close = 4.0 * samples.spacing;
+    let measured: Vec<Vec<DeviationSample>> = samples
+        .points
+        .par_chunks(CHUNK)
+        .map(|chunk| {
+            let mut previous: Option<(Point, usize)> = None;
+            chunk
                 .iter()
-                .min_by(|a, b| norm(sub(a.1, q)).total_cmp(&norm(sub(b.1, q))))
-                .map_or(0.0, |c| c.0);
-            let (height, foot) = generator.height(q, guess);
-            if !(foot >= lo && foot <= hi) || height > tip - TIP_LAND || height < root - 1e-3 {
-                return None;
-            }
-            let (space, zone) = zones.locate(foot, height);
-            Some(DeviationSample {
-                along_mm: along,
-                point: q,
-                arc_mm: foot,
-                space,
-                zone,
-                deviation_mm: deviation(program, &placements, cutter, q, foot, window),
-            })
+                .map(|o| {
+                    let start = previous
+                        .filter(|(q, _)| norm(sub(*q, o.q)) <= close)
+                        .map(|(_, row)| row);
+                    let (d, row) =
+                        deviation(program, &placements, cutter, o.q, (o.foot, window), start);
+                    previous = Some((o.q, row));
+                    let (space, zone) = zones.locate(o.foot, o.height);
+                    DeviationSample {
+                        along_mm: o.along,
+                        point: o.q,
+                        arc_mm: o.foot,
+                        space,
+                        zone,
+                        deviation_mm: d,
+                    }
+                })
+                .collect()
         })
         .collect();
-    let unmeasured = measured.iter().filter(|m| m.is_none()).count();
-    let samples: Vec<DeviationSample> = measured.into_iter().flatten().collect();
+    let samples_out: Vec<DeviationSample> = measured.into_iter().flatten().collect();
     let extreme = |zone: Zone, sign: f64| {
-        samples
+        samples_out
             .iter()
             .filter(|s| s.zone == zone)
             .map(|s| sign * s.deviation_mm)
@@ -389,8 +521,8 @@ pub fn simulate(
         flank_gouge_mm: extreme(Zone::Flank, -1.0),
         fillet_stock_mm: extreme(Zone::Fillet, 1.0),
         fillet_gouge_mm: extreme(Zone::Fillet, -1.0),
-        samples,
-        unmeasured,
+        samples: samples_out,
+        unmeasured: samples.unmeasured,
         form_depth_mm: depths.0.min(depths.1),
     })
 }

@@ -39,6 +39,8 @@ enum Piece {
         side: f64,
         t0: f64,
         t1: f64,
+        /// sin and cos of -base.
+        back: (f64, f64),
     },
 }
 
@@ -116,10 +118,11 @@ impl Piece {
             }
             Piece::Involute {
                 rb,
-                base,
                 side,
                 t0,
                 t1,
+                back: (sb, cb),
+                ..
             } => {
                 // In the +side frame (mirrored for side -1) the flank is
                 // I(t) = R(base) rb (cos t + t sin t, -sin t + t cos t)
@@ -127,7 +130,7 @@ impl Piece {
                 // base tangent of parameter t lies rb (inv(gamma) + phi)
                 // from the involute along that normal.
                 let local = on_side(q, side);
-                let qq = rotate(local, -base);
+                let qq = [cb * local[0] - sb * local[1], sb * local[0] + cb * local[1]];
                 let rq = norm(qq);
                 let phi = qq[1].atan2(qq[0]);
                 let ends = [t0, t1].map(|t| {
@@ -181,6 +184,7 @@ impl Bounded {
                 side,
                 t0,
                 t1,
+                ..
             } => {
                 // Arc length along an involute from the base circle: rb t^2 / 2.
                 let t = ((t0 * t0 + t1 * t1) / 2.0).sqrt();
@@ -202,7 +206,9 @@ impl Bounded {
 /// |best|, into `best` (pieces whose disc is not nearer are skipped).
 fn nearest_into(pieces: &[Bounded], q: Point, best: &mut f64) {
     for b in pieces {
-        if norm(sub(q, b.centre)) - b.radius >= best.abs() {
+        let d = sub(q, b.centre);
+        let reach = b.radius + best.abs();
+        if d[0] * d[0] + d[1] * d[1] >= reach * reach {
             continue;
         }
         let d = b.piece.signed_distance(q);
@@ -334,6 +340,8 @@ pub struct ShaperCutter {
     form_roll: [f64; 2],
     /// cos and sin of the tooth angle 2 pi / z0.
     turn: (f64, f64),
+    /// sin and cos of -j 2 pi / z0 for tooth j in [-z0, z0] (at j + z0).
+    tooth_back: Vec<(f64, f64)>,
     pieces: Vec<Bounded>,
 }
 
@@ -419,6 +427,7 @@ impl ShaperCutter {
                     side: 1.0,
                     t0,
                     t1,
+                    back: (-base).sin_cos(),
                 },
                 Piece::Arc {
                     c,
@@ -478,6 +487,9 @@ impl ShaperCutter {
             form_radius,
             form_roll,
             turn: (gap.cos(), gap.sin()),
+            tooth_back: (-(teeth as i64)..=teeth as i64)
+                .map(|j| (-(j as f64) * gap).sin_cos())
+                .collect(),
             pieces: pieces.into_iter().map(Bounded::new).collect(),
         })
     }
@@ -502,7 +514,8 @@ impl ShaperCutter {
     pub fn signed_distance(&self, q: Point) -> f64 {
         let gap = TAU / self.teeth as f64;
         let j = (q[1].atan2(q[0]) / gap).round();
-        let local = rotate(q, -j * gap);
+        let (sj, cj) = self.tooth_back[(j as i64 + self.teeth as i64) as usize];
+        let local = [cj * q[0] - sj * q[1], sj * q[0] + cj * q[1]];
         let (c, s) = self.turn;
         let mut best = f64::INFINITY;
         // Tooth j, then j + 1 (the point turned back a tooth), then j - 1.
@@ -544,12 +557,14 @@ fn mirrored(piece: Piece) -> Piece {
             t0,
             t1,
             side,
+            back,
         } => Piece::Involute {
             rb,
             base,
             side: -side,
             t0,
             t1,
+            back,
         },
     }
 }
@@ -574,6 +589,7 @@ fn piece_point(piece: &Piece, f: f64) -> Point {
             side,
             t0,
             t1,
+            ..
         } => on_side(involute_point(rb, base, t0 + f * (t1 - t0)), side),
     }
 }
