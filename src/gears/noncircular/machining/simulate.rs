@@ -164,6 +164,16 @@ fn lower_bound(cutter: Cutter<'_>, z: Point) -> f64 {
     }
 }
 
+/// A lower bound of [`tool_distance`] at `z`, tighter than
+/// [`lower_bound`] (within 1.5 grid cells of the distance near the tool)
+/// and dearer.
+fn finer_bound(cutter: Cutter<'_>, z: Point) -> f64 {
+    match cutter {
+        Cutter::Hob(rack) => rack.distance_bound(z[0], z[1]),
+        Cutter::Shaper(shaper) => shaper.distance_bound(z),
+    }
+}
+
 /// Points of `outline` in order, at most `spacing` mm apart, with their
 /// distance along it.
 fn outline_points(outline: &BulgePolyline, spacing: f64) -> Vec<(f64, Point)> {
@@ -274,9 +284,10 @@ impl SpaceZones {
 /// Exact, with most rows skipped unevaluated: the signed distance is
 /// 1-Lipschitz in the tool frame, so a row whose tool-frame image of `q`
 /// lies z away from that of the last row evaluated in the same sweep
-/// (distance d there) is at least d - z from the tool, and at least as far
-/// as the tool's outer bound; a row whose bound is not below the smallest
-/// distance found so far cannot lower it. The walk starts at `start` (a
+/// (distance d there, or a lower bound of it) is at least d - z from the
+/// tool, and at least as far as the tool's outer bound and its grid bound
+/// (tried only when the others do not skip the row); a row whose bound is
+/// not below the smallest distance found so far cannot lower it. The walk starts at `start` (a
 /// row near the contact, such as the previous outline point's: the
 /// smallest distance found early lets the bound skip the most rows) or,
 /// without one, at the row of the foot, and goes outwards both ways.
@@ -306,6 +317,12 @@ fn deviation(
                 bound = bound.max(da - norm(sub(z, za)));
             }
             if bound >= best {
+                continue;
+            }
+            // The finer bound holds at z, so it anchors the next rows too.
+            let finer = finer_bound(cutter, z);
+            if finer >= best {
+                anchor = Some((z, finer));
                 continue;
             }
             let d = tool_distance(cutter, z);

@@ -13,6 +13,7 @@
 use crate::gears::involute::inv;
 use crate::gears::rack::{BasicRack, CutterTooth};
 use crate::geometry::vec2::{add_scaled, dot, norm, rotate, sub, Point};
+use rayon::prelude::*;
 use std::f64::consts::{PI, TAU};
 
 /// One smooth piece of a tool tooth's boundary.
@@ -218,6 +219,60 @@ fn nearest_into(pieces: &[Bounded], q: Point, best: &mut f64) {
     }
 }
 
+/// Cells of a tool's [`BoundGrid`] over one tooth.
+const BOUND_CELLS: f64 = 60_000.0;
+
+/// A lower bound of a tool's signed distance over one tooth, on a grid in
+/// the tooth's frame: per cell, the exact distance at the cell's centre
+/// less half the cell's diagonal (the distance is 1-Lipschitz, so the
+/// bound is nowhere in the cell above it); minus infinity off the grid.
+#[derive(Debug, Clone, PartialEq)]
+struct BoundGrid {
+    origin: Point,
+    cell: f64,
+    columns: usize,
+    rows: usize,
+    bounds: Vec<f64>,
+}
+
+impl BoundGrid {
+    /// The grid over [x.0, x.1] x [y.0, y.1] of the distance `sd`.
+    fn new(x: (f64, f64), y: (f64, f64), sd: &(dyn Fn(Point) -> f64 + Sync)) -> Self {
+        let cell = ((x.1 - x.0) * (y.1 - y.0) / BOUND_CELLS).sqrt();
+        let columns = ((x.1 - x.0) / cell).ceil() as usize;
+        let rows = ((y.1 - y.0) / cell).ceil() as usize;
+        // Half the diagonal, rounded up.
+        let half_diagonal = cell * 0.707_106_79 + 1e-12;
+        let bounds = (0..rows)
+            .into_par_iter()
+            .flat_map_iter(|r| {
+                (0..columns).map(move |c| {
+                    let centre = [x.0 + (c as f64 + 0.5) * cell, y.0 + (r as f64 + 0.5) * cell];
+                    sd(centre) - half_diagonal
+                })
+            })
+            .collect();
+        BoundGrid {
+            origin: [x.0, y.0],
+            cell,
+            columns,
+            rows,
+            bounds,
+        }
+    }
+
+    /// The bound at tooth-frame point `p`.
+    fn at(&self, p: Point) -> f64 {
+        let c = (p[0] - self.origin[0]) / self.cell;
+        let r = (p[1] - self.origin[1]) / self.cell;
+        if c >= 0.0 && r >= 0.0 && c < self.columns as f64 && r < self.rows as f64 {
+            self.bounds[r as usize * self.columns + c as usize]
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+}
+
 /// The hob's generating rack: the basic-rack cutter tooth repeated every
 /// pitch, its flanks carried up to the root line (gear dedendum above the
 /// pitch line, so the rack clears the gear's tip by the bottom clearance).
@@ -227,6 +282,7 @@ pub struct RackTool {
     tip: f64,
     offset: f64,
     pieces: Vec<Bounded>,
+    bound: BoundGrid,
 }
 
 impl RackTool {
@@ -291,12 +347,28 @@ impl RackTool {
                 n: [0.0, -1.0],
             },
         ];
-        RackTool {
+        let mut tool = RackTool {
             pitch,
             tip: -rack.dedendum * m,
             offset,
             pieces: pieces.into_iter().map(Bounded::new).collect(),
-        }
+            bound: BoundGrid::new((0.0, 0.0), (0.0, 0.0), &|_| 0.0),
+        };
+        // One tooth and the root line beside it, from the tip line to
+        // half a module beyond the root line.
+        let at = &|q: Point| tool.signed_distance(offset + q[0], q[1]);
+        let bound = BoundGrid::new((-pitch / 2.0, pitch / 2.0), (tool.tip, top + 0.5 * m), at);
+        tool.bound = bound;
+        tool
+    }
+
+    /// A lower bound of [`Self::signed_distance`] at rack point (u, v),
+    /// cheaper to get: below the tip line the distance to it, else the
+    /// tooth grid's bound (minus infinity off it).
+    pub fn distance_bound(&self, u: f64, v: f64) -> f64 {
+        let j = ((u - self.offset) / self.pitch).round();
+        let local = [u - self.offset - j * self.pitch, v];
+        (self.tip - v).max(self.bound.at(local))
     }
 
     /// The tip line's v, mm: the rack body lies at v above it.
@@ -343,6 +415,7 @@ pub struct ShaperCutter {
     /// sin and cos of -j 2 pi / z0 for tooth j in [-z0, z0] (at j + z0).
     tooth_back: Vec<(f64, f64)>,
     pieces: Vec<Bounded>,
+    bound: BoundGrid,
 }
 
 /// Why a shaper cutter cannot be made.
@@ -478,7 +551,7 @@ impl ShaperCutter {
             sweep: gap - bottoms[0] - bottoms[1],
             convex: true,
         });
-        Ok(ShaperCutter {
+        let mut cutter = ShaperCutter {
             teeth,
             pitch_radius: r0,
             base_radius: rb,
@@ -491,7 +564,30 @@ impl ShaperCutter {
                 .map(|j| (-(j as f64) * gap).sin_cos())
                 .collect(),
             pieces: pieces.into_iter().map(Bounded::new).collect(),
-        })
+            bound: BoundGrid::new((0.0, 0.0), (0.0, 0.0), &|_| 0.0),
+        };
+        // Tooth 0's sector, from half a module inside the root circle to
+        // the tip circle.
+        let half = ra * (gap / 2.0).sin() + 1e-9;
+        let at = &|q: Point| cutter.signed_distance(q);
+        let bound = BoundGrid::new((rf - 0.5 * m, ra), (-half, half), at);
+        cutter.bound = bound;
+        Ok(cutter)
+    }
+
+    /// Cutter-frame point `q` turned to the tooth nearest it by angle.
+    fn tooth_local(&self, q: Point) -> Point {
+        let gap = TAU / self.teeth as f64;
+        let j = (q[1].atan2(q[0]) / gap).round();
+        let (sj, cj) = self.tooth_back[(j as i64 + self.teeth as i64) as usize];
+        [cj * q[0] - sj * q[1], sj * q[0] + cj * q[1]]
+    }
+
+    /// A lower bound of [`Self::signed_distance`] at `q`, cheaper to get:
+    /// outside the tip circle the distance to it, else the tooth grid's
+    /// bound (minus infinity off it).
+    pub fn distance_bound(&self, q: Point) -> f64 {
+        (norm(q) - self.tip_circle).max(self.bound.at(self.tooth_local(q)))
     }
 
     /// Distance from the pitch point along the line of action to the
@@ -512,10 +608,7 @@ impl ShaperCutter {
 
     /// Signed distance from cutter-frame point q to the cutter body.
     pub fn signed_distance(&self, q: Point) -> f64 {
-        let gap = TAU / self.teeth as f64;
-        let j = (q[1].atan2(q[0]) / gap).round();
-        let (sj, cj) = self.tooth_back[(j as i64 + self.teeth as i64) as usize];
-        let local = [cj * q[0] - sj * q[1], sj * q[0] + cj * q[1]];
+        let local = self.tooth_local(q);
         let (c, s) = self.turn;
         let mut best = f64::INFINITY;
         // Tooth j, then j + 1 (the point turned back a tooth), then j - 1.
@@ -659,6 +752,41 @@ mod tests {
         assert!(d > 0.0 && d < 0.01, "{d}");
         assert!(ShaperCutter::new(&rack, 4, quarter, quarter).is_err());
         assert!(ShaperCutter::new(&rack, 34, 0.3, 0.3).is_err());
+    }
+
+    #[test]
+    fn grid_bounds_never_exceed_the_distance() {
+        let rack = BasicRack::iso53a(3.0);
+        let quarter = rack.pitch() / 4.0;
+        let shaper = ShaperCutter::new(&rack, 33, quarter + 0.02, quarter + 0.01).unwrap();
+        let cutter = rack.cutter(rack.pitch() / 2.0).unwrap();
+        let hob = RackTool::new(&rack, &cutter, 0.3);
+        let mut seed = 777u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut close_hob, mut close_shaper) = (0, 0);
+        for _ in 0..50_000 {
+            let q = rotate([40.0 + 16.0 * next(), 0.0], (next() - 0.5) * 0.8);
+            let (d, b) = (shaper.signed_distance(q), shaper.distance_bound(q));
+            // Outside the tip circle its distance is the bound, to the
+            // rounding of the tooth frame.
+            assert!(b <= d + 1e-12, "{q:?}: bound {b} above {d}");
+            close_shaper += usize::from(b > d - 0.06);
+            let (u, v) = ((next() - 0.5) * 40.0, (next() - 0.5) * 12.0);
+            let (d, b) = (hob.signed_distance(u, v), hob.distance_bound(u, v));
+            assert!(b <= d + 1e-12, "{u} {v}: bound {b} above {d}");
+            close_hob += usize::from(b > d - 0.06);
+        }
+        // On the grids (most of the sampled box) the bounds are within
+        // 1.5 cells (about 0.06 mm) of the distance.
+        assert!(
+            close_shaper > 25_000 && close_hob > 25_000,
+            "{close_shaper} {close_hob}"
+        );
     }
 
     #[test]
