@@ -153,6 +153,88 @@ fn a_poor_design_improves_a_lot() {
     assert!(v["table_5_12"].is_null());
 }
 
+/// The range of `figure` over the travel in the evaluation `which` of
+/// the report `v`.
+fn span(v: &Value, which: &str, figure: &str) -> f64 {
+    v[which]["spans"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["figure"] == figure)
+        .unwrap()["range"]
+        .as_f64()
+        .unwrap()
+}
+
+/// Optimise `text` in `dir`: exit code, stderr, report (None when it
+/// wrote nothing).
+fn optimise(dir: &Path, text: &str) -> (i32, String, Option<Value>) {
+    std::fs::write(dir.join("d.toml"), text).unwrap();
+    let (code, _, stderr) = common::run_bounded(
+        dir,
+        &["optimise", "d.toml", "--out", "out", "--quiet"],
+        LIMIT,
+    );
+    let out = dir.join("out");
+    (code, stderr, out.exists().then(|| report(&out)))
+}
+
+#[test]
+fn a_range_constraint_binds_and_one_the_start_breaks_is_refused() {
+    // Unconstrained, the poor design's optimum trades its lateral wheel
+    // motion for track change; bounded below that, the optimum keeps the
+    // bound and costs more track change.
+    let dir = common::design_dir();
+    let (code, stderr, free) = optimise(dir.path(), &poor_text());
+    assert!(code == 0 || code == 1, "{stderr}");
+    let free = free.unwrap();
+    let lateral = "wheel-centre lateral from rest";
+    let (start, unbounded) = (
+        span(&free, "initial", lateral),
+        span(&free, "optimum", lateral),
+    );
+    let bound = 0.5 * (start + unbounded);
+    assert!(unbounded > start + 5.0, "{start} -> {unbounded} mm");
+    let dir = common::design_dir();
+    let text = format!(
+        "{}max_range = {{ wheel-centre-lateral = {bound} }}\n",
+        poor_text()
+    );
+    let (code, stderr, bounded) = optimise(dir.path(), &text);
+    assert!(code == 0 || code == 1, "{stderr}");
+    let bounded = bounded.unwrap();
+    assert_eq!(bounded["max_range"][0]["figure"], "wheel-centre-lateral");
+    assert!(span(&bounded, "optimum", lateral) <= bound);
+    assert!(span(&bounded, "optimum_as_written", lateral) <= bound + 0.01);
+    let (initial, free_optimum, bounded_optimum) = (
+        objective(&bounded, "initial"),
+        objective(&free, "optimum"),
+        objective(&bounded, "optimum"),
+    );
+    assert!(
+        bounded_optimum < 0.5 * initial,
+        "{initial} -> {bounded_optimum}"
+    );
+    assert!(
+        bounded_optimum > free_optimum + 0.1,
+        "the bound did not bind: {bounded_optimum} against {free_optimum} mm"
+    );
+    // A bound the given hardpoints already break: exit 2, nothing written.
+    let dir = common::design_dir();
+    let text = format!(
+        "{}max_range = {{ wheel-centre-lateral = {} }}\n",
+        poor_text(),
+        0.5 * start
+    );
+    let (code, stderr, written) = optimise(dir.path(), &text);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("suspension.optimise") && stderr.contains("wheel-centre-lateral range"),
+        "{stderr}"
+    );
+    assert!(written.is_none());
+}
+
 #[test]
 fn a_bad_optimise_field_exits_2_naming_it_and_writes_nothing() {
     let cases = [
@@ -179,6 +261,14 @@ fn a_bad_optimise_field_exits_2_naming_it_and_writes_nothing() {
             "suspension.optimise.variables[0].point",
         ),
         ("colour = 1", "colour"),
+        (
+            "max_range = { colour = 1.0 }",
+            "suspension.optimise.max_range",
+        ),
+        (
+            "max_range = { camber = -1.0 }",
+            "suspension.optimise.max_range.camber",
+        ),
     ];
     for (line, field) in cases {
         let dir = common::design_dir();

@@ -267,6 +267,7 @@ pub struct RawOptimise {
     pub max_iterations: Option<i64>,
     pub simplex_step: Option<f64>,
     pub tolerance: Option<f64>,
+    pub max_range: Option<std::collections::BTreeMap<String, f64>>,
     pub variables: Option<Vec<RawVariable>>,
 }
 

@@ -95,6 +95,11 @@ pub fn json(design: &Design, o: &OptimiseOutcome) -> Value {
         "travel_mm": spec.travel,
         "poses": spec.poses,
         "max_link_change_mm": spec.max_link_change,
+        "max_range": spec.max_ranges.iter().map(|(figure, limit)| json!({
+            "figure": figure.name(),
+            "unit": figure.unit(),
+            "limit": limit,
+        })).collect::<Vec<_>>(),
         "solver": {
             "method": "Nelder-Mead (argmin)",
             "iterations": o.run.iterations,
@@ -141,6 +146,17 @@ pub fn markdown(design: &Design, o: &OptimiseOutcome) -> String {
         spec.variables.len(),
         spec.max_link_change,
     );
+    if !spec.max_ranges.is_empty() {
+        let bounds: Vec<String> = spec
+            .max_ranges
+            .iter()
+            .map(|(figure, limit)| format!("`{}` at most {limit} {}", figure.name(), figure.unit()))
+            .collect();
+        md.push_str(&format!(
+            "Constraints on the ranges over the travel: {}.\n\n",
+            bounds.join(", ")
+        ));
+    }
     md.push_str(&format!(
         "Solver: {} iterations of at most {}, {} evaluations, stopped: {}.\n\n",
         o.run.iterations, spec.max_iterations, o.run.evaluations, o.run.termination

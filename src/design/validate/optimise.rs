@@ -150,6 +150,7 @@ pub(super) fn optimise(
             max_iterations: DEFAULT_MAX_ITERATIONS,
             simplex_step: DEFAULT_SIMPLEX_STEP,
             tolerance: DEFAULT_TOLERANCE,
+            max_ranges: Vec::new(),
         }));
     };
     let objective = match raw.objective.as_deref() {
@@ -272,6 +273,7 @@ pub(super) fn optimise(
             out
         }
     };
+    let max_ranges = max_ranges(ctx, raw.max_range.as_ref())?;
     Ok(Some(OptimiseSpec {
         variables,
         objective,
@@ -281,5 +283,29 @@ pub(super) fn optimise(
         max_iterations,
         simplex_step,
         tolerance,
+        max_ranges,
     }))
+}
+
+/// `[suspension.optimise.max_range]`: figure name -> the largest range
+/// over the travel allowed, in the figure's unit.
+fn max_ranges(
+    ctx: &Ctx<'_>,
+    raw: Option<&std::collections::BTreeMap<String, f64>>,
+) -> Result<Vec<(Objective, f64)>> {
+    let mut out = Vec::new();
+    for (name, &limit) in raw.into_iter().flatten() {
+        let at = [K("suspension"), K("optimise"), K("max_range"), K(name)];
+        let Some(&(figure, _)) = Objective::ALL.iter().find(|(_, n)| n == name) else {
+            return Err(ctx.err(
+                &at[..3],
+                format!("a key {:?}", crate::error::excerpt(name)),
+                "keys \"wheel-centre-lateral\", \"track-change\", \"camber\" or \"bump-steer\" (the figure whose range over the travel is bounded)",
+            ));
+        };
+        let unit = figure.unit();
+        let limit = ctx.num(&at, limit, Range::open(0.0, 1000.0, unit))?;
+        out.push((figure, limit));
+    }
+    Ok(out)
 }

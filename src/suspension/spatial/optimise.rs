@@ -4,7 +4,8 @@
 //! it over the travel by the body formulation and measures an objective
 //! (a figure's range over the travel). Nelder-Mead (argmin) minimises it;
 //! an infeasible point (out of bounds, a link length changed too much, a
-//! pose that does not assemble) costs [`INFEASIBLE`].
+//! figure's range beyond its bound, a pose that does not assemble) costs
+//! [`INFEASIBLE`].
 //!
 //! Pure math: no I/O; progress goes to a caller's callback.
 
@@ -121,6 +122,18 @@ impl Objective {
         }
     }
 
+    /// The range (largest less smallest) of its figure over `figures`, in
+    /// its unit.
+    pub fn range(self, figures: &[Figures]) -> f64 {
+        let (lo, hi) = figures
+            .iter()
+            .map(|f| self.figure(f))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+        hi - lo
+    }
+
     /// The figure it takes the range of, in its unit.
     fn figure(self, f: &Figures) -> f64 {
         match self {
@@ -154,6 +167,9 @@ pub struct OptimiseSpec {
     /// Stop when the standard deviation of the simplex' costs falls below
     /// this (objective unit).
     pub tolerance: f64,
+    /// Constraints: the largest range over the travel allowed for each
+    /// listed figure, in its unit.
+    pub max_ranges: Vec<(Objective, f64)>,
 }
 
 /// Why a design point is infeasible.
@@ -387,16 +403,7 @@ impl<'a> Problem<'a> {
         let poses = march(&solver, &zs, STEP).map_err(assembly)?;
         let rest = march(&solver, &[0.0], STEP).map_err(assembly)?.remove(0);
         let figures: Vec<Figures> = poses.iter().map(|p| figures(&roles, p, &rest)).collect();
-        let objective = {
-            let o = self.spec.objective;
-            let (lo, hi) = figures
-                .iter()
-                .map(|f| o.figure(f))
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    (lo.min(v), hi.max(v))
-                });
-            hi - lo
-        };
+        let objective = self.spec.objective.range(&figures);
         if !objective.is_finite() {
             return Err(Infeasible::Assembly(
                 "a figure is not finite over the travel".into(),
@@ -412,8 +419,9 @@ impl<'a> Problem<'a> {
         })
     }
 
-    /// Whether an evaluation's values lie within the bounds and its link
-    /// lengths within the limit; the first violation else.
+    /// Whether an evaluation's values lie within the bounds, its link
+    /// lengths within the limit and its figures' ranges within theirs; the
+    /// first violation else.
     pub fn feasible(&self, e: &Evaluation) -> Result<(), String> {
         for (v, &value) in self.spec.variables.iter().zip(&e.values) {
             if !(v.bounds[0] <= value && value <= v.bounds[1]) {
@@ -428,6 +436,16 @@ impl<'a> Problem<'a> {
                 "a link length changes by {:.3} mm, more than {} mm",
                 e.link_change, self.spec.max_link_change
             ));
+        }
+        for &(figure, limit) in &self.spec.max_ranges {
+            let range = figure.range(&e.figures);
+            if range > limit {
+                return Err(format!(
+                    "the {} range over the travel is {range:.4} {unit}, more than {limit} {unit}",
+                    figure.name(),
+                    unit = figure.unit()
+                ));
+            }
         }
         Ok(())
     }
