@@ -9,8 +9,12 @@ have; R12 copies: AC1009, the same contours, open curves as POLYLINE);
 STEP with OpenCascade (STEPControl_Reader:
 no failed entity, every root transferred, BRepCheck_Analyzer valid, one
 solid, a named product); STL with trimesh (watertight, consistent winding,
-positive volume, no degenerate triangle); and a part's STEP and STL must
-agree in volume and bounding box within 0.5 %.
+positive volume, no degenerate triangle); a part's STEP and STL must
+agree in volume and bounding box within 0.5 %; machining programs: the CSV
+table with Python's csv module (a name and a unit per column, every field
+a finite number, the roll increasing) and the G-code-like program (blocks
+numbered in sequence, words a letter and a number, M30, every axis word
+equal to its table row to the precision printed).
 
 usage: check_outputs.py [--expect-failure] OUTPUT_DIR [OUTPUT_DIR ...]
 Prints one line per check and a closing 'N passed, N failed' line; exits 1
@@ -19,6 +23,7 @@ when a check fails (or, with --expect-failure, when none does).
 
 import json
 import os
+import re
 import sys
 
 import ezdxf
@@ -240,7 +245,6 @@ def check_step(path):
     from OCP.BRepBndLib import BRepBndLib
     from OCP.TopExp import TopExp_Explorer
     from OCP.TopAbs import TopAbs_SOLID
-    import re
     problems = []
     reader = STEPControl_Reader()
     if reader.ReadFile(path) != IFSelect_RetDone:
@@ -290,6 +294,81 @@ def compare(step, stl):
     return problems
 
 
+def read_program_csv(path):
+    """A machining table read by Python's csv module: (columns, units,
+    rows of floats), or problems."""
+    import csv
+    import math
+    problems = []
+    with open(path, newline="") as f:
+        table = list(csv.reader(f))
+    if len(table) < 3:
+        return ["fewer than two header rows and one position"], None
+    columns, units, rows = table[0], table[1], []
+    if len(units) != len(columns):
+        problems.append("%d units for %d columns" % (len(units), len(columns)))
+    for k, row in enumerate(table[2:], start=3):
+        if len(row) != len(columns):
+            problems.append("row %d has %d fields, the header %d" % (k, len(row), len(columns)))
+            break
+        try:
+            values = [float(v) for v in row]
+        except ValueError:
+            problems.append("row %d: a field that is not a number" % k)
+            break
+        if not all(math.isfinite(v) for v in values):
+            problems.append("row %d: a field that is not finite" % k)
+            break
+        rows.append(values)
+    if "roll" in columns and rows:
+        roll = [r[columns.index("roll")] for r in rows]
+        if any(b <= a for a, b in zip(roll, roll[1:])):
+            problems.append("the roll column does not increase")
+    return problems, (columns, units, rows)
+
+
+def check_program(path, table):
+    """A G-code-like program: every block numbered in sequence, words a
+    letter and a number, the axis moves equal to the CSV table's rows to
+    the precision printed (the two files of one program must agree)."""
+    problems = []
+    blocks = []
+    ended = False
+    for k, line in enumerate(open(path, encoding="ascii", errors="replace").read().splitlines(), start=1):
+        line = line.strip()
+        if not line or line == "%" or (line.startswith("(") and line.endswith(")")):
+            continue
+        if line == "M30":
+            ended = True
+            continue
+        words = line.split()
+        if not all(re.fullmatch(r"[A-Z]-?[0-9]+(\.[0-9]+)?", w) for w in words):
+            problems.append("line %d: a word that is not a letter and a number" % k)
+            break
+        if words[0].startswith("N"):
+            if int(words[0][1:]) != len(blocks) + 1:
+                problems.append("line %d: block %s out of sequence" % (k, words[0]))
+                break
+            blocks.append({w[0]: w[1:] for w in words[1:]})
+    if not ended:
+        problems.append("no M30 end of program")
+    if table is None:
+        return problems
+    columns, _, rows = table
+    if len(blocks) != len(rows):
+        problems.append("%d blocks, the CSV has %d rows" % (len(blocks), len(rows)))
+        return problems
+    for k, (block, row) in enumerate(zip(blocks, rows), start=1):
+        for axis, text in block.items():
+            if axis not in columns:
+                continue
+            decimals = len(text.split(".")[1]) if "." in text else 0
+            if abs(float(text) - row[columns.index(axis)]) > 0.6 * 10.0 ** -decimals:
+                problems.append("block N%d: %s%s, the CSV %s" % (k, axis, text, row[columns.index(axis)]))
+                return problems
+    return problems
+
+
 def check_dir(root):
     results = []
     manifest_path = os.path.join(root, "manifest.json")
@@ -321,6 +400,11 @@ def check_dir(root):
                     results.append((path, [] if sheet.get("id") == part.get("id") else ["data sheet names %r, not the part" % sheet.get("id")]))
                 except ValueError as e:
                     results.append((path, ["not JSON: %s" % e]))
+            elif fmt.endswith("-csv"):
+                problems, figures["table " + fmt[: -len("-csv")]] = read_program_csv(path)
+                results.append((path, problems))
+            elif fmt.endswith("-gcode"):
+                results.append((path, check_program(path, figures.get("table " + fmt[: -len("-gcode")]))))
             elif fmt == "datasheet-md":
                 text = open(path).read()
                 results.append((path, [] if text.startswith("# Data sheet: %s" % part.get("id")) else ["not the part's data sheet"]))

@@ -30,6 +30,9 @@ done
 "$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken
 # A layout drawing with one joint circle moved 1 mm: the layout check alone must catch it.
 "$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken-layout
+# Machining programs: a G-code block whose X disagrees with its CSV table,
+# a table field that is not a number.
+"$work/venv/bin/python" tools/interop/check_outputs.py --expect-failure tests/fixtures/interop-broken-machining
 "$work/venv/bin/python" tools/interop/check_outputs.py "${dirs[@]}"
 # Every STEP through OpenCascade: one solid, BRepCheck_Analyzer and
 # BRepAlgoAPI_Check valid, read + transfer within the budget (1 s, best of
