@@ -125,18 +125,31 @@ impl ToothedBevel<'_> {
             let q = f.point(psi);
             ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
         };
+        // Golden section, one new point per step: the bracket shrinks to
+        // 0.618^GOLDEN_STEPS of its width; an error in psi moves the gap
+        // only to second order at the nearest point.
         let ratio = (5f64.sqrt() - 1.0) / 2.0;
-        for _ in 0..60 {
-            let (c, e) = (b - ratio * (b - a), a + ratio * (b - a));
-            if gap(c) < gap(e) {
-                b = e;
+        let (mut c, mut e) = (b - ratio * (b - a), a + ratio * (b - a));
+        let (mut gc, mut ge) = (gap(c), gap(e));
+        for _ in 0..GOLDEN_STEPS {
+            if gc < ge {
+                (b, e, ge) = (e, c, gc);
+                c = b - ratio * (b - a);
+                gc = gap(c);
             } else {
-                a = c;
+                (a, c, gc) = (c, e, ge);
+                e = a + ratio * (b - a);
+                ge = gap(e);
             }
         }
         length * gap(0.5 * (a + b))
     }
 }
+
+/// Golden-section steps of the nearest-point search on a flank (the
+/// bracket, 5 % of the flank's roll range, shrinks by 0.618 per step: to
+/// 3e-11 of it after 50).
+const GOLDEN_STEPS: usize = 50;
 
 fn rotate(p: [f64; 3], angle: f64) -> [f64; 3] {
     let (s, c) = angle.sin_cos();
