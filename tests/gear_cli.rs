@@ -238,4 +238,14 @@ fn a_bevel_pair_builds_both_members_with_their_checks() {
     assert_eq!(code, 2);
     assert!(stderr.contains("--face-width"), "{stderr}");
     assert!(!dir.path().join("h").exists());
+    // A pinion with no room below its cone feet for a 5 mm bore: refused,
+    // not drawn with a section that crosses itself.
+    let small = dir.path().join("s");
+    let (code, _, stderr) = gear("bevel", "--module 1 --teeth 12 --mate-teeth 13", &small);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--teeth") && stderr.contains("room for a bore of at least 5 mm"),
+        "{stderr}"
+    );
+    assert!(!small.exists());
 }

@@ -15,12 +15,20 @@ use crate::pipeline::analysis::Check;
 use crate::pipeline::Part;
 use std::collections::BTreeMap;
 
+/// Smallest bore radius a bevel blank is given where its wall allows, mm.
+pub const MIN_BORE_RADIUS: f64 = 5.0;
+/// Smallest bore radius a bevel blank may have at all, mm (a 5 mm bore);
+/// a pair whose wall leaves less is refused.
+pub const BORE_RADIUS_FLOOR: f64 = 2.5;
+
 /// The blank's half-section in (axial z, radius r), z from the crown plane
 /// towards the pitch apex: crown, toe (face cone), front-cone foot, bore
 /// front, bore back, back face, back-cone foot. Depths below the root are
 /// 1.5 whole depths; the back face sits half a face width behind the
-/// back-cone foot; the bore is a quarter of the pitch diameter (at least
-/// 5 mm): stated assumptions for a turned blank.
+/// back-cone foot; the bore's radius is a quarter of the pitch diameter (at
+/// least [`MIN_BORE_RADIUS`]), less where that leaves under half a whole
+/// depth of wall below the cones' feet: stated assumptions for a turned
+/// blank.
 pub fn section(
     g: &BevelGear,
     face_width: f64,
@@ -43,7 +51,10 @@ pub fn section(
         crown[1] + heel_depth * inward[1],
     ];
     let back = back_cone[0] - 0.5 * face_width;
-    let bore = (0.25 * g.pitch_diameter).max(5.0);
+    let foot = front[1].min(back_cone[1]);
+    let bore = (0.25 * g.pitch_diameter)
+        .max(MIN_BORE_RADIUS)
+        .min(foot - 0.5 * whole_depth);
     vec![
         crown,
         toe,
@@ -124,6 +135,18 @@ pub(crate) fn gear(
             false,
             format!("{id}: a blank section that crosses the axis"),
             "a pair whose blank leaves room for the bore",
+        ));
+    }
+    let bore = points[3][1];
+    if bore < BORE_RADIUS_FLOOR {
+        return Err(refuse(
+            false,
+            format!(
+                "{id}: room below the blank's cone feet ({:.3} mm diameter) for a bore of {:.3} mm diameter only (half a whole depth of wall)",
+                2.0 * points[2][1].min(points[6][1]),
+                2.0 * bore
+            ),
+            "a pair whose blank leaves room for a bore of at least 5 mm diameter (a larger module or more teeth)",
         ));
     }
     if signed_area(&points) < 0.0 {
