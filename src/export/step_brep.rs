@@ -802,26 +802,28 @@ pub(super) fn file(name: &str, mut e: Entities, faces: &[usize]) -> String {
 }
 
 #[cfg(test)]
+/// Whether every edge of the STEP `text` is used exactly twice, once each
+/// way (a closed shell): for the tests of every STEP writer.
+pub(crate) fn edges_paired_in(text: &str) -> bool {
+    let mut uses: std::collections::HashMap<String, (usize, usize)> = Default::default();
+    for line in text.lines() {
+        if let Some(rest) = line.split_once("=ORIENTED_EDGE('',*,*,") {
+            let (edge, flag) = rest.1.split_once(',').unwrap();
+            let entry = uses.entry(edge.to_string()).or_default();
+            if flag.starts_with(".T.") {
+                entry.0 += 1;
+            } else {
+                entry.1 += 1;
+            }
+        }
+    }
+    !uses.is_empty() && uses.values().all(|&(t, f)| t == 1 && f == 1)
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
     use crate::export::step_fit::Run;
-
-    /// Every edge is used exactly twice, once each way (a closed shell).
-    fn edges_paired(text: &str) -> bool {
-        let mut uses: std::collections::HashMap<String, (usize, usize)> = Default::default();
-        for line in text.lines() {
-            if let Some(rest) = line.split_once("=ORIENTED_EDGE('',*,*,") {
-                let (edge, flag) = rest.1.split_once(',').unwrap();
-                let entry = uses.entry(edge.to_string()).or_default();
-                if flag.starts_with(".T.") {
-                    entry.0 += 1;
-                } else {
-                    entry.1 += 1;
-                }
-            }
-        }
-        !uses.is_empty() && uses.values().all(|&(t, f)| t == 1 && f == 1)
-    }
 
     #[test]
     fn a_prism_has_one_face_per_run_between_corners_and_curvature_jumps() {
@@ -845,7 +847,7 @@ mod tests {
         outline.bulges[4] = -0.2;
         let hole = BulgePolyline::circle([4.0, 4.0], 1.0).reversed();
         let (text, counts) = prism("p", &outline, &[&hole], 3.0, &Frame::IDENTITY).unwrap();
-        assert!(edges_paired(&text));
+        assert!(edges_paired_in(&text));
         assert_eq!(text.matches("MANIFOLD_SOLID_BREP(").count(), 1);
         // The rounded corner joins its straight side without a corner but
         // with a curvature jump: a plane and a cylinder; the wave's two
@@ -991,7 +993,7 @@ mod tests {
         bulges.push(0.0);
         let outline = BulgePolyline { points, bulges };
         let (text, counts) = prism("f", &outline, &[], 2.0, &Frame::IDENTITY).unwrap();
-        assert!(edges_paired(&text));
+        assert!(edges_paired_in(&text));
         // The 40 arcs of smoothly growing curvature are one B-spline face;
         // the reversed arc after the curvature jump a cylinder.
         assert_eq!(counts.splines, 1, "{counts:?}");
@@ -1048,7 +1050,7 @@ mod tests {
             [5.0, 9.0],
         ];
         let (text, counts) = revolution("r", &profile).unwrap();
-        assert!(edges_paired(&text));
+        assert!(edges_paired_in(&text));
         assert_eq!((counts.planes, counts.cylinders, counts.cones), (2, 2, 1));
         assert!(revolution("r", &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]).is_err());
     }

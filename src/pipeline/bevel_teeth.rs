@@ -291,7 +291,7 @@ pub fn write(
 mod tests {
     use super::*;
     use crate::export::step_bevel::FIT_TARGET;
-    use std::collections::HashMap;
+    use crate::export::step_brep::edges_paired_in;
 
     /// A gear of `teeth` with its root `below` the base cone or above it,
     /// and its section (the proportions of the blank's).
@@ -334,22 +334,6 @@ mod tests {
         (spec, section, apex)
     }
 
-    fn edges_paired(text: &str) -> bool {
-        let mut uses: HashMap<String, (usize, usize)> = HashMap::new();
-        for line in text.lines() {
-            if let Some(rest) = line.split_once("=ORIENTED_EDGE('',*,*,") {
-                let (edge, flag) = rest.1.split_once(',').unwrap();
-                let entry = uses.entry(edge.to_string()).or_default();
-                if flag.starts_with(".T.") {
-                    entry.0 += 1;
-                } else {
-                    entry.1 += 1;
-                }
-            }
-        }
-        !uses.is_empty() && uses.values().all(|&(t, f)| t == 1 && f == 1)
-    }
-
     #[test]
     fn toothed_bevel_is_closed_with_flanks_on_the_spherical_involute() {
         for (teeth, below) in [(40, false), (13, true)] {
@@ -366,7 +350,7 @@ mod tests {
             };
             assert_eq!(below, spec.root_angle < flank.base);
             let (text, counts) = toothed("t", &g).unwrap();
-            assert!(edges_paired(&text), "{teeth}");
+            assert!(edges_paired_in(&text), "{teeth}");
             let per_tooth = if below { 6 } else { 4 };
             assert_eq!(counts.total(), per_tooth * teeth as usize + 6, "{counts:?}");
             assert_eq!(counts.splines, 2 * teeth as usize);
