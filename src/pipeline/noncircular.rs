@@ -260,24 +260,29 @@ fn build_pair(
 }
 
 /// Poses of each roll at a centre-distance limit.
-const OFFSET_ROLL_STEPS: usize = 401;
+pub(crate) const OFFSET_ROLL_STEPS: usize = 401;
 
-/// Roll `real` at each non-zero limit of the design's
-/// `clearance.center_distance_tolerance_mm`.
+/// The non-zero limits of the design's
+/// `clearance.center_distance_tolerance_mm` (none without a clearance
+/// section), mm.
+pub(crate) fn centre_distance_offsets(design: &Design) -> Vec<f64> {
+    let limits = design
+        .clearance
+        .as_ref()
+        .map_or([0.0, 0.0], |c| c.center_distance_tolerance);
+    limits.into_iter().filter(|e| *e != 0.0).collect()
+}
+
+/// Roll `real` at each of the design's [`centre_distance_offsets`].
 pub(crate) fn offset_rolls(
     design: &Design,
     real: &(Contour, Contour),
     law: &dyn crate::gears::transmission::Transmission,
     settings: &VerifySettings,
 ) -> Vec<OffsetRoll> {
-    let limits = design
-        .clearance
-        .as_ref()
-        .map_or([0.0, 0.0], |c| c.center_distance_tolerance);
-    limits
-        .iter()
-        .filter(|e| **e != 0.0)
-        .map(|&e| roll_offset(real, law, settings, e, OFFSET_ROLL_STEPS))
+    centre_distance_offsets(design)
+        .into_iter()
+        .map(|e| roll_offset(real, law, settings, e, OFFSET_ROLL_STEPS))
         .collect()
 }
 

@@ -320,8 +320,8 @@ pub(crate) fn pins_check(
     }
 }
 
-/// The re-read ring against the placed `planet` at the housing's
-/// centre-distance limits (none without a clearance section).
+/// The re-read ring against the placed `planet` at the design's
+/// centre-distance limits (`noncircular::centre_distance_offsets`).
 fn offset_rolls(
     design: &Design,
     ring: &BulgePolyline,
@@ -330,21 +330,16 @@ fn offset_rolls(
     law: &ConstantRatio,
     limits: &Limits,
 ) -> Vec<OffsetRoll> {
-    let offsets = design
-        .clearance
-        .as_ref()
-        .map_or([0.0, 0.0], |c| c.center_distance_tolerance);
-    offsets
-        .iter()
-        .filter(|e| **e != 0.0)
-        .map(|&e| {
+    super::noncircular::centre_distance_offsets(design)
+        .into_iter()
+        .map(|e| {
             let m = mesh_check::check(
                 ring,
                 planet,
                 a + e,
                 law,
                 &Limits {
-                    steps: 401,
+                    steps: super::noncircular::OFFSET_ROLL_STEPS,
                     ..*limits
                 },
             );
