@@ -22,6 +22,7 @@
 
 use super::step_brep::Frame;
 use super::step_brep::{band, file, integers, real, reals, references, Entities, FaceCounts};
+use crate::math::bspline::{basis, MAX_ORDER};
 use nalgebra::DMatrix;
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -203,30 +204,6 @@ fn full_knots(knots: &[f64], multiplicities: &[usize]) -> Vec<f64> {
         .zip(multiplicities)
         .flat_map(|(&k, &m)| std::iter::repeat_n(k, m))
         .collect()
-}
-
-/// The knot span of `u` in the full knot vector `t` of a curve of `count`
-/// control points, and the `degree + 1` basis functions not zero there.
-fn basis(t: &[f64], degree: usize, count: usize, u: f64) -> (usize, Vec<f64>) {
-    let mut span = degree;
-    while span + 1 < count && u >= t[span + 1] {
-        span += 1;
-    }
-    let mut n = vec![0.0; degree + 1];
-    let (mut left, mut right) = (vec![0.0; degree + 1], vec![0.0; degree + 1]);
-    n[0] = 1.0;
-    for j in 1..=degree {
-        left[j] = u - t[span + 1 - j];
-        right[j] = t[span + j] - u;
-        let mut saved = 0.0;
-        for r in 0..j {
-            let temp = n[r] / (right[r + 1] + left[j - r]);
-            n[r] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
-        }
-        n[j] = saved;
-    }
-    (span, n)
 }
 
 /// The quintic B-spline through `f(a)` and `f(b)` fitted to `f` on
@@ -795,6 +772,13 @@ pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), 
                 .map_err(|_| format!("#{id}: bad degree"))
         };
         let (du, dv) = (degree(a[1])?, degree(a[2])?);
+        if du.max(dv) >= MAX_ORDER {
+            return Err(format!(
+                "#{id}: degree {} (at most {})",
+                du.max(dv),
+                MAX_ORDER - 1
+            ));
+        }
         let rows: Vec<Vec<[f64; 3]>> = items(a[3])
             .into_iter()
             .map(|row| items(row).into_iter().map(point).collect())

@@ -1,6 +1,8 @@
-//! Numerical building blocks: jets (dual numbers), splines, quadrature,
+//! Numerical building blocks: jets (dual numbers), splines and B-spline
+//! bases, quadrature,
 //! law expressions and named tolerances. Imports nothing above it.
 
+pub mod bspline;
 pub mod expr;
 pub mod jet;
 pub mod quadrature;

@@ -7,6 +7,7 @@
 //! squares with a knot on every `stride`-th row, so that each knot interval
 //! averages `stride` rows.
 
+use super::bspline::basis_in_span;
 use super::spline::CubicSpline;
 use nalgebra::{DMatrix, DVector};
 
@@ -109,21 +110,8 @@ fn basis_at(knots: &[f64], period: f64, span: usize, x: f64) -> [f64; 4] {
         let turns = k.div_euclid(count);
         knots[k.rem_euclid(count) as usize] + turns as f64 * period
     };
-    let i = span as isize;
-    let mut left = [0.0; 4];
-    let mut right = [0.0; 4];
-    let mut n = [1.0, 0.0, 0.0, 0.0];
-    for j in 1..4 {
-        left[j] = x - knot(i + 1 - j as isize);
-        right[j] = knot(i + j as isize) - x;
-        let mut saved = 0.0;
-        for r in 0..j {
-            let temp = n[r] / (right[r + 1] + left[j - r]);
-            n[r] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
-        }
-        n[j] = saved;
-    }
+    let mut n = [0.0; 4];
+    basis_in_span(knot, span as isize, x, &mut n);
     n
 }
 
