@@ -299,300 +299,452 @@ const R_LOW: usize = 3;
 const L_ROOT: usize = 4;
 const R_ROOT: usize = 5;
 
+/// What every tooth repeats, in tooth 0's place: the fitted flank curves
+/// at the heel, which way their surfaces face, and the corner points.
+struct ToothPattern {
+    /// Angular pitch, rad.
+    pitch: f64,
+    /// Half the angle the tooth spans at the root and at the tip, rad.
+    root_half: f64,
+    /// Whether the root lies below the base cone (radial faces there).
+    radial: bool,
+    /// Left and right flank curves at the heel.
+    curves: [Curve; 2],
+    /// Whether each flank's surface normal points out of the tooth.
+    senses: [bool; 2],
+    /// The heel corners, indexed as [`ToothVertices`].
+    corners: [[f64; 3]; 6],
+    /// The left curve's largest distance from the exact flank, mm.
+    deviation: f64,
+}
+
+impl ToothPattern {
+    /// Tooth 0 of `gear`, or why its teeth or section cannot be made.
+    fn new(gear: &ToothedBevel) -> Result<Self, String> {
+        let z = gear.teeth as usize;
+        let pitch = 2.0 * PI / z as f64;
+        let f = gear.flank;
+        let (psi_low, psi_tip) = f.rolls();
+        let low = f.point(psi_low);
+        let tip = f.point(psi_tip);
+        let (root_half, tip_half) = (-low[1].atan2(low[0]), -tip[1].atan2(tip[0]));
+        if tip_half <= 0.0 || root_half >= pitch / 2.0 || z < 2 {
+            return Err(format!(
+                "the bevel teeth ({z} teeth) are pointed or their spaces close"
+            ));
+        }
+        let section = gear.section;
+        let area: f64 = (0..7)
+            .map(|i| {
+                let (p, q) = (section[i], section[(i + 1) % 7]);
+                p[1] * q[0] - q[1] * p[0]
+            })
+            .sum();
+        if area <= 0.0 {
+            return Err(
+                "the bevel's half-section must run counter-clockwise in (r, z)".to_string(),
+            );
+        }
+        let heel_flank = |psi: f64| gear.heel(f.point(psi));
+        let (left, deviation) = fit(&heel_flank, (psi_low, psi_tip), FIT_TARGET)?;
+        let right = Curve {
+            points: left.points.iter().map(|&p| mirror(p)).collect(),
+            ..left.clone()
+        };
+        let corners = [
+            left.points[0],
+            left.points[left.points.len() - 1],
+            right.points[right.points.len() - 1],
+            right.points[0],
+            gear.heel(unit(gear.root_angle, -root_half)),
+            gear.heel(unit(gear.root_angle, root_half)),
+        ];
+        let left_phi = (-root_half - tip_half) / 2.0;
+        let senses = [
+            outward_sense(gear, &left, [left_phi.sin(), -left_phi.cos(), 0.0]),
+            outward_sense(gear, &right, [left_phi.sin(), left_phi.cos(), 0.0]),
+        ];
+        Ok(ToothPattern {
+            pitch,
+            root_half,
+            radial: gear.root_angle < f.base(),
+            curves: [left, right],
+            senses,
+            corners,
+            deviation,
+        })
+    }
+
+    /// The heel corners of tooth `k`.
+    fn corners_of(&self, k: usize) -> [[f64; 3]; 6] {
+        self.corners.map(|p| rotate(p, k as f64 * self.pitch))
+    }
+
+    /// The rays from heel to toe that the tooth's faces share: the flanks'
+    /// ends, and the radial faces' root ends where there are some.
+    fn ray_count(&self) -> usize {
+        if self.radial {
+            6
+        } else {
+            4
+        }
+    }
+
+    /// The vertices from which the root arcs start and at which they end:
+    /// the radial faces' root ends, or the flanks' lower ends.
+    fn root_ends(&self) -> [usize; 2] {
+        if self.radial {
+            [L_ROOT, R_ROOT]
+        } else {
+            [L_LOW, R_LOW]
+        }
+    }
+}
+
+/// The unit direction at polar angle `gamma` and azimuth `phi`.
+fn unit(gamma: f64, phi: f64) -> [f64; 3] {
+    [
+        gamma.sin() * phi.cos(),
+        gamma.sin() * phi.sin(),
+        gamma.cos(),
+    ]
+}
+
+/// Whether the surface of the flank with heel curve `curve` (parameters
+/// heel to toe, then up the profile) has its normal on the side of
+/// `outward` (out of the tooth).
+fn outward_sense(gear: &ToothedBevel, curve: &Curve, outward: [f64; 3]) -> bool {
+    let mid = 0.5 * (curve.knots[0] + curve.knots[curve.knots.len() - 1]);
+    let h = 1e-3 * (curve.knots[curve.knots.len() - 1] - curve.knots[0]);
+    let x = curve.eval(mid);
+    let (x0, x1) = (curve.eval(mid - h), curve.eval(mid + h));
+    let du = {
+        let t = gear.toe(x);
+        [t[0] - x[0], t[1] - x[1], t[2] - x[2]]
+    };
+    let dv = [x1[0] - x0[0], x1[1] - x0[1], x1[2] - x0[2]];
+    let n = [
+        du[1] * dv[2] - du[2] * dv[1],
+        du[2] * dv[0] - du[0] * dv[2],
+        du[0] * dv[1] - du[1] * dv[0],
+    ];
+    n[0] * outward[0] + n[1] * outward[1] + n[2] * outward[2] > 0.0
+}
+
+/// One flank's STEP surface, its heel and toe curve edges and its lower
+/// and tip rays.
+struct FlankFace {
+    surface: usize,
+    ends: [usize; 2],
+    rays: [usize; 2],
+}
+
+/// The edges of one tooth's faces.
+struct ToothEdges {
+    /// Heel-to-toe rays, indexed as [`ToothVertices`].
+    rays: Vec<usize>,
+    /// Left and right flank.
+    flanks: [FlankFace; 2],
+    /// Tip arcs at heel and toe (tooth 0's split in two at azimuth 0).
+    tips: [Vec<usize>; 2],
+    /// Radial lines at heel and toe, left and right (unused without radial
+    /// faces).
+    radials: [[usize; 2]; 2],
+}
+
+/// The edges and vertices of every tooth and root: the tooth faces' and
+/// the heel and toe profiles' edges.
+struct Skeleton {
+    /// Per tooth.
+    teeth: Vec<ToothEdges>,
+    /// Root arcs at heel and toe from tooth k's right end to tooth k + 1's
+    /// left end.
+    roots: Vec<[usize; 2]>,
+    /// Vertices at the middle of tooth 0's tip, heel and toe.
+    middle: [usize; 2],
+    /// That heel vertex's point.
+    middle_heel: [f64; 3],
+}
+
+impl Skeleton {
+    /// Every tooth's vertices and edges, written into `e`.
+    fn new(e: &mut Entities, gear: &ToothedBevel, pattern: &ToothPattern) -> Self {
+        let z = gear.teeth as usize;
+        let section = gear.section;
+        // Heel and toe arc circles at a polar angle.
+        let circle_at = |e: &mut Entities, gamma: f64, at: [f64; 2]| {
+            let t = gear.ray(at, gamma);
+            e.circle([0.0, 0.0, gear.apex - t * gamma.cos()], t * gamma.sin())
+        };
+        let root_circles = [
+            circle_at(e, gear.root_angle, section[0]),
+            circle_at(e, gear.root_angle, section[1]),
+        ];
+        let tip_circles = [
+            circle_at(e, gear.face_angle, section[0]),
+            circle_at(e, gear.face_angle, section[1]),
+        ];
+        let vertices: Vec<ToothVertices> = (0..z)
+            .map(|k| {
+                let heel = pattern.corners_of(k);
+                ToothVertices {
+                    heel: heel.map(|p| e.vertex(p)),
+                    toe: heel.map(|p| e.vertex(gear.toe(p))),
+                }
+            })
+            .collect();
+        let middle_heel = gear.heel(unit(gear.face_angle, 0.0));
+        let middle = [e.vertex(middle_heel), e.vertex(gear.toe(middle_heel))];
+        let teeth = vertices
+            .iter()
+            .enumerate()
+            .map(|(k, v)| tooth_edges(e, gear, pattern, k, v, middle, tip_circles))
+            .collect();
+        let start = pattern.root_ends();
+        let roots = (0..z)
+            .map(|k| {
+                let (a, b) = (&vertices[k], &vertices[(k + 1) % z]);
+                [
+                    e.edge(a.heel[start[1]], b.heel[start[0]], root_circles[0], true),
+                    e.edge(a.toe[start[1]], b.toe[start[0]], root_circles[1], true),
+                ]
+            })
+            .collect();
+        Skeleton {
+            teeth,
+            roots,
+            middle,
+            middle_heel,
+        }
+    }
+}
+
+/// Tooth `k`'s rays, flank surfaces with their heel and toe curves, tip
+/// arcs and radial lines.
+fn tooth_edges(
+    e: &mut Entities,
+    gear: &ToothedBevel,
+    pattern: &ToothPattern,
+    k: usize,
+    v: &ToothVertices,
+    middle: [usize; 2],
+    tip_circles: [usize; 2],
+) -> ToothEdges {
+    let angle = k as f64 * pattern.pitch;
+    let heel_points = pattern.corners_of(k);
+    let rays: Vec<usize> = (0..pattern.ray_count())
+        .map(|i| {
+            let line = e.line(heel_points[i], gear.toe(heel_points[i]));
+            e.edge(v.heel[i], v.toe[i], line, true)
+        })
+        .collect();
+    let flanks = [(0, L_LOW, L_TIP), (1, R_LOW, R_TIP)].map(|(side, lo, hi)| {
+        let curve = &pattern.curves[side];
+        let heel_row: Vec<[f64; 3]> = curve.points.iter().map(|&p| rotate(p, angle)).collect();
+        let rows = [
+            heel_row.iter().map(|&p| e.cartesian(p)).collect::<Vec<_>>(),
+            heel_row
+                .iter()
+                .map(|&p| e.cartesian(gear.toe(p)))
+                .collect::<Vec<_>>(),
+        ];
+        let mut ends = [0; 2];
+        for (end, row) in rows.iter().enumerate() {
+            let c = e.add(format!(
+                "B_SPLINE_CURVE_WITH_KNOTS('',{DEGREE},({}),.UNSPECIFIED.,.F.,.F.,({}),({}),.UNSPECIFIED.)",
+                references(row),
+                integers(&curve.multiplicities()),
+                reals(&curve.knots)
+            ));
+            let at = if end == 0 { &v.heel } else { &v.toe };
+            ends[end] = e.edge(at[lo], at[hi], c, true);
+        }
+        let surface = e.add(format!(
+            "B_SPLINE_SURFACE_WITH_KNOTS('',1,{DEGREE},(({}),({})),.UNSPECIFIED.,.F.,.F.,.F.,(2,2),({}),(0.,1.),({}),.UNSPECIFIED.)",
+            references(&rows[0]),
+            references(&rows[1]),
+            integers(&curve.multiplicities()),
+            reals(&curve.knots)
+        ));
+        FlankFace {
+            surface,
+            ends,
+            rays: [rays[lo], rays[hi]],
+        }
+    });
+    let mut tips: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
+    let mut radials: [[usize; 2]; 2] = [[0; 2]; 2];
+    for end in 0..2 {
+        let at = if end == 0 { &v.heel } else { &v.toe };
+        if k == 0 {
+            tips[end].push(e.edge(at[L_TIP], middle[end], tip_circles[end], true));
+            tips[end].push(e.edge(middle[end], at[R_TIP], tip_circles[end], true));
+        } else {
+            tips[end].push(e.edge(at[L_TIP], at[R_TIP], tip_circles[end], true));
+        }
+        if pattern.radial {
+            let points = if end == 0 {
+                heel_points
+            } else {
+                heel_points.map(|p| gear.toe(p))
+            };
+            for (j, (from, to)) in [(L_ROOT, L_LOW), (R_ROOT, R_LOW)].into_iter().enumerate() {
+                let line = e.line(points[from], points[to]);
+                radials[end][j] = e.edge(at[from], at[to], line, true);
+            }
+        }
+    }
+    ToothEdges {
+        rays,
+        flanks,
+        tips,
+        radials,
+    }
+}
+
 /// STEP text of the toothed bevel `gear`, named `name`; its face counts
 /// (the largest fitted flank's distance from the exact flank in
 /// `spline_deviation`).
 pub fn toothed(name: &str, gear: &ToothedBevel) -> Result<(String, FaceCounts), String> {
-    let z = gear.teeth as usize;
-    let pitch = 2.0 * PI / z as f64;
-    let f = gear.flank;
-    let (psi_low, psi_tip) = f.rolls();
-    let low = f.point(psi_low);
-    let tip = f.point(psi_tip);
-    let (root_half, tip_half) = (-low[1].atan2(low[0]), -tip[1].atan2(tip[0]));
-    if tip_half <= 0.0 || root_half >= pitch / 2.0 || z < 2 {
-        return Err(format!(
-            "the bevel teeth ({z} teeth) are pointed or their spaces close"
-        ));
-    }
-    let section = gear.section;
-    let area: f64 = (0..7)
-        .map(|i| {
-            let (p, q) = (section[i], section[(i + 1) % 7]);
-            p[1] * q[0] - q[1] * p[0]
-        })
-        .sum();
-    if area <= 0.0 {
-        return Err("the bevel's half-section must run counter-clockwise in (r, z)".to_string());
-    }
-    let radial = gear.root_angle < f.base();
-    let heel_flank = |psi: f64| gear.heel(f.point(psi));
-    let (left, deviation) = fit(&heel_flank, (psi_low, psi_tip), FIT_TARGET)?;
-    let right = Curve {
-        points: left.points.iter().map(|&p| mirror(p)).collect(),
-        ..left.clone()
-    };
-    let unit = |gamma: f64, phi: f64| {
-        [
-            gamma.sin() * phi.cos(),
-            gamma.sin() * phi.sin(),
-            gamma.cos(),
-        ]
-    };
-    let local = [
-        left.points[0],
-        left.points[left.points.len() - 1],
-        right.points[right.points.len() - 1],
-        right.points[0],
-        gear.heel(unit(gear.root_angle, -root_half)),
-        gear.heel(unit(gear.root_angle, root_half)),
-    ];
-    // Which way each flank's surface normal (heel to toe, then up the
-    // profile) points: out of the tooth (same sense) or into it.
-    let outward_sense = |curve: &Curve, outward: [f64; 3]| {
-        let mid = 0.5 * (curve.knots[0] + curve.knots[curve.knots.len() - 1]);
-        let h = 1e-3 * (curve.knots[curve.knots.len() - 1] - curve.knots[0]);
-        let x = curve.eval(mid);
-        let (x0, x1) = (curve.eval(mid - h), curve.eval(mid + h));
-        let du = {
-            let t = gear.toe(x);
-            [t[0] - x[0], t[1] - x[1], t[2] - x[2]]
-        };
-        let dv = [x1[0] - x0[0], x1[1] - x0[1], x1[2] - x0[2]];
-        let n = [
-            du[1] * dv[2] - du[2] * dv[1],
-            du[2] * dv[0] - du[0] * dv[2],
-            du[0] * dv[1] - du[1] * dv[0],
-        ];
-        n[0] * outward[0] + n[1] * outward[1] + n[2] * outward[2] > 0.0
-    };
-    let left_phi = (-root_half - tip_half) / 2.0;
-    let senses = [
-        outward_sense(&left, [left_phi.sin(), -left_phi.cos(), 0.0]),
-        outward_sense(&right, [left_phi.sin(), left_phi.cos(), 0.0]),
-    ];
+    let pattern = ToothPattern::new(gear)?;
     let mut e = Entities {
         lines: Vec::new(),
         frame: Frame::IDENTITY,
     };
     let mut counts = FaceCounts {
-        spline_deviation: deviation,
+        spline_deviation: pattern.deviation,
         ..FaceCounts::default()
     };
-    // Heel and toe arc circles at a polar angle.
-    let circle_at = |e: &mut Entities, gamma: f64, at: [f64; 2]| {
-        let t = gear.ray(at, gamma);
-        e.circle([0.0, 0.0, gear.apex - t * gamma.cos()], t * gamma.sin())
-    };
-    let root_circles = [
-        circle_at(&mut e, gear.root_angle, section[0]),
-        circle_at(&mut e, gear.root_angle, section[1]),
-    ];
-    let tip_circles = [
-        circle_at(&mut e, gear.face_angle, section[0]),
-        circle_at(&mut e, gear.face_angle, section[1]),
-    ];
-    let vertices: Vec<ToothVertices> = (0..z)
-        .map(|k| {
-            let heel = local.map(|p| rotate(p, k as f64 * pitch));
-            ToothVertices {
-                heel: heel.map(|p| e.vertex(p)),
-                toe: heel.map(|p| e.vertex(gear.toe(p))),
-            }
-        })
-        .collect();
-    let middle_heel = gear.heel(unit(gear.face_angle, 0.0));
-    let middle = [e.vertex(middle_heel), e.vertex(gear.toe(middle_heel))];
-    // Per tooth: the edges of its faces.
-    let mut profiles: [Vec<(usize, bool)>; 2] = [Vec::new(), Vec::new()];
-    let mut tooth_edges = Vec::new();
-    for (k, v) in vertices.iter().enumerate() {
-        let angle = k as f64 * pitch;
-        let heel_points = local.map(|p| rotate(p, angle));
-        let ray = |e: &mut Entities, i: usize| {
-            let (a, b) = (heel_points[i], gear.toe(heel_points[i]));
-            let line = e.line(a, b);
-            e.edge(v.heel[i], v.toe[i], line, true)
-        };
-        let rays: Vec<usize> = (0..if radial { 6 } else { 4 })
-            .map(|i| ray(&mut e, i))
-            .collect();
-        // Flank surfaces and their heel and toe curves.
-        let mut flanks = Vec::new();
-        for (side, curve) in [&left, &right].into_iter().enumerate() {
-            let heel_row: Vec<[f64; 3]> = curve.points.iter().map(|&p| rotate(p, angle)).collect();
-            let rows = [
-                heel_row.iter().map(|&p| e.cartesian(p)).collect::<Vec<_>>(),
-                heel_row
-                    .iter()
-                    .map(|&p| e.cartesian(gear.toe(p)))
-                    .collect::<Vec<_>>(),
-            ];
-            let (lo, hi) = if side == 0 {
-                (L_LOW, L_TIP)
-            } else {
-                (R_LOW, R_TIP)
-            };
-            let mut ends = [0; 2];
-            for (end, row) in rows.iter().enumerate() {
-                let c = e.add(format!(
-                    "B_SPLINE_CURVE_WITH_KNOTS('',{DEGREE},({}),.UNSPECIFIED.,.F.,.F.,({}),({}),.UNSPECIFIED.)",
-                    references(row),
-                    integers(&curve.multiplicities()),
-                    reals(&curve.knots)
-                ));
-                let (from, to) = if end == 0 {
-                    (v.heel[lo], v.heel[hi])
-                } else {
-                    (v.toe[lo], v.toe[hi])
-                };
-                ends[end] = e.edge(from, to, c, true);
-            }
-            let surface = e.add(format!(
-                "B_SPLINE_SURFACE_WITH_KNOTS('',1,{DEGREE},(({}),({})),.UNSPECIFIED.,.F.,.F.,.F.,(2,2),({}),(0.,1.),({}),.UNSPECIFIED.)",
-                references(&rows[0]),
-                references(&rows[1]),
-                integers(&curve.multiplicities()),
-                reals(&curve.knots)
-            ));
-            flanks.push((surface, ends, [rays[lo], rays[hi]]));
-        }
-        // Heel and toe tip arcs (tooth 0's split at azimuth 0) and radial
-        // lines.
-        let mut tips: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
-        let mut radials: [[usize; 2]; 2] = [[0; 2]; 2];
-        for end in 0..2 {
-            let at = if end == 0 { &v.heel } else { &v.toe };
-            if k == 0 {
-                tips[end].push(e.edge(at[L_TIP], middle[end], tip_circles[end], true));
-                tips[end].push(e.edge(middle[end], at[R_TIP], tip_circles[end], true));
-            } else {
-                tips[end].push(e.edge(at[L_TIP], at[R_TIP], tip_circles[end], true));
-            }
-            if radial {
-                let points = if end == 0 {
-                    heel_points
-                } else {
-                    heel_points.map(|p| gear.toe(p))
-                };
-                for (j, (from, to)) in [(L_ROOT, L_LOW), (R_ROOT, R_LOW)].into_iter().enumerate() {
-                    let line = e.line(points[from], points[to]);
-                    radials[end][j] = e.edge(at[from], at[to], line, true);
-                }
-            }
-        }
-        tooth_edges.push((rays, flanks, tips, radials));
-    }
-    // Root arcs from each tooth's right end to the next one's left end.
-    let start = if radial {
-        [L_ROOT, R_ROOT]
-    } else {
-        [L_LOW, R_LOW]
-    };
-    let roots: Vec<[usize; 2]> = (0..z)
-        .map(|k| {
-            let (a, b) = (&vertices[k], &vertices[(k + 1) % z]);
-            [
-                e.edge(a.heel[start[1]], b.heel[start[0]], root_circles[0], true),
-                e.edge(a.toe[start[1]], b.toe[start[0]], root_circles[1], true),
-            ]
-        })
-        .collect();
-    // Tooth faces; the heel and toe profiles in increasing azimuth from
-    // tooth 0's tip middle.
+    let skeleton = Skeleton::new(&mut e, gear, &pattern);
     let mut faces = Vec::new();
-    let root_cone = cone_about_axis(&mut e, gear, gear.root_angle);
-    let tip_cone = cone_about_axis(&mut e, gear, gear.face_angle);
-    for k in 0..z {
-        let (rays, flanks, tips, radials) = &tooth_edges[k];
-        let ray_of = |i: usize| rays[i];
-        for (side, (surface, ends, side_rays)) in flanks.iter().enumerate() {
-            let [heel, toe] = *ends;
-            let [lo, hi] = *side_rays;
-            let edges = if senses[side] {
+    let profiles = tooth_faces(&mut e, gear, &pattern, &skeleton, &mut faces, &mut counts);
+    blank_faces(&mut e, gear, &skeleton, &profiles, &mut faces, &mut counts)?;
+    Ok((file(name, e, &faces), counts))
+}
+
+/// Every tooth's flank, land, root and radial faces into `faces`; the heel
+/// and toe profiles' edges in increasing azimuth from tooth 0's tip
+/// middle.
+fn tooth_faces(
+    e: &mut Entities,
+    gear: &ToothedBevel,
+    pattern: &ToothPattern,
+    skeleton: &Skeleton,
+    faces: &mut Vec<usize>,
+    counts: &mut FaceCounts,
+) -> [Vec<(usize, bool)>; 2] {
+    let z = gear.teeth as usize;
+    let start = pattern.root_ends();
+    let mut profiles: [Vec<(usize, bool)>; 2] = [Vec::new(), Vec::new()];
+    let root_cone = cone_about_axis(e, gear, gear.root_angle);
+    let tip_cone = cone_about_axis(e, gear, gear.face_angle);
+    for (k, tooth) in skeleton.teeth.iter().enumerate() {
+        let ray_of = |i: usize| tooth.rays[i];
+        for (side, flank) in tooth.flanks.iter().enumerate() {
+            let [heel, toe] = flank.ends;
+            let [lo, hi] = flank.rays;
+            let edges = if pattern.senses[side] {
                 vec![(lo, true), (toe, true), (hi, false), (heel, false)]
             } else {
                 vec![(heel, true), (hi, true), (toe, false), (lo, false)]
             };
-            faces.push(e.face(*surface, senses[side], &[edges]));
+            faces.push(e.face(flank.surface, pattern.senses[side], &[edges]));
             counts.splines += 1;
         }
+        let tips = &tooth.tips;
         let mut land: Vec<(usize, bool)> = tips[0].iter().map(|&x| (x, true)).collect();
         land.push((ray_of(R_TIP), true));
         land.extend(tips[1].iter().rev().map(|&x| (x, false)));
         land.push((ray_of(L_TIP), false));
         faces.push(e.face(tip_cone, true, &[land]));
         counts.cones += 1;
-        let next = &tooth_edges[(k + 1) % z].0;
+        let next = &skeleton.teeth[(k + 1) % z];
+        let roots = skeleton.roots[k];
         let root = vec![
-            (roots[k][0], true),
-            (next[start[0]], true),
-            (roots[k][1], false),
+            (roots[0], true),
+            (next.rays[start[0]], true),
+            (roots[1], false),
             (ray_of(start[1]), false),
         ];
         faces.push(e.face(root_cone, true, &[root]));
         counts.cones += 1;
-        if radial {
-            let (phi_left, phi_right) =
-                (k as f64 * pitch - root_half, k as f64 * pitch + root_half);
-            // Normals out of the tooth: -e_phi on the left, +e_phi on the right.
-            let planes = [
-                radial_plane(
-                    &mut e,
-                    gear,
-                    phi_left,
-                    [phi_left.sin(), -phi_left.cos(), 0.0],
-                ),
-                radial_plane(
-                    &mut e,
-                    gear,
-                    phi_right,
-                    [-phi_right.sin(), phi_right.cos(), 0.0],
-                ),
-            ];
-            faces.push(e.face(
-                planes[0],
-                true,
-                &[vec![
-                    (radials[0][0], true),
-                    (ray_of(L_LOW), true),
-                    (radials[1][0], false),
-                    (ray_of(L_ROOT), false),
-                ]],
-            ));
-            faces.push(e.face(
-                planes[1],
-                true,
-                &[vec![
-                    (ray_of(R_ROOT), true),
-                    (radials[1][1], true),
-                    (ray_of(R_LOW), false),
-                    (radials[0][1], false),
-                ]],
-            ));
-            counts.planes += 2;
+        if pattern.radial {
+            radial_faces(e, gear, pattern, k, tooth, faces, counts);
         }
-        for end in 0..2 {
-            let profile = &mut profiles[end];
+        for (end, profile) in profiles.iter_mut().enumerate() {
             let tip_from = usize::from(k == 0);
             profile.extend(tips[end][tip_from..].iter().map(|&x| (x, true)));
-            profile.push((flanks[1].1[end], false));
-            if radial {
-                profile.push((radials[end][1], false));
+            profile.push((tooth.flanks[1].ends[end], false));
+            if pattern.radial {
+                profile.push((tooth.radials[end][1], false));
             }
-            profile.push((roots[k][end], true));
-            let (_, next_flanks, next_tips, next_radials) = &tooth_edges[(k + 1) % z];
-            if radial {
-                profile.push((next_radials[end][0], true));
+            profile.push((roots[end], true));
+            if pattern.radial {
+                profile.push((next.radials[end][0], true));
             }
-            profile.push((next_flanks[0].1[end], true));
+            profile.push((next.flanks[0].ends[end], true));
             if k + 1 == z {
-                profile.push((next_tips[end][0], true));
+                profile.push((next.tips[end][0], true));
             }
         }
     }
-    // The rest of the blank: circles at the section's lower vertices
-    // (azimuth 0), the bands between them, the back and front cones.
+    profiles
+}
+
+/// Tooth `k`'s two radial PLANE faces from the root to the base cone.
+fn radial_faces(
+    e: &mut Entities,
+    gear: &ToothedBevel,
+    pattern: &ToothPattern,
+    k: usize,
+    tooth: &ToothEdges,
+    faces: &mut Vec<usize>,
+    counts: &mut FaceCounts,
+) {
+    let (rays, radials) = (&tooth.rays, &tooth.radials);
+    let centre = k as f64 * pattern.pitch;
+    let (phi_left, phi_right) = (centre - pattern.root_half, centre + pattern.root_half);
+    // Normals out of the tooth: -e_phi on the left, +e_phi on the right.
+    let planes = [
+        radial_plane(e, gear, phi_left, [phi_left.sin(), -phi_left.cos(), 0.0]),
+        radial_plane(e, gear, phi_right, [-phi_right.sin(), phi_right.cos(), 0.0]),
+    ];
+    faces.push(e.face(
+        planes[0],
+        true,
+        &[vec![
+            (radials[0][0], true),
+            (rays[L_LOW], true),
+            (radials[1][0], false),
+            (rays[L_ROOT], false),
+        ]],
+    ));
+    faces.push(e.face(
+        planes[1],
+        true,
+        &[vec![
+            (rays[R_ROOT], true),
+            (radials[1][1], true),
+            (rays[R_LOW], false),
+            (radials[0][1], false),
+        ]],
+    ));
+    counts.planes += 2;
+}
+
+/// The rest of the blank into `faces`: circles at the section's lower
+/// vertices (azimuth 0), the bands between them, and the back and front
+/// cones bounded by the heel and toe `profiles`.
+fn blank_faces(
+    e: &mut Entities,
+    gear: &ToothedBevel,
+    skeleton: &Skeleton,
+    profiles: &[Vec<(usize, bool)>; 2],
+    faces: &mut Vec<usize>,
+    counts: &mut FaceCounts,
+) -> Result<(), String> {
+    let section = gear.section;
+    let middle = skeleton.middle;
     let lower: Vec<[f64; 2]> = section[2..].iter().map(|p| [p[1], p[0]]).collect();
     let body_vertices: Vec<usize> = lower.iter().map(|p| e.vertex([p[0], 0.0, p[1]])).collect();
     let circles: Vec<usize> = lower
@@ -605,8 +757,8 @@ pub fn toothed(name: &str, gear: &ToothedBevel) -> Result<(String, FaceCounts), 
         .collect();
     for i in 0..lower.len() - 1 {
         faces.push(band(
-            &mut e,
-            &mut counts,
+            e,
+            counts,
             (lower[i], lower[i + 1]),
             [body_vertices[i], body_vertices[i + 1]],
             [circles[i], circles[i + 1]],
@@ -618,18 +770,18 @@ pub fn toothed(name: &str, gear: &ToothedBevel) -> Result<(String, FaceCounts), 
         e.edge(vertex, middle[end], line, true)
     };
     let heel_seam = seam(
-        &mut e,
+        e,
         back_foot,
         body_vertices[lower.len() - 1],
         0,
-        middle_heel,
+        skeleton.middle_heel,
     );
     let toe_seam = seam(
-        &mut e,
+        e,
         front_foot,
         body_vertices[0],
         1,
-        gear.toe(middle_heel),
+        gear.toe(skeleton.middle_heel),
     );
     let conical = |e: &mut Entities, foot: [f64; 2], top: [f64; 2]| {
         let (dr, dz) = (top[0] - foot[0], top[1] - foot[1]);
@@ -641,17 +793,17 @@ pub fn toothed(name: &str, gear: &ToothedBevel) -> Result<(String, FaceCounts), 
             real((dr.abs() / dz.abs()).atan())
         ))
     };
-    let back = conical(&mut e, back_foot, [section[0][1], section[0][0]]);
+    let back = conical(e, back_foot, [section[0][1], section[0][0]]);
     let mut heel_loop = vec![(circles[lower.len() - 1], true), (heel_seam, true)];
     heel_loop.extend(profiles[0].iter().rev().map(|&(x, o)| (x, !o)));
     heel_loop.push((heel_seam, false));
     faces.push(e.face(back, true, &[heel_loop]));
-    let front = conical(&mut e, front_foot, [section[1][1], section[1][0]]);
+    let front = conical(e, front_foot, [section[1][1], section[1][0]]);
     let mut toe_loop = profiles[1].clone();
     toe_loop.extend([(toe_seam, false), (circles[0], false), (toe_seam, true)]);
     faces.push(e.face(front, false, &[toe_loop]));
     counts.cones += 2;
-    Ok((file(name, e, &faces), counts))
+    Ok(())
 }
 
 /// The CONICAL_SURFACE of the rays from the pitch apex at polar angle
@@ -728,28 +880,6 @@ fn items(list: &str) -> Vec<&str> {
 /// `gear`.
 pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), String> {
     let all = entities(text);
-    let number = |s: &str| {
-        s.trim()
-            .parse::<f64>()
-            .map_err(|_| format!("not a number: {s}"))
-    };
-    let point = |reference: &str| -> Result<[f64; 3], String> {
-        let id: usize = reference
-            .trim()
-            .trim_start_matches('#')
-            .parse()
-            .map_err(|_| format!("not a reference: {reference}"))?;
-        let body = all.get(&id).ok_or(format!("no entity #{id}"))?;
-        let xyz = arguments(body);
-        let c: Vec<f64> = items(xyz.get(1).ok_or("a point without coordinates")?)
-            .into_iter()
-            .map(number)
-            .collect::<Result<_, _>>()?;
-        match c.as_slice() {
-            [x, y, z] => Ok([*x, *y, *z]),
-            _ => Err("a point without three coordinates".to_string()),
-        }
-    };
     let mut ids: Vec<&usize> = all.keys().collect();
     ids.sort();
     let (mut surfaces, mut worst) = (0, 0.0f64);
@@ -759,6 +889,51 @@ pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), 
             continue;
         }
         surfaces += 1;
+        let surface = ReadSurface::parse(&all, *id, body)?;
+        worst = worst.max(surface.largest_flank_distance(gear));
+    }
+    Ok((surfaces, worst))
+}
+
+/// A B_SPLINE_SURFACE_WITH_KNOTS read back: its degrees, control points
+/// (rows along u) and full knot vectors, with the distinct knots.
+struct ReadSurface {
+    degrees: [usize; 2],
+    rows: Vec<Vec<[f64; 3]>>,
+    full: [Vec<f64>; 2],
+    distinct: [Vec<f64>; 2],
+}
+
+/// A number written in a STEP argument list.
+fn number(s: &str) -> Result<f64, String> {
+    s.trim()
+        .parse::<f64>()
+        .map_err(|_| format!("not a number: {s}"))
+}
+
+/// The coordinates of the CARTESIAN_POINT `reference` (`#id`) in `all`.
+fn point_of(all: &HashMap<usize, &str>, reference: &str) -> Result<[f64; 3], String> {
+    let id: usize = reference
+        .trim()
+        .trim_start_matches('#')
+        .parse()
+        .map_err(|_| format!("not a reference: {reference}"))?;
+    let body = all.get(&id).ok_or(format!("no entity #{id}"))?;
+    let xyz = arguments(body);
+    let c: Vec<f64> = items(xyz.get(1).ok_or("a point without coordinates")?)
+        .into_iter()
+        .map(number)
+        .collect::<Result<_, _>>()?;
+    match c.as_slice() {
+        [x, y, z] => Ok([*x, *y, *z]),
+        _ => Err("a point without three coordinates".to_string()),
+    }
+}
+
+impl ReadSurface {
+    /// Entity `id` with text `body`, its points looked up in `all`; else
+    /// what is wrong with it.
+    fn parse(all: &HashMap<usize, &str>, id: usize, body: &str) -> Result<Self, String> {
         let a = arguments(body);
         if a.len() < 12 {
             return Err(format!(
@@ -781,7 +956,7 @@ pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), 
         }
         let rows: Vec<Vec<[f64; 3]>> = items(a[3])
             .into_iter()
-            .map(|row| items(row).into_iter().map(point).collect())
+            .map(|row| items(row).into_iter().map(|r| point_of(all, r)).collect())
             .collect::<Result<_, _>>()?;
         let ints = |s: &str| -> Result<Vec<usize>, String> {
             items(s)
@@ -805,25 +980,41 @@ pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), 
         {
             return Err(format!("#{id}: control points and knots do not agree"));
         }
+        Ok(ReadSurface {
+            degrees: [du, dv],
+            rows,
+            full: [tu, tv],
+            distinct: [ku, kv],
+        })
+    }
+
+    /// The largest distance from the exact flanks of `gear` over the
+    /// surface at its heel, middle and toe (u = 0, 1/2, 1), 24 points per
+    /// knot span along the profile.
+    fn largest_flank_distance(&self, gear: &ToothedBevel) -> f64 {
+        let [du, dv] = self.degrees;
+        let ([tu, tv], [ku, kv]) = (&self.full, &self.distinct);
+        let columns = self.rows[0].len();
         let (u0, u1) = (ku[0], ku[ku.len() - 1]);
         let spans = kv.len() - 1;
         let dense = 24 * spans;
+        let mut worst = 0.0f64;
         for i in 0..=2 {
             let u = u0 + (u1 - u0) * i as f64 / 2.0;
-            let (su, nu) = basis(&tu, du, rows.len(), u);
+            let (su, nu) = basis(tu, du, self.rows.len(), u);
             for j in 0..=dense {
                 let v = kv[0] + (kv[spans] - kv[0]) * j as f64 / dense as f64;
-                let (sv, nv) = basis(&tv, dv, columns, v);
+                let (sv, nv) = basis(tv, dv, columns, v);
                 let mut x = [0.0; 3];
                 for (p, bu) in nu.iter().enumerate() {
                     for (q, bv) in nv.iter().enumerate() {
-                        let c = rows[su - du + p][sv - dv + q];
+                        let c = self.rows[su - du + p][sv - dv + q];
                         (0..3).for_each(|m| x[m] += bu * bv * c[m]);
                     }
                 }
                 worst = worst.max(gear.flank_distance(x));
             }
         }
+        worst
     }
-    Ok((surfaces, worst))
 }

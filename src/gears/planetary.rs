@@ -16,6 +16,7 @@
 
 use super::involute::inv;
 use super::rack::{tip_radius_for, BasicRack};
+use crate::math::tol::{LIMIT_ROUNDING, RELATIVE_ROUNDING};
 use std::f64::consts::PI;
 
 /// What the synthesis is asked for.
@@ -250,41 +251,11 @@ pub fn evaluate(spec: &PlanetarySpec, teeth: [u32; 3], planets: u32) -> Candidat
         violations.push(Violation::Concentricity);
     }
     let quotient = (zs + zr) as f64 / planets as f64;
-    if (quotient - quotient.round()).abs() > 1e-9 {
+    if (quotient - quotient.round()).abs() > RELATIVE_ROUNDING {
         violations.push(Violation::Assembly { quotient });
     }
-    // S0 shift against sun undercut.
-    let need = min_shift(zs, alpha);
-    let x = if spec.allow_shift && need > 0.0 {
-        need + SHIFT_ALLOWANCE
-    } else {
-        0.0
-    };
-    // (0.0 - x, not -x: no negative zero in the reports.)
-    let shifts = [x, 0.0 - x, 0.0 - x];
-    for (gear, z, shift) in [("sun", zs, shifts[0]), ("planet", zp, shifts[1])] {
-        let needed = min_shift(z, alpha);
-        if shift < needed - 1e-12 {
-            violations.push(Violation::Undercut {
-                gear,
-                teeth: z,
-                shift,
-                needed,
-            });
-        }
-    }
-    let d = [zs, zp, zr].map(|z| m * z as f64);
-    let db = d.map(|d| d * alpha.cos());
-    let da = [
-        d[0] + 2.0 * m * (1.0 + shifts[0]),
-        d[1] + 2.0 * m * (1.0 + shifts[1]),
-        d[2] - 2.0 * m * (1.0 - shifts[2]),
-    ];
-    let df = [
-        d[0] - 2.0 * m * (1.25 - shifts[0]),
-        d[1] - 2.0 * m * (1.25 - shifts[1]),
-        d[2] + 2.0 * m * (1.25 + shifts[2]),
-    ];
+    let shifts = profile_shifts(spec, [zs, zp], &mut violations);
+    let [d, db, da, df] = diameters(m, alpha, teeth, shifts);
     let required = spec.min_tip_thickness * m;
     for (i, gear) in [(0, "sun"), (1, "planet")] {
         let z = teeth[i];
@@ -300,22 +271,11 @@ pub fn evaluate(spec: &PlanetarySpec, teeth: [u32; 3], planets: u32) -> Candidat
     }
     let a = 0.5 * (d[0] + d[1]);
     let (ra, rb) = (da.map(|x| 0.5 * x), db.map(|x| 0.5 * x));
-    // Standard centre distance in both meshes: working angle = alpha.
-    let pb = PI * m * alpha.cos();
-    let eps_sp = ((ra[0].powi(2) - rb[0].powi(2)).sqrt() + (ra[1].powi(2) - rb[1].powi(2)).sqrt()
-        - a * alpha.sin())
-        / pb;
     let ring_tip_ok = ra[2] > rb[2];
     if !ring_tip_ok {
         violations.push(Violation::RingInvolute);
     }
-    let eps_pr = if ring_tip_ok {
-        ((ra[1].powi(2) - rb[1].powi(2)).sqrt() - (ra[2].powi(2) - rb[2].powi(2)).sqrt()
-            + a * alpha.sin())
-            / pb
-    } else {
-        0.0
-    };
+    let [eps_sp, eps_pr] = contact_ratios(m, alpha, a, ra, rb);
     for (mesh, value) in [("sun-planet", eps_sp), ("planet-ring", eps_pr)] {
         if value.is_nan() || value < spec.min_contact_ratio {
             violations.push(Violation::ContactRatio { mesh, value });
@@ -358,6 +318,75 @@ pub fn evaluate(spec: &PlanetarySpec, teeth: [u32; 3], planets: u32) -> Candidat
         trochoid_margin,
         violations,
     }
+}
+
+/// The profile shifts [sun, planet, ring]: S0 shift against sun undercut
+/// where the spec allows it (the sun +x, the planet and ring -x); the sun's
+/// and planet's undercut checked into `violations`.
+fn profile_shifts(
+    spec: &PlanetarySpec,
+    [zs, zp]: [u32; 2],
+    violations: &mut Vec<Violation>,
+) -> [f64; 3] {
+    let alpha = spec.pressure_angle;
+    let need = min_shift(zs, alpha);
+    let x = if spec.allow_shift && need > 0.0 {
+        need + SHIFT_ALLOWANCE
+    } else {
+        0.0
+    };
+    // (0.0 - x, not -x: no negative zero in the reports.)
+    let shifts = [x, 0.0 - x, 0.0 - x];
+    for (gear, z, shift) in [("sun", zs, shifts[0]), ("planet", zp, shifts[1])] {
+        let needed = min_shift(z, alpha);
+        if shift < needed - LIMIT_ROUNDING {
+            violations.push(Violation::Undercut {
+                gear,
+                teeth: z,
+                shift,
+                needed,
+            });
+        }
+    }
+    shifts
+}
+
+/// [pitch, base, tip, root] diameters of [sun, planet, ring] of module
+/// `m` and pressure angle `alpha` with `shifts` (addendum 1 m, dedendum
+/// 1.25 m; the ring's tip and root inside out), mm.
+fn diameters(m: f64, alpha: f64, teeth: [u32; 3], shifts: [f64; 3]) -> [[f64; 3]; 4] {
+    let d = teeth.map(|z| m * z as f64);
+    let db = d.map(|d| d * alpha.cos());
+    let da = [
+        d[0] + 2.0 * m * (1.0 + shifts[0]),
+        d[1] + 2.0 * m * (1.0 + shifts[1]),
+        d[2] - 2.0 * m * (1.0 - shifts[2]),
+    ];
+    let df = [
+        d[0] - 2.0 * m * (1.25 - shifts[0]),
+        d[1] - 2.0 * m * (1.25 - shifts[1]),
+        d[2] + 2.0 * m * (1.25 + shifts[2]),
+    ];
+    [d, db, da, df]
+}
+
+/// Transverse contact ratios [sun-planet, planet-ring] at the standard
+/// centre distance `a` (working angle = `alpha`) from the tip radii `ra`
+/// and base radii `rb` of [sun, planet, ring]; the planet-ring one 0
+/// where the ring's tip circle lies inside its base circle.
+fn contact_ratios(m: f64, alpha: f64, a: f64, ra: [f64; 3], rb: [f64; 3]) -> [f64; 2] {
+    let pb = PI * m * alpha.cos();
+    let eps_sp = ((ra[0].powi(2) - rb[0].powi(2)).sqrt() + (ra[1].powi(2) - rb[1].powi(2)).sqrt()
+        - a * alpha.sin())
+        / pb;
+    let eps_pr = if ra[2] > rb[2] {
+        ((ra[1].powi(2) - rb[1].powi(2)).sqrt() - (ra[2].powi(2) - rb[2].powi(2)).sqrt()
+            + a * alpha.sin())
+            / pb
+    } else {
+        0.0
+    };
+    [eps_sp, eps_pr]
 }
 
 /// Every concentric candidate within the ratio tolerance, feasible or not,
