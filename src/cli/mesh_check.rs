@@ -5,6 +5,8 @@ use super::options::within;
 use crate::design::limits::mesh_check as ranges;
 use crate::design::LawExpression;
 use crate::error::Error;
+use crate::gears::transmission::Transmission;
+use crate::pipeline::mesh_check::MeshCheck;
 use std::path::{Path, PathBuf};
 
 /// The options of `mesh-check`.
@@ -54,55 +56,21 @@ pub struct Args {
 
 /// Run `mesh-check`: true when the pair passed.
 pub fn run(args: Args) -> Result<bool, Error> {
-    let Args {
-        drive,
-        driven,
-        center_distance,
-        law,
-        law_table,
-        theta_range,
-        steps,
-        max_free_play_deg,
-        max_error_deg,
-        module,
-        json,
-    } = args;
-    mesh_check(
-        &drive,
-        &driven,
-        center_distance,
-        law,
-        law_table,
-        theta_range,
-        steps,
-        (max_free_play_deg, max_error_deg, module),
-        json,
-    )
-}
-
-#[allow(clippy::too_many_arguments)] // one argument per command-line option
-fn mesh_check(
-    drive: &Path,
-    driven: &Path,
-    center_distance: f64,
-    law: Option<String>,
-    table: Option<PathBuf>,
-    range: Option<String>,
-    steps: usize,
-    limits: (f64, f64, f64),
-    json: bool,
-) -> Result<bool, Error> {
-    use crate::gears::transmission::Transmission;
     let center_distance = within(
         "--center-distance",
-        center_distance,
+        args.center_distance,
         ranges::CENTER_DISTANCE,
     )?;
     let (max_free_play_deg, max_error_deg, module) = (
-        within("--max-free-play-deg", limits.0, ranges::MAX_FREE_PLAY)?,
-        within("--max-error-deg", limits.1, ranges::MAX_ERROR)?,
-        within("--module", limits.2, ranges::MODULE)?,
+        within(
+            "--max-free-play-deg",
+            args.max_free_play_deg,
+            ranges::MAX_FREE_PLAY,
+        )?,
+        within("--max-error-deg", args.max_error_deg, ranges::MAX_ERROR)?,
+        within("--module", args.module, ranges::MODULE)?,
     );
+    let steps = args.steps;
     if !ranges::STEPS.contains(i64::try_from(steps).unwrap_or(i64::MAX)) {
         return Err(Error::input(
             "--steps",
@@ -112,42 +80,17 @@ fn mesh_check(
             ranges::STEPS.describe(),
         ));
     }
-    let (law, default_range): (Box<dyn Transmission>, (f64, f64)) = match (law, table) {
-        (Some(text), _) => {
-            let default_range = (-std::f64::consts::PI, std::f64::consts::PI);
-            let checked_range = match &range {
-                Some(text) => crate::pipeline::mesh_check::theta_range(text)?,
-                None => default_range,
-            };
-            let e = LawExpression::parse(&text, checked_range)
-                .map_err(|e| Error::input("--law", (0, 0), "--law", e.found, e.allowed))?;
-            (Box::new(e.law), default_range)
-        }
-        (None, Some(path)) => {
-            let t = crate::pipeline::mesh_check::law_table(&path)?;
-            let knots = t.0.knots();
-            let range = (knots[0], knots[knots.len() - 1]);
-            (Box::new(t), range)
-        }
-        (None, None) => {
-            return Err(Error::input(
-                "mesh-check",
-                (0, 0),
-                "--law",
-                "no law",
-                "--law EXPR or --law-table FILE",
-            ))
-        }
-    };
+    let range = args.theta_range.as_deref();
+    let (law, default_range) = law_of(args.law.as_deref(), args.law_table.as_deref(), range)?;
     let theta_range = match range {
-        Some(text) => crate::pipeline::mesh_check::theta_range(&text)?,
+        Some(text) => crate::pipeline::mesh_check::theta_range(text)?,
         None => default_range,
     };
     let read = |p: &Path| -> Result<_, Error> {
         let bytes = crate::io::read::read_file(p, crate::io::read::Kind::Dxf)?;
         crate::pipeline::mesh_check::chosen_outline(&bytes, &p.display().to_string())
     };
-    let ((a, a_chosen), (b, b_chosen)) = (read(drive)?, read(driven)?);
+    let ((a, a_chosen), (b, b_chosen)) = (read(&args.drive)?, read(&args.driven)?);
     let limits = crate::pipeline::mesh_check::Limits {
         theta_range,
         steps,
@@ -156,8 +99,54 @@ fn mesh_check(
         module,
     };
     let result = crate::pipeline::mesh_check::check(&a, &b, center_distance, law.as_ref(), &limits);
+    print_result(&result, [a_chosen, b_chosen], args.json);
+    Ok(result.failures.is_empty())
+}
+
+/// A drive angle range (lo, hi), rad.
+type DriveRange = (f64, f64);
+
+/// The law from `--law` (checked over `range`, else -180..180 deg) or
+/// `--law-table`, and the drive range to use when `--theta-range` is not
+/// given.
+fn law_of(
+    law: Option<&str>,
+    table: Option<&Path>,
+    range: Option<&str>,
+) -> Result<(Box<dyn Transmission>, DriveRange), Error> {
+    match (law, table) {
+        (Some(text), _) => {
+            let default_range = (-std::f64::consts::PI, std::f64::consts::PI);
+            let checked_range = match range {
+                Some(text) => crate::pipeline::mesh_check::theta_range(text)?,
+                None => default_range,
+            };
+            let e = LawExpression::parse(text, checked_range)
+                .map_err(|e| Error::input("--law", (0, 0), "--law", e.found, e.allowed))?;
+            Ok((Box::new(e.law), default_range))
+        }
+        (None, Some(path)) => {
+            let t = crate::pipeline::mesh_check::law_table(path)?;
+            let knots = t.0.knots();
+            let range = (knots[0], knots[knots.len() - 1]);
+            Ok((Box::new(t), range))
+        }
+        (None, None) => Err(Error::input(
+            "mesh-check",
+            (0, 0),
+            "--law",
+            "no law",
+            "--law EXPR or --law-table FILE",
+        )),
+    }
+}
+
+/// Print `result` with the outlines `chosen` from the two files, as JSON
+/// or as text lines ending in "pass" or "fail".
+fn print_result(result: &MeshCheck, chosen: [String; 2], json: bool) {
+    let [a_chosen, b_chosen] = chosen;
     if json {
-        let mut value = serde_json::to_value(&result).unwrap_or_default();
+        let mut value = serde_json::to_value(result).unwrap_or_default();
         value["drive_outline"] = a_chosen.into();
         value["driven_outline"] = b_chosen.into();
         println!("{}", crate::export::json::to_text(&value).trim_end());
@@ -180,7 +169,6 @@ fn mesh_check(
             }
         );
     }
-    Ok(result.failures.is_empty())
 }
 
 #[cfg(test)]

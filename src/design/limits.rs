@@ -100,6 +100,11 @@ impl Count {
 /// the outputs' resolution, to 50 mm.
 pub const GEAR_MODULE: Range = Range::closed(0.05, 50.0, "mm");
 
+/// Pressure angle of every basic rack (and of the bevels' and the
+/// planetary set's teeth), deg: from 14.5 deg, the oldest standard rack,
+/// to 30 deg, the pressure angle of involute splines.
+pub const PRESSURE_ANGLE: Range = Range::closed(14.5, 30.0, "deg");
+
 /// Smallest arc-fit tolerance of the sector pairs' outlines, mm (also the
 /// floor of the fit the pipeline tightens for a pair's
 /// transmission-error limit).
@@ -135,7 +140,7 @@ pub mod closed_pair {
     /// Module, mm.
     pub const MODULE: Range = super::GEAR_MODULE;
     /// Rack pressure angle, deg.
-    pub const PRESSURE_ANGLE: Range = Range::closed(14.5, 30.0, "deg");
+    pub const PRESSURE_ANGLE: Range = super::PRESSURE_ANGLE;
     /// Normal backlash jn, mm (and at most [`BACKLASH_PER_MODULE`] of
     /// the module: [`backlash`]).
     pub const BACKLASH: Range = Range::closed(0.0, 2.0, "mm");

@@ -124,6 +124,41 @@ pub(crate) fn gear(
     let g = &b.pair.gears[k];
     let id = format!("{}-{}", b.id, ["pinion", "gear"][k]);
     let path = format!("dxf/{id}-blank.dxf");
+    let points = blank_section(b, g, &id, refuse)?;
+    let bytes = blank_drawing(b, g, &points).to_bytes()?;
+    checks.push(section_check(&bytes, &path, &id, &points)?);
+    files.add(&path, bytes);
+    // The blank solid: the section revolved about the gear axis
+    // (z along the axis, towards the apex).
+    let profile = revolution_profile(&points);
+    let part_id = format!("{id}-blank");
+    let solid_files = solids.revolved(&part_id, &profile, files, checks)?;
+    let (sheet_json, sheet_md) = datasheet(b, k, g, &part_id, checks, files);
+    parts.push(Part {
+        id: part_id.clone(),
+        kind: "bevel-blank-section",
+        files: crate::pipeline::gear_files(path, (sheet_json, sheet_md), solid_files),
+        properties: serde_json::json!({
+            "frame": "half-section: x along the gear axis from the crown plane towards the pitch apex, y radius, mm",
+            "outside_diameter_mm": g.outside_diameter,
+            "apex_to_crown_mm": g.apex_to_crown,
+        }),
+    });
+    if solids == super::Solids::Make {
+        parts.push(toothed(b, k, &id, (files, checks), refuse)?);
+    }
+    Ok(())
+}
+
+/// The blank's half-section of gear `g` (id `id`), counter-clockwise; a
+/// refusal where it crosses the axis or leaves no room for the smallest
+/// bore.
+fn blank_section(
+    b: &BevelDesign,
+    g: &BevelGear,
+    id: &str,
+    refuse: &dyn Fn(bool, String, &str) -> crate::error::Error,
+) -> Result<Vec<[f64; 2]>> {
     let mut points = section(
         g,
         b.pair.face_width,
@@ -152,12 +187,18 @@ pub(crate) fn gear(
     if signed_area(&points) < 0.0 {
         points.reverse();
     }
+    Ok(points)
+}
+
+/// The blank's drawing: the half-section `points`, the axis, the pitch
+/// line and the dimensions as text.
+fn blank_drawing(b: &BevelDesign, g: &BevelGear, points: &[[f64; 2]]) -> DxfDocument {
     let mut doc = DxfDocument::new();
     doc.polyline(
         "SECTION",
         &BulgePolyline {
             bulges: vec![0.0; points.len()],
-            points: points.clone(),
+            points: points.to_vec(),
         },
         true,
     );
@@ -189,8 +230,13 @@ pub(crate) fn gear(
     for (j, text) in labels.iter().enumerate() {
         doc.text("DIMS", [-extent, -(j as f64 + 1.5) * 1.6 * h], h, text);
     }
-    let bytes = doc.to_bytes()?;
-    let read = dxf::read(&bytes, &path)?;
+    doc
+}
+
+/// The check that the half-section re-read from the drawing `bytes`
+/// (written to `path`) is `points`.
+fn section_check(bytes: &[u8], path: &str, id: &str, points: &[[f64; 2]]) -> Result<Check> {
+    let read = dxf::read(bytes, path)?;
     let sections: Vec<_> = read
         .polylines
         .iter()
@@ -201,73 +247,63 @@ pub(crate) fn gear(
             .polyline
             .points
             .iter()
-            .zip(&points)
+            .zip(points)
             .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
             .fold(0.0, f64::max),
         _ => f64::INFINITY,
     };
-    checks.push(Check::at_most(
+    Ok(Check::at_most(
         format!("bevel-section-{id}"),
         format!("{path}: re-read closed half-section against the computed blank"),
         worst,
         tol::ROUTES_AGREE,
         "mm",
-    ));
-    files.add(&path, bytes);
-    // The blank solid: the section revolved about the gear axis
-    // (z along the axis, towards the apex).
-    let profile = revolution_profile(&points);
-    let part_id = format!("{id}-blank");
-    let solid_files = solids.revolved(&part_id, &profile, files, checks)?;
-    let (sheet_json, sheet_md) = datasheet(b, k, g, &part_id, checks, files);
-    parts.push(Part {
-        id: part_id.clone(),
-        kind: "bevel-blank-section",
-        files: crate::pipeline::gear_files(path, (sheet_json, sheet_md), solid_files),
+    ))
+}
+
+/// The toothed gear `k` (id `id`-toothed) as STL and STEP, with their
+/// checks.
+fn toothed(
+    b: &BevelDesign,
+    k: usize,
+    id: &str,
+    (files, checks): (&mut OutputSet, &mut Vec<Check>),
+    refuse: &dyn Fn(bool, String, &str) -> crate::error::Error,
+) -> Result<Part> {
+    let g = &b.pair.gears[k];
+    let toothed_id = format!("{id}-toothed");
+    let alpha = b.spec.pressure_angle;
+    let (mesh, lower, upper) =
+        super::bevel_teeth::toothed_mesh(g, &b.pair, (b.spec.module, alpha, k)).map_err(|e| {
+            refuse(
+                true,
+                format!("{id}: {e}"),
+                "a pair whose teeth a bevel generator can cut",
+            )
+        })?;
+    let stl = super::bevel_teeth::write(&toothed_id, &mesh, (lower, upper), files, checks)?;
+    let (step, faces) = super::bevel_teeth::write_step(
+        &toothed_id,
+        g,
+        &b.pair,
+        (b.spec.module, alpha, k),
+        files,
+        checks,
+    )?;
+    Ok(Part {
+        id: toothed_id,
+        kind: "bevel-gear-toothed",
+        files: BTreeMap::from([("stl", stl), ("step", step)]),
         properties: serde_json::json!({
-            "frame": "half-section: x along the gear axis from the crown plane towards the pitch apex, y radius, mm",
-            "outside_diameter_mm": g.outside_diameter,
-            "apex_to_crown_mm": g.apex_to_crown,
+            "frame": "gear axis z from the crown plane towards the pitch apex (as the blank), mm",
+            "flanks": "spherical involutes (base cone sin(delta_b) = sin(delta) cos(alpha)), radial below the base cone, no root fillet",
+            "heel_circular_thickness_mm": super::bevel_teeth::thickness(&b.pair, b.spec.module, alpha, k),
+            "tooth_0_centred_on": "+x",
+            "step_faces": faces.total(),
+            "step_flank_fit_mm": faces.spline_deviation,
+            "step_flank_tolerance_mm": crate::export::step_bevel::FLANK_TOLERANCE,
         }),
-    });
-    if solids == super::Solids::Make {
-        let toothed_id = format!("{id}-toothed");
-        let alpha = b.spec.pressure_angle;
-        let (mesh, lower, upper) =
-            super::bevel_teeth::toothed_mesh(g, &b.pair, (b.spec.module, alpha, k)).map_err(
-                |e| {
-                    refuse(
-                        true,
-                        format!("{id}: {e}"),
-                        "a pair whose teeth a bevel generator can cut",
-                    )
-                },
-            )?;
-        let stl = super::bevel_teeth::write(&toothed_id, &mesh, (lower, upper), files, checks)?;
-        let (step, faces) = super::bevel_teeth::write_step(
-            &toothed_id,
-            g,
-            &b.pair,
-            (b.spec.module, alpha, k),
-            files,
-            checks,
-        )?;
-        parts.push(Part {
-            id: toothed_id,
-            kind: "bevel-gear-toothed",
-            files: BTreeMap::from([("stl", stl), ("step", step)]),
-            properties: serde_json::json!({
-                "frame": "gear axis z from the crown plane towards the pitch apex (as the blank), mm",
-                "flanks": "spherical involutes (base cone sin(delta_b) = sin(delta) cos(alpha)), radial below the base cone, no root fillet",
-                "heel_circular_thickness_mm": super::bevel_teeth::thickness(&b.pair, b.spec.module, alpha, k),
-                "tooth_0_centred_on": "+x",
-                "step_faces": faces.total(),
-                "step_flank_fit_mm": faces.spline_deviation,
-                "step_flank_tolerance_mm": crate::export::step_bevel::FLANK_TOLERANCE,
-            }),
-        });
-    }
-    Ok(())
+    })
 }
 
 /// The data sheet of gear `k` of a pair (JSON and Markdown); returns the

@@ -2,7 +2,7 @@
 //! of `gear_pairs` are fixed (later versions only add fields).
 
 use crate::design::{Design, SteeringSystem};
-use crate::pipeline::analysis::{drive_travel, ModeAnalysis, PairAnalysis};
+use crate::pipeline::analysis::{drive_travel, Analysis, ModeAnalysis, PairAnalysis};
 use crate::pipeline::Outcome;
 use crate::steering::chain::StageKind;
 use serde_json::{json, Value};
@@ -151,21 +151,6 @@ fn gears_json(g: &crate::pipeline::PairGears) -> Value {
 /// The whole report.json.
 pub fn report(design: &Design, outcome: &Outcome) -> Value {
     let a = &outcome.analysis;
-    let trapezoid: Vec<Value> = a
-        .trapezoid
-        .iter()
-        .map(|c| {
-            json!({
-                "beta_deg": deg(c.beta),
-                "arm_length_mm": a.trapezoid_arm,
-                "tie_rod_mm": design.vehicle.track - 2.0 * a.trapezoid_arm.unwrap_or(0.0) * c.beta.sin(),
-                "max_route_difference_deg": deg(c.max_route_difference),
-                "left_deg": c.points.iter().map(|p| deg(p.0)).collect::<Vec<_>>(),
-                "right_deg": c.points.iter().map(|p| deg(p.1)).collect::<Vec<_>>(),
-                "error_deg": c.points.iter().map(|p| deg(p.2)).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
     let mut report = json!({
         "tool": "ackerforge",
         "version": env!("CARGO_PKG_VERSION"),
@@ -190,67 +175,112 @@ pub fn report(design: &Design, outcome: &Outcome) -> Value {
             "drive_travel_deg": deg(drive_travel(sys)),
             "modes": a.modes.iter().map(mode_json).collect::<Vec<_>>(),
         })),
-        "trapezoid": trapezoid,
+        "trapezoid": trapezoid_json(design, a),
         "planetary": design.planetary.as_ref().zip(a.planetary.as_ref()).map(|(p, pa)| super::planetary_json::planetary_json(p, pa)),
         "suspension": design.suspension.as_ref().zip(a.suspension.as_ref()).map(|(s, sa)| super::suspension_json::suspension_json(s, sa)),
         "bevel_pairs": design.bevels.iter().map(crate::pipeline::bevel::bevel_json).collect::<Vec<_>>(),
         "clearance": a.clearance.as_ref().map(super::check::clearance_json),
-        "closed_pairs": outcome.closed.iter().map(|c| {
-            let mut entry = c.report.clone();
-            if let Value::Object(map) = &mut entry {
-                map.insert("id".into(), json!(c.id));
-            }
-            entry
-        }).collect::<Vec<_>>(),
-        "spur_pairs": outcome.spur.iter().map(|m| json!({
-            "id": m.id,
-            "gear1": m.gears[0],
-            "gear2": m.gears[1],
-            "center_distance_mm": m.center_distance,
-            "ratio": m.ratio,
-            "internal": false,
-            "phase2_deg": 0.0,
-            "placement": "gear1 as drawn at the origin; gear2 as drawn, turned by phase2_deg about its centre, at (center_distance_mm, 0)",
-            "involute_deviation_mm": m.involute_deviation,
-            "mesh": {
-                "steps": m.verification.steps,
-                "transmission_error_deg": {"drive_side": m.verification.te_forward_deg, "coast_side": m.verification.te_back_deg},
-                "free_play_deg": [m.verification.free_play_deg.0, m.verification.free_play_deg.1],
-                "crossings": m.verification.crossings,
-                "min_clearance_mm": m.verification.min_clearance.0,
-                "contact_ratio_min": m.verification.contact_ratio.0,
-                "contact_ratio_mean": m.verification.contact_ratio.1,
-            },
-        })).chain(outcome.rings.iter().map(|m| json!({
-            "id": m.id,
-            "gear1": m.gears[0],
-            "gear2": m.gears[1],
-            "center_distance_mm": m.center_distance,
-            "ratio": m.ratio,
-            "internal": true,
-            "phase2_deg": m.phase.to_degrees(),
-            "placement": "gear1 (the ring) as drawn at the origin; gear2 as drawn, turned by phase2_deg about its centre, at (center_distance_mm, 0), inside the ring",
-            "involute_deviation_mm": [m.involute_deviation],
-            "mesh": {
-                "steps": m.mesh.steps,
-                "transmission_error_deg": m.mesh.max_error_deg,
-                "free_play_deg": [m.mesh.free_play_deg.0, m.mesh.free_play_deg.1],
-                "crossings": m.mesh.crossings,
-                "min_clearance_mm": m.mesh.min_clearance_mm,
-                "sides_without_contact": m.mesh.sides_without_contact,
-                "method": "meshcheck roll of the re-read outlines (free-play centre against the ratio)",
-            },
-        }))).collect::<Vec<_>>(),
-        "gear_pairs": design.steering.as_ref().map_or_else(Vec::new, |sys| a.pairs.iter().zip(&outcome.gears).map(|(p, g)| {
-            let mut entry = pair_json(p, sys);
-            if let (Value::Object(map), Value::Object(extra)) = (&mut entry, gears_json(g)) {
-                map.extend(extra);
-            }
-            entry
-        }).collect::<Vec<_>>()),
+        "closed_pairs": closed_pairs_json(outcome),
+        "spur_pairs": round_pairs_json(outcome),
+        "gear_pairs": gear_pairs_json(design, outcome),
     });
     if let (false, Value::Object(map)) = (outcome.machining.is_empty(), &mut report) {
         map.insert("machining".into(), json!(outcome.machining));
     }
     report
+}
+
+/// The trapezoid's figures for each base angle.
+fn trapezoid_json(design: &Design, a: &Analysis) -> Vec<Value> {
+    a
+        .trapezoid
+        .iter()
+        .map(|c| {
+            json!({
+                "beta_deg": deg(c.beta),
+                "arm_length_mm": a.trapezoid_arm,
+                "tie_rod_mm": design.vehicle.track - 2.0 * a.trapezoid_arm.unwrap_or(0.0) * c.beta.sin(),
+                "max_route_difference_deg": deg(c.max_route_difference),
+                "left_deg": c.points.iter().map(|p| deg(p.0)).collect::<Vec<_>>(),
+                "right_deg": c.points.iter().map(|p| deg(p.1)).collect::<Vec<_>>(),
+                "error_deg": c.points.iter().map(|p| deg(p.2)).collect::<Vec<_>>(),
+            })
+        })
+        .collect()
+}
+
+/// Each closed pair's report with its id.
+fn closed_pairs_json(outcome: &Outcome) -> Vec<Value> {
+    outcome
+        .closed
+        .iter()
+        .map(|c| {
+            let mut entry = c.report.clone();
+            if let Value::Object(map) = &mut entry {
+                map.insert("id".into(), json!(c.id));
+            }
+            entry
+        })
+        .collect::<Vec<_>>()
+}
+
+/// The spur pairs' and then the ring pairs' placement and rolled mesh.
+fn round_pairs_json(outcome: &Outcome) -> Vec<Value> {
+    outcome.spur.iter().map(|m| json!({
+        "id": m.id,
+        "gear1": m.gears[0],
+        "gear2": m.gears[1],
+        "center_distance_mm": m.center_distance,
+        "ratio": m.ratio,
+        "internal": false,
+        "phase2_deg": 0.0,
+        "placement": "gear1 as drawn at the origin; gear2 as drawn, turned by phase2_deg about its centre, at (center_distance_mm, 0)",
+        "involute_deviation_mm": m.involute_deviation,
+        "mesh": {
+            "steps": m.verification.steps,
+            "transmission_error_deg": {"drive_side": m.verification.te_forward_deg, "coast_side": m.verification.te_back_deg},
+            "free_play_deg": [m.verification.free_play_deg.0, m.verification.free_play_deg.1],
+            "crossings": m.verification.crossings,
+            "min_clearance_mm": m.verification.min_clearance.0,
+            "contact_ratio_min": m.verification.contact_ratio.0,
+            "contact_ratio_mean": m.verification.contact_ratio.1,
+        },
+    })).chain(outcome.rings.iter().map(|m| json!({
+        "id": m.id,
+        "gear1": m.gears[0],
+        "gear2": m.gears[1],
+        "center_distance_mm": m.center_distance,
+        "ratio": m.ratio,
+        "internal": true,
+        "phase2_deg": m.phase.to_degrees(),
+        "placement": "gear1 (the ring) as drawn at the origin; gear2 as drawn, turned by phase2_deg about its centre, at (center_distance_mm, 0), inside the ring",
+        "involute_deviation_mm": [m.involute_deviation],
+        "mesh": {
+            "steps": m.mesh.steps,
+            "transmission_error_deg": m.mesh.max_error_deg,
+            "free_play_deg": [m.mesh.free_play_deg.0, m.mesh.free_play_deg.1],
+            "crossings": m.mesh.crossings,
+            "min_clearance_mm": m.mesh.min_clearance_mm,
+            "sides_without_contact": m.mesh.sides_without_contact,
+            "method": "meshcheck roll of the re-read outlines (free-play centre against the ratio)",
+        },
+    }))).collect::<Vec<_>>()
+}
+
+/// Each steering pair's analysis with its gears' figures.
+fn gear_pairs_json(design: &Design, outcome: &Outcome) -> Vec<Value> {
+    let a = &outcome.analysis;
+    design.steering.as_ref().map_or_else(Vec::new, |sys| {
+        a.pairs
+            .iter()
+            .zip(&outcome.gears)
+            .map(|(p, g)| {
+                let mut entry = pair_json(p, sys);
+                if let (Value::Object(map), Value::Object(extra)) = (&mut entry, gears_json(g)) {
+                    map.extend(extra);
+                }
+                entry
+            })
+            .collect::<Vec<_>>()
+    })
 }

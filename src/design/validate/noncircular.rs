@@ -36,7 +36,7 @@ pub(super) fn validate(ctx: &Ctx<'_>, n: &RawNoncircular) -> Result<PairSpec> {
             "pressure_angle_deg",
             n.pressure_angle_deg,
             d.pressure_angle.to_degrees(),
-            Range::closed(14.5, 30.0, "deg"),
+            crate::design::limits::PRESSURE_ANGLE,
         )?
         .to_radians(),
         addendum: opt(

@@ -31,7 +31,7 @@ pub(super) fn validate(
         .num(
             &path("pressure_angle_deg"),
             r.pressure_angle_deg.unwrap_or(20.0),
-            Range::closed(14.5, 30.0, "deg"),
+            crate::design::limits::PRESSURE_ANGLE,
         )?
         .to_radians();
     let ratio_tolerance = ctx.num(

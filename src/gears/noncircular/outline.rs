@@ -141,8 +141,7 @@ pub fn sector(
     let (first, last) = space_range(generator, s_lo, s_hi)?;
     let (_, s_start) = generator.flank_top(first - 1, true);
     let (_, s_end) = generator.flank_top(last + 1, false);
-    let tip = |s: f64| generator.tip_point(s);
-    let (mut outline, min_root) =
+    let (outline, min_root) =
         toothed_run(generator, (first, last), (s_start, s_end), tolerance, false);
     let teeth = if figures {
         tooth_table(generator, s_lo, s_hi)?
@@ -155,8 +154,53 @@ pub fn sector(
             body.body_radius
         ));
     }
-    // End faces: along the normal to below the root, then radially to the
-    // body arc, which runs round the side away from the teeth.
+    let (outline, ends) = close_sector(
+        generator,
+        outline,
+        (s_start, s_end),
+        body.body_radius,
+        tolerance,
+    )?;
+    let EndFaces {
+        below: (below_a, below_b),
+        angles: (angle_a, angle_b),
+    } = ends;
+    if body.bore_radius + body.key_depth >= body.body_radius - generator.rack().module {
+        return Err(format!(
+            "bore radius + keyway depth {:.2} mm leaves less than one module of wall to the body radius {:.2} mm",
+            body.bore_radius + body.key_depth,
+            body.body_radius
+        ));
+    }
+    Ok(SectorGear {
+        outline,
+        bore: bore_with_keyway(body),
+        teeth,
+        spaces: (first, last),
+        end_faces: Some((angle_a, angle_b)),
+        min_root_radius: min_root,
+        area: sector_area(
+            generator,
+            (first, last),
+            (s_start, s_end),
+            (below_a, below_b),
+            body.body_radius,
+        ),
+    })
+}
+
+/// The toothed run `outline` from `s_start` to `s_end` closed into the
+/// sector's outline (counter-clockwise): end faces along the normal to
+/// below the root, then radially to the body arc of `body_radius`, which
+/// runs round the side away from the teeth; and the end faces.
+fn close_sector(
+    generator: &Generator<'_, '_>,
+    mut outline: BulgePolyline,
+    (s_start, s_end): (f64, f64),
+    body_radius: f64,
+    tolerance: f64,
+) -> Result<(BulgePolyline, EndFaces), String> {
+    let tip = |s: f64| generator.tip_point(s);
     let depth = (generator.rack().dedendum + 1.0) * generator.rack().module;
     let end_a = outline.points[0];
     let end_b = *outline.points.last().unwrap_or(&end_a);
@@ -187,15 +231,9 @@ pub fn sector(
         ));
     }
     outline.append(&BulgePolyline::line(end_b, below_b));
-    outline.append(&BulgePolyline::line(
-        below_b,
-        polar(angle_b, body.body_radius),
-    ));
-    outline.append(&arc(body.body_radius, angle_b, sweep));
-    outline.append(&BulgePolyline::line(
-        polar(angle_a, body.body_radius),
-        below_a,
-    ));
+    outline.append(&BulgePolyline::line(below_b, polar(angle_b, body_radius)));
+    outline.append(&arc(body_radius, angle_b, sweep));
+    outline.append(&BulgePolyline::line(polar(angle_a, body_radius), below_a));
     outline.append(&BulgePolyline::line(below_a, end_a));
     let mut outline = outline.close();
     if outline.signed_area() < 0.0 {
@@ -208,28 +246,20 @@ pub fn sector(
             sweep.abs().to_degrees()
         ));
     }
-    if body.bore_radius + body.key_depth >= body.body_radius - generator.rack().module {
-        return Err(format!(
-            "bore radius + keyway depth {:.2} mm leaves less than one module of wall to the body radius {:.2} mm",
-            body.bore_radius + body.key_depth,
-            body.body_radius
-        ));
-    }
-    Ok(SectorGear {
+    Ok((
         outline,
-        bore: bore_with_keyway(body),
-        teeth,
-        spaces: (first, last),
-        end_faces: Some((angle_a, angle_b)),
-        min_root_radius: min_root,
-        area: sector_area(
-            generator,
-            (first, last),
-            (s_start, s_end),
-            (below_a, below_b),
-            body.body_radius,
-        ),
-    })
+        EndFaces {
+            below: (below_a, below_b),
+            angles: (angle_a, angle_b),
+        },
+    ))
+}
+
+/// A sector's end faces: their points below the root at the start and
+/// end of the run, and those points' polar angles, rad.
+struct EndFaces {
+    below: ([f64; 2], [f64; 2]),
+    angles: (f64, f64),
 }
 
 /// Index offset so that tooth 0 is the one centred nearest s = 0.

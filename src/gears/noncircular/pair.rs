@@ -196,41 +196,8 @@ pub fn generate(
     let a = p.center_distance;
     let rack = rack_of(p);
     let pitch = rack.pitch();
-    // Extend the curves far enough: arc speed >= r1, so this many radians
-    // cover the extension pitches plus margin.
-    let r1_min = (0..=200)
-        .map(|i| theta_lo + (theta_hi - theta_lo) * i as f64 / 200.0)
-        .map(|t| {
-            let j = law.psi(variable(t));
-            a * j.v1 / (1.0 + j.v1)
-        })
-        .fold(f64::INFINITY, f64::min);
-    let margin = (p.extension_pitches + 2.0) * pitch / r1_min;
-    let (lo, hi) = (theta_lo - margin, theta_hi + margin);
-    for i in 0..=400 {
-        let t = lo + (hi - lo) * i as f64 / 400.0;
-        let j = law.psi(variable(t));
-        if !(j.v1 > 0.0 && j.v1.is_finite() && j.v2.is_finite()) {
-            return Err(PairError::Geometry(format!(
-                "the law has psi' = {:.4} at drive angle {:.2} deg, inside the tooth extension beyond the travel",
-                j.v1,
-                t.to_degrees()
-            )));
-        }
-    }
-    for b in law.breakpoints().iter().flat_map(|b| [*b, -*b]) {
-        let tangent = |t: f64| {
-            let d = pitch_points(law, a, t).0 .1;
-            d[1].atan2(d[0])
-        };
-        let jump = (tangent(b + 1e-9) - tangent(b - 1e-9)).abs().to_degrees();
-        if jump > 1e-4 {
-            return Err(PairError::Corner {
-                theta_deg: b.to_degrees(),
-                angle_deg: jump,
-            });
-        }
-    }
+    let (lo, hi) = extended_range(law, p, pitch, (theta_lo, theta_hi))?;
+    check_corners(law, a)?;
     let body = |key_angle| BodySpec {
         body_radius: p.body_radius,
         bore_radius: p.bore_diameter / 2.0,
@@ -302,6 +269,69 @@ pub fn generate(
         travel: (theta_lo, theta_hi),
         toothed_arc: (s_lo, s_hi),
     })
+}
+
+/// The drive range the pitch curves cover: the travel `(theta_lo,
+/// theta_hi)` extended so that the teeth `p.extension_pitches` beyond it
+/// and a margin lie on them (the arc speed is at least r1); an error where
+/// the law's psi' is not positive and finite there.
+fn extended_range(
+    law: &dyn Transmission,
+    p: &PairSpec,
+    pitch: f64,
+    (theta_lo, theta_hi): (f64, f64),
+) -> Result<(f64, f64), PairError> {
+    let a = p.center_distance;
+    let r1_min = (0..=200)
+        .map(|i| theta_lo + (theta_hi - theta_lo) * i as f64 / 200.0)
+        .map(|t| {
+            let j = law.psi(variable(t));
+            a * j.v1 / (1.0 + j.v1)
+        })
+        .fold(f64::INFINITY, f64::min);
+    let margin = (p.extension_pitches + 2.0) * pitch / r1_min;
+    let (lo, hi) = (theta_lo - margin, theta_hi + margin);
+    for i in 0..=400 {
+        let t = lo + (hi - lo) * i as f64 / 400.0;
+        let j = law.psi(variable(t));
+        if !(j.v1 > 0.0 && j.v1.is_finite() && j.v2.is_finite()) {
+            return Err(PairError::Geometry(format!(
+                "the law has psi' = {:.4} at drive angle {:.2} deg, inside the tooth extension beyond the travel",
+                j.v1,
+                t.to_degrees()
+            )));
+        }
+    }
+    Ok((lo, hi))
+}
+
+/// Step in the drive angle (rad) either side of a law's breakpoint at
+/// which the pitch curve's tangents are compared.
+const CORNER_PROBE: f64 = 1e-9;
+
+/// Largest turn of the pitch curve's tangent across a breakpoint, deg,
+/// that is still a smooth join.
+const CORNER_LIMIT_DEG: f64 = 1e-4;
+
+/// An error where the pitch curve at centre distance `a` has a corner at
+/// one of the law's breakpoints (or their mirror images).
+fn check_corners(law: &dyn Transmission, a: f64) -> Result<(), PairError> {
+    for b in law.breakpoints().iter().flat_map(|b| [*b, -*b]) {
+        let tangent = |t: f64| {
+            let d = pitch_points(law, a, t).0 .1;
+            d[1].atan2(d[0])
+        };
+        let jump = (tangent(b + CORNER_PROBE) - tangent(b - CORNER_PROBE))
+            .abs()
+            .to_degrees();
+        if jump > CORNER_LIMIT_DEG {
+            return Err(PairError::Corner {
+                theta_deg: b.to_degrees(),
+                angle_deg: jump,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// A closed pair: both gears a full turn, `teeth` teeth each (a law with

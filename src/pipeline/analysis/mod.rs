@@ -538,52 +538,16 @@ fn analyse_mode(
         ) else {
             continue;
         };
-        let mut residuals = Vec::with_capacity(phi.len());
-        let mut inner_errors_deg = Vec::with_capacity(phi.len());
-        for (p, a) in phi.iter().zip(&angles) {
-            if *p == 0.0 {
-                residuals.push(0.0);
-                inner_errors_deg.push(0.0);
-                continue;
-            }
-            // Left turn (phi > 0): left wheel inner. Rear angles are
-            // counter-steer, so compare magnitudes.
-            let (left, right) = (sense * a[l], sense * a[r]);
-            let (inner, outer) = if *p > 0.0 {
-                (left, right)
-            } else {
-                (-right, -left)
-            };
-            residuals.push(axle.residual(outer, inner));
-            inner_errors_deg.push((inner - axle.inner_from_outer(outer)).to_degrees());
-        }
-        let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        ackermann.push(AxleAckermann {
-            axle: axle_name,
-            track_ratio: axle.track_ratio(),
-            max_residual: max_abs(&residuals),
-            max_inner_error_deg: max_abs(&inner_errors_deg),
-            residuals,
-            inner_errors_deg,
-        });
+        ackermann.push(axle_ackermann(
+            axle_name,
+            &axle,
+            sense,
+            &phi,
+            &angles,
+            [l, r],
+        ));
     }
-    let (front_inner, front_outer) = geometry.front_lock(design.vehicle.min_turning_radius);
-    let y_in = geometry.inner_offset_for_min_radius(design.vehicle.min_turning_radius);
-    let rear = geometry.rear().map(|_| {
-        (
-            (geometry.d / y_in).atan(),
-            (geometry.d / (y_in + geometry.track)).atan(),
-        )
-    });
-    let lock = Lock {
-        front_inner,
-        front_outer,
-        rear_inner: rear.map(|r| r.0),
-        rear_outer: rear.map(|r| r.1),
-        radii: geometry.radii(y_in),
-        ratio_inner: phi_max / front_inner,
-        ratio_outer: phi_max / front_outer,
-    };
+    let lock = lock_at_min_radius(&geometry, design.vehicle.min_turning_radius, phi_max);
     let front_right = index("front_right_wheel");
     let radii_curve = phi
         .iter()
@@ -611,6 +575,69 @@ fn analyse_mode(
         ackermann,
         radii_curve,
         centre_mismatch,
+    }
+}
+
+/// The Ackermann residual and inner-wheel error of `axle` at each drive
+/// sample `phi` from the chain's wheel angles `angles` (indices `wheels`
+/// [left, right]; `sense` -1 for a counter-steering rear axle).
+fn axle_ackermann(
+    axle_name: &'static str,
+    axle: &Axle,
+    sense: f64,
+    phi: &[f64],
+    angles: &[Vec<f64>],
+    wheels: [usize; 2],
+) -> AxleAckermann {
+    let mut residuals = Vec::with_capacity(phi.len());
+    let mut inner_errors_deg = Vec::with_capacity(phi.len());
+    for (p, a) in phi.iter().zip(angles) {
+        if *p == 0.0 {
+            residuals.push(0.0);
+            inner_errors_deg.push(0.0);
+            continue;
+        }
+        // Left turn (phi > 0): left wheel inner. Rear angles are
+        // counter-steer, so compare magnitudes.
+        let (left, right) = (sense * a[wheels[0]], sense * a[wheels[1]]);
+        let (inner, outer) = if *p > 0.0 {
+            (left, right)
+        } else {
+            (-right, -left)
+        };
+        residuals.push(axle.residual(outer, inner));
+        inner_errors_deg.push((inner - axle.inner_from_outer(outer)).to_degrees());
+    }
+    let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    AxleAckermann {
+        axle: axle_name,
+        track_ratio: axle.track_ratio(),
+        max_residual: max_abs(&residuals),
+        max_inner_error_deg: max_abs(&inner_errors_deg),
+        residuals,
+        inner_errors_deg,
+    }
+}
+
+/// The wheel angles, radii and steering ratios at the lock that gives the
+/// design's smallest turning radius, the drive at `phi_max`.
+fn lock_at_min_radius(geometry: &ModeGeometry, min_turning_radius: f64, phi_max: f64) -> Lock {
+    let (front_inner, front_outer) = geometry.front_lock(min_turning_radius);
+    let y_in = geometry.inner_offset_for_min_radius(min_turning_radius);
+    let rear = geometry.rear().map(|_| {
+        (
+            (geometry.d / y_in).atan(),
+            (geometry.d / (y_in + geometry.track)).atan(),
+        )
+    });
+    Lock {
+        front_inner,
+        front_outer,
+        rear_inner: rear.map(|r| r.0),
+        rear_outer: rear.map(|r| r.1),
+        radii: geometry.radii(y_in),
+        ratio_inner: phi_max / front_inner,
+        ratio_outer: phi_max / front_outer,
     }
 }
 
