@@ -8,6 +8,16 @@
 
 use super::ackermann::Axle;
 use crate::geometry::vec2::{cross, rotate, Point as P};
+use crate::math::tol;
+
+/// Central-difference step of the closure equation in the right wheel's
+/// angle, rad (an error in the derivative slows Newton down but does not
+/// move the root it converges to).
+const CLOSURE_STEP: f64 = 1e-7;
+
+/// Newton step on the closure equation below which the angle has
+/// converged, rad.
+const NEWTON_STOP: f64 = 1e-15;
 
 /// One trapezoid linkage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,7 +93,7 @@ impl Trapezoid {
         }
         let along = (r * r - t * t + dist * dist) / (2.0 * dist);
         let h2 = r * r - along * along;
-        if h2 <= 1e-9 * r * r {
+        if h2 <= tol::RELATIVE_ROUNDING * r * r {
             return Err(TrapezoidError::Toggle { left });
         }
         let h = h2.sqrt();
@@ -112,16 +122,17 @@ impl Trapezoid {
         Ok(cross(rest, now).atan2(rest[0] * now[0] + rest[1] * now[1]))
     }
 
-    /// Second route: Newton on the closure equation from `guess`.
+    /// Second route: Newton on the closure equation from `guess` (its
+    /// derivative by central differences).
     pub fn right_angle_newton(&self, left: f64, guess: f64) -> f64 {
         let mut right = guess;
         for _ in 0..50 {
             let f = self.closure(left, right);
-            let h = 1e-7;
+            let h = CLOSURE_STEP;
             let df = (self.closure(left, right + h) - self.closure(left, right - h)) / (2.0 * h);
             let step = f / df;
             right -= step;
-            if step.abs() < 1e-15 {
+            if step.abs() < NEWTON_STOP {
                 break;
             }
         }

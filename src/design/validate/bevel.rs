@@ -45,7 +45,7 @@ pub(super) fn validate(
         }
         let teeth = [r.teeth[0] as u32, r.teeth[1] as u32];
         let got = teeth[1] as f64 / teeth[0] as f64;
-        if (got - ratio).abs() > 1e-9 * ratio {
+        if (got - ratio).abs() > crate::math::tol::RELATIVE_ROUNDING * ratio {
             return Err(ctx.err(
                 &path("teeth"),
                 format!("{teeth:?}: ratio {got:.6}"),

@@ -6,6 +6,7 @@ use super::exact_area::{closed_area, round_area, sector_area};
 use super::teeth::{Generator, ToothFigures};
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::geometry::region;
+use crate::math::tol;
 
 /// Body and bore sizes, mm.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -284,7 +285,7 @@ fn toothed_run(
     let cutter_breaks: Vec<f64> = generator.cutter().breaks().iter().map(|b| -b).collect();
     let mut outline = BulgePolyline::default();
     let land = |outline: &mut BulgePolyline, from: f64, to: f64| {
-        if to - from > 1e-9 {
+        if to - from > tol::SAME_POINT {
             outline.append(&arcfit::fit(&tip, from, to, &[], tolerance));
         } else if outline.points.is_empty() {
             outline.points.push(tip(from));
@@ -335,7 +336,7 @@ pub fn closed(
     round: bool,
 ) -> Result<SectorGear, String> {
     let pitch = generator.rack().pitch();
-    if ((period / pitch) - teeth as f64).abs() > 1e-9 {
+    if ((period / pitch) - teeth as f64).abs() > tol::RELATIVE_ROUNDING {
         return Err(format!(
             "the pitch curve is {:.6} pitches long, not {teeth}",
             period / pitch
@@ -352,7 +353,7 @@ pub fn closed(
         outline.points[0],
         *outline.points.last().unwrap_or(&outline.points[0]),
     );
-    if (a[0] - b[0]).hypot(a[1] - b[1]) > 1e-6 {
+    if (a[0] - b[0]).hypot(a[1] - b[1]) > tol::NUMERIC_ROUTES_AGREE {
         return Err("the closed outline does not meet itself after one turn".into());
     }
     let mut outline = outline.close();

@@ -11,6 +11,7 @@ use crate::gears::rack::BasicRack;
 use crate::gears::transmission::Transmission;
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::math::jet::variable;
+use crate::math::tol;
 use rayon::prelude::*;
 
 /// Why a pair cannot be made.
@@ -362,7 +363,7 @@ pub fn closed_pair(
 ) -> Result<ClosedPair, PairError> {
     use std::f64::consts::PI;
     let turn = law.psi(variable(2.0 * PI)).re - law.psi(variable(0.0)).re;
-    if (turn - 2.0 * PI).abs() > 1e-9 {
+    if (turn - 2.0 * PI).abs() > tol::ROUTES_AGREE {
         return Err(PairError::Geometry(format!(
             "a closed pair needs psi(theta + 2 pi) = psi(theta) + 2 pi; this law turns the driven gear {:.6} rad per drive turn",
             turn
@@ -416,7 +417,7 @@ pub fn spur_pair(
     shifts: [f64; 2],
     bodies: [BodySpec; 2],
 ) -> Result<ClosedPair, PairError> {
-    if (shifts[0] + shifts[1]).abs() > 1e-12 {
+    if (shifts[0] + shifts[1]).abs() > tol::LENGTH_ROUNDING {
         return Err(PairError::Geometry(format!(
             "profile shifts {shifts:?} do not sum to zero (only S0 pairs are generated)"
         )));
