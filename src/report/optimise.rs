@@ -132,6 +132,16 @@ fn num(v: f64) -> String {
 
 /// optimise.md.
 pub fn markdown(design: &Design, o: &OptimiseOutcome) -> String {
+    let mut md = summary(design, o);
+    md.push_str(&figures_table(o));
+    md.push_str(&variables_table(design, o));
+    md.push_str(&checks_section(o));
+    md
+}
+
+/// The title, the objective, constraints and solver, and the objective's
+/// initial, optimum and thesis values.
+fn summary(design: &Design, o: &OptimiseOutcome) -> String {
     let spec = &o.spec;
     let unit = spec.objective.unit();
     let mut md = format!(
@@ -178,6 +188,13 @@ pub fn markdown(design: &Design, o: &OptimiseOutcome) -> String {
             num(t.link_change),
         ));
     }
+    md
+}
+
+/// Every figure's span over the travel, initial, optimum and (where
+/// evaluated) the thesis optimum's.
+fn figures_table(o: &OptimiseOutcome) -> String {
+    let mut md = String::new();
     md.push_str("\n## Every figure over the travel\n\n");
     let initial = spans(&o.run.initial.figures);
     let optimum = spans(&o.written.figures);
@@ -206,6 +223,14 @@ pub fn markdown(design: &Design, o: &OptimiseOutcome) -> String {
         }
         md.push('\n');
     }
+    md
+}
+
+/// The design variables: their points, axes, scales, initial values,
+/// bounds and optimum (and the thesis optimum).
+fn variables_table(design: &Design, o: &OptimiseOutcome) -> String {
+    let spec = &o.spec;
+    let mut md = String::new();
     md.push_str("\n## Design variables\n\n| variable | point | axis | mm/unit | initial | bounds | optimum |");
     md.push_str(if o.thesis.is_some() {
         " Table 5.12 |\n|---|---|---|---|---|---|---|---|\n"
@@ -235,6 +260,13 @@ pub fn markdown(design: &Design, o: &OptimiseOutcome) -> String {
         }
         md.push('\n');
     }
+    md
+}
+
+/// How many of the full pipeline's checks pass on the initial and the
+/// optimised design, and the path plot's link.
+fn checks_section(o: &OptimiseOutcome) -> String {
+    let mut md = String::new();
     let checks = |title: &str, c: &[Check]| {
         let failed: Vec<&str> = c
             .iter()

@@ -153,50 +153,8 @@ pub(super) fn optimise(
             max_ranges: Vec::new(),
         }));
     };
-    let objective = match raw.objective.as_deref() {
-        None => Objective::WheelCentreLateral,
-        Some(name) => match Objective::ALL.iter().find(|(_, n)| *n == name) {
-            Some(&(o, _)) => o,
-            None => {
-                return Err(ctx.err(
-                    &path("objective"),
-                    format!("{:?}", crate::error::excerpt(name)),
-                    "\"wheel-centre-lateral\", \"track-change\", \"camber\" or \"bump-steer\" (the figure's range over the travel)",
-                ))
-            }
-        },
-    };
-    let travel = match &raw.travel_mm {
-        None => travel,
-        Some(t) if t.len() == 2 => {
-            let within = Range::closed(travel[0], travel[1], "mm");
-            let lo = ctx.num(
-                &[K("suspension"), K("optimise"), K("travel_mm"), I(0)],
-                t[0],
-                within,
-            )?;
-            let hi = ctx.num(
-                &[K("suspension"), K("optimise"), K("travel_mm"), I(1)],
-                t[1],
-                within,
-            )?;
-            if !(lo < 0.0 && 0.0 < hi) {
-                return Err(ctx.err(
-                    &path("travel_mm"),
-                    format!("[{lo}, {hi}]"),
-                    "[rebound, bound] with rebound < 0 < bound, inside suspension.travel_mm",
-                ));
-            }
-            [lo, hi]
-        }
-        Some(t) => {
-            return Err(ctx.err(
-                &path("travel_mm"),
-                format!("{} numbers", t.len()),
-                "two numbers [rebound, bound] in mm",
-            ))
-        }
-    };
+    let objective = objective(ctx, raw.objective.as_deref())?;
+    let travel = travel_within(ctx, raw.travel_mm.as_deref(), travel)?;
     let whole = |key: &'static str, v: Option<i64>, default: u64, lo: i64, hi: i64| {
         let v = v.unwrap_or(default as i64);
         if (lo..=hi).contains(&v) {
@@ -232,7 +190,83 @@ pub(super) fn optimise(
         raw.tolerance.unwrap_or(DEFAULT_TOLERANCE),
         Range::open(0.0, 1.0, ""),
     )?;
-    let variables = match &raw.variables {
+    let variables = variables(ctx, raw.variables.as_deref(), mechanism)?;
+    let max_ranges = max_ranges(ctx, raw.max_range.as_ref())?;
+    Ok(Some(OptimiseSpec {
+        variables,
+        objective,
+        travel,
+        poses,
+        max_link_change,
+        max_iterations,
+        simplex_step,
+        tolerance,
+        max_ranges,
+    }))
+}
+
+/// `objective`: the figure whose range is minimised (default the wheel
+/// centre's lateral path).
+fn objective(ctx: &Ctx<'_>, name: Option<&str>) -> Result<Objective> {
+    Ok(match name {
+        None => Objective::WheelCentreLateral,
+        Some(name) => match Objective::ALL.iter().find(|(_, n)| *n == name) {
+            Some(&(o, _)) => o,
+            None => {
+                return Err(ctx.err(
+                    &path("objective"),
+                    format!("{:?}", crate::error::excerpt(name)),
+                    "\"wheel-centre-lateral\", \"track-change\", \"camber\" or \"bump-steer\" (the figure's range over the travel)",
+                ))
+            }
+        },
+    })
+}
+
+/// `travel_mm`: [rebound, bound] inside the suspension's `travel`
+/// (default that travel).
+fn travel_within(ctx: &Ctx<'_>, given: Option<&[f64]>, travel: [f64; 2]) -> Result<[f64; 2]> {
+    Ok(match given {
+        None => travel,
+        Some(t) if t.len() == 2 => {
+            let within = Range::closed(travel[0], travel[1], "mm");
+            let lo = ctx.num(
+                &[K("suspension"), K("optimise"), K("travel_mm"), I(0)],
+                t[0],
+                within,
+            )?;
+            let hi = ctx.num(
+                &[K("suspension"), K("optimise"), K("travel_mm"), I(1)],
+                t[1],
+                within,
+            )?;
+            if !(lo < 0.0 && 0.0 < hi) {
+                return Err(ctx.err(
+                    &path("travel_mm"),
+                    format!("[{lo}, {hi}]"),
+                    "[rebound, bound] with rebound < 0 < bound, inside suspension.travel_mm",
+                ));
+            }
+            [lo, hi]
+        }
+        Some(t) => {
+            return Err(ctx.err(
+                &path("travel_mm"),
+                format!("{} numbers", t.len()),
+                "two numbers [rebound, bound] in mm",
+            ))
+        }
+    })
+}
+
+/// `variables`: the listed ones, each name and coordinate once (default
+/// the thesis' 24 where the linkage has their hardpoints).
+fn variables(
+    ctx: &Ctx<'_>,
+    given: Option<&[RawVariable]>,
+    mechanism: &Suspension,
+) -> Result<Vec<Variable>> {
+    Ok(match given {
         None => thesis_variables(mechanism).ok_or_else(|| {
             ctx.err(
                 &path("variables"),
@@ -272,19 +306,7 @@ pub(super) fn optimise(
             }
             out
         }
-    };
-    let max_ranges = max_ranges(ctx, raw.max_range.as_ref())?;
-    Ok(Some(OptimiseSpec {
-        variables,
-        objective,
-        travel,
-        poses,
-        max_link_change,
-        max_iterations,
-        simplex_step,
-        tolerance,
-        max_ranges,
-    }))
+    })
 }
 
 /// `[suspension.optimise.max_range]`: figure name -> the largest range
