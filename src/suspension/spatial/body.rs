@@ -25,6 +25,11 @@ const SINGULAR_CONDITIONING: f64 = 1e-10;
 /// A chord step is taken again only while the residual it left is at most
 /// this fraction of the one before; else the Jacobian is factorised afresh.
 const CHORD_CONTRACTION: f64 = 0.25;
+/// Residual within which a continuation's intermediate step (a pose on
+/// the way to one handed out) counts as converged: it only has to keep
+/// the branch and start the next step; a pose handed out is converged to
+/// [`TOLERANCE`].
+const STEP_TOLERANCE: f64 = 1e-6;
 
 /// A solved (or trial) state of the body formulation.
 #[derive(Debug, Clone, PartialEq)]
@@ -560,13 +565,14 @@ impl<'a> BodySolver<'a> {
             .as_ref()
             .map_or_else(|| Arc::clone(&self.order), |f| Arc::clone(f.order()));
         let mut before = f64::INFINITY;
+        let tolerance = if polish { TOLERANCE } else { STEP_TOLERANCE };
         for _ in 0..MAX_ITERATIONS {
             self.evaluate(&state, target, &mut r, Entries::None);
             if !r.iter().all(|v| v.is_finite()) {
                 return Err(SolveError::NoAssembly { at: target });
             }
             let size = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if size < TOLERANCE {
+            if size < tolerance {
                 state.driver = target;
                 if let (Some(matrix), true) = (&chord, polish) {
                     let mut polished = state.clone();
