@@ -411,7 +411,7 @@ fn tilted_thesis(s: &ackerforge::suspension::Suspension, tilt: [f64; 2]) -> (Mod
         ];
         placed.insert(p, Placed::Axis { front, rear });
     }
-    from_hardpoints(s, 1230.0, &placed).unwrap()
+    from_hardpoints(s, 1230.0, &placed, None).unwrap()
 }
 
 #[test]

@@ -227,3 +227,216 @@ fn joint_loads_balance_and_a_thin_wall_fails_the_stress_check() {
         "{err}"
     );
 }
+
+/// The tie rod's outer end: a steering arm 120 mm behind the kingpin J-K.
+const OUTER: [f64; 3] = [1110.0, 940.0, -260.0];
+
+/// The template with a tie rod from `inner` on the vehicle body to
+/// [`OUTER`].
+fn with_tie_rod(inner: [f64; 3]) -> String {
+    common::template_with(
+        "[suspension.loads]",
+        &format!(
+            "[suspension.spatial.tie_rod]\ninner = {inner:?}\nouter = {OUTER:?}\n\n[suspension.loads]"
+        ),
+    )
+}
+
+/// Largest less smallest bump steer over the spatial sweep, deg.
+fn bump_range(a: &Analysis) -> f64 {
+    let f = &a.suspension.as_ref().unwrap().spatial.figures;
+    let toe = f.iter().map(|f| f.toe_change.to_degrees());
+    let (lo, hi) = toe.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    hi - lo
+}
+
+/// [`OUTER`] carried by the knuckle over the front view's sweep (the
+/// wheel unsteered), `[y, z]` ISO 8855 per pose.
+fn outer_path(a: &Analysis) -> Vec<[f64; 2]> {
+    let sa = a.suspension.as_ref().unwrap();
+    let (j, k) = (9, 10); // J and K in the template's [suspension.hardpoints]
+    let iso = |p: [f64; 2]| [-p[0], p[1]];
+    let (design_j, design_k) = (iso([-913.0, -176.0]), iso([-950.0, -344.0]));
+    let angle = |a: [f64; 2], b: [f64; 2]| (a[1] - b[1]).atan2(a[0] - b[0]);
+    let rest_angle = angle(design_j, design_k);
+    sa.sweep
+        .poses
+        .iter()
+        .map(|p| {
+            let (pj, pk) = (iso(p.points[j]), iso(p.points[k]));
+            let (s, c) = (angle(pj, pk) - rest_angle).sin_cos();
+            let (dy, dz) = (OUTER[1] - design_j[0], OUTER[2] - design_j[1]);
+            [pj[0] + c * dy - s * dz, pj[1] + s * dy + c * dz]
+        })
+        .collect()
+}
+
+/// Centre and radius of the circle through three points.
+fn circle(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> ([f64; 2], f64) {
+    let d = 2.0 * (a[0] * (b[1] - c[1]) + b[0] * (c[1] - a[1]) + c[0] * (a[1] - b[1]));
+    let sq = |p: [f64; 2]| p[0] * p[0] + p[1] * p[1];
+    let x = (sq(a) * (b[1] - c[1]) + sq(b) * (c[1] - a[1]) + sq(c) * (a[1] - b[1])) / d;
+    let y = (sq(a) * (c[0] - b[0]) + sq(b) * (a[0] - c[0]) + sq(c) * (b[0] - a[0])) / d;
+    ([x, y], (a[0] - x).hypot(a[1] - y))
+}
+
+/// Rotation of `v` by `angle` about the unit vector `k` (Rodrigues).
+fn turned(v: [f64; 3], k: [f64; 3], angle: f64) -> [f64; 3] {
+    let (s, c) = angle.sin_cos();
+    let dot = v[0] * k[0] + v[1] * k[1] + v[2] * k[2];
+    let cross = [
+        k[1] * v[2] - k[2] * v[1],
+        k[2] * v[0] - k[0] * v[2],
+        k[0] * v[1] - k[1] * v[0],
+    ];
+    [0, 1, 2].map(|i| v[i] * c + cross[i] * s + k[i] * dot * (1.0 - c))
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+/// The independent route: the knuckle where the front-view solver puts it
+/// (every axis along x), the wheel carrier turned about the kingpin by the
+/// angle that keeps the tie rod's length (a scalar root), and the steered
+/// wheel centre and spin axis; the spatial solver at the steered wheel
+/// centre's z must give the same wheel centre and spin axis.
+#[test]
+fn a_misplaced_tie_rod_steers_the_wheel_as_its_length_requires() {
+    use ackerforge::suspension::spatial::body::BodySolver;
+    use ackerforge::suspension::spatial::march;
+    use ackerforge::suspension::spatial::model::Driver;
+    // The outer end's path with the wheel unsteered (the front view), and
+    // the circle through three of its points: a tie rod from its centre
+    // keeps the wheel unsteered at those three poses exactly (toe as at
+    // rest), though not between them (the path is no circle); one from
+    // 10 mm above it steers the wheel.
+    let (_, plain) = analysis(&std::fs::read_to_string(common::template()).unwrap());
+    let path = outer_path(&plain);
+    let (c, _) = circle(path[0], path[path.len() / 2], path[path.len() - 1]);
+    let (_, ideal) = analysis(&with_tie_rod([OUTER[0], c[0], c[1]]));
+    let ideal_steer = bump_range(&ideal);
+    let figures = &ideal.suspension.as_ref().unwrap().spatial.figures;
+    for at in [0, figures.len() / 2, figures.len() - 1] {
+        let toe = figures[at].toe_change.to_degrees();
+        assert!(toe.abs() < 1e-9, "{at}: {toe}");
+    }
+    let (d, a) = analysis(&with_tie_rod([OUTER[0], c[0], c[1] + 10.0]));
+    let s = d.suspension.as_ref().unwrap();
+    let sp = &s.spatial;
+    let model = &sp.model;
+    let sa = a.suspension.as_ref().unwrap();
+    assert!(check(&a, "suspension-spatial-equals-planar").is_none());
+    assert!(check(&a, "suspension-spatial-formulations-agree").unwrap() <= 1e-6);
+    let point = |name: &str| model.point(name).unwrap();
+    let (j, k, m) = (point("J"), point("K"), point("M"));
+    let (inner, outer, spin) = (
+        point("tie-rod-inner"),
+        point("tie-rod-outer"),
+        point("spin-axis-inner"),
+    );
+    let design = |p: usize| model.points[p].at;
+    let length = norm(sub(design(outer), design(inner)));
+    let iso = |at: [f64; 2]| [1230.0, -at[0], at[1]];
+    let l = &s.mechanism.linkage;
+    let (pj, pk, pm) = (
+        l.point("J").unwrap(),
+        l.point("K").unwrap(),
+        l.point("M").unwrap(),
+    );
+    let angle_of = |a: [f64; 3], b: [f64; 3]| (a[2] - b[2]).atan2(a[1] - b[1]);
+    let rest_angle = angle_of(design(j), design(k));
+    let mut targets = Vec::new();
+    let mut expected = Vec::new();
+    for pose in sa.sweep.poses.iter().step_by(10) {
+        let (jp, kp, mp) = (
+            iso(pose.points[pj]),
+            iso(pose.points[pk]),
+            iso(pose.points[pm]),
+        );
+        // The knuckle's turn about x in the front view, applied to the
+        // carrier's points off the front view's plane.
+        let phi = angle_of(jp, kp) - rest_angle;
+        let carried = |p: usize| {
+            let r = turned(sub(design(p), design(j)), [1.0, 0.0, 0.0], phi);
+            [r[0] + jp[0], r[1] + jp[1], r[2] + jp[2]]
+        };
+        let axis = sub(jp, kp);
+        let axis = axis.map(|v| v / norm(axis));
+        let steered = |p: [f64; 3], delta: f64| {
+            let r = turned(sub(p, jp), axis, delta);
+            [r[0] + jp[0], r[1] + jp[1], r[2] + jp[2]]
+        };
+        let rod = |delta: f64| norm(sub(steered(carried(outer), delta), design(inner))) - length;
+        let mut delta = 0.0;
+        for _ in 0..60 {
+            let slope = (rod(delta + 1e-7) - rod(delta - 1e-7)) / 2e-7;
+            delta -= rod(delta) / slope;
+        }
+        assert!(rod(delta).abs() < 1e-10, "{}", rod(delta));
+        let centre = steered(mp, delta);
+        let spin_axis = sub(centre, steered(carried(spin), delta));
+        targets.push(centre[2]);
+        expected.push((centre, spin_axis.map(|v| v / norm(spin_axis)), delta));
+    }
+    let solver = BodySolver::new(model, Driver::PointZ { point: m }).unwrap();
+    let poses = march(&solver, &targets, 2.0).unwrap();
+    let mut steer = (f64::INFINITY, f64::NEG_INFINITY);
+    for (pose, (centre, spin_axis, delta)) in poses.iter().zip(&expected) {
+        let got_axis = sub(pose.points[m], pose.points[spin]);
+        let got_axis = got_axis.map(|v| v / norm(got_axis));
+        assert!(norm(sub(pose.points[m], *centre)) < 1e-8);
+        assert!(
+            norm(sub(got_axis, *spin_axis)) < 1e-10,
+            "{got_axis:?} vs {spin_axis:?}"
+        );
+        steer = (steer.0.min(*delta), steer.1.max(*delta));
+    }
+    // The misplaced tie rod steers the wheel over the travel.
+    let misplaced = bump_range(&a);
+    assert!(
+        misplaced > ideal_steer + 0.5,
+        "{misplaced} vs {ideal_steer}"
+    );
+    assert!((steer.1 - steer.0).to_degrees() > 0.2);
+    // The template's contact point lies on its kingpin axis (no scrub, no
+    // caster), so no force at the contact point turns the carrier: the
+    // tie rod carries only what the steer moves the contact point off the
+    // axis (below 0.03 % of the tyre force), braking included; the free
+    // bodies balance with it.
+    let rod_force = |a: &Analysis| {
+        assert!(check(a, "suspension-loads-free-bodies").unwrap() <= 1e-6);
+        let loads = a.suspension.as_ref().unwrap().loads.as_ref().unwrap();
+        let rod = loads.links.iter().find(|k| k.body == "tie-rod").unwrap();
+        rod.tension.max(rod.compression)
+    };
+    assert!(rod_force(&a) < 1e-4 * 8461.0, "{}", rod_force(&a));
+    let braking = with_tie_rod([OUTER[0], c[0], c[1] + 10.0]).replace(
+        "vertical_n = 8461.0",
+        "vertical_n = 8461.0\nlongitudinal_n = -1500.0",
+    );
+    let (_, b) = analysis(&braking);
+    assert!(rod_force(&b) < 3e-4 * 8461.0, "{}", rod_force(&b));
+}
+
+#[test]
+fn a_bad_tie_rod_is_refused_naming_its_field() {
+    let short = with_tie_rod([1110.0, 430.0, -150.0])
+        .replace("inner = [1110.0, 430.0, -150.0]", "inner = [1110.0, 430.0]");
+    let err = refusal(&short);
+    assert!(err.contains("suspension.spatial.tie_rod.inner"), "{err}");
+    let err = refusal(&common::template_with(
+        "kingpin = [\"J\", \"K\"]           # upper, lower\n",
+        "",
+    ).replace("[suspension.loads]", "[suspension.spatial.tie_rod]\ninner = [1110.0, 430.0, -150.0]\nouter = [1110.0, 940.0, -260.0]\n\n[suspension.loads]"));
+    assert!(
+        err.contains("suspension.spatial.tie_rod") && err.contains("kingpin"),
+        "{err}"
+    );
+}

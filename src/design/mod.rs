@@ -236,6 +236,9 @@ pub struct SpatialDesign {
     pub x: f64,
     /// The hardpoints it places, by linkage point index.
     pub placed: std::collections::BTreeMap<usize, crate::suspension::spatial::planar::Placed>,
+    /// The tie rod (`[suspension.spatial.tie_rod]`), when given: the wheel
+    /// is then on a carrier steering about the kingpin.
+    pub tie_rod: Option<crate::suspension::spatial::planar::TieRod>,
     /// The spatial model (both formulations set up on it at validation).
     pub model: crate::suspension::spatial::model::Model,
     /// What its points mean.

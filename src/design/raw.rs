@@ -287,6 +287,14 @@ pub struct RawVariable {
 pub struct RawSpatial {
     pub x_mm: Option<f64>,
     pub hardpoints: Option<BTreeMap<String, RawPlaced>>,
+    pub tie_rod: Option<RawTieRod>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTieRod {
+    pub inner: Vec<f64>,
+    pub outer: Vec<f64>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -109,14 +109,20 @@ pub fn optimise(design: &Design, progress: Box<dyn FnMut(Progress)>) -> Result<O
         ));
     };
     let references = references(design)?;
-    let problem =
-        Problem::new(&s.mechanism, s.spatial.x, &s.spatial.placed, &spec).map_err(|e| {
-            section(
-                design,
-                e.to_string(),
-                "hardpoints that give a spatial model",
-            )
-        })?;
+    let problem = Problem::new(
+        &s.mechanism,
+        s.spatial.x,
+        &s.spatial.placed,
+        s.spatial.tie_rod,
+        &spec,
+    )
+    .map_err(|e| {
+        section(
+            design,
+            e.to_string(),
+            "hardpoints that give a spatial model",
+        )
+    })?;
     let run = minimise(&problem, progress).map_err(|e| match e {
         OptimiseError::InfeasibleStart(_) => section(
             design,
@@ -134,8 +140,14 @@ pub fn optimise(design: &Design, progress: Box<dyn FnMut(Progress)>) -> Result<O
             "a design file the rewrite keeps whole",
         ));
     };
-    let again = Problem::new(&os.mechanism, os.spatial.x, &os.spatial.placed, &spec)
-        .map_err(|e| section(design, e.to_string(), "an optimised design that assembles"))?;
+    let again = Problem::new(
+        &os.mechanism,
+        os.spatial.x,
+        &os.spatial.placed,
+        os.spatial.tie_rod,
+        &spec,
+    )
+    .map_err(|e| section(design, e.to_string(), "an optimised design that assembles"))?;
     let mut written = again
         .evaluate(&again.initial())
         .map_err(|e| section(design, e.to_string(), "an optimised design that assembles"))?;
@@ -168,7 +180,14 @@ pub fn thesis_optimum(s: &SuspensionDesign) -> Option<(Evaluation, Evaluation)> 
     {
         return None;
     }
-    let problem = Problem::new(&s.mechanism, s.spatial.x, &s.spatial.placed, spec).ok()?;
+    let problem = Problem::new(
+        &s.mechanism,
+        s.spatial.x,
+        &s.spatial.placed,
+        s.spatial.tie_rod,
+        spec,
+    )
+    .ok()?;
     let initial = problem.evaluate(&problem.initial()).ok()?;
     let optimum = problem.evaluate(&TABLE_5_12).ok()?;
     Some((initial, optimum))

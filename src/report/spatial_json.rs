@@ -31,9 +31,27 @@ fn pose_json(z: f64, f: &Figures) -> Value {
     })
 }
 
-/// The statement on steering the report makes for a linkage of this
-/// format: it has no tie rod, so the knuckle's steer is held by its pins.
+/// The statement on steering the report makes for a linkage without a
+/// tie rod: the knuckle's steer is held by its pins.
 pub const STEERING: &str = "the suspension has no tie rod or steering link: the knuckle is held by its pins to the arms (the steering, e.g. the kingpin bevel, held still), so bump steer is the toe change the arms alone give";
+
+/// The statement on steering for the design: [`STEERING`], or the tie
+/// rod's ends and the kingpin the wheel carrier turns about.
+pub fn steering(s: &SuspensionDesign) -> String {
+    match (&s.spatial.tie_rod, s.spatial.roles.kingpin) {
+        (Some(t), Some([j, k])) => {
+            let name = |p: usize| s.spatial.model.points[p].name.clone();
+            format!(
+                "the wheel carrier turns on the knuckle about the kingpin {}-{}, held by the tie rod from {:?} mm on the vehicle body (the rack held still) to {:?} mm on the carrier, so bump steer follows from the tie rod's placement",
+                name(j),
+                name(k),
+                t.inner,
+                t.outer
+            )
+        }
+        _ => STEERING.into(),
+    }
+}
 
 /// The spatial object.
 pub fn spatial_json(s: &SuspensionDesign, a: &SpatialAnalysis) -> Value {
@@ -47,7 +65,7 @@ pub fn spatial_json(s: &SuspensionDesign, a: &SpatialAnalysis) -> Value {
     let mut out = json!({
         "frame": "ISO 8855: x forward, y left, z up (z origin: the wheel centre at rest); mm, deg",
         "source": if sp.given { "[suspension.spatial]" } else { "the front view mapped, every pivot axis along x" },
-        "steering": STEERING,
+        "steering": steering(s),
         "sign_conventions": {
             "camber": "positive with the wheel top outboard",
             "toe": "positive toe-in; bump_steer_deg is toe minus toe at rest",

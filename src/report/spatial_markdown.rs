@@ -32,9 +32,10 @@ pub fn section(w: &mut String, s: &SuspensionDesign, a: &SpatialAnalysis) {
         a.formulation_difference,
         match a.planar_difference {
             Some(d) => format!("; every pivot axis runs along x and the front-view solver agrees to {d:.1e} mm"),
+            None if s.spatial.tie_rod.is_some() => "; the wheel steers on its tie rod, so there is no planar comparison".into(),
             None => "; the pivot axes are not all along x, so there is no planar comparison".into(),
         },
-        super::spatial_json::STEERING,
+        super::spatial_json::steering(s),
     );
     let _ = writeln!(w, "| figure over the travel | from | to |\n|---|---:|---:|");
     let deg = |v: Option<f64>| v.map(f64::to_degrees);

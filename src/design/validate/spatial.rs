@@ -3,13 +3,13 @@
 //! located errors.
 
 use super::{Ctx, Range, I, K};
-use crate::design::raw::{RawLoads, RawPlaced, RawSpatial};
+use crate::design::raw::{RawLoads, RawPlaced, RawSpatial, RawTieRod};
 use crate::design::{SpatialDesign, Step, SuspensionLoads};
 use crate::error::Result;
 use crate::suspension::spatial::body::BodySolver;
 use crate::suspension::spatial::model::Driver;
 use crate::suspension::spatial::natural::NaturalSolver;
-use crate::suspension::spatial::planar::{from_hardpoints, Placed};
+use crate::suspension::spatial::planar::{from_hardpoints, Placed, TieRod};
 use crate::suspension::Suspension;
 use std::collections::BTreeMap;
 
@@ -84,6 +84,26 @@ fn placed(ctx: &Ctx<'_>, name: &str, raw: &RawPlaced, pin: bool) -> Result<Place
     }
 }
 
+/// `[suspension.spatial.tie_rod]`: both ends in range, at least
+/// [`SHORTEST_AXIS`] apart.
+fn tie_rod(ctx: &Ctx<'_>, raw: &RawTieRod) -> Result<TieRod> {
+    let path = |k: &'static str| [K("suspension"), K("spatial"), K("tie_rod"), K(k)];
+    let inner = triple(ctx, &path("inner"), &raw.inner)?;
+    let outer = triple(ctx, &path("outer"), &raw.outer)?;
+    let length = (0..3)
+        .map(|i| (outer[i] - inner[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    if length < SHORTEST_AXIS {
+        return Err(ctx.err(
+            &path("outer"),
+            format!("a point {length:.3e} mm from the inner end"),
+            format!("an outer end at least {SHORTEST_AXIS} mm from the inner end"),
+        ));
+    }
+    Ok(TieRod { inner, outer })
+}
+
 /// The spatial linkage: the section's hardpoints over the front view's
 /// mapping at `x`, set up (and checked) for both formulations.
 pub(super) fn spatial(
@@ -113,19 +133,29 @@ pub(super) fn spatial(
         let pin = l.joints.iter().any(|j| j.point == point);
         placed_points.insert(point, placed(ctx, name, p, pin)?);
     }
-    let section = [K("suspension"), K("spatial"), K("hardpoints")];
-    let (model, roles) = from_hardpoints(mechanism, x, &placed_points).map_err(|e| {
-        ctx.err(
-            &section,
-            e.to_string(),
-            "hardpoints and pivot axes that leave the linkage one degree of freedom",
-        )
-    })?;
+    let rod = match raw.and_then(|r| r.tie_rod.as_ref()) {
+        None => None,
+        Some(t) => Some(tie_rod(ctx, t)?),
+    };
+    let section = if rod.is_some() {
+        [K("suspension"), K("spatial"), K("tie_rod")]
+    } else {
+        [K("suspension"), K("spatial"), K("hardpoints")]
+    };
+    let (model, roles) =
+        from_hardpoints(mechanism, x, &placed_points, rod.as_ref()).map_err(|e| {
+            ctx.err(
+                &section,
+                e.to_string(),
+                "hardpoints, pivot axes and a tie rod that leave the linkage one degree of freedom",
+            )
+        })?;
+    let hardpoints = [K("suspension"), K("spatial"), K("hardpoints")];
     let at = |p: usize| model.points[p].at;
     let (m, n) = (at(roles.wheel_centre), at(roles.contact));
     if (m[1] - n[1]).hypot(m[2] - n[2]) < SHORTEST_AXIS {
         return Err(ctx.err(
-            &section,
+            &hardpoints,
             "the wheel centre and contact point at the same y and z",
             "a wheel centre above the contact point in the front view (the spin axis is the normal to x and that line)",
         ));
@@ -133,7 +163,7 @@ pub(super) fn spatial(
     if let Some([j, k]) = roles.kingpin {
         if at(j)[2] <= at(k)[2] {
             return Err(ctx.err(
-                &section,
+                &hardpoints,
                 "the upper kingpin point not above the lower one",
                 "the first point of suspension.roles.kingpin above the second",
             ));
@@ -156,6 +186,7 @@ pub(super) fn spatial(
         given: raw.is_some(),
         x,
         placed: placed_points,
+        tie_rod: rod,
         model,
         roles,
     })

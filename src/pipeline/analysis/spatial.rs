@@ -9,7 +9,7 @@ use crate::design::{Design, SpatialDesign, Step, SuspensionDesign};
 use crate::error::{Error, Result};
 use crate::suspension::spatial::body::BodySolver;
 use crate::suspension::spatial::figures::{figures, Figures};
-use crate::suspension::spatial::model::Driver;
+use crate::suspension::spatial::model::{Driver, Joint};
 use crate::suspension::spatial::natural::NaturalSolver;
 use crate::suspension::spatial::optimise::Evaluation;
 use crate::suspension::spatial::planar::Placed;
@@ -58,8 +58,11 @@ fn sweep_error(design: &Design, e: SolveError) -> Error {
 
 /// Whether the spatial model is the front view mapped: every placed point
 /// and pivot axis at the planar hardpoint's y and z (x free), so every
-/// axis is along x.
+/// axis is along x, and no tie rod (which lets the wheel steer).
 pub fn is_front_view(s: &SuspensionDesign) -> bool {
+    if s.spatial.tie_rod.is_some() {
+        return false;
+    }
     let l = &s.mechanism.linkage;
     let same = |k: usize, p: [f64; 3]| {
         let q = l.points[k].at;
@@ -195,6 +198,45 @@ pub struct LoadsAnalysis {
     pub power: f64,
 }
 
+/// The axial load of distance link `joint` (a tie rod) from `ends[0]` to
+/// `ends[1]` over the sweep; its section is not in the design file, so no
+/// stress or buckling is assessed.
+fn distance_link_load(
+    model: &crate::suspension::spatial::model::Model,
+    joint: usize,
+    ends: [usize; 2],
+    poses: &[crate::suspension::spatial::loads::PoseLoads],
+) -> LinkLoad {
+    let (mut tension, mut compression) = (0.0f64, 0.0f64);
+    for pl in poses {
+        let on = |p: usize| {
+            pl.reactions
+                .iter()
+                .find(|r| r.joint == joint && r.point == p)
+        };
+        let (Some(inner), Some(outer)) = (on(ends[0]), on(ends[1])) else {
+            continue;
+        };
+        let u = (nalgebra::Vector3::from(inner.at) - nalgebra::Vector3::from(outer.at)).normalize();
+        // The rod pulls its outer end's body towards the inner end in tension.
+        let axial = nalgebra::Vector3::from(outer.force).dot(&u);
+        tension = tension.max(axial);
+        compression = compression.max(-axial);
+    }
+    LinkLoad {
+        body: "tie-rod".into(),
+        pins: [
+            model.points[ends[0]].name.clone(),
+            model.points[ends[1]].name.clone(),
+        ],
+        length: model.distance(ends[0], ends[1]),
+        tension,
+        compression,
+        stress: None,
+        buckling_margin: None,
+    }
+}
+
 /// The joint loads over the travel for the design's tyre force; None
 /// without a spring (nothing holds the linkage's degree of freedom).
 pub fn analyse_loads(
@@ -252,7 +294,11 @@ pub fn analyse_loads(
     let l = &s.mechanism.linkage;
     let mut links = Vec::new();
     for (b, spec) in model.bodies.iter().enumerate() {
-        if b == model.ground || b == knuckle || b >= l.bodies.len() {
+        if b == model.ground
+            || b == knuckle
+            || b == s.mechanism.roles.knuckle
+            || b >= l.bodies.len()
+        {
             continue;
         }
         let pins: Vec<usize> = l.bodies[b]
@@ -312,6 +358,12 @@ pub fn analyse_loads(
             stress,
             buckling_margin,
         });
+    }
+    for (k, joint) in model.joints.iter().enumerate() {
+        let Joint::Distance { ends, .. } = *joint else {
+            continue;
+        };
+        links.push(distance_link_load(model, k, ends, &poses));
     }
     if tube.is_some() {
         let allowed = s.loads.yield_strength / s.loads.safety_factor;

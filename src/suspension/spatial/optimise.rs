@@ -12,7 +12,7 @@
 use super::body::BodySolver;
 use super::figures::{figures, Figures, Roles};
 use super::model::{Driver, Joint, Model};
-use super::planar::{from_hardpoints, Placed};
+use super::planar::{from_hardpoints, Placed, TieRod};
 use super::{march, Pose};
 use crate::suspension::sweep::travel_points;
 use crate::suspension::Suspension;
@@ -262,6 +262,7 @@ pub struct Problem<'a> {
     suspension: &'a Suspension,
     x0: f64,
     given: BTreeMap<usize, Placed>,
+    tie_rod: Option<TieRod>,
     spec: &'a OptimiseSpec,
     links: Vec<([usize; 2], f64)>,
     evaluations: Cell<u64>,
@@ -304,16 +305,18 @@ fn link_pairs(model: &Model) -> Vec<[usize; 2]> {
 
 impl<'a> Problem<'a> {
     /// The problem of moving `given` (the design's placed hardpoints; the
-    /// others at `x0` as the front view maps them) by `spec`'s variables.
-    /// Fails when the given hardpoints themselves give no model.
+    /// others at `x0` as the front view maps them) by `spec`'s variables
+    /// (a tie rod, when given, stays where it is). Fails when the given
+    /// hardpoints themselves give no model.
     pub fn new(
         suspension: &'a Suspension,
         x0: f64,
         given: &BTreeMap<usize, Placed>,
+        tie_rod: Option<TieRod>,
         spec: &'a OptimiseSpec,
     ) -> Result<Self, Infeasible> {
-        let (model, _) =
-            from_hardpoints(suspension, x0, given).map_err(|e| Infeasible::Model(e.to_string()))?;
+        let (model, _) = from_hardpoints(suspension, x0, given, tie_rod.as_ref())
+            .map_err(|e| Infeasible::Model(e.to_string()))?;
         let links = link_pairs(&model)
             .into_iter()
             .map(|pair| (pair, model.distance(pair[0], pair[1])))
@@ -336,6 +339,7 @@ impl<'a> Problem<'a> {
             suspension,
             x0,
             given,
+            tie_rod,
             spec,
             links,
             evaluations: Cell::new(0),
@@ -370,8 +374,13 @@ impl<'a> Problem<'a> {
 
     /// The spatial model and roles at variable values `values`.
     pub fn model(&self, values: &[f64]) -> Result<(Model, Roles), Infeasible> {
-        from_hardpoints(self.suspension, self.x0, &self.placed(values))
-            .map_err(|e| Infeasible::Model(e.to_string()))
+        from_hardpoints(
+            self.suspension,
+            self.x0,
+            &self.placed(values),
+            self.tie_rod.as_ref(),
+        )
+        .map_err(|e| Infeasible::Model(e.to_string()))
     }
 
     /// Largest change of a link length of `model` (a model of the same
@@ -388,8 +397,9 @@ impl<'a> Problem<'a> {
     pub fn evaluate(&self, values: &[f64]) -> Result<Evaluation, Infeasible> {
         self.evaluations.set(self.evaluations.get() + 1);
         let placed = self.placed(values);
-        let (model, roles) = from_hardpoints(self.suspension, self.x0, &placed)
-            .map_err(|e| Infeasible::Model(e.to_string()))?;
+        let (model, roles) =
+            from_hardpoints(self.suspension, self.x0, &placed, self.tie_rod.as_ref())
+                .map_err(|e| Infeasible::Model(e.to_string()))?;
         let link_change = self.link_change(&model);
         let solver = BodySolver::new(
             &model,

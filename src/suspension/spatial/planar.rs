@@ -13,6 +13,12 @@
 //! in space: a pin given a front and a rear point turns about the axis
 //! through them (its loop closure slides along that axis), so inclined
 //! pivot axes are the same mechanism with moved points.
+//!
+//! With a [`TieRod`] the wheel (its centre, contact point and spin axis)
+//! is on a wheel carrier that turns on the knuckle about the kingpin axis,
+//! held by the tie rod (a distance link with ball ends) from a point of the
+//! vehicle body (the rack, held still) to a point of the carrier, so toe
+//! over the travel (bump steer) follows from the tie rod's placement.
 use super::figures::Roles;
 use super::model::{Body, Joint, Model, ModelError, Point};
 use crate::suspension::Suspension;
@@ -36,23 +42,37 @@ pub enum Placed {
     },
 }
 
+/// A tie rod, ISO 8855, mm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TieRod {
+    /// Inner ball joint, on the vehicle body (the rack held still).
+    pub inner: [f64; 3],
+    /// Outer ball joint, on the wheel carrier.
+    pub outer: [f64; 3],
+}
+
+/// Name of the wheel carrier a tie rod adds.
+pub const WHEEL_CARRIER: &str = "wheel-carrier";
+
 /// The spatial model of a planar suspension at longitudinal position `x0`
 /// (mm), with its roles: the spin axis is the normal to the wheel plane
 /// (the plane through the wheel centre, the contact point and x) through
 /// the wheel centre, its inner point 100 mm inboard.
 pub fn from_planar(s: &Suspension, x0: f64) -> Result<(Model, Roles), ModelError> {
-    from_hardpoints(s, x0, &BTreeMap::new())
+    from_hardpoints(s, x0, &BTreeMap::new(), None)
 }
 
 /// The spatial model of a planar suspension with the hardpoints of
 /// `placed` (by linkage point index) where it puts them and every other
 /// one mapped as [`from_planar`] does at `x0`. The spin axis is the normal
 /// through the wheel centre to the plane of x and the wheel centre and
-/// contact point.
+/// contact point. With `tie_rod`, the wheel centre and contact point are
+/// on a wheel carrier turning about the kingpin (module doc).
 pub fn from_hardpoints(
     s: &Suspension,
     x0: f64,
     placed: &BTreeMap<usize, Placed>,
+    tie_rod: Option<&TieRod>,
 ) -> Result<(Model, Roles), ModelError> {
     let l = &s.linkage;
     let iso = |p: [f64; 2]| [x0, -p[0], p[1]];
@@ -144,7 +164,11 @@ pub fn from_hardpoints(
         ],
     });
     let spin_inner = points.len() - 1;
-    bodies[s.roles.knuckle].points.push(spin_inner);
+    let wheel_body = match tie_rod {
+        None => s.roles.knuckle,
+        Some(t) => wheel_carrier(s, t, &mut points, &mut bodies, &mut joints)?,
+    };
+    bodies[wheel_body].points.push(spin_inner);
     let model = Model::new(points, bodies, l.ground, joints)?;
     let roles = Roles {
         wheel_centre: m,
@@ -154,4 +178,60 @@ pub fn from_hardpoints(
         spring: s.roles.spring,
     };
     Ok((model, roles))
+}
+
+/// Add the wheel carrier and the tie rod: the carrier takes the wheel
+/// centre and contact point off the knuckle and turns on it about the
+/// kingpin; the tie rod joins the vehicle body to the carrier. Returns the
+/// carrier's body index.
+fn wheel_carrier(
+    s: &Suspension,
+    t: &TieRod,
+    points: &mut Vec<Point>,
+    bodies: &mut Vec<Body>,
+    joints: &mut Vec<Joint>,
+) -> Result<usize, ModelError> {
+    let [upper, lower] = s.roles.kingpin.ok_or_else(|| ModelError::Unsupported {
+        what: "a tie rod needs the kingpin (suspension.roles.kingpin): the wheel carrier \
+               steers about it"
+            .into(),
+    })?;
+    let knuckle = s.roles.knuckle;
+    let wheel = [s.roles.wheel_centre, s.roles.contact];
+    for &p in &wheel {
+        if p == upper || p == lower || bodies.iter().filter(|b| b.points.contains(&p)).count() > 1 {
+            return Err(ModelError::Unsupported {
+                what: format!(
+                    "with a tie rod the wheel centre and contact point must be knuckle points \
+                     off the kingpin and on no other body (`{}` is not)",
+                    points[p].name
+                ),
+            });
+        }
+    }
+    bodies[knuckle].points.retain(|p| !wheel.contains(p));
+    points.push(Point {
+        name: "tie-rod-inner".into(),
+        at: t.inner,
+    });
+    points.push(Point {
+        name: "tie-rod-outer".into(),
+        at: t.outer,
+    });
+    let (inner, outer) = (points.len() - 2, points.len() - 1);
+    bodies[s.linkage.ground].points.push(inner);
+    bodies.push(Body {
+        name: WHEEL_CARRIER.into(),
+        points: vec![upper, lower, wheel[0], wheel[1], outer],
+    });
+    let carrier = bodies.len() - 1;
+    joints.push(Joint::Revolute {
+        bodies: [knuckle, carrier],
+        axis: [upper, lower],
+    });
+    joints.push(Joint::Distance {
+        bodies: [s.linkage.ground, carrier],
+        ends: [inner, outer],
+    });
+    Ok(carrier)
 }
