@@ -11,19 +11,23 @@
 //! byte-identical for the same design.
 
 use crate::error::{Error, Result};
+use crate::export::dxf_text::EntityText;
 use crate::geometry::arcfit::{arc_centre, BulgePolyline};
 use chrono::TimeZone;
-use dxf::entities::{Arc, Circle, Entity, EntityType, Line, LwPolyline, Polyline, Text, Vertex};
+use dxf::entities::{EntityType, Vertex};
 use dxf::enums::{AcadVersion, DrawingUnits, Units};
-use dxf::tables::Layer;
-use dxf::{Drawing, LwPolylineVertex, Point};
+use dxf::tables::{Layer, LineType, Style};
+use dxf::{Drawing, Point};
 
-/// A DXF drawing being assembled.
+/// A DXF drawing being assembled: the `dxf` crate's drawing holds the
+/// header and the tables, the entities are formatted as text as they are
+/// added ([`EntityText`]) with the handles the crate would give them.
 pub struct DxfDocument {
     drawing: Drawing,
     r12: bool,
     /// Lower-left and upper-right corners of everything drawn so far.
     extent: Option<([f64; 2], [f64; 2])>,
+    entities: EntityText,
 }
 
 /// A segment whose arc lies closer than this to its chord (mm) is written
@@ -56,6 +60,9 @@ impl Default for DxfDocument {
     }
 }
 
+/// The groups that open the ENTITIES section in the crate's output.
+const ENTITIES_HEAD: &[u8] = b"  0\r\nSECTION\r\n  2\r\nENTITIES\r\n";
+
 impl DxfDocument {
     /// An empty R2000 drawing in millimetres with a fixed header.
     pub fn new() -> Self {
@@ -82,6 +89,7 @@ impl DxfDocument {
             drawing,
             r12: false,
             extent: None,
+            entities: EntityText::new(false, true),
         }
     }
 
@@ -92,6 +100,7 @@ impl DxfDocument {
         let mut doc = Self::new();
         doc.drawing.header.version = AcadVersion::R12;
         doc.r12 = true;
+        doc.entities = EntityText::new(true, doc.drawing.header.handles_enabled);
         doc
     }
 
@@ -100,6 +109,40 @@ impl DxfDocument {
         if !self.drawing.layers().any(|l| l.name == name) {
             self.drawing.add_layer(Layer {
                 name: name.to_string(),
+                ..Default::default()
+            });
+        }
+    }
+
+    /// The next handle, as the crate's drawing hands them out.
+    fn next_handle(&mut self) -> u64 {
+        let handle = self.drawing.header.next_available_handle;
+        self.drawing.header.next_available_handle = handle.next_handle_value();
+        handle.0
+    }
+
+    /// A handle for a new entity on `layer`, then the table entries the
+    /// crate adds with an entity ([`Self::ensure_tables`]).
+    fn entity_handle(&mut self, layer: &str, is_text: bool) -> u64 {
+        let handle = self.next_handle();
+        self.ensure_tables(layer, is_text);
+        handle
+    }
+
+    /// The table entries the crate adds with an entity where they are
+    /// missing, in its order: the entity's layer, the BYLAYER line type
+    /// and, for a TEXT, the STANDARD style.
+    fn ensure_tables(&mut self, layer: &str, is_text: bool) {
+        self.layer(layer);
+        if !self.drawing.line_types().any(|t| t.name == "BYLAYER") {
+            self.drawing.add_line_type(LineType {
+                name: "BYLAYER".to_string(),
+                ..Default::default()
+            });
+        }
+        if is_text && !self.drawing.styles().any(|s| s.name == "STANDARD") {
+            self.drawing.add_style(Style {
+                name: "STANDARD".to_string(),
                 ..Default::default()
             });
         }
@@ -114,11 +157,10 @@ impl DxfDocument {
         }
     }
 
-    /// Add an entity on `layer`.
-    fn add(&mut self, layer: &str, specific: EntityType) {
-        let mut entity = Entity::new(specific);
-        entity.common.layer = layer.to_string();
-        self.drawing.add_entity(entity);
+    /// Add a LINE on `layer`.
+    fn line(&mut self, layer: &str, p: [f64; 2], q: [f64; 2]) {
+        let handle = self.entity_handle(layer, false);
+        self.entities.line(handle, layer, p, q);
     }
 
     /// Add a contour or curve with bulges on `layer`: a closed one as LINE
@@ -142,30 +184,21 @@ impl DxfDocument {
             }
         }
         if self.r12 {
-            let mut pl = Polyline::default();
-            pl.set_is_closed(closed);
-            for (p, b) in poly.points.iter().zip(&poly.bulges) {
-                let vertex = Vertex {
-                    location: Point::new(p[0], p[1], 0.0),
-                    bulge: *b,
-                    ..Default::default()
-                };
-                pl.add_vertex(&mut self.drawing, vertex);
+            // The crate numbers the vertices as they are added, then the
+            // POLYLINE and its SEQEND.
+            let first_vertex = self.drawing.header.next_available_handle.0;
+            for _ in 0..poly.points.len().min(poly.bulges.len()) {
+                self.next_handle();
             }
-            self.add(layer, EntityType::Polyline(pl));
+            let handle = self.next_handle();
+            let seqend = self.next_handle();
+            self.ensure_tables(layer, false);
+            self.entities
+                .polyline((handle, first_vertex, seqend), layer, poly, closed);
             return;
         }
-        let mut lw = LwPolyline::default();
-        lw.set_is_closed(closed);
-        for (p, b) in poly.points.iter().zip(&poly.bulges) {
-            lw.vertices.push(LwPolylineVertex {
-                x: p[0],
-                y: p[1],
-                bulge: *b,
-                ..Default::default()
-            });
-        }
-        self.add(layer, EntityType::LwPolyline(lw));
+        let handle = self.entity_handle(layer, false);
+        self.entities.lw_polyline(handle, layer, poly, closed);
     }
 
     /// A closed contour as LINE and ARC entities in its order (or a CIRCLE).
@@ -173,10 +206,8 @@ impl DxfDocument {
         if let Some((c, r)) = full_circle(poly) {
             self.cover([c[0] - r, c[1] - r]);
             self.cover([c[0] + r, c[1] + r]);
-            self.add(
-                layer,
-                EntityType::Circle(Circle::new(Point::new(c[0], c[1], 0.0), r)),
-            );
+            let handle = self.entity_handle(layer, false);
+            self.entities.circle(handle, layer, c, r);
             return;
         }
         let n = poly.points.len();
@@ -188,13 +219,10 @@ impl DxfDocument {
                 Some((c, r)) => {
                     let (start, end) = arc_angles(p, q, b, c);
                     self.cover_arc(c, r, start, end);
-                    let arc = Arc::new(Point::new(c[0], c[1], 0.0), r, start, end);
-                    self.add(layer, EntityType::Arc(arc));
+                    let handle = self.entity_handle(layer, false);
+                    self.entities.arc(handle, layer, c, r, start, end);
                 }
-                None => {
-                    let line = Line::new(Point::new(p[0], p[1], 0.0), Point::new(q[0], q[1], 0.0));
-                    self.add(layer, EntityType::Line(line));
-                }
+                None => self.line(layer, p, q),
             }
         }
     }
@@ -215,13 +243,8 @@ impl DxfDocument {
     /// A single-line text of height `height` at `at`.
     pub fn text(&mut self, layer: &str, at: [f64; 2], height: f64, value: &str) {
         self.layer(layer);
-        let text = Text {
-            location: Point::new(at[0], at[1], 0.0),
-            text_height: height,
-            value: value.to_string(),
-            ..Default::default()
-        };
-        self.add(layer, EntityType::Text(text));
+        let handle = self.entity_handle(layer, true);
+        self.entities.text(handle, layer, at, height, value);
         // The text's box, at a generous character width.
         self.cover(at);
         let width = 0.9 * height * value.chars().count() as f64;
@@ -232,18 +255,16 @@ impl DxfDocument {
     pub fn centre_mark(&mut self, layer: &str, at: [f64; 2], size: f64) {
         self.layer(layer);
         for (dx, dy) in [(size, 0.0), (0.0, size)] {
-            let line = Line::new(
-                Point::new(at[0] - dx, at[1] - dy, 0.0),
-                Point::new(at[0] + dx, at[1] + dy, 0.0),
-            );
-            self.add(layer, EntityType::Line(line));
+            self.line(layer, [at[0] - dx, at[1] - dy], [at[0] + dx, at[1] + dy]);
         }
         self.cover([at[0] - size, at[1] - size]);
         self.cover([at[0] + size, at[1] + size]);
     }
 
     /// The file's bytes; $EXTMIN/$EXTMAX hold the drawing's extent and
-    /// $LIMMIN/$LIMMAX the same box with a 5 % margin.
+    /// $LIMMIN/$LIMMAX the same box with a 5 % margin. The crate writes the
+    /// header and tables (of a drawing without entities), the entities'
+    /// text goes into its ENTITIES section.
     pub fn to_bytes(&self) -> Result<Vec<u8>> {
         let mut drawing = self.drawing.clone();
         let (lo, hi) = self.extent.unwrap_or(([0.0; 2], [0.0; 2]));
@@ -253,11 +274,22 @@ impl DxfDocument {
         h.maximum_drawing_extents = Point::new(hi[0], hi[1], 0.0);
         h.minimum_drawing_limits = Point::new(lo[0] - margin, lo[1] - margin, 0.0);
         h.maximum_drawing_limits = Point::new(hi[0] + margin, hi[1] + margin, 0.0);
-        let mut out = Vec::new();
+        let mut frame = Vec::new();
         drawing
-            .save(&mut out)
+            .save(&mut frame)
             .map_err(|e| Error::io("(dxf in memory)", e))?;
-        Ok(with_table_handles(&out))
+        let frame = with_table_handles(&frame);
+        let at = frame
+            .windows(ENTITIES_HEAD.len())
+            .position(|w| w == ENTITIES_HEAD)
+            .map(|i| i + ENTITIES_HEAD.len())
+            .ok_or_else(|| Error::io("(dxf in memory)", "no ENTITIES section written"))?;
+        let entities = self.entities.as_str().as_bytes();
+        let mut out = Vec::with_capacity(frame.len() + entities.len());
+        out.extend_from_slice(&frame[..at]);
+        out.extend_from_slice(entities);
+        out.extend_from_slice(&frame[at..]);
+        Ok(out)
     }
 }
 
@@ -343,6 +375,183 @@ fn with_table_handles(bytes: &[u8]) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use dxf::entities::{Arc, Circle, Entity, Line, LwPolyline, Polyline, Text};
+    use dxf::LwPolylineVertex;
+
+    /// What a drawing is made of, to build it both ways.
+    enum Op<'a> {
+        Closed(&'a str, BulgePolyline),
+        Open(&'a str, BulgePolyline),
+        Mark(&'a str, [f64; 2], f64),
+        Text(&'a str, [f64; 2], f64, &'a str),
+    }
+
+    /// The file the `dxf` crate's own writer makes of the same drawing: its
+    /// entities added through the crate (which numbers them and keeps the
+    /// tables complete), the header as [`DxfDocument`] sets it, the
+    /// extent given.
+    fn by_the_crate(ops: &[Op], r12: bool, extent: ([f64; 2], [f64; 2])) -> Vec<u8> {
+        let doc = if r12 {
+            DxfDocument::r12()
+        } else {
+            DxfDocument::new()
+        };
+        let mut drawing = doc.drawing.clone();
+        let layer_of = |drawing: &mut Drawing, layer: &str| {
+            if !drawing.layers().any(|l| l.name == layer) {
+                drawing.add_layer(Layer {
+                    name: layer.to_string(),
+                    ..Default::default()
+                });
+            }
+        };
+        let add = |drawing: &mut Drawing, layer: &str, specific: EntityType| {
+            layer_of(drawing, layer);
+            let mut entity = Entity::new(specific);
+            entity.common.layer = layer.to_string();
+            drawing.add_entity(entity);
+        };
+        let point = |p: [f64; 2]| Point::new(p[0], p[1], 0.0);
+        for op in ops {
+            match op {
+                Op::Closed(layer, poly) => {
+                    if let Some((c, r)) = full_circle(poly) {
+                        add(
+                            &mut drawing,
+                            layer,
+                            EntityType::Circle(Circle::new(point(c), r)),
+                        );
+                        continue;
+                    }
+                    let n = poly.points.len();
+                    for i in 0..n {
+                        let (p, q, b) = (poly.points[i], poly.points[(i + 1) % n], poly.bulges[i]);
+                        let sagitta = 0.5 * b.abs() * (q[0] - p[0]).hypot(q[1] - p[1]);
+                        let specific = match arc_centre(p, q, b).filter(|_| sagitta >= FLAT_SAGITTA)
+                        {
+                            Some((c, r)) => {
+                                let (start, end) = arc_angles(p, q, b, c);
+                                EntityType::Arc(Arc::new(point(c), r, start, end))
+                            }
+                            None => EntityType::Line(Line::new(point(p), point(q))),
+                        };
+                        add(&mut drawing, layer, specific);
+                    }
+                }
+                Op::Open(layer, poly) if r12 => {
+                    // DxfDocument::polyline makes the layer before the vertices
+                    // take their handles.
+                    layer_of(&mut drawing, layer);
+                    let mut pl = Polyline::default();
+                    for (p, b) in poly.points.iter().zip(&poly.bulges) {
+                        let vertex = Vertex {
+                            location: point(*p),
+                            bulge: *b,
+                            ..Default::default()
+                        };
+                        pl.add_vertex(&mut drawing, vertex);
+                    }
+                    add(&mut drawing, layer, EntityType::Polyline(pl));
+                }
+                Op::Open(layer, poly) => {
+                    let mut lw = LwPolyline::default();
+                    for (p, b) in poly.points.iter().zip(&poly.bulges) {
+                        lw.vertices.push(LwPolylineVertex {
+                            x: p[0],
+                            y: p[1],
+                            bulge: *b,
+                            ..Default::default()
+                        });
+                    }
+                    add(&mut drawing, layer, EntityType::LwPolyline(lw));
+                }
+                Op::Mark(layer, at, size) => {
+                    for (dx, dy) in [(*size, 0.0), (0.0, *size)] {
+                        let line = Line::new(
+                            point([at[0] - dx, at[1] - dy]),
+                            point([at[0] + dx, at[1] + dy]),
+                        );
+                        add(&mut drawing, layer, EntityType::Line(line));
+                    }
+                }
+                Op::Text(layer, at, height, value) => {
+                    let text = Text {
+                        location: point(*at),
+                        text_height: *height,
+                        value: value.to_string(),
+                        ..Default::default()
+                    };
+                    add(&mut drawing, layer, EntityType::Text(text));
+                }
+            }
+        }
+        let (lo, hi) = extent;
+        let margin = 0.05 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1.0);
+        let h = &mut drawing.header;
+        h.minimum_drawing_extents = point(lo);
+        h.maximum_drawing_extents = point(hi);
+        h.minimum_drawing_limits = point([lo[0] - margin, lo[1] - margin]);
+        h.maximum_drawing_limits = point([hi[0] + margin, hi[1] + margin]);
+        let mut out = Vec::new();
+        drawing.save(&mut out).unwrap();
+        with_table_handles(&out)
+    }
+
+    #[test]
+    fn the_entities_text_is_byte_for_byte_what_the_crate_writes() {
+        let wavy = BulgePolyline {
+            points: (0..40)
+                .map(|k| {
+                    let t = f64::from(k) * 0.157;
+                    [1e3 * t.cos() / 7.0, -t.sin() * 1e-3]
+                })
+                .collect(),
+            bulges: (0..40).map(|k| 0.01 * f64::from(k % 5) - 0.02).collect(),
+        };
+        let ops = [
+            Op::Text("NOTES", [-3.0, 7.5], 2.5, "Zahnrad ø 20 ^ tab\there 1/3"),
+            Op::Closed("OUTLINE", keyhole()),
+            Op::Closed("BORE", BulgePolyline::circle([5.0, 3.0], 1.0 / 3.0)),
+            Op::Open("PITCH", wavy.clone()),
+            Op::Closed("OUTLINE", wavy),
+            Op::Mark("CENTER", [5.0, 3.0], 0.5),
+            Op::Mark("0", [1e-13, -123456.789], 2.0),
+            Op::Text("NOTES", [0.0, 0.0], 1.0, ""),
+        ];
+        for r12 in [false, true] {
+            let mut doc = if r12 {
+                DxfDocument::r12()
+            } else {
+                DxfDocument::new()
+            };
+            for op in &ops {
+                match op {
+                    Op::Closed(layer, poly) => doc.polyline(layer, poly, true),
+                    Op::Open(layer, poly) => doc.polyline(layer, poly, false),
+                    Op::Mark(layer, at, size) => doc.centre_mark(layer, *at, *size),
+                    Op::Text(layer, at, height, value) => doc.text(layer, *at, *height, value),
+                }
+            }
+            let ours = String::from_utf8(doc.to_bytes().unwrap()).unwrap();
+            let theirs = String::from_utf8(by_the_crate(&ops, r12, doc.extent.unwrap())).unwrap();
+            let first = ours.lines().zip(theirs.lines()).position(|(a, b)| a != b);
+            let around = |t: &str| {
+                t.lines()
+                    .skip(first.unwrap_or(0).saturating_sub(6))
+                    .take(12)
+                    .collect::<Vec<_>>()
+                    .join("|")
+            };
+            assert_eq!(
+                first,
+                None,
+                "r12 {r12}: {} vs {}",
+                around(&ours),
+                around(&theirs)
+            );
+            assert_eq!(ours, theirs, "r12 {r12}");
+        }
+    }
 
     #[test]
     fn every_table_head_gets_a_fresh_handle_and_the_seed_moves_on() {
