@@ -7,11 +7,13 @@ pub use crate::design::ClosedLaw;
 use crate::error::{Error, Result};
 use crate::export::dxf::DxfDocument;
 use crate::export::OutputSet;
+use crate::gears::noncircular::outline::SectorGear;
 use crate::gears::noncircular::pair::{closed_pair, ClosedPair};
 use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::gears::noncircular::PairSpec;
 use crate::gears::transmission::{PeriodicTableLaw, Transmission};
+use crate::geometry::arcfit::BulgePolyline;
 use crate::math::spline_fit::{self, PeriodicFit};
 use crate::math::tol;
 use crate::pipeline::analysis::Check;
@@ -36,6 +38,21 @@ pub struct ClosedPairBuild {
     pub report: serde_json::Value,
     /// Files: the two gears' and the assembly's DXF, step/, stl/.
     pub files: OutputSet,
+}
+
+/// One gear's drawing, written, re-read and checked (its outline as read
+/// goes to the roll).
+struct GearDrawing {
+    /// Its DXF file's path.
+    path: String,
+    /// Its R12 copy's path, when one is written.
+    r12: Option<String>,
+    /// Largest distance between the written outline and the generated one, mm.
+    deviation: f64,
+    /// The DXF file and its R12 copy.
+    files: OutputSet,
+    /// The R12 copy's check.
+    checks: Vec<Check>,
 }
 
 /// Where a closed pair's files go and how its checks are named.
@@ -174,31 +191,24 @@ pub fn build(
         prefix,
         r12: write_r12,
     } = naming;
-    let mut files = OutputSet::default();
-    let mut assembly = DxfDocument::new();
-    let mut reread = Vec::new();
-    let mut dxf_deviation: f64 = 0.0;
-    let mut checks = Vec::new();
-    let mut parts = Vec::new();
     let gears = [
-        ("drive", &pair.drive, &pair.pitch.0, 0.0),
-        ("driven", &pair.driven, &pair.pitch.1, a),
+        ("drive", &pair.drive, &pair.pitch.0),
+        ("driven", &pair.driven, &pair.pitch.1),
     ];
-    for (name, gear, pitch, dx) in gears {
+    let centre_size = 0.1 * a;
+    // Each gear's drawing written and re-read, and the assembly drawing, in
+    // parallel; then the roll of the re-read outlines alongside the solids.
+    let gear_drawing = |(name, gear, pitch): (&str, &SectorGear, &BulgePolyline)| {
         let mut doc = DxfDocument::new();
-        gear_document(gear, (pitch, true), 0.0, &mut doc, 0.1 * a);
-        gear_document(gear, (pitch, true), dx, &mut assembly, 0.1 * a);
+        gear_document(gear, (pitch, true), 0.0, &mut doc, centre_size);
         let bytes = doc.to_bytes()?;
         let path = format!("{dxf_dir}{prefix}{name}.dxf");
         let outline = outline_of(&bytes, &path)?;
         // The written outline against the generated one, segment by segment.
-        dxf_deviation = dxf_deviation.max(crate::geometry::arcfit::matched_deviation(
-            &gear.outline,
-            &outline,
-            true,
-            16,
-        ));
-        reread.push(Contour::new(&outline));
+        let deviation =
+            crate::geometry::arcfit::matched_deviation(&gear.outline, &outline, true, 16);
+        let mut files = OutputSet::default();
+        let mut checks = Vec::new();
         files.add(&path, bytes);
         let id = format!("{prefix}{name}");
         let r12 = if write_r12 {
@@ -206,14 +216,44 @@ pub fn build(
                 &id,
                 gear,
                 (pitch, true),
-                0.1 * a,
+                centre_size,
                 &mut files,
                 &mut checks,
             )?)
         } else {
             None
         };
-        let (step, stl) = crate::pipeline::solids::extruded_part(
+        let drawing = GearDrawing {
+            path,
+            r12,
+            deviation,
+            files,
+            checks,
+        };
+        Ok::<_, Error>((drawing, Contour::new(&outline)))
+    };
+    let assembly_drawing = || {
+        let mut assembly = DxfDocument::new();
+        for ((_, gear, pitch), dx) in gears.iter().zip([0.0, a]) {
+            gear_document(gear, (pitch, true), dx, &mut assembly, centre_size);
+        }
+        assembly.to_bytes()
+    };
+    let ((drive_drawing, driven_drawing), assembly_bytes) = rayon::join(
+        || rayon::join(|| gear_drawing(gears[0]), || gear_drawing(gears[1])),
+        assembly_drawing,
+    );
+    let ((drive_drawing, drive_read), (driven_drawing, driven_read)) =
+        (drive_drawing?, driven_drawing?);
+    let drawings = [drive_drawing, driven_drawing];
+    let real = (drive_read, driven_read);
+    let assembly_bytes = assembly_bytes?;
+    let settings = VerifySettings::for_pair(p, a, (0.0, 2.0 * std::f64::consts::PI), 0.1);
+    let solid = |(name, gear, _): (&str, &SectorGear, &BulgePolyline)| {
+        let mut files = OutputSet::default();
+        let mut checks = Vec::new();
+        let id = format!("{prefix}{name}");
+        let paths = crate::pipeline::solids::extruded_part(
             &id,
             &gear.outline,
             &[&gear.bore],
@@ -222,18 +262,45 @@ pub fn build(
             &mut files,
             &mut checks,
         )?;
+        Ok::<_, Error>((paths, files, checks))
+    };
+    let (verification, (drive_solid, driven_solid)) = rayon::join(
+        || {
+            verify(
+                &real,
+                &Contour::pair(&pair.exact_forward.0, &pair.exact_forward.1),
+                &Contour::pair(&pair.exact_back.0, &pair.exact_back.1),
+                law,
+                &settings,
+            )
+        },
+        || rayon::join(|| solid(gears[0]), || solid(gears[1])),
+    );
+    let solids = [drive_solid?, driven_solid?];
+    let mut files = OutputSet::default();
+    let mut checks = Vec::new();
+    let mut parts = Vec::new();
+    let mut dxf_deviation: f64 = 0.0;
+    for (((name, gear, _), drawing), ((step, stl), solid_files, solid_checks)) in
+        gears.iter().zip(drawings).zip(solids)
+    {
+        dxf_deviation = dxf_deviation.max(drawing.deviation);
+        files.append(drawing.files);
+        checks.extend(drawing.checks);
+        files.append(solid_files);
+        checks.extend(solid_checks);
         parts.push(Part {
-            id,
-            kind: if name == "drive" {
+            id: format!("{prefix}{name}"),
+            kind: if *name == "drive" {
                 "closed-noncircular-drive-gear"
             } else {
                 "closed-noncircular-driven-gear"
             },
             files: [
-                ("dxf", Some(path)),
+                ("dxf", Some(drawing.path)),
                 ("step", Some(step)),
                 ("stl", Some(stl)),
-                ("dxf-r12", r12),
+                ("dxf-r12", drawing.r12),
             ]
             .into_iter()
             .filter_map(|(k, v)| Some((k, v?)))
@@ -249,7 +316,7 @@ pub fn build(
         });
     }
     let assembly_path = format!("{dxf_dir}{prefix}pair.dxf");
-    files.add(&assembly_path, assembly.to_bytes()?);
+    files.add(&assembly_path, assembly_bytes);
     parts.push(Part {
         id: format!("{prefix}pair"),
         kind: "closed-noncircular-pair-assembly",
@@ -259,15 +326,6 @@ pub fn build(
             "placement": "drive centre at the origin, driven centre at (center_distance_mm, 0), both at theta = 0",
         }),
     });
-    let settings = VerifySettings::for_pair(p, a, (0.0, 2.0 * std::f64::consts::PI), 0.1);
-    let real = (reread.remove(0), reread.remove(0));
-    let verification = verify(
-        &real,
-        &Contour::pair(&pair.exact_forward.0, &pair.exact_forward.1),
-        &Contour::pair(&pair.exact_back.0, &pair.exact_back.1),
-        law,
-        &settings,
-    );
     checks.extend(mesh_checks(&verification, p, dxf_deviation, prefix));
     for (name, pitch) in [("drive", &pair.pitch.0), ("driven", &pair.pitch.1)] {
         let length = pitch.closed_length();

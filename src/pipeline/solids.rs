@@ -204,14 +204,20 @@ pub fn extruded_part(
         axes: p.axes,
         origin: p.origin,
     });
-    let (step, _) = step_brep::prism(id, outline, holes, thickness, &frame)
-        .map_err(|e| Error::io(format!("step/{id}.step"), e))?;
-    let mut mesh = prism(outline, holes, thickness, STL_SAGITTA);
-    if let Some(p) = placement {
-        for v in &mut mesh.positions {
-            *v = p.apply(*v);
-        }
-    }
+    // The STEP fit and the STL mesh are independent: made side by side.
+    let (step, mesh) = rayon::join(
+        || step_brep::prism(id, outline, holes, thickness, &frame),
+        || {
+            let mut mesh = prism(outline, holes, thickness, STL_SAGITTA);
+            if let Some(p) = placement {
+                for v in &mut mesh.positions {
+                    *v = p.apply(*v);
+                }
+            }
+            mesh
+        },
+    );
+    let (step, _) = step.map_err(|e| Error::io(format!("step/{id}.step"), e))?;
     let exact =
         (outline.signed_area() + holes.iter().map(|h| h.signed_area()).sum::<f64>()) * thickness;
     write_part(
