@@ -24,6 +24,7 @@ use super::step_brep::Frame;
 use super::step_brep::{band, file, integers, real, reals, references, Entities, FaceCounts};
 use crate::math::bspline::{basis, MAX_ORDER};
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
@@ -47,7 +48,7 @@ const MAX_SPANS: usize = 64;
 /// The left flank of tooth 0 (centred on azimuth 0) on the unit sphere
 /// about the pitch apex, axis +z, as a curve in its roll psi (the gear
 /// kernel's spherical involute).
-pub trait FlankCurve {
+pub trait FlankCurve: Sync {
     /// The unit direction at roll `psi`.
     fn point(&self, psi: f64) -> [f64; 3];
     /// The roll at polar angle `gamma`, clamped to the flank's rolls.
@@ -752,13 +753,14 @@ pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), 
     };
     let mut ids: Vec<&usize> = all.keys().collect();
     ids.sort();
-    let (mut surfaces, mut worst) = (0, 0.0f64);
+    // Each surface parsed in file order (the first error is the file's
+    // first), then sampled in parallel.
+    let mut surfaces = Vec::new();
     for id in ids {
         let body = all[id];
         if !body.starts_with("B_SPLINE_SURFACE_WITH_KNOTS(") {
             continue;
         }
-        surfaces += 1;
         let a = arguments(body);
         if a.len() < 12 {
             return Err(format!(
@@ -805,15 +807,49 @@ pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), 
         {
             return Err(format!("#{id}: control points and knots do not agree"));
         }
-        let (u0, u1) = (ku[0], ku[ku.len() - 1]);
+        surfaces.push(Surface {
+            degrees: (du, dv),
+            rows,
+            knots: (tu, tv),
+            u_range: (ku[0], ku[ku.len() - 1]),
+            v_knots: kv,
+        });
+    }
+    let worst = surfaces
+        .par_iter()
+        .map(|surface| surface.worst_distance(gear))
+        .reduce(|| 0.0, f64::max);
+    Ok((surfaces.len(), worst))
+}
+
+/// A B-spline surface as read back: degrees (u, v), control point rows,
+/// full knot vectors (u, v), the u range and the distinct v knots.
+struct Surface {
+    degrees: (usize, usize),
+    rows: Vec<Vec<[f64; 3]>>,
+    knots: (Vec<f64>, Vec<f64>),
+    u_range: (f64, f64),
+    v_knots: Vec<f64>,
+}
+
+impl Surface {
+    /// Largest distance of the surface from the nearest exact flank of
+    /// `gear` on 3 rows heel to toe and 24 points per knot span.
+    fn worst_distance(&self, gear: &ToothedBevel) -> f64 {
+        let (du, dv) = self.degrees;
+        let (tu, tv) = (&self.knots.0, &self.knots.1);
+        let (rows, kv) = (&self.rows, &self.v_knots);
+        let columns = rows[0].len();
+        let (u0, u1) = self.u_range;
+        let mut worst = 0.0f64;
         let spans = kv.len() - 1;
         let dense = 24 * spans;
         for i in 0..=2 {
             let u = u0 + (u1 - u0) * i as f64 / 2.0;
-            let (su, nu) = basis(&tu, du, rows.len(), u);
+            let (su, nu) = basis(tu, du, rows.len(), u);
             for j in 0..=dense {
                 let v = kv[0] + (kv[spans] - kv[0]) * j as f64 / dense as f64;
-                let (sv, nv) = basis(&tv, dv, columns, v);
+                let (sv, nv) = basis(tv, dv, columns, v);
                 let mut x = [0.0; 3];
                 for (p, bu) in nu.iter().enumerate() {
                     for (q, bv) in nv.iter().enumerate() {
@@ -824,6 +860,6 @@ pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), 
                 worst = worst.max(gear.flank_distance(x));
             }
         }
+        worst
     }
-    Ok((surfaces, worst))
 }

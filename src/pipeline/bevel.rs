@@ -13,6 +13,7 @@ use crate::geometry::arcfit::BulgePolyline;
 use crate::math::tol;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::Part;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 /// Smallest bore radius a bevel blank is given where its wall allows, mm.
@@ -94,8 +95,17 @@ pub fn build(design: &Design, solids: super::Solids, stage: &mut super::Stage) -
         checks,
         ..
     } = stage;
-    for (i, b) in design.bevels.iter().enumerate() {
-        for k in 0..2 {
+    // Every gear made on its own (in parallel), merged in the pairs' order;
+    // the first gear in that order that cannot be made is the error.
+    let gears: Vec<(usize, &BevelDesign, usize)> = design
+        .bevels
+        .iter()
+        .enumerate()
+        .flat_map(|(i, b)| (0..2).map(move |k| (i, b, k)))
+        .collect();
+    let made: Vec<Result<GearMade>> = gears
+        .par_iter()
+        .map(|&(i, b, k)| {
             let refuse = |teeth: bool, found: String, allowed: &str| {
                 let mut path = vec![Step::Key("gears"), Step::Key("bevel"), Step::Index(i)];
                 if !teeth {
@@ -103,11 +113,22 @@ pub fn build(design: &Design, solids: super::Solids, stage: &mut super::Stage) -
                 }
                 design.error_at(&path, found, allowed)
             };
-            gear(b, k, solids, (files, parts, checks), &refuse)?;
-        }
+            let mut own = (OutputSet::default(), Vec::new(), Vec::new());
+            gear(b, k, solids, (&mut own.0, &mut own.1, &mut own.2), &refuse)?;
+            Ok(own)
+        })
+        .collect();
+    for result in made {
+        let (own_files, own_parts, own_checks) = result?;
+        files.append(own_files);
+        parts.extend(own_parts);
+        checks.extend(own_checks);
     }
     Ok(())
 }
+
+/// One bevel gear's files, parts and checks.
+type GearMade = (OutputSet, Vec<Part>, Vec<Check>);
 
 /// Gear `k` (0 pinion, 1 gear) of the pair `b`: its blank's DXF
 /// half-section re-read and checked, the blank revolved to STEP/STL, its
