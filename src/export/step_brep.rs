@@ -71,16 +71,26 @@ impl Frame {
 
 /// A STEP real: always with a decimal point, 13 significant digits.
 pub(super) fn real(x: f64) -> String {
+    let mut text = String::with_capacity(24);
+    push_real(&mut text, x);
+    text
+}
+
+/// [`real`] appended to `out`, formatted in place.
+pub(super) fn push_real(out: &mut String, x: f64) {
+    use std::fmt::Write;
     if x == 0.0 || !x.is_finite() {
-        return "0.".to_string();
+        out.push_str("0.");
+        return;
     }
-    let text = format!("{x:.12E}");
-    let (mantissa, exponent) = text.split_once('E').unwrap_or((&text, "0"));
-    let mantissa = mantissa.trim_end_matches('0');
-    if exponent == "0" {
-        mantissa.to_string()
+    let start = out.len();
+    let _ = write!(out, "{x:.12E}");
+    let e = start + out[start..].find('E').unwrap_or(out.len() - start);
+    let mantissa_end = start + out[start..e].trim_end_matches('0').len();
+    if &out[e..] == "E0" {
+        out.truncate(mantissa_end);
     } else {
-        format!("{mantissa}E{exponent}")
+        out.replace_range(mantissa_end..e, "");
     }
 }
 
@@ -98,12 +108,16 @@ impl Entities {
 
     pub(super) fn cartesian(&mut self, p: [f64; 3]) -> usize {
         let p = self.frame.point(p);
-        self.add(format!(
-            "CARTESIAN_POINT('',({},{},{}))",
-            real(p[0]),
-            real(p[1]),
-            real(p[2])
-        ))
+        let mut line = String::with_capacity(80);
+        line.push_str("CARTESIAN_POINT('',(");
+        for (k, x) in p.iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            push_real(&mut line, *x);
+        }
+        line.push_str("))");
+        self.add(line)
     }
 
     pub(super) fn direction(&mut self, d: [f64; 3]) -> usize {
@@ -235,8 +249,14 @@ pub(super) fn integers(values: &[usize]) -> String {
 }
 
 pub(super) fn reals(values: &[f64]) -> String {
-    let text: Vec<String> = values.iter().map(|&x| real(x)).collect();
-    text.join(",")
+    let mut text = String::with_capacity(20 * values.len());
+    for (k, x) in values.iter().enumerate() {
+        if k > 0 {
+            text.push(',');
+        }
+        push_real(&mut text, *x);
+    }
+    text
 }
 
 fn flag(b: bool) -> &'static str {
@@ -1061,5 +1081,28 @@ mod tests {
         assert_eq!(real(-2.5), "-2.5");
         assert_eq!(real(1e-7), "1.E-7");
         assert_eq!(real(0.0), "0.");
+    }
+
+    #[test]
+    fn reals_formatted_in_place_are_the_split_and_trimmed_scientific_text() {
+        let by_parts = |x: f64| {
+            let text = format!("{x:.12E}");
+            let (mantissa, exponent) = text.split_once('E').unwrap();
+            let mantissa = mantissa.trim_end_matches('0');
+            if exponent == "0" {
+                mantissa.to_string()
+            } else {
+                format!("{mantissa}E{exponent}")
+            }
+        };
+        let mut x = 1.234_567_890_123_4e-9_f64;
+        for k in 0..400 {
+            for v in [x, -x, x.round(), 1.0 / x, 10f64.powi(k % 40 - 20)] {
+                let mut out = "prefix".to_string();
+                push_real(&mut out, v);
+                assert_eq!(out, format!("prefix{}", by_parts(v)), "{v:e}");
+            }
+            x *= 1.37;
+        }
     }
 }
