@@ -107,8 +107,74 @@ impl ToothedBevel<'_> {
     }
 
     /// Distance (mm, first order) of `x` from the nearest exact flank of
-    /// any tooth.
-    fn flank_distance(&self, x: [f64; 3]) -> f64 {
+    /// any tooth, by the golden-section search.
+    pub(crate) fn flank_distance(&self, x: [f64; 3]) -> f64 {
+        let near = self.near(x);
+        near.length * near.search()
+    }
+
+    /// The larger of `worst` and the distance (mm, first order) of `x` from
+    /// the nearest exact flank of any tooth, found by a golden-section
+    /// search; the search is skipped where a bound shows its result cannot
+    /// exceed `worst` (the result is the same either way): the gap at the
+    /// search's first guess and at one Newton step from it (both in the
+    /// search's bracket, so not below the bracket's smallest gap, near
+    /// which the search ends), plus `speed` times the width of the
+    /// search's last bracket and a rounding allowance.
+    pub(crate) fn flank_distance_over(&self, x: [f64; 3], worst: f64, speed: f64) -> f64 {
+        let near = self.near(x);
+        let f = self.flank;
+        let at = |psi: f64| f.point(psi);
+        let psi0 = near.guess;
+        let h = 1e-6 * (near.b - near.a).max(1e-9);
+        let (q0, qm, qp) = (at(psi0), at(psi0 - h), at(psi0 + h));
+        let e = [q0[0] - near.p[0], q0[1] - near.p[1], q0[2] - near.p[2]];
+        let d = [
+            (qp[0] - qm[0]) / (2.0 * h),
+            (qp[1] - qm[1]) / (2.0 * h),
+            (qp[2] - qm[2]) / (2.0 * h),
+        ];
+        let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let step = if dd > 0.0 {
+            -(e[0] * d[0] + e[1] * d[1] + e[2] * d[2]) / dd
+        } else {
+            0.0
+        };
+        let psi1 = (psi0 + step).clamp(near.a, near.b);
+        let smallest = near.gap(psi0).min(near.gap(psi1));
+        let last_bracket = (near.b - near.a) * golden_ratio().powi(GOLDEN_STEPS as i32 - 1);
+        let bound = near.length * (smallest + speed * last_bracket + GAP_ROUNDING);
+        if bound <= worst {
+            return worst;
+        }
+        worst.max(self.flank_distance(x))
+    }
+
+    /// An upper bound of the flank's speed |dq/dpsi| (unit sphere, per
+    /// radian of roll): twice the largest chord over its roll length on
+    /// 256 steps of the flank.
+    pub(crate) fn flank_speed_bound(&self) -> f64 {
+        let f = self.flank;
+        let (lo, hi) = f.rolls();
+        let n = 256;
+        let mut fastest = 0.0f64;
+        let mut q = f.point(lo);
+        for k in 1..=n {
+            let psi = lo + (hi - lo) * k as f64 / n as f64;
+            let next = f.point(psi);
+            let chord =
+                ((next[0] - q[0]).powi(2) + (next[1] - q[1]).powi(2) + (next[2] - q[2]).powi(2))
+                    .sqrt();
+            fastest = fastest.max(chord / ((hi - lo) / n as f64));
+            q = next;
+        }
+        2.0 * fastest.max(1e-6)
+    }
+
+    /// The nearest-flank search for `x`: its unit direction turned onto
+    /// the left flank of tooth 0, its distance from the apex, and the
+    /// roll bracket around the first guess.
+    fn near(&self, x: [f64; 3]) -> Near<'_> {
         let d = [x[0], x[1], self.apex - x[2]];
         let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         let p = d.map(|c| c / length);
@@ -122,31 +188,69 @@ impl ToothedBevel<'_> {
         let (psi_low, psi_tip) = f.rolls();
         let guess = f.roll_at(p[2].clamp(-1.0, 1.0).acos());
         let reach = 0.05 * (psi_tip - psi_low).max(1e-3);
-        let (mut a, mut b) = ((guess - reach).max(psi_low), (guess + reach).min(psi_tip));
-        let gap = |psi: f64| {
-            let q = f.point(psi);
-            ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
-        };
+        let (a, b) = ((guess - reach).max(psi_low), (guess + reach).min(psi_tip));
+        Near {
+            flank: f,
+            p,
+            length,
+            guess,
+            a,
+            b,
+        }
+    }
+}
+
+/// A nearest-flank search: the unit direction `p` on tooth 0's left
+/// flank side, its distance `length` from the apex, the first guess and
+/// the roll bracket [a, b] around it.
+struct Near<'a> {
+    flank: &'a dyn FlankCurve,
+    p: [f64; 3],
+    length: f64,
+    guess: f64,
+    a: f64,
+    b: f64,
+}
+
+impl Near<'_> {
+    /// Distance on the unit sphere from `p` to the flank's point at `psi`.
+    fn gap(&self, psi: f64) -> f64 {
+        let (p, q) = (self.p, self.flank.point(psi));
+        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    }
+
+    /// The gap at the nearest point, by golden section over the bracket.
+    fn search(&self) -> f64 {
+        let (mut a, mut b) = (self.a, self.b);
         // Golden section, one new point per step: the bracket shrinks to
         // 0.618^GOLDEN_STEPS of its width; an error in psi moves the gap
         // only to second order at the nearest point.
-        let ratio = (5f64.sqrt() - 1.0) / 2.0;
+        let ratio = golden_ratio();
         let (mut c, mut e) = (b - ratio * (b - a), a + ratio * (b - a));
-        let (mut gc, mut ge) = (gap(c), gap(e));
+        let (mut gc, mut ge) = (self.gap(c), self.gap(e));
         for _ in 0..GOLDEN_STEPS {
             if gc < ge {
                 (b, e, ge) = (e, c, gc);
                 c = b - ratio * (b - a);
-                gc = gap(c);
+                gc = self.gap(c);
             } else {
                 (a, c, gc) = (c, e, ge);
                 e = a + ratio * (b - a);
-                ge = gap(e);
+                ge = self.gap(e);
             }
         }
-        length * gap(0.5 * (a + b))
+        self.gap(0.5 * (a + b))
     }
 }
+
+/// The golden ratio's inverse, (sqrt 5 - 1) / 2.
+fn golden_ratio() -> f64 {
+    (5f64.sqrt() - 1.0) / 2.0
+}
+
+/// Allowance for rounding in a computed gap (unit sphere): its points'
+/// coordinates are of order 1.
+const GAP_ROUNDING: f64 = 1e-13;
 
 /// Golden-section steps of the nearest-point search on a flank (the
 /// bracket, 5 % of the flank's roll range, shrinks by 0.618 per step: to
@@ -815,9 +919,10 @@ pub fn flank_deviation(text: &str, gear: &ToothedBevel) -> Result<(usize, f64), 
             v_knots: kv,
         });
     }
+    let speed = gear.flank_speed_bound();
     let worst = surfaces
         .par_iter()
-        .map(|surface| surface.worst_distance(gear))
+        .map(|surface| surface.worst_distance(gear, speed))
         .reduce(|| 0.0, f64::max);
     Ok((surfaces.len(), worst))
 }
@@ -835,7 +940,7 @@ struct Surface {
 impl Surface {
     /// Largest distance of the surface from the nearest exact flank of
     /// `gear` on 3 rows heel to toe and 24 points per knot span.
-    fn worst_distance(&self, gear: &ToothedBevel) -> f64 {
+    fn worst_distance(&self, gear: &ToothedBevel, speed: f64) -> f64 {
         let (du, dv) = self.degrees;
         let (tu, tv) = (&self.knots.0, &self.knots.1);
         let (rows, kv) = (&self.rows, &self.v_knots);
@@ -857,7 +962,7 @@ impl Surface {
                         (0..3).for_each(|m| x[m] += bu * bv * c[m]);
                     }
                 }
-                worst = worst.max(gear.flank_distance(x));
+                worst = gear.flank_distance_over(x, worst, speed);
             }
         }
         worst

@@ -392,4 +392,53 @@ mod tests {
             assert_eq!(text, toothed("t", &g).unwrap().0);
         }
     }
+
+    #[test]
+    fn a_skipped_flank_search_never_changes_the_largest_distance() {
+        let (spec, section, apex) = gear(20, true);
+        let flank = Flank::of(&spec);
+        let g = ToothedBevel {
+            teeth: 20,
+            flank: &flank,
+            root_angle: spec.root_angle,
+            face_angle: spec.face_angle,
+            pitch_angle: spec.pitch_angle,
+            apex,
+            section: &section,
+        };
+        let speed = g.flank_speed_bound();
+        let (lo, hi) = (flank.psi_low, flank.psi_tip);
+        for k in 0..=200 {
+            let psi = lo + (hi - lo) * f64::from(k) / 200.0;
+            let q = flank.point(psi);
+            // Off the flank by 1 nm to 10 um in a direction that turns
+            // with k, on rays 40-60 mm from the apex, on tooth k % 20.
+            let off = 1e-9 * 10f64.powf(f64::from(k % 5)) / 50.0;
+            let turn = f64::from(k) * 0.7;
+            let dir = [turn.cos(), turn.sin() * 0.6, turn.sin() * 0.8];
+            let p = [
+                q[0] + off * dir[0],
+                q[1] + off * dir[1],
+                q[2] + off * dir[2],
+            ];
+            let length = 40.0 + f64::from(k % 21);
+            let tooth = 2.0 * PI * f64::from(k % 20) / 20.0;
+            let (s, c) = tooth.sin_cos();
+            let x = [
+                length * (c * p[0] - s * p[1]),
+                length * (s * p[0] + c * p[1]),
+                apex - length * p[2],
+            ];
+            let exact = g.flank_distance(x);
+            for worst in [0.0, 0.5, 0.999, 0.999_999, 1.0, 1.000_001, 1.001, 2.0].map(|f| f * exact)
+            {
+                let over = g.flank_distance_over(x, worst, speed);
+                assert_eq!(
+                    over,
+                    worst.max(exact),
+                    "k {k} worst {worst:e} exact {exact:e}"
+                );
+            }
+        }
+    }
 }
