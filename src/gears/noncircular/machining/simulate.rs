@@ -146,17 +146,9 @@ impl Placements {
     }
 }
 
-/// The tool's signed distance at tool-frame point `z`.
-fn tool_distance(cutter: Cutter<'_>, z: Point) -> f64 {
-    match cutter {
-        Cutter::Hob(rack) => rack.signed_distance(z[0], z[1]),
-        Cutter::Shaper(shaper) => shaper.signed_distance(z),
-    }
-}
-
-/// A cheap lower bound of [`tool_distance`] at `z`: the distance outside
-/// the shaper's tip circle, or below the rack's tip line (the body lies
-/// inside, above).
+/// A cheap lower bound of the tool's signed distance at `z`: the distance
+/// outside the shaper's tip circle, or below the rack's tip line (the body
+/// lies inside, above).
 fn lower_bound(cutter: Cutter<'_>, z: Point) -> f64 {
     match cutter {
         Cutter::Hob(rack) => rack.tip_line() - z[1],
@@ -164,13 +156,13 @@ fn lower_bound(cutter: Cutter<'_>, z: Point) -> f64 {
     }
 }
 
-/// A lower bound of [`tool_distance`] at `z`, tighter than
-/// [`lower_bound`] (within 1.5 grid cells of the distance near the tool)
-/// and dearer.
-fn finer_bound(cutter: Cutter<'_>, z: Point) -> f64 {
+/// The tool's signed distance at tool-frame point `z` when it may lie
+/// below `best`, else a lower bound of it not below `best`; whether the
+/// value is the distance comes second.
+fn distance_below(cutter: Cutter<'_>, z: Point, best: f64) -> (f64, bool) {
     match cutter {
-        Cutter::Hob(rack) => rack.distance_bound(z[0], z[1]),
-        Cutter::Shaper(shaper) => shaper.distance_bound(z),
+        Cutter::Hob(rack) => rack.distance_below(z[0], z[1], best),
+        Cutter::Shaper(shaper) => shaper.distance_below(z, best),
     }
 }
 
@@ -319,14 +311,10 @@ fn deviation(
             if bound >= best {
                 continue;
             }
-            // The finer bound holds at z, so it anchors the next rows too.
-            let finer = finer_bound(cutter, z);
-            if finer >= best {
-                anchor = Some((z, finer));
-                continue;
-            }
-            let d = tool_distance(cutter, z);
-            if d < best {
+            // The distance or a bound of it holds at z, so it anchors the
+            // next rows too.
+            let (d, exact) = distance_below(cutter, z, best);
+            if exact && d < best {
                 (best, at) = (d, i);
             }
             anchor = Some((z, d));
@@ -383,17 +371,26 @@ impl OutlineSamples {
         let root = -rack.dedendum * rack.module + work.shift;
         let all = outline_points(outline, spacing);
         let coarse = Coarse::new(work, (lo, hi), p / 16.0);
+        // Consecutive points have their nearest coarse point close
+        // together: each chunk's search starts at the previous point's.
         let measured: Vec<Option<OutlinePoint>> = all
-            .par_iter()
-            .map(|&(along, q)| {
-                let (height, foot) = generator.height(q, coarse.nearest(q));
-                let cut =
-                    foot >= lo && foot <= hi && height <= tip - TIP_LAND && height >= root - 1e-3;
-                cut.then_some(OutlinePoint {
-                    along,
-                    q,
-                    foot,
-                    height,
+            .par_chunks(CHUNK)
+            .flat_map_iter(|chunk| {
+                let (coarse, generator) = (&coarse, &generator);
+                let mut seed = 0;
+                chunk.iter().map(move |&(along, q)| {
+                    seed = coarse.nearest(q, seed);
+                    let (height, foot) = generator.height(q, coarse.points[seed].0);
+                    let cut = foot >= lo
+                        && foot <= hi
+                        && height <= tip - TIP_LAND
+                        && height >= root - 1e-3;
+                    cut.then_some(OutlinePoint {
+                        along,
+                        q,
+                        foot,
+                        height,
+                    })
                 })
             })
             .collect();
@@ -433,18 +430,20 @@ impl Coarse {
         }
     }
 
-    /// Arc position of the first point nearest `q`. Exact, skipping
-    /// points: from a point at distance d the next k points are at least
-    /// d - k gap away, so none of them is nearer than the best b while
-    /// k gap <= d - b.
-    fn nearest(&self, q: Point) -> f64 {
-        let mut best = (f64::INFINITY, 0.0);
+    /// Index of the first point nearest `q`. Exact, skipping points: from
+    /// a point at distance d the next k points are more than d - k gap
+    /// away, so none of them is nearer than the best b while k gap <= d -
+    /// b. The best starts as the point `seed` (a guess: the nearer it is,
+    /// the more points are skipped), which a point of lower index at the
+    /// same distance replaces.
+    fn nearest(&self, q: Point, seed: usize) -> usize {
+        let seed = seed.min(self.points.len() - 1);
+        let mut best = (norm(sub(self.points[seed].1, q)), seed);
         let mut i = 0;
         while i < self.points.len() {
-            let (s, c) = self.points[i];
-            let d = norm(sub(c, q));
-            if d < best.0 {
-                best = (d, s);
+            let d = norm(sub(self.points[i].1, q));
+            if d < best.0 || (d == best.0 && i < best.1) {
+                best = (d, i);
             }
             let skip = ((d - best.0) / self.gap).floor();
             i += if skip >= 2.0 { skip as usize } else { 1 };

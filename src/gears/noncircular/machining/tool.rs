@@ -222,10 +222,96 @@ fn nearest_into(pieces: &[Bounded], q: Point, best: &mut f64) {
 /// Cells of a tool's [`BoundGrid`] over one tooth.
 const BOUND_CELLS: f64 = 60_000.0;
 
-/// A lower bound of a tool's signed distance over one tooth, on a grid in
-/// the tooth's frame: per cell, the exact distance at the cell's centre
-/// less half the cell's diagonal (the distance is 1-Lipschitz, so the
-/// bound is nowhere in the cell above it); minus infinity off the grid.
+/// Pieces a [`BoundGrid`] cell lists at most; a cell that would need more
+/// searches them all.
+const CELL_CANDIDATES: usize = 4;
+
+/// An unused slot of a cell's candidate list.
+const NO_CANDIDATE: u8 = u8::MAX;
+
+/// A first slot meaning: search every piece.
+const ALL_PIECES: u8 = u8::MAX - 1;
+
+/// Pieces of one tooth a tool may have (candidate ids carry the piece in
+/// their low four bits, the tooth frame above).
+const MAX_PIECES: usize = 16;
+
+/// How much farther than the nearest piece a piece left out of a cell's
+/// list is at least, mm (far above the rounding of the distances).
+const CANDIDATE_MARGIN: f64 = 1e-9;
+
+/// The three tooth frames a tool's distance searches, in order (the
+/// point's own tooth, then its neighbours), each a point in that tooth's
+/// frame, with the tool's pieces.
+type Frames = [Point; 3];
+
+/// The signed distance to the nearest piece over `frames`, searching all
+/// (pieces whose disc is not nearer than the best are skipped).
+fn nearest_framed(pieces: &[Bounded], frames: &Frames) -> f64 {
+    let mut best = f64::INFINITY;
+    for z in frames {
+        nearest_into(pieces, *z, &mut best);
+    }
+    best
+}
+
+/// The signed distance to the nearest of the pieces `candidates` lists
+/// (ids in search order; [`ALL_PIECES`]: every piece) over `frames`: the
+/// same value as [`nearest_framed`] wherever the list holds every piece
+/// that can be nearest.
+fn nearest_listed(pieces: &[Bounded], frames: &Frames, candidates: &Candidates) -> f64 {
+    if candidates[0] == ALL_PIECES {
+        return nearest_framed(pieces, frames);
+    }
+    let mut best = f64::INFINITY;
+    for &id in candidates.iter().take_while(|&&id| id != NO_CANDIDATE) {
+        let d = pieces[usize::from(id) % MAX_PIECES]
+            .piece
+            .signed_distance(frames[usize::from(id) / MAX_PIECES]);
+        if d.abs() < best.abs() {
+            best = d;
+        }
+    }
+    best
+}
+
+/// Candidate pieces of a cell: ids (tooth frame x [`MAX_PIECES`] + piece)
+/// in search order, [`NO_CANDIDATE`] filling the rest.
+type Candidates = [u8; CELL_CANDIDATES];
+
+/// The signed distance over `frames` (a cell's centre) and the pieces that
+/// can be nearest anywhere within `reach` of it: those whose distance there
+/// is at most the nearest's plus 2 reach (1-Lipschitz: elsewhere they are
+/// farther than the nearest by more than [`CANDIDATE_MARGIN`]).
+fn cell_candidates(pieces: &[Bounded], frames: &Frames, reach: f64) -> (f64, Candidates) {
+    let d = nearest_framed(pieces, frames);
+    let limit = d.abs() + 2.0 * reach + CANDIDATE_MARGIN;
+    let mut list = [NO_CANDIDATE; CELL_CANDIDATES];
+    let mut n = 0;
+    for (f, z) in frames.iter().enumerate() {
+        for (k, b) in pieces.iter().enumerate() {
+            if norm(sub(*z, b.centre)) - b.radius > limit
+                || b.piece.signed_distance(*z).abs() > limit
+            {
+                continue;
+            }
+            if n == CELL_CANDIDATES {
+                list = [NO_CANDIDATE; CELL_CANDIDATES];
+                list[0] = ALL_PIECES;
+                return (d, list);
+            }
+            list[n] = (f * MAX_PIECES + k) as u8;
+            n += 1;
+        }
+    }
+    (d, list)
+}
+
+/// A tool's signed distance over one tooth, on a grid in the tooth's frame:
+/// per cell a lower bound (the distance at the cell's centre less half the
+/// cell's diagonal: the distance is 1-Lipschitz, so the bound is nowhere in
+/// the cell above it) and the pieces that can be nearest in it; off the
+/// grid, no bound and every piece.
 #[derive(Debug, Clone, PartialEq)]
 struct BoundGrid {
     origin: Point,
@@ -233,42 +319,84 @@ struct BoundGrid {
     columns: usize,
     rows: usize,
     bounds: Vec<f64>,
+    candidates: Vec<Candidates>,
 }
 
 impl BoundGrid {
-    /// The grid over [x.0, x.1] x [y.0, y.1] of the distance `sd`.
-    fn new(x: (f64, f64), y: (f64, f64), sd: &(dyn Fn(Point) -> f64 + Sync)) -> Self {
+    /// The grid over [x.0, x.1] x [y.0, y.1] of the tool whose tooth frames
+    /// at a tooth-frame point are `frames`.
+    fn new(
+        x: (f64, f64),
+        y: (f64, f64),
+        pieces: &[Bounded],
+        frames: &(dyn Fn(Point) -> Frames + Sync),
+    ) -> Self {
+        assert!(
+            pieces.len() <= MAX_PIECES,
+            "a tool tooth of {} pieces",
+            pieces.len()
+        );
         let cell = ((x.1 - x.0) * (y.1 - y.0) / BOUND_CELLS).sqrt();
         let columns = ((x.1 - x.0) / cell).ceil() as usize;
         let rows = ((y.1 - y.0) / cell).ceil() as usize;
         // Half the diagonal, rounded up.
         let half_diagonal = cell * 0.707_106_79 + 1e-12;
-        let bounds = (0..rows)
+        let (bounds, candidates) = (0..rows)
             .into_par_iter()
             .flat_map_iter(|r| {
                 (0..columns).map(move |c| {
                     let centre = [x.0 + (c as f64 + 0.5) * cell, y.0 + (r as f64 + 0.5) * cell];
-                    sd(centre) - half_diagonal
+                    let (d, list) = cell_candidates(pieces, &frames(centre), half_diagonal);
+                    (d - half_diagonal, list)
                 })
             })
-            .collect();
+            .unzip();
         BoundGrid {
             origin: [x.0, y.0],
             cell,
             columns,
             rows,
             bounds,
+            candidates,
         }
+    }
+
+    /// The cell holding tooth-frame point `p`, if on the grid.
+    fn cell_of(&self, p: Point) -> Option<usize> {
+        let c = (p[0] - self.origin[0]) / self.cell;
+        let r = (p[1] - self.origin[1]) / self.cell;
+        (c >= 0.0 && r >= 0.0 && c < self.columns as f64 && r < self.rows as f64)
+            .then(|| r as usize * self.columns + c as usize)
     }
 
     /// The bound at tooth-frame point `p`.
     fn at(&self, p: Point) -> f64 {
-        let c = (p[0] - self.origin[0]) / self.cell;
-        let r = (p[1] - self.origin[1]) / self.cell;
-        if c >= 0.0 && r >= 0.0 && c < self.columns as f64 && r < self.rows as f64 {
-            self.bounds[r as usize * self.columns + c as usize]
-        } else {
-            f64::NEG_INFINITY
+        self.cell_of(p)
+            .map_or(f64::NEG_INFINITY, |cell| self.bounds[cell])
+    }
+
+    /// The signed distance over `frames` of the tooth-frame point `p`
+    /// (`frames[0]`) when it may lie below `best`, else a lower bound of it
+    /// not below `best`; `outer` is a lower bound known already. Whether
+    /// the value is the distance comes second.
+    fn distance_below(
+        &self,
+        pieces: &[Bounded],
+        frames: &Frames,
+        outer: f64,
+        best: f64,
+    ) -> (f64, bool) {
+        match self.cell_of(frames[0]) {
+            Some(cell) => {
+                let bound = outer.max(self.bounds[cell]);
+                if bound >= best {
+                    (bound, false)
+                } else {
+                    (nearest_listed(pieces, frames, &self.candidates[cell]), true)
+                }
+            }
+            None if outer >= best => (outer, false),
+            None => (nearest_framed(pieces, frames), true),
         }
     }
 }
@@ -347,28 +475,50 @@ impl RackTool {
                 n: [0.0, -1.0],
             },
         ];
-        let mut tool = RackTool {
+        let pieces: Vec<Bounded> = pieces.into_iter().map(Bounded::new).collect();
+        // One tooth and the root line beside it, from the tip line to
+        // half a module beyond the root line.
+        let bound = BoundGrid::new(
+            (-pitch / 2.0, pitch / 2.0),
+            (-rack.dedendum * m, top + 0.5 * m),
+            &pieces,
+            &|q: Point| rack_frames(q[0], q[1], pitch),
+        );
+        RackTool {
             pitch,
             tip: -rack.dedendum * m,
             offset,
-            pieces: pieces.into_iter().map(Bounded::new).collect(),
-            bound: BoundGrid::new((0.0, 0.0), (0.0, 0.0), &|_| 0.0),
-        };
-        // One tooth and the root line beside it, from the tip line to
-        // half a module beyond the root line.
-        let at = &|q: Point| tool.signed_distance(offset + q[0], q[1]);
-        let bound = BoundGrid::new((-pitch / 2.0, pitch / 2.0), (tool.tip, top + 0.5 * m), at);
-        tool.bound = bound;
-        tool
+            pieces,
+            bound,
+        }
+    }
+
+    /// Rack point (u, v) in the frames of its nearest tooth and that
+    /// tooth's neighbours.
+    fn frames(&self, u: f64, v: f64) -> Frames {
+        let j = ((u - self.offset) / self.pitch).round();
+        [0.0, -1.0, 1.0].map(|dj| [u - self.offset - (j + dj) * self.pitch, v])
     }
 
     /// A lower bound of [`Self::signed_distance`] at rack point (u, v),
     /// cheaper to get: below the tip line the distance to it, else the
     /// tooth grid's bound (minus infinity off it).
     pub fn distance_bound(&self, u: f64, v: f64) -> f64 {
-        let j = ((u - self.offset) / self.pitch).round();
-        let local = [u - self.offset - j * self.pitch, v];
-        (self.tip - v).max(self.bound.at(local))
+        (self.tip - v).max(self.bound.at(self.frames(u, v)[0]))
+    }
+
+    /// [`Self::signed_distance`] at rack point (u, v) when it may lie below
+    /// `best`, else a lower bound of it not below `best` (the tip line's
+    /// or the tooth grid's); whether the value is the distance comes
+    /// second. Cheaper than either: the grid cell lists the pieces that
+    /// can be nearest in it.
+    pub fn distance_below(&self, u: f64, v: f64, best: f64) -> (f64, bool) {
+        let outer = self.tip - v;
+        if outer >= best {
+            return (outer, false);
+        }
+        self.bound
+            .distance_below(&self.pieces, &self.frames(u, v), outer, best)
     }
 
     /// The tip line's v, mm: the rack body lies at v above it.
@@ -378,14 +528,14 @@ impl RackTool {
 
     /// Signed distance from rack point (u, v) to the rack body.
     pub fn signed_distance(&self, u: f64, v: f64) -> f64 {
-        let j = ((u - self.offset) / self.pitch).round();
-        let mut best = f64::INFINITY;
-        for dj in [0.0, -1.0, 1.0] {
-            let local = [u - self.offset - (j + dj) * self.pitch, v];
-            nearest_into(&self.pieces, local, &mut best);
-        }
-        best
+        nearest_framed(&self.pieces, &self.frames(u, v))
     }
+}
+
+/// The frames of rack teeth 0, -1, 1 at a point (x, v) of tooth 0's frame,
+/// as [`RackTool`] makes them for a point whose nearest tooth is 0.
+fn rack_frames(x: f64, v: f64, pitch: f64) -> Frames {
+    [0.0, -1.0, 1.0].map(|dj: f64| [x - dj * pitch, v])
 }
 
 /// A pinion-type shaper cutter: z0 teeth of the rack's module and pressure
@@ -551,7 +701,15 @@ impl ShaperCutter {
             sweep: gap - bottoms[0] - bottoms[1],
             convex: true,
         });
-        let mut cutter = ShaperCutter {
+        let pieces: Vec<Bounded> = pieces.into_iter().map(Bounded::new).collect();
+        let turn = (gap.cos(), gap.sin());
+        // Tooth 0's sector, from half a module inside the root circle to
+        // the tip circle.
+        let half = ra * (gap / 2.0).sin() + 1e-9;
+        let bound = BoundGrid::new((rf - 0.5 * m, ra), (-half, half), &pieces, &|q: Point| {
+            shaper_frames(q, turn)
+        });
+        Ok(ShaperCutter {
             teeth,
             pitch_radius: r0,
             base_radius: rb,
@@ -559,35 +717,43 @@ impl ShaperCutter {
             root_circle: rf,
             form_radius,
             form_roll,
-            turn: (gap.cos(), gap.sin()),
+            turn,
             tooth_back: (-(teeth as i64)..=teeth as i64)
                 .map(|j| (-(j as f64) * gap).sin_cos())
                 .collect(),
-            pieces: pieces.into_iter().map(Bounded::new).collect(),
-            bound: BoundGrid::new((0.0, 0.0), (0.0, 0.0), &|_| 0.0),
-        };
-        // Tooth 0's sector, from half a module inside the root circle to
-        // the tip circle.
-        let half = ra * (gap / 2.0).sin() + 1e-9;
-        let at = &|q: Point| cutter.signed_distance(q);
-        let bound = BoundGrid::new((rf - 0.5 * m, ra), (-half, half), at);
-        cutter.bound = bound;
-        Ok(cutter)
+            pieces,
+            bound,
+        })
     }
 
-    /// Cutter-frame point `q` turned to the tooth nearest it by angle.
-    fn tooth_local(&self, q: Point) -> Point {
+    /// Cutter-frame point `q` in the frames of the tooth nearest it by
+    /// angle and of that tooth's neighbours.
+    fn frames(&self, q: Point) -> Frames {
         let gap = TAU / self.teeth as f64;
         let j = (q[1].atan2(q[0]) / gap).round();
         let (sj, cj) = self.tooth_back[(j as i64 + self.teeth as i64) as usize];
-        [cj * q[0] - sj * q[1], sj * q[0] + cj * q[1]]
+        shaper_frames([cj * q[0] - sj * q[1], sj * q[0] + cj * q[1]], self.turn)
     }
 
     /// A lower bound of [`Self::signed_distance`] at `q`, cheaper to get:
     /// outside the tip circle the distance to it, else the tooth grid's
     /// bound (minus infinity off it).
     pub fn distance_bound(&self, q: Point) -> f64 {
-        (norm(q) - self.tip_circle).max(self.bound.at(self.tooth_local(q)))
+        (norm(q) - self.tip_circle).max(self.bound.at(self.frames(q)[0]))
+    }
+
+    /// [`Self::signed_distance`] at `q` when it may lie below `best`, else
+    /// a lower bound of it not below `best` (the tip circle's or the tooth
+    /// grid's); whether the value is the distance comes second. Cheaper
+    /// than either: the grid cell lists the pieces that can be nearest in
+    /// it.
+    pub fn distance_below(&self, q: Point, best: f64) -> (f64, bool) {
+        let outer = norm(q) - self.tip_circle;
+        if outer >= best {
+            return (outer, false);
+        }
+        self.bound
+            .distance_below(&self.pieces, &self.frames(q), outer, best)
     }
 
     /// Distance from the pitch point along the line of action to the
@@ -608,19 +774,19 @@ impl ShaperCutter {
 
     /// Signed distance from cutter-frame point q to the cutter body.
     pub fn signed_distance(&self, q: Point) -> f64 {
-        let local = self.tooth_local(q);
-        let (c, s) = self.turn;
-        let mut best = f64::INFINITY;
-        // Tooth j, then j + 1 (the point turned back a tooth), then j - 1.
-        for z in [
-            local,
-            [c * local[0] + s * local[1], -s * local[0] + c * local[1]],
-            [c * local[0] - s * local[1], s * local[0] + c * local[1]],
-        ] {
-            nearest_into(&self.pieces, z, &mut best);
-        }
-        best
+        nearest_framed(&self.pieces, &self.frames(q))
     }
+}
+
+/// The frames of cutter teeth 0, 1, -1 at a point of tooth 0's frame (the
+/// point turned back a tooth, then forward a tooth), `turn` the cos and
+/// sin of the tooth angle.
+fn shaper_frames(local: Point, (c, s): (f64, f64)) -> Frames {
+    [
+        local,
+        [c * local[0] + s * local[1], -s * local[0] + c * local[1]],
+        [c * local[0] - s * local[1], s * local[0] + c * local[1]],
+    ]
 }
 
 /// A +side piece mirrored to the -angle side.
@@ -846,5 +1012,81 @@ mod tests {
                 "{u} {v}"
             );
         }
+    }
+
+    #[test]
+    fn listed_pieces_give_the_full_search_to_the_last_bit() {
+        let rack = BasicRack::iso53a(3.0);
+        let quarter = rack.pitch() / 4.0;
+        let shaper = ShaperCutter::new(&rack, 33, quarter + 0.02, quarter + 0.01).unwrap();
+        let cutter = rack.cutter(rack.pitch() / 2.0).unwrap();
+        let hob = RackTool::new(&rack, &cutter, 0.3);
+        let mut seed = 4242u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // Points near the boundary (where the cells list few pieces and
+        // neighbours' nearest pieces change) and anywhere around it. A
+        // bound is at most the distance (to the rounding of the tip
+        // circle's).
+        let (mut listed, mut skipped) = (0, 0);
+        for i in 0..40_000 {
+            let near = i % 2 == 0;
+            let offset = if near {
+                (next() - 0.5) * 0.2
+            } else {
+                (next() - 0.5) * 8.0
+            };
+            let (tool_pieces, turn): (&[Bounded], f64) = if i % 4 < 2 {
+                (&shaper.pieces, (next() - 0.5) * 0.6)
+            } else {
+                (&hob.pieces, (next() - 0.5) * 3.0)
+            };
+            let b = &tool_pieces[(next() * tool_pieces.len() as f64) as usize];
+            let p = piece_point(&b.piece, next());
+            let q = add_scaled(rotate(p, turn), [1.0, 0.0], offset);
+            let best = (next() - 0.3) * 0.5;
+            if i % 4 < 2 {
+                let exact = shaper.signed_distance(q);
+                assert_eq!(
+                    shaper.distance_below(q, f64::INFINITY),
+                    (exact, true),
+                    "{q:?}"
+                );
+                let (d, is) = shaper.distance_below(q, best);
+                assert!(
+                    if is {
+                        d == exact
+                    } else {
+                        d >= best && d <= exact + 1e-12
+                    },
+                    "{q:?}"
+                );
+                skipped += usize::from(!is);
+            } else {
+                let (u, v) = (q[0] + turn * rack.pitch(), q[1]);
+                let exact = hob.signed_distance(u, v);
+                assert_eq!(
+                    hob.distance_below(u, v, f64::INFINITY),
+                    (exact, true),
+                    "{u} {v}"
+                );
+                let (d, is) = hob.distance_below(u, v, best);
+                assert!(
+                    if is {
+                        d == exact
+                    } else {
+                        d >= best && d <= exact + 1e-12
+                    },
+                    "{u} {v}"
+                );
+                skipped += usize::from(!is);
+            }
+            listed += 1;
+        }
+        assert!(skipped > listed / 10, "{skipped} of {listed} bounded");
     }
 }
