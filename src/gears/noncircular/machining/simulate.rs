@@ -94,11 +94,30 @@ impl CutCheck {
 
 /// The tool's placement at every row: the affine map from the work frame
 /// to the tool's frame (rack (u, v) or cutter-centred), z = M q + t, from
-/// the axis values alone.
+/// the axis values alone; and how far a work point's image can move over
+/// a run of rows.
+///
+/// Between rows i and i + 1 the image of q moves by D q + d (D the
+/// difference of the rows' M, d of their t). With c_i the work point that
+/// D c_i + d = 0 (the motion's centre, near the pitch point) the move is
+/// at most |D| |q - c_i| + e_i (e_i the residual |D c_i + d|, rounding),
+/// and |q - c_i| is at most |q - c_a| plus the centres' path from row a.
+/// Summed over the rows, with prefix sums, the bound of the path from row
+/// a to any row costs a few operations: [`Self::path`].
 struct Placements {
     /// Per row: M (row-major) and t.
     maps: Vec<([f64; 4], Point)>,
+    /// Per row i: the motion's centre c_i to row i + 1 (the last row's is
+    /// the one before it's).
+    centres: Vec<Point>,
+    /// Prefix sums over the rows before k: W_k of |D_i|, G_k of |c_{i+1} -
+    /// c_i|, Q_k of |D_i| G_i, E_k of e_i.
+    sums: Vec<[f64; 4]>,
 }
+
+/// Relative and absolute allowance added to a path bound for the rounding
+/// of the placements and of the sums, mm.
+const PATH_ROUNDING: (f64, f64) = (1e-9, 1e-9);
 
 impl Placements {
     fn new(program: &Program, cutter: Cutter<'_>) -> Self {
@@ -133,7 +152,74 @@ impl Placements {
                 }
             })
             .collect();
-        Placements { maps }
+        Self::with_motion(maps)
+    }
+
+    /// The placements `maps` with their motion bounds.
+    fn with_motion(maps: Vec<([f64; 4], Point)>) -> Self {
+        let n = maps.len();
+        let mut centres: Vec<Point> = Vec::with_capacity(n);
+        let mut steps: Vec<(f64, f64)> = Vec::with_capacity(n);
+        for i in 0..n.saturating_sub(1) {
+            let ((m0, t0), (m1, t1)) = (&maps[i], &maps[i + 1]);
+            let dm = [m1[0] - m0[0], m1[1] - m0[1], m1[2] - m0[2], m1[3] - m0[3]];
+            let dt = sub(*t1, *t0);
+            // Spectral norm of D.
+            let frobenius = dm.iter().map(|x| x * x).sum::<f64>();
+            let det = dm[0] * dm[3] - dm[1] * dm[2];
+            let spread = (frobenius * frobenius - 4.0 * det * det).max(0.0).sqrt();
+            let size = ((frobenius + spread) / 2.0).sqrt();
+            let previous = centres.last().copied().unwrap_or([0.0, 0.0]);
+            let centre = if det.abs() > 1e-24 {
+                [
+                    -(dm[3] * dt[0] - dm[1] * dt[1]) / det,
+                    -(-dm[2] * dt[0] + dm[0] * dt[1]) / det,
+                ]
+            } else {
+                previous
+            };
+            let residual = [
+                dm[0] * centre[0] + dm[1] * centre[1] + dt[0],
+                dm[2] * centre[0] + dm[3] * centre[1] + dt[1],
+            ];
+            centres.push(centre);
+            steps.push((size, norm(residual)));
+        }
+        if let Some(&c) = centres.last() {
+            centres.push(c);
+        } else {
+            centres.resize(n, [0.0, 0.0]);
+        }
+        let mut sums = Vec::with_capacity(n);
+        let mut acc = [0.0; 4];
+        for i in 0..n {
+            sums.push(acc);
+            if let Some(&(size, residual)) = steps.get(i) {
+                acc[3] += residual;
+                acc[0] += size;
+                acc[2] += size * acc[1];
+                acc[1] += norm(sub(centres[i + 1], centres[i]));
+            }
+        }
+        Placements {
+            maps,
+            centres,
+            sums,
+        }
+    }
+
+    /// A bound of how far the image of work point `q` moves from row `a`
+    /// to row `k` (along the rows between), `r` = |q - c_a|.
+    fn path(&self, a: usize, k: usize, r: f64) -> f64 {
+        let (sa, sk) = (&self.sums[a], &self.sums[k]);
+        let raw = if k >= a {
+            // Rows a..k: |q - c_i| <= r + G_i - G_a.
+            (r - sa[1]) * (sk[0] - sa[0]) + (sk[2] - sa[2]) + (sk[3] - sa[3])
+        } else {
+            // Rows k..a: |q - c_i| <= r + G_a - G_i.
+            (r + sa[1]) * (sa[0] - sk[0]) - (sa[2] - sk[2]) + (sa[3] - sk[3])
+        };
+        raw.max(0.0) * (1.0 + PATH_ROUNDING.0) + PATH_ROUNDING.1
     }
 
     /// Work point `q` in the tool frame of row `i`.
@@ -277,11 +363,13 @@ impl SpaceZones {
 /// 1-Lipschitz in the tool frame, so a row whose tool-frame image of `q`
 /// lies z away from that of the last row evaluated in the same sweep
 /// (distance d there, or a lower bound of it) is at least d - z from the
-/// tool, and at least as far as the tool's outer bound and its grid bound
-/// (tried only when the others do not skip the row); a row whose bound is
-/// not below the smallest distance found so far cannot lower it. The walk starts at `start` (a
-/// row near the contact, such as the previous outline point's: the
-/// smallest distance found early lets the bound skip the most rows) or,
+/// tool; rows whose bounded path from that row ([`Placements::path`]) is
+/// at most d - best are jumped over without placing `q`; the others are
+/// bounded by the tool's outer bound and then its grid bound, and
+/// measured (from the pieces the grid cell lists) only when those do not
+/// reach the smallest distance found so far. The walk starts at `start`
+/// (a row near the contact, such as the previous outline point's: the
+/// smallest distance found early lets the bounds skip the most rows) or,
 /// without one, at the row of the foot, and goes outwards both ways.
 fn deviation(
     program: &Program,
@@ -300,28 +388,80 @@ fn deviation(
         .clamp(from, to);
     let mut best = f64::INFINITY;
     let mut at = near;
-    let mut sweep = |rows: &mut dyn Iterator<Item = usize>| {
-        let mut anchor: Option<(Point, f64)> = None;
-        for i in rows {
-            let z = placements.at(i, q);
-            let mut bound = lower_bound(cutter, z);
-            if let Some((za, da)) = anchor {
+    // From row `first` to row `end` (inclusive) one way.
+    let mut sweep = |first: usize, end: usize| {
+        let forward = end >= first;
+        // Row indices as i64: the backward walk steps below 0.
+        let (first, end) = (first as i64, end as i64);
+        let beyond = |i: i64| if forward { i > end } else { i < end };
+        let next = |i: i64, k: i64| if forward { i + k } else { i - k };
+        // The last row evaluated: index, its image, a lower bound of the
+        // distance there (or the distance), |q - its motion centre|.
+        let mut anchor: Option<(i64, Point, f64, f64)> = None;
+        let mut i = first;
+        while !beyond(i) {
+            if let Some((a, _, da, r)) = anchor {
+                // Rows whose path from the anchor is at most da - best
+                // cannot be nearer than the best: jump over them
+                // (galloping, then halving).
+                let budget = da - best;
+                let skippable = |k: i64| placements.path(a as usize, k as usize, r) <= budget;
+                if skippable(i) {
+                    let mut good = i;
+                    let mut stride = 1;
+                    let mut bad = loop {
+                        let k = next(good, stride);
+                        if beyond(k) {
+                            break next(end, 1);
+                        }
+                        if !skippable(k) {
+                            break k;
+                        }
+                        good = k;
+                        stride *= 2;
+                    };
+                    while (bad - good).abs() > 1 {
+                        let mid = next(good, (bad - good).abs() / 2);
+                        if skippable(mid) {
+                            good = mid;
+                        } else {
+                            bad = mid;
+                        }
+                    }
+                    i = bad;
+                    if beyond(i) {
+                        break;
+                    }
+                }
+            }
+            let row = i as usize;
+            let z = placements.at(row, q);
+            let outer = lower_bound(cutter, z);
+            let mut bound = outer;
+            if let Some((_, za, da, _)) = anchor {
                 bound = bound.max(da - norm(sub(z, za)));
             }
             if bound >= best {
+                if bound == outer {
+                    anchor = Some((i, z, outer, norm(sub(q, placements.centres[row]))));
+                }
+                i = next(i, 1);
                 continue;
             }
             // The distance or a bound of it holds at z, so it anchors the
             // next rows too.
             let (d, exact) = distance_below(cutter, z, best);
             if exact && d < best {
-                (best, at) = (d, i);
+                (best, at) = (d, row);
             }
-            anchor = Some((z, d));
+            anchor = Some((i, z, d, norm(sub(q, placements.centres[row]))));
+            i = next(i, 1);
         }
     };
-    sweep(&mut (near..=to));
-    sweep(&mut (from..near).rev());
+    sweep(near, to);
+    if near > from {
+        sweep(near - 1, from);
+    }
     (best, at)
 }
 
@@ -541,4 +681,54 @@ pub fn simulate_at(
         unmeasured: samples.unmeasured,
         form_depth_mm: depths.0.min(depths.1),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn path_bounds_hold_over_every_run_of_rows() {
+        // A rolling motion: the tool frame turns 0.02 rad per row about a
+        // centre moving 0.5 mm per row, with some wobble; and a few rows of
+        // pure translation (no centre).
+        let maps: Vec<([f64; 4], Point)> = (0..120)
+            .map(|i| {
+                let k = i as f64;
+                let angle = if (40..45).contains(&i) {
+                    0.8
+                } else {
+                    0.02 * k + 0.001 * (0.7 * k).sin()
+                };
+                let (s, c) = angle.sin_cos();
+                let t = [0.5 * k + 0.1 * (0.3 * k).cos(), 50.0 - 0.02 * k];
+                ([c, -s, s, c], t)
+            })
+            .collect();
+        let placements = Placements::with_motion(maps);
+        let mut worst_ratio: f64 = 0.0;
+        for q in [[50.0, 3.0], [-20.0, 7.5], [49.0, -2.0], [0.0, 0.0]] {
+            for a in (0..120).step_by(7) {
+                let za = placements.at(a, q);
+                let r = norm(sub(q, placements.centres[a]));
+                let mut walked = 0.0;
+                for k in a + 1..120 {
+                    walked += norm(sub(placements.at(k, q), placements.at(k - 1, q)));
+                    let direct = norm(sub(placements.at(k, q), za));
+                    let bound = placements.path(a, k, r);
+                    assert!(bound >= direct && bound >= walked - 1e-12, "{q:?} {a}->{k}");
+                    worst_ratio = worst_ratio.max(bound / walked.max(1e-3));
+                }
+                let mut walked = 0.0;
+                for k in (0..a).rev() {
+                    walked += norm(sub(placements.at(k, q), placements.at(k + 1, q)));
+                    let direct = norm(sub(placements.at(k, q), za));
+                    let bound = placements.path(a, k, r);
+                    assert!(bound >= direct && bound >= walked - 1e-12, "{q:?} {a}->{k}");
+                }
+            }
+        }
+        // Not vacuous: within a few times the walked path.
+        assert!(worst_ratio < 10.0, "{worst_ratio}");
+    }
 }

@@ -29,6 +29,9 @@ enum Piece {
         from: f64,
         sweep: f64,
         convex: bool,
+        /// The end points at `from` and `from + sweep` with the outward
+        /// normals there.
+        ends: [(Point, Point); 2],
     },
     /// Involute of the base circle rb about the origin: the flank bounding
     /// a tooth on its `side` (+1: positive angles), base angle `base`
@@ -80,6 +83,21 @@ fn involute_point(rb: f64, base: f64, t: f64) -> Point {
 }
 
 impl Piece {
+    /// The arc about `c` of radius `r` from angle `from` sweeping `sweep`
+    /// (> 0); `convex` when the body lies inside the circle.
+    fn arc(c: Point, r: f64, from: f64, sweep: f64, convex: bool) -> Piece {
+        let sign = if convex { 1.0 } else { -1.0 };
+        let end = |a: f64| (add_scaled(c, unit(a), r), unit(a).map(|x| sign * x));
+        Piece::Arc {
+            c,
+            r,
+            from,
+            sweep,
+            convex,
+            ends: [end(from), end(from + sweep)],
+        }
+    }
+
     /// Signed distance from q (its magnitude is the distance to the piece).
     fn signed_distance(&self, q: Point) -> f64 {
         match *self {
@@ -94,6 +112,7 @@ impl Piece {
                 from,
                 sweep,
                 convex,
+                ends: [(e0, n0), (e1, n1)],
             } => {
                 let d = sub(q, c);
                 let angle = (d[1].atan2(d[0]) - from).rem_euclid(TAU);
@@ -101,14 +120,6 @@ impl Piece {
                 if angle <= sweep {
                     sign * (norm(d) - r)
                 } else {
-                    let (e0, e1) = (
-                        add_scaled(c, unit(from), r),
-                        add_scaled(c, unit(from + sweep), r),
-                    );
-                    let (n0, n1) = (
-                        unit(from).map(|x| sign * x),
-                        unit(from + sweep).map(|x| sign * x),
-                    );
                     let (a, b) = (to_end(q, e0, n0), to_end(q, e1, n1));
                     if a.abs() < b.abs() {
                         a
@@ -441,13 +452,7 @@ impl RackTool {
             } else {
                 (a1, (a0 - a1).rem_euclid(TAU))
             };
-            Piece::Arc {
-                c,
-                r: rho,
-                from,
-                sweep,
-                convex: true,
-            }
+            Piece::arc(c, rho, from, sweep, true)
         };
         let pitch = rack.pitch();
         let pieces = vec![
@@ -652,13 +657,7 @@ impl ShaperCutter {
                     t1,
                     back: (-base).sin_cos(),
                 },
-                Piece::Arc {
-                    c,
-                    r: rho,
-                    from: a_tip,
-                    sweep: (a_flank - a_tip).rem_euclid(TAU),
-                    convex: true,
-                },
+                Piece::arc(c, rho, a_tip, (a_flank - a_tip).rem_euclid(TAU), true),
             ];
             let bottom = if rf > rb {
                 let p = involute(t0);
@@ -682,25 +681,25 @@ impl ShaperCutter {
             form_roll[k] = t1;
             bottoms[k] = bottom;
         }
-        pieces.push(Piece::Arc {
-            c: [0.0, 0.0],
-            r: ra,
-            from: -tip_angles[1],
-            sweep: tip_angles[0] + tip_angles[1],
-            convex: true,
-        });
+        pieces.push(Piece::arc(
+            [0.0, 0.0],
+            ra,
+            -tip_angles[1],
+            tip_angles[0] + tip_angles[1],
+            true,
+        ));
         if bottoms[0] + bottoms[1] >= gap {
             return Err(CutterError::Shape(
                 "the teeth are too wide for the root circle".into(),
             ));
         }
-        pieces.push(Piece::Arc {
-            c: [0.0, 0.0],
-            r: rf,
-            from: bottoms[0],
-            sweep: gap - bottoms[0] - bottoms[1],
-            convex: true,
-        });
+        pieces.push(Piece::arc(
+            [0.0, 0.0],
+            rf,
+            bottoms[0],
+            gap - bottoms[0] - bottoms[1],
+            true,
+        ));
         let pieces: Vec<Bounded> = pieces.into_iter().map(Bounded::new).collect();
         let turn = (gap.cos(), gap.sin());
         // Tooth 0's sector, from half a module inside the root circle to
@@ -803,13 +802,8 @@ fn mirrored(piece: Piece) -> Piece {
             from,
             sweep,
             convex,
-        } => Piece::Arc {
-            c: mirror(c),
-            r,
-            from: -(from + sweep),
-            sweep,
-            convex,
-        },
+            ..
+        } => Piece::arc(mirror(c), r, -(from + sweep), sweep, convex),
         Piece::Involute {
             rb,
             base,
