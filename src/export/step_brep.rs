@@ -468,154 +468,7 @@ pub fn prism(
     let mut bottoms: Vec<Vec<usize>> = Vec::new();
     let mut tops: Vec<Vec<usize>> = Vec::new();
     for contour in std::iter::once(outline).chain(holes.iter().copied()) {
-        let n = contour.points.len();
-        if n < 2 {
-            return Err("a contour with fewer than two vertices".to_string());
-        }
-        let segments: Vec<Segment> = (0..n)
-            .map(|i| Segment {
-                a: contour.points[i],
-                b: contour.points[(i + 1) % n],
-                bulge: contour.bulges[i],
-            })
-            .filter(|s| (s.b[0] - s.a[0]).hypot(s.b[1] - s.a[1]) > 0.0)
-            .collect();
-        let runs = runs(&segments);
-        let corners: Vec<[f64; 2]> = runs.iter().map(|r| segments[r[0]].a).collect();
-        let m = runs.len();
-        let low: Vec<usize> = corners
-            .iter()
-            .map(|p| e.vertex([p[0], p[1], 0.0]))
-            .collect();
-        let high: Vec<usize> = corners
-            .iter()
-            .map(|p| e.vertex([p[0], p[1], thickness]))
-            .collect();
-        let uprights: Vec<usize> = (0..m)
-            .map(|k| {
-                let p = corners[k];
-                let line = e.line([p[0], p[1], 0.0], [p[0], p[1], thickness]);
-                e.edge(low[k], high[k], line, true)
-            })
-            .collect();
-        let (mut bottom, mut top) = (Vec::new(), Vec::new());
-        for (k, run) in runs.iter().enumerate() {
-            let next = (k + 1) % m;
-            let run_segments: Vec<Segment> = run.iter().map(|&i| segments[i]).collect();
-            let (a, b) = (corners[k], corners[next]);
-            let (edges_low, edges_high, surface, same_sense) = match side_of(&run_segments) {
-                Side::Plane => {
-                    counts.planes += 1;
-                    let l0 = e.line([a[0], a[1], 0.0], [b[0], b[1], 0.0]);
-                    let l1 = e.line([a[0], a[1], thickness], [b[0], b[1], thickness]);
-                    let d = [b[0] - a[0], b[1] - a[1]];
-                    let l = d[0].hypot(d[1]);
-                    let plane = e.placement(
-                        [a[0], a[1], 0.0],
-                        [d[1] / l, -d[0] / l, 0.0],
-                        [d[0] / l, d[1] / l, 0.0],
-                    );
-                    let surface = e.add(format!("PLANE('',#{plane})"));
-                    (
-                        vec![e.edge(low[k], low[next], l0, true)],
-                        vec![e.edge(high[k], high[next], l1, true)],
-                        surface,
-                        true,
-                    )
-                }
-                Side::Cylinder {
-                    centre,
-                    radius,
-                    ccw,
-                } => {
-                    counts.cylinders += 1;
-                    let c0 = e.circle([centre[0], centre[1], 0.0], radius);
-                    let c1 = e.circle([centre[0], centre[1], thickness], radius);
-                    let axis = e.placement(
-                        [centre[0], centre[1], 0.0],
-                        [0.0, 0.0, 1.0],
-                        [1.0, 0.0, 0.0],
-                    );
-                    let surface =
-                        e.add(format!("CYLINDRICAL_SURFACE('',#{axis},{})", real(radius)));
-                    (
-                        vec![e.edge(low[k], low[next], c0, ccw)],
-                        vec![e.edge(high[k], high[next], c1, ccw)],
-                        surface,
-                        ccw,
-                    )
-                }
-                Side::Spline => {
-                    counts.splines += 1;
-                    let run = Run::new(
-                        &run_segments
-                            .iter()
-                            .map(|s| (s.a, s.b, s.bulge))
-                            .collect::<Vec<_>>(),
-                    );
-                    let (spline, deviation) = fit(&run, SPLINE_TOLERANCE)?;
-                    counts.spline_deviation = counts.spline_deviation.max(deviation);
-                    let rows = [
-                        e.spline_points(&spline, 0.0),
-                        e.spline_points(&spline, thickness),
-                    ];
-                    let surface = e.spline_surface(&spline, &rows, thickness);
-                    // The bottom and top edges of the run, each a piece of
-                    // EDGE_SPANS knot spans at most (a reader's quadrature
-                    // per edge then sees a few spans only).
-                    // An edge of the whole curve shares the surface's
-                    // control points.
-                    let spans = spline.knots.len() - 1;
-                    let count = spans.div_ceil(EDGE_SPANS);
-                    let cuts: Vec<usize> = (0..=count).map(|j| j * spans / count).collect();
-                    let (mut lows, mut highs) = (Vec::new(), Vec::new());
-                    for (j, w) in cuts.windows(2).enumerate() {
-                        let (from_low, from_high) = match lows.last() {
-                            Some(&(_, v)) => (v, highs.last().map_or(high[k], |&(_, v)| v)),
-                            None => (low[k], high[k]),
-                        };
-                        let (to_low, to_high) = if j + 1 == count {
-                            (low[next], high[next])
-                        } else {
-                            let p = spline.eval(spline.knots[w[1]])[0];
-                            (
-                                e.vertex([p[0], p[1], 0.0]),
-                                e.vertex([p[0], p[1], thickness]),
-                            )
-                        };
-                        let (c0, c1) = if count == 1 {
-                            (
-                                e.spline_curve(&spline, &rows[0]),
-                                e.spline_curve(&spline, &rows[1]),
-                            )
-                        } else {
-                            let piece = spline.piece(w[0], w[1]);
-                            let row = e.spline_points(&piece, 0.0);
-                            let c0 = e.spline_curve(&piece, &row);
-                            let row = e.spline_points(&piece, thickness);
-                            (c0, e.spline_curve(&piece, &row))
-                        };
-                        lows.push((e.edge(from_low, to_low, c0, true), to_low));
-                        highs.push((e.edge(from_high, to_high, c1, true), to_high));
-                    }
-                    // The surface's normal (along z, then along the curve)
-                    // points into the material.
-                    (
-                        lows.iter().map(|&(edge, _)| edge).collect(),
-                        highs.iter().map(|&(edge, _)| edge).collect(),
-                        surface,
-                        false,
-                    )
-                }
-            };
-            let mut side: Vec<(usize, bool)> = edges_low.iter().map(|&x| (x, true)).collect();
-            side.push((uprights[next], true));
-            side.extend(edges_high.iter().rev().map(|&x| (x, false)));
-            side.push((uprights[k], false));
-            faces.push(e.face(surface, same_sense, &[side]));
-            bottom.extend(edges_low);
-            top.extend(edges_high);
-        }
+        let (bottom, top) = contour_sides(&mut e, contour, thickness, &mut counts, &mut faces)?;
         bottoms.push(bottom);
         tops.push(top);
     }
@@ -635,6 +488,222 @@ pub fn prism(
     faces.push(e.face(up, true, &loops));
     counts.planes += 2;
     Ok((file(name, e, &faces), counts))
+}
+
+/// Vertices at a run's two ends [start, end], at the bottom and the top.
+struct RunEnds {
+    low: [usize; 2],
+    high: [usize; 2],
+}
+
+/// A side face's surface, its bottom and top edges in order, and whether
+/// the surface's normal points out of the material.
+struct SideFace {
+    low: Vec<usize>,
+    high: Vec<usize>,
+    surface: usize,
+    same_sense: bool,
+}
+
+/// The side faces of one `contour` into `faces`; its bottom and top edges
+/// in order (for the end faces).
+fn contour_sides(
+    e: &mut Entities,
+    contour: &BulgePolyline,
+    thickness: f64,
+    counts: &mut FaceCounts,
+    faces: &mut Vec<usize>,
+) -> Result<(Vec<usize>, Vec<usize>), String> {
+    let n = contour.points.len();
+    if n < 2 {
+        return Err("a contour with fewer than two vertices".to_string());
+    }
+    let segments: Vec<Segment> = (0..n)
+        .map(|i| Segment {
+            a: contour.points[i],
+            b: contour.points[(i + 1) % n],
+            bulge: contour.bulges[i],
+        })
+        .filter(|s| (s.b[0] - s.a[0]).hypot(s.b[1] - s.a[1]) > 0.0)
+        .collect();
+    let runs = runs(&segments);
+    let corners: Vec<[f64; 2]> = runs.iter().map(|r| segments[r[0]].a).collect();
+    let m = runs.len();
+    let low: Vec<usize> = corners
+        .iter()
+        .map(|p| e.vertex([p[0], p[1], 0.0]))
+        .collect();
+    let high: Vec<usize> = corners
+        .iter()
+        .map(|p| e.vertex([p[0], p[1], thickness]))
+        .collect();
+    let uprights: Vec<usize> = (0..m)
+        .map(|k| {
+            let p = corners[k];
+            let line = e.line([p[0], p[1], 0.0], [p[0], p[1], thickness]);
+            e.edge(low[k], high[k], line, true)
+        })
+        .collect();
+    let (mut bottom, mut top) = (Vec::new(), Vec::new());
+    for (k, run) in runs.iter().enumerate() {
+        let next = (k + 1) % m;
+        let run_segments: Vec<Segment> = run.iter().map(|&i| segments[i]).collect();
+        let (a, b) = (corners[k], corners[next]);
+        let ends = RunEnds {
+            low: [low[k], low[next]],
+            high: [high[k], high[next]],
+        };
+        let SideFace {
+            low: edges_low,
+            high: edges_high,
+            surface,
+            same_sense,
+        } = match side_of(&run_segments) {
+            Side::Plane => {
+                counts.planes += 1;
+                plane_side(e, (a, b), &ends, thickness)
+            }
+            Side::Cylinder {
+                centre,
+                radius,
+                ccw,
+            } => {
+                counts.cylinders += 1;
+                cylinder_side(e, (centre, radius, ccw), &ends, thickness)
+            }
+            Side::Spline => {
+                counts.splines += 1;
+                spline_side(e, &run_segments, &ends, thickness, counts)?
+            }
+        };
+        let mut side: Vec<(usize, bool)> = edges_low.iter().map(|&x| (x, true)).collect();
+        side.push((uprights[next], true));
+        side.extend(edges_high.iter().rev().map(|&x| (x, false)));
+        side.push((uprights[k], false));
+        faces.push(e.face(surface, same_sense, &[side]));
+        bottom.extend(edges_low);
+        top.extend(edges_high);
+    }
+    Ok((bottom, top))
+}
+
+/// A flat side from corner `a` to corner `b`: a PLANE bounded by LINEs.
+fn plane_side(
+    e: &mut Entities,
+    (a, b): ([f64; 2], [f64; 2]),
+    ends: &RunEnds,
+    thickness: f64,
+) -> SideFace {
+    let l0 = e.line([a[0], a[1], 0.0], [b[0], b[1], 0.0]);
+    let l1 = e.line([a[0], a[1], thickness], [b[0], b[1], thickness]);
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let l = d[0].hypot(d[1]);
+    let plane = e.placement(
+        [a[0], a[1], 0.0],
+        [d[1] / l, -d[0] / l, 0.0],
+        [d[0] / l, d[1] / l, 0.0],
+    );
+    let surface = e.add(format!("PLANE('',#{plane})"));
+    SideFace {
+        low: vec![e.edge(ends.low[0], ends.low[1], l0, true)],
+        high: vec![e.edge(ends.high[0], ends.high[1], l1, true)],
+        surface,
+        same_sense: true,
+    }
+}
+
+/// A side along one circle: a CYLINDRICAL_SURFACE bounded by CIRCLE arcs.
+fn cylinder_side(
+    e: &mut Entities,
+    (centre, radius, ccw): ([f64; 2], f64, bool),
+    ends: &RunEnds,
+    thickness: f64,
+) -> SideFace {
+    let c0 = e.circle([centre[0], centre[1], 0.0], radius);
+    let c1 = e.circle([centre[0], centre[1], thickness], radius);
+    let axis = e.placement(
+        [centre[0], centre[1], 0.0],
+        [0.0, 0.0, 1.0],
+        [1.0, 0.0, 0.0],
+    );
+    let surface = e.add(format!("CYLINDRICAL_SURFACE('',#{axis},{})", real(radius)));
+    SideFace {
+        low: vec![e.edge(ends.low[0], ends.low[1], c0, ccw)],
+        high: vec![e.edge(ends.high[0], ends.high[1], c1, ccw)],
+        surface,
+        same_sense: ccw,
+    }
+}
+
+/// Any other smooth run: one B-spline surface fitted to `run_segments`
+/// (its largest deviation into `counts`), bounded by B-spline edges of at
+/// most EDGE_SPANS knot spans each.
+fn spline_side(
+    e: &mut Entities,
+    run_segments: &[Segment],
+    ends: &RunEnds,
+    thickness: f64,
+    counts: &mut FaceCounts,
+) -> Result<SideFace, String> {
+    let run = Run::new(
+        &run_segments
+            .iter()
+            .map(|s| (s.a, s.b, s.bulge))
+            .collect::<Vec<_>>(),
+    );
+    let (spline, deviation) = fit(&run, SPLINE_TOLERANCE)?;
+    counts.spline_deviation = counts.spline_deviation.max(deviation);
+    let rows = [
+        e.spline_points(&spline, 0.0),
+        e.spline_points(&spline, thickness),
+    ];
+    let surface = e.spline_surface(&spline, &rows, thickness);
+    // The bottom and top edges of the run, each a piece of
+    // EDGE_SPANS knot spans at most (a reader's quadrature
+    // per edge then sees a few spans only).
+    // An edge of the whole curve shares the surface's
+    // control points.
+    let spans = spline.knots.len() - 1;
+    let count = spans.div_ceil(EDGE_SPANS);
+    let cuts: Vec<usize> = (0..=count).map(|j| j * spans / count).collect();
+    let (mut lows, mut highs) = (Vec::new(), Vec::new());
+    for (j, w) in cuts.windows(2).enumerate() {
+        let (from_low, from_high) = match lows.last() {
+            Some(&(_, v)) => (v, highs.last().map_or(ends.high[0], |&(_, v)| v)),
+            None => (ends.low[0], ends.high[0]),
+        };
+        let (to_low, to_high) = if j + 1 == count {
+            (ends.low[1], ends.high[1])
+        } else {
+            let p = spline.eval(spline.knots[w[1]])[0];
+            (
+                e.vertex([p[0], p[1], 0.0]),
+                e.vertex([p[0], p[1], thickness]),
+            )
+        };
+        let (c0, c1) = if count == 1 {
+            (
+                e.spline_curve(&spline, &rows[0]),
+                e.spline_curve(&spline, &rows[1]),
+            )
+        } else {
+            let piece = spline.piece(w[0], w[1]);
+            let row = e.spline_points(&piece, 0.0);
+            let c0 = e.spline_curve(&piece, &row);
+            let row = e.spline_points(&piece, thickness);
+            (c0, e.spline_curve(&piece, &row))
+        };
+        lows.push((e.edge(from_low, to_low, c0, true), to_low));
+        highs.push((e.edge(from_high, to_high, c1, true), to_high));
+    }
+    // The surface's normal (along z, then along the curve)
+    // points into the material.
+    Ok(SideFace {
+        low: lows.iter().map(|&(edge, _)| edge).collect(),
+        high: highs.iter().map(|&(edge, _)| edge).collect(),
+        surface,
+        same_sense: false,
+    })
 }
 
 /// STEP text of the solid of revolution about z of the closed polygon

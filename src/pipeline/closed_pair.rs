@@ -186,11 +186,7 @@ pub fn build(
         )
     })?;
     let a = pair.center_distance;
-    let Naming {
-        dxf_dir,
-        prefix,
-        r12: write_r12,
-    } = naming;
+    let prefix = naming.prefix;
     let gears = [
         ("drive", &pair.drive, &pair.pitch.0),
         ("driven", &pair.driven, &pair.pitch.1),
@@ -198,40 +194,7 @@ pub fn build(
     let centre_size = 0.1 * a;
     // Each gear's drawing written and re-read, and the assembly drawing, in
     // parallel; then the roll of the re-read outlines alongside the solids.
-    let gear_drawing = |(name, gear, pitch): (&str, &SectorGear, &BulgePolyline)| {
-        let mut doc = DxfDocument::new();
-        gear_document(gear, (pitch, true), 0.0, &mut doc, centre_size);
-        let bytes = doc.to_bytes()?;
-        let path = format!("{dxf_dir}{prefix}{name}.dxf");
-        let outline = outline_of(&bytes, &path)?;
-        // The written outline against the generated one, segment by segment.
-        let deviation =
-            crate::geometry::arcfit::matched_deviation(&gear.outline, &outline, true, 16);
-        let mut files = OutputSet::default();
-        let mut checks = Vec::new();
-        files.add(&path, bytes);
-        let id = format!("{prefix}{name}");
-        let r12 = if write_r12 {
-            Some(r12_copy(
-                &id,
-                gear,
-                (pitch, true),
-                centre_size,
-                &mut files,
-                &mut checks,
-            )?)
-        } else {
-            None
-        };
-        let drawing = GearDrawing {
-            path,
-            r12,
-            deviation,
-            files,
-            checks,
-        };
-        Ok::<_, Error>((drawing, Contour::new(&outline)))
-    };
+    let gear_drawing = |gear| drawing(gear, naming, centre_size);
     let assembly_drawing = || {
         let mut assembly = DxfDocument::new();
         for ((_, gear, pitch), dx) in gears.iter().zip([0.0, a]) {
@@ -249,21 +212,7 @@ pub fn build(
     let real = (drive_read, driven_read);
     let assembly_bytes = assembly_bytes?;
     let settings = VerifySettings::for_pair(p, a, (0.0, 2.0 * std::f64::consts::PI), 0.1);
-    let solid = |(name, gear, _): (&str, &SectorGear, &BulgePolyline)| {
-        let mut files = OutputSet::default();
-        let mut checks = Vec::new();
-        let id = format!("{prefix}{name}");
-        let paths = crate::pipeline::solids::extruded_part(
-            &id,
-            &gear.outline,
-            &[&gear.bore],
-            p.face_width,
-            None,
-            &mut files,
-            &mut checks,
-        )?;
-        Ok::<_, Error>((paths, files, checks))
-    };
+    let solid = |gear| solid(gear, p, prefix);
     let (verification, (drive_solid, driven_solid)) = rayon::join(
         || {
             verify(
@@ -289,44 +238,188 @@ pub fn build(
         checks.extend(drawing.checks);
         files.append(solid_files);
         checks.extend(solid_checks);
-        parts.push(Part {
-            id: format!("{prefix}{name}"),
-            kind: if *name == "drive" {
-                "closed-noncircular-drive-gear"
-            } else {
-                "closed-noncircular-driven-gear"
-            },
-            files: [
-                ("dxf", Some(drawing.path)),
-                ("step", Some(step)),
-                ("stl", Some(stl)),
-                ("dxf-r12", drawing.r12),
-            ]
+        parts.push(gear_part(
+            (name, gear),
+            [Some(drawing.path), Some(step), Some(stl), drawing.r12],
+            (teeth, p, a),
+            prefix,
+        ));
+    }
+    let assembly_path = format!("{}{prefix}pair.dxf", naming.dxf_dir);
+    files.add(&assembly_path, assembly_bytes);
+    parts.push(assembly_part(assembly_path, a, prefix));
+    checks.extend(mesh_checks(&verification, p, dxf_deviation, prefix));
+    checks.extend(pitch_length_checks(&pair, teeth, p, prefix));
+    let report = report_json(
+        &law_text,
+        (teeth, p),
+        &pair,
+        &verification,
+        dxf_deviation,
+        table_fit.as_ref(),
+    );
+    Ok(ClosedPairBuild {
+        pair,
+        verification,
+        dxf_deviation,
+        checks,
+        parts,
+        report,
+        files,
+    })
+}
+
+/// The pair's entry of report.json: law, sizes, placement, the written
+/// outlines' deviation, the teeth and the rolled mesh (and a table law's
+/// fit).
+fn report_json(
+    law_text: &str,
+    (teeth, p): (usize, &PairSpec),
+    pair: &ClosedPair,
+    verification: &Verification,
+    dxf_deviation: f64,
+    table_fit: Option<&PeriodicFit>,
+) -> serde_json::Value {
+    let mut report = serde_json::json!({
+        "law": law_text,
+        "teeth": teeth,
+        "module_mm": p.module,
+        "center_distance_mm": pair.center_distance,
+        "placement": "drive centre at the origin, driven centre at (center_distance_mm, 0), both drawn at theta = 0",
+        "senses": {"drive": "counter-clockwise for positive theta", "driven": "clockwise by psi(theta)"},
+        "normal_backlash_mm": p.normal_backlash,
+        "outline_tolerance_mm": p.outline_tolerance,
+        "dxf_max_deviation_mm": dxf_deviation,
+        "drive_teeth": pair.drive.teeth,
+        "driven_teeth": pair.driven.teeth,
+        "mesh": verification,
+    });
+    if let Some(fit) = table_fit {
+        report["law_table_fit"] = serde_json::json!({
+            "method": "least squares, periodic cubic spline, a knot on every stride-th row",
+            "knots": fit.knots,
+            "stride_rows": fit.stride,
+            "rms_deviation_deg": fit.rms_deviation.to_degrees(),
+            "max_deviation_deg": fit.max_deviation.to_degrees(),
+            "limit_deg": TABLE_FIT_LIMIT.to_degrees(),
+        });
+    }
+    report
+}
+
+/// A gear of the pair: its drawing written (and as R12 where `naming`
+/// asks) and re-read, the re-read outline's contour for the roll.
+fn drawing(
+    (name, gear, pitch): (&str, &SectorGear, &BulgePolyline),
+    naming: Naming<'_>,
+    centre_size: f64,
+) -> Result<(GearDrawing, Contour)> {
+    let Naming {
+        dxf_dir,
+        prefix,
+        r12: write_r12,
+    } = naming;
+    let mut doc = DxfDocument::new();
+    gear_document(gear, (pitch, true), 0.0, &mut doc, centre_size);
+    let bytes = doc.to_bytes()?;
+    let path = format!("{dxf_dir}{prefix}{name}.dxf");
+    let outline = outline_of(&bytes, &path)?;
+    // The written outline against the generated one, segment by segment.
+    let deviation = crate::geometry::arcfit::matched_deviation(&gear.outline, &outline, true, 16);
+    let mut files = OutputSet::default();
+    let mut checks = Vec::new();
+    files.add(&path, bytes);
+    let id = format!("{prefix}{name}");
+    let r12 = if write_r12 {
+        Some(r12_copy(
+            &id,
+            gear,
+            (pitch, true),
+            centre_size,
+            &mut files,
+            &mut checks,
+        )?)
+    } else {
+        None
+    };
+    let drawing = GearDrawing {
+        path,
+        r12,
+        deviation,
+        files,
+        checks,
+    };
+    Ok((drawing, Contour::new(&outline)))
+}
+
+/// A gear's STEP and STL, with their files and checks.
+fn solid(
+    (name, gear, _): (&str, &SectorGear, &BulgePolyline),
+    p: &PairSpec,
+    prefix: &str,
+) -> Result<((String, String), OutputSet, Vec<Check>)> {
+    let mut files = OutputSet::default();
+    let mut checks = Vec::new();
+    let id = format!("{prefix}{name}");
+    let paths = crate::pipeline::solids::extruded_part(
+        &id,
+        &gear.outline,
+        &[&gear.bore],
+        p.face_width,
+        None,
+        &mut files,
+        &mut checks,
+    )?;
+    Ok((paths, files, checks))
+}
+
+/// The part of the gear `name` with its `files` [dxf, step, stl,
+/// dxf-r12] and the pair's teeth, spec and centre distance.
+fn gear_part(
+    (name, gear): (&str, &SectorGear),
+    files: [Option<String>; 4],
+    (teeth, p, a): (usize, &PairSpec, f64),
+    prefix: &str,
+) -> Part {
+    let [dxf, step, stl, r12] = files;
+    Part {
+        id: format!("{prefix}{name}"),
+        kind: if name == "drive" {
+            "closed-noncircular-drive-gear"
+        } else {
+            "closed-noncircular-driven-gear"
+        },
+        files: [("dxf", dxf), ("step", step), ("stl", stl), ("dxf-r12", r12)]
             .into_iter()
             .filter_map(|(k, v)| Some((k, v?)))
             .collect(),
-            properties: serde_json::json!({
-                "teeth": teeth,
-                "module_mm": p.module,
-                "center_distance_mm": a,
-                "face_width_mm": p.face_width,
-                "bore_diameter_mm": p.bore_diameter,
-                "outline_arcs": gear.outline.points.len(),
-            }),
-        });
+        properties: serde_json::json!({
+            "teeth": teeth,
+            "module_mm": p.module,
+            "center_distance_mm": a,
+            "face_width_mm": p.face_width,
+            "bore_diameter_mm": p.bore_diameter,
+            "outline_arcs": gear.outline.points.len(),
+        }),
     }
-    let assembly_path = format!("{dxf_dir}{prefix}pair.dxf");
-    files.add(&assembly_path, assembly_bytes);
-    parts.push(Part {
+}
+
+/// The assembly drawing's part (both gears at centre distance `a`).
+fn assembly_part(path: String, a: f64, prefix: &str) -> Part {
+    Part {
         id: format!("{prefix}pair"),
         kind: "closed-noncircular-pair-assembly",
-        files: [("dxf", assembly_path)].into_iter().collect(),
+        files: [("dxf", path)].into_iter().collect(),
         properties: serde_json::json!({
             "center_distance_mm": a,
             "placement": "drive centre at the origin, driven centre at (center_distance_mm, 0), both at theta = 0",
         }),
-    });
-    checks.extend(mesh_checks(&verification, p, dxf_deviation, prefix));
+    }
+}
+
+/// Each arc-fitted pitch curve's length against teeth x pi m.
+fn pitch_length_checks(pair: &ClosedPair, teeth: usize, p: &PairSpec, prefix: &str) -> Vec<Check> {
+    let mut checks = Vec::new();
     for (name, pitch) in [("drive", &pair.pitch.0), ("driven", &pair.pitch.1)] {
         let length = pitch.closed_length();
         let whole = teeth as f64 * std::f64::consts::PI * p.module;
@@ -338,39 +431,7 @@ pub fn build(
             "mm",
         ));
     }
-    let mut report = serde_json::json!({
-        "law": law_text,
-        "teeth": teeth,
-        "module_mm": p.module,
-        "center_distance_mm": a,
-        "placement": "drive centre at the origin, driven centre at (center_distance_mm, 0), both drawn at theta = 0",
-        "senses": {"drive": "counter-clockwise for positive theta", "driven": "clockwise by psi(theta)"},
-        "normal_backlash_mm": p.normal_backlash,
-        "outline_tolerance_mm": p.outline_tolerance,
-        "dxf_max_deviation_mm": dxf_deviation,
-        "drive_teeth": pair.drive.teeth,
-        "driven_teeth": pair.driven.teeth,
-        "mesh": verification,
-    });
-    if let Some(fit) = &table_fit {
-        report["law_table_fit"] = serde_json::json!({
-            "method": "least squares, periodic cubic spline, a knot on every stride-th row",
-            "knots": fit.knots,
-            "stride_rows": fit.stride,
-            "rms_deviation_deg": fit.rms_deviation.to_degrees(),
-            "max_deviation_deg": fit.max_deviation.to_degrees(),
-            "limit_deg": TABLE_FIT_LIMIT.to_degrees(),
-        });
-    }
-    Ok(ClosedPairBuild {
-        pair,
-        verification,
-        dxf_deviation,
-        checks,
-        parts,
-        report,
-        files,
-    })
+    checks
 }
 
 /// The rolled outlines' checks (shared with the sector pairs) and the

@@ -7,13 +7,16 @@ use super::max_deviation;
 use crate::design::{Design, Step};
 use crate::error::Result;
 use crate::export::dxf::{self, DxfDocument};
+use crate::export::OutputSet;
 use crate::gears::noncircular::curve::{ArcLengthCurve, Member};
+use crate::gears::noncircular::outline::SectorGear;
 use crate::gears::noncircular::pair::{generate, largest_fit_tolerance, GearPair, PairError};
 use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{
     roll_offset, verify, OffsetRoll, Verification, VerifySettings,
 };
 use crate::gears::noncircular::PairSpec;
+use crate::geometry::arcfit::BulgePolyline;
 use crate::pipeline::analysis::{Check, PairAnalysis};
 use crate::pipeline::Part;
 use rayon::prelude::*;
@@ -81,9 +84,53 @@ fn build_pair(
 ) -> Result<(super::Stage, PairGears)> {
     let a = p.center_distance;
     let mut stage = super::Stage::default();
-    // The fit is tightened where the design's tolerance could give the
-    // pair more transmission error than its limit, down to the smallest
-    // tolerance a design may ask (below it the limit's own check fails).
+    let t = pair.law.theta_max();
+    let tightened = tightened_spec(p, pair, &mut stage.warnings);
+    let p = &tightened;
+    let (files, parts, checks) = (&mut stage.files, &mut stage.parts, &mut stage.checks);
+    let gears = generate(&pair.law, p, -t, t).map_err(|e| pair_error(design, pair.id, &e))?;
+    let mut assembly = DxfDocument::new();
+    let mut reread = Vec::new();
+    for member in [
+        ("drive", &gears.drive, &gears.pitch.0, 0.0, Member::Drive),
+        ("driven", &gears.driven, &gears.pitch.1, a, Member::Driven),
+    ] {
+        reread.push(sector_gear(
+            (design, p, pair, &gears),
+            member,
+            &mut assembly,
+            (files, parts, checks),
+        )?);
+    }
+    let assembly_path = format!("dxf/{}-pair.dxf", pair.id);
+    files.add(&assembly_path, assembly.to_bytes()?);
+    parts.push(Part {
+        id: format!("{}-pair", pair.id),
+        kind: "noncircular-pair-assembly",
+        files: BTreeMap::from([("dxf", assembly_path)]),
+        properties: serde_json::json!({"center_distance_mm": a, "drawn_at_theta_deg": 0.0}),
+    });
+    let real = (reread.remove(0), reread.remove(0));
+    let forward = Contour::pair(&gears.exact_forward.0, &gears.exact_forward.1);
+    let back = Contour::pair(&gears.exact_back.0, &gears.exact_back.1);
+    let settings = VerifySettings::for_pair(p, a, (-t, t), 0.05);
+    let v = verify(&real, &forward, &back, &pair.law, &settings);
+    push_mesh_checks(pair.id, &v, &gears, p, checks);
+    let offset_rolls = offset_rolls(design, &real, &pair.law, &settings);
+    let gears = PairGears {
+        id: pair.id,
+        gears,
+        verification: v,
+        offset_rolls,
+    };
+    Ok((stage, gears))
+}
+
+/// The pair's spec with the outline fit tightened where the design's
+/// tolerance could give the pair more transmission error than its limit,
+/// down to the smallest tolerance a design may ask (below it the limit's
+/// own check fails); a warning into `warnings` where it is.
+fn tightened_spec(p: &PairSpec, pair: &PairAnalysis, warnings: &mut Vec<String>) -> PairSpec {
     let t = pair.law.theta_max();
     let (largest, radius, working) = largest_fit_tolerance(&pair.law, p, -t, t);
     let largest = largest.max(crate::design::limits::SECTOR_FIT_TOLERANCE_MIN);
@@ -92,7 +139,7 @@ fn build_pair(
         ..p.clone()
     };
     if tightened.outline_tolerance < p.outline_tolerance {
-        stage.warnings.push(format!(
+        warnings.push(format!(
             "{}: outlines fitted to {:.3e} mm, not the design's {:e} mm: a flank e off its profile turns the driven gear by about e / (r2 cos alpha_w), and r2 cos alpha_w falls to {:.1} mm (r2 {radius:.1} mm, alpha_w {:.1} deg) against the {:e} deg limit",
             pair.id,
             largest,
@@ -102,160 +149,175 @@ fn build_pair(
             p.max_transmission_error_deg
         ));
     }
-    let p = &tightened;
-    {
-        let (files, parts, checks) = (&mut stage.files, &mut stage.parts, &mut stage.checks);
-        let gears = generate(&pair.law, p, -t, t).map_err(|e| pair_error(design, pair.id, &e))?;
-        let mut assembly = DxfDocument::new();
-        let mut reread = Vec::new();
-        for (role, gear, pitch, dx, member) in [
-            ("drive", &gears.drive, &gears.pitch.0, 0.0, Member::Drive),
-            ("driven", &gears.driven, &gears.pitch.1, a, Member::Driven),
-        ] {
-            let id = format!("{}-{role}", pair.id);
-            let path = format!("dxf/{id}.dxf");
-            let mut doc = DxfDocument::new();
-            gear_document(gear, (pitch, false), 0.0, &mut doc, 0.05 * a);
-            gear_document(gear, (pitch, false), dx, &mut assembly, 0.05 * a);
-            let bytes = doc.to_bytes()?;
-            let read = dxf::read(&bytes, &path)?;
-            let on = |layer: &str| {
-                read.polylines
-                    .iter()
-                    .filter(|q| q.layer == layer)
-                    .collect::<Vec<_>>()
-            };
-            let (outline, bore, pitch_read) = (on("OUTLINE"), on("BORE"), on("PITCH"));
-            let problems = [
-                !read.r2000,
-                !read.millimetres,
-                outline.len() != 1 || !outline[0].closed,
-                bore.len() != 1 || !bore[0].closed,
-                pitch_read.len() != 1 || pitch_read[0].closed,
-                read.lines != 2,
-            ]
+    tightened
+}
+
+/// One gear of the pair (`role`, its outline and pitch curve, its place
+/// `dx` in the assembly drawing, which member): its drawing written,
+/// re-read and checked (format, pitch curve, region), drawn into
+/// `assembly`, its solids and R12 copy, its part; the re-read outline's
+/// contour for the roll.
+fn sector_gear(
+    (design, p, pair, gears): (&Design, &PairSpec, &PairAnalysis, &GearPair),
+    (role, gear, pitch, dx, member): (&str, &SectorGear, &BulgePolyline, f64, Member),
+    assembly: &mut DxfDocument,
+    (files, parts, checks): (&mut OutputSet, &mut Vec<Part>, &mut Vec<Check>),
+) -> Result<Contour> {
+    let a = p.center_distance;
+    let t = pair.law.theta_max();
+    let id = format!("{}-{role}", pair.id);
+    let path = format!("dxf/{id}.dxf");
+    let mut doc = DxfDocument::new();
+    gear_document(gear, (pitch, false), 0.0, &mut doc, 0.05 * a);
+    gear_document(gear, (pitch, false), dx, assembly, 0.05 * a);
+    let bytes = doc.to_bytes()?;
+    let read = dxf::read(&bytes, &path)?;
+    let on = |layer: &str| {
+        read.polylines
             .iter()
-            .filter(|b| **b)
-            .count();
-            checks.push(Check::at_most(
-                format!("dxf-format-{id}"),
-                format!("{path}: R2000, $INSUNITS = mm, closed OUTLINE and BORE, open PITCH, centre mark (problems found)"),
-                problems as f64,
-                0.0,
-                "",
-            ));
-            let curve = ArcLengthCurve::new(&pair.law, a, member, -t - 1.0, t + 1.0);
-            let exact = |s: f64| curve.frame_exact(s).p;
-            let (s_lo, s_hi) = gears.toothed_arc;
-            let deviation = pitch_read.first().map_or(f64::INFINITY, |q| {
-                max_deviation(&q.polyline, &exact, s_lo, s_hi)
-            });
-            checks.push(Check::at_most(
-                format!("dxf-pitch-{id}"),
-                format!(
-                    "{path}: re-read pitch curve within the arc-fit tolerance of the exact curve"
-                ),
-                deviation,
-                p.outline_tolerance,
-                "mm",
-            ));
-            if let (Some(o), Some(b)) = (outline.first(), bore.first()) {
-                let bore_area = super::outline_region::bore_area(
-                    p.bore_diameter / 2.0,
-                    p.keyway_width,
-                    p.keyway_depth,
-                );
-                checks.extend(super::outline_region::checks(
-                    &id,
-                    &path,
-                    &o.polyline,
-                    &b.polyline,
-                    gear.area - bore_area,
-                    p.outline_tolerance,
-                ));
-            }
-            let Some(outline) = outline.first() else {
-                return Err(crate::error::Error::io(
-                    &path,
-                    "no OUTLINE polyline when re-read",
-                ));
-            };
-            reread.push(Contour::new(&outline.polyline));
-            let (step_path, stl_path) = super::solids::extruded_part(
-                &id,
-                &gear.outline,
-                &[&gear.bore],
-                p.face_width,
-                None,
-                files,
-                checks,
-            )?;
-            let r12_path = if design.output.dxf_r12 {
-                Some(r12_copy(
-                    &id,
-                    gear,
-                    (pitch, false),
-                    0.05 * a,
-                    files,
-                    checks,
-                )?)
-            } else {
-                None
-            };
-            let teeth = &gear.teeth;
-            parts.push(Part {
-                id: id.clone(),
-                kind: if role == "driven" {
-                    "noncircular-driven-gear"
-                } else {
-                    "noncircular-drive-gear"
-                },
-                files: [
-                    ("dxf", Some(path.clone())),
-                    ("step", Some(step_path)),
-                    ("stl", Some(stl_path)),
-                    ("dxf-r12", r12_path),
-                ]
-                .into_iter()
-                .filter_map(|(k, v)| v.map(|v| (k, v)))
-                .collect(),
-                properties: serde_json::json!({
-                    "pair": pair.id,
-                    "teeth": teeth.len(),
-                    "module_mm": p.module,
-                    "face_width_mm": p.face_width,
-                    "bore_diameter_mm": p.bore_diameter,
-                    "outline_tolerance_mm": p.outline_tolerance,
-                    "min_root_radius_mm": gear.min_root_radius,
-                    "end_faces_deg": gear.end_faces.map(|(a, b)| [a.to_degrees(), b.to_degrees()]),
-                    "outline_arcs": outline.polyline.points.len(),
-                    "pitch_dxf_max_deviation_mm": deviation,
-                }),
-            });
-            files.add(&path, bytes);
-        }
-        let assembly_path = format!("dxf/{}-pair.dxf", pair.id);
-        files.add(&assembly_path, assembly.to_bytes()?);
-        parts.push(Part {
-            id: format!("{}-pair", pair.id),
-            kind: "noncircular-pair-assembly",
-            files: BTreeMap::from([("dxf", assembly_path)]),
-            properties: serde_json::json!({"center_distance_mm": a, "drawn_at_theta_deg": 0.0}),
-        });
-        let real = (reread.remove(0), reread.remove(0));
-        let forward = Contour::pair(&gears.exact_forward.0, &gears.exact_forward.1);
-        let back = Contour::pair(&gears.exact_back.0, &gears.exact_back.1);
-        let settings = VerifySettings::for_pair(p, a, (-t, t), 0.05);
-        let v = verify(&real, &forward, &back, &pair.law, &settings);
-        push_mesh_checks(pair.id, &v, &gears, p, checks);
-        let offset_rolls = offset_rolls(design, &real, &pair.law, &settings);
-        let gears = PairGears {
-            id: pair.id,
-            gears,
-            verification: v,
-            offset_rolls,
-        };
-        Ok((stage, gears))
+            .filter(|q| q.layer == layer)
+            .collect::<Vec<_>>()
+    };
+    let (outline, bore, pitch_read) = (on("OUTLINE"), on("BORE"), on("PITCH"));
+    checks.push(format_check(
+        &read,
+        [&outline, &bore, &pitch_read],
+        &id,
+        &path,
+    ));
+    let curve = ArcLengthCurve::new(&pair.law, a, member, -t - 1.0, t + 1.0);
+    let exact = |s: f64| curve.frame_exact(s).p;
+    let (s_lo, s_hi) = gears.toothed_arc;
+    let deviation = pitch_read.first().map_or(f64::INFINITY, |q| {
+        max_deviation(&q.polyline, &exact, s_lo, s_hi)
+    });
+    checks.push(Check::at_most(
+        format!("dxf-pitch-{id}"),
+        format!("{path}: re-read pitch curve within the arc-fit tolerance of the exact curve"),
+        deviation,
+        p.outline_tolerance,
+        "mm",
+    ));
+    if let (Some(o), Some(b)) = (outline.first(), bore.first()) {
+        let bore_area =
+            super::outline_region::bore_area(p.bore_diameter / 2.0, p.keyway_width, p.keyway_depth);
+        checks.extend(super::outline_region::checks(
+            &id,
+            &path,
+            &o.polyline,
+            &b.polyline,
+            gear.area - bore_area,
+            p.outline_tolerance,
+        ));
+    }
+    let Some(outline) = outline.first() else {
+        return Err(crate::error::Error::io(
+            &path,
+            "no OUTLINE polyline when re-read",
+        ));
+    };
+    let contour = Contour::new(&outline.polyline);
+    let (step_path, stl_path) = super::solids::extruded_part(
+        &id,
+        &gear.outline,
+        &[&gear.bore],
+        p.face_width,
+        None,
+        files,
+        checks,
+    )?;
+    let r12_path = if design.output.dxf_r12 {
+        Some(r12_copy(
+            &id,
+            gear,
+            (pitch, false),
+            0.05 * a,
+            files,
+            checks,
+        )?)
+    } else {
+        None
+    };
+    parts.push(sector_part(
+        (&id, role, gear),
+        [
+            Some(path.clone()),
+            Some(step_path),
+            Some(stl_path),
+            r12_path,
+        ],
+        (pair.id, p),
+        outline.polyline.points.len(),
+        deviation,
+    ));
+    files.add(&path, bytes);
+    Ok(contour)
+}
+
+/// The check that the re-read drawing `read` is R2000 in millimetres with
+/// one closed OUTLINE and BORE, one open PITCH (`layers`: those layers'
+/// polylines) and the centre mark.
+fn format_check(
+    read: &dxf::DxfContents,
+    layers: [&[&dxf::ReadPolyline]; 3],
+    id: &str,
+    path: &str,
+) -> Check {
+    let [outline, bore, pitch_read] = layers;
+    let problems = [
+        !read.r2000,
+        !read.millimetres,
+        outline.len() != 1 || !outline[0].closed,
+        bore.len() != 1 || !bore[0].closed,
+        pitch_read.len() != 1 || pitch_read[0].closed,
+        read.lines != 2,
+    ]
+    .iter()
+    .filter(|b| **b)
+    .count();
+    Check::at_most(
+        format!("dxf-format-{id}"),
+        format!("{path}: R2000, $INSUNITS = mm, closed OUTLINE and BORE, open PITCH, centre mark (problems found)"),
+        problems as f64,
+        0.0,
+        "",
+    )
+}
+
+/// The part of gear `id` (`role` of pair `pair_id`) with its `files`
+/// [dxf, step, stl, dxf-r12], its re-read outline's arc count and its
+/// re-read pitch curve's deviation.
+fn sector_part(
+    (id, role, gear): (&str, &str, &SectorGear),
+    files: [Option<String>; 4],
+    (pair_id, p): (&str, &PairSpec),
+    outline_arcs: usize,
+    pitch_deviation: f64,
+) -> Part {
+    let [dxf, step, stl, r12] = files;
+    Part {
+        id: id.to_string(),
+        kind: if role == "driven" {
+            "noncircular-driven-gear"
+        } else {
+            "noncircular-drive-gear"
+        },
+        files: [("dxf", dxf), ("step", step), ("stl", stl), ("dxf-r12", r12)]
+            .into_iter()
+            .filter_map(|(k, v)| v.map(|v| (k, v)))
+            .collect(),
+        properties: serde_json::json!({
+            "pair": pair_id,
+            "teeth": gear.teeth.len(),
+            "module_mm": p.module,
+            "face_width_mm": p.face_width,
+            "bore_diameter_mm": p.bore_diameter,
+            "outline_tolerance_mm": p.outline_tolerance,
+            "min_root_radius_mm": gear.min_root_radius,
+            "end_faces_deg": gear.end_faces.map(|(a, b)| [a.to_degrees(), b.to_degrees()]),
+            "outline_arcs": outline_arcs,
+            "pitch_dxf_max_deviation_mm": pitch_deviation,
+        }),
     }
 }
 
