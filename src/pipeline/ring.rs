@@ -475,40 +475,16 @@ pub fn build(
     let path = format!("dxf/{id}.dxf");
     let rim = BulgePolyline::circle([0.0, 0.0], ring.root_radius + RIM_MODULES * module);
     let (bytes, teeth_read) = round_gear_dxf(&path, &ring.toothed, ("RIM", &rim), r, 0.1 * a)?;
-    let exact = ExactTooth {
-        z: zr,
-        first: 0.0,
-        thickness: ring.space_width,
-        r,
-        rb: ring.base_radius,
-    };
-    let zone = (
-        ring.tip_radius + 0.05 * module,
-        ring.form_radius - 0.05 * module,
+    let deviation = tooth_checks(
+        (id, &path),
+        &ring,
+        &teeth_read,
+        (zr, r, module),
+        (active, planet_form),
+        &line,
+        checks,
     );
-    let deviation = involute_deviation(&teeth_read, &exact, zone);
-    checks.push(Check::at_most(
-        format!("involute-{id}"),
-        format!("{path}: re-read flanks of the tooth spaces against the analytic involute (base radius {:.4} mm), from the tip to the form circle ({:.4} mm)", ring.base_radius, ring.form_radius),
-        deviation,
-        0.5e-3,
-        "mm",
-    ));
-    checks.push(Check::at_most(
-        format!("form-circle-{id}"),
-        format!("{id}: ring radius where the planet's tip meets it ({active:.4} mm) inside the ring's form circle"),
-        active,
-        ring.form_radius,
-        "mm",
-    ));
     let contact_ratio = line.contact_ratio(ring.tip_radius, planet_tip, module);
-    checks.push(Check::at_least(
-        format!("planet-form-{id}"),
-        format!("{id}: planet radius where the ring's tip meets it, at or above the planet's form circle ({planet_form:.4} mm)"),
-        line.pinion_radius_meeting(ring.tip_radius),
-        planet_form,
-        "mm",
-    ));
     let (planet_placed, law, limits, mesh) = roll_in_ring(
         &teeth_read,
         planet,
@@ -538,22 +514,7 @@ pub fn build(
         tip_thickness,
         pins,
     };
-    let (sheet, md) = data_sheet(id, &figures, checks);
-    let (sheet_json, sheet_md) = (
-        format!("datasheets/{id}.json"),
-        format!("datasheets/{id}.md"),
-    );
-    files.add(
-        &sheet_json,
-        crate::export::json::to_text(&sheet).into_bytes(),
-    );
-    files.add(&sheet_md, md.into_bytes());
-    parts.push(Part {
-        id: id.into(),
-        kind: "internal-gear",
-        files: crate::pipeline::gear_files(path, (sheet_json, sheet_md), solid_files),
-        properties: sheet,
-    });
+    parts.push(ring_part(id, path, &figures, solid_files, files, checks));
     Ok(RingMesh {
         id: "ring-planet".into(),
         gears: [id.into(), "planetary-planet".into()],
@@ -569,4 +530,82 @@ pub fn build(
         module,
         contact_ratio,
     })
+}
+
+/// The ring's tooth checks: the re-read flanks against the analytic
+/// involute from the tip to the form circle; the planet's tip meeting the
+/// ring (at `active`) inside its form circle; the ring's tip meeting the
+/// planet at or above the planet's form circle `planet_form`. Returns the
+/// flanks' largest deviation, mm.
+fn tooth_checks(
+    (id, path): (&str, &str),
+    ring: &InternalGear,
+    teeth_read: &BulgePolyline,
+    (zr, r, module): (usize, f64, f64),
+    (active, planet_form): (f64, f64),
+    line: &LineOfAction,
+    checks: &mut Vec<Check>,
+) -> f64 {
+    let exact = ExactTooth {
+        z: zr,
+        first: 0.0,
+        thickness: ring.space_width,
+        r,
+        rb: ring.base_radius,
+    };
+    let zone = (
+        ring.tip_radius + 0.05 * module,
+        ring.form_radius - 0.05 * module,
+    );
+    let deviation = involute_deviation(teeth_read, &exact, zone);
+    checks.push(Check::at_most(
+        format!("involute-{id}"),
+        format!("{path}: re-read flanks of the tooth spaces against the analytic involute (base radius {:.4} mm), from the tip to the form circle ({:.4} mm)", ring.base_radius, ring.form_radius),
+        deviation,
+        0.5e-3,
+        "mm",
+    ));
+    checks.push(Check::at_most(
+        format!("form-circle-{id}"),
+        format!("{id}: ring radius where the planet's tip meets it ({active:.4} mm) inside the ring's form circle"),
+        active,
+        ring.form_radius,
+        "mm",
+    ));
+    checks.push(Check::at_least(
+        format!("planet-form-{id}"),
+        format!("{id}: planet radius where the ring's tip meets it, at or above the planet's form circle ({planet_form:.4} mm)"),
+        line.pinion_radius_meeting(ring.tip_radius),
+        planet_form,
+        "mm",
+    ));
+    deviation
+}
+
+/// The ring's part: its data sheet (JSON and Markdown) written, with its
+/// drawing at `path` and its solids.
+fn ring_part(
+    id: &str,
+    path: String,
+    figures: &RingFigures<'_>,
+    solid_files: Vec<(&'static str, String)>,
+    files: &mut OutputSet,
+    checks: &[Check],
+) -> Part {
+    let (sheet, md) = data_sheet(id, figures, checks);
+    let (sheet_json, sheet_md) = (
+        format!("datasheets/{id}.json"),
+        format!("datasheets/{id}.md"),
+    );
+    files.add(
+        &sheet_json,
+        crate::export::json::to_text(&sheet).into_bytes(),
+    );
+    files.add(&sheet_md, md.into_bytes());
+    Part {
+        id: id.into(),
+        kind: "internal-gear",
+        files: crate::pipeline::gear_files(path, (sheet_json, sheet_md), solid_files),
+        properties: sheet,
+    }
 }

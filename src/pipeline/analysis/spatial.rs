@@ -5,11 +5,13 @@
 //! difference from the planar sweep (a check too).
 
 use super::Check;
-use crate::design::{Design, SpatialDesign, Step, SuspensionDesign};
+use crate::design::{Design, SpatialDesign, Step, SuspensionDesign, SuspensionLoads};
 use crate::error::{Error, Result};
+use crate::suspension::linkage::Linkage;
 use crate::suspension::spatial::body::BodySolver;
 use crate::suspension::spatial::figures::{figures, Figures};
-use crate::suspension::spatial::model::{Driver, Joint};
+use crate::suspension::spatial::loads::PoseLoads;
+use crate::suspension::spatial::model::{Body, Driver, Joint, Model};
 use crate::suspension::spatial::natural::NaturalSolver;
 use crate::suspension::spatial::optimise::Evaluation;
 use crate::suspension::spatial::planar::Placed;
@@ -301,63 +303,11 @@ pub fn analyse_loads(
         {
             continue;
         }
-        let pins: Vec<usize> = l.bodies[b]
-            .points
-            .iter()
-            .copied()
-            .filter(|&p| l.joints.iter().any(|j| j.point == p))
-            .collect();
-        let [from, to] = pins[..] else { continue };
-        let length = model.distance(from, to);
-        let (mut tension, mut compression) = (0.0f64, 0.0f64);
-        for pl in &poses {
-            let at = |p: usize| {
-                pl.reactions
-                    .iter()
-                    .find(|r| r.body == b && r.point == p)
-                    .map(|r| nalgebra::Vector3::from(r.at))
-            };
-            let (Some(pa), Some(pb)) = (at(from), at(to)) else {
-                continue;
-            };
-            let u = (pb - pa).normalize();
-            let axial: f64 = pl
-                .reactions
-                .iter()
-                .filter(|r| r.body == b && r.point == to)
-                .map(|r| nalgebra::Vector3::from(r.force).dot(&u))
-                .sum();
-            tension = tension.max(axial);
-            compression = compression.max(-axial);
+        if let Some(link) =
+            two_pin_link_load((model, l), (b, spec), &poses, tube, s.loads.youngs_modulus)
+        {
+            links.push(link);
         }
-        let (stress, buckling_margin) = match tube {
-            None => (None, None),
-            Some((d, wall)) => {
-                let inner = d - 2.0 * wall;
-                let area = std::f64::consts::PI / 4.0 * (d * d - inner * inner);
-                let second_moment = std::f64::consts::PI / 64.0 * (d.powi(4) - inner.powi(4));
-                let euler = std::f64::consts::PI.powi(2) * s.loads.youngs_modulus * second_moment
-                    / (length * length);
-                let margin = if compression > 0.0 {
-                    euler / compression
-                } else {
-                    f64::INFINITY
-                };
-                (Some(tension.max(compression) / area), Some(margin))
-            }
-        };
-        links.push(LinkLoad {
-            body: spec.name.clone(),
-            pins: [
-                model.points[from].name.clone(),
-                model.points[to].name.clone(),
-            ],
-            length,
-            tension,
-            compression,
-            stress,
-            buckling_margin,
-        });
     }
     for (k, joint) in model.joints.iter().enumerate() {
         let Joint::Distance { ends, .. } = *joint else {
@@ -366,28 +316,7 @@ pub fn analyse_loads(
         links.push(distance_link_load(model, k, ends, &poses));
     }
     if tube.is_some() {
-        let allowed = s.loads.yield_strength / s.loads.safety_factor;
-        let worst_stress = links.iter().filter_map(|k| k.stress).fold(0.0, f64::max);
-        let worst_margin = links
-            .iter()
-            .filter_map(|k| k.buckling_margin)
-            .fold(f64::INFINITY, f64::min);
-        checks.push(Check::at_most(
-            "suspension-tube-stress".into(),
-            format!("largest axial stress of a two-pin link tube over the sweep, against yield {} MPa / safety factor {}", s.loads.yield_strength, s.loads.safety_factor),
-            worst_stress,
-            allowed,
-            "MPa",
-        ));
-        if worst_margin.is_finite() {
-            checks.push(Check::above(
-                "suspension-tube-buckling".into(),
-                "smallest Euler buckling margin (pinned ends) of a compressed two-pin link tube over the sweep".into(),
-                worst_margin,
-                1.0,
-                "",
-            ));
-        }
+        tube_checks(&s.loads, &links, checks);
     }
     Ok(Some(LoadsAnalysis {
         poses,
@@ -395,4 +324,103 @@ pub fn analyse_loads(
         equilibrium,
         power,
     }))
+}
+
+/// The axial load of the two-pin link body `b` (its `spec`) of the
+/// `model` (laid out as `linkage`) over the swept `poses`, with its tube's
+/// stress and Euler buckling margin (pinned ends) where the design gives
+/// the `tube` [diameter, wall]; none for a body without exactly two pins.
+fn two_pin_link_load(
+    (model, l): (&Model, &Linkage),
+    (b, spec): (usize, &Body),
+    poses: &[PoseLoads],
+    tube: Option<(f64, f64)>,
+    youngs_modulus: f64,
+) -> Option<LinkLoad> {
+    let pins: Vec<usize> = l.bodies[b]
+        .points
+        .iter()
+        .copied()
+        .filter(|&p| l.joints.iter().any(|j| j.point == p))
+        .collect();
+    let [from, to] = pins[..] else {
+        return None;
+    };
+    let length = model.distance(from, to);
+    let (mut tension, mut compression) = (0.0f64, 0.0f64);
+    for pl in poses {
+        let at = |p: usize| {
+            pl.reactions
+                .iter()
+                .find(|r| r.body == b && r.point == p)
+                .map(|r| nalgebra::Vector3::from(r.at))
+        };
+        let (Some(pa), Some(pb)) = (at(from), at(to)) else {
+            continue;
+        };
+        let u = (pb - pa).normalize();
+        let axial: f64 = pl
+            .reactions
+            .iter()
+            .filter(|r| r.body == b && r.point == to)
+            .map(|r| nalgebra::Vector3::from(r.force).dot(&u))
+            .sum();
+        tension = tension.max(axial);
+        compression = compression.max(-axial);
+    }
+    let (stress, buckling_margin) = match tube {
+        None => (None, None),
+        Some((d, wall)) => {
+            let inner = d - 2.0 * wall;
+            let area = std::f64::consts::PI / 4.0 * (d * d - inner * inner);
+            let second_moment = std::f64::consts::PI / 64.0 * (d.powi(4) - inner.powi(4));
+            let euler =
+                std::f64::consts::PI.powi(2) * youngs_modulus * second_moment / (length * length);
+            let margin = if compression > 0.0 {
+                euler / compression
+            } else {
+                f64::INFINITY
+            };
+            (Some(tension.max(compression) / area), Some(margin))
+        }
+    };
+    Some(LinkLoad {
+        body: spec.name.clone(),
+        pins: [
+            model.points[from].name.clone(),
+            model.points[to].name.clone(),
+        ],
+        length,
+        tension,
+        compression,
+        stress,
+        buckling_margin,
+    })
+}
+
+/// The tubes' largest stress against yield over the safety factor, and
+/// their smallest buckling margin against 1.
+fn tube_checks(loads: &SuspensionLoads, links: &[LinkLoad], checks: &mut Vec<Check>) {
+    let allowed = loads.yield_strength / loads.safety_factor;
+    let worst_stress = links.iter().filter_map(|k| k.stress).fold(0.0, f64::max);
+    let worst_margin = links
+        .iter()
+        .filter_map(|k| k.buckling_margin)
+        .fold(f64::INFINITY, f64::min);
+    checks.push(Check::at_most(
+        "suspension-tube-stress".into(),
+        format!("largest axial stress of a two-pin link tube over the sweep, against yield {} MPa / safety factor {}", loads.yield_strength, loads.safety_factor),
+        worst_stress,
+        allowed,
+        "MPa",
+    ));
+    if worst_margin.is_finite() {
+        checks.push(Check::above(
+            "suspension-tube-buckling".into(),
+            "smallest Euler buckling margin (pinned ends) of a compressed two-pin link tube over the sweep".into(),
+            worst_margin,
+            1.0,
+            "",
+        ));
+    }
 }
