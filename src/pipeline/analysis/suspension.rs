@@ -116,8 +116,35 @@ pub fn analyse(
             "mm",
         ));
     }
-    // An independent check of the velocity equations: central differences
-    // of two Newton poses 1 um either side of rest.
+    checks.push(rates_check(design, m, &sweep)?);
+    let (instants, closed_instants) = match &s.excitation {
+        None => (Vec::new(), None),
+        Some(x) => (
+            newton_motion(m, &x.road, &x.times)
+                .map_err(|e| travel_error(design, e, "road height (mm)"))?,
+            closed_motion(m, &x.road, &x.times),
+        ),
+    };
+    let lateral = lateral_extent(&sweep.figures);
+    let baseline = baseline(design, s)?;
+    let spatial = super::spatial::analyse(design, s, &sweep, checks)?;
+    let loads = super::spatial::analyse_loads(design, s, checks)?;
+    Ok(SuspensionAnalysis {
+        loads,
+        spatial,
+        baseline,
+        sweep,
+        drive,
+        route_difference,
+        instants,
+        closed_instants,
+        lateral,
+    })
+}
+
+/// An independent check of the velocity equations at rest: against
+/// central differences of two Newton poses 1 um either side of it.
+fn rates_check(design: &Design, m: &Suspension, sweep: &Sweep) -> Result<Check> {
     let h = 1e-3;
     let near = m
         .newton_at_z(&[-h, h])
@@ -129,23 +156,18 @@ pub fn analyse(
     if let (Some(l0), Some(l1)) = (m.spring_length(&near[0]), m.spring_length(&near[1])) {
         fd_error = fd_error.max(((l1 - l0) / (2.0 * h) - rest.spring_rate).abs());
     }
-    checks.push(Check::at_most(
+    Ok(Check::at_most(
         "suspension-rates-finite-difference".into(),
         "velocity equations at rest against central differences of two Newton poses (dY/dz of the wheel centre, dLs/dz)".into(),
         fd_error,
         tol::NUMERIC_ROUTES_AGREE,
         "mm/mm",
-    ));
-    let (instants, closed_instants) = match &s.excitation {
-        None => (Vec::new(), None),
-        Some(x) => (
-            newton_motion(m, &x.road, &x.times)
-                .map_err(|e| travel_error(design, e, "road height (mm)"))?,
-            closed_motion(m, &x.road, &x.times),
-        ),
-    };
-    let lateral = lateral_extent(&sweep.figures);
-    let baseline = match &s.baseline {
+    ))
+}
+
+/// The baseline design's sweep over this design's travel, if it names one.
+fn baseline(design: &Design, s: &SuspensionDesign) -> Result<Option<BaselineAnalysis>> {
+    Ok(match &s.baseline {
         None => None,
         Some(b) => {
             let bs = &b.suspension;
@@ -166,19 +188,6 @@ pub fn analyse(
                 lateral,
             })
         }
-    };
-    let spatial = super::spatial::analyse(design, s, &sweep, checks)?;
-    let loads = super::spatial::analyse_loads(design, s, checks)?;
-    Ok(SuspensionAnalysis {
-        loads,
-        spatial,
-        baseline,
-        sweep,
-        drive,
-        route_difference,
-        instants,
-        closed_instants,
-        lateral,
     })
 }
 
