@@ -172,21 +172,8 @@ fn suspension_checks(l: &SpecLimits, sa: &SuspensionAnalysis, out: &mut Vec<Chec
         })
     };
     if let Some([lo, hi]) = l.camber_deg {
-        let (a, b) = range(&mut f.iter().map(|x| x.camber.to_degrees()));
-        out.push(Check::at_least(
-            "limits.camber-min".into(),
-            "smallest camber over the travel".into(),
-            a,
-            lo,
-            "deg",
-        ));
-        out.push(Check::at_most(
-            "limits.camber-max".into(),
-            "largest camber over the travel".into(),
-            b,
-            hi,
-            "deg",
-        ));
+        let span = range(&mut f.iter().map(|x| x.camber.to_degrees()));
+        band_checks(("camber", "camber"), span, [lo, hi], "deg", out);
     }
     if let Some(t) = l.track_change_mm {
         let (a, b) = range(&mut f.iter().map(|x| 2.0 * x.lateral_contact));
@@ -202,22 +189,40 @@ fn suspension_checks(l: &SpecLimits, sa: &SuspensionAnalysis, out: &mut Vec<Chec
     if let Some([lo, hi]) = l.kingpin_offset_mm {
         let (a, b) = range(&mut f.iter().filter_map(|x| x.kingpin_offset));
         if a.is_finite() {
-            out.push(Check::at_least(
-                "limits.kingpin-offset-min".into(),
-                "smallest kingpin offset at the ground over the travel".into(),
-                a,
-                lo,
+            band_checks(
+                ("kingpin-offset", "kingpin offset at the ground"),
+                (a, b),
+                [lo, hi],
                 "mm",
-            ));
-            out.push(Check::at_most(
-                "limits.kingpin-offset-max".into(),
-                "largest kingpin offset at the ground over the travel".into(),
-                b,
-                hi,
-                "mm",
-            ));
+                out,
+            );
         }
     }
+}
+
+/// The checks that the smallest (`span.0`) and largest (`span.1`) of the
+/// figure `id` (described as `what`) over the travel lie in `[lo, hi]`.
+fn band_checks(
+    (id, what): (&str, &str),
+    span: (f64, f64),
+    [lo, hi]: [f64; 2],
+    unit: &'static str,
+    out: &mut Vec<Check>,
+) {
+    out.push(Check::at_least(
+        format!("limits.{id}-min"),
+        format!("smallest {what} over the travel"),
+        span.0,
+        lo,
+        unit,
+    ));
+    out.push(Check::at_most(
+        format!("limits.{id}-max"),
+        format!("largest {what} over the travel"),
+        span.1,
+        hi,
+        unit,
+    ));
 }
 
 /// The largest inner-wheel angle error against Ackermann on every axle.

@@ -63,10 +63,7 @@ fn placed(ctx: &Ctx<'_>, name: &str, raw: &RawPlaced, pin: bool) -> Result<Place
             }
             let front = triple(ctx, &key("front"), front)?;
             let rear = triple(ctx, &key("rear"), rear)?;
-            let length = (0..3)
-                .map(|i| (rear[i] - front[i]).powi(2))
-                .sum::<f64>()
-                .sqrt();
+            let length = apart(front, rear);
             if length < SHORTEST_AXIS {
                 return Err(ctx.err(
                     &key("rear"),
@@ -84,16 +81,18 @@ fn placed(ctx: &Ctx<'_>, name: &str, raw: &RawPlaced, pin: bool) -> Result<Place
     }
 }
 
+/// The distance between the points `a` and `b`, mm.
+fn apart(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|i| (b[i] - a[i]).powi(2)).sum::<f64>().sqrt()
+}
+
 /// `[suspension.spatial.tie_rod]`: both ends in range, at least
 /// [`SHORTEST_AXIS`] apart.
 fn tie_rod(ctx: &Ctx<'_>, raw: &RawTieRod) -> Result<TieRod> {
     let path = |k: &'static str| [K("suspension"), K("spatial"), K("tie_rod"), K(k)];
     let inner = triple(ctx, &path("inner"), &raw.inner)?;
     let outer = triple(ctx, &path("outer"), &raw.outer)?;
-    let length = (0..3)
-        .map(|i| (outer[i] - inner[i]).powi(2))
-        .sum::<f64>()
-        .sqrt();
+    let length = apart(inner, outer);
     if length < SHORTEST_AXIS {
         return Err(ctx.err(
             &path("outer"),

@@ -851,6 +851,17 @@ fn piece_point(piece: &Piece, f: f64) -> Point {
 mod tests {
     use super::*;
 
+    /// A reproducible sequence of numbers in [0, 1) from `seed` (64-bit
+    /// linear congruential, the top 53 bits).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     #[test]
     fn rack_distance_matches_the_profile() {
         let rack = BasicRack::iso53a(2.0);
@@ -921,13 +932,7 @@ mod tests {
         let shaper = ShaperCutter::new(&rack, 33, quarter + 0.02, quarter + 0.01).unwrap();
         let cutter = rack.cutter(rack.pitch() / 2.0).unwrap();
         let hob = RackTool::new(&rack, &cutter, 0.3);
-        let mut seed = 777u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(777);
         let (mut close_hob, mut close_shaper) = (0, 0);
         for _ in 0..50_000 {
             let q = rotate([40.0 + 16.0 * next(), 0.0], (next() - 0.5) * 0.8);
@@ -980,13 +985,7 @@ mod tests {
             best
         };
         let gap = TAU / 33.0;
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(12345);
         for _ in 0..20_000 {
             let (r, a) = (45.0 + 12.0 * next(), (next() - 0.5) * 0.8);
             let q = rotate([r, 0.0], a);
@@ -1015,13 +1014,7 @@ mod tests {
         let shaper = ShaperCutter::new(&rack, 33, quarter + 0.02, quarter + 0.01).unwrap();
         let cutter = rack.cutter(rack.pitch() / 2.0).unwrap();
         let hob = RackTool::new(&rack, &cutter, 0.3);
-        let mut seed = 4242u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(4242);
         // Points near the boundary (where the cells list few pieces and
         // neighbours' nearest pieces change) and anywhere around it. A
         // bound is at most the distance (to the rounding of the tip
