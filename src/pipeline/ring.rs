@@ -417,11 +417,25 @@ fn data_sheet(id: &str, f: &RingFigures, checks: &[Check]) -> (serde_json::Value
     (sheet, md)
 }
 
-/// Build the ring of `teeth` = [ring, planet] of the stage `stage`
-/// (profile shifts `shifts`, tip diameter `tip_diameter`) meshing with the
-/// re-read `planet` outline at centre distance `a`.
-#[allow(clippy::too_many_arguments)]
-pub fn build(
+/// The ring as its shaper cuts it, and where it meets the planet.
+struct RingCut {
+    ring: InternalGear,
+    cutter: InternalSpec,
+    line: LineOfAction,
+    /// Ring radius the planet's tip meets, mm.
+    active: f64,
+    /// The planet's form radius, mm.
+    planet_form: f64,
+    /// The re-read planet's tip radius, mm.
+    planet_tip: f64,
+}
+
+/// Cut the ring of `teeth` = [ring, planet] (profile shifts `shifts`, tip
+/// diameter `tip_diameter`) for the re-read `planet` at centre distance
+/// `a`: the ring's tip must meet the planet on or above the planet's form
+/// circle, else it works on the planet's fillet (the free play shrinks
+/// there); the planet's tip must meet the ring on its involute.
+fn cut_for_planet(
     design: &Design,
     stage: &PlanetarySpec,
     teeth: [usize; 2],
@@ -429,23 +443,15 @@ pub fn build(
     tip_diameter: f64,
     a: f64,
     planet: &BulgePolyline,
-    solids: super::Solids,
-    files: &mut OutputSet,
-    parts: &mut Vec<Part>,
-    checks: &mut Vec<Check>,
-) -> Result<RingMesh> {
+) -> Result<RingCut> {
     let (zr, zp) = (teeth[0], teeth[1]);
     let (module, alpha) = (stage.module, stage.pressure_angle);
-    let r = 0.5 * module * zr as f64;
     let line = LineOfAction {
-        ring_base: r * alpha.cos(),
+        ring_base: 0.5 * module * zr as f64 * alpha.cos(),
         pinion_base: 0.5 * module * zp as f64 * alpha.cos(),
         centre_distance: a,
         pressure_angle: alpha,
     };
-    // The ring's tip must meet the planet on or above the planet's form
-    // circle, else it works on the planet's fillet (the free play shrinks
-    // there); the planet's tip must meet the ring on its involute.
     let planet_form = planet_form_radius(stage, zp, shifts[1]);
     let planet_tip = planet
         .points
@@ -471,6 +477,44 @@ pub fn build(
             "a ring a shaper cutter can generate",
         )
     })?;
+    Ok(RingCut {
+        ring,
+        cutter,
+        line,
+        active,
+        planet_form,
+        planet_tip,
+    })
+}
+
+/// Build the ring of `teeth` = [ring, planet] of the stage `stage`
+/// (profile shifts `shifts`, tip diameter `tip_diameter`) meshing with the
+/// re-read `planet` outline at centre distance `a`.
+#[allow(clippy::too_many_arguments)]
+pub fn build(
+    design: &Design,
+    stage: &PlanetarySpec,
+    teeth: [usize; 2],
+    shifts: [f64; 2],
+    tip_diameter: f64,
+    a: f64,
+    planet: &BulgePolyline,
+    solids: super::Solids,
+    files: &mut OutputSet,
+    parts: &mut Vec<Part>,
+    checks: &mut Vec<Check>,
+) -> Result<RingMesh> {
+    let (zr, zp) = (teeth[0], teeth[1]);
+    let (module, alpha) = (stage.module, stage.pressure_angle);
+    let r = 0.5 * module * zr as f64;
+    let RingCut {
+        ring,
+        cutter,
+        line,
+        active,
+        planet_form,
+        planet_tip,
+    } = cut_for_planet(design, stage, teeth, shifts, tip_diameter, a, planet)?;
     let id = "planetary-ring";
     let path = format!("dxf/{id}.dxf");
     let rim = BulgePolyline::circle([0.0, 0.0], ring.root_radius + RIM_MODULES * module);
