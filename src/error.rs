@@ -61,7 +61,7 @@ impl Error {
         found: impl Into<String>,
         allowed: impl Into<String>,
     ) -> Self {
-        let found = found.into();
+        let found = shorten_quoted(&found.into());
         let found = if found.chars().count() > MAX_FOUND_CHARS {
             excerpt(&found)
         } else {
@@ -125,9 +125,94 @@ pub fn excerpt(text: &str) -> String {
     out
 }
 
+/// `v` as an error message shows it: the shortest decimal that reads back
+/// as `v`, in exponent form outside [1e-6, 1e15) so that no number runs
+/// to hundreds of digits.
+pub fn number(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-6..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// `found` with every double-quoted string in it (as `{:?}` writes one)
+/// longer than [`EXCERPT_CHARS`] characters cut there, its full length
+/// noted, so no message quotes more than that much of the user's text.
+fn shorten_quoted(found: &str) -> String {
+    let mut out = String::with_capacity(found.len().min(4 * MAX_FOUND_CHARS));
+    let mut chars = found.chars();
+    while let Some(c) = chars.next() {
+        out.push(c);
+        if c != '"' {
+            continue;
+        }
+        // Inside a literal: count characters, an escape sequence as one.
+        let (mut count, mut cut) = (0usize, false);
+        while let Some(c) = chars.next() {
+            if c == '"' {
+                if cut {
+                    out.push_str(&format!("...\" ({count} characters)"));
+                } else {
+                    out.push('"');
+                }
+                break;
+            }
+            let mut unit = String::from(c);
+            if c == '\\' {
+                if let Some(e) = chars.next() {
+                    unit.push(e);
+                    if e == 'u' {
+                        for e in chars.by_ref() {
+                            unit.push(e);
+                            if e == '}' {
+                                break;
+                            }
+                        }
+                    }
+                }
+            }
+            count += 1;
+            if count > EXCERPT_CHARS {
+                cut = true;
+            } else {
+                out.push_str(&unit);
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
-    use super::excerpt;
+    use super::{excerpt, number, shorten_quoted};
+
+    #[test]
+    fn numbers_never_run_to_hundreds_of_digits() {
+        assert_eq!(number(200.0), "200");
+        assert_eq!(number(0.1), "0.1");
+        assert_eq!(number(1e300), "1e300");
+        assert_eq!(number(-5e-301), "-5e-301");
+        assert_eq!(number(f64::NEG_INFINITY), "-inf");
+        assert_eq!(number(0.0), "0");
+    }
+
+    #[test]
+    fn long_quoted_strings_are_cut() {
+        let long = format!("{:?}", "x".repeat(300));
+        let found = shorten_quoted(&format!("kind {long} here"));
+        assert_eq!(
+            found,
+            format!("kind \"{}...\" (300 characters) here", "x".repeat(40))
+        );
+        let escaped = format!("{:?}", "\n".repeat(50));
+        let cut = shorten_quoted(&escaped);
+        assert!(
+            cut.starts_with(&format!("\"{}...", "\\n".repeat(40))),
+            "{cut}"
+        );
+        assert_eq!(shorten_quoted("\"short\" and \"w\""), "\"short\" and \"w\"");
+    }
 
     #[test]
     fn excerpts_are_short_escaped_and_keep_unicode() {

@@ -96,6 +96,19 @@ fn cases() -> Vec<Case> {
             bytes: edit("teeth = [16, 40]\nmodule_mm = 2.0", "teeth = [16, 40]\nmodule_mm = 2.0\nshaft_angle_deg = 150"),
             expect: &["gears.bevel[0].shaft_angle_deg", "found 150", "[30, 113.57] deg", "crown gear"],
         },
+        Case { name: "huge-track", bytes: edit("track_mm = 2100", "track_mm = 1e300"), expect: &["vehicle.track_mm", "found 1e300;", "[100, 20000] mm"] },
+        Case { name: "tiny-wheelbase", bytes: edit("wheelbase_mm = 2800", "wheelbase_mm = 1e-9"), expect: &["vehicle.wheelbase_mm", "found 1e-9;", "[100, 20000] mm"] },
+        Case { name: "tiny-lock", bytes: edit("wheel_lock_deg = 540", "wheel_lock_deg = 1e-9"), expect: &["steering.wheel_lock_deg", "[36, 3600] deg"] },
+        Case {
+            name: "long-law-kind",
+            bytes: edit("kind = \"mean-linear\"", &format!("kind = \"{}\"", "x".repeat(300))),
+            expect: &["steering.law.kind", "xxxxxxxx...\" (300 characters)", "\"mean-linear\""],
+        },
+        Case {
+            name: "tip-radius-over-the-rack",
+            bytes: edit("pressure_angle_deg = 20        # basic rack", "pressure_angle_deg = 25        # basic rack"),
+            expect: &["noncircular.tip_radius_coefficient", "found 0.38", "at most 0.3179 for a 25 deg rack"],
+        },
         Case {
             name: "backlash-over-module",
             bytes: edit("normal_backlash_mm = 0.10", "normal_backlash_mm = 0.95"),
@@ -210,4 +223,23 @@ fn closed_pair_design_errors_are_located_and_write_nothing() {
         let out = dir.path().join(format!("out-{name}"));
         assert_rejected(&file, &out, name, expect);
     }
+}
+
+#[test]
+fn a_steeper_rack_without_a_tip_radius_gets_one_its_cutter_carries() {
+    let text = template_with(
+        "pressure_angle_deg = 20        # basic rack ISO 53 profile A\naddendum_coefficient = 1.0\ndedendum_coefficient = 1.25\ntip_radius_coefficient = 0.38",
+        "pressure_angle_deg = 25\naddendum_coefficient = 1.0\ndedendum_coefficient = 1.25",
+    );
+    let design = design_from(&text).expect("a 25 deg rack with the default tip radius");
+    let pair = &design.steering.as_ref().unwrap().noncircular;
+    let largest = ackerforge::gears::rack::largest_tip_radius(25f64.to_radians(), 1.25);
+    assert!(
+        (pair.tip_radius - 0.9 * largest).abs() < 1e-12,
+        "{}",
+        pair.tip_radius
+    );
+    assert!(pair.tip_radius < 0.38);
+    let thesis = design_from(&std::fs::read_to_string(template()).unwrap()).unwrap();
+    assert_eq!(thesis.steering.unwrap().noncircular.tip_radius, 0.38);
 }

@@ -678,3 +678,45 @@ fn a_design_file_builds_closed_pairs_from_an_expression_and_a_table() {
     let dxf = std::fs::read_to_string(out.join("dxf/closed-two-lobe-drive.dxf")).unwrap();
     assert!(dxf.contains("PITCH"));
 }
+
+#[test]
+fn negative_values_are_values_not_options() {
+    // A negative number after an option reaches its range check, and a law
+    // may start with a minus sign.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("spur");
+    let out_str = out.to_str().unwrap();
+    let (code, _, err) = run(&[
+        "gear",
+        "spur",
+        "--module",
+        "1.5",
+        "--teeth",
+        "30",
+        "--face-width",
+        "10",
+        "--profile-shift",
+        "-0.2",
+        "--out",
+        out_str,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = run(&[
+        "gear",
+        "spur",
+        "--module",
+        "-1.5",
+        "--teeth",
+        "30",
+        "--face-width",
+        "10",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("found -1.5; allowed: a number in [0.05, 50] mm"),
+        "{err}"
+    );
+    let (code, _, err) = run(&["closed-pair", "--law", "-theta", "--teeth", "24"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("\"-theta\" turns the driven gear"), "{err}");
+}

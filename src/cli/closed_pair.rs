@@ -10,13 +10,15 @@ use std::path::{Path, PathBuf};
 /// The options of `closed-pair`; the ranges are those of
 /// `[[gears.closed]]` ([`crate::design::limits::closed_pair`]).
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// The law psi(theta), radians, with psi(theta + 2 pi) = psi(theta)
     /// + 2 pi, e.g. "phi - 0.08*sin(2*phi)".
     #[arg(
         long,
         conflicts_with = "law_table",
-        required_unless_present = "law_table"
+        required_unless_present = "law_table",
+        allow_hyphen_values = true
     )]
     pub law: Option<String>,
     /// The law as a CSV file of `theta_deg, psi_deg` lines over exactly

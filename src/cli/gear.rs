@@ -34,6 +34,7 @@ pub enum Kind {
 
 /// `gear bevel`'s options.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct BevelArgs {
     /// Module at the heel m, mm, in [0.05, 50].
     #[arg(long)]
@@ -145,6 +146,7 @@ pub struct Tooth {
 
 /// `gear spur`'s options.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct SpurArgs {
     #[command(flatten)]
     tooth: Tooth,
@@ -159,6 +161,7 @@ pub struct SpurArgs {
 
 /// `gear internal`'s options.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct InternalArgs {
     #[command(flatten)]
     tooth: Tooth,

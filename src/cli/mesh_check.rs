@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 /// The options of `mesh-check`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Drive gear DXF.
     pub drive: PathBuf,
@@ -24,7 +25,8 @@ pub struct Args {
     #[arg(
         long,
         conflicts_with = "law_table",
-        required_unless_present = "law_table"
+        required_unless_present = "law_table",
+        allow_hyphen_values = true
     )]
     pub law: Option<String>,
     /// The law as a CSV file of `theta_deg, psi_deg` lines ('#' starts a
@@ -153,9 +155,9 @@ fn print_result(result: &MeshCheck, chosen: [String; 2], json: bool) {
     } else {
         println!("drive outline: {a_chosen}\ndriven outline: {b_chosen}");
         println!(
-            "mesh-check: {} poses over {:.2}..{:.2} deg; free play {:.5}..{:.5} deg; drive side {:+.6}..{:+.6} deg, coast side {:+.6}..{:+.6} deg from psi; crossings {}; clearance at psi >= {:.6} mm",
+            "mesh-check: {} poses over {:.2}..{:.2} deg; free play {:.5}..{:.5} deg; driven angle at contact minus psi: drive side {:+.6}..{:+.6} deg, coast side {:+.6}..{:+.6} deg; crossings {}; clearance at psi >= {:.6} mm",
             result.steps, result.theta_range_deg.0, result.theta_range_deg.1, result.free_play_deg.0, result.free_play_deg.1,
-            result.drive_side_deg.0, result.drive_side_deg.1, result.coast_side_deg.0, result.coast_side_deg.1, result.crossings, result.min_clearance_mm
+            result.drive_side_deg.0, result.drive_side_deg.1, -result.coast_side_deg.1, -result.coast_side_deg.0, result.crossings, result.min_clearance_mm
         );
         for f in &result.failures {
             println!("FAIL  {f}");

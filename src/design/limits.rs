@@ -62,8 +62,8 @@ impl Range {
         format!(
             "{}{}, {}{}",
             if self.lo_closed { "[" } else { "(" },
-            self.lo,
-            self.hi,
+            crate::error::number(self.lo),
+            crate::error::number(self.hi),
             if self.hi_closed { "]" } else { ")" },
         )
     }

@@ -75,7 +75,10 @@ pub fn chosen_outline(bytes: &[u8], name: &str) -> Result<(BulgePolyline, String
         )
     };
     if let Some(p) = closed.iter().find(|p| p.layer == "OUTLINE") {
-        return Ok((p.polyline.clone(), describe(p, "the OUTLINE layer's")));
+        return Ok((
+            p.polyline.clone(),
+            describe(p, "taken as the OUTLINE layer's contour"),
+        ));
     }
     let chosen = closed
         .iter()

@@ -37,6 +37,14 @@ pub struct PairGears {
 
 fn pair_error(design: &Design, id: &str, e: &PairError) -> crate::error::Error {
     let (path, allowed): (&[Step<'_>], &str) = match e {
+        PairError::Corner { .. }
+            if design.steering.as_ref().map(|s| s.requirements.law.id()) != Some("mean-linear") =>
+        {
+            (
+                &[Step::Key("steering"), Step::Key("law")],
+                "a law whose pitch curves are smooth through straight-ahead: `mean-linear`, or a table with reference \"mean\"",
+            )
+        }
         PairError::Concave { .. } | PairError::Corner { .. } => (
             &[Step::Key("steering"), Step::Key("law")],
             "a law whose pitch curves are smooth and convex over the toothed range",

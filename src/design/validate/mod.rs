@@ -85,7 +85,7 @@ impl<'a> Ctx<'a> {
         if range.contains(v) {
             Ok(v)
         } else {
-            Err(self.err(path, format!("{v}"), range.describe()))
+            Err(self.err(path, crate::error::number(v), range.describe()))
         }
     }
 }

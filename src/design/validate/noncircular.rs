@@ -132,6 +132,27 @@ pub(super) fn validate(ctx: &Ctx<'_>, n: &RawNoncircular) -> Result<PairSpec> {
             Range::closed(0.0, 1.0, "(x module)"),
         )?,
     };
+    let mut spec = spec;
+    let largest_tip_radius =
+        crate::gears::rack::largest_tip_radius(spec.pressure_angle, spec.dedendum);
+    match n.tip_radius_coefficient {
+        None => {
+            spec.tip_radius = crate::gears::rack::tip_radius_for(spec.pressure_angle, spec.dedendum)
+        }
+        Some(given) if given > largest_tip_radius => {
+            return Err(ctx.err(
+                &np("tip_radius_coefficient"),
+                crate::error::number(given),
+                format!(
+                    "at most {largest_tip_radius:.4} for a {} deg rack of dedendum {} \
+                     (the fillets of the cutter tooth's two flanks meet there)",
+                    crate::error::number(spec.pressure_angle.to_degrees()),
+                    crate::error::number(spec.dedendum)
+                ),
+            ))
+        }
+        Some(_) => {}
+    }
     if spec.keyway_width >= spec.bore_diameter {
         return Err(ctx.err(
             &np("keyway_width_mm"),

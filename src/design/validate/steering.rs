@@ -10,6 +10,11 @@ use crate::steering::Mode;
 
 /// The steering system, or none when the design has no steering sections
 /// (then it must have a suspension or a closed pair).
+/// Steering-wheel lock each way, deg: from a tenth of a turn (below it the
+/// drive gear's pitch curve over the travel is shorter than a tooth) to
+/// ten turns.
+const STEERING_WHEEL_LOCK: Range = Range::closed(36.0, 3600.0, "deg");
+
 pub(super) fn validate(
     ctx: &Ctx<'_>,
     raw: &RawDesign,
@@ -65,11 +70,7 @@ pub(super) fn validate(
 fn requirements(ctx: &Ctx<'_>, vehicle: &Vehicle, s: &RawSteering) -> Result<Steering> {
     let sp = |k| [K("steering"), K(k)];
     let wheel_lock = ctx
-        .num(
-            &sp("wheel_lock_deg"),
-            s.wheel_lock_deg,
-            Range::open(0.0, 3600.0, "deg"),
-        )?
+        .num(&sp("wheel_lock_deg"), s.wheel_lock_deg, STEERING_WHEEL_LOCK)?
         .to_radians();
     let modes = modes(ctx, &s.modes)?;
     let c = ctx.num(

@@ -60,10 +60,11 @@ pub enum PairError {
 impl std::fmt::Display for PairError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            PairError::Concave { gear, arc, rho } => write!(f, "the {gear} pitch curve is concave at arc {arc:.2} mm (radius of curvature {rho:.1} mm): a rack cannot cut it"),
+            PairError::Concave { gear, arc, rho } if rho.abs() < 1e9 => write!(f, "the {gear} pitch curve is concave at arc {arc:.2} mm (radius of curvature {rho:.1} mm): a rack cannot cut it"),
+            PairError::Concave { gear, arc, .. } => write!(f, "the {gear} pitch curve is straight or concave at arc {arc:.2} mm (radius of curvature beyond -1e9 mm): a rack cannot cut it"),
             PairError::Undercut { gear, tooth, margin } => write!(f, "the cutter undercuts {gear} tooth {tooth} (margin {margin:.3} mm)"),
             PairError::Pointed { gear, tooth, thickness, required } => write!(f, "{gear} tooth {tooth} is pointed: tip thickness {thickness:.3} mm < {required:.3} mm"),
-            PairError::Corner { theta_deg, angle_deg } => write!(f, "the pitch curves have a {angle_deg:.2} deg corner at drive angle {theta_deg:.2} deg (psi'' jumps there): a rack cannot cut teeth across it; use law `mean-linear` or a table with reference \"mean\""),
+            PairError::Corner { theta_deg, angle_deg } => write!(f, "the pitch curves have a {angle_deg:.2} deg corner at drive angle {theta_deg:.2} deg (psi'' jumps there): a rack cannot cut teeth across it"),
             PairError::Geometry(message) => write!(f, "{message}"),
         }
     }
