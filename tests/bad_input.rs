@@ -110,6 +110,11 @@ fn cases() -> Vec<Case> {
             expect: &["noncircular.tip_radius_coefficient", "found 0.38", "at most 0.3179 for a 25 deg rack"],
         },
         Case {
+            name: "4ws-without-rear-transfer",
+            bytes: edit("rear_transfer_ratio = 1.0", ""),
+            expect: &["field `gearbox`", "rear_transfer_ratio", "required where `steering.modes` has \"4ws\""],
+        },
+        Case {
             name: "backlash-over-module",
             bytes: edit("normal_backlash_mm = 0.10", "normal_backlash_mm = 0.95"),
             expect: &["noncircular.normal_backlash_mm", "found 0.95", "[0, 0.9] mm", "0.3 x module"],
@@ -242,4 +247,19 @@ fn a_steeper_rack_without_a_tip_radius_gets_one_its_cutter_carries() {
     assert!(pair.tip_radius < 0.38);
     let thesis = design_from(&std::fs::read_to_string(template()).unwrap()).unwrap();
     assert_eq!(thesis.steering.unwrap().noncircular.tip_radius, 0.38);
+}
+
+#[test]
+fn a_2ws_design_needs_no_rear_transfer_ratio() {
+    let text = template_with("rear_transfer_ratio = 1.0", "").replacen(
+        "modes = [\"2ws\", \"4ws\"]",
+        "modes = [\"2ws\"]",
+        1,
+    );
+    // Without 4WS there is no rear transfer for a bevel pair to realise.
+    let bevel = "[[gears.bevel]]\nid = \"rear-transfer\"           # front -> rear gearbox, 1:1\nratio_of = \"rear_transfer_ratio\"\nteeth = [20, 20]\nmodule_mm = 2.0\n";
+    assert!(text.contains(bevel));
+    let text = text.replacen(bevel, "", 1);
+    let design = design_from(&text).expect("a 2WS design without rear_transfer_ratio");
+    assert_eq!(design.steering.unwrap().gearbox.rear_transfer_ratio, 1.0);
 }

@@ -71,7 +71,8 @@ pub struct Gearbox {
     pub bevel_split_ratio: f64,
     /// Bevel pair at each kingpin.
     pub kingpin_bevel_ratio: f64,
-    /// Transfer from the front drive-gear shaft to the rear gearbox (4WS).
+    /// Transfer from the front drive-gear shaft to the rear gearbox (4WS;
+    /// 1 in a design without 4WS, whose chain has no rear transfer).
     pub rear_transfer_ratio: f64,
 }
 

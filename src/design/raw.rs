@@ -194,7 +194,7 @@ pub struct RawGearbox {
     pub planetary_ratio: f64,
     pub bevel_split_ratio: f64,
     pub kingpin_bevel_ratio: f64,
-    pub rear_transfer_ratio: f64,
+    pub rear_transfer_ratio: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

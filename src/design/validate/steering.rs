@@ -39,15 +39,19 @@ pub(super) fn validate(
             }
             Ok(None)
         }
-        (Some(s), Some(g), Some(n)) => Ok(Some(SteeringSystem {
-            requirements: requirements(ctx, vehicle, s)?,
-            gearbox: gearbox::validate(ctx, g)?,
-            noncircular: noncircular::validate(ctx, n)?,
-            trapezoid: match &raw.trapezoid {
-                None => None,
-                Some(t) => Some(trapezoid::validate(ctx, t, vehicle)?),
-            },
-        })),
+        (Some(s), Some(g), Some(n)) => {
+            let requirements = requirements(ctx, vehicle, s)?;
+            let four_wheel = requirements.modes.contains(&Mode::FourWheel);
+            Ok(Some(SteeringSystem {
+                gearbox: gearbox::validate(ctx, g, four_wheel)?,
+                requirements,
+                noncircular: noncircular::validate(ctx, n)?,
+                trapezoid: match &raw.trapezoid {
+                    None => None,
+                    Some(t) => Some(trapezoid::validate(ctx, t, vehicle)?),
+                },
+            }))
+        }
         (s, g, _) => {
             let missing = if s.is_none() {
                 "steering"
