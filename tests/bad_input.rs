@@ -94,7 +94,7 @@ fn cases() -> Vec<Case> {
         Case {
             name: "bevel-past-crown",
             bytes: edit("teeth = [16, 40]\nmodule_mm = 2.0", "teeth = [16, 40]\nmodule_mm = 2.0\nshaft_angle_deg = 150"),
-            expect: &["gears.bevel[0].shaft_angle_deg", "found 150", "[30, 113.57] deg", "crown gear"],
+            expect: &["gears.bevel[0].shaft_angle_deg", "found 150", "[30, 112.57] deg", "crown gear"],
         },
         Case {
             name: "backlash-over-module",

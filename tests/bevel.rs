@@ -123,7 +123,16 @@ fn toothed_gears_are_closed_meshes_with_every_tooth_in_place() {
     for b in &design.bevels {
         for (k, g) in b.pair.gears.iter().enumerate() {
             let id = format!("{}-{}-toothed", b.id, ["pinion", "gear"][k]);
-            for check in ["stl-watertight-", "stl-volume-", "step-", "step-flanks-"] {
+            for check in [
+                "stl-watertight-",
+                "stl-volume-",
+                "stl-envelope-",
+                "stl-clearance-",
+                "step-",
+                "step-flanks-",
+                "step-envelope-",
+                "step-clearance-",
+            ] {
                 let c = build
                     .checks
                     .iter()
@@ -133,17 +142,16 @@ fn toothed_gears_are_closed_meshes_with_every_tooth_in_place() {
             }
             let bytes = build.files.get(&format!("stl/{id}.stl")).unwrap();
             let read = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).unwrap();
-            // Tip-land vertices (on the face cone seen from the pitch apex)
-            // fall into one cluster per tooth, a pitch apart.
-            let apex = g.apex_to_crown;
+            // Tip-land vertices (on the face cone through the crown) fall
+            // into one cluster per tooth, a pitch apart.
+            let (sa, ca) = g.face_angle.sin_cos();
             let mut tips: Vec<f64> = read
                 .vertices
                 .iter()
                 .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
                 .filter(|p| {
                     let r = p[0].hypot(p[1]);
-                    ((apex - p[2]).atan2(r) - (std::f64::consts::FRAC_PI_2 - g.face_angle)).abs()
-                        < 1e-5
+                    ((r - 0.5 * g.outside_diameter) * ca + p[2] * sa).abs() < 1e-5
                 })
                 .map(|p| p[1].atan2(p[0]).rem_euclid(2.0 * std::f64::consts::PI))
                 .collect();
@@ -157,6 +165,80 @@ fn toothed_gears_are_closed_meshes_with_every_tooth_in_place() {
                 .count()
                 + usize::from(wrap > 0.3 * pitch);
             assert_eq!(gaps, g.teeth as usize, "{id}: {} tip vertices", tips.len());
+        }
+    }
+}
+
+/// The Gleason outside diameters of a pair in closed form (KHK's table:
+/// long/short addendum, d + 2 ha cos(delta)), for a shaft angle of 90 deg.
+fn gleason_outside_diameters(m: f64, [z1, z2]: [f64; 2]) -> [f64; 2] {
+    let delta1 = (z1 / z2).atan();
+    let delta2 = std::f64::consts::FRAC_PI_2 - delta1;
+    let ha2 = 0.54 * m + 0.46 * m / ((z2 * delta1.cos()) / (z1 * delta2.cos()));
+    let ha1 = 2.0 * m - ha2;
+    [
+        m * z1 + 2.0 * ha1 * delta1.cos(),
+        m * z2 + 2.0 * ha2 * delta2.cos(),
+    ]
+}
+
+#[test]
+fn toothed_gears_stay_inside_the_blank_at_the_clearance() {
+    // Re-read toothed STLs of the thesis' pairs (module 2): the largest
+    // radius is the closed-form Gleason outside diameter's half, the axial
+    // extent the blank's, and the tip stands the clearance 0.188 m below
+    // the mate's root cone at heel and toe.
+    let (design, build) = common::thesis_build();
+    for b in &design.bevels {
+        let teeth = b.pair.gears.each_ref().map(|g| g.teeth as f64);
+        let od = gleason_outside_diameters(2.0, teeth);
+        for (k, g) in b.pair.gears.iter().enumerate() {
+            let mate = &b.pair.gears[1 - k];
+            let id = format!("{}-{}-toothed", b.id, ["pinion", "gear"][k]);
+            let bytes = build.files.get(&format!("stl/{id}.stl")).unwrap();
+            let read = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).unwrap();
+            let points: Vec<[f64; 3]> = read
+                .vertices
+                .iter()
+                .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
+                .collect();
+            let radius = points.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
+            assert!(
+                (2.0 * radius - od[k]).abs() < 1e-5,
+                "{id}: {radius} vs {}",
+                od[k] / 2.0
+            );
+            let blank = build
+                .files
+                .get(&format!("stl/{}-{}-blank.stl", b.id, ["pinion", "gear"][k]))
+                .unwrap();
+            let blank = stl_io::read_stl(&mut std::io::Cursor::new(blank)).unwrap();
+            let z_range = |v: &mut dyn Iterator<Item = f64>| {
+                v.fold([f64::INFINITY, f64::NEG_INFINITY], |a, z| {
+                    [a[0].min(z), a[1].max(z)]
+                })
+            };
+            let solid = z_range(&mut points.iter().map(|p| p[2]));
+            let whole = z_range(&mut blank.vertices.iter().map(|v| v[2] as f64));
+            assert!(
+                (solid[0] - whole[0]).abs() < 1e-5 && (solid[1] - whole[1]).abs() < 1e-5,
+                "{id}: {solid:?} vs {whole:?}"
+            );
+            // Heights above the pitch element and cone distances, from the
+            // pitch apex; the mate's root depth there.
+            let (s, c) = g.pitch_angle.sin_cos();
+            let depth = (mate.pitch_angle - mate.root_angle).tan();
+            let re = b.pair.cone_distance;
+            let mut least = [f64::INFINITY; 2];
+            for p in &points {
+                let w = [p[2] - g.apex_to_crown, p[0].hypot(p[1])];
+                let (rho, height) = (-w[0] * c + w[1] * s, w[0] * s + w[1] * c);
+                let end = usize::from(rho < re - 0.5 * b.pair.face_width);
+                least[end] = least[end].min(rho * depth - height);
+            }
+            for clearance in least {
+                assert!((clearance - 0.188 * 2.0).abs() < 1e-5, "{id}: {least:?}");
+            }
         }
     }
 }

@@ -238,14 +238,42 @@ fn a_bevel_pair_builds_both_members_with_their_checks() {
     assert_eq!(code, 2);
     assert!(stderr.contains("--face-width"), "{stderr}");
     assert!(!dir.path().join("h").exists());
-    // A pinion with no room below its cone feet for a 5 mm bore: refused,
-    // not drawn with a section that crosses itself.
+    // A pinion with no room below its cone feet for the smallest bore
+    // (2.5 m at module 1): refused naming the module, not drawn with a
+    // section that crosses itself.
     let small = dir.path().join("s");
-    let (code, _, stderr) = gear("bevel", "--module 1 --teeth 12 --mate-teeth 13", &small);
+    let options = "--module 1 --teeth 7 --mate-teeth 7 --shaft-angle 150";
+    let (code, _, stderr) = gear("bevel", options, &small);
     assert_eq!(code, 2, "{stderr}");
     assert!(
-        stderr.contains("--teeth") && stderr.contains("room for a bore of at least 5 mm"),
+        stderr.contains("`--module`") && stderr.contains("room for a bore of at least 2.500 mm"),
         "{stderr}"
     );
+    // Module 0.5, 20 / 40: a bore of 1.25 mm is allowed; made.
+    let (code, _, stderr) = gear(
+        "bevel",
+        "--module 0.5 --teeth 20 --mate-teeth 40",
+        &dir.path().join("m"),
+    );
+    assert_eq!(code, 0, "{stderr}");
+    // 25 / 50 at 120 deg would make the gear a crown gear: refused with the
+    // range for these teeth, as 16 / 40 at 113.57 deg (pitch cone 89.99 deg).
+    for (options, range) in [
+        (
+            "--module 2 --teeth 25 --mate-teeth 50 --shaft-angle 120",
+            "[30, 118.99] deg",
+        ),
+        (
+            "--module 2 --teeth 16 --mate-teeth 40 --shaft-angle 113.57",
+            "[30, 112.57] deg",
+        ),
+    ] {
+        let (code, _, stderr) = gear("bevel", options, &dir.path().join("c"));
+        assert_eq!(code, 2, "{stderr}");
+        assert!(
+            stderr.contains("--shaft-angle") && stderr.contains(range),
+            "{stderr}"
+        );
+    }
     assert!(!small.exists());
 }

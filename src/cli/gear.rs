@@ -48,7 +48,9 @@ pub struct BevelArgs {
     /// Pressure angle alpha, deg, in [14.5, 30].
     #[arg(long, default_value_t = 20.0)]
     pressure_angle: f64,
-    /// Shaft angle Sigma, deg, in [30, 150] and at most acos(-z_small / z_large) (a crown gear).
+    /// Shaft angle Sigma, deg, in [30, 150] and at most where the larger
+    /// gear's pitch cone reaches 89 deg, delta + asin(z_small / z_large sin
+    /// delta) at delta = 89 deg (short of a crown gear).
     #[arg(long, default_value_t = 90.0)]
     shaft_angle: f64,
     /// Face width b, mm, in (0, 1000], at most min(Re / 3, 10 m) [default:
@@ -65,9 +67,10 @@ pub struct BevelArgs {
 
 /// The bevel pair's request, each option checked against its range.
 fn bevel_spec(a: &BevelArgs) -> Result<crate::gears::bevel::BevelSpec, Error> {
+    let counts = crate::design::limits::BEVEL_TEETH;
     let (z, zm) = (
-        teeth("--teeth", a.teeth)?,
-        teeth("--mate-teeth", a.mate_teeth)?,
+        counted("--teeth", a.teeth, counts)?,
+        counted("--mate-teeth", a.mate_teeth, counts)?,
     );
     let pair = [z.min(zm) as u32, z.max(zm) as u32];
     Ok(crate::gears::bevel::BevelSpec {
@@ -178,10 +181,15 @@ pub struct InternalArgs {
 
 /// `n` if the teeth range holds it, else an error naming `flag`.
 fn teeth(flag: &str, n: usize) -> Result<usize, Error> {
-    if limits::TEETH.contains(i64::try_from(n).unwrap_or(i64::MAX)) {
+    counted(flag, n, limits::TEETH)
+}
+
+/// `n` if `range` holds it, else an error naming `flag`.
+fn counted(flag: &str, n: usize, range: crate::design::limits::Count) -> Result<usize, Error> {
+    if range.contains(i64::try_from(n).unwrap_or(i64::MAX)) {
         Ok(n)
     } else {
-        Err(bad(flag, n.to_string(), &limits::TEETH.describe()))
+        Err(bad(flag, n.to_string(), &range.describe()))
     }
 }
 

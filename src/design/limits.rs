@@ -113,18 +113,31 @@ pub const SECTOR_FIT_TOLERANCE_MIN: f64 = 1e-6;
 /// Arc-fit tolerance of the sector pairs' outlines, mm.
 pub const SECTOR_FIT_TOLERANCE: Range = Range::closed(SECTOR_FIT_TOLERANCE_MIN, 0.01, "mm");
 
+/// Teeth of each gear of a straight bevel pair, in a design's
+/// `[[gears.bevel]]` and on `gear bevel`'s command line alike (as the
+/// single gears': the toothed STL's float32 vertices).
+pub const BEVEL_TEETH: Count = single_gear::TEETH;
+
+/// Largest pitch cone angle of a bevel gear, deg: at 90 deg the gear is a
+/// crown gear (a plane pitch surface, a cylindrical back cone, infinite
+/// virtual teeth), which is not made; 1 deg short of it the back cone
+/// still projects one to one on the gear's plane, as the toothed mesh's
+/// heel face is triangulated.
+pub const BEVEL_MAX_PITCH_ANGLE: f64 = 89.0;
+
 /// Shaft angle of a bevel pair with `teeth` [z1, z2], deg: [30, 150], and
-/// at most acos(-z_small / z_large), where the larger gear's pitch cone
-/// reaches 90 deg (a crown gear); beyond it the gear would be an internal
-/// bevel, which is not made.
+/// at most the angle at which the larger gear's pitch cone reaches
+/// [`BEVEL_MAX_PITCH_ANGLE`]: delta_max + asin(z_small / z_large sin
+/// delta_max), rounded down to 0.01 deg.
 pub fn bevel_shaft_angle(teeth: [u32; 2]) -> Range {
     let (small, large) = (teeth[0].min(teeth[1]), teeth[0].max(teeth[1]));
-    let crown = (-(small as f64) / large.max(1) as f64).acos().to_degrees();
-    let crown = (crown * 100.0).floor() / 100.0;
+    let delta = BEVEL_MAX_PITCH_ANGLE.to_radians();
+    let most = delta + (small as f64 / large.max(1) as f64 * delta.sin()).asin();
+    let most = (most.to_degrees() * 100.0).floor() / 100.0;
     Range::closed(
         30.0,
-        crown.min(150.0),
-        "deg (at most acos(-z_small / z_large): there the larger gear becomes a crown gear)",
+        most.min(150.0),
+        "deg (at most where the larger gear's pitch cone reaches 89 deg, short of a crown gear)",
     )
 }
 
@@ -258,14 +271,18 @@ mod tests {
 
     #[test]
     fn the_bevel_shaft_angle_stops_at_the_crown_gear() {
-        // 16/40: cos(Sigma) = -16/40 puts the 40-tooth gear's cone at 90 deg.
+        // 16/40: the 40-tooth gear's cone reaches 89 deg at 112.5714 deg
+        // (and 90 deg, a crown gear, at acos(-16 / 40) = 113.578 deg).
         let r = bevel_shaft_angle([16, 40]);
-        assert!(r.contains(113.57) && !r.contains(113.58));
-        let crown = |sigma: f64| {
+        assert!(r.contains(112.57) && !r.contains(112.58), "{r:?}");
+        let larger = |sigma: f64| {
             let d1 = sigma.sin().atan2(40.0 / 16.0 + sigma.cos());
             (sigma - d1).to_degrees()
         };
-        assert!((crown(113.578_f64.to_radians()) - 90.0).abs() < 1e-3);
+        assert!((larger(112.5714_f64.to_radians()) - 89.0).abs() < 1e-3);
+        assert!((larger(113.578_f64.to_radians()) - 90.0).abs() < 1e-3);
+        // 25/50: a crown gear at 120 deg; refused from 118.99 deg on.
+        assert!(!bevel_shaft_angle([25, 50]).contains(119.0));
         // Equal gears reach 90 deg cones only at 180 deg: the 150 deg cap holds.
         assert!(bevel_shaft_angle([20, 20]).contains(150.0));
     }

@@ -8,14 +8,19 @@
 //! base cone. The back and front cones are perpendicular to the pitch cone
 //! at the outer and inner cone distances, so the front cone is the back
 //! cone scaled about the pitch apex by their ratio; so is every flank's
-//! section by it. Each flank is therefore written as one ruled
+//! section by it. The face cone (the blank's, parallel to the mate's root
+//! cone) does not pass through the pitch apex: it cuts each flank along a
+//! tip edge from the tip at the toe to the tip at the heel, a quintic
+//! B-spline fitted to the exact intersection. Each flank is therefore written as one ruled
 //! B_SPLINE_SURFACE_WITH_KNOTS of degree 1 heel to toe: its heel row is a
 //! quintic B-spline fitted to the flank's exact section by the back cone
 //! (parameter: the involute's roll), its toe row the same control points
 //! scaled about the apex, which makes the surface exactly the cone through
 //! the apex over the heel curve: its distance from the exact flank is at
-//! most the heel curve's (scaled down towards the toe). The lands are
-//! CONICAL_SURFACEs about the axis, the heel and toe faces CONICAL_SURFACEs
+//! most the heel curve's (scaled down towards the toe); the face bounded by
+//! the tip edge keeps the part below the face cone. The lands are
+//! CONICAL_SURFACEs about the axis (the root cone through the apex, the
+//! face cone through the crown), the heel and toe faces CONICAL_SURFACEs
 //! (the back and front cones, bounded by the tooth profile: CIRCLE arcs,
 //! LINEs and the flanks' B-spline edges), the rest of the blank planes,
 //! cylinders and cones of revolution. One named MANIFOLD_SOLID_BREP.
@@ -53,8 +58,10 @@ pub trait FlankCurve: Sync {
     fn point(&self, psi: f64) -> [f64; 3];
     /// The roll at polar angle `gamma`, clamped to the flank's rolls.
     fn roll_at(&self, gamma: f64) -> f64;
-    /// The rolls at the flank's lower end and at the face cone.
+    /// The rolls at the flank's lower end and at the tip at the heel.
     fn rolls(&self) -> (f64, f64);
+    /// The roll at the tip at the toe.
+    fn toe_roll(&self) -> f64;
     /// The base cone angle, rad (the flank is radial below it).
     fn base(&self) -> f64;
 }
@@ -68,7 +75,7 @@ pub struct ToothedBevel<'a> {
     pub flank: &'a dyn FlankCurve,
     /// Root cone angle, rad.
     pub root_angle: f64,
-    /// Face (tip) cone angle, rad.
+    /// Face cone angle (the cone through the crown and the toe), rad.
     pub face_angle: f64,
     /// Pitch cone angle, rad.
     pub pitch_angle: f64,
@@ -98,6 +105,14 @@ impl ToothedBevel<'_> {
     fn scale(&self) -> f64 {
         let delta = self.pitch_angle;
         self.ray(self.section[1], delta) / self.ray(self.section[0], delta)
+    }
+
+    /// Where the ray of unit direction `p` meets the face cone.
+    fn on_face(&self, p: [f64; 3]) -> [f64; 3] {
+        let (crown, (sa, ca)) = (self.section[0], self.face_angle.sin_cos());
+        let gamma = p[2].clamp(-1.0, 1.0).acos();
+        let t = ((self.apex - crown[0]) * sa - crown[1] * ca) / (self.face_angle - gamma).sin();
+        [t * p[0], t * p[1], self.apex - t * p[2]]
     }
 
     /// The heel point `x` scaled about the apex onto the front cone.
@@ -419,6 +434,10 @@ struct ToothPattern {
     senses: [bool; 2],
     /// The heel corners, indexed as [`ToothVertices`].
     corners: [[f64; 3]; 6],
+    /// The toe's left and right tip corners.
+    toe_tips: [[f64; 3]; 2],
+    /// Left and right tip edges (flank and face cone), toe to heel.
+    tip_edges: [Curve; 2],
     /// The left curve's largest distance from the exact flank, mm.
     deviation: f64,
 }
@@ -464,6 +483,21 @@ impl ToothPattern {
             gear.heel(unit(gear.root_angle, -root_half)),
             gear.heel(unit(gear.root_angle, root_half)),
         ];
+        let toe_tip = gear.toe(gear.heel(f.point(f.toe_roll())));
+        let on_face = |psi: f64| {
+            if psi >= psi_tip {
+                gear.heel(f.point(psi_tip))
+            } else if psi <= f.toe_roll() {
+                toe_tip
+            } else {
+                gear.on_face(f.point(psi))
+            }
+        };
+        let (tip_edge, _) = fit(&on_face, (f.toe_roll(), psi_tip), FIT_TARGET)?;
+        let tip_mirror = Curve {
+            points: tip_edge.points.iter().map(|&p| mirror(p)).collect(),
+            ..tip_edge.clone()
+        };
         let left_phi = (-root_half - tip_half) / 2.0;
         let senses = [
             outward_sense(gear, &left, [left_phi.sin(), -left_phi.cos(), 0.0]),
@@ -476,6 +510,8 @@ impl ToothPattern {
             curves: [left, right],
             senses,
             corners,
+            toe_tips: [toe_tip, mirror(toe_tip)],
+            tip_edges: [tip_edge, tip_mirror],
             deviation,
         })
     }
@@ -567,8 +603,8 @@ struct Skeleton {
     roots: Vec<[usize; 2]>,
     /// Vertices at the middle of tooth 0's tip, heel and toe.
     middle: [usize; 2],
-    /// That heel vertex's point.
-    middle_heel: [f64; 3],
+    /// Those vertices' points.
+    middle_points: [[f64; 3]; 2],
 }
 
 impl Skeleton {
@@ -585,21 +621,22 @@ impl Skeleton {
             circle_at(e, gear.root_angle, section[0]),
             circle_at(e, gear.root_angle, section[1]),
         ];
-        let tip_circles = [
-            circle_at(e, gear.face_angle, section[0]),
-            circle_at(e, gear.face_angle, section[1]),
-        ];
+        let tip_circles = [section[0], section[1]].map(|zr| e.circle([0.0, 0.0, zr[0]], zr[1]));
         let vertices: Vec<ToothVertices> = (0..z)
             .map(|k| {
                 let heel = pattern.corners_of(k);
+                let mut toe = heel.map(|p| gear.toe(p));
+                let turn = k as f64 * pattern.pitch;
+                toe[L_TIP] = rotate(pattern.toe_tips[0], turn);
+                toe[R_TIP] = rotate(pattern.toe_tips[1], turn);
                 ToothVertices {
                     heel: heel.map(|p| e.vertex(p)),
-                    toe: heel.map(|p| e.vertex(gear.toe(p))),
+                    toe: toe.map(|p| e.vertex(p)),
                 }
             })
             .collect();
-        let middle_heel = gear.heel(unit(gear.face_angle, 0.0));
-        let middle = [e.vertex(middle_heel), e.vertex(gear.toe(middle_heel))];
+        let middle_points = [section[0], section[1]].map(|zr| [zr[1], 0.0, zr[0]]);
+        let middle = middle_points.map(|p| e.vertex(p));
         let teeth = vertices
             .iter()
             .enumerate()
@@ -619,7 +656,7 @@ impl Skeleton {
             teeth,
             roots,
             middle,
-            middle_heel,
+            middle_points,
         }
     }
 }
@@ -639,8 +676,28 @@ fn tooth_edges(
     let heel_points = pattern.corners_of(k);
     let rays: Vec<usize> = (0..pattern.ray_count())
         .map(|i| {
-            let line = e.line(heel_points[i], gear.toe(heel_points[i]));
-            e.edge(v.heel[i], v.toe[i], line, true)
+            let tip = [L_TIP, R_TIP].iter().position(|&t| t == i);
+            match tip {
+                Some(side) => {
+                    let curve = &pattern.tip_edges[side];
+                    let row: Vec<usize> = curve
+                        .points
+                        .iter()
+                        .map(|&p| e.cartesian(rotate(p, angle)))
+                        .collect();
+                    let c = e.add(format!(
+                        "B_SPLINE_CURVE_WITH_KNOTS('',{DEGREE},({}),.UNSPECIFIED.,.F.,.F.,({}),({}),.UNSPECIFIED.)",
+                        references(&row),
+                        integers(&curve.multiplicities()),
+                        reals(&curve.knots)
+                    ));
+                    e.edge(v.heel[i], v.toe[i], c, false)
+                }
+                None => {
+                    let line = e.line(heel_points[i], gear.toe(heel_points[i]));
+                    e.edge(v.heel[i], v.toe[i], line, true)
+                }
+            }
         })
         .collect();
     let flanks = [(0, L_LOW, L_TIP), (1, R_LOW, R_TIP)].map(|(side, lo, hi)| {
@@ -742,7 +799,15 @@ fn tooth_faces(
     let start = pattern.root_ends();
     let mut profiles: [Vec<(usize, bool)>; 2] = [Vec::new(), Vec::new()];
     let root_cone = cone_about_axis(e, gear, gear.root_angle);
-    let tip_cone = cone_about_axis(e, gear, gear.face_angle);
+    let tip_cone = {
+        let crown = gear.section[0];
+        let place = e.placement([0.0, 0.0, crown[0]], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]);
+        e.add(format!(
+            "CONICAL_SURFACE('',#{place},{},{})",
+            real(crown[1]),
+            real(gear.face_angle)
+        ))
+    };
     for (k, tooth) in skeleton.teeth.iter().enumerate() {
         let ray_of = |i: usize| tooth.rays[i];
         for (side, flank) in tooth.flanks.iter().enumerate() {
@@ -874,20 +939,9 @@ fn blank_faces(
         let line = e.line([foot[0], 0.0, foot[1]], top);
         e.edge(vertex, middle[end], line, true)
     };
-    let heel_seam = seam(
-        e,
-        back_foot,
-        body_vertices[lower.len() - 1],
-        0,
-        skeleton.middle_heel,
-    );
-    let toe_seam = seam(
-        e,
-        front_foot,
-        body_vertices[0],
-        1,
-        gear.toe(skeleton.middle_heel),
-    );
+    let [middle_heel, middle_toe] = skeleton.middle_points;
+    let heel_seam = seam(e, back_foot, body_vertices[lower.len() - 1], 0, middle_heel);
+    let toe_seam = seam(e, front_foot, body_vertices[0], 1, middle_toe);
     let conical = |e: &mut Entities, foot: [f64; 2], top: [f64; 2]| {
         let (dr, dz) = (top[0] - foot[0], top[1] - foot[1]);
         let axis = if (dr > 0.0) == (dz > 0.0) { 1.0 } else { -1.0 };
@@ -931,6 +985,22 @@ fn cone_about_axis(e: &mut Entities, gear: &ToothedBevel, gamma: f64) -> usize {
 fn radial_plane(e: &mut Entities, gear: &ToothedBevel, phi: f64, normal: [f64; 3]) -> usize {
     let place = e.placement([0.0, 0.0, gear.apex], normal, [phi.cos(), phi.sin(), 0.0]);
     e.add(format!("PLANE('',#{place})"))
+}
+
+/// The points of every VERTEX_POINT of a STEP text (the B-rep's corners),
+/// mm.
+pub fn vertex_points(text: &str) -> Result<Vec<[f64; 3]>, String> {
+    let all = entities(text);
+    all.values()
+        .filter(|body| body.starts_with("VERTEX_POINT("))
+        .map(|body| {
+            let reference = arguments(body)
+                .get(1)
+                .copied()
+                .ok_or("a vertex without a point")?;
+            point_of(&all, reference)
+        })
+        .collect()
 }
 
 /// The entities of a STEP text by id.

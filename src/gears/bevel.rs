@@ -72,6 +72,10 @@ pub struct BevelPair {
     pub max_face_width: f64,
     /// Whole depth, mm.
     pub whole_depth: f64,
+    /// Tip-to-root clearance with the mate, whole depth less working depth
+    /// (constant heel to toe: each face cone is parallel to the mate's root
+    /// cone), mm.
+    pub clearance: f64,
     /// Pinion, gear.
     pub gears: [BevelGear; 2],
     /// Transverse contact ratio of the virtual spur pair.
@@ -187,6 +191,7 @@ pub fn design(spec: &BevelSpec) -> Result<BevelPair, BevelError> {
         face_width: b,
         max_face_width: max_face,
         whole_depth: h,
+        clearance: h - ha1 - ha2,
         gears,
         contact_ratio,
     })

@@ -18,9 +18,12 @@ use std::collections::BTreeMap;
 
 /// Smallest bore radius a bevel blank is given where its wall allows, mm.
 pub const MIN_BORE_RADIUS: f64 = 5.0;
-/// Smallest bore radius a bevel blank may have at all, mm (a 5 mm bore);
-/// a pair whose wall leaves less is refused.
-pub const BORE_RADIUS_FLOOR: f64 = 2.5;
+/// Smallest bore radius a bevel blank of module `module` may have at all,
+/// mm: a 5 mm bore, or 2.5 m below module 2 mm; a pair whose wall leaves
+/// less is refused.
+pub fn bore_radius_floor(module: f64) -> f64 {
+    2.5f64.min(1.25 * module)
+}
 
 /// The blank's half-section in (axial z, radius r), z from the crown plane
 /// towards the pitch apex: crown, toe (face cone), front-cone foot, bore
@@ -193,8 +196,8 @@ fn blank_section(
             "a pair whose blank leaves room for the bore",
         ));
     }
-    let bore = points[3][1];
-    if bore < BORE_RADIUS_FLOOR {
+    let (bore, floor) = (points[3][1], bore_radius_floor(b.spec.module));
+    if bore < floor {
         return Err(refuse(
             false,
             format!(
@@ -202,7 +205,10 @@ fn blank_section(
                 2.0 * points[2][1].min(points[6][1]),
                 2.0 * bore
             ),
-            "a pair whose blank leaves room for a bore of at least 5 mm diameter (a larger module or more teeth)",
+            &format!(
+                "a pair whose blank leaves room for a bore of at least {:.3} mm diameter (5 mm, or 2.5 m below module 2 mm: a larger module or more teeth)",
+                2.0 * floor
+            ),
         ));
     }
     if signed_area(&points) < 0.0 {
@@ -302,7 +308,8 @@ fn toothed(
                 "a pair whose teeth a bevel generator can cut",
             )
         })?;
-    let stl = super::bevel_teeth::write(&toothed_id, &mesh, (lower, upper), files, checks)?;
+    let bounds = ((lower, upper), &b.pair, k);
+    let stl = super::bevel_teeth::write(&toothed_id, &mesh, bounds, files, checks)?;
     let (step, faces) = super::bevel_teeth::write_step(
         &toothed_id,
         g,
@@ -350,6 +357,7 @@ fn datasheet(
             "cone_distance_mm": b.pair.cone_distance,
             "face_width_mm": b.pair.face_width,
             "whole_depth_mm": b.pair.whole_depth,
+            "clearance_mm": b.pair.clearance,
             "contact_ratio_virtual": b.pair.contact_ratio,
         },
         "checks": own,
@@ -408,6 +416,7 @@ pub fn bevel_json(b: &BevelDesign) -> serde_json::Value {
         "face_width_mm": b.pair.face_width,
         "max_face_width_mm": b.pair.max_face_width,
         "whole_depth_mm": b.pair.whole_depth,
+        "clearance_mm": b.pair.clearance,
         "contact_ratio_virtual": b.pair.contact_ratio,
         "system": "Gleason straight bevel (long/short addendum, constant clearance), KHK notation",
         "pinion": gear_json(&b.pair.gears[0]),

@@ -2,9 +2,13 @@
 //! `bevel::section` with its face cone replaced by spherical-involute teeth
 //! (`gears::bevel_teeth`) between the back and front cones.
 //!
+//! The tip is cut by the blank's face cone (parallel to the mate's root
+//! cone, through the crown), so the toe's profile stops lower on each
+//! flank than the heel's and the flank above it ends on the face cone.
 //! Every flank is a cone through the pitch apex, so each quad between two
-//! profile rays (heel to toe) is planar: the mesh is exact across the face
-//! and the only approximation is the profile's chords (48 flank points
+//! profile rays (heel to toe, or heel to the face cone) is planar: the
+//! mesh is exact across the face and the only approximation is the
+//! profile's chords (48 flank points
 //! evenly spaced in roll^1.5, tip and root arcs to 1 um sagitta at the
 //! heel). The back and front cones are triangulated between the profile
 //! and the cones' lower circles in their projection on the xy plane, the
@@ -12,13 +16,14 @@
 //! exact STEP B-rep: `export::step_bevel`.
 
 use crate::export::step_bevel::{
-    flank_deviation, toothed, FlankCurve, ToothedBevel, FLANK_TOLERANCE,
+    flank_deviation, toothed, vertex_points, FlankCurve, ToothedBevel, FLANK_TOLERANCE,
 };
 use crate::export::step_brep::FaceCounts;
 use crate::export::stl::Mesh;
 use crate::export::OutputSet;
 use crate::gears::bevel::{BevelGear, BevelPair};
-use crate::gears::bevel_teeth::{profile, BevelTeethSpec, Direction, Flank};
+use crate::gears::bevel_teeth::{BevelTeethSpec, Direction, Flank, Tooth};
+use crate::math::tol;
 use crate::pipeline::analysis::Check;
 use std::f64::consts::PI;
 
@@ -100,21 +105,28 @@ impl FlankCurve for Flank {
         (self.psi_low, self.psi_tip)
     }
 
+    fn toe_roll(&self) -> f64 {
+        self.psi_toe
+    }
+
     fn base(&self) -> f64 {
         self.base
     }
 }
 
-/// What the teeth of gear `k` of a pair are cut to.
+/// What the teeth of gear `k` of a pair are cut to, on the blank's
+/// half-section `section` (its crown and toe are the tip at heel and toe).
 fn teeth_spec(
     g: &BevelGear,
     pair: &BevelPair,
+    section: &[[f64; 2]],
     (module, alpha, k): (f64, f64, usize),
 ) -> BevelTeethSpec {
+    let polar = |zr: [f64; 2]| zr[1].atan2(g.apex_to_crown - zr[0]);
     BevelTeethSpec {
         teeth: g.teeth,
         pitch_angle: g.pitch_angle,
-        face_angle: g.face_angle,
+        tip_angles: [polar(section[0]), polar(section[1])],
         root_angle: g.root_angle,
         pressure_angle: alpha,
         thickness: thickness(pair, module, alpha, k),
@@ -136,9 +148,9 @@ pub fn write_step(
     files: &mut OutputSet,
     checks: &mut Vec<Check>,
 ) -> crate::error::Result<(String, FaceCounts)> {
-    let spec = teeth_spec(g, pair, (module, alpha, k));
     let section = super::bevel::section(g, pair.face_width, pair.whole_depth, pair.cone_distance);
     let section: [[f64; 2]; 7] = std::array::from_fn(|i| section[i]);
+    let spec = teeth_spec(g, pair, &section, (module, alpha, k));
     let flank = Flank::of(&spec);
     let gear = ToothedBevel {
         teeth: g.teeth,
@@ -164,8 +176,187 @@ pub fn write_step(
         FLANK_TOLERANCE,
         "mm",
     ));
+    let corners = vertex_points(&text).map_err(io)?;
+    checks.extend(solid_checks(
+        (id, &path),
+        &corners,
+        (pair, k),
+        tol::FILE_ROUNDING,
+    ));
     files.add(&path, text.into_bytes());
     Ok((path, counts))
+}
+
+/// Where the ray from the apex (axial position `apex`) at polar angle
+/// `gamma` meets the face cone through the crown `crown` at the face angle
+/// `face_angle`: (z, r) in the section frame.
+fn on_face(apex: f64, crown: [f64; 2], face_angle: f64, gamma: f64) -> [f64; 2] {
+    let (sa, ca) = face_angle.sin_cos();
+    let t = ((apex - crown[0]) * sa - crown[1] * ca) / (face_angle - gamma).sin();
+    [apex - t * gamma.cos(), t * gamma.sin()]
+}
+
+fn vertex(mesh: &mut Mesh, p: [f64; 3]) -> usize {
+    mesh.positions.push(p);
+    mesh.positions.len() - 1
+}
+
+/// Triangles of the strip between the rows `a` and `b` of equal length
+/// (a row's ends may be one vertex: a triangle there).
+fn strip(mesh: &mut Mesh, a: &[usize], b: &[usize]) {
+    for j in 0..a.len() - 1 {
+        let (p, q, r, s) = (a[j], a[j + 1], b[j + 1], b[j]);
+        if q != r {
+            mesh.triangles.push([p, q, r]);
+        }
+        if p != s {
+            mesh.triangles.push([p, r, s]);
+        }
+    }
+}
+
+/// One flank of one tooth (`sign` 1 left, -1 right, turned by `shift`):
+/// its heel vertices, toe vertices up to the tip at the toe, and its tip
+/// edge (on the face cone, from the tip at the toe to the tip at the heel).
+fn flank_vertices(
+    tooth: &Tooth,
+    cones: &Cones,
+    (sign, shift): (f64, f64),
+    mesh: &mut Mesh,
+) -> [Vec<usize>; 3] {
+    let (n, top) = (tooth.left.len(), tooth.toe_tip);
+    let at = |zr: [f64; 2], d: &Direction| point(zr, sign * d[1] + shift);
+    let heel: Vec<usize> = tooth
+        .left
+        .iter()
+        .map(|d| vertex(mesh, at(cones.heel(d[0]), d)))
+        .collect();
+    let toe: Vec<usize> = tooth.left[..=top]
+        .iter()
+        .map(|d| vertex(mesh, at(cones.toe(d[0]), d)))
+        .collect();
+    let mut edge = vec![toe[top]];
+    for d in &tooth.left[top + 1..n - 1] {
+        edge.push(vertex(mesh, at(cones.face(d[0]), d)));
+    }
+    edge.push(heel[n - 1]);
+    [heel, toe, edge]
+}
+
+/// The cones that bound the teeth, in the section frame.
+struct Cones {
+    apex: f64,
+    delta: f64,
+    face_angle: f64,
+    crown: [f64; 2],
+    toe: [f64; 2],
+}
+
+impl Cones {
+    fn heel(&self, gamma: f64) -> [f64; 2] {
+        on_cone(self.apex, self.delta, self.crown, gamma)
+    }
+    fn toe(&self, gamma: f64) -> [f64; 2] {
+        on_cone(self.apex, self.delta, self.toe, gamma)
+    }
+    fn face(&self, gamma: f64) -> [f64; 2] {
+        on_face(self.apex, self.crown, self.face_angle, gamma)
+    }
+}
+
+/// The teeth's surface between the back and front cones into `mesh`: the
+/// root lands and the flanks heel to toe, each flank cut by the face cone
+/// above the tip at the toe, and the tip lands on the face cone; returns
+/// the heel and toe profiles' vertices (increasing azimuth) and the first
+/// one's azimuth.
+fn teeth_surface(
+    tooth: &Tooth,
+    s: &BevelTeethSpec,
+    (apex, delta, face_angle): (f64, f64, f64),
+    section: &[[f64; 2]],
+    mesh: &mut Mesh,
+) -> (Vec<usize>, Vec<usize>, f64) {
+    let cones = Cones {
+        apex,
+        delta,
+        face_angle,
+        crown: section[0],
+        toe: section[1],
+    };
+    let pitch = 2.0 * PI / s.teeth as f64;
+    let (n, top) = (tooth.left.len(), tooth.toe_tip);
+    let (mut back, mut fore) = (Vec::new(), Vec::new());
+    // Heel-toe vertex pairs of the rays heel to toe, in profile order, and
+    // whether each is joined to the next by a face (not across a tip land).
+    let mut rays: Vec<(usize, usize, bool)> = Vec::new();
+    for k in 0..s.teeth {
+        let shift = pitch * k as f64;
+        let pair = |d: &Direction, sign: f64, mesh: &mut Mesh| {
+            let at = |zr: [f64; 2]| point(zr, sign * d[1] + shift);
+            (
+                vertex(mesh, at(cones.heel(d[0]))),
+                vertex(mesh, at(cones.toe(d[0]))),
+                true,
+            )
+        };
+        let below: Vec<_> = tooth.below.iter().map(|d| pair(d, 1.0, mesh)).collect();
+        let [lh, lt, le] = flank_vertices(tooth, &cones, (1.0, shift), mesh);
+        let [rh, rt, re] = flank_vertices(tooth, &cones, (-1.0, shift), mesh);
+        // Tip land rows from the toe to the heel, left to right.
+        let rows: Vec<Vec<usize>> = (top..n)
+            .map(|j| {
+                let gamma = tooth.left[j][0];
+                let zr = if j == top {
+                    cones.toe(gamma)
+                } else if j == n - 1 {
+                    cones.heel(gamma)
+                } else {
+                    cones.face(gamma)
+                };
+                let mut row = vec![le[j - top]];
+                for d in tooth.tip_arc(j, gamma) {
+                    row.push(vertex(mesh, point(zr, d[1] + shift)));
+                }
+                row.push(re[j - top]);
+                row
+            })
+            .collect();
+        for w in rows.windows(2) {
+            strip(mesh, &w[0], &w[1]);
+        }
+        for (h, e) in [(&lh, &le), (&rh, &re)] {
+            strip(mesh, &h[top..], e);
+        }
+        let radial = tooth
+            .radial
+            .then(|| pair(&tooth.below[tooth.below.len() - 1], -1.0, mesh));
+        let tip = |row: &[usize]| row[1..row.len() - 1].to_vec();
+        back.extend(below.iter().map(|p| p.0));
+        back.extend(&lh);
+        back.extend(tip(&rows[n - 1 - top]));
+        back.extend(rh.iter().rev());
+        fore.extend(below.iter().map(|p| p.1));
+        fore.extend(&lt);
+        fore.extend(tip(&rows[0]));
+        fore.extend(rt.iter().rev());
+        rays.extend(below);
+        rays.extend((0..=top).map(|j| (lh[j], lt[j], j < top)));
+        rays.extend((0..=top).rev().map(|j| (rh[j], rt[j], true)));
+        if let Some(p) = radial {
+            back.push(p.0);
+            fore.push(p.1);
+            rays.push(p);
+        }
+    }
+    for i in 0..rays.len() {
+        let (a, b) = (rays[i], rays[(i + 1) % rays.len()]);
+        if a.2 {
+            mesh.triangles.push([a.0, b.0, b.1]);
+            mesh.triangles.push([a.0, b.1, a.1]);
+        }
+    }
+    let az0 = tooth.below.first().map_or(tooth.left[0][1], |d| d[1]);
+    (back, fore, az0)
 }
 
 /// The toothed gear `k` of a pair as a closed, outward-oriented mesh, and
@@ -180,26 +371,15 @@ pub fn toothed_mesh(
     let [crown, toe, front, bore_front, bore_back, back_face, back_foot] = [
         section[0], section[1], section[2], section[3], section[4], section[5], section[6],
     ];
-    let spec = teeth_spec(g, pair, (module, alpha, k));
-    let loop_dirs: Vec<Direction> = profile(&spec)?;
+    let spec = teeth_spec(g, pair, &section, (module, alpha, k));
+    let tooth = Tooth::of(&spec)?;
     let (apex, delta) = (g.apex_to_crown, g.pitch_angle);
     let mut mesh = Mesh {
         positions: Vec::new(),
         triangles: Vec::new(),
     };
-    let add = |p: [f64; 3], mesh: &mut Mesh| {
-        mesh.positions.push(p);
-        mesh.positions.len() - 1
-    };
-    let az: Vec<f64> = loop_dirs.iter().map(|d| d[1]).collect();
-    let back: Vec<usize> = loop_dirs
-        .iter()
-        .map(|d| add(point(on_cone(apex, delta, crown, d[0]), d[1]), &mut mesh))
-        .collect();
-    let fore: Vec<usize> = loop_dirs
-        .iter()
-        .map(|d| add(point(on_cone(apex, delta, toe, d[0]), d[1]), &mut mesh))
-        .collect();
+    let cones = (apex, delta, g.face_angle);
+    let (back, fore, az0) = teeth_surface(&tooth, &spec, cones, &section, &mut mesh);
     // Rings of the blank's lower section, from the back cone's foot round
     // the back face and bore to the front cone's foot.
     let chain = [back_foot, back_face, bore_back, bore_front, front];
@@ -208,18 +388,12 @@ pub fn toothed_mesh(
         .map(|zr| {
             (0..SEGMENTS)
                 .map(|j| {
-                    let phi = az[0] + 2.0 * PI * (j as f64 + 0.5) / SEGMENTS as f64;
-                    add(point(*zr, phi), &mut mesh)
+                    let phi = az0 + 2.0 * PI * (j as f64 + 0.5) / SEGMENTS as f64;
+                    vertex(&mut mesh, point(*zr, phi))
                 })
                 .collect()
         })
         .collect();
-    let n = back.len();
-    for i in 0..n {
-        let j = (i + 1) % n;
-        mesh.triangles.push([back[i], back[j], fore[j]]);
-        mesh.triangles.push([back[i], fore[j], fore[i]]);
-    }
     let heel_face = cone_face(&mesh.positions, &back, &rings[0]);
     let toe_face = cone_face(&mesh.positions, &fore, &rings[chain.len() - 1]);
     mesh.triangles.extend(heel_face);
@@ -247,19 +421,117 @@ pub fn toothed_mesh(
     ))
 }
 
-/// Write `stl/<id>.stl` for the toothed gear, re-read it and check it
-/// closed, consistently oriented, and with a volume between the root-cut
-/// blank's and the blank's; return the path.
+/// How far the solid's corners `points` leave the blank's envelope, mm:
+/// the largest of the distances of their largest radius from the Gleason
+/// outside diameter's half and of their axial extent's ends from the
+/// blank's back face and toe (its half-section `section`).
+fn envelope_error(points: &[[f64; 3]], g: &BevelGear, section: &[[f64; 2]]) -> f64 {
+    let radius = points.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
+    let extent = |z: &mut dyn Iterator<Item = f64>| {
+        z.fold([f64::INFINITY, f64::NEG_INFINITY], |a, z| {
+            [a[0].min(z), a[1].max(z)]
+        })
+    };
+    let solid = extent(&mut points.iter().map(|p| p[2]));
+    let blank = extent(&mut section.iter().map(|p| p[0]));
+    (radius - 0.5 * g.outside_diameter)
+        .abs()
+        .max((solid[0] - blank[0]).abs())
+        .max((solid[1] - blank[1]).abs())
+}
+
+/// The tip-to-root clearance of gear `k`'s solid (corners `points`) with
+/// its mate at the heel and the toe half of the face, mm: the smallest,
+/// over the points, of the mate's root depth below the pitch element at
+/// the point's cone distance rho (rho tan of the mate's dedendum angle,
+/// from its root cone) less the point's height above the pitch element.
+fn clearances(points: &[[f64; 3]], pair: &BevelPair, k: usize) -> [f64; 2] {
+    let (g, mate) = (&pair.gears[k], &pair.gears[1 - k]);
+    let (s, c) = g.pitch_angle.sin_cos();
+    let depth = (mate.pitch_angle - mate.root_angle).tan();
+    let middle = pair.cone_distance - 0.5 * pair.face_width;
+    let mut least = [f64::INFINITY; 2];
+    for p in points {
+        let w = [p[2] - g.apex_to_crown, p[0].hypot(p[1])];
+        let (rho, height) = (-w[0] * c + w[1] * s, w[0] * s + w[1] * c);
+        let end = usize::from(rho < middle);
+        least[end] = least[end].min(rho * depth - height);
+    }
+    least
+}
+
+/// The envelope and clearance checks of gear `k`'s toothed solid (`what`:
+/// the file and its kind of corners) from its re-read corners `points`,
+/// within `within` mm.
+fn solid_checks(
+    (id, what): (&str, &str),
+    points: &[[f64; 3]],
+    (pair, k): (&BevelPair, usize),
+    within: f64,
+) -> [Check; 2] {
+    let g = &pair.gears[k];
+    let section = super::bevel::section(g, pair.face_width, pair.whole_depth, pair.cone_distance);
+    let [heel, toe] = clearances(points, pair, k);
+    let kind = if what.ends_with(".stl") {
+        "stl"
+    } else {
+        "step"
+    };
+    [
+        Check::at_most(
+            format!("{kind}-envelope-{id}"),
+            format!(
+                "{what}: largest radius against the outside diameter's half {:.4} mm and axial extent against the blank's back face and toe (largest distance)",
+                0.5 * g.outside_diameter
+            ),
+            envelope_error(points, g, &section),
+            within,
+            "mm",
+        ),
+        Check::at_most(
+            format!("{kind}-clearance-{id}"),
+            format!(
+                "{what}: tip-to-root clearance with the mate's root cone at the heel {heel:.4} mm and the toe {toe:.4} mm against the pair's {:.4} mm (largest distance)",
+                pair.clearance
+            ),
+            (heel - pair.clearance).abs().max((toe - pair.clearance).abs()),
+            within,
+            "mm",
+        ),
+    ]
+}
+
+/// Rounding of a re-read STL's corners (single precision: half a unit in
+/// the last place of the largest coordinate, twice for a radius from two
+/// coordinates), mm.
+fn stl_rounding(points: &[[f64; 3]]) -> f64 {
+    let largest = points.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
+    2.0 * f64::from(f32::EPSILON) * largest.max(1.0)
+}
+
+/// Write `stl/<id>.stl` for the toothed gear `k` of `pair`, re-read it
+/// and check it closed, consistently oriented, with a volume between the
+/// root-cut blank's and the blank's, within the blank's outside diameter
+/// and faces, and at the pair's clearance from the mate's root; return the
+/// path.
 pub fn write(
     id: &str,
     mesh: &Mesh,
-    (lower, upper): (f64, f64),
+    ((lower, upper), pair, k): ((f64, f64), &BevelPair, usize),
     files: &mut OutputSet,
     checks: &mut Vec<Check>,
 ) -> crate::error::Result<String> {
     let bytes = mesh.stl_bytes();
     let path = format!("stl/{id}.stl");
-    let findings = super::solids::reread_stl(&bytes, &path)?.check();
+    let reread = super::solids::reread_stl(&bytes, &path)?;
+    let within = stl_rounding(&reread.positions);
+    checks.extend(solid_checks(
+        (id, &path),
+        &reread.positions,
+        (pair, k),
+        within,
+    ));
+    let findings = reread.check();
     checks.push(Check::at_most(
         format!("stl-watertight-{id}"),
         format!(
@@ -294,15 +566,22 @@ mod tests {
     use crate::export::step_brep::edges_paired_in;
 
     /// A gear of `teeth` with its root `below` the base cone or above it,
-    /// and its section (the proportions of the blank's).
-    fn gear(teeth: u32, below: bool) -> (BevelTeethSpec, [[f64; 2]; 7], f64) {
+    /// its section (the proportions of the blank's: addendum m at the heel,
+    /// the face cone at the mate's dedendum angle), apex and face angle.
+    fn gear(teeth: u32, below: bool) -> (BevelTeethSpec, [[f64; 2]; 7], f64, f64) {
         let delta = 0.7f64;
         let re = 60.0;
         let m = 2.0 * re * delta.sin() / teeth as f64;
+        let b = re / 3.0;
+        let theta_a = (1.188 * m / re).atan();
+        let toe_height = m - b * theta_a.tan();
         let spec = BevelTeethSpec {
             teeth,
             pitch_angle: delta,
-            face_angle: delta + m / re,
+            tip_angles: [
+                delta + (m / re).atan(),
+                delta + (toe_height / (re - b)).atan(),
+            ],
             root_angle: delta - if below { 0.12 } else { 1.188 * m / re },
             pressure_angle: 20f64.to_radians(),
             thickness: PI * m / 2.0,
@@ -310,7 +589,6 @@ mod tests {
             flank_points: 48,
         };
         let apex = re * delta.cos();
-        let b = re / 3.0;
         let heel = |t: f64, depth: f64| {
             [
                 apex - t * delta.cos() - depth * delta.sin(),
@@ -318,7 +596,7 @@ mod tests {
             ]
         };
         let crown = heel(re, -m);
-        let toe = heel(re - b, -m * (re - b) / re);
+        let toe = heel(re - b, -toe_height);
         let front = heel(re - b, 3.0 * m * (re - b) / re);
         let back_foot = heel(re, 3.0 * m);
         let back = back_foot[0] - 5.0;
@@ -331,19 +609,19 @@ mod tests {
             [back, back_foot[1]],
             back_foot,
         ];
-        (spec, section, apex)
+        (spec, section, apex, delta + theta_a)
     }
 
     #[test]
     fn toothed_bevel_is_closed_with_flanks_on_the_spherical_involute() {
         for (teeth, below) in [(40, false), (13, true)] {
-            let (spec, section, apex) = gear(teeth, below);
+            let (spec, section, apex, face_angle) = gear(teeth, below);
             let flank = Flank::of(&spec);
             let g = ToothedBevel {
                 teeth,
                 flank: &flank,
                 root_angle: spec.root_angle,
-                face_angle: spec.face_angle,
+                face_angle,
                 pitch_angle: spec.pitch_angle,
                 apex,
                 section: &section,
@@ -394,14 +672,63 @@ mod tests {
     }
 
     #[test]
+    fn the_envelope_and_clearance_checks_see_a_tip_one_clearance_high() {
+        let spec = crate::gears::bevel::BevelSpec {
+            teeth: [16, 40],
+            module: 2.0,
+            pressure_angle: 20f64.to_radians(),
+            shaft_angle: 90f64.to_radians(),
+            face_width: None,
+        };
+        let pair = crate::gears::bevel::design(&spec).unwrap();
+        for k in 0..2 {
+            let (mesh, _, _) =
+                toothed_mesh(&pair.gears[k], &pair, (2.0, spec.pressure_angle, k)).unwrap();
+            let within = tol::NUMERIC_ROUTES_AGREE;
+            let checks = solid_checks(("t", "t.stl"), &mesh.positions, (&pair, k), within);
+            assert!(checks.iter().all(|c| c.pass), "{checks:?}");
+            // Every point on the tip land moved out by the clearance, normal
+            // to the pitch cone: the tip then touches the mate's root, its
+            // heel 0.188 m cos(delta) outside the outside diameter and its
+            // toe 0.188 m sin(delta) past the blank's toe.
+            let g = &pair.gears[k];
+            let (s, c) = g.pitch_angle.sin_cos();
+            let depth = (pair.gears[1 - k].pitch_angle - pair.gears[1 - k].root_angle).tan();
+            let lifted: Vec<[f64; 3]> = mesh
+                .positions
+                .iter()
+                .map(|p| {
+                    let r = p[0].hypot(p[1]);
+                    let w = [p[2] - g.apex_to_crown, r];
+                    let (rho, height) = (-w[0] * c + w[1] * s, w[0] * s + w[1] * c);
+                    if (rho * depth - height - pair.clearance).abs() > 1e-9 {
+                        return *p;
+                    }
+                    let scale = (r + pair.clearance * c) / r;
+                    [p[0] * scale, p[1] * scale, p[2] + pair.clearance * s]
+                })
+                .collect();
+            let checks = solid_checks(("t", "t.stl"), &lifted, (&pair, k), within);
+            assert!(checks.iter().all(|c| !c.pass), "{checks:?}");
+            let over = checks[0].value;
+            assert!((over - pair.clearance * c.max(s)).abs() < 1e-9, "{over}");
+            assert!(
+                (checks[1].value - pair.clearance).abs() < 1e-9,
+                "{:?}",
+                checks[1]
+            );
+        }
+    }
+
+    #[test]
     fn a_skipped_flank_search_never_changes_the_largest_distance() {
-        let (spec, section, apex) = gear(20, true);
+        let (spec, section, apex, face_angle) = gear(20, true);
         let flank = Flank::of(&spec);
         let g = ToothedBevel {
             teeth: 20,
             flank: &flank,
             root_angle: spec.root_angle,
-            face_angle: spec.face_angle,
+            face_angle,
             pitch_angle: spec.pitch_angle,
             apex,
             section: &section,

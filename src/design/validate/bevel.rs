@@ -36,11 +36,12 @@ pub(super) fn validate(
                 ))
             }
         };
-        if r.teeth.len() != 2 || r.teeth.iter().any(|&z| !(5..=400).contains(&z)) {
+        let counts = crate::design::limits::BEVEL_TEETH;
+        if r.teeth.len() != 2 || r.teeth.iter().any(|&z| !counts.contains(z)) {
             return Err(ctx.err(
                 &path("teeth"),
                 format!("{:?}", r.teeth),
-                "[pinion, gear] tooth counts, each in [5, 400]",
+                format!("[pinion, gear] tooth counts, each {}", counts.describe()),
             ));
         }
         let teeth = [r.teeth[0] as u32, r.teeth[1] as u32];

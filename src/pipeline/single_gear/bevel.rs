@@ -40,8 +40,11 @@ pub fn build(spec: &BevelSpec) -> std::result::Result<GearBuild, Result<Refusal>
     let mut files = OutputSet::default();
     let mut parts = Vec::new();
     let mut checks = Vec::new();
-    let refuse = |_: bool, found: String, allowed: &str| {
-        Error::input("--teeth", (0, 0), "--teeth", found, allowed)
+    // Teeth that cannot be cut name the teeth; a blank without room for
+    // its bore, the module (with the teeth it sets the blank's size).
+    let refuse = |teeth: bool, found: String, allowed: &str| {
+        let flag = if teeth { "--teeth" } else { "--module" };
+        Error::input(flag, (0, 0), flag, found, allowed)
     };
     for k in 0..2 {
         crate::pipeline::bevel::gear(
