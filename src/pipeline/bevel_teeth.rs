@@ -8,9 +8,8 @@
 //! Every flank is a cone through the pitch apex, so each quad between two
 //! profile rays (heel to toe, or heel to the face cone) is planar: the
 //! mesh is exact across the face and the only approximation is the
-//! profile's chords (48 flank points
-//! evenly spaced in roll^1.5, tip and root arcs to 1 um sagitta at the
-//! heel). The back and front cones are triangulated between the profile
+//! profile's chords (48 flank points evenly spaced in roll^1.5, tip and
+//! root arcs to 1 um sagitta at the heel). The back and front cones are triangulated between the profile
 //! and the cones' lower circles in their projection on the xy plane, the
 //! rest of the blank revolved at the same azimuths. The same gear as an
 //! exact STEP B-rep: `export::step_bevel`.
