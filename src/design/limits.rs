@@ -271,7 +271,7 @@ mod tests {
 
     #[test]
     fn the_bevel_shaft_angle_stops_at_the_crown_gear() {
-        // 16/40: the 40-tooth gear's cone reaches 89 deg at 112.5714 deg
+        // 16/40: the 40-tooth gear's cone reaches 89 deg at 112.5744 deg
         // (and 90 deg, a crown gear, at acos(-16 / 40) = 113.578 deg).
         let r = bevel_shaft_angle([16, 40]);
         assert!(r.contains(112.57) && !r.contains(112.58), "{r:?}");
@@ -279,7 +279,7 @@ mod tests {
             let d1 = sigma.sin().atan2(40.0 / 16.0 + sigma.cos());
             (sigma - d1).to_degrees()
         };
-        assert!((larger(112.5714_f64.to_radians()) - 89.0).abs() < 1e-3);
+        assert!((larger(112.5744_f64.to_radians()) - 89.0).abs() < 1e-3);
         assert!((larger(113.578_f64.to_radians()) - 90.0).abs() < 1e-3);
         // 25/50: a crown gear at 120 deg; refused from 118.99 deg on.
         assert!(!bevel_shaft_angle([25, 50]).contains(119.0));
