@@ -259,6 +259,10 @@ fn a_2ws_design_needs_no_rear_transfer_ratio() {
     // Without 4WS there is no rear transfer for a bevel pair to realise.
     let bevel = "[[gears.bevel]]\nid = \"rear-transfer\"           # front -> rear gearbox, 1:1\nratio_of = \"rear_transfer_ratio\"\nteeth = [20, 20]\nmodule_mm = 2.0\n";
     assert!(text.contains(bevel));
+    let refused = design_from(&text).expect_err("a rear-transfer bevel without 4WS");
+    let message = refused.to_string();
+    assert!(message.contains("gears.bevel[2].ratio_of"), "{message}");
+    assert!(message.contains("without 4WS"), "{message}");
     let text = text.replacen(bevel, "", 1);
     let design = design_from(&text).expect("a 2WS design without rear_transfer_ratio");
     assert_eq!(design.steering.unwrap().gearbox.rear_transfer_ratio, 1.0);

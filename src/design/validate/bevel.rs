@@ -3,7 +3,7 @@
 
 use super::{Ctx, Range, I, K};
 use crate::design::raw::RawBevel;
-use crate::design::{BevelDesign, SteeringSystem};
+use crate::design::{BevelDesign, Mode, SteeringSystem};
 use crate::error::Result;
 use crate::gears::bevel::{design, BevelSpec};
 
@@ -27,6 +27,13 @@ pub(super) fn validate(
         let ratio = match r.ratio_of.as_str() {
             "bevel_split_ratio" => g.bevel_split_ratio,
             "kingpin_bevel_ratio" => g.kingpin_bevel_ratio,
+            "rear_transfer_ratio" if !sys.requirements.modes.contains(&Mode::FourWheel) => {
+                return Err(ctx.err(
+                    &path("ratio_of"),
+                    "\"rear_transfer_ratio\" in a design without 4WS (no rear transfer)",
+                    "\"bevel_split_ratio\" or \"kingpin_bevel_ratio\" (or \"4ws\" in steering.modes)",
+                ))
+            }
             "rear_transfer_ratio" => g.rear_transfer_ratio,
             other => {
                 return Err(ctx.err(
