@@ -743,7 +743,7 @@ pub struct DxfContents {
 
 /// A LINE or ARC entity read back: from `a` to `b` with `bulge`.
 #[derive(Debug, Clone, Copy)]
-struct Piece {
+pub(super) struct Piece {
     a: [f64; 2],
     b: [f64; 2],
     bulge: f64,
@@ -929,7 +929,7 @@ fn check_numbers(name: &str, order: usize, layer: &str, entity: &EntityType) -> 
 
 /// What one entity contributes: a whole contour, a LINE/ARC piece to be
 /// chained with its layer's others, or nothing.
-enum EntityGeometry {
+pub(super) enum EntityGeometry {
     Contour {
         closed: bool,
         polyline: BulgePolyline,
@@ -966,31 +966,47 @@ fn entity_geometry(specific: &EntityType) -> EntityGeometry {
             true,
             BulgePolyline::circle([c.center.x, c.center.y], c.radius),
         ),
-        EntityType::Line(l) => EntityGeometry::Piece(Piece {
-            a: [l.p1.x, l.p1.y],
-            b: [l.p2.x, l.p2.y],
-            bulge: 0.0,
-            is_line: true,
-        }),
-        EntityType::Arc(arc) => {
-            let (c, r) = ([arc.center.x, arc.center.y], arc.radius);
-            let sweep = (arc.end_angle - arc.start_angle).rem_euclid(360.0);
-            let at = |deg: f64| {
-                let t = deg.to_radians();
-                [c[0] + r * t.cos(), c[1] + r * t.sin()]
-            };
-            if sweep == 0.0 {
-                contour(true, BulgePolyline::circle(c, r))
-            } else {
-                EntityGeometry::Piece(Piece {
-                    a: at(arc.start_angle),
-                    b: at(arc.end_angle),
-                    bulge: (sweep.to_radians() / 4.0).tan(),
-                    is_line: false,
-                })
-            }
-        }
+        EntityType::Line(l) => line_piece([l.p1.x, l.p1.y], [l.p2.x, l.p2.y]),
+        EntityType::Arc(arc) => arc_geometry(
+            [arc.center.x, arc.center.y],
+            arc.radius,
+            arc.start_angle,
+            arc.end_angle,
+        ),
         _ => EntityGeometry::Nothing,
+    }
+}
+
+/// A LINE from `p` to `q` as a piece.
+pub(super) fn line_piece(p: [f64; 2], q: [f64; 2]) -> EntityGeometry {
+    EntityGeometry::Piece(Piece {
+        a: p,
+        b: q,
+        bulge: 0.0,
+        is_line: true,
+    })
+}
+
+/// An ARC about `c` of radius `r` from `start` to `end` (degrees): a
+/// piece, or a full circle when the two angles are one.
+pub(super) fn arc_geometry(c: [f64; 2], r: f64, start: f64, end: f64) -> EntityGeometry {
+    let sweep = (end - start).rem_euclid(360.0);
+    let at = |deg: f64| {
+        let t = deg.to_radians();
+        [c[0] + r * t.cos(), c[1] + r * t.sin()]
+    };
+    if sweep == 0.0 {
+        EntityGeometry::Contour {
+            closed: true,
+            polyline: BulgePolyline::circle(c, r),
+        }
+    } else {
+        EntityGeometry::Piece(Piece {
+            a: at(start),
+            b: at(end),
+            bulge: (sweep.to_radians() / 4.0).tan(),
+            is_line: false,
+        })
     }
 }
 
@@ -1024,8 +1040,7 @@ fn chain_layers(
 
 /// Read a DXF file back (an independent parse of what was written).
 pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
-    let drawing =
-        Drawing::load(&mut std::io::Cursor::new(bytes)).map_err(|e| Error::io(name, e))?;
+    let drawing = load(bytes, name)?;
     // (order, contour) and, per layer, the LINE/ARC pieces with their order.
     let mut found: Vec<(usize, ReadPolyline)> = Vec::new();
     let mut layers: Vec<(String, Vec<(usize, Piece)>)> = Vec::new();
@@ -1048,11 +1063,27 @@ pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
             EntityGeometry::Nothing => {}
         }
     }
+    Ok(assemble(&drawing, found, layers))
+}
+
+/// The `dxf` crate's parse of `bytes` (file `name`).
+pub(super) fn load(bytes: &[u8], name: &str) -> Result<Drawing> {
+    Drawing::load(&mut std::io::Cursor::new(bytes)).map_err(|e| Error::io(name, e))
+}
+
+/// The contents of a file read as `drawing` (its header) whose entities
+/// gave the contours `found` ((order, contour)) and, per layer, the
+/// LINE/ARC pieces `layers` (with their order).
+pub(super) fn assemble(
+    drawing: &Drawing,
+    mut found: Vec<(usize, ReadPolyline)>,
+    layers: Vec<(String, Vec<(usize, Piece)>)>,
+) -> DxfContents {
     let lines = chain_layers(layers, &mut found);
     found.sort_by_key(|(order, _)| *order);
     let xy = |p: &Point| [p.x, p.y];
     let h = &drawing.header;
-    Ok(DxfContents {
+    DxfContents {
         r2000: h.version == AcadVersion::R2000,
         r12: h.version == AcadVersion::R12,
         millimetres: h.default_drawing_units == Units::Millimeters,
@@ -1064,5 +1095,5 @@ pub fn read(bytes: &[u8], name: &str) -> Result<DxfContents> {
         text_size: h.default_text_height,
         polylines: found.into_iter().map(|(_, p)| p).collect(),
         lines,
-    })
+    }
 }

@@ -6,6 +6,7 @@
 
 pub mod cap_flip;
 pub mod dxf;
+pub mod dxf_reread;
 pub mod dxf_text;
 pub mod json;
 pub mod sha256;

@@ -6,7 +6,8 @@
 
 use crate::design::{BevelDesign, Design, Step};
 use crate::error::Result;
-use crate::export::dxf::{self, DxfDocument};
+use crate::export::dxf::DxfDocument;
+use crate::export::dxf_reread::reread;
 use crate::export::OutputSet;
 use crate::gears::bevel::BevelGear;
 use crate::geometry::arcfit::BulgePolyline;
@@ -257,7 +258,7 @@ fn blank_drawing(b: &BevelDesign, g: &BevelGear, points: &[[f64; 2]]) -> DxfDocu
 /// The check that the half-section re-read from the drawing `bytes`
 /// (written to `path`) is `points`.
 fn section_check(bytes: &[u8], path: &str, id: &str, points: &[[f64; 2]]) -> Result<Check> {
-    let read = dxf::read(bytes, path)?;
+    let read = reread(bytes, path)?;
     let sections: Vec<_> = read
         .polylines
         .iter()

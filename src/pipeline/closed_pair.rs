@@ -18,7 +18,6 @@ use crate::math::spline_fit::{self, PeriodicFit};
 use crate::math::tol;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::gear_dxf::{gear_document, r12_copy};
-use crate::pipeline::mesh_check::outline_of;
 use crate::pipeline::Part;
 
 /// A generated, written and verified closed pair.
@@ -323,7 +322,7 @@ fn drawing(
     gear_document(gear, (pitch, true), 0.0, &mut doc, centre_size);
     let bytes = doc.to_bytes()?;
     let path = format!("{dxf_dir}{prefix}{name}.dxf");
-    let outline = outline_of(&bytes, &path)?;
+    let outline = crate::pipeline::planetary::reread_outline(&bytes, &path)?;
     // The written outline against the generated one, segment by segment.
     let deviation = crate::geometry::arcfit::matched_deviation(&gear.outline, &outline, true, 16);
     let mut files = OutputSet::default();

@@ -3,7 +3,8 @@
 //! old CAM, re-read and checked.
 
 use crate::error::Result;
-use crate::export::dxf::{self, DxfDocument};
+use crate::export::dxf::DxfDocument;
+use crate::export::dxf_reread::reread;
 use crate::export::OutputSet;
 use crate::gears::noncircular::outline::SectorGear;
 use crate::geometry::arcfit::BulgePolyline;
@@ -47,7 +48,7 @@ pub(crate) fn r12_copy(
     gear_document(gear, (pitch, pitch_closed), 0.0, &mut old, centre_size);
     let bytes = old.to_bytes()?;
     let path = format!("dxf-r12/{id}.dxf");
-    let read = dxf::read(&bytes, &path)?;
+    let read = reread(&bytes, &path)?;
     let on = |layer: &str, closed: bool| {
         read.polylines
             .iter()

@@ -171,7 +171,7 @@ fn sector_gear(
     gear_document(gear, (pitch, false), 0.0, &mut doc, 0.05 * a);
     gear_document(gear, (pitch, false), dx, assembly, 0.05 * a);
     let bytes = doc.to_bytes()?;
-    let read = dxf::read(&bytes, &path)?;
+    let read = crate::export::dxf_reread::reread(&bytes, &path)?;
     let on = |layer: &str| {
         read.polylines
             .iter()

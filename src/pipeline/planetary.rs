@@ -7,7 +7,8 @@
 use super::{Solids, Stage};
 use crate::design::{Design, PlanetaryDesign, Step};
 use crate::error::{Error, Result};
-use crate::export::dxf::{self, DxfDocument};
+use crate::export::dxf::DxfDocument;
+use crate::export::dxf_reread::reread;
 use crate::export::OutputSet;
 use crate::gears::involute::inv;
 use crate::gears::noncircular::outline::BodySpec;
@@ -146,7 +147,7 @@ pub(crate) fn round_gear_dxf(
 
 /// The closed OUTLINE polyline of a gear drawing, re-read from its bytes.
 pub(crate) fn reread_outline(bytes: &[u8], path: &str) -> Result<BulgePolyline> {
-    let read = dxf::read(bytes, path)?;
+    let read = reread(bytes, path)?;
     read.polylines
         .into_iter()
         .find(|q| q.layer == "OUTLINE" && q.closed)
@@ -188,7 +189,7 @@ fn carrier(
     }
     doc.centre_mark("CENTER", [0.0, 0.0], 0.1 * a);
     let bytes = doc.to_bytes()?;
-    let read = dxf::read(&bytes, &path)?;
+    let read = reread(&bytes, &path)?;
     let found: Vec<[f64; 2]> = read
         .polylines
         .iter()

@@ -380,31 +380,52 @@ fn make(
         Err(refusal) => return Ok(Err(refusal)),
     };
     let a = pair.center_distance;
-    let mut files = OutputSet::default();
-    let mut checks = Vec::new();
     let path = format!("dxf/{ID}.dxf");
     let hole = (p.bore > 0.0).then(|| BulgePolyline::circle([0.0, 0.0], 0.5 * p.bore).reversed());
-    let others: Vec<(&str, &BulgePolyline)> = hole.iter().map(|h| ("BORE", h)).collect();
-    let (bytes, outline) = gear_drawing(&path, &pair.drive.outline, &others, gear.r, p.tolerance)?;
-    checks.extend(outline_checks(p, gear, &path, &outline));
     let roll_spec = PairSpec {
         normal_backlash: roll_backlash,
         center_distance: a,
         ..spec.clone()
     };
-    let v = roll(
-        &roll_spec,
-        (z, zm),
-        &outline,
-        (&pair, mate_pair.as_ref().unwrap_or(&pair)),
+    // The drawing, its checks and the roll need the re-read outline; the
+    // solids only the generated one: both made side by side.
+    let (drawn, solids) = rayon::join(
+        || -> Result<_> {
+            let others: Vec<(&str, &BulgePolyline)> = hole.iter().map(|h| ("BORE", h)).collect();
+            let (bytes, outline) =
+                gear_drawing(&path, &pair.drive.outline, &others, gear.r, p.tolerance)?;
+            let mut checks = outline_checks(p, gear, &path, &outline);
+            let v = roll(
+                &roll_spec,
+                (z, zm),
+                &outline,
+                (&pair, mate_pair.as_ref().unwrap_or(&pair)),
+            );
+            checks.extend(rolled_checks(
+                &v,
+                &roll_spec,
+                &format!("{ID} ({z} teeth) with its mate ({zm} teeth)"),
+                "two pitches",
+                &|kind| format!("{kind}-{ID}"),
+            ));
+            Ok((bytes, checks, v))
+        },
+        || -> Result<_> {
+            let holes: Vec<&BulgePolyline> = hole.iter().collect();
+            let (mut files, mut checks) = (OutputSet::default(), Vec::new());
+            let solid_files = Solids::Make.extruded(
+                ID,
+                &pair.drive.outline,
+                &holes,
+                p.face_width,
+                &mut files,
+                &mut checks,
+            )?;
+            Ok((files, checks, solid_files))
+        },
     );
-    checks.extend(rolled_checks(
-        &v,
-        &roll_spec,
-        &format!("{ID} ({z} teeth) with its mate ({zm} teeth)"),
-        "two pitches",
-        &|kind| format!("{kind}-{ID}"),
-    ));
+    let (bytes, mut checks, v) = drawn?;
+    let (mut files, solid_checks, solid_files) = solids?;
     let contact = contact_ratios(p, gear, mate, a);
     checks.push(Check::at_least(
         format!("contact-ratio-rack-{ID}"),
@@ -413,15 +434,7 @@ fn make(
         MIN_CONTACT_RATIO,
         "",
     ));
-    let holes: Vec<&BulgePolyline> = hole.iter().collect();
-    let solid_files = Solids::Make.extruded(
-        ID,
-        &pair.drive.outline,
-        &holes,
-        p.face_width,
-        &mut files,
-        &mut checks,
-    )?;
+    checks.extend(solid_checks);
     files.add(&path, bytes);
     let own = own_checks(&checks, ID);
     let (json, md) = data_sheet(p, gear, &pair, &v, contact, &own);
