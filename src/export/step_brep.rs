@@ -14,6 +14,8 @@
 use super::step::SCHEMA;
 use super::step_fit::{fit, Run, Spline, DEGREE};
 use crate::geometry::arcfit::{arc_centre, BulgePolyline};
+use crate::math::tol;
+use rustc_hash::FxHashMap as HashMap;
 use std::fmt::Write;
 
 /// Tangent turn (rad) above which two segments of a contour meet at a
@@ -467,8 +469,15 @@ pub fn prism(
     // Per contour, the bottom and top edges in order (for the end faces).
     let mut bottoms: Vec<Vec<usize>> = Vec::new();
     let mut tops: Vec<Vec<usize>> = Vec::new();
+    let mut fitted = Fitted::default();
     for contour in std::iter::once(outline).chain(holes.iter().copied()) {
-        let (bottom, top) = contour_sides(&mut e, contour, thickness, &mut counts, &mut faces)?;
+        let (bottom, top) = contour_sides(
+            &mut e,
+            contour,
+            thickness,
+            (&mut counts, &mut fitted),
+            &mut faces,
+        )?;
         bottoms.push(bottom);
         tops.push(top);
     }
@@ -511,7 +520,7 @@ fn contour_sides(
     e: &mut Entities,
     contour: &BulgePolyline,
     thickness: f64,
-    counts: &mut FaceCounts,
+    (counts, fitted): (&mut FaceCounts, &mut Fitted),
     faces: &mut Vec<usize>,
 ) -> Result<(Vec<usize>, Vec<usize>), String> {
     let n = contour.points.len();
@@ -573,7 +582,9 @@ fn contour_sides(
             }
             Side::Spline => {
                 counts.splines += 1;
-                spline_side(e, &run_segments, &ends, thickness, counts)?
+                let (spline, deviation) = fitted.spline(&run_segments)?;
+                counts.spline_deviation = counts.spline_deviation.max(deviation);
+                spline_side(e, &spline, &ends, thickness)
             }
         };
         let mut side: Vec<(usize, bool)> = edges_low.iter().map(|&x| (x, true)).collect();
@@ -635,29 +646,85 @@ fn cylinder_side(
     }
 }
 
-/// Any other smooth run: one B-spline surface fitted to `run_segments`
-/// (its largest deviation into `counts`), bounded by B-spline edges of at
-/// most EDGE_SPANS knot spans each.
-fn spline_side(
-    e: &mut Entities,
-    run_segments: &[Segment],
-    ends: &RunEnds,
-    thickness: f64,
-    counts: &mut FaceCounts,
-) -> Result<SideFace, String> {
-    let run = Run::new(
-        &run_segments
-            .iter()
-            .map(|s| (s.a, s.b, s.bulge))
-            .collect::<Vec<_>>(),
-    );
-    let (spline, deviation) = fit(&run, SPLINE_TOLERANCE)?;
-    counts.spline_deviation = counts.spline_deviation.max(deviation);
+/// The splines of a prism's runs fitted so far, by the bulges of their
+/// segments, to turn one onto a run that is its copy turned about the
+/// origin (a round gear's teeth) instead of fitting that run again.
+#[derive(Default)]
+struct Fitted {
+    by_bulges: HashMap<Vec<u64>, usize>,
+    runs: Vec<(Vec<Segment>, Spline, f64)>,
+}
+
+impl Fitted {
+    /// The spline of `run` within [`SPLINE_TOLERANCE`] and its largest
+    /// distance from the run, mm: a fitted run's spline turned onto `run`
+    /// when `run` has the same bulges and every segment end of that run,
+    /// turned, lies within [`tol::SAME_POINT`] (the largest such gap d) of
+    /// `run`'s, else fitted (and its deviation measured) anew.
+    ///
+    /// A segment with bulge |b| <= 1 is the image of one arc of unit chord
+    /// under z -> a + (b - a) w with |w| <= 1, so two segments of the same
+    /// bulge whose ends are at most d apart are at most 3 d apart anywhere:
+    /// the turned spline is within the fitted one's deviation plus 3 d.
+    fn spline(&mut self, run: &[Segment]) -> Result<(Spline, f64), String> {
+        let key: Vec<u64> = run.iter().map(|s| s.bulge.to_bits()).collect();
+        if let Some(turned) = self
+            .by_bulges
+            .get(&key)
+            .and_then(|&k| turned_onto(&self.runs[k], run))
+        {
+            return Ok(turned);
+        }
+        let segments: Vec<([f64; 2], [f64; 2], f64)> =
+            run.iter().map(|s| (s.a, s.b, s.bulge)).collect();
+        let (spline, deviation) = fit(&Run::new(&segments), SPLINE_TOLERANCE)?;
+        self.by_bulges.entry(key).or_insert(self.runs.len());
+        self.runs.push((run.to_vec(), spline.clone(), deviation));
+        Ok((spline, deviation))
+    }
+}
+
+/// The fitted `(segments, spline, deviation)` turned about the origin onto
+/// `run` (same bulges), with its deviation bound (see [`Fitted::spline`]);
+/// `None` when `run` is no turned copy of `segments` within
+/// [`tol::SAME_POINT`].
+fn turned_onto(
+    (segments, spline, deviation): &(Vec<Segment>, Spline, f64),
+    run: &[Segment],
+) -> Option<(Spline, f64)> {
+    let (from, to) = (segments[0].a, run[0].a);
+    let angle = (from[0] * to[1] - from[1] * to[0]).atan2(from[0] * to[0] + from[1] * to[1]);
+    let (sin, cos) = angle.sin_cos();
+    let turn = |p: [f64; 2]| [cos * p[0] - sin * p[1], sin * p[0] + cos * p[1]];
+    let gap = |p: [f64; 2], q: [f64; 2]| {
+        let t = turn(p);
+        (t[0] - q[0]).hypot(t[1] - q[1])
+    };
+    let mut largest: f64 = 0.0;
+    for (s, r) in segments.iter().zip(run) {
+        if s.bulge.abs() > 1.0 {
+            return None;
+        }
+        largest = largest.max(gap(s.a, r.a)).max(gap(s.b, r.b));
+        if largest.is_nan() || largest > tol::SAME_POINT {
+            return None;
+        }
+    }
+    let turned = Spline {
+        knots: spline.knots.clone(),
+        points: spline.points.iter().map(|&p| turn(p)).collect(),
+    };
+    Some((turned, deviation + 3.0 * largest))
+}
+
+/// Any other smooth run: one B-spline surface of `spline`, bounded by
+/// B-spline edges of at most EDGE_SPANS knot spans each.
+fn spline_side(e: &mut Entities, spline: &Spline, ends: &RunEnds, thickness: f64) -> SideFace {
     let rows = [
-        e.spline_points(&spline, 0.0),
-        e.spline_points(&spline, thickness),
+        e.spline_points(spline, 0.0),
+        e.spline_points(spline, thickness),
     ];
-    let surface = e.spline_surface(&spline, &rows, thickness);
+    let surface = e.spline_surface(spline, &rows, thickness);
     // The bottom and top edges of the run, each a piece of
     // EDGE_SPANS knot spans at most (a reader's quadrature
     // per edge then sees a few spans only).
@@ -683,8 +750,8 @@ fn spline_side(
         };
         let (c0, c1) = if count == 1 {
             (
-                e.spline_curve(&spline, &rows[0]),
-                e.spline_curve(&spline, &rows[1]),
+                e.spline_curve(spline, &rows[0]),
+                e.spline_curve(spline, &rows[1]),
             )
         } else {
             let piece = spline.piece(w[0], w[1]);
@@ -698,12 +765,12 @@ fn spline_side(
     }
     // The surface's normal (along z, then along the curve)
     // points into the material.
-    Ok(SideFace {
+    SideFace {
         low: lows.iter().map(|&(edge, _)| edge).collect(),
         high: highs.iter().map(|&(edge, _)| edge).collect(),
         surface,
         same_sense: false,
-    })
+    }
 }
 
 /// STEP text of the solid of revolution about z of the closed polygon
@@ -1041,6 +1108,69 @@ mod tests {
                     .fold(0.0, f64::max)
             })
             .fold(0.0, f64::max)
+    }
+
+    /// A closed contour of `z` copies of one period of r = 10 + |sin(z t /
+    /// 2)| (a corner between periods), each period's arcs turned from the
+    /// first's.
+    fn lobed(z: usize) -> BulgePolyline {
+        let period = 2.0 * std::f64::consts::PI / z as f64;
+        let point = |t: f64| {
+            let r = 10.0 + (0.5 * z as f64 * t).sin().abs();
+            [r * t.cos(), r * t.sin()]
+        };
+        let one = crate::geometry::arcfit::fit(&point, 0.0, period, &[], 1e-5);
+        let n = one.points.len() - 1;
+        let mut out = BulgePolyline::default();
+        for k in 0..z {
+            let (sin, cos) = (k as f64 * period).sin_cos();
+            for i in 0..n {
+                let p = one.points[i];
+                out.points
+                    .push([cos * p[0] - sin * p[1], sin * p[0] + cos * p[1]]);
+                out.bulges.push(one.bulges[i]);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn a_turned_copy_of_a_fitted_run_takes_its_spline_turned_within_the_bound() {
+        let z = 12;
+        let outline = lobed(z);
+        let (text, counts) = prism("l", &outline, &[], 2.0, &Frame::IDENTITY).unwrap();
+        assert!(edges_paired_in(&text));
+        assert_eq!(counts.splines, z);
+        assert!(counts.spline_deviation <= 0.5 * SPLINE_TOLERANCE + 1e-8);
+        // Each run's turned spline measured against that run's own arcs.
+        let n = outline.points.len();
+        let segments: Vec<Segment> = (0..n)
+            .map(|i| Segment {
+                a: outline.points[i],
+                b: outline.points[(i + 1) % n],
+                bulge: outline.bulges[i],
+            })
+            .collect();
+        let runs = runs(&segments);
+        assert_eq!(runs.len(), z);
+        let mut fitted = Fitted::default();
+        for (k, run) in runs.iter().enumerate() {
+            let run: Vec<Segment> = run.iter().map(|&i| segments[i]).collect();
+            let (spline, bound) = fitted.spline(&run).unwrap();
+            let arcs: Vec<_> = run.iter().map(|s| (s.a, s.b, s.bulge)).collect();
+            let measured = super::super::step_fit::span_deviations(&spline, &Run::new(&arcs), 12)
+                .into_iter()
+                .fold(0.0, f64::max);
+            assert!(measured <= bound + 1e-12, "run {k}: {measured} > {bound}");
+        }
+        assert_eq!(fitted.runs.len(), 1, "one fit, the other runs turned");
+        // A copy with one end 1 um off is fitted anew.
+        let mut moved: Vec<Segment> = runs[3].iter().map(|&i| segments[i]).collect();
+        moved[2].b[0] += 1e-3;
+        moved[3].a[0] += 1e-3;
+        assert!(turned_onto(&fitted.runs[0], &moved).is_none());
+        fitted.spline(&moved).unwrap();
+        assert_eq!(fitted.runs.len(), 2);
     }
 
     #[test]
