@@ -8,7 +8,7 @@ use super::pitch::pitch_points;
 use super::teeth::{Generator, Thinning, ToothFigures};
 use crate::gears::noncircular::PairSpec;
 use crate::gears::rack::BasicRack;
-use crate::gears::transmission::Transmission;
+use crate::gears::transmission::{ConstantRatio, Transmission};
 use crate::geometry::arcfit::{self, BulgePolyline};
 use crate::math::jet::variable;
 use crate::math::tol;
@@ -128,26 +128,24 @@ fn variants(
     Ok((real, forward, back))
 }
 
-/// Reject a pitch curve that is concave anywhere on [s_from, s_to]
-/// (sampled at `samples` + 1 points): a rack cannot cut it.
+/// Reject a pitch curve (of gear `gear`) that is concave anywhere on
+/// [s_from, s_to] (sampled at `samples` + 1 points): a rack cannot cut it.
 fn check_convex(
-    curves: &[ArcLengthCurve<'_>],
-    names: [&'static str; 2],
+    curve: &ArcLengthCurve<'_>,
+    gear: &'static str,
     s_from: f64,
     s_to: f64,
     samples: usize,
 ) -> Result<(), PairError> {
-    for (curve, gear) in curves.iter().zip(names) {
-        for i in 0..=samples {
-            let s = s_from + (s_to - s_from) * i as f64 / samples as f64;
-            let k = curve.frame(s).curvature;
-            if k <= 0.0 {
-                return Err(PairError::Concave {
-                    gear,
-                    arc: s,
-                    rho: 1.0 / k,
-                });
-            }
+    for i in 0..=samples {
+        let s = s_from + (s_to - s_from) * i as f64 / samples as f64;
+        let k = curve.frame(s).curvature;
+        if k <= 0.0 {
+            return Err(PairError::Concave {
+                gear,
+                arc: s,
+                rho: 1.0 / k,
+            });
         }
     }
     Ok(())
@@ -220,13 +218,9 @@ pub fn generate(
         curves[0].arc_at(theta_hi) + p.extension_pitches * pitch,
     );
     // Convexity over the toothed range (plus a pitch each side).
-    check_convex(
-        &curves,
-        ["drive", "driven"],
-        s_lo - pitch,
-        s_hi + pitch,
-        400,
-    )?;
+    for (curve, gear) in curves.iter().zip(["drive", "driven"]) {
+        check_convex(curve, gear, s_lo - pitch, s_hi + pitch, 400)?;
+    }
     let generator = |index: usize, thinning: Thinning| {
         let m = members[index];
         Generator::new(&curves[index], rack, m.2, thinning)
@@ -417,6 +411,18 @@ pub fn spur_pair(
     shifts: [f64; 2],
     bodies: [BodySpec; 2],
 ) -> Result<ClosedPair, PairError> {
+    let (law, p, spans) = spur_law(p, teeth, shifts)?;
+    closed_gears(&law, &p, teeth, spans, shifts, bodies, true)
+}
+
+/// The constant-ratio law of a spur pair, its settings at the standard
+/// centre distance and both gears' half turns in drive radians; refused
+/// unless the shifts sum to zero.
+fn spur_law(
+    p: &PairSpec,
+    teeth: [usize; 2],
+    shifts: [f64; 2],
+) -> Result<(ConstantRatio, PairSpec, [f64; 2]), PairError> {
     if (shifts[0] + shifts[1]).abs() > tol::LENGTH_ROUNDING {
         return Err(PairError::Geometry(format!(
             "profile shifts {shifts:?} do not sum to zero (only S0 pairs are generated)"
@@ -428,9 +434,68 @@ pub fn spur_pair(
         center_distance: a,
         ..p.clone()
     };
-    let law = crate::gears::transmission::ConstantRatio(teeth[0] as f64 / teeth[1] as f64);
+    let law = ConstantRatio(teeth[0] as f64 / teeth[1] as f64);
     let driven_span = PI * teeth[1] as f64 / teeth[0] as f64;
-    closed_gears(&law, &p, teeth, [PI, driven_span], shifts, bodies, true)
+    Ok((law, p, [PI, driven_span]))
+}
+
+/// One gear of a round spur pair: as made (thinned for the backlash) and
+/// its two exact-flank outlines.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpurMember {
+    /// Standard centre distance m (z1 + z2) / 2, mm.
+    pub center_distance: f64,
+    /// The gear.
+    pub gear: SectorGear,
+    /// Its outlines in the pair's (drive side, coast side) exact-flank
+    /// variants (`exact_forward` and `exact_back` of [`spur_pair`]).
+    pub exact: Outlines,
+}
+
+/// Gear `member` (0 the drive, 1 the driven) of [`spur_pair`]`(p, teeth,
+/// shifts, bodies)`, with its exact-flank variants, the same to the bit,
+/// without cutting the other.
+pub fn spur_member(
+    p: &PairSpec,
+    teeth: [usize; 2],
+    shifts: [f64; 2],
+    bodies: [BodySpec; 2],
+    member: usize,
+) -> Result<SpurMember, PairError> {
+    let (law, p, spans) = spur_law(p, teeth, shifts)?;
+    let cutting = Cutting::new(&law, &p, (teeth, spans), [member == 0, member == 1])?;
+    let each = p.normal_backlash / (4.0 * p.pressure_angle.cos());
+    let thinning = |plus: f64, minus: f64| Thinning {
+        plus_flank: plus,
+        minus_flank: minus,
+    };
+    // The drive's +s flanks meet the driven's -s flanks on the drive side.
+    let (forward, back) = if member == 0 {
+        (thinning(0.0, 2.0 * each), thinning(2.0 * each, 0.0))
+    } else {
+        (thinning(2.0 * each, 0.0), thinning(0.0, 2.0 * each))
+    };
+    let jobs = [
+        (thinning(each, each), true),
+        (forward, false),
+        (back, false),
+    ];
+    let made: Vec<Result<SectorGear, PairError>> = jobs
+        .par_iter()
+        .map(|(thinning, figures)| {
+            cutting.gear(member, *thinning, *figures, (teeth, shifts, &bodies), true)
+        })
+        .collect();
+    let [gear, forward, back]: [SectorGear; 3] = made
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?
+        .try_into()
+        .map_err(|_| PairError::Geometry("three variants expected".to_string()))?;
+    Ok(SpurMember {
+        center_distance: p.center_distance,
+        gear,
+        exact: (forward.outline, back.outline),
+    })
 }
 
 /// Share of a pair's transmission-error limit that one flank's arc-fit
@@ -487,48 +552,21 @@ fn closed_gears(
     bodies: [BodySpec; 2],
     round: bool,
 ) -> Result<ClosedPair, PairError> {
-    let a = p.center_distance;
-    let rack = rack_of(p);
-    let margin = 1.0;
-    let members = [
-        (Member::Drive, "drive", true),
-        (Member::Driven, "driven", false),
-    ];
-    let curves: Vec<ArcLengthCurve<'_>> = members
-        .par_iter()
-        .zip(spans)
-        .map(|(m, span)| ArcLengthCurve::new(law, a, m.0, -span - margin, span + margin))
-        .collect();
-    let periods = teeth.map(|z| z as f64 * rack.pitch());
-    let half = periods[0].min(periods[1]) / 2.0;
-    check_convex(&curves, ["drive", "driven"], -half, half, 800)?;
+    let cutting = Cutting::new(law, p, (teeth, spans), [true, true])?;
     let each = p.normal_backlash / (4.0 * p.pressure_angle.cos());
     let make = |index: usize, thinning: Thinning, figures: bool| {
-        let m = members[index];
-        let generator = Generator::new(&curves[index], rack, m.2, thinning)
-            .map_err(PairError::Geometry)?
-            .shifted(shifts[index] * p.module);
-        let gear = closed(
-            &generator,
-            (periods[index], teeth[index]),
-            &bodies[index],
-            p.outline_tolerance,
-            figures,
-            round,
-        )
-        .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))?;
-        check_teeth(&gear.teeth, m.1, p)?;
-        Ok(gear)
+        cutting.gear(index, thinning, figures, (teeth, shifts, &bodies), round)
     };
     let ((drive, driven), exact_forward, exact_back) = variants(&make, each)?;
     let fit = |i: usize| {
-        let point = |s: f64| curves[i].frame(s).p;
-        let half = periods[i] / 2.0;
+        let curve = cutting.curves[i].as_ref().expect("both pitch curves");
+        let point = |s: f64| curve.frame(s).p;
+        let half = cutting.periods[i] / 2.0;
         // The end is the start one period on: close the curve there.
         arcfit::fit(&point, -half, half, &[0.0], p.outline_tolerance).close()
     };
     Ok(ClosedPair {
-        center_distance: a,
+        center_distance: p.center_distance,
         drive,
         driven,
         pitch: (fit(0), fit(1)),
@@ -537,10 +575,114 @@ fn closed_gears(
     })
 }
 
+/// The pitch curves of a closed pair's gears (those asked for), checked
+/// convex, and what cutting either gear needs.
+struct Cutting<'a> {
+    p: &'a PairSpec,
+    rack: BasicRack,
+    curves: Vec<Option<ArcLengthCurve<'a>>>,
+    periods: [f64; 2],
+}
+
+/// The gears of a pair: (drive, name, whether the +s side is the drive).
+const MEMBERS: [(Member, &str, bool); 2] = [
+    (Member::Drive, "drive", true),
+    (Member::Driven, "driven", false),
+];
+
+impl<'a> Cutting<'a> {
+    /// The pitch curves of gears `wanted` of `teeth` teeth over drive angles
+    /// +-`spans` (see [`closed_gears`]), each checked convex.
+    fn new(
+        law: &'a dyn Transmission,
+        p: &'a PairSpec,
+        (teeth, spans): ([usize; 2], [f64; 2]),
+        wanted: [bool; 2],
+    ) -> Result<Self, PairError> {
+        let a = p.center_distance;
+        let rack = rack_of(p);
+        let margin = 1.0;
+        let curves: Vec<Option<ArcLengthCurve<'a>>> = MEMBERS
+            .par_iter()
+            .zip(spans)
+            .zip(wanted)
+            .map(|((m, span), wanted)| {
+                wanted.then(|| ArcLengthCurve::new(law, a, m.0, -span - margin, span + margin))
+            })
+            .collect();
+        let periods = teeth.map(|z| z as f64 * rack.pitch());
+        let half = periods[0].min(periods[1]) / 2.0;
+        for (curve, m) in curves.iter().zip(MEMBERS) {
+            if let Some(curve) = curve {
+                check_convex(curve, m.1, -half, half, 800)?;
+            }
+        }
+        Ok(Cutting {
+            p,
+            rack,
+            curves,
+            periods,
+        })
+    }
+
+    /// Gear `index` cut with `thinning` (its tooth table when `figures`),
+    /// all round: `teeth`, `shifts` and `bodies` of the pair.
+    fn gear(
+        &self,
+        index: usize,
+        thinning: Thinning,
+        figures: bool,
+        (teeth, shifts, bodies): ([usize; 2], [f64; 2], &[BodySpec; 2]),
+        round: bool,
+    ) -> Result<SectorGear, PairError> {
+        let (p, m) = (self.p, MEMBERS[index]);
+        let curve = self.curves[index]
+            .as_ref()
+            .ok_or_else(|| PairError::Geometry(format!("no {} pitch curve", m.1)))?;
+        let generator = Generator::new(curve, self.rack, m.2, thinning)
+            .map_err(PairError::Geometry)?
+            .shifted(shifts[index] * p.module);
+        let gear = closed(
+            &generator,
+            (self.periods[index], teeth[index]),
+            &bodies[index],
+            p.outline_tolerance,
+            figures,
+            round,
+        )
+        .map_err(|e| PairError::Geometry(format!("{} gear: {e}", m.1)))?;
+        check_teeth(&gear.teeth, m.1, p)?;
+        Ok(gear)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn a_spur_member_is_its_pairs_gear_to_the_bit() {
+        let mut p = PairSpec::with_defaults(0.0, 2.0);
+        p.normal_backlash = 0.06;
+        let body = BodySpec {
+            body_radius: 0.0,
+            bore_radius: 3.0,
+            key_width: 0.0,
+            key_depth: 0.0,
+            key_angle: 0.0,
+        };
+        let args = ([19, 31], [0.2, -0.2], [body, body]);
+        let pair = spur_pair(&p, args.0, args.1, args.2).unwrap();
+        let drive = spur_member(&p, args.0, args.1, args.2, 0).unwrap();
+        let driven = spur_member(&p, args.0, args.1, args.2, 1).unwrap();
+        assert_eq!(drive.center_distance, pair.center_distance);
+        assert_eq!(drive.gear, pair.drive);
+        assert_eq!(driven.gear, pair.driven);
+        assert_eq!(drive.exact, (pair.exact_forward.0, pair.exact_back.0));
+        assert_eq!(driven.exact, (pair.exact_forward.1, pair.exact_back.1));
+        assert!(!drive.gear.teeth.is_empty());
+    }
 
     #[test]
     fn a_round_gear_turned_from_one_fitted_space_matches_one_fitted_space_by_space() {

@@ -12,7 +12,7 @@ use crate::export::OutputSet;
 use crate::gears::internal::{
     generate, largest_cutter_tip_radius, InternalGear, InternalSpec, LineOfAction,
 };
-use crate::gears::noncircular::pair::ClosedPair;
+use crate::gears::noncircular::pair::SpurMember;
 use crate::geometry::arcfit::BulgePolyline;
 use crate::math::tol;
 use crate::pipeline::analysis::Check;
@@ -98,7 +98,7 @@ struct Cut {
     /// The pinion's closed-form figures.
     pinion: spur::Figures,
     /// The pinion cut by the rack.
-    pair: ClosedPair,
+    pair: SpurMember,
     /// The mesh's line of action.
     line: LineOfAction,
 }
@@ -378,7 +378,7 @@ pub fn build(p: &InternalParams) -> std::result::Result<GearBuild, Result<Refusa
     let contact_ratio = line_of_action_checks(p, &c, &mut checks);
     let (_, _, _, mesh) = roll_in_ring(
         &read,
-        &c.pair.drive.outline,
+        &c.pair.gear.outline,
         (z, p.mate_teeth),
         c.line.centre_distance,
         m,

@@ -8,7 +8,7 @@ use super::{gear_drawing, own_checks, radius_range, GearBuild, Refusal};
 use crate::error::Result;
 use crate::export::OutputSet;
 use crate::gears::noncircular::outline::BodySpec;
-use crate::gears::noncircular::pair::{rack_of, spur_pair, ClosedPair, PairError};
+use crate::gears::noncircular::pair::{rack_of, spur_member, PairError, SpurMember};
 use crate::gears::noncircular::roll::Contour;
 use crate::gears::noncircular::verify::{verify, Verification, VerifySettings};
 use crate::gears::noncircular::PairSpec;
@@ -195,9 +195,9 @@ pub(crate) fn smallest_teeth(p: &SpurParams, x: f64) -> Option<usize> {
 
 /// A gear of `p` (its teeth, shift, thinning by `p.backlash`) cut by the
 /// rack as the drive of a pair with the fewest-teeth mate that the rack
-/// cuts with shift -x (at least as many as the gear's): the pair, or the
-/// kernel's reason.
-pub(crate) fn cut_alone(p: &SpurParams) -> std::result::Result<ClosedPair, String> {
+/// cuts with shift -x (at least as many as the gear's; not cut itself):
+/// the gear, or the kernel's reason.
+pub(crate) fn cut_alone(p: &SpurParams) -> std::result::Result<SpurMember, String> {
     let x = p.profile_shift;
     let mate = smallest_teeth(p, -x)
         .ok_or_else(|| format!("no mate of up to 200 teeth takes shift {:+}", 0.0 - x))?
@@ -209,7 +209,7 @@ pub(crate) fn cut_alone(p: &SpurParams) -> std::result::Result<ClosedPair, Strin
         key_depth: 0.0,
         key_angle: 0.0,
     };
-    spur_pair(&pair_spec(p), [p.teeth, mate], [x, -x], [body, body]).map_err(|e| e.to_string())
+    spur_member(&pair_spec(p), [p.teeth, mate], [x, -x], [body, body], 0).map_err(|e| e.to_string())
 }
 
 /// Build the gear: `Err(Ok(refusal))` when it cannot be made with these
@@ -223,14 +223,15 @@ pub fn build(p: &SpurParams) -> std::result::Result<GearBuild, Result<Refusal>> 
     make(p, &gear, &mate).map_err(Err)?.map_err(Ok)
 }
 
-/// The gear cut with the asked backlash and, where the roll needs more
-/// play than that leaves, the mate cut with what the gear's thinning
-/// leaves of the roll's backlash; or the option they cannot be cut with.
+/// The gear (the drive of its pair with the mate) cut with the asked
+/// backlash, and the mate (the driven) cut with what the gear's thinning
+/// leaves of the roll's backlash, each with its exact-flank variants and
+/// checked by the rack's rules; or the option they cannot be cut with.
 fn cut_pairs(
     p: &SpurParams,
     spec: &PairSpec,
     roll_backlash: f64,
-) -> std::result::Result<(ClosedPair, Option<ClosedPair>), Refusal> {
+) -> std::result::Result<(SpurMember, SpurMember), Refusal> {
     let (z, zm, x) = (p.teeth, p.mate_teeth, p.profile_shift);
     let body = |bore: f64| BodySpec {
         body_radius: 0.0,
@@ -239,33 +240,28 @@ fn cut_pairs(
         key_depth: 0.0,
         key_angle: 0.0,
     };
-    let cut = |backlash: f64| {
+    let cut = |member: usize, backlash: f64| {
         let spec = PairSpec {
             normal_backlash: backlash,
             ..spec.clone()
         };
-        spur_pair(&spec, [z, zm], [x, -x], [body(0.5 * p.bore), body(0.0)])
+        let bodies = [body(0.5 * p.bore), body(0.0)];
+        spur_member(&spec, [z, zm], [x, -x], bodies, member)
     };
     let mate_backlash = 2.0 * roll_backlash - p.backlash;
-    let (pair, mate_pair) = if mate_backlash == p.backlash {
-        (cut(p.backlash), None)
-    } else {
-        let (a, b) = rayon::join(|| cut(p.backlash), || cut(mate_backlash));
-        (a, Some(b))
-    };
-    pair.and_then(|pair| Ok((pair, mate_pair.transpose()?)))
-        .map_err(|e| {
-            let flag = match e {
-                PairError::Undercut { gear: "driven", .. }
-                | PairError::Pointed { gear: "driven", .. } => "--mate-teeth",
-                _ => "--profile-shift",
-            };
-            (
-                flag,
-                format!("{z} teeth, x = {x}, mate {zm} teeth: {e}"),
-                "a gear and mate the rack can cut".to_string(),
-            )
-        })
+    let (gear, mate) = rayon::join(|| cut(0, p.backlash), || cut(1, mate_backlash));
+    gear.and_then(|gear| Ok((gear, mate?))).map_err(|e| {
+        let flag = match e {
+            PairError::Undercut { gear: "driven", .. }
+            | PairError::Pointed { gear: "driven", .. } => "--mate-teeth",
+            _ => "--profile-shift",
+        };
+        (
+            flag,
+            format!("{z} teeth, x = {x}, mate {zm} teeth: {e}"),
+            "a gear and mate the rack can cut".to_string(),
+        )
+    })
 }
 
 /// Closed-form contact ratios (path of contact over the base pitch): with
@@ -284,13 +280,13 @@ fn contact_ratios(p: &SpurParams, gear: &Figures, mate: &Figures, a: f64) -> (f6
 fn data_sheet(
     p: &SpurParams,
     gear: &Figures,
-    pair: &ClosedPair,
+    cut: &SpurMember,
     v: &Verification,
     (contact_pair, contact_rack): (f64, f64),
     own: &[&Check],
 ) -> (serde_json::Value, String) {
     let (zm, x, m) = (p.mate_teeth, p.profile_shift, p.module);
-    let a = pair.center_distance;
+    let a = cut.center_distance;
     let sheet = SpurSheet {
         id: ID.to_string(),
         teeth: p.teeth,
@@ -303,7 +299,7 @@ fn data_sheet(
         face_width: p.face_width,
         bore_diameter: p.bore,
     };
-    let volume = (pair.drive.area - PI * 0.25 * p.bore * p.bore) * p.face_width;
+    let volume = (cut.gear.area - PI * 0.25 * p.bore * p.bore) * p.face_width;
     let mut json = sheet.json(own);
     let extra = serde_json::json!({
         "kind": "external spur gear, rack cut",
@@ -318,7 +314,7 @@ fn data_sheet(
         "contact_ratio_rack": contact_rack,
         "mate": {"teeth": zm, "profile_shift": 0.0 - x, "center_distance_mm": a, "contact_ratio": contact_pair, "contact_ratio_rolled": [v.contact_ratio.0, v.contact_ratio.1], "transmission_error_deg": [v.te_forward_deg, v.te_back_deg], "free_play_deg": [v.free_play_deg.0, v.free_play_deg.1]},
         "outline_tolerance_mm": p.tolerance,
-        "outline_arcs": pair.drive.outline.points.len(),
+        "outline_arcs": cut.gear.outline.points.len(),
         "volume_mm3": volume,
         "drawn": "tooth centred on +x",
     });
@@ -375,11 +371,11 @@ fn make(
     let spec = pair_spec(p);
     // The roll needs play between the flanks to find each side's contact.
     let roll_backlash = p.backlash.max(ROLL_BACKLASH * p.module);
-    let (pair, mate_pair) = match cut_pairs(p, &spec, roll_backlash) {
+    let (cut, mate_cut) = match cut_pairs(p, &spec, roll_backlash) {
         Ok(pairs) => pairs,
         Err(refusal) => return Ok(Err(refusal)),
     };
-    let a = pair.center_distance;
+    let a = cut.center_distance;
     let path = format!("dxf/{ID}.dxf");
     let hole = (p.bore > 0.0).then(|| BulgePolyline::circle([0.0, 0.0], 0.5 * p.bore).reversed());
     let roll_spec = PairSpec {
@@ -393,14 +389,9 @@ fn make(
         || -> Result<_> {
             let others: Vec<(&str, &BulgePolyline)> = hole.iter().map(|h| ("BORE", h)).collect();
             let (bytes, outline) =
-                gear_drawing(&path, &pair.drive.outline, &others, gear.r, p.tolerance)?;
+                gear_drawing(&path, &cut.gear.outline, &others, gear.r, p.tolerance)?;
             let mut checks = outline_checks(p, gear, &path, &outline);
-            let v = roll(
-                &roll_spec,
-                (z, zm),
-                &outline,
-                (&pair, mate_pair.as_ref().unwrap_or(&pair)),
-            );
+            let v = roll(&roll_spec, (z, zm), &outline, (&cut, &mate_cut));
             checks.extend(rolled_checks(
                 &v,
                 &roll_spec,
@@ -415,7 +406,7 @@ fn make(
             let (mut files, mut checks) = (OutputSet::default(), Vec::new());
             let solid_files = Solids::Make.extruded(
                 ID,
-                &pair.drive.outline,
+                &cut.gear.outline,
                 &holes,
                 p.face_width,
                 &mut files,
@@ -437,7 +428,7 @@ fn make(
     checks.extend(solid_checks);
     files.add(&path, bytes);
     let own = own_checks(&checks, ID);
-    let (json, md) = data_sheet(p, gear, &pair, &v, contact, &own);
+    let (json, md) = data_sheet(p, gear, &cut, &v, contact, &own);
     let part = super::sheet_part(
         &mut files,
         (ID, "spur-gear"),
@@ -499,23 +490,22 @@ fn outline_checks(
     ]
 }
 
-/// Roll the re-read outline of the gear (`pair.0`'s drive) against the
-/// mate (`pair.1`'s driven, cut by the same rack) at the centre distance
-/// of `spec` over two of the gear's pitches; the exact-flank variants of
-/// the same pairs give the transmission error.
+/// Roll the re-read outline of the gear (cut as `cut.0`, the drive)
+/// against the mate (`cut.1`, the driven, cut by the same rack) at the
+/// centre distance of `spec` over two of the gear's pitches; their
+/// exact-flank variants give the transmission error.
 fn roll(
     spec: &PairSpec,
     (z, zm): (usize, usize),
     outline: &BulgePolyline,
-    pair: (&ClosedPair, &ClosedPair),
+    (gear, mate): (&SpurMember, &SpurMember),
 ) -> Verification {
     let pitch = 2.0 * PI / z as f64;
     let settings = VerifySettings::for_pair(spec, spec.center_distance, (-pitch, pitch), 0.05);
     let law = ConstantRatio(z as f64 / zm as f64);
-    let (gear, mate) = pair;
-    let real = (Contour::new(outline), Contour::new(&mate.driven.outline));
-    let forward = Contour::pair(&gear.exact_forward.0, &mate.exact_forward.1);
-    let back = Contour::pair(&gear.exact_back.0, &mate.exact_back.1);
+    let real = (Contour::new(outline), Contour::new(&mate.gear.outline));
+    let forward = Contour::pair(&gear.exact.0, &mate.exact.0);
+    let back = Contour::pair(&gear.exact.1, &mate.exact.1);
     verify(&real, &forward, &back, &law, &settings)
 }
 
@@ -541,7 +531,8 @@ mod tests {
         }
     }
 
-    fn cut(p: &SpurParams) -> ClosedPair {
+    /// The gear and its mate, each with its exact-flank variants.
+    fn cut(p: &SpurParams) -> (SpurMember, SpurMember) {
         let body = BodySpec {
             body_radius: 0.0,
             bore_radius: 0.0,
@@ -549,23 +540,21 @@ mod tests {
             key_depth: 0.0,
             key_angle: 0.0,
         };
-        spur_pair(
-            &pair_spec(p),
-            [p.teeth, p.mate_teeth],
-            [0.0, 0.0],
-            [body, body],
-        )
-        .unwrap()
+        let member = |k: usize| {
+            let teeth = [p.teeth, p.mate_teeth];
+            spur_member(&pair_spec(p), teeth, [0.0, 0.0], [body, body], k).unwrap()
+        };
+        (member(0), member(1))
     }
 
     #[test]
     fn a_tampered_outline_fails_the_involute_and_tip_checks() {
         let p = params();
         let gear = figures(&p, p.teeth, 0.0);
-        let pair = cut(&p);
+        let (made, _) = cut(&p);
         let path = "dxf/spur.dxf";
         let (_, outline) =
-            gear_drawing(path, &pair.drive.outline, &[], gear.r, p.tolerance).unwrap();
+            gear_drawing(path, &made.gear.outline, &[], gear.r, p.tolerance).unwrap();
         assert!(outline_checks(&p, &gear, path, &outline)
             .iter()
             .all(|c| c.pass));
@@ -593,21 +582,21 @@ mod tests {
     #[test]
     fn a_wrong_centre_distance_fails_the_roll() {
         let p = params();
-        let pair = cut(&p);
+        let (made, mate) = cut(&p);
         let spec = PairSpec {
-            center_distance: pair.center_distance,
+            center_distance: made.center_distance,
             ..pair_spec(&p)
         };
-        let right = roll(&spec, (20, 20), &pair.drive.outline, (&pair, &pair));
+        let right = roll(&spec, (20, 20), &made.gear.outline, (&made, &mate));
         assert_eq!(right.crossings, 0);
         let checks = rolled_checks(&right, &spec, "t", "two pitches", &|k| k.to_string());
         assert!(checks.iter().all(|c| c.pass), "{checks:?}");
         // 0.2 mm closer: the flanks overlap.
         let close = PairSpec {
-            center_distance: pair.center_distance - 0.2,
+            center_distance: made.center_distance - 0.2,
             ..spec.clone()
         };
-        let wrong = roll(&close, (20, 20), &pair.drive.outline, (&pair, &pair));
+        let wrong = roll(&close, (20, 20), &made.gear.outline, (&made, &mate));
         let failed: Vec<String> =
             rolled_checks(&wrong, &close, "t", "two pitches", &|k| k.to_string())
                 .into_iter()
