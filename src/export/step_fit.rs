@@ -338,6 +338,13 @@ fn project(t: &[f64], points: &[[f64; 2]], q: [f64; 2], mut u: f64, lo: f64, hi:
 /// Largest distance between `spline` and `run` on `samples` points per
 /// knot span, both ways, for each span.
 pub fn span_deviations(spline: &Spline, run: &Run, samples: usize) -> Vec<f64> {
+    deviations_up_to(spline, run, samples, f64::INFINITY)
+}
+
+/// [`span_deviations`], each span's sampling stopped at its first point
+/// farther than `limit` (that distance then stands for the span's): the
+/// same figure for every span within `limit`.
+fn deviations_up_to(spline: &Spline, run: &Run, samples: usize, limit: f64) -> Vec<f64> {
     let t = spline.full_knots();
     let total = run.length();
     spline
@@ -346,20 +353,23 @@ pub fn span_deviations(spline: &Spline, run: &Run, samples: usize) -> Vec<f64> {
         .map(|w| {
             let (lo, hi) = (w[0], w[1]);
             let h = hi - lo;
-            (0..=samples)
-                .map(|j| {
-                    let u = lo + h * j as f64 / samples as f64;
-                    // Run to spline.
-                    let q = run.point(u);
-                    let v = project(&t, &spline.points, q, u, 0.0, total);
-                    let c = eval_full(&t, &spline.points, v)[0];
-                    let there = (c[0] - q[0]).hypot(c[1] - q[1]);
-                    // Spline to run.
-                    let p = eval_full(&t, &spline.points, u)[0];
-                    let back = run.distance_near(p, u, 2.0 * h);
-                    there.max(back)
-                })
-                .fold(0.0, f64::max)
+            let mut largest: f64 = 0.0;
+            for j in 0..=samples {
+                let u = lo + h * j as f64 / samples as f64;
+                // Run to spline.
+                let q = run.point(u);
+                let v = project(&t, &spline.points, q, u, 0.0, total);
+                let c = eval_full(&t, &spline.points, v)[0];
+                let there = (c[0] - q[0]).hypot(c[1] - q[1]);
+                // Spline to run.
+                let p = eval_full(&t, &spline.points, u)[0];
+                let back = run.distance_near(p, u, 2.0 * h);
+                largest = largest.max(there.max(back));
+                if largest > limit {
+                    break;
+                }
+            }
+            largest
         })
         .collect()
 }
@@ -474,12 +484,16 @@ pub fn fit(run: &Run, tolerance: f64) -> Result<(Spline, f64), String> {
     let mut knots: Vec<f64> = (0..=2).map(|k| total * k as f64 / 2.0).collect();
     loop {
         let spline = least_squares(run, &knots)?;
-        let deviations = span_deviations(&spline, run, 12);
+        // A span over the limit is halved whatever its largest distance.
+        let deviations = deviations_up_to(&spline, run, 12, 0.5 * tolerance);
         let worst = deviations.iter().copied().fold(0.0, f64::max);
         if worst <= 0.5 * tolerance {
             return Ok((spline, worst));
         }
         if knots.len() > MAX_SPANS {
+            let worst = span_deviations(&spline, run, 12)
+                .into_iter()
+                .fold(0.0, f64::max);
             return Err(format!(
                 "no spline of {MAX_SPANS} spans within {tolerance} mm of a run ({worst:.3e} mm)"
             ));
@@ -549,6 +563,29 @@ mod tests {
             .into_iter()
             .fold(0.0, f64::max);
         assert!(worst > 1e-3, "{worst}");
+    }
+
+    #[test]
+    fn spans_within_the_limit_keep_their_figure_and_the_others_exceed_it() {
+        let bulge = (std::f64::consts::PI / 8.0).tan();
+        let run = Run::new(&[
+            ([2.0, 0.0], [0.0, 2.0], bulge),
+            ([0.0, 2.0], [-3.0, 2.0], 0.0),
+        ]);
+        let length = run.length();
+        let knots: Vec<f64> = (0..=6).map(|k| length * k as f64 / 6.0).collect();
+        let spline = least_squares(&run, &knots).unwrap();
+        let full = span_deviations(&spline, &run, 12);
+        let limit = 0.5 * full.iter().copied().fold(0.0, f64::max);
+        let cut = deviations_up_to(&spline, &run, 12, limit);
+        assert!(full.iter().any(|&d| d <= limit) && full.iter().any(|&d| d > limit));
+        for (f, c) in full.iter().zip(&cut) {
+            if *f <= limit {
+                assert_eq!(f, c);
+            } else {
+                assert!(*c > limit && c <= f, "{c} {f}");
+            }
+        }
     }
 
     #[test]

@@ -40,7 +40,8 @@ pub struct SectorGear {
     /// Smallest root radius, mm.
     pub min_root_radius: f64,
     /// Area inside the outline (bore not taken off), mm^2, from exact
-    /// points of the generated curves, not the arc fit.
+    /// points of the generated curves, not the arc fit; NaN for a gear
+    /// made without its figures (an exact-flank variant's outline).
     pub area: f64,
 }
 
@@ -130,7 +131,7 @@ pub fn tooth_table(
 
 /// Build the sector over drive-angle arc lengths [s_lo, s_hi] (the travel,
 /// already extended), fitting every piece with arcs to `tolerance`; with
-/// the tooth table when `figures`.
+/// the tooth table and the area when `figures`.
 pub fn sector(
     generator: &Generator<'_, '_>,
     s_lo: f64,
@@ -180,13 +181,17 @@ pub fn sector(
         spaces: (first, last),
         end_faces: Some((angle_a, angle_b)),
         min_root_radius: min_root,
-        area: sector_area(
-            generator,
-            (first, last),
-            (s_start, s_end),
-            (below_a, below_b),
-            body.body_radius,
-        ),
+        area: if figures {
+            sector_area(
+                generator,
+                (first, last),
+                (s_start, s_end),
+                (below_a, below_b),
+                body.body_radius,
+            )
+        } else {
+            f64::NAN
+        },
     })
 }
 
@@ -324,7 +329,7 @@ fn toothed_run(
 
 /// A closed gear: `teeth` tooth spaces all round a pitch curve of arc
 /// length `period` (= teeth x pitch), with the bore and keyway of `body`;
-/// with the tooth table when `figures`. `round`: the pitch curve is a
+/// with the tooth table and the area when `figures`. `round`: the pitch curve is a
 /// circle about the gear's centre, so one space and land are fitted and
 /// turned into the others.
 pub fn closed(
@@ -377,7 +382,9 @@ pub fn closed(
         spaces: (first, last),
         end_faces: None,
         min_root_radius: min_root,
-        area: if round {
+        area: if !figures {
+            f64::NAN
+        } else if round {
             let (_, s_next) = generator.flank_top(first + 1, false);
             round_area(generator, first, (s_start, s_next), teeth)
         } else {
