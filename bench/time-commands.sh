@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Whole-process timing of the `closed-pair`, `build` and `check` jobs of
+# Whole-process timing of the `closed-pair`, `build`, `check`, `gear spur`
+# and `gear bevel` jobs of
 # docs/performance.md with two ackerforge binaries side by side: three
 # runs each, alternating, wall and user seconds, medians and the ratio
 # OLD / NEW. Prints the load average too (the machine is shared).
@@ -32,4 +33,6 @@ job() {
 job closed-pair closed-pair --law "phi-0.08*sin(2*phi)" --teeth 24 --module 1.5 --out OUT
 job build build templates/terrain-vehicle.toml --out OUT
 job check check templates/terrain-vehicle.toml
+job gear-spur gear spur --module 1.5 --teeth 90 --face-width 20 --out OUT
+job gear-bevel gear bevel --module 3 --teeth 18 --mate-teeth 27 --out OUT
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
