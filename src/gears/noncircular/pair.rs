@@ -559,17 +559,19 @@ fn closed_gears(
     };
     let ((drive, driven), exact_forward, exact_back) = variants(&make, each)?;
     let fit = |i: usize| {
-        let curve = cutting.curves[i].as_ref().expect("both pitch curves");
+        let curve = cutting.curves[i]
+            .as_ref()
+            .ok_or_else(|| PairError::Geometry(format!("no {} pitch curve", MEMBERS[i].1)))?;
         let point = |s: f64| curve.frame(s).p;
         let half = cutting.periods[i] / 2.0;
         // The end is the start one period on: close the curve there.
-        arcfit::fit(&point, -half, half, &[0.0], p.outline_tolerance).close()
+        Ok(arcfit::fit(&point, -half, half, &[0.0], p.outline_tolerance).close())
     };
     Ok(ClosedPair {
         center_distance: p.center_distance,
         drive,
         driven,
-        pitch: (fit(0), fit(1)),
+        pitch: (fit(0)?, fit(1)?),
         exact_forward,
         exact_back,
     })
