@@ -249,3 +249,138 @@ fn a_bevel_pair_builds_both_members_with_their_checks() {
     );
     assert!(!small.exists());
 }
+
+/// Whether `p` lies inside the closed polygon `poly` (crossing number:
+/// the test's own route, not the library's).
+fn inside(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
+    let mut odd = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+            if x > p[0] {
+                odd = !odd;
+            }
+        }
+    }
+    odd
+}
+
+/// Points of the pinion (re-read from `pinion_dxf`, a tooth on +x) placed
+/// at (a, 0) that lie in the material of the ring (re-read from
+/// `ring_dxf`, a space on +x; material: outside its hole), the pair turned
+/// through one pinion pitch in 40 poses, the ring turning zp / zr as far.
+fn pinion_points_in_ring(
+    ring_dxf: &Path,
+    pinion_dxf: &Path,
+    (zr, zp): (usize, usize),
+    a: f64,
+) -> usize {
+    let read = |p: &Path| {
+        let bytes = std::fs::read(p).unwrap();
+        ackerforge::pipeline::mesh_check::outline_of(&bytes, "outline")
+            .unwrap()
+            .sample_closed(1e-4)
+    };
+    let (ring, pinion) = (read(ring_dxf), read(pinion_dxf));
+    let turn = |p: [f64; 2], t: f64| {
+        let (s, c) = t.sin_cos();
+        [c * p[0] - s * p[1], s * p[0] + c * p[1]]
+    };
+    let mut count = 0;
+    for k in 0..40 {
+        let phi = k as f64 / 40.0 * 2.0 * std::f64::consts::PI / zp as f64;
+        let ring_turn = phi * zp as f64 / zr as f64;
+        for &q in &pinion {
+            let placed = turn(q, phi);
+            // Into the ring's frame.
+            let at = turn([placed[0] + a, placed[1]], -ring_turn);
+            if !inside(at, &ring) {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+#[test]
+fn an_internal_pair_past_the_khk_trochoid_limit_fails_and_the_pinion_is_seen_in_the_ring() {
+    let dir = tempfile::tempdir().unwrap();
+    for (zp, interferes) in [(54, true), (53, true), (52, false)] {
+        let out = dir.path().join(format!("ring-{zp}"));
+        let (code, stdout, stderr) = gear(
+            "internal",
+            &format!("--module 2 --teeth 60 --face-width 10 --mate-teeth {zp}"),
+            &out,
+        );
+        let s = sheet(&out, "internal");
+        let margin = s["interference"]["trochoid_margin_rad"].as_f64().unwrap();
+        let crossing = s["interference"]["overlap_scan"]["poses_crossing"]
+            .as_u64()
+            .unwrap();
+        if interferes {
+            assert_eq!(code, 1, "{zp}: {stdout}{stderr}");
+            assert!(margin < 0.0, "{zp}: {margin}");
+            assert!(crossing > 0, "{zp}");
+            assert!(stdout.contains("FAIL  trochoid-interference-internal"));
+            assert!(stdout.contains("FAIL  ring-overlap-internal"));
+            assert!(stdout.contains("pinions of up to 52 teeth clear this ring"));
+        } else {
+            assert_eq!(code, 0, "{zp}: {stdout}{stderr}");
+            assert!(margin > 0.0 && crossing == 0, "{zp}: {margin} {crossing}");
+        }
+        // The independent route: the pinion made by `gear spur` with the
+        // roll's backlash (0.02 m each), placed at a = (60 - zp) m / 2,
+        // has points in the ring's material only where the rules fail.
+        if zp != 53 {
+            let pinion = dir.path().join(format!("pinion-{zp}"));
+            let options = format!("--module 2 --teeth {zp} --face-width 10 --backlash 0.08");
+            let (code, stdout, stderr) = gear("spur", &options, &pinion);
+            assert_eq!(code, 0, "{stdout}{stderr}");
+            let found = pinion_points_in_ring(
+                &out.join("dxf/internal.dxf"),
+                &pinion.join("dxf/spur.dxf"),
+                (60, zp),
+                (60 - zp) as f64,
+            );
+            assert_eq!(found > 0, interferes, "{zp}: {found}");
+        }
+    }
+    // One tooth less than the ring: the tip circles do not cross (the
+    // teeth overlap all round), which the rules and the scan both say.
+    let out = dir.path().join("ring-59");
+    let (code, stdout, _) = gear(
+        "internal",
+        "--module 2 --teeth 60 --face-width 10 --mate-teeth 59",
+        &out,
+    );
+    assert_eq!(code, 1, "{stdout}");
+    for id in [
+        "tip-circles-internal",
+        "trochoid-interference-internal",
+        "ring-overlap-internal",
+    ] {
+        assert!(stdout.contains(&format!("FAIL  {id}")), "{id}: {stdout}");
+    }
+}
+
+#[test]
+fn the_default_shaper_is_searched_so_a_large_ring_passes_where_24_teeth_fail() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("g");
+    let (code, stdout, stderr) = gear("internal", "--module 1 --teeth 200 --face-width 10", &out);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let s = sheet(&out, "internal");
+    let cutter = s["cutter"]["teeth"].as_u64().unwrap();
+    assert!(cutter > 24 && cutter % 2 == 0, "{cutter}");
+    // The 24-tooth shaper with the standard rounding ends the involute
+    // before the pinion's tip: it works on the fillet, and says so.
+    let (code, stdout, _) = gear(
+        "internal",
+        "--module 1 --teeth 200 --face-width 10 --cutter-teeth 24 --fillet 0.25",
+        &out,
+    );
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("FAIL  form-circle-internal"), "{stdout}");
+    assert!(stdout.contains("root fillet"), "{stdout}");
+}

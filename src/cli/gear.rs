@@ -166,9 +166,11 @@ pub struct InternalArgs {
     /// [default: root diameter + 10 m].
     #[arg(long)]
     rim_diameter: Option<f64>,
-    /// Teeth of the pinion-type shaper cutter, in [6, 200].
-    #[arg(long, default_value_t = crate::pipeline::ring::CUTTER_TEETH)]
-    cutter_teeth: usize,
+    /// Teeth of the pinion-type shaper cutter, in [6, 200] [default: the
+    /// smallest from 24 up, in steps of 2, whose generated involute reaches
+    /// as far out as the pinion's tip works, as the gearbox's ring is cut].
+    #[arg(long)]
+    cutter_teeth: Option<usize>,
     /// Teeth of the pinion the ring is rolled with (cut by the rack, the
     /// ring's shift), in [6, 200], fewer than the ring's [default: half the
     /// ring's].
@@ -260,7 +262,10 @@ fn internal_params(args: &InternalArgs) -> Result<InternalParams, Error> {
         face_width: c.face_width,
         rim_diameter,
         backlash: c.backlash,
-        cutter_teeth: teeth("--cutter-teeth", args.cutter_teeth)?,
+        cutter_teeth: args
+            .cutter_teeth
+            .map(|n| teeth("--cutter-teeth", n))
+            .transpose()?,
         mate_teeth: mate,
         tolerance: c.tolerance,
     })

@@ -208,6 +208,37 @@ impl LineOfAction {
         ((u - self.centre_distance * self.pressure_angle.sin()).powi(2) + rbp * rbp).sqrt()
     }
 
+    /// The interference rules of this mesh for a pinion of `teeth` =
+    /// (pinion, ring) and tip radii `pinion_tip`, `ring_tip` (mm), KHK's
+    /// for internal gears with the line's pressure angle as the working
+    /// one.
+    pub fn interference(
+        &self,
+        teeth: (usize, usize),
+        pinion_tip: f64,
+        ring_tip: f64,
+    ) -> Interference {
+        let (z1, z2) = (teeth.0 as f64, teeth.1 as f64);
+        let (a, alpha_w) = (self.centre_distance, self.pressure_angle);
+        let alpha_a1 = (self.pinion_base / pinion_tip).min(1.0).acos();
+        let alpha_a2 = (self.ring_base / ring_tip).min(1.0).acos();
+        let involute = z1 / z2 - (1.0 - alpha_a2.tan() / alpha_w.tan());
+        let (ra1, ra2) = (pinion_tip, ring_tip);
+        let c1 = (ra2 * ra2 - ra1 * ra1 - a * a) / (2.0 * a * ra1);
+        let c2 = (a * a + ra2 * ra2 - ra1 * ra1) / (2.0 * a * ra2);
+        let trochoid = if c1.abs() <= 1.0 && c2.abs() <= 1.0 {
+            z1 * (c1.acos() + inv(alpha_a1)) - z2 * (c2.acos() + inv(alpha_a2))
+                + (z2 - z1) * inv(alpha_w)
+        } else {
+            f64::NAN
+        };
+        Interference {
+            involute,
+            trochoid,
+            tip_overlap: (ra1 - a - ra2, ra1 + a - ra2),
+        }
+    }
+
     /// Contact ratio of tip radii `ring_tip` and `pinion_tip` at module
     /// `module`: the path of contact from the ring's tip to the pinion's
     /// over the base pitch.
@@ -215,6 +246,49 @@ impl LineOfAction {
         (self.along_pinion(pinion_tip) - self.along_ring(ring_tip))
             / (PI * module * self.pressure_angle.cos())
     }
+}
+
+/// KHK's interference rules of an internal mesh (pinion 1 inside ring 2,
+/// tip radii r_a1, r_a2, centre distance a, working pressure angle
+/// alpha_w, alpha_a the pressure angles at the tips).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interference {
+    /// Involute interference (the ring's tip meets the pinion below its
+    /// base circle) margin z1 / z2 - (1 - tan alpha_a2 / tan alpha_w);
+    /// at least 0 clears.
+    pub involute: f64,
+    /// Trochoid interference (the pinion's tip corner, leaving the mesh,
+    /// cuts into the ring's tooth tip) margin, rad: z1 (theta1 + inv
+    /// alpha_a1) - z2 (theta2 + inv alpha_a2) + (z2 - z1) inv alpha_w, the
+    /// thetas the angles at each centre to the tip circles' crossing;
+    /// at least 0 clears; NaN where the tip circles do not cross.
+    pub trochoid: f64,
+    /// The pinion's tip circle against the ring's (radial, mm): its
+    /// innermost point r_a1 - a and outermost r_a1 + a less r_a2. They
+    /// cross (a tooth pair meshes near the line of centres and the teeth
+    /// clear elsewhere) when the first is negative and the second
+    /// positive.
+    pub tip_overlap: (f64, f64),
+}
+
+impl Interference {
+    /// Whether every rule clears.
+    pub fn clears(&self) -> bool {
+        self.involute >= 0.0
+            && self.trochoid >= 0.0
+            && self.tip_overlap.0 < 0.0
+            && self.tip_overlap.1 > 0.0
+    }
+}
+
+/// Where the tip circles of a pinion (tip radius `pinion_tip`, centre at
+/// (`centre_distance`, 0)) and a ring (`ring_tip`, centre at the origin)
+/// cross, in the upper half plane; None when they do not.
+pub fn tip_circles_crossing(centre_distance: f64, pinion_tip: f64, ring_tip: f64) -> Option<P> {
+    let a = centre_distance;
+    let u = (ring_tip * ring_tip - pinion_tip * pinion_tip + a * a) / (2.0 * a);
+    let v2 = ring_tip * ring_tip - u * u;
+    (v2 >= 0.0).then(|| [u, v2.sqrt()])
 }
 
 impl InternalGear {
@@ -332,6 +406,68 @@ pub fn largest_cutter_tip_radius(s: &InternalSpec) -> f64 {
         }
     }
     lo
+}
+
+/// The shaper cutters [`cut_reaching`] tries: teeth from `teeth.0` to
+/// `teeth.1` in steps of 2, with each tip rounding of `tip_caps` in turn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CutterSearch<'a> {
+    /// Fewest and most cutter teeth.
+    pub teeth: (usize, usize),
+    /// Tip rounding coefficients, tried in this order.
+    pub tip_caps: &'a [f64],
+    /// Share of the largest rounding a cutter tooth carries that is used
+    /// where a cap is larger; None: the cap as it is (a cutter that cannot
+    /// carry it is refused as pointed).
+    pub tip_share: Option<f64>,
+}
+
+/// Cut the ring of `spec` (its cutter teeth and tip rounding replaced)
+/// with the smallest cutter of `search` whose form circle reaches
+/// `active` (the ring radius the mate's tip meets): a shaper with fewer
+/// teeth than the mate ends the ring's involute lower. Where none reaches
+/// with the first tip rounding, the same with the next; else the closest
+/// miss (the ring with the highest form circle, else the first refusal).
+/// Returns the cut and the spec it was cut with.
+pub fn cut_reaching(
+    spec: &InternalSpec,
+    active: f64,
+    search: &CutterSearch,
+) -> (Result<InternalGear, InternalError>, InternalSpec) {
+    let cutter_spec = |cutter_teeth: usize, cap: f64| {
+        let sharp = InternalSpec {
+            cutter_teeth,
+            ..*spec
+        };
+        let tip_radius = match search.tip_share {
+            Some(share) => cap.min(share * largest_cutter_tip_radius(&sharp)),
+            None => cap,
+        };
+        InternalSpec {
+            tip_radius,
+            ..sharp
+        }
+    };
+    let mut best: Option<(Result<InternalGear, InternalError>, InternalSpec)> = None;
+    for &cap in search.tip_caps {
+        for cutter_teeth in (search.teeth.0..=search.teeth.1.max(search.teeth.0)).step_by(2) {
+            let cutter = cutter_spec(cutter_teeth, cap);
+            let cut = generate(&cutter);
+            let form = cut.as_ref().map_or(f64::NEG_INFINITY, |g| g.form_radius);
+            if form >= active {
+                return (cut, cutter);
+            }
+            let better = match &best {
+                None => true,
+                Some((Ok(g), _)) => form > g.form_radius,
+                Some((Err(_), _)) => cut.is_ok(),
+            };
+            if better {
+                best = Some((cut, cutter));
+            }
+        }
+    }
+    best.unwrap_or_else(|| (generate(spec), *spec))
 }
 
 /// Generating centre distance of the cutter of `s`: the unshifted cutter
@@ -601,5 +737,57 @@ mod tests {
             let r = length(p);
             assert!(r > g.tip_radius - 1e-6 && r < g.root_radius + 1e-6, "{r}");
         }
+    }
+
+    #[test]
+    fn khk_rules_change_sign_where_the_teeth_difference_gets_too_small() {
+        // Ring of 60 teeth, m = 2, tip radius 58.28; pinions with tip
+        // z1 + 2: KHK's trochoid margin is positive for 52 and negative
+        // for 53, where its tip circle still crosses the ring's.
+        let alpha = 20f64.to_radians();
+        let rules = |z1: usize| {
+            let line = LineOfAction {
+                ring_base: 60.0 * alpha.cos(),
+                pinion_base: z1 as f64 * alpha.cos(),
+                centre_distance: (60 - z1) as f64,
+                pressure_angle: alpha,
+            };
+            line.interference((z1, 60), z1 as f64 + 2.0, 58.28)
+        };
+        let (clear, tight) = (rules(52), rules(53));
+        assert!(clear.trochoid > 0.0 && clear.clears(), "{clear:?}");
+        assert!(tight.trochoid < 0.0 && !tight.clears(), "{tight:?}");
+        // 59 teeth at a = 1: the tip circle (61) encloses the ring's.
+        let all_round = rules(59);
+        assert!(all_round.trochoid.is_nan() && all_round.tip_overlap.0 > 0.0);
+        let x = tip_circles_crossing(8.0, 54.0, 58.28).unwrap();
+        assert!((length(x) - 58.28).abs() < 1e-9);
+        assert!((length([x[0] - 8.0, x[1]]) - 54.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_cutter_search_stops_at_the_first_cutter_reaching_the_radius() {
+        let s = ring();
+        let search = CutterSearch {
+            teeth: (24, 60),
+            tip_caps: &[0.25],
+            tip_share: Some(0.9),
+        };
+        let form = |n: usize| {
+            generate(&InternalSpec {
+                cutter_teeth: n,
+                ..s
+            })
+            .unwrap()
+            .form_radius
+        };
+        let (cut, cutter) = cut_reaching(&s, form(30) - 1e-9, &search);
+        assert_eq!(cutter.cutter_teeth, 30);
+        assert_eq!(cut.unwrap().form_radius, form(30));
+        // Out of reach: the highest form circle of those tried.
+        let (cut, cutter) = cut_reaching(&s, s.module * 1e3, &search);
+        let best = (24..=60).step_by(2).map(form).fold(0.0, f64::max);
+        assert_eq!(cut.unwrap().form_radius, best);
+        assert!(cutter.cutter_teeth >= 24);
     }
 }

@@ -10,16 +10,19 @@ use super::{gear_drawing, own_checks, radius_range, GearBuild, Refusal};
 use crate::error::Result;
 use crate::export::OutputSet;
 use crate::gears::internal::{
-    generate, largest_cutter_tip_radius, InternalGear, InternalSpec, LineOfAction,
+    cut_reaching, largest_cutter_tip_radius, tip_circles_crossing, CutterSearch, Interference,
+    InternalGear, InternalSpec, LineOfAction,
 };
 use crate::gears::noncircular::pair::ClosedPair;
+use crate::gears::noncircular::roll::{overlaps_at, Contour, MeshSettings};
+use crate::gears::transmission::ConstantRatio;
 use crate::geometry::arcfit::BulgePolyline;
 use crate::math::tol;
 use crate::pipeline::analysis::Check;
 use crate::pipeline::datasheet::{check_rows, figure_rows, INTERNAL_GEAR_FIGURES};
 use crate::pipeline::mesh_check::MeshCheck;
 use crate::pipeline::planetary::{involute_deviation, ExactTooth};
-use crate::pipeline::ring::{pins_check, roll_in_ring, Pins, RIM_MODULES};
+use crate::pipeline::ring::{pins_check, roll_in_ring, Pins, CUTTER_TEETH, RIM_MODULES};
 use crate::pipeline::Solids;
 use std::f64::consts::PI;
 
@@ -28,6 +31,17 @@ pub const ID: &str = "internal";
 /// Radial margin of the default tip over the lowest that meets the pinion
 /// on its involute, in modules.
 const TIP_MARGIN: f64 = 0.01;
+/// The cutter tip roundings the default cutter search tries, in modules,
+/// the ring's standard first (as the gearbox's ring is cut).
+const CUTTER_TIP_STEPS: [f64; 4] = [crate::pipeline::ring::CUTTER_TIP_RADIUS, 0.2, 0.15, 0.1];
+/// Share of the largest tip rounding a cutter tooth carries used where a
+/// step is larger.
+const CUTTER_TIP_SHARE: f64 = 0.9;
+/// The default cutter search stops this many teeth below the ring's.
+const CUTTER_TEETH_BELOW_RING: usize = 12;
+/// Poses of the scan for crossings over the whole overlapping arc (over
+/// the roll's two ring pitches).
+const OVERLAP_POSES: usize = 201;
 
 /// What `gear internal` is asked for (mm, radians, coefficients in
 /// modules).
@@ -58,8 +72,10 @@ pub struct InternalParams {
     /// Normal backlash jn with the pinion, mm: the spaces widen by jn / 2
     /// normal.
     pub backlash: f64,
-    /// Teeth of the shaper cutter.
-    pub cutter_teeth: usize,
+    /// Teeth of the shaper cutter; None: the smallest from
+    /// [`CUTTER_TEETH`] up (in steps of 2) whose generated involute reaches
+    /// as far out as the pinion's tip works.
+    pub cutter_teeth: Option<usize>,
     /// Teeth of the pinion it is rolled with.
     pub mate_teeth: usize,
     /// Arc-fit tolerance, mm.
@@ -93,6 +109,8 @@ struct Cut {
     addendum: f64,
     /// Cutter tip rounding coefficient used.
     tip_radius: f64,
+    /// Cutter teeth used.
+    cutter_teeth: usize,
     /// Rim radius, mm.
     rim_radius: f64,
     /// The pinion's closed-form figures.
@@ -112,39 +130,68 @@ fn default_addendum(p: &InternalParams, line: &LineOfAction, pinion_form: f64) -
     ((r - line.ring_radius_meeting(pinion_form)) / m - TIP_MARGIN + x).min(1.0)
 }
 
-/// The cutter's tip rounding: `fillet` where the cutter carries it, else
-/// the ring's default or 90 % of the largest it carries.
-fn cutter_tip_radius(
+/// Cut the ring of `sharp` (a sharp cutter tooth) with the cutter of
+/// `--cutter-teeth` where given, else the smallest from [`CUTTER_TEETH`]
+/// up to [`CUTTER_TEETH_BELOW_RING`] below the ring's teeth whose form
+/// circle reaches `active` (the ring radius the pinion's tip meets), as
+/// the gearbox's ring is cut; its tip rounding `--fillet` where given,
+/// else [`CUTTER_TIP_STEPS`] in turn (at most [`CUTTER_TIP_SHARE`] of what
+/// the cutter tooth carries). Returns the ring and the cutter used.
+fn ring_cut(
     p: &InternalParams,
     sharp: &InternalSpec,
-) -> std::result::Result<f64, Refusal> {
-    let largest = largest_cutter_tip_radius(sharp);
-    match p.fillet {
-        Some(f) if f > largest => Err((
-            "--fillet",
-            f.to_string(),
-            format!(
-                "at most {largest:.4} (larger, the {}-tooth cutter's tip roundings overlap)",
-                p.cutter_teeth
-            ),
-        )),
-        Some(f) => Ok(f),
-        None => Ok(crate::pipeline::ring::CUTTER_TIP_RADIUS.min(0.9 * largest)),
+    active: f64,
+) -> std::result::Result<(InternalGear, InternalSpec), Refusal> {
+    let teeth = p.cutter_teeth.map_or(
+        (
+            CUTTER_TEETH,
+            p.teeth
+                .saturating_sub(CUTTER_TEETH_BELOW_RING)
+                .max(CUTTER_TEETH),
+        ),
+        |n| (n, n),
+    );
+    let fixed = p.fillet.map(|f| [f]);
+    let search = CutterSearch {
+        teeth,
+        tip_caps: fixed.as_ref().map_or(&CUTTER_TIP_STEPS[..], |f| &f[..]),
+        tip_share: fixed.is_none().then_some(CUTTER_TIP_SHARE),
+    };
+    let (cut, cutter) = cut_reaching(sharp, active, &search);
+    let e = match cut {
+        Ok(ring) => return Ok((ring, cutter)),
+        Err(e) => e,
+    };
+    if let Some(f) = p.fillet {
+        let largest = largest_cutter_tip_radius(&InternalSpec {
+            cutter_teeth: teeth.1,
+            ..*sharp
+        });
+        if f > largest {
+            return Err((
+                "--fillet",
+                f.to_string(),
+                format!(
+                    "at most {largest:.4} (larger, the {}-tooth cutter's tip roundings overlap)",
+                    teeth.1
+                ),
+            ));
+        }
     }
+    let addendum = sharp.addendum + sharp.shift;
+    Err((
+        "--addendum",
+        format!("{addendum} with x = {}: {e}", sharp.shift),
+        "a ring a shaper cutter can generate (tip circle outside the base circle, a cutter tooth that is not pointed)".to_string(),
+    ))
 }
 
 /// Cut the ring and its pinion, or the option they cannot be made with.
 fn cut(p: &InternalParams) -> std::result::Result<Cut, Refusal> {
     let (z, m, alpha, x) = (p.teeth, p.module, p.pressure_angle, p.profile_shift);
-    let r = 0.5 * m * z as f64;
     let pin_params = pinion(p);
     let pinion_figures = spur::figures(&pin_params, p.mate_teeth, x);
-    let line = LineOfAction {
-        ring_base: r * alpha.cos(),
-        pinion_base: pinion_figures.rb,
-        centre_distance: 0.5 * m * (z as f64 - p.mate_teeth as f64),
-        pressure_angle: alpha,
-    };
+    let line = line_of_action(p, &pinion_figures);
     let addendum = p
         .addendum
         .unwrap_or_else(|| default_addendum(p, &line, pinion_figures.form));
@@ -155,23 +202,12 @@ fn cut(p: &InternalParams) -> std::result::Result<Cut, Refusal> {
         addendum: addendum - x,
         dedendum: p.dedendum,
         tip_radius: 0.0,
-        cutter_teeth: p.cutter_teeth,
+        cutter_teeth: CUTTER_TEETH,
         space_width: PI * m / 2.0 + p.backlash / (2.0 * alpha.cos()),
         shift: x,
         tolerance: p.tolerance,
     };
-    let tip_radius = cutter_tip_radius(p, &sharp)?;
-    let ring = generate(&InternalSpec {
-        tip_radius,
-        ..sharp
-    })
-    .map_err(|e| {
-        (
-            "--addendum",
-            format!("{addendum} with x = {x}: {e}"),
-            "a ring a shaper cutter can generate (tip circle outside the base circle, a cutter tooth that is not pointed)".to_string(),
-        )
-    })?;
+    let (ring, cutter) = ring_cut(p, &sharp, line.ring_radius_meeting(pinion_figures.ra))?;
     let rim_radius = 0.5
         * p.rim_diameter
             .unwrap_or(2.0 * (ring.root_radius + RIM_MODULES * m));
@@ -208,12 +244,52 @@ fn cut(p: &InternalParams) -> std::result::Result<Cut, Refusal> {
     Ok(Cut {
         ring,
         addendum,
-        tip_radius,
+        tip_radius: cutter.tip_radius,
+        cutter_teeth: cutter.cutter_teeth,
         rim_radius,
         pinion: pinion_figures,
         pair,
         line,
     })
+}
+
+/// The mesh's line of action with the pinion of closed-form figures
+/// `pinion` at the standard centre distance (ring and pinion share the
+/// shift).
+fn line_of_action(p: &InternalParams, pinion: &spur::Figures) -> LineOfAction {
+    let (z, m, alpha) = (p.teeth, p.module, p.pressure_angle);
+    LineOfAction {
+        ring_base: 0.5 * m * z as f64 * alpha.cos(),
+        pinion_base: pinion.rb,
+        centre_distance: 0.5 * m * (z as f64 - p.mate_teeth as f64),
+        pressure_angle: alpha,
+    }
+}
+
+/// KHK's interference rules of the ring of `p` with a pinion of `teeth`
+/// (the ring's tip as `p`'s addendum, or its default, gives it), in
+/// closed form.
+fn interference_with(p: &InternalParams, teeth: usize) -> Interference {
+    let q = InternalParams {
+        mate_teeth: teeth,
+        ..p.clone()
+    };
+    let pinion = spur::figures(&pinion(&q), teeth, q.profile_shift);
+    let line = line_of_action(&q, &pinion);
+    let addendum = q
+        .addendum
+        .unwrap_or_else(|| default_addendum(&q, &line, pinion.form));
+    let ring_tip = 0.5 * q.module * q.teeth as f64 - (addendum - q.profile_shift) * q.module;
+    line.interference((teeth, q.teeth), pinion.ra, ring_tip)
+}
+
+/// The most pinion teeth (at least the command's fewest) that clear the
+/// ring of `p` by every interference rule.
+fn most_clearing_teeth(p: &InternalParams) -> Option<usize> {
+    let fewest = crate::design::limits::single_gear::TEETH.lo as usize;
+    (fewest..p.teeth)
+        .rev()
+        .find(|&n| interference_with(p, n).clears())
 }
 
 /// Checks of the re-read outline `read` of `path`: its flanks against the
@@ -261,14 +337,14 @@ fn outline_checks(
 }
 
 /// Checks along the line of action: the pinion's tip meets the ring on
-/// its involute (inside its form circle), the ring's tip meets the pinion
+/// its involute (within its form circle), the ring's tip meets the pinion
 /// on its involute (at or above its form circle), and the contact ratio;
 /// returns the contact ratio.
 fn line_of_action_checks(p: &InternalParams, c: &Cut, checks: &mut Vec<Check>) -> f64 {
     let active = c.line.ring_radius_meeting(c.pinion.ra);
     checks.push(Check::at_most(
         format!("form-circle-{ID}"),
-        format!("{ID}: ring radius where the pinion's tip meets it ({active:.4} mm) inside the ring's form circle"),
+        format!("{ID}: ring radius where the pinion's tip meets it ({active:.4} mm), at most the ring's form circle, where the {}-tooth shaper's involute ends (farther out the pinion's tip works on the ring's root fillet; another --cutter-teeth or a deeper --dedendum moves the form circle)", c.cutter_teeth),
         active,
         c.ring.form_radius,
         "mm",
@@ -293,11 +369,95 @@ fn line_of_action_checks(p: &InternalParams, c: &Cut, checks: &mut Vec<Check>) -
     contact_ratio
 }
 
+/// KHK's interference rules of the internal mesh as checks, each naming
+/// the most pinion teeth that clear this ring by all of them.
+fn interference_checks(p: &InternalParams, c: &Cut, checks: &mut Vec<Check>) -> Interference {
+    let (zp, zr) = (p.mate_teeth, p.teeth);
+    let rules = c
+        .line
+        .interference((zp, zr), c.pinion.ra, c.ring.tip_radius);
+    let hint = most_clearing_teeth(p).map_or(
+        "no pinion of 6 teeth or more clears this ring".to_string(),
+        |n| {
+            format!(
+                "pinions of up to {n} teeth clear this ring, teeth difference at least {}",
+                zr - n
+            )
+        },
+    );
+    let (inner, outer) = rules.tip_overlap;
+    checks.push(Check::at_least(
+        format!("involute-interference-{ID}"),
+        format!("{ID}: KHK involute interference (ring tip against the {zp}-tooth pinion's root), margin z1/z2 - (1 - tan alpha_a2 / tan alpha_w), at least 0 ({hint})"),
+        rules.involute,
+        0.0,
+        "",
+    ));
+    checks.push(Check::at_least(
+        format!("trochoid-interference-{ID}"),
+        format!("{ID}: KHK trochoid interference (the {zp}-tooth pinion's tip leaving the mesh against the ring's tooth tips), margin z1 (theta1 + inv alpha_a1) - z2 (theta2 + inv alpha_a2) + (z2 - z1) inv alpha_w, at least 0; NaN where the tip circles do not cross ({hint})"),
+        rules.trochoid,
+        0.0,
+        "rad",
+    ));
+    checks.push(Check::above(
+        format!("tip-circles-{ID}"),
+        format!("{ID}: the pinion's tip circle crosses the ring's (its innermost point r_a1 - a {:+.4} mm and outermost r_a1 + a {:+.4} mm against the ring's tip circle; else the teeth overlap all round or never mesh): the smaller margin ({hint})", -inner, outer),
+        (-inner).min(outer),
+        0.0,
+        "mm",
+    ));
+    rules
+}
+
+/// Crossings of the re-read `ring` with the placed `pinion` anywhere on
+/// the arc where the tip circles overlap (not only near the line of
+/// centres, where the roll looks): the poses of [`OVERLAP_POSES`] over two
+/// ring pitches where the outlines cross, and the window used (mm about
+/// the pitch point, reaching the tip circles' crossing plus a module; the
+/// whole pinion where they do not cross).
+fn overlap_scan(
+    p: &InternalParams,
+    c: &Cut,
+    ring: &BulgePolyline,
+    pinion: &BulgePolyline,
+) -> (usize, f64) {
+    use rayon::prelude::*;
+    let (zr, zp, m) = (p.teeth, p.mate_teeth, p.module);
+    let a = c.line.centre_distance;
+    let pitch_point = [0.5 * m * zr as f64, 0.0];
+    let window =
+        tip_circles_crossing(a, c.pinion.ra, c.ring.tip_radius).map_or(2.0 * c.pinion.ra, |x| {
+            (x[0] - pitch_point[0]).hypot(x[1] - pitch_point[1])
+        }) + m;
+    let settings = MeshSettings {
+        center_distance: a,
+        theta_range: (-2.0 * PI / zr as f64, 2.0 * PI / zr as f64),
+        steps: OVERLAP_POSES,
+        window,
+        search: 0.0,
+        cluster: m,
+        contact_tolerance: 0.0,
+    };
+    let law = ConstantRatio(-(zr as f64) / zp as f64);
+    let (drive, driven) = (Contour::new(ring), Contour::new(pinion));
+    let (lo, hi) = settings.theta_range;
+    let crossing = (0..OVERLAP_POSES)
+        .into_par_iter()
+        .filter(|&i| {
+            let theta = lo + (hi - lo) * i as f64 / (OVERLAP_POSES - 1) as f64;
+            overlaps_at(&drive, &driven, &law, &settings, theta, 0.0)
+        })
+        .count();
+    (crossing, window)
+}
+
 /// The data sheet's figures (JSON) and its Markdown.
 fn data_sheet(
     p: &InternalParams,
     c: &Cut,
     (contact_ratio, mesh): (f64, &MeshCheck),
+    (rules, overlap): (&Interference, (usize, f64)),
     pins: &Pins,
     own: &[&Check],
 ) -> (serde_json::Value, String) {
@@ -332,7 +492,9 @@ fn data_sheet(
             "pin_centre_radius_mm": pins.centre_radius,
             "pin_contact_diameter_mm": 2.0 * pins.contact_radius,
         },
-        "cutter": {"teeth": p.cutter_teeth, "tip_radius_coefficient": c.tip_radius, "tip_radius_mm": c.tip_radius * m, "addendum_mm": p.dedendum * m},
+        "interference": {"involute_margin": rules.involute, "trochoid_margin_rad": rules.trochoid, "tip_circle_margins_mm": [-rules.tip_overlap.0, rules.tip_overlap.1],
+                         "overlap_scan": {"poses": OVERLAP_POSES, "window_mm": overlap.1, "poses_crossing": overlap.0}},
+        "cutter": {"teeth": c.cutter_teeth, "tip_radius_coefficient": c.tip_radius, "tip_radius_mm": c.tip_radius * m, "addendum_mm": p.dedendum * m},
         "mate": {"teeth": p.mate_teeth, "profile_shift": x, "center_distance_mm": a, "pitch_diameter_mm": 2.0 * c.pinion.r, "contact_ratio": contact_ratio,
                  "transmission_error_deg": mesh.max_error_deg, "free_play_deg": [mesh.free_play_deg.0, mesh.free_play_deg.1], "crossings": mesh.crossings},
         "drawn": "tooth space centred on +x",
@@ -340,7 +502,7 @@ fn data_sheet(
     });
     let mut md = format!(
         "# Data sheet: {ID}\n\nInternal spur gear, {z} teeth, m = {m} mm, cut by a shaper of {} teeth (tip rounding {:.4} mm).\n\n| figure | value |\n|---|---:|\n",
-        p.cutter_teeth,
+        c.cutter_teeth,
         c.tip_radius * m
     );
     md.push_str(&figure_rows(&sheet, &INTERNAL_GEAR_FIGURES));
@@ -376,7 +538,8 @@ pub fn build(p: &InternalParams) -> std::result::Result<GearBuild, Result<Refusa
     .map_err(Err)?;
     outline_checks(p, &c, &path, &read, &mut checks);
     let contact_ratio = line_of_action_checks(p, &c, &mut checks);
-    let (_, _, _, mesh) = roll_in_ring(
+    let rules = interference_checks(p, &c, &mut checks);
+    let (placed, _, _, mesh) = roll_in_ring(
         &read,
         &c.pair.drive.outline,
         (z, p.mate_teeth),
@@ -385,6 +548,14 @@ pub fn build(p: &InternalParams) -> std::result::Result<GearBuild, Result<Refusa
         (ID, "pinion"),
         &mut checks,
     );
+    let overlap = overlap_scan(p, &c, &read, &placed);
+    checks.push(Check::at_most(
+        format!("ring-overlap-{ID}"),
+        format!("pinion in ring over two ring pitches ({OVERLAP_POSES} poses, re-read outlines): poses where the outlines cross anywhere on the arc where the tip circles overlap ({:.3} mm about the pitch point)", overlap.1),
+        overlap.0 as f64,
+        0.0,
+        "",
+    ));
     let pins = pins_check(ID, &c.ring, (z, m, alpha), &mut checks);
     let solid_files = Solids::Make
         .extruded(
@@ -398,7 +569,14 @@ pub fn build(p: &InternalParams) -> std::result::Result<GearBuild, Result<Refusa
         .map_err(Err)?;
     files.add(&path, bytes);
     let own = own_checks(&checks, ID);
-    let (sheet, md) = data_sheet(p, &c, (contact_ratio, &mesh), &pins, &own);
+    let (sheet, md) = data_sheet(
+        p,
+        &c,
+        (contact_ratio, &mesh),
+        (&rules, overlap),
+        &pins,
+        &own,
+    );
     let part = super::sheet_part(
         &mut files,
         (ID, "internal-gear"),
