@@ -384,3 +384,36 @@ fn the_default_shaper_is_searched_so_a_large_ring_passes_where_24_teeth_fail() {
     assert!(stdout.contains("FAIL  form-circle-internal"), "{stdout}");
     assert!(stdout.contains("root fillet"), "{stdout}");
 }
+
+#[test]
+fn spur_rolled_and_closed_form_contact_ratios_agree_on_large_and_shifted_gears() {
+    let dir = tempfile::tempdir().unwrap();
+    for (options, lo, hi) in [
+        ("--teeth 200", 1.91, 1.95),
+        ("--teeth 40 --profile-shift 1.3", 1.43, 1.46),
+        ("--teeth 40 --profile-shift 1.0", 1.55, 1.58),
+    ] {
+        let out = dir.path().join("g");
+        let (code, stdout, stderr) = gear(
+            "spur",
+            &format!("--module 3 --face-width 10 {options}"),
+            &out,
+        );
+        assert_eq!(code, 0, "{options}: {stdout}{stderr}");
+        let s = sheet(&out, "spur");
+        let closed = s["mate"]["contact_ratio"].as_f64().unwrap();
+        let rolled = s["mate"]["contact_ratio_rolled"][0].as_f64().unwrap();
+        assert!(closed > lo - 0.01 && closed < hi, "{options}: {closed}");
+        assert!(
+            rolled >= closed - 0.01 && rolled < hi,
+            "{options}: {rolled} {closed}"
+        );
+        let checks = s["checks"].as_array().unwrap();
+        for id in ["contact-ratio-agree-spur", "mesh-backlash-spur"] {
+            assert!(
+                checks.iter().any(|c| c["id"] == id && c["pass"] == true),
+                "{options}: {id}"
+            );
+        }
+    }
+}

@@ -35,6 +35,9 @@ pub const MAX_TE_DEG: f64 = 1e-4;
 /// Smallest normal backlash of the roll with the mate, in modules (the
 /// mate is thinned by what the gear's own thinning leaves of it).
 pub const ROLL_BACKLASH: f64 = 0.02;
+/// Contacts of the roll within this many arc-fit tolerances (normal) of
+/// the first count as simultaneous (the contact ratio's count).
+pub const CONTACT_FITS: f64 = 2.0;
 /// Poses of the roll with the mate over two of the gear's pitches.
 pub const ROLL_STEPS: usize = 400;
 /// What `gear spur` is asked for (mm, radians, coefficients in modules).
@@ -279,6 +282,52 @@ fn contact_ratios(p: &SpurParams, gear: &Figures, mate: &Figures, a: f64) -> (f6
     (pair, rack)
 }
 
+/// The normal backlash the roll measures, the driven free play (rad)
+/// times the mate's base radius, against the pair's jn of `spec`: the
+/// flanks' thinning, within the arc-fit tolerance of the four flanks.
+/// (The smallest distance between the outlines at psi is jn/2 only where
+/// it lies between involutes; a tooth tip passing a mate's fillet close,
+/// as with large opposite shifts, comes nearer by a share of jn.)
+fn backlash_check(v: &Verification, spec: &PairSpec, zm: usize, what: &str) -> Check {
+    let rb = 0.5 * spec.module * zm as f64 * spec.pressure_angle.cos();
+    let (lo, hi) = v.free_play_deg;
+    let measured = (lo.to_radians() * rb, hi.to_radians() * rb);
+    let jn = spec.normal_backlash;
+    Check::at_most(
+        format!("mesh-backlash-{ID}"),
+        format!("{what}: normal backlash from the rolled free play times the mate's base radius, {:.6} to {:.6} mm, against jn = {jn:.6} mm (largest |difference|, allowed the arc-fit tolerance of four flanks; smallest distance between the outlines at psi {:.6} mm)", measured.0, measured.1, v.min_clearance.0),
+        (measured.0 - jn).abs().max((measured.1 - jn).abs()),
+        4.0 * spec.outline_tolerance + tol::FILE_ROUNDING,
+        "mm",
+    )
+}
+
+/// The rolled contact ratio (smallest local) against the closed form with
+/// the mate: they agree within the roll's resolution (two poses of a
+/// pitch) plus what the count takes in of the tooth pairs entering and
+/// leaving the mesh, which are within [`CONTACT_FITS`] arc-fit tolerances
+/// t of touching over about sqrt(2 k t R) of the line of action at each
+/// end (R the larger pitch radius): 3 sqrt(k t R) / p_b.
+fn contact_ratio_agreement(
+    p: &SpurParams,
+    (z, zm): (usize, usize),
+    rolled: f64,
+    closed: f64,
+) -> Check {
+    let (m, alpha) = (p.module, p.pressure_angle);
+    let pb = PI * m * alpha.cos();
+    let radius = 0.5 * m * z.max(zm) as f64;
+    let resolution = 2.0 * 2.0 / ROLL_STEPS as f64;
+    let allowed = resolution + 3.0 * (CONTACT_FITS * p.tolerance * radius).sqrt() / pb;
+    Check::at_most(
+        format!("contact-ratio-agree-{ID}"),
+        format!("{ID}: rolled contact ratio with the mate (smallest local, {rolled:.4}) against the closed form ({closed:.4}), |difference|, within the roll's resolution and the near-contacts its count takes in"),
+        (rolled - closed).abs(),
+        allowed,
+        "",
+    )
+}
+
 /// The data sheet (JSON and Markdown) of the gear cut as `pair`, rolled
 /// as `v`, with contact ratios `(pair, rack)` and its own checks.
 fn data_sheet(
@@ -401,13 +450,16 @@ fn make(
                 &outline,
                 (&pair, mate_pair.as_ref().unwrap_or(&pair)),
             );
-            checks.extend(rolled_checks(
-                &v,
-                &roll_spec,
-                &format!("{ID} ({z} teeth) with its mate ({zm} teeth)"),
-                "two pitches",
-                &|kind| format!("{kind}-{ID}"),
-            ));
+            let what = format!("{ID} ({z} teeth) with its mate ({zm} teeth)");
+            let clearance = format!("mesh-clearance-{ID}");
+            checks.extend(
+                rolled_checks(&v, &roll_spec, &what, "two pitches", &|kind| {
+                    format!("{kind}-{ID}")
+                })
+                .into_iter()
+                .filter(|c| c.id != clearance),
+            );
+            checks.push(backlash_check(&v, &roll_spec, zm, &what));
             Ok((bytes, checks, v))
         },
         || -> Result<_> {
@@ -433,6 +485,12 @@ fn make(
         contact.1,
         MIN_CONTACT_RATIO,
         "",
+    ));
+    checks.push(contact_ratio_agreement(
+        p,
+        (z, zm),
+        v.contact_ratio.0,
+        contact.0,
     ));
     checks.extend(solid_checks);
     files.add(&path, bytes);
@@ -499,6 +557,35 @@ fn outline_checks(
     ]
 }
 
+/// The roll's settings: the pair's ([`VerifySettings::for_pair`]) with
+/// the window reaching both ends of the path of contact (where each tip
+/// circle, found on the outlines `tips`, meets the line of action; a
+/// shifted gear's lies farther from the pitch point than ha m / sin
+/// alpha) plus a module, and contacts counted as simultaneous within
+/// [`CONTACT_FITS`] arc-fit tolerances of the first (normal, over the
+/// mate's base radius): a tooth pair entering or leaving the mesh is that
+/// close to touching over a stretch of roll that grows with the gears'
+/// size, so a fixed angle counts it in on large gears.
+fn roll_settings(
+    spec: &PairSpec,
+    (z, zm): (usize, usize),
+    tips: (&BulgePolyline, &BulgePolyline),
+    pitch: f64,
+) -> VerifySettings {
+    let (m, alpha) = (spec.module, spec.pressure_angle);
+    let reach = |teeth: usize, outline: &BulgePolyline| {
+        let r = 0.5 * m * teeth as f64;
+        let ra = radius_range(outline).1;
+        ((ra * ra - (r * alpha.cos()).powi(2)).sqrt() - r * alpha.sin()).abs()
+    };
+    let mut settings = VerifySettings::for_pair(spec, spec.center_distance, (-pitch, pitch), 0.05);
+    let path = reach(z, tips.0).max(reach(zm, tips.1)) + m;
+    settings.mesh.window = settings.mesh.window.max(path);
+    settings.mesh.contact_tolerance =
+        CONTACT_FITS * spec.outline_tolerance / (0.5 * m * zm as f64 * alpha.cos());
+    settings
+}
+
 /// Roll the re-read outline of the gear (`pair.0`'s drive) against the
 /// mate (`pair.1`'s driven, cut by the same rack) at the centre distance
 /// of `spec` over two of the gear's pitches; the exact-flank variants of
@@ -510,9 +597,14 @@ fn roll(
     pair: (&ClosedPair, &ClosedPair),
 ) -> Verification {
     let pitch = 2.0 * PI / z as f64;
-    let settings = VerifySettings::for_pair(spec, spec.center_distance, (-pitch, pitch), 0.05);
-    let law = ConstantRatio(z as f64 / zm as f64);
     let (gear, mate) = pair;
+    let settings = roll_settings(
+        spec,
+        (z, zm),
+        (&gear.drive.outline, &mate.driven.outline),
+        pitch,
+    );
+    let law = ConstantRatio(z as f64 / zm as f64);
     let real = (Contour::new(outline), Contour::new(&mate.driven.outline));
     let forward = Contour::pair(&gear.exact_forward.0, &mate.exact_forward.1);
     let back = Contour::pair(&gear.exact_back.0, &mate.exact_back.1);
@@ -634,5 +726,24 @@ mod tests {
         let gear = figures(&p, 17, p.profile_shift);
         let mate = figures(&p, 40, -p.profile_shift);
         assert!(refusal(&p, &gear, &mate).is_none());
+    }
+
+    #[test]
+    fn the_contact_ratio_and_backlash_checks_fail_on_wrong_figures() {
+        let p = params();
+        assert!(contact_ratio_agreement(&p, (20, 20), 1.56, 1.557).pass);
+        assert!(!contact_ratio_agreement(&p, (20, 20), 1.40, 1.557).pass);
+        let pair = cut(&p);
+        let spec = PairSpec {
+            center_distance: pair.center_distance,
+            ..pair_spec(&p)
+        };
+        let v = roll(&spec, (20, 20), &pair.drive.outline, (&pair, &pair));
+        assert!(backlash_check(&v, &spec, 20, "t").pass);
+        let wrong = PairSpec {
+            normal_backlash: spec.normal_backlash + 1e-3,
+            ..spec.clone()
+        };
+        assert!(!backlash_check(&v, &wrong, 20, "t").pass);
     }
 }
