@@ -16,7 +16,15 @@ fn bench(c: &mut Criterion) {
     let range = sa.spring_range();
     let steer = ackerforge::pipeline::analysis::clearance::lock_range(&analysis.modes);
     let sizes = &s.solids.as_ref().unwrap().sizes;
-    let q = Quarter::new(&s.mechanism, sizes, range, s.travel, steer, Vec::new()).unwrap();
+    let q = Quarter::new(
+        &s.mechanism,
+        sizes,
+        range,
+        (s.travel, steer),
+        Vec::new(),
+        None,
+    )
+    .unwrap();
     let frames = q.frames(&[100.0]).unwrap();
     let wheel = q.parts.iter().position(|p| p.id == "wheel").unwrap();
     let tube = q

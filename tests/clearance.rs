@@ -352,9 +352,9 @@ fn branch_and_bound_agrees_with_a_dense_grid() {
         &s.mechanism,
         sizes,
         sa.spring_range(),
-        s.travel,
-        steer,
+        (s.travel, steer),
         Vec::new(),
+        None,
     )
     .unwrap();
     let required = |_: &str, _: &str| 5.0;
@@ -408,40 +408,7 @@ fn branch_and_bound_agrees_with_a_dense_grid() {
             r.minimum
         );
     }
-    // Motion bounds: 0.5 mm steps and 0.2 deg steps never move a hull point
-    // farther than the bound says.
-    let fine: Vec<f64> = (0..=1000).map(|i| s.travel[0] + 0.5 * i as f64).collect();
-    let fine_frames = q.frames(&fine).unwrap();
-    for (i, part) in q.parts.iter().enumerate() {
-        for w in fine_frames.windows(2).step_by(7) {
-            for d in [steer[0], 0.0, 0.5 * steer[1], steer[1]] {
-                let (a, b) = (q.place(&w[0], i, d), q.place(&w[1], i, d));
-                let moved = part
-                    .solid
-                    .hull
-                    .iter()
-                    .map(|&p| (a * p - b * p).length())
-                    .fold(0.0, f64::max);
-                assert!(
-                    moved <= part.per_mm * 0.5 + 1e-9,
-                    "{}: {moved} mm over 0.5 mm of travel",
-                    part.id
-                );
-                let c = q.place(&w[0], i, d + 0.2f64.to_radians());
-                let turned = part
-                    .solid
-                    .hull
-                    .iter()
-                    .map(|&p| (a * p - c * p).length())
-                    .fold(0.0, f64::max);
-                assert!(
-                    turned <= part.per_rad * 0.2f64.to_radians() + 1e-9,
-                    "{}: {turned} mm over 0.2 deg",
-                    part.id
-                );
-            }
-        }
-    }
+    let fine_frames = assert_motion_bounds(&q, s.travel, steer);
     // The pair bounds (relative motion, far below the sum of both groups'
     // speeds for the wheel and the knuckle) hold for the groups' distance
     // itself between 0.5 mm and 0.2 deg neighbours.
@@ -550,4 +517,291 @@ fn a_search_stopped_at_its_cell_limit_passes_only_on_its_guarantee() {
         }
     }
     assert_eq!(seen, (true, true));
+}
+
+/// The template with its wishbone and carriage-link pivot axes tilted
+/// `side_deg` in side view (each rear point raised), so the wheel centre
+/// moves in x over the travel.
+fn tilted_template(side_deg: f64) -> String {
+    let mut text = std::fs::read_to_string(common::template()).unwrap();
+    let rise = 570.0 * side_deg.to_radians().tan();
+    for (name, [y, z]) in [
+        ("A", [273.0, 317.0]),
+        ("B", [273.0, 147.0]),
+        ("C", [351.0, 111.0]),
+        ("D", [351.0, -59.0]),
+    ] {
+        let front =
+            format!("{name} = {{ front = [1515.0, {y:.1}, {z:.1}], rear = [945.0, {y:.1}, ");
+        let from = format!("{front}{z:.1}] }}");
+        assert!(text.contains(&from), "template lacks {from}");
+        text = text.replacen(&from, &format!("{front}{}] }}", z + rise), 1);
+    }
+    text
+}
+
+/// The quarter of `design` over its lock range, from the front view or
+/// from its spatial model.
+fn quarter_of<'a>(
+    design: &'a ackerforge::design::Design,
+    analysis: &ackerforge::pipeline::analysis::Analysis,
+    spatial: bool,
+) -> ackerforge::clearance::Quarter<'a> {
+    let s = design.suspension.as_ref().unwrap();
+    let sa = analysis.suspension.as_ref().unwrap();
+    let steer = ackerforge::pipeline::analysis::clearance::lock_range(&analysis.modes);
+    ackerforge::clearance::Quarter::new(
+        &s.mechanism,
+        &s.solids.as_ref().unwrap().sizes,
+        sa.spring_range(),
+        (s.travel, steer),
+        Vec::new(),
+        spatial.then_some((&s.spatial.model, &s.spatial.roles)),
+    )
+    .unwrap()
+}
+
+/// Motion bounds: 0.5 mm steps and 0.2 deg steps never move a hull point
+/// of `q` farther than its part's bound says; the 0.5 mm frames.
+fn assert_motion_bounds(
+    q: &ackerforge::clearance::Quarter<'_>,
+    travel: [f64; 2],
+    steer: [f64; 2],
+) -> Vec<ackerforge::clearance::quarter::Frame> {
+    let n = ((travel[1] - travel[0]) / 0.5).round() as usize;
+    let fine: Vec<f64> = (0..=n).map(|i| travel[0] + 0.5 * i as f64).collect();
+    let fine_frames = q.frames(&fine).unwrap();
+    for (i, part) in q.parts.iter().enumerate() {
+        for w in fine_frames.windows(2).step_by(7) {
+            for d in [steer[0], 0.0, 0.5 * steer[1], steer[1]] {
+                let (a, b) = (q.place(&w[0], i, d), q.place(&w[1], i, d));
+                let moved = part
+                    .solid
+                    .hull
+                    .iter()
+                    .map(|&p| (a * p - b * p).length())
+                    .fold(0.0, f64::max);
+                assert!(
+                    moved <= part.per_mm * 0.5 + 1e-9,
+                    "{}: {moved} mm over 0.5 mm of travel",
+                    part.id
+                );
+                let c = q.place(&w[0], i, d + 0.2f64.to_radians());
+                let turned = part
+                    .solid
+                    .hull
+                    .iter()
+                    .map(|&p| (a * p - c * p).length())
+                    .fold(0.0, f64::max);
+                assert!(
+                    turned <= part.per_rad * 0.2f64.to_radians() + 1e-9,
+                    "{}: {turned} mm over 0.2 deg",
+                    part.id
+                );
+            }
+        }
+    }
+    fine_frames
+}
+
+/// Every hull point of every part of `a` and `b` at the same poses, the
+/// largest distance between the two placements, mm.
+fn largest_placement_difference(
+    a: &ackerforge::clearance::Quarter<'_>,
+    b: &ackerforge::clearance::Quarter<'_>,
+    zs: &[f64],
+    steers: &[f64],
+) -> f64 {
+    let (fa, fb) = (a.frames(zs).unwrap(), b.frames(zs).unwrap());
+    let mut largest: f64 = 0.0;
+    for (f, g) in fa.iter().zip(&fb) {
+        for (i, part) in a.parts.iter().enumerate() {
+            for &d in steers {
+                let (pa, pb) = (a.place(f, i, d), b.place(g, i, d));
+                for &p in &part.solid.hull {
+                    largest = largest.max((pa * p - pb * p).length());
+                }
+            }
+        }
+    }
+    largest
+}
+
+/// The front view mapped to space (the template: every axis along x)
+/// moves every part as the planar solver does, with the same motion
+/// bounds and the same smallest clearances; its pivot axes tilted, the
+/// parts move differently.
+#[test]
+fn the_front_view_in_space_moves_the_parts_as_the_planar_solver() {
+    use ackerforge::clearance::{pairs, search, Settings};
+    let design = ackerforge::design::Design::load(&common::template()).unwrap();
+    let analysis = ackerforge::pipeline::analysis::analyse_before_clearance(&design).unwrap();
+    let (planar, spatial) = (
+        quarter_of(&design, &analysis, false),
+        quarter_of(&design, &analysis, true),
+    );
+    let steer = planar.steer;
+    let zs = [-250.0, -117.3, 0.0, 61.9, 250.0];
+    let steers = [steer[0], 0.0, steer[1]];
+    let d = largest_placement_difference(&planar, &spatial, &zs, &steers);
+    assert!(d < 1e-7, "parts {d} mm apart");
+    for (p, q) in planar.parts.iter().zip(&spatial.parts) {
+        assert_eq!(p.id, q.id);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * (1.0 + a.abs());
+        assert!(
+            close(p.per_mm, q.per_mm),
+            "{}: {} {}",
+            p.id,
+            p.per_mm,
+            q.per_mm
+        );
+        assert!(
+            close(p.per_rad, q.per_rad),
+            "{}: {} {}",
+            p.id,
+            p.per_rad,
+            q.per_rad
+        );
+    }
+    let settings = Settings {
+        tolerance: 0.25,
+        max_cells: 200_000,
+    };
+    let required = |_: &str, _: &str| 5.0;
+    let chosen = |q: &ackerforge::clearance::Quarter<'_>| {
+        pairs(q, &[], &required)
+            .into_iter()
+            .filter(|p| ["wheel/lower-arm", "wheel/knuckle"].contains(&p.id.as_str()))
+            .collect::<Vec<_>>()
+    };
+    let a = search(&planar, &chosen(&planar), settings, &|_| {}).unwrap();
+    let b = search(&spatial, &chosen(&spatial), settings, &|_| {}).unwrap();
+    assert_eq!(a.len(), 2);
+    for (x, y) in a.iter().zip(&b) {
+        assert!(
+            (x.minimum - y.minimum).abs() < 1e-6,
+            "{}: {} {}",
+            x.spec.id,
+            x.minimum,
+            y.minimum
+        );
+    }
+    // The check can fail: the same parts on the tilted linkage's spatial
+    // solution are elsewhere.
+    let tilted = common::design_from(&tilted_template(3.0)).unwrap();
+    let ta = ackerforge::pipeline::analysis::analyse_before_clearance(&tilted).unwrap();
+    let d = largest_placement_difference(
+        &quarter_of(&tilted, &ta, false),
+        &quarter_of(&tilted, &ta, true),
+        &zs,
+        &steers,
+    );
+    assert!(d > 10.0, "tilted parts only {d} mm apart");
+}
+
+/// With its pivot axes tilted 3 deg in side view the quarter's parts ride
+/// on the spatial solution: the wheel's centre is the solver's wheel
+/// centre (which moves 30 mm forward over the travel), every eye of a
+/// revolute pin stays centred on the solver's pin axis and along it, and
+/// the motion bounds hold on the 3D motion.
+#[test]
+fn a_tilted_linkage_places_its_parts_on_the_spatial_solution() {
+    use ackerforge::suspension::spatial::model::Joint;
+    let design = common::design_from(&tilted_template(3.0)).unwrap();
+    let analysis = ackerforge::pipeline::analysis::analyse_before_clearance(&design).unwrap();
+    let s = design.suspension.as_ref().unwrap();
+    let model = &s.spatial.model;
+    let q = quarter_of(&design, &analysis, true);
+    let sweep = &analysis.suspension.as_ref().unwrap().spatial;
+    let zs: Vec<f64> = sweep.poses.iter().map(|p| p.driver).collect();
+    let frames = q.frames(&zs).unwrap();
+    let wheel = q.parts.iter().position(|p| p.id == "wheel").unwrap();
+    let v = |p: [f64; 3]| parry3d_f64::math::Vector::new(p[0], p[1], p[2]);
+    let mut forward: f64 = 0.0;
+    let mut eyes = 0;
+    for (f, pose) in frames.iter().zip(&sweep.poses) {
+        let m = pose.points[s.spatial.roles.wheel_centre];
+        let centre = q.place(f, wheel, 0.0).translation;
+        assert!(
+            (centre - v(m)).length() < 1e-8,
+            "wheel at {centre:?}, solver {m:?}"
+        );
+        forward = forward.max(m[0] - 1230.0);
+        for j in &model.joints {
+            let Joint::Revolute {
+                bodies,
+                axis: [p, r],
+            } = *j
+            else {
+                continue;
+            };
+            let name = &model.points[p].name;
+            for b in bodies.into_iter().filter(|&b| b != model.ground) {
+                let prefix = format!("{}-eye-{name}-", model.bodies[b].name);
+                for (i, part) in q.parts.iter().enumerate() {
+                    if !part.id.starts_with(&prefix) || r < s.mechanism.linkage.points.len() {
+                        continue;
+                    }
+                    let (a, c) = (v(pose.points[p]), v(pose.points[r]));
+                    let along = (c - a).normalize();
+                    let placed = q.place(f, i, 0.0);
+                    let off = placed.translation - a;
+                    let from_axis = (off - along * off.dot(along)).length();
+                    assert!(from_axis < 1e-8, "{}: {from_axis} mm off its axis", part.id);
+                    let eye_axis = placed.rotation * parry3d_f64::math::Vector::Y;
+                    assert!(
+                        eye_axis.cross(along).length() < 1e-9,
+                        "{}: tilted eye",
+                        part.id
+                    );
+                    eyes += 1;
+                }
+            }
+        }
+    }
+    assert!(eyes > 10 * zs.len(), "{eyes} eyes checked");
+    assert!(
+        forward > 25.0,
+        "the wheel centre moves {forward} mm forward"
+    );
+    assert_motion_bounds(&q, s.travel, q.steer);
+}
+
+/// A bumper 30 mm ahead of the tyre clears the front view's wheel (its
+/// centre stays at x = 1230 mm) by more than the 20 mm required; with the
+/// pivot axes tilted, the clearance checks follow the spatial solution, on
+/// which the wheel centre runs 30 mm forward into it.
+#[test]
+fn the_clearance_checks_follow_the_spatial_motion() {
+    let from = "[[clearance.keep_out]]\nname = \"chassis-frame\"";
+    let bumper = format!(
+        "[[clearance.keep_out]]\nname = \"bumper\"\n\
+         box = {{ min = [1660.0, 850.0, -300.0], max = [1700.0, 1250.0, 300.0] }}\n\n{from}"
+    );
+    let unsteered = |text: String| {
+        let tolerance = "tolerance_mm = 0.25 ";
+        assert!(text.contains(tolerance));
+        text.replacen(tolerance, "steer_deg = [0.0, 0.0]\ntolerance_mm = 0.25 ", 1)
+    };
+    let pair = |text: &str| {
+        let design = common::design_from(text).unwrap();
+        let a = ackerforge::pipeline::analysis::analyse(&design).unwrap();
+        let c = a.clearance.unwrap();
+        let r = c
+            .pairs
+            .into_iter()
+            .find(|p| p.spec.id == "wheel/body:bumper")
+            .unwrap();
+        (r.pass(), r.minimum)
+    };
+    let front = unsteered(common::template_with(from, &bumper));
+    let (pass, minimum) = pair(&front);
+    assert!(
+        pass && (minimum - 30.0).abs() < 1.0,
+        "front view: {minimum} mm"
+    );
+    let tilted = tilted_template(3.0);
+    assert!(tilted.contains(from));
+    let (pass, minimum) = pair(&unsteered(tilted.replacen(from, &bumper, 1)));
+    assert!(!pass && minimum < 5.0, "tilted: {minimum} mm");
 }

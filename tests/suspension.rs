@@ -537,9 +537,9 @@ fn a_knuckle_that_cambers_carries_its_stub_axle_rigidly() {
         m,
         sizes,
         spring_range,
-        s.travel,
-        [-0.5, 0.5],
+        (s.travel, [-0.5, 0.5]),
         Vec::new(),
+        None,
     ) {
         panic!("{e}");
     }

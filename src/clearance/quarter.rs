@@ -7,6 +7,14 @@
 //! is the hub joining knuckle and wheel, so it is not checked. Body
 //! keep-outs are fixed.
 //!
+//! The pose comes from the front-view solver, or, given a spatial model
+//! of the linkage (pivot axes in any direction, a tie rod), from the
+//! spatial solver: the parts are laid out once at the model's design pose
+//! (`layout::InSpace`) and each is carried by its body's rigid motion from
+//! there (the wheel by the body carrying the wheel centre), the
+//! spring-damper laid between its ends as they move; the kingpin axis is
+//! the knuckle's J-K as it moves.
+//!
 //! Motion bounds: a part's points move at most `per_mm` mm per mm of z and
 //! `per_rad` mm per radian of steer. `per_rad` is the largest distance of
 //! the part's hull from the kingpin axis over the sweep below; `per_mm` is
@@ -21,8 +29,16 @@
 //! both move in the body.
 
 use super::shapes::{self, Solid};
-use crate::suspension::layout::{layout, Cylinder, LayoutError, PartKind, PartSizes, WHEEL};
+use crate::suspension::layout::{
+    damper, layout, layout_at, spring_mount_x, Cylinder, InSpace, LayoutError, Locate, PartKind,
+    PartSizes, SPRING_DAMPER, WHEEL,
+};
+use crate::suspension::spatial::body::BodySolver;
+use crate::suspension::spatial::figures::Roles;
+use crate::suspension::spatial::model::{Driver, Model};
+use crate::suspension::spatial::{march_with, SolveError};
 use crate::suspension::Suspension;
+use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::math::{Matrix, Pose, Rot3, Vector};
 use rayon::prelude::*;
 
@@ -33,6 +49,142 @@ pub const MOTION_MARGIN: f64 = 1.25;
 /// Steer angles (evenly over the steer range) of the speed sweep for
 /// parts that steer.
 pub const MOTION_STEERS: usize = 5;
+/// Largest continuation step of the spatial solver between two poses, mm
+/// of wheel travel.
+pub const SPATIAL_STEP: f64 = 2.0;
+
+/// A body's rigid motion from the design pose: p -> R p + t.
+type Motion = (Matrix3<f64>, Vector3<f64>);
+
+/// The spatial linkage a quarter follows instead of the front view.
+struct Spatial<'a> {
+    solver: BodySolver<'a>,
+    /// Bodies of the model (the ground included).
+    bodies: usize,
+    /// Every layout cylinder at the model's design pose.
+    design: Vec<Cylinder>,
+    /// The body carrying each (None: the spring-damper's, laid between its
+    /// ends).
+    carriers: Vec<Option<usize>>,
+    /// The spring-damper's ends at the design pose and their bodies.
+    spring: Option<[([f64; 3], usize); 2]>,
+    /// The kingpin's upper and lower point at the design pose, and the
+    /// knuckle.
+    kingpin: ([f64; 3], [f64; 3], usize),
+}
+
+fn moved((r, t): &Motion, p: [f64; 3]) -> [f64; 3] {
+    let v = r * Vector3::new(p[0], p[1], p[2]) + t;
+    [v.x, v.y, v.z]
+}
+
+impl<'a> Spatial<'a> {
+    /// The parts of `s` on its spatial `model` with `roles`.
+    fn new(
+        s: &Suspension,
+        sizes: &PartSizes,
+        spring_range: (f64, f64),
+        (model, roles): (&'a Model, &'a Roles),
+    ) -> Result<Self, QuarterError> {
+        let solver = BodySolver::new(
+            model,
+            Driver::PointZ {
+                point: roles.wheel_centre,
+            },
+        )
+        .map_err(|e| QuarterError::Spatial(e.to_string()))?;
+        let at = InSpace::new(model, sizes, s.linkage.points.len());
+        let design = layout_at(s, &at, sizes, spring_range).map_err(QuarterError::Layout)?;
+        let wheel = model.owner(roles.wheel_centre);
+        let carriers = design
+            .iter()
+            .map(|c| match c.owner.as_str() {
+                SPRING_DAMPER => Ok(None),
+                WHEEL => Ok(Some(wheel)),
+                name => model.body(name).map(Some).ok_or_else(|| {
+                    QuarterError::Spatial(format!("the spatial model has no body `{name}`"))
+                }),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let end = |p: usize| (at.at(p, spring_mount_x(sizes, p)), model.owner(p));
+        let [j, k] = s.roles.kingpin.ok_or(QuarterError::NoKingpin)?;
+        Ok(Spatial {
+            solver,
+            bodies: model.bodies.len(),
+            design,
+            carriers,
+            spring: s.roles.spring.map(|[e, f]| [end(e), end(f)]),
+            kingpin: (
+                at.at(j, sizes.wheel_x),
+                at.at(k, sizes.wheel_x),
+                s.roles.knuckle,
+            ),
+        })
+    }
+
+    /// Every body's motion at each wheel-centre z of `zs` (any order).
+    fn motions(&self, zs: &[f64]) -> Result<Vec<Vec<Motion>>, QuarterError> {
+        march_with(&self.solver, zs, SPATIAL_STEP, |state| {
+            Some(
+                (0..self.bodies)
+                    .map(|b| self.solver.transform(state, b))
+                    .collect(),
+            )
+        })
+        .map_err(|e| match e {
+            SolveError::Toggle { at } | SolveError::NoAssembly { at } => QuarterError::Pose(at),
+        })
+    }
+
+    /// The cylinders with the bodies moved by `motions`.
+    fn cylinders(
+        &self,
+        motions: &[Motion],
+        sizes: &PartSizes,
+        spring_range: (f64, f64),
+    ) -> Result<Vec<Cylinder>, QuarterError> {
+        let spring = match self.spring {
+            None => None,
+            Some([(pe, be), (pf, bf)]) => Some(
+                damper(
+                    (moved(&motions[be], pe), moved(&motions[bf], pf)),
+                    sizes,
+                    spring_range,
+                )
+                .map_err(QuarterError::Layout)?,
+            ),
+        };
+        Ok(self
+            .design
+            .iter()
+            .zip(&self.carriers)
+            .map(|(c, carrier)| match (carrier, &spring) {
+                (Some(b), _) => Cylinder {
+                    start: moved(&motions[*b], c.start),
+                    end: moved(&motions[*b], c.end),
+                    ..c.clone()
+                },
+                (None, Some([body, rod])) => {
+                    if c.kind == PartKind::DamperRod {
+                        rod.clone()
+                    } else {
+                        body.clone()
+                    }
+                }
+                (None, None) => c.clone(),
+            })
+            .collect())
+    }
+
+    /// The kingpin axis with the knuckle moved by `motions`: a point on it
+    /// and its unit direction (upwards).
+    fn axis(&self, motions: &[Motion]) -> (Vector, Vector) {
+        let (j, k, knuckle) = self.kingpin;
+        let (upper, lower) = (moved(&motions[knuckle], j), moved(&motions[knuckle], k));
+        let (upper, lower) = (vector(upper), vector(lower));
+        (lower, (upper - lower).normalize())
+    }
+}
 
 /// Where a part is.
 #[derive(Clone)]
@@ -97,6 +249,8 @@ pub enum QuarterError {
     NoKingpin,
     /// A layout cylinder changed length with the pose (not rigid).
     NotRigid(String),
+    /// The spatial model cannot be solved or does not carry the parts.
+    Spatial(String),
 }
 
 impl std::fmt::Display for QuarterError {
@@ -112,6 +266,7 @@ impl std::fmt::Display for QuarterError {
                 "no kingpin axis (suspension.roles.kingpin) to steer about"
             ),
             QuarterError::NotRigid(id) => write!(f, "part {id} changes length with the pose"),
+            QuarterError::Spatial(why) => write!(f, "the spatial linkage: {why}"),
         }
     }
 }
@@ -130,6 +285,8 @@ pub struct Quarter<'a> {
     wheel_oversize: f64,
     /// The speed sweep's frames, its z step (mm) and steer angles (rad).
     motion: (Vec<Frame>, f64, Vec<f64>),
+    /// The spatial linkage the parts follow (None: the front view).
+    spatial: Option<Spatial<'a>>,
 }
 
 fn vector(p: [f64; 3]) -> Vector {
@@ -160,18 +317,23 @@ fn cylinder_pose(c: &Cylinder, rest: Rot3) -> Pose {
 
 impl<'a> Quarter<'a> {
     /// Model the quarter of `suspension` with `sizes` over `travel` (mm)
-    /// and `steer` (rad), with the body's `keep_outs`.
+    /// and `steer` (rad), with the body's `keep_outs`; its poses from the
+    /// front view, or from `spatial` (the linkage's spatial model and its
+    /// roles) when given.
     pub fn new(
         suspension: &'a Suspension,
         sizes: &'a PartSizes,
         spring_range: (f64, f64),
-        travel: [f64; 2],
-        steer: [f64; 2],
+        (travel, steer): ([f64; 2], [f64; 2]),
         keep_outs: Vec<KeepOut>,
+        spatial: Option<(&'a Model, &'a Roles)>,
     ) -> Result<Self, QuarterError> {
         if suspension.roles.kingpin.is_none() {
             return Err(QuarterError::NoKingpin);
         }
+        let spatial = spatial
+            .map(|m| Spatial::new(suspension, sizes, spring_range, m))
+            .transpose()?;
         let mut quarter = Quarter {
             suspension,
             sizes,
@@ -181,6 +343,7 @@ impl<'a> Quarter<'a> {
             parts: Vec::new(),
             wheel_oversize: 0.0,
             motion: (Vec::new(), 0.0, Vec::new()),
+            spatial,
         };
         let rest = quarter.cylinders(0.0_f64.clamp(travel[0], travel[1]))?;
         for (i, c) in rest.iter().enumerate() {
@@ -232,6 +395,10 @@ impl<'a> Quarter<'a> {
     }
 
     fn cylinders(&self, z: f64) -> Result<Vec<Cylinder>, QuarterError> {
+        if let Some(sp) = &self.spatial {
+            let motions = sp.motions(&[z])?;
+            return sp.cylinders(&motions[0], self.sizes, self.spring_range);
+        }
         let pose = self
             .suspension
             .newton_at_z(&[z])
@@ -240,9 +407,35 @@ impl<'a> Quarter<'a> {
         layout(self.suspension, &pose, self.sizes, self.spring_range).map_err(QuarterError::Layout)
     }
 
+    /// The placement of every part at layout cylinders `cyl`.
+    fn placements(&self, cyl: &[Cylinder]) -> Vec<Pose> {
+        self.parts
+            .iter()
+            .map(|p| match &p.mount {
+                Mount::Layout(i, rest) => cylinder_pose(&cyl[*i], *rest),
+                Mount::Fixed(pose) => *pose,
+            })
+            .collect()
+    }
+
     /// Frames at every z of `zs` (any order), solved by one Newton march
     /// and laid out in parallel.
     pub fn frames(&self, zs: &[f64]) -> Result<Vec<Frame>, QuarterError> {
+        if let Some(sp) = &self.spatial {
+            let motions = sp.motions(zs)?;
+            return zs
+                .par_iter()
+                .zip(motions.par_iter())
+                .map(|(&z, m)| {
+                    let cyl = sp.cylinders(m, self.sizes, self.spring_range)?;
+                    Ok(Frame {
+                        z,
+                        poses: self.placements(&cyl),
+                        axis: sp.axis(m),
+                    })
+                })
+                .collect();
+        }
         let poses = self.suspension.newton_at_z(zs).map_err(|e| {
             use crate::suspension::solver::SolveError;
             QuarterError::Pose(match e {
@@ -259,14 +452,7 @@ impl<'a> Quarter<'a> {
             .map(|(&z, pose)| {
                 let cyl = layout(self.suspension, pose, self.sizes, self.spring_range)
                     .map_err(QuarterError::Layout)?;
-                let poses = self
-                    .parts
-                    .iter()
-                    .map(|p| match &p.mount {
-                        Mount::Layout(i, rest) => cylinder_pose(&cyl[*i], *rest),
-                        Mount::Fixed(pose) => *pose,
-                    })
-                    .collect();
+                let poses = self.placements(&cyl);
                 let x = self.sizes.wheel_x;
                 let (pj, pk) = (pose.points[j], pose.points[k]);
                 let (upper, lower) = (Vector::new(x, -pj[0], pj[1]), Vector::new(x, -pk[0], pk[1]));

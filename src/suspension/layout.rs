@@ -11,6 +11,7 @@
 //! one joint are stacked side by side along x, centred on the joint.
 
 use super::linkage::Body;
+use super::spatial::model::{Joint, Model};
 use super::{Pose, Suspension};
 use std::collections::BTreeMap;
 
@@ -181,6 +182,10 @@ fn norm(a: [f64; 3]) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
 fn along(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
     let d = sub3(b, a);
     let l = norm(d);
@@ -196,17 +201,124 @@ fn iso(x: f64, p: [f64; 2]) -> [f64; 3] {
     [x, -p[0], p[1]]
 }
 
+/// Where the layout finds the hardpoints.
+pub trait Locate {
+    /// Hardpoint `p` in its joint plane at longitudinal position `x`, ISO,
+    /// mm.
+    fn at(&self, p: usize, x: f64) -> [f64; 3];
+    /// Unit direction of the pin axis at joint point `p` (its eyes' axis).
+    fn axis(&self, p: usize) -> [f64; 3];
+    /// z of hardpoint `p` at the design pose, mm.
+    fn design_z(&self, p: usize) -> f64;
+}
+
+/// The front view at a planar pose: every point at (x, -y, z), every pin
+/// axis along x.
+struct FrontView<'a> {
+    s: &'a Suspension,
+    pose: &'a Pose,
+}
+
+impl Locate for FrontView<'_> {
+    fn at(&self, p: usize, x: f64) -> [f64; 3] {
+        iso(x, self.pose.points[p])
+    }
+
+    fn axis(&self, _: usize) -> [f64; 3] {
+        [1.0, 0.0, 0.0]
+    }
+
+    fn design_z(&self, p: usize) -> f64 {
+        self.s.linkage.points[p].at[1]
+    }
+}
+
+/// A spatial model's design pose. A hardpoint in a joint plane at x is
+/// on its pin's axis (directed forward) (the line along x through it for a point without
+/// one): where the axis crosses the plane x for a point `PartSizes::x`
+/// lists, else (a point in the wheel plane, where the model puts it) as
+/// far from the point as the plane from the wheel plane, measured in x;
+/// an axis within 60 deg of normal to x measures that distance along
+/// itself. The model's points are the linkage's, by index, then its added
+/// ones.
+pub struct InSpace<'a> {
+    model: &'a Model,
+    listed: Vec<usize>,
+    wheel_x: f64,
+    axes: BTreeMap<usize, [f64; 3]>,
+}
+
+impl<'a> InSpace<'a> {
+    /// The design pose of `model` (the spatial model of a linkage with
+    /// `linkage_points` points) with the joint planes of `sizes`.
+    pub fn new(model: &'a Model, sizes: &PartSizes, linkage_points: usize) -> Self {
+        let mut axes = BTreeMap::new();
+        for j in &model.joints {
+            let (p, d) = match *j {
+                Joint::Revolute { axis: [p, q], .. }
+                    if p < linkage_points && q >= linkage_points =>
+                {
+                    (p, sub3(model.points[q].at, model.points[p].at))
+                }
+                Joint::PointOnLine {
+                    point, direction, ..
+                } => (point, direction),
+                _ => continue,
+            };
+            // Forward, as the front view's.
+            let l = if d[0] < 0.0 { -norm(d) } else { norm(d) };
+            axes.entry(p).or_insert([d[0] / l, d[1] / l, d[2] / l]);
+        }
+        InSpace {
+            model,
+            listed: sizes.x.keys().copied().collect(),
+            wheel_x: sizes.wheel_x,
+            axes,
+        }
+    }
+}
+
+impl Locate for InSpace<'_> {
+    fn at(&self, p: usize, x: f64) -> [f64; 3] {
+        let q = self.model.points[p].at;
+        let from = if self.listed.contains(&p) {
+            q[0]
+        } else {
+            self.wheel_x
+        };
+        if x == from {
+            return q;
+        }
+        let d = self.axis(p);
+        let t = if d[0].abs() >= 0.5 {
+            (x - from) / d[0]
+        } else {
+            x - from
+        };
+        [q[0] + t * d[0], q[1] + t * d[1], q[2] + t * d[2]]
+    }
+
+    fn axis(&self, p: usize) -> [f64; 3] {
+        self.axes.get(&p).copied().unwrap_or([1.0, 0.0, 0.0])
+    }
+
+    fn design_z(&self, p: usize) -> f64 {
+        self.model.points[p].at[2]
+    }
+}
+
 /// How far along a tube of radius `r` and direction `u` (unit) from an eye
 /// centre the tube's end circle stays inside the eye's outer cylinder
-/// (radius `eye_r`, axis x). The end circle at distance t has its farthest
-/// point from the x axis at sqrt(t^2 + r^2) while t |u_x| <= r s, and at
-/// t s + r |u_x| beyond (s = sqrt(1 - u_x^2)); both grow with t, so the
-/// answer solves one of them for `eye_r`.
-fn buried_length(u: [f64; 3], r: f64, eye_r: f64) -> f64 {
+/// (radius `eye_r`); `u_x = cos` is u's component along the eye's axis.
+/// The end circle at distance t has its farthest point from the eye's
+/// axis at sqrt(t^2 + r^2) while t |u_x| <= r s, and at t s + r |u_x|
+/// beyond (s = sqrt(1 - u_x^2)); both grow with t, so the answer solves
+/// one of them for `eye_r`.
+fn buried_length(cos: f64, r: f64, eye_r: f64) -> f64 {
     if r >= eye_r {
         return 0.0;
     }
-    let ux = u[0].abs().min(1.0);
+    let ux = cos.abs().min(1.0);
     let s = (1.0 - ux * ux).sqrt();
     let t = (eye_r * eye_r - r * r).sqrt();
     if t * ux <= r * s || s < 1e-12 {
@@ -216,26 +328,45 @@ fn buried_length(u: [f64; 3], r: f64, eye_r: f64) -> f64 {
     }
 }
 
-/// Every part at `pose`.
+/// Every part at the planar `pose`.
 pub fn layout(
     s: &Suspension,
     pose: &Pose,
     sizes: &PartSizes,
     spring_range: (f64, f64),
 ) -> Result<Vec<Cylinder>, LayoutError> {
+    layout_at(s, &FrontView { s, pose }, sizes, spring_range)
+}
+
+/// Every part with the hardpoints where `at` finds them.
+pub fn layout_at(
+    s: &Suspension,
+    at: &dyn Locate,
+    sizes: &PartSizes,
+    spring_range: (f64, f64),
+) -> Result<Vec<Cylinder>, LayoutError> {
     let eye_x = eye_positions(s, sizes);
-    let mut out = eyes(s, pose, sizes, &eye_x);
+    let mut out = eyes(s, at, sizes, &eye_x);
     for (b, body) in s.linkage.bodies.iter().enumerate() {
         if b != s.linkage.ground {
-            out.extend(tubes(s, pose, sizes, &eye_x, b, body)?);
+            out.extend(tubes(s, at, sizes, &eye_x, b, body)?);
         }
     }
-    out.extend(kingpin_and_stub_axle(s, pose, sizes));
-    if let Some(spring) = s.roles.spring {
-        out.extend(damper(spring, pose, sizes, spring_range)?);
+    out.extend(kingpin_and_stub_axle(s, at, sizes));
+    if let Some([e, f]) = s.roles.spring {
+        let ends = (
+            at.at(e, spring_mount_x(sizes, e)),
+            at.at(f, spring_mount_x(sizes, f)),
+        );
+        out.extend(damper(ends, sizes, spring_range)?);
     }
-    out.extend(tyre_and_rim(s, pose, sizes));
+    out.extend(tyre_and_rim(s, at, sizes));
     Ok(out)
+}
+
+/// The x of the joint plane a spring-damper end at point `p` sits in.
+pub fn spring_mount_x(sizes: &PartSizes, p: usize) -> f64 {
+    planes(sizes, p).first().copied().unwrap_or(sizes.wheel_x)
 }
 
 /// The x positions of point `p`'s joint planes (the wheel plane unless the
@@ -279,13 +410,15 @@ fn eye_positions(s: &Suspension, sizes: &PartSizes) -> EyePositions {
     eye_x
 }
 
-/// The bushing eyes, along x.
-fn eyes(s: &Suspension, pose: &Pose, sizes: &PartSizes, eye_x: &EyePositions) -> Vec<Cylinder> {
+/// The bushing eyes, along their pins' axes.
+fn eyes(s: &Suspension, at: &dyn Locate, sizes: &PartSizes, eye_x: &EyePositions) -> Vec<Cylinder> {
     let l = &s.linkage;
+    let h = 0.5 * sizes.eye_length;
     eye_x
         .iter()
         .map(|(&(b, p, k), &x)| {
-            let c = iso(x, pose.points[p]);
+            let c = at.at(p, x);
+            let a = at.axis(p);
             Cylinder {
                 id: format!(
                     "{}-eye-{}-{}",
@@ -294,8 +427,8 @@ fn eyes(s: &Suspension, pose: &Pose, sizes: &PartSizes, eye_x: &EyePositions) ->
                     plane_tag(planes(sizes, p)[k])
                 ),
                 kind: PartKind::Eye,
-                start: [c[0] - 0.5 * sizes.eye_length, c[1], c[2]],
-                end: [c[0] + 0.5 * sizes.eye_length, c[1], c[2]],
+                start: [c[0] - h * a[0], c[1] - h * a[1], c[2] - h * a[2]],
+                end: [c[0] + h * a[0], c[1] + h * a[1], c[2] + h * a[2]],
                 outer_radius: 0.5 * sizes.eye_diameter,
                 inner_radius: 0.5 * sizes.eye_bore,
                 owner: l.bodies[b].name.clone(),
@@ -306,16 +439,24 @@ fn eyes(s: &Suspension, pose: &Pose, sizes: &PartSizes, eye_x: &EyePositions) ->
 }
 
 /// The far end of body `b`'s main member from its first point: the second
-/// point on the knuckle (its upright), else the farthest joint point.
-fn main_member_end(s: &Suspension, pose: &Pose, eye_x: &EyePositions, b: usize) -> usize {
+/// point on the knuckle (its upright), else the farthest joint point in
+/// the front view.
+fn main_member_end(
+    s: &Suspension,
+    at: &dyn Locate,
+    sizes: &PartSizes,
+    eye_x: &EyePositions,
+    b: usize,
+) -> usize {
     let body = &s.linkage.bodies[b];
     let from = body.points[0];
     if b == s.roles.knuckle {
         return body.points[1];
     }
+    let front = |p: usize| at.at(p, planes(sizes, p)[0]);
     let d = |p: usize| {
-        let (u, v) = (pose.points[from], pose.points[p]);
-        (u[0] - v[0]).hypot(u[1] - v[1])
+        let (u, v) = (front(from), front(p));
+        (u[1] - v[1]).hypot(u[2] - v[2])
     };
     body.points
         .iter()
@@ -345,7 +486,7 @@ fn plane_pairs(nf: usize, nt: usize) -> Vec<(usize, usize)> {
 /// where it meets the eyes, which it must not overhang.
 fn tubes(
     s: &Suspension,
-    pose: &Pose,
+    at: &dyn Locate,
     sizes: &PartSizes,
     eye_x: &EyePositions,
     b: usize,
@@ -356,31 +497,34 @@ fn tubes(
     let eye_r = 0.5 * sizes.eye_diameter;
     let tube_r = 0.5 * sizes.tube_diameter;
     let from = body.points[0];
-    let to = main_member_end(s, pose, eye_x, b);
+    let to = main_member_end(s, at, sizes, eye_x, b);
     let (xs_from, xs_to) = (planes(sizes, from), planes(sizes, to));
     let (nf, nt) = (xs_from.len(), xs_to.len());
     let mut out = Vec::new();
     for (kf, kt) in plane_pairs(nf, nt) {
         let xf = eye_x.get(&(b, from, kf)).copied().unwrap_or(xs_from[kf]);
         let xt = eye_x.get(&(b, to, kt)).copied().unwrap_or(xs_to[kt]);
-        let (pa, pb) = (iso(xf, pose.points[from]), iso(xt, pose.points[to]));
+        let (pa, pb) = (at.at(from, xf), at.at(to, xt));
         let d = sub3(pb, pa);
         let len = norm(d);
         let u = [d[0] / len, d[1] / len, d[2] / len];
+        // The tube's direction along each end's eye axis.
+        let ca = dot(u, at.axis(from));
+        let cb = dot([-u[0], -u[1], -u[2]], at.axis(to));
         let ta = if eye_x.contains_key(&(b, from, kf)) {
-            buried_length(u, tube_r, eye_r)
+            buried_length(ca, tube_r, eye_r)
         } else {
             0.0
         };
         let tb = if eye_x.contains_key(&(b, to, kt)) {
-            buried_length([-u[0], -u[1], -u[2]], tube_r, eye_r)
+            buried_length(cb, tube_r, eye_r)
         } else {
             0.0
         };
         // The tube's end must also stay within the eye's length.
-        let overhang = |t: f64| 2.0 * ((t * u[0]).abs() + tube_r * (1.0 - u[0] * u[0]).sqrt());
-        for (t, p, has) in [(ta, from, ta > 0.0), (tb, to, tb > 0.0)] {
-            let needed = overhang(t);
+        let overhang = |t: f64, c: f64| 2.0 * ((t * c).abs() + tube_r * (1.0 - c * c).sqrt());
+        for (t, c, p, has) in [(ta, ca, from, ta > 0.0), (tb, cb, to, tb > 0.0)] {
+            let needed = overhang(t, c);
             if has && needed > sizes.eye_length + 1e-9 {
                 return Err(LayoutError::TubeOffEye {
                     body: body.name.clone(),
@@ -422,25 +566,28 @@ fn tubes(
 /// the kingpin axis' point at hub height in the design pose (the hardpoints
 /// as given), carried with the knuckle, to the wheel centre (none without a
 /// kingpin).
-fn kingpin_and_stub_axle(s: &Suspension, pose: &Pose, sizes: &PartSizes) -> Vec<Cylinder> {
+fn kingpin_and_stub_axle(s: &Suspension, at: &dyn Locate, sizes: &PartSizes) -> Vec<Cylinder> {
     let Some([j, k]) = s.roles.kingpin else {
         return Vec::new();
     };
     let l = &s.linkage;
     let knuckle = &l.bodies[s.roles.knuckle].name;
-    let m = pose.points[s.roles.wheel_centre];
     let wx = sizes.wheel_x;
-    let (pj, pk) = (pose.points[j], pose.points[k]);
-    let at = |p: usize| l.points[p].at;
-    let (dj, dk) = (at(j), at(k));
-    let t = (at(s.roles.wheel_centre)[1] - dk[1]) / (dj[1] - dk[1]);
-    let on_axis = [pk[0] + t * (pj[0] - pk[0]), pk[1] + t * (pj[1] - pk[1])];
+    let m = at.at(s.roles.wheel_centre, wx);
+    let (pj, pk) = (at.at(j, wx), at.at(k, wx));
+    let (dj, dk) = (at.design_z(j), at.design_z(k));
+    let t = (at.design_z(s.roles.wheel_centre) - dk) / (dj - dk);
+    let on_axis = [
+        pk[0] + t * (pj[0] - pk[0]),
+        pk[1] + t * (pj[1] - pk[1]),
+        pk[2] + t * (pj[2] - pk[2]),
+    ];
     vec![
         Cylinder {
             id: format!("{knuckle}-kingpin"),
             kind: PartKind::Kingpin,
-            start: iso(wx, pk),
-            end: iso(wx, pj),
+            start: pk,
+            end: pj,
             outer_radius: 0.5 * sizes.axle_diameter,
             inner_radius: 0.0,
             owner: knuckle.clone(),
@@ -449,8 +596,8 @@ fn kingpin_and_stub_axle(s: &Suspension, pose: &Pose, sizes: &PartSizes) -> Vec<
         Cylinder {
             id: format!("{knuckle}-stub-axle"),
             kind: PartKind::StubAxle,
-            start: iso(wx, on_axis),
-            end: iso(wx, m),
+            start: on_axis,
+            end: m,
             outer_radius: 0.5 * sizes.axle_diameter,
             inner_radius: 0.0,
             owner: WHEEL.into(),
@@ -459,11 +606,11 @@ fn kingpin_and_stub_axle(s: &Suspension, pose: &Pose, sizes: &PartSizes) -> Vec<
     ]
 }
 
-/// The spring-damper between points `[e, f]`: its body from f and its rod
-/// from e, sized so the rod stays inserted over `spring_range`.
-fn damper(
-    [e, f]: [usize; 2],
-    pose: &Pose,
+/// The spring-damper between its ends `(pe, pf)` (ISO, mm): its body
+/// from pf and its rod from pe, sized so the rod stays inserted over
+/// `spring_range`.
+pub fn damper(
+    (pe, pf): ([f64; 3], [f64; 3]),
     sizes: &PartSizes,
     spring_range: (f64, f64),
 ) -> Result<[Cylinder; 2], LayoutError> {
@@ -472,15 +619,6 @@ fn damper(
     if sizes.damper_body_length < body_range.0 || sizes.damper_body_length > body_range.1 {
         return Err(LayoutError::DamperDoesNotFit { range: body_range });
     }
-    let wx = sizes.wheel_x;
-    let pe = iso(
-        planes(sizes, e).first().copied().unwrap_or(wx),
-        pose.points[e],
-    );
-    let pf = iso(
-        planes(sizes, f).first().copied().unwrap_or(wx),
-        pose.points[f],
-    );
     let rod = hi - sizes.damper_body_length + sizes.damper_min_insertion;
     Ok([
         Cylinder {
@@ -508,14 +646,14 @@ fn damper(
 
 /// Tyre and rim about the wheel axis: perpendicular, in the front view, to
 /// the wheel plane through the contact point and the centre.
-fn tyre_and_rim(s: &Suspension, pose: &Pose, sizes: &PartSizes) -> [Cylinder; 2] {
-    let m = pose.points[s.roles.wheel_centre];
-    let n = pose.points[s.roles.contact];
-    let w = [m[0] - n[0], m[1] - n[1]];
+fn tyre_and_rim(s: &Suspension, at: &dyn Locate, sizes: &PartSizes) -> [Cylinder; 2] {
+    let centre = at.at(s.roles.wheel_centre, sizes.wheel_x);
+    let n = at.at(s.roles.contact, sizes.wheel_x);
+    // The front view's (y, z) of the centre less the contact point.
+    let w = [(-centre[1]) - (-n[1]), centre[2] - n[2]];
     let wl = w[0].hypot(w[1]);
     let axis = [w[1] / wl, -w[0] / wl];
     let dir = [0.0, -axis[0], axis[1]];
-    let centre = iso(sizes.wheel_x, m);
     let half = 0.5 * sizes.tyre_width;
     let ends = (
         [

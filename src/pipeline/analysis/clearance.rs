@@ -1,6 +1,7 @@
 //! The clearance analysis: the quarter's parts and the body keep-outs over
 //! the wheel travel x the steer range, every pair searched by branch and
-//! bound (`clearance::search`).
+//! bound (`clearance::search`); the parts move with the spatial linkage
+//! unless it is the front view mapped to space.
 
 use super::suspension::SuspensionAnalysis;
 use super::ModeAnalysis;
@@ -124,15 +125,26 @@ pub fn analyse(
     let spring_range = sa.spring_range();
     let keep_outs: Vec<KeepOut> = c.keep_outs.iter().filter_map(keep_out).collect();
     let m = &s.mechanism;
-    let quarter = Quarter::new(m, &solids.sizes, spring_range, s.travel, steer, keep_outs)
-        .map_err(|e| match &e {
-            clearance::QuarterError::Layout(l) => super::suspension::layout_error(design, l),
-            _ => design.error_at(
-                &[Step::Key("clearance")],
-                e.to_string(),
-                "a suspension whose parts can be laid out and steered over the whole travel",
-            ),
-        })?;
+    // A spatial linkage moves its parts by the spatial solver; the front
+    // view mapped to space is the planar solver's motion exactly.
+    let spatial =
+        (!super::spatial::is_front_view(s)).then_some((&s.spatial.model, &s.spatial.roles));
+    let quarter = Quarter::new(
+        m,
+        &solids.sizes,
+        spring_range,
+        (s.travel, steer),
+        keep_outs,
+        spatial,
+    )
+    .map_err(|e| match &e {
+        clearance::QuarterError::Layout(l) => super::suspension::layout_error(design, l),
+        _ => design.error_at(
+            &[Step::Key("clearance")],
+            e.to_string(),
+            "a suspension whose parts can be laid out and steered over the whole travel",
+        ),
+    })?;
     let mounts: Vec<String> = match m.roles.spring {
         Some([e, f]) => m
             .linkage

@@ -458,6 +458,13 @@ impl<'a> BodySolver<'a> {
         DMatrix::from_row_slice(3, n, &jac)
     }
 
+    /// Body `body`'s rigid motion from the design pose at `state`: a point
+    /// fixed in it at design position p is at `R p + t`; `(R, t)`.
+    pub fn transform(&self, state: &BodyState, body: usize) -> (Matrix3<f64>, Vector3<f64>) {
+        let (r, rot) = self.frame(state, body);
+        (rot, r - rot * self.origin[body])
+    }
+
     /// A hardpoint's position as carried by `body`, mm.
     pub fn carried_point(&self, state: &BodyState, body: usize, point: usize) -> Vector3<f64> {
         self.carried(state, body, point).0

@@ -105,21 +105,29 @@ pub fn march<F: Formulation>(
     targets: &[f64],
     max_step: f64,
 ) -> Result<Vec<Pose>, SolveError> {
+    march_with(formulation, targets, max_step, |s| formulation.pose(s))
+}
+
+/// What `read` takes from the states at the driver values `targets` (any
+/// order), marched as [`march`] does; a state `read` refuses (None) is a
+/// toggle there.
+pub fn march_with<F: Formulation, T: Clone>(
+    formulation: &F,
+    targets: &[f64],
+    max_step: f64,
+    read: impl Fn(&F::State) -> Option<T>,
+) -> Result<Vec<T>, SolveError> {
     let design = formulation.design_state();
     let start = formulation.driver_of(&design);
     let mut order: Vec<usize> = (0..targets.len()).collect();
     order.sort_by(|&a, &b| targets[a].total_cmp(&targets[b]));
     let (below, above): (Vec<usize>, Vec<usize>) = order.iter().partition(|&&k| targets[k] < start);
-    let mut out: Vec<Option<Pose>> = vec![None; targets.len()];
+    let mut out: Vec<Option<T>> = vec![None; targets.len()];
     for run in [above, below.into_iter().rev().collect()] {
         let mut state = design.clone();
         for k in run {
             state = formulation.track(&state, targets[k], max_step)?;
-            out[k] = Some(
-                formulation
-                    .pose(&state)
-                    .ok_or(SolveError::Toggle { at: targets[k] })?,
-            );
+            out[k] = Some(read(&state).ok_or(SolveError::Toggle { at: targets[k] })?);
         }
     }
     Ok(out.into_iter().flatten().collect())
