@@ -105,7 +105,9 @@ fn template_improves_rebuilds_and_repeats_byte_for_byte() {
 
 /// The template with the lower wishbone's outer pivot D 40 mm inboard at
 /// both ends, so A-B-D-C is no parallelogram and the track changes a lot,
-/// and an optimisation of the track change over D's and C's y and z.
+/// and an optimisation of the track change over D's and D''s y and z
+/// (without the clearance checks, which the moved lower carriage link
+/// fails against the chassis frame: 6.3 mm, 10 required).
 fn poor_text() -> String {
     let text = common::template_with(
         "D = { front = [1515.0, 351.0, -59.0], rear = [945.0, 351.0, -59.0] }",
@@ -113,7 +115,7 @@ fn poor_text() -> String {
     );
     format!(
         "{text}\n[suspension.optimise]\nobjective = \"track-change\"\nmax_iterations = 60\n\
-         max_link_change_mm = 60.0\nvariables = [\n\
+         max_link_change_mm = 60.0\nclearance = false\nvariables = [\n\
          {{ name = \"dy\", point = \"D\", axis = \"y\", step_mm = 20.0, initial = 0.0, bounds = [-3.0, 3.0] }},\n\
          {{ name = \"dz\", point = \"D\", axis = \"z\", step_mm = 20.0, initial = 0.0, bounds = [-3.0, 3.0] }},\n\
          {{ name = \"dy'\", point = \"D'\", axis = \"y\", step_mm = 20.0, initial = 0.0, bounds = [-3.0, 3.0] }},\n\
@@ -319,4 +321,60 @@ fn the_build_report_evaluates_table_5_12_in_3d() {
     .unwrap();
     let b = ackerforge::pipeline::analysis::analyse_before_clearance(&other).unwrap();
     assert!(b.suspension.unwrap().spatial.table_5_12.is_none());
+}
+
+/// The poor design with `[clearance.spec]` asking 156 mm between the wheel
+/// and the spring tower (the start clears 159 mm) and 5 mm between the
+/// lower carriage link and the chassis frame (the start's 6.3 mm), over 30
+/// iterations: without the clearance constraint the optimum comes within
+/// about 153 mm of the tower and fails that check; with it the optimum
+/// keeps every clearance, at a higher track change than the free one.
+#[test]
+fn the_clearance_checks_constrain_the_optimum() {
+    let spec = "clearance_mm = { wheel-suspension = 5.0, wheel-body = 20.0, suspension-body = 10.0, damper-suspension = 10.0 }\n";
+    let text = poor_text();
+    assert!(text.contains(spec));
+    let text = text
+        .replacen(
+            spec,
+            &format!("{spec}pair_clearance_mm = {{ \"wheel/body:spring-tower\" = 156.0, \"carriage-link-lower/body:chassis-frame\" = 5.0 }}\n"),
+            1,
+        )
+        .replacen("max_iterations = 60", "max_iterations = 30", 1);
+    let pair = "clearance.wheel/body:spring-tower";
+    let dir = common::design_dir();
+    let (code, stderr, free) = optimise(dir.path(), &text);
+    let free = free.unwrap();
+    assert_eq!(code, 1, "{stderr}");
+    assert!(free["clearance_constraint"].is_null());
+    let failed = free["checks"]["optimum"]["failed"].as_array().unwrap();
+    assert!(failed.iter().any(|f| f == pair), "{failed:?}");
+    assert_eq!(
+        free["checks"]["initial"]["failed"]
+            .as_array()
+            .unwrap()
+            .len(),
+        0
+    );
+    let dir = common::design_dir();
+    let (code, stderr, held) = optimise(dir.path(), &text.replacen("clearance = false\n", "", 1));
+    assert_eq!(code, 0, "{stderr}");
+    let held = held.unwrap();
+    assert_eq!(
+        held["checks"]["optimum"]["failed"]
+            .as_array()
+            .unwrap()
+            .len(),
+        0
+    );
+    let c = &held["clearance_constraint"];
+    let violation = c["unconstrained_optimum"]["violation"].as_str().unwrap();
+    assert!(violation.contains("wheel/body:spring-tower"), "{violation}");
+    let unconstrained = c["unconstrained_optimum"]["objective"].as_f64().unwrap();
+    assert!((unconstrained - objective(&free, "optimum")).abs() < 1e-9);
+    let (initial, optimum) = (objective(&held, "initial"), objective(&held, "optimum"));
+    assert!(
+        unconstrained + 1.0 < optimum && optimum < initial - 1.0,
+        "{initial} -> {optimum} (free {unconstrained})"
+    );
 }

@@ -269,6 +269,7 @@ pub struct RawOptimise {
     pub tolerance: Option<f64>,
     pub max_range: Option<std::collections::BTreeMap<String, f64>>,
     pub variables: Option<Vec<RawVariable>>,
+    pub clearance: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]

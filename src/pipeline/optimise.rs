@@ -10,10 +10,10 @@ use crate::design::{Design, Step, SuspensionDesign, ThesisTable};
 use crate::error::{Error, Result};
 use crate::export::OutputSet;
 use crate::suspension::spatial::optimise::{
-    optimise as minimise, Evaluation, Objective, OptimiseError, OptimiseSpec, Optimised, Problem,
-    Progress,
+    optimise as minimise, Constraint, Evaluation, Objective, OptimiseError, OptimiseSpec,
+    Optimised, Problem, Progress,
 };
-use crate::suspension::spatial::planar::Placed;
+use crate::suspension::spatial::planar::{from_hardpoints, Placed};
 use std::collections::BTreeMap;
 
 /// Table 5.12's optimal values of the design variables b1..b24 (the
@@ -123,11 +123,13 @@ pub fn optimise(design: &Design, progress: Box<dyn FnMut(Progress)>) -> Result<O
             "hardpoints that give a spatial model",
         )
     })?;
-    let run = minimise(&problem, progress).map_err(|e| match e {
+    let base = super::analysis::analyse_before_clearance(design)?;
+    let constraint = clearance_constraint(design, s, &spec, &base);
+    let run = minimise(&problem, constraint.as_ref(), progress).map_err(|e| match e {
         OptimiseError::InfeasibleStart(_) => section(
             design,
             e.to_string(),
-            "given hardpoints within the variables' bounds and the link-length limit, that assemble over the travel",
+            "given hardpoints within the variables' bounds and the link-length limit, that assemble over the travel and pass the clearance checks (or `clearance = false`)",
         ),
         OptimiseError::Solver(_) => section(design, e.to_string(), "a problem the solver accepts"),
     })?;
@@ -167,6 +169,49 @@ pub fn optimise(design: &Design, progress: Box<dyn FnMut(Progress)>) -> Result<O
         initial_checks,
         optimum_checks,
         references,
+    })
+}
+
+/// The design's clearance checks as the optimisation's constraint: every
+/// pair of `[clearance]` (its spec, keep-outs, steer range and search
+/// settings) on the candidate's spatial linkage; None without
+/// `[clearance]` or solids, or with `clearance = false`.
+fn clearance_constraint<'d>(
+    design: &'d Design,
+    s: &'d SuspensionDesign,
+    spec: &OptimiseSpec,
+    base: &'d super::analysis::Analysis,
+) -> Option<Constraint<'d>> {
+    let c = design.clearance.as_ref()?;
+    let sa = base.suspension.as_ref()?;
+    if !spec.clearance || s.solids.is_none() {
+        return None;
+    }
+    let check = move |e: &Evaluation| {
+        let sp = &s.spatial;
+        let (model, roles) = from_hardpoints(&s.mechanism, sp.x, &e.placed, sp.tie_rod.as_ref())
+            .map_err(|e| e.to_string())?;
+        let spatial = Some((&model, &roles));
+        let found = super::analysis::clearance::analyse_moving(
+            design,
+            c,
+            (s, sa),
+            &base.modes,
+            spatial,
+            &|_| {},
+        )
+        .map_err(|e| e.to_string())?;
+        match found.and_then(|a| a.pairs.into_iter().find(|p| !p.pass())) {
+            None => Ok(()),
+            Some(p) => Err(format!(
+                "pair {} clears {:.3} mm (guaranteed {:.3} mm), {} mm required",
+                p.spec.id, p.minimum, p.guaranteed, p.spec.required
+            )),
+        }
+    };
+    Some(Constraint {
+        name: "the clearance checks".into(),
+        check: Box::new(check),
     })
 }
 

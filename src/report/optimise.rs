@@ -109,6 +109,15 @@ pub fn json(design: &Design, o: &OptimiseOutcome) -> Value {
             "simplex_step": spec.simplex_step,
             "tolerance": spec.tolerance,
         },
+        "clearance_constraint": o.run.constraint.as_ref().map(|c| json!({
+            "what": c.name,
+            "checks": c.checks,
+            "unconstrained_optimum": c.unconstrained.as_ref().map(|(e, why)| {
+                let mut v = evaluation_json(e);
+                v["violation"] = json!(why);
+                v
+            }),
+        })),
         "variables": variables,
         "initial": evaluation_json(&o.run.initial),
         "optimum": evaluation_json(&o.run.optimum),
@@ -166,6 +175,22 @@ fn summary(design: &Design, o: &OptimiseOutcome) -> String {
             "Constraints on the ranges over the travel: {}.\n\n",
             bounds.join(", ")
         ));
+    }
+    if let Some(c) = &o.run.constraint {
+        md.push_str(&match &c.unconstrained {
+            None => format!(
+                "Constraint: {}, which the optimum found without them passes ({} checks).\n\n",
+                c.name, c.checks
+            ),
+            Some((e, why)) => format!(
+                "Constraint: {}. The optimum found without them ({} {unit}) fails them ({why}), \
+                 so the search ran again with them checked on every point that would become \
+                 the best so far ({} checks).\n\n",
+                c.name,
+                num(e.objective),
+                c.checks
+            ),
+        });
     }
     md.push_str(&format!(
         "Solver: {} iterations of at most {}, {} evaluations, stopped: {}.\n\n",

@@ -151,6 +151,7 @@ pub(super) fn optimise(
             simplex_step: DEFAULT_SIMPLEX_STEP,
             tolerance: DEFAULT_TOLERANCE,
             max_ranges: Vec::new(),
+            clearance: true,
         }));
     };
     let objective = objective(ctx, raw.objective.as_deref())?;
@@ -202,6 +203,7 @@ pub(super) fn optimise(
         simplex_step,
         tolerance,
         max_ranges,
+        clearance: raw.clearance.unwrap_or(true),
     }))
 }
 

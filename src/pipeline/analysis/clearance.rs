@@ -8,6 +8,8 @@ use super::ModeAnalysis;
 use crate::clearance::{self, shapes, KeepOut, PairResult, Quarter, Settings};
 use crate::design::{ClearanceDesign, Design, KeepOutShape, Step, SuspensionDesign};
 use crate::error::Result;
+use crate::suspension::spatial::figures::Roles;
+use crate::suspension::spatial::model::Model;
 use parry3d_f64::math::{Pose, Rot3, Vector};
 
 /// How fast one part moves (the search's motion bound).
@@ -103,13 +105,30 @@ fn keep_out(k: &crate::design::KeepOutSpec) -> Option<KeepOut> {
 }
 
 /// Run the clearance checks of a design with `[clearance]`; `progress` is
-/// told the cells evaluated so far.
+/// told the cells evaluated so far. A spatial linkage moves its parts by
+/// the spatial solver; the front view mapped to space is the planar
+/// solver's motion exactly.
 pub fn analyse(
     design: &Design,
     c: &ClearanceDesign,
     s: &SuspensionDesign,
     sa: &SuspensionAnalysis,
     modes: &[ModeAnalysis],
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Option<ClearanceAnalysis>> {
+    let spatial =
+        (!super::spatial::is_front_view(s)).then_some((&s.spatial.model, &s.spatial.roles));
+    analyse_moving(design, c, (s, sa), modes, spatial, progress)
+}
+
+/// [`analyse`] with the parts moved by `spatial` (a spatial model of the
+/// linkage and its roles) or, without, by the front view.
+pub fn analyse_moving(
+    design: &Design,
+    c: &ClearanceDesign,
+    (s, sa): (&SuspensionDesign, &SuspensionAnalysis),
+    modes: &[ModeAnalysis],
+    spatial: Option<(&Model, &Roles)>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Option<ClearanceAnalysis>> {
     let Some(solids) = &s.solids else {
@@ -125,10 +144,6 @@ pub fn analyse(
     let spring_range = sa.spring_range();
     let keep_outs: Vec<KeepOut> = c.keep_outs.iter().filter_map(keep_out).collect();
     let m = &s.mechanism;
-    // A spatial linkage moves its parts by the spatial solver; the front
-    // view mapped to space is the planar solver's motion exactly.
-    let spatial =
-        (!super::spatial::is_front_view(s)).then_some((&s.spatial.model, &s.spatial.roles));
     let quarter = Quarter::new(
         m,
         &solids.sizes,

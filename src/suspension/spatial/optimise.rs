@@ -5,7 +5,11 @@
 //! (a figure's range over the travel). Nelder-Mead (argmin) minimises it;
 //! an infeasible point (out of bounds, a link length changed too much, a
 //! figure's range beyond its bound, a pose that does not assemble) costs
-//! [`INFEASIBLE`].
+//! [`INFEASIBLE`]. An expensive [`Constraint`] (the clearance checks) is
+//! applied lazily: the search runs without it, and only when its optimum
+//! violates it runs again with it checked on every point that would
+//! become the best so far (so the best, and the optimum returned, always
+//! satisfies it).
 //!
 //! Pure math: no I/O; progress goes to a caller's callback.
 
@@ -19,8 +23,9 @@ use crate::suspension::Suspension;
 use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State, KV};
 use argmin::solver::neldermead::NelderMead;
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::collections::{BTreeMap, BTreeSet};
+use std::rc::Rc;
 
 /// The thesis' design variables (Table 5.11): name, hardpoint (a trailing `'` is the
 /// pivot axis' rear point) and coordinate (1 y, 2 z).
@@ -170,6 +175,34 @@ pub struct OptimiseSpec {
     /// Constraints: the largest range over the travel allowed for each
     /// listed figure, in its unit.
     pub max_ranges: Vec<(Objective, f64)>,
+    /// Whether the design's clearance checks, where it has them, constrain
+    /// the optimisation.
+    pub clearance: bool,
+}
+
+/// A constraint's test of an evaluated design point: Ok, or why it
+/// violates it.
+pub type ConstraintCheck<'c> = Box<dyn Fn(&Evaluation) -> Result<(), String> + 'c>;
+
+/// An expensive constraint on an evaluated design point (the clearance
+/// checks), applied lazily (module doc).
+pub struct Constraint<'c> {
+    /// What it checks.
+    pub name: String,
+    /// Its test.
+    pub check: ConstraintCheck<'c>,
+}
+
+/// How a [`Constraint`] took part.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConstraintRun {
+    /// What it checks.
+    pub name: String,
+    /// The optimum of the search without it and why it violates it, when
+    /// it does (the search then ran again with it).
+    pub unconstrained: Option<(Evaluation, String)>,
+    /// Design points checked.
+    pub checks: u64,
 }
 
 /// Why a design point is infeasible.
@@ -460,8 +493,9 @@ impl<'a> Problem<'a> {
         Ok(())
     }
 
-    /// The cost Nelder-Mead sees: the objective, or [`INFEASIBLE`].
-    fn penalised(&self, values: &[f64]) -> f64 {
+    /// The evaluation of `values` when it is feasible (bounds first, so an
+    /// out-of-bounds point is not swept).
+    fn screened(&self, values: &[f64]) -> Option<Evaluation> {
         let in_bounds = self
             .spec
             .variables
@@ -469,24 +503,45 @@ impl<'a> Problem<'a> {
             .zip(values)
             .all(|(v, &x)| v.bounds[0] <= x && x <= v.bounds[1]);
         if !in_bounds {
-            return INFEASIBLE;
+            return None;
         }
-        match self.evaluate(values) {
-            Ok(e) if self.feasible(&e).is_ok() => e.objective,
-            _ => INFEASIBLE,
-        }
+        self.evaluate(values)
+            .ok()
+            .filter(|e| self.feasible(e).is_ok())
     }
 }
 
-/// The problem as argmin's cost function.
-struct Cost<'p, 'a>(&'p Problem<'a>);
+/// The lazy constraint's state over one search: the best objective that
+/// passed it and the checks made.
+struct Lazy<'p> {
+    constraint: &'p Constraint<'p>,
+    best: Cell<f64>,
+    checks: Cell<u64>,
+}
+
+/// The problem as argmin's cost function: the objective, or
+/// [`INFEASIBLE`]; with a lazy constraint, a point at or below the best
+/// that passed it is checked first.
+struct Cost<'p, 'a>(&'p Problem<'a>, Option<&'p Lazy<'p>>);
 
 impl CostFunction for Cost<'_, '_> {
     type Param = Vec<f64>;
     type Output = f64;
 
     fn cost(&self, values: &Self::Param) -> Result<f64, ArgminError> {
-        Ok(self.0.penalised(values))
+        let Some(e) = self.0.screened(values) else {
+            return Ok(INFEASIBLE);
+        };
+        if let Some(lazy) = self.1 {
+            if e.objective <= lazy.best.get() {
+                lazy.checks.set(lazy.checks.get() + 1);
+                if (lazy.constraint.check)(&e).is_err() {
+                    return Ok(INFEASIBLE);
+                }
+                lazy.best.set(e.objective);
+            }
+        }
+        Ok(e.objective)
     }
 }
 
@@ -499,14 +554,17 @@ pub struct Progress {
     pub best: f64,
 }
 
+/// The caller's progress callback, shared by the searches of one run.
+type Callback = Rc<RefCell<Box<dyn FnMut(Progress)>>>;
+
 /// Passes each iteration's best cost to the caller's callback.
 struct Reporter {
-    callback: Box<dyn FnMut(Progress)>,
+    callback: Callback,
 }
 
 impl<I: State<Float = f64>> Observe<I> for Reporter {
     fn observe_iter(&mut self, state: &I, _kv: &KV) -> Result<(), ArgminError> {
-        (self.callback)(Progress {
+        (self.callback.borrow_mut())(Progress {
             iteration: state.get_iter(),
             best: state.get_best_cost(),
         });
@@ -527,6 +585,8 @@ pub struct Optimised {
     pub evaluations: u64,
     /// Why the solver stopped.
     pub termination: String,
+    /// The expensive constraint, when one was given.
+    pub constraint: Option<ConstraintRun>,
 }
 
 /// Why an optimisation could not run.
@@ -551,25 +611,19 @@ impl std::fmt::Display for OptimiseError {
 
 impl std::error::Error for OptimiseError {}
 
-/// Minimise the objective by Nelder-Mead from the given hardpoints; the
-/// initial simplex is the start and one vertex `simplex_step` along each
-/// variable (towards the farther bound). `progress` gets every
-/// iteration's best objective. Deterministic.
-pub fn optimise(
+/// One Nelder-Mead search from `start` (cost `lazy`'s when given): its
+/// best point evaluated (the initial design when none is better and
+/// feasible), iterations and why it stopped.
+fn search(
     problem: &Problem<'_>,
-    progress: Box<dyn FnMut(Progress)>,
-) -> Result<Optimised, OptimiseError> {
-    let start = problem.initial();
-    let initial = problem
-        .evaluate(&start)
-        .map_err(|e| OptimiseError::InfeasibleStart(e.to_string()))?;
-    problem
-        .feasible(&initial)
-        .map_err(OptimiseError::InfeasibleStart)?;
+    (start, initial): (&[f64], &Evaluation),
+    lazy: Option<&Lazy<'_>>,
+    callback: &Callback,
+) -> Result<(Evaluation, u64, String), OptimiseError> {
     let spec = problem.spec;
-    let mut simplex = vec![start.clone()];
+    let mut simplex = vec![start.to_vec()];
     for (k, v) in spec.variables.iter().enumerate() {
-        let mut vertex = start.clone();
+        let mut vertex = start.to_vec();
         let up = v.bounds[1] - v.initial >= v.initial - v.bounds[0];
         vertex[k] += if up {
             spec.simplex_step
@@ -581,28 +635,84 @@ pub fn optimise(
     let solver = NelderMead::new(simplex)
         .with_sd_tolerance(spec.tolerance)
         .map_err(|e| OptimiseError::Solver(e.to_string()))?;
-    let result = Executor::new(Cost(problem), solver)
+    let reporter = Reporter {
+        callback: Rc::clone(callback),
+    };
+    let result = Executor::new(Cost(problem, lazy), solver)
         .configure(|state| state.max_iters(spec.max_iterations))
         .timer(false)
-        .add_observer(Reporter { callback: progress }, ObserverMode::Always)
+        .add_observer(reporter, ObserverMode::Always)
         .run()
         .map_err(|e| OptimiseError::Solver(e.to_string()))?;
     let state = result.state();
     let best = state
         .get_best_param()
         .cloned()
-        .unwrap_or_else(|| start.clone());
+        .unwrap_or_else(|| start.to_vec());
     let optimum = match problem.evaluate(&best) {
         Ok(e) if problem.feasible(&e).is_ok() && e.objective <= initial.objective => e,
         _ => initial.clone(),
     };
+    let termination = state
+        .get_termination_reason()
+        .map_or_else(|| "not terminated".to_string(), |r| r.text().to_string());
+    Ok((optimum, state.get_iter(), termination))
+}
+
+/// Minimise the objective by Nelder-Mead from the given hardpoints; the
+/// initial simplex is the start and one vertex `simplex_step` along each
+/// variable (towards the farther bound). `constraint`, when given, must
+/// hold at the start and is applied lazily (module doc). `progress` gets
+/// every iteration's best objective. Deterministic.
+pub fn optimise(
+    problem: &Problem<'_>,
+    constraint: Option<&Constraint<'_>>,
+    progress: Box<dyn FnMut(Progress)>,
+) -> Result<Optimised, OptimiseError> {
+    let start = problem.initial();
+    let initial = problem
+        .evaluate(&start)
+        .map_err(|e| OptimiseError::InfeasibleStart(e.to_string()))?;
+    problem
+        .feasible(&initial)
+        .map_err(OptimiseError::InfeasibleStart)?;
+    if let Some(c) = constraint {
+        (c.check)(&initial)
+            .map_err(|why| OptimiseError::InfeasibleStart(format!("{}: {why}", c.name)))?;
+    }
+    let callback: Callback = Rc::new(RefCell::new(progress));
+    let (mut optimum, mut iterations, mut termination) =
+        search(problem, (&start, &initial), None, &callback)?;
+    let constraint = match constraint {
+        None => None,
+        Some(c) => {
+            let mut run = ConstraintRun {
+                name: c.name.clone(),
+                unconstrained: None,
+                checks: 2,
+            };
+            if let Err(why) = (c.check)(&optimum) {
+                let lazy = Lazy {
+                    constraint: c,
+                    best: Cell::new(initial.objective),
+                    checks: Cell::new(0),
+                };
+                let (again, more, stop) =
+                    search(problem, (&start, &initial), Some(&lazy), &callback)?;
+                run.checks += lazy.checks.get();
+                run.unconstrained = Some((std::mem::replace(&mut optimum, again), why));
+                iterations += more;
+                termination = stop;
+            }
+            Some(run)
+        }
+    };
     Ok(Optimised {
-        iterations: state.get_iter(),
+        iterations,
         evaluations: problem.evaluations(),
-        termination: state
-            .get_termination_reason()
-            .map_or_else(|| "not terminated".to_string(), |r| r.text().to_string()),
+        termination,
         initial,
         optimum,
+        constraint,
     })
 }
