@@ -75,20 +75,7 @@ pub fn from_hardpoints(
     tie_rod: Option<&TieRod>,
 ) -> Result<(Model, Roles), ModelError> {
     let l = &s.linkage;
-    let iso = |p: [f64; 2]| [x0, -p[0], p[1]];
-    let mut points: Vec<Point> = l
-        .points
-        .iter()
-        .enumerate()
-        .map(|(k, p)| Point {
-            name: p.name.clone(),
-            at: match placed.get(&k) {
-                None => iso(p.at),
-                Some(Placed::Point(at)) | Some(Placed::Axis { front: at, .. }) => *at,
-            },
-        })
-        .collect();
-    let mut rear_of: BTreeMap<usize, usize> = BTreeMap::new();
+    let mut points = placed_points(s, x0, placed);
     let mut bodies: Vec<Body> = l
         .bodies
         .iter()
@@ -97,72 +84,9 @@ pub fn from_hardpoints(
             points: b.points.clone(),
         })
         .collect();
-    let mut component: Vec<usize> = (0..bodies.len()).collect();
-    let mut joints = Vec::new();
-    for pin in &l.joints {
-        let a = pin.bodies[0];
-        for &b in &pin.bodies[1..] {
-            let (ca, cb) = (component[a], component[b]);
-            if ca != cb {
-                for c in component.iter_mut() {
-                    if *c == cb {
-                        *c = ca;
-                    }
-                }
-                let ahead = *rear_of.entry(pin.point).or_insert_with(|| {
-                    let front = points[pin.point].at;
-                    let at = match placed.get(&pin.point) {
-                        Some(&Placed::Axis { rear, .. }) => rear,
-                        _ => [front[0] + AXIS_LENGTH, front[1], front[2]],
-                    };
-                    points.push(Point {
-                        name: format!("{}'", points[pin.point].name),
-                        at,
-                    });
-                    points.len() - 1
-                });
-                for body in [a, b] {
-                    if !bodies[body].points.contains(&ahead) {
-                        bodies[body].points.push(ahead);
-                    }
-                }
-                joints.push(Joint::Revolute {
-                    bodies: [a, b],
-                    axis: [pin.point, ahead],
-                });
-            } else {
-                let direction = match placed.get(&pin.point) {
-                    Some(&Placed::Axis { front, rear }) => {
-                        [rear[0] - front[0], rear[1] - front[1], rear[2] - front[2]]
-                    }
-                    _ => [1.0, 0.0, 0.0],
-                };
-                joints.push(Joint::PointOnLine {
-                    bodies: [a, b],
-                    point: pin.point,
-                    direction,
-                });
-            }
-        }
-    }
+    let mut joints = pin_joints(s, placed, &mut points, &mut bodies);
     let (m, n) = (s.roles.wheel_centre, s.roles.contact);
-    let (pm, pn) = (points[m].at, points[n].at);
-    let (dy, dz) = (pm[1] - pn[1], pm[2] - pn[2]);
-    let length = dy.hypot(dz);
-    let outward = if pm[1] >= 0.0 { 1.0 } else { -1.0 };
-    let normal = if dz * outward >= 0.0 {
-        [dz / length, -dy / length]
-    } else {
-        [-dz / length, dy / length]
-    };
-    points.push(Point {
-        name: "spin-axis-inner".into(),
-        at: [
-            pm[0],
-            pm[1] - AXIS_LENGTH * normal[0],
-            pm[2] - AXIS_LENGTH * normal[1],
-        ],
-    });
+    points.push(spin_axis_inner(points[m].at, points[n].at));
     let spin_inner = points.len() - 1;
     let wheel_body = match tie_rod {
         None => s.roles.knuckle,
@@ -178,6 +102,108 @@ pub fn from_hardpoints(
         spring: s.roles.spring,
     };
     Ok((model, roles))
+}
+
+/// The linkage's hardpoints in space: where `placed` puts them (a pivot
+/// axis' front point), else the front view's mapped at `x0`.
+fn placed_points(s: &Suspension, x0: f64, placed: &BTreeMap<usize, Placed>) -> Vec<Point> {
+    let iso = |p: [f64; 2]| [x0, -p[0], p[1]];
+    s.linkage
+        .points
+        .iter()
+        .enumerate()
+        .map(|(k, p)| Point {
+            name: p.name.clone(),
+            at: match placed.get(&k) {
+                None => iso(p.at),
+                Some(Placed::Point(at)) | Some(Placed::Axis { front: at, .. }) => *at,
+            },
+        })
+        .collect()
+}
+
+/// The joints of the linkage's pins: a revolute for each pin of a spanning
+/// tree of the bodies (about its pivot axis, or x through the pin; the
+/// axis' second point added to `points` and to both bodies), a
+/// point-on-line joint along that axis for each pin closing a loop.
+fn pin_joints(
+    s: &Suspension,
+    placed: &BTreeMap<usize, Placed>,
+    points: &mut Vec<Point>,
+    bodies: &mut [Body],
+) -> Vec<Joint> {
+    let mut rear_of: BTreeMap<usize, usize> = BTreeMap::new();
+    let mut component: Vec<usize> = (0..bodies.len()).collect();
+    let mut joints = Vec::new();
+    for pin in &s.linkage.joints {
+        let a = pin.bodies[0];
+        for &b in &pin.bodies[1..] {
+            let (ca, cb) = (component[a], component[b]);
+            if ca == cb {
+                let direction = match placed.get(&pin.point) {
+                    Some(&Placed::Axis { front, rear }) => {
+                        [rear[0] - front[0], rear[1] - front[1], rear[2] - front[2]]
+                    }
+                    _ => [1.0, 0.0, 0.0],
+                };
+                joints.push(Joint::PointOnLine {
+                    bodies: [a, b],
+                    point: pin.point,
+                    direction,
+                });
+                continue;
+            }
+            for c in component.iter_mut() {
+                if *c == cb {
+                    *c = ca;
+                }
+            }
+            let ahead = *rear_of.entry(pin.point).or_insert_with(|| {
+                let front = points[pin.point].at;
+                let at = match placed.get(&pin.point) {
+                    Some(&Placed::Axis { rear, .. }) => rear,
+                    _ => [front[0] + AXIS_LENGTH, front[1], front[2]],
+                };
+                points.push(Point {
+                    name: format!("{}'", points[pin.point].name),
+                    at,
+                });
+                points.len() - 1
+            });
+            for body in [a, b] {
+                if !bodies[body].points.contains(&ahead) {
+                    bodies[body].points.push(ahead);
+                }
+            }
+            joints.push(Joint::Revolute {
+                bodies: [a, b],
+                axis: [pin.point, ahead],
+            });
+        }
+    }
+    joints
+}
+
+/// The spin axis' inner point: [`AXIS_LENGTH`] inboard of the wheel
+/// centre `pm` along the normal to x and to the line from the contact
+/// point `pn` to the centre.
+fn spin_axis_inner(pm: [f64; 3], pn: [f64; 3]) -> Point {
+    let (dy, dz) = (pm[1] - pn[1], pm[2] - pn[2]);
+    let length = dy.hypot(dz);
+    let outward = if pm[1] >= 0.0 { 1.0 } else { -1.0 };
+    let normal = if dz * outward >= 0.0 {
+        [dz / length, -dy / length]
+    } else {
+        [-dz / length, dy / length]
+    };
+    Point {
+        name: "spin-axis-inner".into(),
+        at: [
+            pm[0],
+            pm[1] - AXIS_LENGTH * normal[0],
+            pm[2] - AXIS_LENGTH * normal[1],
+        ],
+    }
 }
 
 /// Add the wheel carrier and the tie rod: the carrier takes the wheel
