@@ -1,5 +1,7 @@
-//! Clearance benchmarks: one pose-pair distance query and the
-//! thesis quarter's whole search.
+//! Clearance benchmarks: one pose-pair distance query, the thesis
+//! quarter's whole search, and the same quarter built and searched on the
+//! spatial solver (the route a spatial linkage and the optimiser's
+//! clearance constraint take).
 
 use ackerforge::clearance::{pairs, search, shapes, Quarter, Settings};
 use ackerforge::design::Design;
@@ -58,6 +60,25 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("thesis quarter search (all pairs, no keep-outs)", |b| {
         b.iter(|| search(&q, &list, settings, &|_| {}).unwrap())
+    });
+    let spatial = Some((&s.spatial.model, &s.spatial.roles));
+    let build = || {
+        Quarter::new(
+            &s.mechanism,
+            sizes,
+            range,
+            (s.travel, steer),
+            Vec::new(),
+            spatial,
+        )
+        .unwrap()
+    };
+    group.bench_function("thesis quarter on the spatial solver: built", |b| {
+        b.iter(build)
+    });
+    let q3 = build();
+    group.bench_function("thesis quarter on the spatial solver: search", |b| {
+        b.iter(|| search(&q3, &list, settings, &|_| {}).unwrap())
     });
     group.finish();
 }

@@ -1,5 +1,7 @@
 //! Clearance checks: designs that must fail and pass, the spec
-//! file, JUnit output and exit codes.
+//! file, JUnit output and exit codes; the parts on the spatial solution
+//! (equal to the planar route for the front view, on the solved axes and
+//! failing a check the front view passes for tilted pivot axes).
 
 #[path = "common.rs"]
 mod common;

@@ -328,7 +328,8 @@ fn the_build_report_evaluates_table_5_12_in_3d() {
 /// lower carriage link and the chassis frame (the start's 6.3 mm), over 30
 /// iterations: without the clearance constraint the optimum comes within
 /// about 153 mm of the tower and fails that check; with it the optimum
-/// keeps every clearance, at a higher track change than the free one.
+/// keeps every clearance, at a higher track change than the free one. A
+/// start that fails them is refused.
 #[test]
 fn the_clearance_checks_constrain_the_optimum() {
     let spec = "clearance_mm = { wheel-suspension = 5.0, wheel-body = 20.0, suspension-body = 10.0, damper-suspension = 10.0 }\n";
@@ -377,4 +378,16 @@ fn the_clearance_checks_constrain_the_optimum() {
         unconstrained + 1.0 < optimum && optimum < initial - 1.0,
         "{initial} -> {optimum} (free {unconstrained})"
     );
+    // The start must pass them: the poor design's lower carriage link
+    // clears the chassis frame by 6.3 mm, 10 required.
+    let dir = common::design_dir();
+    let strict = poor_text().replacen("clearance = false\n", "", 1);
+    let (code, stderr, written) = optimise(dir.path(), &strict);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("suspension.optimise")
+            && stderr.contains("carriage-link-lower/body:chassis-frame"),
+        "{stderr}"
+    );
+    assert!(written.is_none());
 }

@@ -193,7 +193,7 @@ fn summary(design: &Design, o: &OptimiseOutcome) -> String {
         });
     }
     md.push_str(&format!(
-        "Solver: {} iterations of at most {}, {} evaluations, stopped: {}.\n\n",
+        "Solver: {} iterations (at most {} a search), {} evaluations, stopped: {}.\n\n",
         o.run.iterations, spec.max_iterations, o.run.evaluations, o.run.termination
     ));
     md.push_str(&format!(
