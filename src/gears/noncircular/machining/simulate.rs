@@ -13,7 +13,7 @@ use super::program::{Method, Program};
 use super::tool::{RackTool, ShaperCutter};
 use super::{MachiningError, WorkGear};
 use crate::gears::noncircular::teeth::Generator;
-use crate::geometry::arcfit::{point_on_segment, BulgePolyline};
+use crate::geometry::arcfit::{BulgePolyline, Segments};
 use crate::geometry::vec2::{norm, sub, Point};
 use rayon::prelude::*;
 
@@ -94,30 +94,13 @@ impl CutCheck {
 
 /// The tool's placement at every row: the affine map from the work frame
 /// to the tool's frame (rack (u, v) or cutter-centred), z = M q + t, from
-/// the axis values alone; and how far a work point's image can move over
-/// a run of rows.
-///
-/// Between rows i and i + 1 the image of q moves by D q + d (D the
-/// difference of the rows' M, d of their t). With c_i the work point that
-/// D c_i + d = 0 (the motion's centre, near the pitch point) the move is
-/// at most |D| |q - c_i| + e_i (e_i the residual |D c_i + d|, rounding),
-/// and |q - c_i| is at most |q - c_a| plus the centres' path from row a.
-/// Summed over the rows, with prefix sums, the bound of the path from row
-/// a to any row costs a few operations: [`Self::path`].
+/// the axis values alone. Each map is a rigid motion (M a rotation, or a
+/// rotation and a reflection), so the images of two work points lie as
+/// far apart as the points.
 struct Placements {
     /// Per row: M (row-major) and t.
     maps: Vec<([f64; 4], Point)>,
-    /// Per row i: the motion's centre c_i to row i + 1 (the last row's is
-    /// the one before it's).
-    centres: Vec<Point>,
-    /// Prefix sums over the rows before k: W_k of |D_i|, G_k of |c_{i+1} -
-    /// c_i|, Q_k of |D_i| G_i, E_k of e_i.
-    sums: Vec<[f64; 4]>,
 }
-
-/// Relative and absolute allowance added to a path bound for the rounding
-/// of the placements and of the sums, mm.
-const PATH_ROUNDING: (f64, f64) = (1e-9, 1e-9);
 
 impl Placements {
     fn new(program: &Program, cutter: Cutter<'_>) -> Self {
@@ -152,74 +135,7 @@ impl Placements {
                 }
             })
             .collect();
-        Self::with_motion(maps)
-    }
-
-    /// The placements `maps` with their motion bounds.
-    fn with_motion(maps: Vec<([f64; 4], Point)>) -> Self {
-        let n = maps.len();
-        let mut centres: Vec<Point> = Vec::with_capacity(n);
-        let mut steps: Vec<(f64, f64)> = Vec::with_capacity(n);
-        for i in 0..n.saturating_sub(1) {
-            let ((m0, t0), (m1, t1)) = (&maps[i], &maps[i + 1]);
-            let dm = [m1[0] - m0[0], m1[1] - m0[1], m1[2] - m0[2], m1[3] - m0[3]];
-            let dt = sub(*t1, *t0);
-            // Spectral norm of D.
-            let frobenius = dm.iter().map(|x| x * x).sum::<f64>();
-            let det = dm[0] * dm[3] - dm[1] * dm[2];
-            let spread = (frobenius * frobenius - 4.0 * det * det).max(0.0).sqrt();
-            let size = ((frobenius + spread) / 2.0).sqrt();
-            let previous = centres.last().copied().unwrap_or([0.0, 0.0]);
-            let centre = if det.abs() > 1e-24 {
-                [
-                    -(dm[3] * dt[0] - dm[1] * dt[1]) / det,
-                    -(-dm[2] * dt[0] + dm[0] * dt[1]) / det,
-                ]
-            } else {
-                previous
-            };
-            let residual = [
-                dm[0] * centre[0] + dm[1] * centre[1] + dt[0],
-                dm[2] * centre[0] + dm[3] * centre[1] + dt[1],
-            ];
-            centres.push(centre);
-            steps.push((size, norm(residual)));
-        }
-        if let Some(&c) = centres.last() {
-            centres.push(c);
-        } else {
-            centres.resize(n, [0.0, 0.0]);
-        }
-        let mut sums = Vec::with_capacity(n);
-        let mut acc = [0.0; 4];
-        for i in 0..n {
-            sums.push(acc);
-            if let Some(&(size, residual)) = steps.get(i) {
-                acc[3] += residual;
-                acc[0] += size;
-                acc[2] += size * acc[1];
-                acc[1] += norm(sub(centres[i + 1], centres[i]));
-            }
-        }
-        Placements {
-            maps,
-            centres,
-            sums,
-        }
-    }
-
-    /// A bound of how far the image of work point `q` moves from row `a`
-    /// to row `k` (along the rows between), `r` = |q - c_a|.
-    fn path(&self, a: usize, k: usize, r: f64) -> f64 {
-        let (sa, sk) = (&self.sums[a], &self.sums[k]);
-        let raw = if k >= a {
-            // Rows a..k: |q - c_i| <= r + G_i - G_a.
-            (r - sa[1]) * (sk[0] - sa[0]) + (sk[2] - sa[2]) + (sk[3] - sa[3])
-        } else {
-            // Rows k..a: |q - c_i| <= r + G_a - G_i.
-            (r + sa[1]) * (sa[0] - sk[0]) - (sa[2] - sk[2]) + (sa[3] - sk[3])
-        };
-        raw.max(0.0) * (1.0 + PATH_ROUNDING.0) + PATH_ROUNDING.1
+        Placements { maps }
     }
 
     /// Work point `q` in the tool frame of row `i`.
@@ -232,13 +148,29 @@ impl Placements {
     }
 }
 
-/// A cheap lower bound of the tool's signed distance at `z`: the distance
-/// outside the shaper's tip circle, or below the rack's tip line (the body
-/// lies inside, above).
-fn lower_bound(cutter: Cutter<'_>, z: Point) -> f64 {
-    match cutter {
-        Cutter::Hob(rack) => rack.tip_line() - z[1],
-        Cutter::Shaper(shaper) => norm(z) - shaper.tip_circle,
+/// Allowance for the rounding of a row's remembered bound and of the
+/// distances along the outline, mm: a row is skipped only when its bound
+/// clears the best by more than this.
+const SLIDE_ROUNDING: f64 = 1e-9;
+
+/// What the walk through a run of outline points remembers of every row:
+/// per row a lower bound of its signed distance at the last point where it
+/// was evaluated (the distance, or the tool's bound there) plus the walk's
+/// travel to that point (the sum of the distances between consecutive
+/// points). The signed distance is 1-Lipschitz and a row's placement
+/// rigid, so at a later point, `travel` mm into the walk and so never
+/// farther than `travel - (key - bound)` from the earlier one, the row is at
+/// least `key - travel` from the tool.
+struct RowMemory {
+    keys: Vec<f64>,
+}
+
+impl RowMemory {
+    /// Nothing known of any of `rows` rows.
+    fn new(rows: usize) -> Self {
+        RowMemory {
+            keys: vec![f64::NEG_INFINITY; rows],
+        }
     }
 }
 
@@ -256,6 +188,7 @@ fn distance_below(cutter: Cutter<'_>, z: Point, best: f64) -> (f64, bool) {
 /// distance along it.
 fn outline_points(outline: &BulgePolyline, spacing: f64) -> Vec<(f64, Point)> {
     let n = outline.points.len();
+    let segments = Segments::new(outline, true);
     let mut points = Vec::new();
     let mut along = 0.0;
     for i in 0..n {
@@ -263,7 +196,7 @@ fn outline_points(outline: &BulgePolyline, spacing: f64) -> Vec<(f64, Point)> {
         let pieces = (norm(sub(b, a)) / spacing).ceil().clamp(1.0, 10_000.0) as usize;
         let mut prev = a;
         for k in 0..pieces {
-            let q = point_on_segment(a, b, outline.bulges[i], k as f64 / pieces as f64);
+            let q = segments.point(i, k as f64 / pieces as f64);
             along += norm(sub(q, prev));
             prev = q;
             points.push((along, q));
@@ -355,29 +288,27 @@ impl SpaceZones {
     }
 }
 
-/// The smallest signed tool distance at work point `q` over the rows
-/// within `window` mm of roll of its foot at arc position `foot`, and the
-/// row where it is found.
+/// The smallest signed tool distance at work point `q`, `travel` mm into
+/// the walk ([`RowMemory`]), over the rows within `window` mm of roll of its foot at
+/// arc position `foot`, and the row where it is found.
 ///
-/// Exact, with most rows skipped unevaluated: the signed distance is
-/// 1-Lipschitz in the tool frame, so a row whose tool-frame image of `q`
-/// lies z away from that of the last row evaluated in the same sweep
-/// (distance d there, or a lower bound of it) is at least d - z from the
-/// tool; rows whose bounded path from that row ([`Placements::path`]) is
-/// at most d - best are jumped over without placing `q`; the others are
-/// bounded by the tool's outer bound and then its grid bound, and
-/// measured (from the pieces the grid cell lists) only when those do not
-/// reach the smallest distance found so far. The walk starts at `start`
-/// (a row near the contact, such as the previous outline point's: the
-/// smallest distance found early lets the bounds skip the most rows) or,
-/// without one, at the row of the foot, and goes outwards both ways.
+/// Exact, with most rows not evaluated: a row whose remembered bound
+/// ([`RowMemory`]) is not below the smallest distance found so far cannot
+/// be nearer; the others are placed, bounded by the tool's outer bound and
+/// then its grid bound, and measured (from the pieces the grid cell lists)
+/// only when those do not reach the best. Each row evaluated remembers its
+/// value at `q`. The walk starts at `start` (a row near the contact, such
+/// as the previous outline point's: the smallest distance found first
+/// lets the bounds skip the most rows) or, without one, at the row of the
+/// foot, and goes outwards both ways.
 fn deviation(
     program: &Program,
     placements: &Placements,
     cutter: Cutter<'_>,
-    q: Point,
+    (q, travel): (Point, f64),
     (foot, window): (f64, f64),
     start: Option<usize>,
+    memory: &mut RowMemory,
 ) -> (f64, usize) {
     let (roll0, step) = (program.rows[0].roll_mm, program.step_mm);
     let last = program.rows.len() - 1;
@@ -388,79 +319,22 @@ fn deviation(
         .clamp(from, to);
     let mut best = f64::INFINITY;
     let mut at = near;
-    // From row `first` to row `end` (inclusive) one way.
-    let mut sweep = |first: usize, end: usize| {
-        let forward = end >= first;
-        // Row indices as i64: the backward walk steps below 0.
-        let (first, end) = (first as i64, end as i64);
-        let beyond = |i: i64| if forward { i > end } else { i < end };
-        let next = |i: i64, k: i64| if forward { i + k } else { i - k };
-        // The last row evaluated: index, its image, a lower bound of the
-        // distance there (or the distance), |q - its motion centre|.
-        let mut anchor: Option<(i64, Point, f64, f64)> = None;
-        let mut i = first;
-        while !beyond(i) {
-            if let Some((a, _, da, r)) = anchor {
-                // Rows whose path from the anchor is at most da - best
-                // cannot be nearer than the best: jump over them
-                // (galloping, then halving).
-                let budget = da - best;
-                let skippable = |k: i64| placements.path(a as usize, k as usize, r) <= budget;
-                if skippable(i) {
-                    let mut good = i;
-                    let mut stride = 1;
-                    let mut bad = loop {
-                        let k = next(good, stride);
-                        if beyond(k) {
-                            break next(end, 1);
-                        }
-                        if !skippable(k) {
-                            break k;
-                        }
-                        good = k;
-                        stride *= 2;
-                    };
-                    while (bad - good).abs() > 1 {
-                        let mid = next(good, (bad - good).abs() / 2);
-                        if skippable(mid) {
-                            good = mid;
-                        } else {
-                            bad = mid;
-                        }
-                    }
-                    i = bad;
-                    if beyond(i) {
-                        break;
-                    }
-                }
-            }
-            let row = i as usize;
-            let z = placements.at(row, q);
-            let outer = lower_bound(cutter, z);
-            let mut bound = outer;
-            if let Some((_, za, da, _)) = anchor {
-                bound = bound.max(da - norm(sub(z, za)));
-            }
-            if bound >= best {
-                if bound == outer {
-                    anchor = Some((i, z, outer, norm(sub(q, placements.centres[row]))));
-                }
-                i = next(i, 1);
-                continue;
-            }
-            // The distance or a bound of it holds at z, so it anchors the
-            // next rows too.
-            let (d, exact) = distance_below(cutter, z, best);
-            if exact && d < best {
-                (best, at) = (d, row);
-            }
-            anchor = Some((i, z, d, norm(sub(q, placements.centres[row]))));
-            i = next(i, 1);
+    let mut visit = |row: usize| {
+        let key = &mut memory.keys[row];
+        if *key - travel >= best + SLIDE_ROUNDING {
+            return;
         }
+        let (d, exact) = distance_below(cutter, placements.at(row, q), best);
+        if exact && d < best {
+            (best, at) = (d, row);
+        }
+        *key = d + travel;
     };
-    sweep(near, to);
-    if near > from {
-        sweep(near - 1, from);
+    for row in near..=to {
+        visit(row);
+    }
+    for row in (from..near).rev() {
+        visit(row);
     }
     (best, at)
 }
@@ -642,14 +516,24 @@ pub fn simulate_at(
         .par_chunks(CHUNK)
         .map(|chunk| {
             let mut previous: Option<(Point, usize)> = None;
+            let mut memory = RowMemory::new(program.rows.len());
+            // The chunk's path through its points so far, mm.
+            let mut travel = 0.0;
             chunk
                 .iter()
                 .map(|o| {
-                    let start = previous
-                        .filter(|(q, _)| norm(sub(*q, o.q)) <= close)
-                        .map(|(_, row)| row);
-                    let (d, row) =
-                        deviation(program, &placements, cutter, o.q, (o.foot, window), start);
+                    let gap = previous.map_or(0.0, |(q, _)| norm(sub(q, o.q)));
+                    travel += gap;
+                    let start = previous.filter(|_| gap <= close).map(|(_, row)| row);
+                    let (d, row) = deviation(
+                        program,
+                        &placements,
+                        cutter,
+                        (o.q, travel),
+                        (o.foot, window),
+                        start,
+                        &mut memory,
+                    );
                     previous = Some((o.q, row));
                     let (space, zone) = zones.locate(o.foot, o.height);
                     DeviationSample {
@@ -686,49 +570,85 @@ pub fn simulate_at(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::gears::noncircular::machining::program::AxisRow;
+    use crate::gears::rack::BasicRack;
+    use std::f64::consts::TAU;
 
     #[test]
-    fn path_bounds_hold_over_every_run_of_rows() {
-        // A rolling motion: the tool frame turns 0.02 rad per row about a
-        // centre moving 0.5 mm per row, with some wobble; and a few rows of
-        // pure translation (no centre).
-        let maps: Vec<([f64; 4], Point)> = (0..120)
+    fn remembered_rows_give_the_smallest_distance_over_the_window() {
+        // A rack rolling on a circle of radius 40 mm, and a walk of points
+        // around it near the pitch circle with some jumps: every point's
+        // deviation with the rows' memory is the smallest distance of all
+        // rows in its window, to the last bit, and most rows are skipped.
+        let rack = BasicRack::iso53a(2.0);
+        let tooth = rack.cutter(rack.pitch() / 2.0).unwrap();
+        let tool = RackTool::new(&rack, &tooth, 0.0);
+        let (radius, step) = (40.0, 0.3);
+        let rows = (0..400)
             .map(|i| {
-                let k = i as f64;
-                let angle = if (40..45).contains(&i) {
-                    0.8
-                } else {
-                    0.02 * k + 0.001 * (0.7 * k).sin()
-                };
-                let (s, c) = angle.sin_cos();
-                let t = [0.5 * k + 0.1 * (0.3 * k).cos(), 50.0 - 0.02 * k];
-                ([c, -s, s, c], t)
+                let s = -60.0 + i as f64 * step;
+                AxisRow {
+                    roll_mm: s,
+                    c: -s / radius,
+                    x: radius + 30.0,
+                    y: 0.0,
+                    b: -TAU * s / rack.pitch(),
+                }
             })
             .collect();
-        let placements = Placements::with_motion(maps);
-        let mut worst_ratio: f64 = 0.0;
-        for q in [[50.0, 3.0], [-20.0, 7.5], [49.0, -2.0], [0.0, 0.0]] {
-            for a in (0..120).step_by(7) {
-                let za = placements.at(a, q);
-                let r = norm(sub(q, placements.centres[a]));
-                let mut walked = 0.0;
-                for k in a + 1..120 {
-                    walked += norm(sub(placements.at(k, q), placements.at(k - 1, q)));
-                    let direct = norm(sub(placements.at(k, q), za));
-                    let bound = placements.path(a, k, r);
-                    assert!(bound >= direct && bound >= walked - 1e-12, "{q:?} {a}->{k}");
-                    worst_ratio = worst_ratio.max(bound / walked.max(1e-3));
-                }
-                let mut walked = 0.0;
-                for k in (0..a).rev() {
-                    walked += norm(sub(placements.at(k, q), placements.at(k + 1, q)));
-                    let direct = norm(sub(placements.at(k, q), za));
-                    let bound = placements.path(a, k, r);
-                    assert!(bound >= direct && bound >= walked - 1e-12, "{q:?} {a}->{k}");
-                }
-            }
+        let program = Program {
+            method: Method::Hobbing,
+            tool_pitch_radius_mm: 30.0,
+            cutter_teeth: None,
+            handedness: 1.0,
+            lead_mm: rack.pitch(),
+            step_mm: step,
+            scallop_tolerance_mm: 5e-4,
+            reach_mm: 6.0,
+            rows,
+        };
+        let cutter = Cutter::Hob(&tool);
+        let placements = Placements::new(&program, cutter);
+        let mut memory = RowMemory::new(program.rows.len());
+        let window = program.reach_mm + rack.pitch() / 2.0;
+        let (mut travel, mut previous, mut start) = (0.0, None, None);
+        let (mut evaluated, mut in_window) = (0, 0);
+        for k in 0..4000 {
+            let jump = if k % 700 == 350 { 0.02 } else { 0.0 };
+            let a = -0.8 + k as f64 * 3e-4 + jump;
+            let r = radius - 2.0 + 4.0 * (0.5 + 0.5 * (k as f64 * 0.013).sin());
+            let q = [r * a.cos(), r * a.sin()];
+            travel += previous.map_or(0.0, |p: Point| norm(sub(p, q)));
+            previous = Some(q);
+            let before = memory.keys.clone();
+            let foot = a * radius;
+            let (d, row) = deviation(
+                &program,
+                &placements,
+                cutter,
+                (q, travel),
+                (foot, window),
+                start,
+                &mut memory,
+            );
+            start = Some(row);
+            let (roll0, last) = (program.rows[0].roll_mm, program.rows.len() - 1);
+            let from = ((foot - window - roll0) / step).floor().max(0.0) as usize;
+            let to = (((foot + window - roll0) / step).ceil() as usize).min(last);
+            let full = (from..=to)
+                .map(|i| {
+                    let z = placements.at(i, q);
+                    tool.signed_distance(z[0], z[1])
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(d, full, "point {k}");
+            evaluated += before
+                .iter()
+                .zip(&memory.keys)
+                .filter(|(a, b)| a != b)
+                .count();
+            in_window += to + 1 - from;
         }
-        // Not vacuous: within a few times the walked path.
-        assert!(worst_ratio < 10.0, "{worst_ratio}");
+        assert!(evaluated * 2 < in_window, "{evaluated} of {in_window}");
     }
 }
