@@ -588,102 +588,159 @@ impl std::fmt::Display for CutterError {
     }
 }
 
-impl ShaperCutter {
-    /// The cutter of `teeth` teeth for `rack`, its tooth half-widths on the
-    /// pitch circle `plus` (the +u flank) and `minus`, mm.
-    pub fn new(rack: &BasicRack, teeth: usize, plus: f64, minus: f64) -> Result<Self, CutterError> {
+/// The sizes of a shaper cutter's tooth: pitch, base, tip and root radii
+/// and the tip rounding's radius, mm.
+#[derive(Debug, Clone, Copy)]
+struct CutterCircles {
+    r0: f64,
+    rb: f64,
+    ra: f64,
+    rf: f64,
+    rho: f64,
+}
+
+/// One flank of a cutter tooth, made on the tooth's +side: its pieces
+/// (involute, tip rounding, radial flank below the base circle if any),
+/// the polar angle of the rounding's centre, the roll parameter of the
+/// form point (where the involute meets the rounding), its radius, and
+/// the polar angle where the flank meets the root circle.
+struct SideFlank {
+    pieces: Vec<Piece>,
+    tip_angle: f64,
+    form_roll: f64,
+    form_radius: f64,
+    bottom: f64,
+}
+
+/// The outline of tooth 0 of a shaper cutter, without its grid.
+struct CutterOutline {
+    circles: CutterCircles,
+    gap: f64,
+    pieces: Vec<Piece>,
+    form_radius: f64,
+    form_roll: [f64; 2],
+}
+
+impl CutterCircles {
+    fn new(rack: &BasicRack, teeth: usize) -> Self {
+        let m = rack.module;
+        let r0 = m * teeth as f64 / 2.0;
+        CutterCircles {
+            r0,
+            rb: r0 * rack.pressure_angle.cos(),
+            ra: r0 + rack.dedendum * m,
+            rf: r0 - (rack.dedendum + (rack.dedendum - rack.addendum)) * m,
+            rho: rack.tip_radius * m,
+        }
+    }
+
+    /// The flank of half-width `half` on the pitch circle, on the tooth's
+    /// +side: the involute from the root (or base) circle up to where the
+    /// tip rounding, rho inside the flank, touches the tip circle (its
+    /// centre on the circle ra - rho: bisection on the roll parameter).
+    fn flank(&self, alpha: f64, half: f64) -> Result<SideFlank, CutterError> {
+        let CutterCircles {
+            r0,
+            rb,
+            ra,
+            rf,
+            rho,
+        } = *self;
+        let base = half / r0 + inv(alpha);
+        let involute = |t: f64| involute_point(rb, base, t);
+        let normal = |t: f64| rotate([t.sin(), t.cos()], base);
+        let centre_gap = |t: f64| norm(add_scaled(involute(t), normal(t), -rho)) - (ra - rho);
+        let t_tip = ((ra / rb).powi(2) - 1.0).sqrt();
+        let (mut lo, mut hi) = (0.0, t_tip);
+        if centre_gap(lo) > 0.0 || centre_gap(hi) < 0.0 {
+            return Err(CutterError::Shape(
+                "the tip rounding does not fit the involute flank".into(),
+            ));
+        }
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if centre_gap(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let t1 = 0.5 * (lo + hi);
+        let c = add_scaled(involute(t1), normal(t1), -rho);
+        let tip_angle = c[1].atan2(c[0]);
+        if tip_angle <= 0.0 {
+            return Err(CutterError::Shape(
+                "the tooth tip is pointed: its tip roundings overlap".into(),
+            ));
+        }
+        let t0 = if rf > rb {
+            ((rf / rb).powi(2) - 1.0).sqrt()
+        } else {
+            0.0
+        };
+        let n1 = normal(t1);
+        let (a_flank, a_tip) = (n1[1].atan2(n1[0]), tip_angle);
+        let mut pieces = vec![
+            Piece::Involute {
+                rb,
+                base,
+                side: 1.0,
+                t0,
+                t1,
+                back: (-base).sin_cos(),
+            },
+            Piece::arc(c, rho, a_tip, (a_flank - a_tip).rem_euclid(TAU), true),
+        ];
+        let bottom = if rf > rb {
+            let p = involute(t0);
+            p[1].atan2(p[0])
+        } else {
+            base
+        };
+        // Radial flank below the base circle, down to the root circle.
+        if rf < rb {
+            pieces.push(Piece::Segment {
+                a: rotate([rf, 0.0], base),
+                b: rotate([rb, 0.0], base),
+                n: rotate([0.0, 1.0], base),
+            });
+        }
+        Ok(SideFlank {
+            pieces,
+            tip_angle,
+            form_roll: t1,
+            form_radius: norm(involute(t1)),
+            bottom,
+        })
+    }
+}
+
+impl CutterOutline {
+    /// Tooth 0 of the cutter of `teeth` teeth for `rack`, half-widths on
+    /// the pitch circle `plus` (+u flank) and `minus`: both flanks (the -u
+    /// one mirrored), the tip circle between their roundings and the root
+    /// circle to the next tooth.
+    fn new(rack: &BasicRack, teeth: usize, plus: f64, minus: f64) -> Result<Self, CutterError> {
         if teeth < 8 {
             return Err(CutterError::Shape(format!(
                 "{teeth} teeth (at least 8 allowed)"
             )));
         }
-        let m = rack.module;
-        let alpha = rack.pressure_angle;
-        let r0 = m * teeth as f64 / 2.0;
-        let rb = r0 * alpha.cos();
-        let ra = r0 + rack.dedendum * m;
-        let rf = r0 - (rack.dedendum + (rack.dedendum - rack.addendum)) * m;
-        let rho = rack.tip_radius * m;
+        let circles = CutterCircles::new(rack, teeth);
         let gap = TAU / teeth as f64;
-        let mut pieces = Vec::new();
-        let mut form_radius = ra;
-        let mut tip_angles = [0.0; 2];
-        let mut form_roll = [0.0; 2];
-        let mut bottoms = [0.0; 2];
-        for (k, (side, half)) in [(1.0, plus), (-1.0, minus)].into_iter().enumerate() {
-            let base = half / r0 + inv(alpha);
-            let involute = |t: f64| involute_point(rb, base, t);
-            let normal = |t: f64| rotate([t.sin(), t.cos()], base);
-            // The rounding's centre, rho inside the flank, lies on the
-            // circle ra - rho: bisection on the roll parameter.
-            let centre_gap = |t: f64| norm(add_scaled(involute(t), normal(t), -rho)) - (ra - rho);
-            let t_tip = ((ra / rb).powi(2) - 1.0).sqrt();
-            let (mut lo, mut hi) = (0.0, t_tip);
-            if centre_gap(lo) > 0.0 || centre_gap(hi) < 0.0 {
-                return Err(CutterError::Shape(
-                    "the tip rounding does not fit the involute flank".into(),
-                ));
-            }
-            for _ in 0..80 {
-                let mid = 0.5 * (lo + hi);
-                if centre_gap(mid) < 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            let t1 = 0.5 * (lo + hi);
-            let c = add_scaled(involute(t1), normal(t1), -rho);
-            let tip_angle = c[1].atan2(c[0]);
-            if tip_angle <= 0.0 {
-                return Err(CutterError::Shape(
-                    "the tooth tip is pointed: its tip roundings overlap".into(),
-                ));
-            }
-            form_radius = form_radius.min(norm(involute(t1)));
-            let t0 = if rf > rb {
-                ((rf / rb).powi(2) - 1.0).sqrt()
-            } else {
-                0.0
-            };
-            let n1 = normal(t1);
-            let (a_flank, a_tip) = (n1[1].atan2(n1[0]), tip_angle);
-            let pieces_side = [
-                Piece::Involute {
-                    rb,
-                    base,
-                    side: 1.0,
-                    t0,
-                    t1,
-                    back: (-base).sin_cos(),
-                },
-                Piece::arc(c, rho, a_tip, (a_flank - a_tip).rem_euclid(TAU), true),
-            ];
-            let bottom = if rf > rb {
-                let p = involute(t0);
-                p[1].atan2(p[0])
-            } else {
-                base
-            };
-            // Radial flank below the base circle, down to the root circle.
-            let mut side_pieces = pieces_side.to_vec();
-            if rf < rb {
-                side_pieces.push(Piece::Segment {
-                    a: rotate([rf, 0.0], base),
-                    b: rotate([rb, 0.0], base),
-                    n: rotate([0.0, 1.0], base),
-                });
-            }
-            for piece in side_pieces {
-                pieces.push(if side > 0.0 { piece } else { mirrored(piece) });
-            }
-            tip_angles[k] = tip_angle;
-            form_roll[k] = t1;
-            bottoms[k] = bottom;
-        }
+        let flanks = [
+            circles.flank(rack.pressure_angle, plus)?,
+            circles.flank(rack.pressure_angle, minus)?,
+        ];
+        let mut pieces: Vec<Piece> = flanks[0].pieces.clone();
+        pieces.extend(flanks[1].pieces.iter().copied().map(mirrored));
+        let [tip_angles, bottoms] = [
+            flanks.each_ref().map(|f| f.tip_angle),
+            flanks.each_ref().map(|f| f.bottom),
+        ];
         pieces.push(Piece::arc(
             [0.0, 0.0],
-            ra,
+            circles.ra,
             -tip_angles[1],
             tip_angles[0] + tip_angles[1],
             true,
@@ -695,27 +752,58 @@ impl ShaperCutter {
         }
         pieces.push(Piece::arc(
             [0.0, 0.0],
-            rf,
+            circles.rf,
             bottoms[0],
             gap - bottoms[0] - bottoms[1],
             true,
         ));
-        let pieces: Vec<Bounded> = pieces.into_iter().map(Bounded::new).collect();
+        Ok(CutterOutline {
+            circles,
+            gap,
+            pieces,
+            form_radius: circles
+                .ra
+                .min(flanks[0].form_radius)
+                .min(flanks[1].form_radius),
+            form_roll: flanks.each_ref().map(|f| f.form_roll),
+        })
+    }
+
+    /// [`ShaperCutter::form_reach`] of this outline.
+    fn form_reach(&self) -> (f64, f64) {
+        let CutterCircles { r0, rb, .. } = self.circles;
+        let sin_alpha = (1.0 - (rb / r0).powi(2)).sqrt();
+        let reach = |t: f64| rb * t - r0 * sin_alpha;
+        (reach(self.form_roll[0]), reach(self.form_roll[1]))
+    }
+}
+
+impl ShaperCutter {
+    /// The cutter of `teeth` teeth for `rack`, its tooth half-widths on the
+    /// pitch circle `plus` (the +u flank) and `minus`, mm.
+    pub fn new(rack: &BasicRack, teeth: usize, plus: f64, minus: f64) -> Result<Self, CutterError> {
+        let outline = CutterOutline::new(rack, teeth, plus, minus)?;
+        let CutterCircles { r0, rb, ra, rf, .. } = outline.circles;
+        let gap = outline.gap;
+        let pieces: Vec<Bounded> = outline.pieces.iter().copied().map(Bounded::new).collect();
         let turn = (gap.cos(), gap.sin());
         // Tooth 0's sector, from half a module inside the root circle to
         // the tip circle.
         let half = ra * (gap / 2.0).sin() + 1e-9;
-        let bound = BoundGrid::new((rf - 0.5 * m, ra), (-half, half), &pieces, &|q: Point| {
-            shaper_frames(q, turn)
-        });
+        let bound = BoundGrid::new(
+            (rf - 0.5 * rack.module, ra),
+            (-half, half),
+            &pieces,
+            &|q: Point| shaper_frames(q, turn),
+        );
         Ok(ShaperCutter {
             teeth,
             pitch_radius: r0,
             base_radius: rb,
             tip_circle: ra,
             root_circle: rf,
-            form_radius,
-            form_roll,
+            form_radius: outline.form_radius,
+            form_roll: outline.form_roll,
             turn,
             tooth_back: (-(teeth as i64)..=teeth as i64)
                 .map(|j| (-(j as f64) * gap).sin_cos())
@@ -723,6 +811,17 @@ impl ShaperCutter {
             pieces,
             bound,
         })
+    }
+
+    /// [`Self::form_reach`] of the cutter [`Self::new`] would make, without
+    /// making its distance grid: cheap enough to survey cutter sizes.
+    pub fn form_reach_of(
+        rack: &BasicRack,
+        teeth: usize,
+        plus: f64,
+        minus: f64,
+    ) -> Result<(f64, f64), CutterError> {
+        Ok(CutterOutline::new(rack, teeth, plus, minus)?.form_reach())
     }
 
     /// Cutter-frame point `q` in the frames of the tooth nearest it by
