@@ -450,6 +450,77 @@ fn build_writes_verified_deterministic_programs_for_a_closed_pair() {
         assert!(method["wrong_program_deviation_mm"].as_f64().unwrap() > 0.01);
     }
     assert!(read("report.md").contains("## Machining programs"));
+    // Shaping, not requested, surveyed: the 100 mm cutter (67 teeth at m
+    // 1.5) reaches the mates' tips, and the line says so.
+    let report: serde_json::Value = serde_json::from_str(&read("report.json")).unwrap();
+    for g in report["machining"].as_array().unwrap() {
+        let advice = &g["shaping_advice"];
+        assert_eq!(advice["requested"], false);
+        let default = &advice["default_cutter"];
+        assert_eq!(default["teeth"], 67, "{advice}");
+        assert_eq!(default["rolls"], true);
+        assert_eq!(default["reaches_mates_tips"], true, "{advice}");
+        assert!(
+            default["form_depth_mm"].as_f64().unwrap()
+                > advice["contact_depth_mm"].as_f64().unwrap()
+        );
+        let line = format!(
+            "{}: shaping (not requested, informational): the default cutter (67 teeth, tip radius 0.38 m) can cut it",
+            g["gear"].as_str().unwrap()
+        );
+        assert!(read("report.json").contains(&line), "{line}");
+    }
+}
+
+/// The thesis template (hobbing only) surveys shaping per gear without a
+/// program: the default 33-tooth cutter's involute ends above the mates'
+/// tips, and the largest tip radius that would reach them is the edge
+/// where the cutter's form depth crosses their depth.
+#[test]
+fn the_thesis_template_says_which_shaper_cutters_cannot_cut_its_gears() {
+    use ackerforge::gears::noncircular::machining::simulate::shaper_form_depth;
+    use ackerforge::gears::noncircular::machining::tool::ShaperCutter;
+    let design = Design::load(&template()).unwrap();
+    let outcome = ackerforge::pipeline::run(&design).unwrap();
+    let p = &design.steering.as_ref().unwrap().noncircular;
+    let rack = rack_of(p);
+    let w = Thinning::symmetric(p.normal_backlash, p.pressure_angle);
+    let (plus, minus) = (
+        rack.pitch() / 4.0 + w.minus_flank,
+        rack.pitch() / 4.0 + w.plus_flank,
+    );
+    let depth = |tip_radius: f64| {
+        let mut cutter_rack = rack;
+        cutter_rack.tip_radius = tip_radius;
+        ShaperCutter::form_reach_of(&cutter_rack, 33, plus, minus)
+            .map(|reach| shaper_form_depth(&rack, reach))
+            .unwrap()
+    };
+    assert_eq!(outcome.machining.len(), 6);
+    for g in &outcome.machining {
+        let a = &g.shaping_advice;
+        assert!(!a.requested && !a.default_can_cut(), "{}", g.gear);
+        let default = a.default_cutter.as_ref().unwrap();
+        assert_eq!((default.teeth, default.rolls), (33, true));
+        assert_eq!(default.form_depth_mm, Some(depth(p.tip_radius)));
+        assert!(default.form_depth_mm.unwrap() < a.contact_depth_mm);
+        assert!(a.standard_cutters.iter().all(|c| !c.reaches_mates_tips));
+        let edge = a.largest_tip_radius_m.unwrap();
+        assert!(edge < p.tip_radius, "{}: {edge}", g.gear);
+        assert!(depth(edge) >= a.contact_depth_mm && depth(edge + 2e-4) < a.contact_depth_mm);
+        let line = format!(
+            "{}: shaping (not requested, informational): the default cutter (33 teeth, tip radius {} m) cannot cut it within tolerance",
+            g.gear, p.tip_radius
+        );
+        assert!(
+            outcome
+                .analysis
+                .warnings
+                .iter()
+                .any(|w| w.starts_with(&line)),
+            "{line}"
+        );
+    }
 }
 
 /// `closed-pair --machining` writes both gears' programs, verified, and

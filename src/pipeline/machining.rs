@@ -15,10 +15,12 @@ use crate::gears::noncircular::machining::program::{
     hobbing, shaping_with, AxisRow, Method, Program,
 };
 use crate::gears::noncircular::machining::simulate::{
-    simulate_at, CutCheck, Cutter, OutlineSamples,
+    shaper_form_depth, simulate_at, CutCheck, Cutter, OutlineSamples,
 };
+use crate::gears::noncircular::machining::tool::{RackTool, ShaperCutter};
 use crate::gears::noncircular::machining::{MachiningError, WorkGear};
 use crate::gears::noncircular::PairSpec;
+use crate::gears::rack::BasicRack;
 use crate::gears::transmission::Transmission;
 use crate::geometry::arcfit::BulgePolyline;
 use crate::pipeline::analysis::Check;
@@ -137,6 +139,60 @@ pub struct GearMachining {
     pub standard_cutters: Vec<CutterFit>,
     /// Each program made.
     pub methods: Vec<MethodOutcome>,
+    /// Whether shaping could cut the gear, surveyed without a program.
+    pub shaping_advice: ShapingAdvice,
+}
+
+/// A shaper cutter size surveyed on a gear without a program: whether it
+/// rolls on the pitch curve and how deep its own flank generates.
+#[derive(Debug, Clone, Serialize)]
+pub struct CutterSurvey {
+    /// Teeth at the gear's module.
+    pub teeth: usize,
+    /// Tip rounding radius, in modules.
+    pub tip_radius_m: f64,
+    /// Whether its pitch circle rolls on every concave part of the pitch
+    /// curve.
+    pub rolls: bool,
+    /// Depth below the pitch curve (rack-equivalent) down to which its
+    /// involute generates the flanks, mm (None: the cutter cannot be made).
+    pub form_depth_mm: Option<f64>,
+    /// Whether that depth reaches the deepest contact of the mate's tips.
+    pub reaches_mates_tips: bool,
+}
+
+/// Shaping surveyed on one gear, from the cutter's outline and the pitch
+/// curve alone (no program, no simulated cut).
+#[derive(Debug, Clone, Serialize)]
+pub struct ShapingAdvice {
+    /// Whether shaping is among the requested methods (then its checks
+    /// decide; otherwise this survey is informational).
+    pub requested: bool,
+    /// Deepest rack-equivalent depth at which the mate's tips work on this
+    /// gear's flanks, mm.
+    pub contact_depth_mm: f64,
+    /// The default cutter (the design's teeth, else the largest standard
+    /// size that rolls), None when no standard size rolls.
+    pub default_cutter: Option<CutterSurvey>,
+    /// The standard sizes at the design's cutter tip radius.
+    pub standard_cutters: Vec<CutterSurvey>,
+    /// For the default cutter's teeth, the largest tip radius (in modules,
+    /// to 1e-4) whose form depth reaches the mate's tips (None: not even a
+    /// sharp corner does, or no default cutter).
+    pub largest_tip_radius_m: Option<f64>,
+}
+
+impl ShapingAdvice {
+    /// Whether the default cutter rolls everywhere and its own flank
+    /// generates every flank point the mate's tips work on: above its form
+    /// point the shaped flank is the rack-cut flank (docs/machining.md), so
+    /// the flanks are cut within the scallop; below it the cutter's tip
+    /// rounding leaves stock where the mate works.
+    pub fn default_can_cut(&self) -> bool {
+        self.default_cutter
+            .as_ref()
+            .is_some_and(|c| c.rolls && c.reaches_mates_tips)
+    }
 }
 
 /// The standard cutters for module `m` against the largest radius that
@@ -155,6 +211,139 @@ fn standard_cutters(m: f64, largest: f64) -> Vec<CutterFit> {
             }
         })
         .collect()
+}
+
+/// The cutter rack of the design's shaper cutter: the work's rack with the
+/// design's cutter addendum and tip radius (else the gear's).
+fn cutter_rack_of(m: &MachiningDesign, work: &WorkGear<'_, '_>, p: &PairSpec) -> BasicRack {
+    let mut cutter_rack = work.rack;
+    cutter_rack.dedendum = m.cutter_addendum.unwrap_or(p.dedendum);
+    cutter_rack.tip_radius = m.cutter_tip_radius.unwrap_or(p.tip_radius);
+    cutter_rack
+}
+
+/// A cutter of `teeth` teeth and the tip radius of `cutter_rack` surveyed
+/// on `work` against the mate's tips at `contact_depth`, with `largest`
+/// the largest pitch radius that rolls.
+fn survey_cutter(
+    work: &WorkGear<'_, '_>,
+    cutter_rack: &BasicRack,
+    teeth: usize,
+    largest: f64,
+    contact_depth: f64,
+) -> CutterSurvey {
+    let (plus, minus) = work.half_widths();
+    let form_depth_mm = ShaperCutter::form_reach_of(cutter_rack, teeth, plus, minus)
+        .ok()
+        .map(|reach| shaper_form_depth(&work.rack, reach));
+    CutterSurvey {
+        teeth,
+        tip_radius_m: cutter_rack.tip_radius,
+        rolls: cutter_rack.module * teeth as f64 / 2.0 < largest,
+        form_depth_mm,
+        reaches_mates_tips: form_depth_mm.is_some_and(|d| d >= contact_depth),
+    }
+}
+
+/// Tip radii (in modules) the largest-tip-radius search spans.
+const TIP_RADIUS_SEARCH_M: (f64, f64) = (0.0, 0.6);
+/// Resolution of that search, in modules.
+const TIP_RADIUS_RESOLUTION_M: f64 = 1e-4;
+
+/// Shaping surveyed on `work`: the default cutter `teeth` and the standard
+/// sizes `fits` at the design's tip radius, and the largest tip radius
+/// for the default teeth whose form depth reaches the mate's tips
+/// (bisection: a smaller rounding starts higher on the tip, so its
+/// involute runs deeper).
+fn shaping_advice(
+    m: &MachiningDesign,
+    work: &WorkGear<'_, '_>,
+    p: &PairSpec,
+    (fits, teeth): (&[CutterFit], Option<usize>),
+    largest: f64,
+    contact_depth: f64,
+) -> ShapingAdvice {
+    let cutter_rack = cutter_rack_of(m, work, p);
+    let survey = |rack: &BasicRack, z: usize| survey_cutter(work, rack, z, largest, contact_depth);
+    let largest_tip_radius_m = teeth.and_then(|z| {
+        let reaches = |rho: f64| {
+            let mut rack = cutter_rack;
+            rack.tip_radius = rho;
+            survey(&rack, z).reaches_mates_tips
+        };
+        let (mut lo, mut hi) = TIP_RADIUS_SEARCH_M;
+        if !reaches(lo) {
+            return None;
+        }
+        if reaches(hi) {
+            return Some(hi);
+        }
+        while hi - lo > TIP_RADIUS_RESOLUTION_M {
+            let mid = 0.5 * (lo + hi);
+            if reaches(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(lo)
+    });
+    ShapingAdvice {
+        requested: m.shaping,
+        contact_depth_mm: contact_depth,
+        default_cutter: teeth.map(|z| survey(&cutter_rack, z)),
+        standard_cutters: fits.iter().map(|f| survey(&cutter_rack, f.teeth)).collect(),
+        largest_tip_radius_m,
+    }
+}
+
+/// The informational line of a gear's shaping survey, for a design that
+/// does not ask for shaping.
+fn advice_line(gear: &str, a: &ShapingAdvice) -> String {
+    let name = |c: &CutterSurvey| format!("{} teeth", c.teeth);
+    let list = |v: Vec<String>| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    let too_large = list(
+        a.standard_cutters
+            .iter()
+            .filter(|c| !c.rolls)
+            .map(name)
+            .collect(),
+    );
+    let too_shallow = list(
+        a.standard_cutters
+            .iter()
+            .filter(|c| !c.reaches_mates_tips)
+            .map(|c| match c.form_depth_mm {
+                Some(d) => format!("{} ({d:.3} mm)", name(c)),
+                None => format!("{} (cannot be made)", name(c)),
+            })
+            .collect(),
+    );
+    let verdict = match &a.default_cutter {
+        None => "no standard cutter rolls on the pitch curve".to_string(),
+        Some(c) => format!(
+            "the default cutter ({}, tip radius {} m) {}: it {} on the pitch curve and its involute generates down to {} (the mate's tips work to {:.3} mm)",
+            name(c),
+            c.tip_radius_m,
+            if a.default_can_cut() { "can cut it" } else { "cannot cut it within tolerance" },
+            if c.rolls { "rolls" } else { "does not roll" },
+            c.form_depth_mm.map_or("nothing (it cannot be made)".to_string(), |d| format!("{d:.3} mm")),
+            a.contact_depth_mm
+        ),
+    };
+    let tip = match a.largest_tip_radius_m {
+        Some(r) => format!("tip radius at most {r:.4} m reaches the mate's tips"),
+        None => "no tip radius reaches the mate's tips".to_string(),
+    };
+    format!(
+        "{gear}: shaping (not requested, informational): {verdict}; standard cutters too large for the concave parts of the pitch curve: {too_large}; whose form depth does not reach the mate's tips: {too_shallow}; {tip}"
+    )
 }
 
 /// The CSV of a program: a names row, a units row, one line per row.
@@ -363,27 +552,38 @@ fn refused(method: Method, cutter: String, tol: f64, e: &MachiningError) -> Meth
     }
 }
 
-/// Run, write (when it does not gouge) and verify one method on one gear.
-fn one_method(
-    m: &MachiningDesign,
-    gear: &GearToCut<'_>,
-    work: &WorkGear<'_, '_>,
-    samples: &[OutlineSamples; 2],
-    method: Method,
-    teeth: Option<usize>,
-    contact_depth: f64,
-) -> Result<(MethodOutcome, Files)> {
-    let mut files = Files::new();
-    let tol = m.verification_tolerance;
-    let p = gear.spec;
-    let mut cutter_rack = work.rack;
-    cutter_rack.dedendum = m.cutter_addendum.unwrap_or(p.dedendum);
-    cutter_rack.tip_radius = m.cutter_tip_radius.unwrap_or(p.tip_radius);
-    let name = match method {
+/// The tool a program was made for.
+enum Tool {
+    Hob(RackTool),
+    Shaper(ShaperCutter),
+}
+
+impl Tool {
+    fn cutter(&self) -> Cutter<'_> {
+        match self {
+            Tool::Hob(rack) => Cutter::Hob(rack),
+            Tool::Shaper(shaper) => Cutter::Shaper(shaper),
+        }
+    }
+}
+
+/// A method's file name part.
+fn method_name(method: Method) -> &'static str {
+    match method {
         Method::Hobbing => "hobbing",
         Method::Shaping => "shaping",
-    };
-    let description = match (method, teeth) {
+    }
+}
+
+/// The tool of `method` in words (`teeth`: the shaper cutter's, if any).
+fn cutter_description(
+    m: &MachiningDesign,
+    p: &PairSpec,
+    method: Method,
+    teeth: Option<usize>,
+    cutter_rack: &BasicRack,
+) -> String {
+    match (method, teeth) {
         (Method::Hobbing, _) => format!(
             "single-start hob, module {} mm, pressure angle {} deg, pitch radius {} mm, the gear's rack: addendum {} m, tip radius {} m",
             p.module,
@@ -401,32 +601,40 @@ fn one_method(
             cutter_rack.tip_radius
         ),
         (Method::Shaping, None) => "pinion-type shaper cutter: no standard size rolls on the pitch curve".into(),
-    };
-    let made = match (method, teeth) {
+    }
+}
+
+/// The program of `method` and its tool, or why none can be made.
+fn make_program(
+    m: &MachiningDesign,
+    work: &WorkGear<'_, '_>,
+    method: Method,
+    teeth: Option<usize>,
+    cutter_rack: &BasicRack,
+) -> std::result::Result<(Program, Tool), MachiningError> {
+    match (method, teeth) {
         (Method::Hobbing, _) => hobbing(work, m.hob_pitch_radius, m.scallop_tolerance)
-            .map(|(prog, rack)| (prog, Err(rack))),
-        (Method::Shaping, Some(z)) => shaping_with(work, &cutter_rack, z, m.scallop_tolerance)
-            .map(|(prog, cutter)| (prog, Ok(cutter))),
+            .map(|(prog, rack)| (prog, Tool::Hob(rack))),
+        (Method::Shaping, Some(z)) => shaping_with(work, cutter_rack, z, m.scallop_tolerance)
+            .map(|(prog, cutter)| (prog, Tool::Shaper(cutter))),
         (Method::Shaping, None) => Err(MachiningError::Interference(interfering(
             work,
             STANDARD_CUTTERS_MM[STANDARD_CUTTERS_MM.len() - 1] / 2.0,
         ))),
-    };
-    let (program, tool) = match made {
-        Ok(x) => x,
-        Err(e) => return Ok((refused(method, description, tol, &e), files)),
-    };
-    // The table as written, read back: the verification proves the file.
-    let csv_text = csv(&program);
-    let csv_path = format!("machining/{}-{name}.csv", gear.id);
-    let mut written = program.clone();
-    written.rows = read_csv(&csv_text, &csv_path)?;
-    let cutter = match &tool {
-        Err(rack) => Cutter::Hob(rack),
-        Ok(shaper) => Cutter::Shaper(shaper),
-    };
+    }
+}
+
+/// The simulated cuts of the program as read back (`written`) and of the
+/// same program with X + [`WRONG_X_MM`], at `samples` (10 um, 50 um).
+fn verify(
+    gear: &GearToCut<'_>,
+    work: &WorkGear<'_, '_>,
+    written: &Program,
+    cutter: Cutter<'_>,
+    samples: &[OutlineSamples; 2],
+) -> Result<(CutCheck, CutCheck)> {
     let geometry = |e: MachiningError| Error::io(&gear.dxf_path, e.to_string());
-    let check = simulate_at(work, &written, cutter, &samples[0]).map_err(geometry)?;
+    let check = simulate_at(work, written, cutter, &samples[0]).map_err(geometry)?;
     let wrong = simulate_at(
         work,
         &written.with_x_offset(WRONG_X_MM),
@@ -434,10 +642,33 @@ fn one_method(
         &samples[1],
     )
     .map_err(geometry)?;
+    Ok((check, wrong))
+}
+
+/// The outcome of a verified program (no files yet), refused when its cut
+/// gouges deeper than `tol`.
+fn verified_outcome(
+    (method, cutter): (Method, String),
+    program: &Program,
+    (check, wrong): (&CutCheck, &CutCheck),
+    contact_depth: f64,
+    tol: f64,
+) -> MethodOutcome {
     let gouge = check.flank_gouge_mm.max(check.fillet_gouge_mm);
-    let mut outcome = MethodOutcome {
+    let refused = (gouge > tol).then(|| {
+        let deepest = check
+            .samples
+            .iter()
+            .filter(|s| -s.deviation_mm > tol)
+            .map(|s| s.space)
+            .collect::<std::collections::BTreeSet<_>>();
+        format!(
+            "the simulated cut gouges {gouge:.6} mm (tolerance {tol} mm) in tooth space(s) {deepest:?}"
+        )
+    });
+    MethodOutcome {
         method,
-        cutter: description,
+        cutter,
         rows: program.rows.len(),
         step_mm: program.step_mm,
         scallop_tolerance_mm: program.scallop_tolerance_mm,
@@ -446,31 +677,55 @@ fn one_method(
         fillet_stock_mm: check.fillet_stock_mm,
         form_depth_mm: check.form_depth_mm,
         contact_depth_mm: contact_depth,
-        wrong_program_deviation_mm: worst(&wrong),
+        wrong_program_deviation_mm: worst(wrong),
         tolerance_mm: tol,
         pass: check.passes(tol) && check.form_depth_mm >= contact_depth,
-        refused: None,
+        refused,
         interfering_spaces: 0,
         files: Vec::new(),
-        deviation: binned(&check),
+        deviation: binned(check),
+    }
+}
+
+/// Run, write (when it does not gouge) and verify one method on one gear.
+fn one_method(
+    m: &MachiningDesign,
+    (gear, work): (&GearToCut<'_>, &WorkGear<'_, '_>),
+    samples: &[OutlineSamples; 2],
+    (method, teeth): (Method, Option<usize>),
+    contact_depth: f64,
+) -> Result<(MethodOutcome, Files)> {
+    let tol = m.verification_tolerance;
+    let cutter_rack = cutter_rack_of(m, work, gear.spec);
+    let description = cutter_description(m, gear.spec, method, teeth, &cutter_rack);
+    let (program, tool) = match make_program(m, work, method, teeth, &cutter_rack) {
+        Ok(x) => x,
+        Err(e) => return Ok((refused(method, description, tol, &e), Files::new())),
     };
-    if gouge > tol {
-        let deepest = check
-            .samples
-            .iter()
-            .filter(|s| -s.deviation_mm > tol)
-            .map(|s| s.space)
-            .collect::<std::collections::BTreeSet<_>>();
-        outcome.refused = Some(format!(
-            "the simulated cut gouges {gouge:.6} mm (tolerance {tol} mm) in tooth space(s) {deepest:?}"
-        ));
-        return Ok((outcome, files));
+    // The table as written, read back: the verification proves the file.
+    let name = method_name(method);
+    let csv_text = csv(&program);
+    let csv_path = format!("machining/{}-{name}.csv", gear.id);
+    let mut written = program.clone();
+    written.rows = read_csv(&csv_text, &csv_path)?;
+    let (check, wrong) = verify(gear, work, &written, tool.cutter(), samples)?;
+    let mut outcome = verified_outcome(
+        (method, description),
+        &program,
+        (&check, &wrong),
+        contact_depth,
+        tol,
+    );
+    if outcome.refused.is_some() {
+        return Ok((outcome, Files::new()));
     }
     let gcode_path = format!("machining/{}-{name}.nc", gear.id);
     let gcode_text = gcode(&gear.id, &program, &outcome.cutter, &outcome);
-    files.push((csv_path.clone(), csv_text.into_bytes()));
-    files.push((gcode_path.clone(), gcode_text.into_bytes()));
-    outcome.files = vec![csv_path, gcode_path];
+    outcome.files = vec![csv_path.clone(), gcode_path.clone()];
+    let files = vec![
+        (csv_path, csv_text.into_bytes()),
+        (gcode_path, gcode_text.into_bytes()),
+    ];
     Ok((outcome, files))
 }
 
@@ -506,7 +761,7 @@ fn machine_gear(
         .collect();
     let done: Vec<Result<(MethodOutcome, Files)>> = methods
         .par_iter()
-        .map(|&method| one_method(m, gear, &work, &samples, method, teeth, contact_depth))
+        .map(|&method| one_method(m, (gear, &work), &samples, (method, teeth), contact_depth))
         .collect();
     let mut outcomes = Vec::new();
     let mut files = Vec::new();
@@ -515,6 +770,7 @@ fn machine_gear(
         outcomes.push(o);
         files.extend(f);
     }
+    let shaping_advice = shaping_advice(m, &work, p, (&fits, teeth), largest, contact_depth);
     Ok((
         GearMachining {
             gear: gear.id.clone(),
@@ -522,6 +778,7 @@ fn machine_gear(
             concave_spaces: interfering(&work, f64::INFINITY),
             standard_cutters: fits,
             methods: outcomes,
+            shaping_advice,
         },
         files,
     ))
@@ -744,6 +1001,9 @@ pub fn build(
     for d in done {
         let (g, files) = d?;
         stage.checks.extend(checks(&g));
+        if !g.shaping_advice.requested {
+            stage.warnings.push(advice_line(&g.gear, &g.shaping_advice));
+        }
         if !files.is_empty() {
             let mut listed = std::collections::BTreeMap::new();
             for (path, _) in &files {

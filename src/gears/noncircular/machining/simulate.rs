@@ -215,12 +215,25 @@ fn form_depths(rack: &crate::gears::rack::BasicRack, cutter: Cutter<'_>) -> (f64
     let straight = rack.straight_flank_depth();
     match cutter {
         Cutter::Hob(_) => (straight, straight),
-        Cutter::Shaper(shaper) => {
-            let (plus, minus) = shaper.form_reach();
-            let sa = rack.pressure_angle.sin();
-            ((plus * sa).min(straight), (minus * sa).min(straight))
-        }
+        Cutter::Shaper(shaper) => reach_depths(rack, shaper.form_reach()),
     }
+}
+
+/// The depths (+u, -u) below the pitch curve, rack-equivalent, to which a
+/// shaper cutter of form reach `reach` ([`ShaperCutter::form_reach`])
+/// generates the flanks of a gear of `rack`, mm.
+fn reach_depths(rack: &crate::gears::rack::BasicRack, (plus, minus): (f64, f64)) -> (f64, f64) {
+    let straight = rack.straight_flank_depth();
+    let sa = rack.pressure_angle.sin();
+    ((plus * sa).min(straight), (minus * sa).min(straight))
+}
+
+/// The form depth a simulated cut reports ([`CutCheck::form_depth_mm`])
+/// for a shaper cutter of form reach `reach` on a gear of `rack`, mm: the
+/// shallower flank's.
+pub fn shaper_form_depth(rack: &crate::gears::rack::BasicRack, reach: (f64, f64)) -> f64 {
+    let (plus, minus) = reach_depths(rack, reach);
+    plus.min(minus)
 }
 
 /// Where a point's foot on the pitch curve falls: its tooth space and
