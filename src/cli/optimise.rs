@@ -21,11 +21,15 @@ pub struct Args {
     /// No progress lines on stderr.
     #[arg(long)]
     pub quiet: bool,
+    /// Let files the design names (law_table, baseline, stl) lie
+    /// outside the design file's directory tree.
+    #[arg(long)]
+    pub allow_outside_refs: bool,
 }
 
 /// Run `optimise`: true when every check of the optimised design passed.
 pub fn run(args: Args) -> Result<bool, Error> {
-    let mut design = Design::load(&args.design)?;
+    let mut design = Design::load_with(&args.design, args.allow_outside_refs)?;
     let dir = args
         .out
         .unwrap_or_else(|| Path::new("outputs").join(format!("{}-optimised", design.name)));

@@ -419,6 +419,8 @@ pub struct Design {
     pub source_file: String,
     /// The design file's text (kept to locate errors found later).
     pub source_text: String,
+    /// Whether the files it names may lie outside its directory tree.
+    pub allow_outside_refs: bool,
     /// Name, used for the default output directory.
     pub name: String,
     /// Free text.
@@ -463,6 +465,12 @@ impl Design {
     /// the files the design names are looked for (inside its directory).
     pub fn from_bytes(file: &str, bytes: &[u8]) -> Result<Design> {
         validate::from_bytes(file, bytes, false)
+    }
+
+    /// Validate `bytes` as a new text of this design's file: the same name,
+    /// and the same rule for the files it names.
+    pub fn revised(&self, bytes: &[u8]) -> Result<Design> {
+        validate::from_bytes(&self.source_file, bytes, self.allow_outside_refs)
     }
 
     /// Replace the design's spec (`[clearance.spec]`) by a spec file's

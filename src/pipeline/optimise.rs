@@ -134,7 +134,7 @@ pub fn optimise(design: &Design, progress: Box<dyn FnMut(Progress)>) -> Result<O
         OptimiseError::Solver(_) => section(design, e.to_string(), "a problem the solver accepts"),
     })?;
     let text = rewrite_hardpoints(design, &run.optimum.placed)?;
-    let optimised = Design::from_bytes(&design.source_file, text.as_bytes())?;
+    let optimised = design.revised(text.as_bytes())?;
     let Some(os) = optimised.suspension.as_ref() else {
         return Err(section(
             design,
@@ -360,7 +360,7 @@ fn references(design: &Design) -> Result<OutputSet> {
         let refused = |why: String| {
             design.error_at(
                 &[Step::Key(key)],
-                format!("{}: {why}", crate::error::excerpt(&name)),
+                why,
                 "a file named relative to the design file, inside its directory (optimise copies it beside the optimised design)",
             )
         };

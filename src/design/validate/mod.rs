@@ -321,6 +321,7 @@ fn validate(ctx: &Ctx<'_>, raw: RawDesign, text: &str) -> Result<Design> {
         suspension,
         source_file: ctx.file.to_string(),
         source_text: text.to_string(),
+        allow_outside_refs: ctx.allow_outside_refs,
         name: raw.name,
         description: raw.description,
         reference,

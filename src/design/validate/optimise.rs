@@ -73,7 +73,7 @@ fn variable(
     let Some((point, rear)) = resolve(mechanism, &raw.point) else {
         return Err(ctx.err(
             &at("point"),
-            format!("{:?}", crate::error::excerpt(&raw.point)),
+            crate::error::excerpt(&raw.point),
             "a hardpoint of [suspension.hardpoints], or a pin's name with a trailing ' for its pivot axis' rear point",
         ));
     };
@@ -84,7 +84,7 @@ fn variable(
         other => {
             return Err(ctx.err(
                 &at("axis"),
-                format!("{:?}", crate::error::excerpt(other)),
+                crate::error::excerpt(other),
                 "\"x\", \"y\" or \"z\" (ISO 8855: x forward, y left, z up)",
             ))
         }
@@ -217,7 +217,7 @@ fn objective(ctx: &Ctx<'_>, name: Option<&str>) -> Result<Objective> {
             None => {
                 return Err(ctx.err(
                     &path("objective"),
-                    format!("{:?}", crate::error::excerpt(name)),
+                    crate::error::excerpt(name),
                     "\"wheel-centre-lateral\", \"track-change\", \"camber\" or \"bump-steer\" (the figure's range over the travel)",
                 ))
             }
@@ -323,7 +323,7 @@ fn max_ranges(
         let Some(&(figure, _)) = Objective::ALL.iter().find(|(_, n)| n == name) else {
             return Err(ctx.err(
                 &at[..3],
-                format!("a key {:?}", crate::error::excerpt(name)),
+                format!("a key {}", crate::error::excerpt(name)),
                 "keys \"wheel-centre-lateral\", \"track-change\", \"camber\" or \"bump-steer\" (the figure whose range over the travel is bounded)",
             ));
         };
