@@ -251,7 +251,7 @@ mod tests {
             (
                 ["--tolerance", "0.0000000005"],
                 "--tolerance",
-                "[0.000000001, 0.01] mm",
+                "[1e-9, 0.01] mm",
             ),
         ] {
             let Err(Error::Input(e)) = gear(&parse(&extra)) else {

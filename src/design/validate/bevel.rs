@@ -1,7 +1,7 @@
 //! `[[gears.bevel]]`: straight bevel pairs, each tied to a gearbox ratio and
 //! designed here so that a face width or an undercut is a located error.
 
-use super::{Ctx, Range, I, K};
+use super::{Ctx, Range, Step, I, K};
 use crate::design::raw::RawBevel;
 use crate::design::{BevelDesign, Mode, SteeringSystem};
 use crate::error::Result;
@@ -23,26 +23,7 @@ pub(super) fn validate(
             ));
         };
         ctx.unique_id(&path("id"), &r.id, out.iter().map(|b| b.id.as_str()))?;
-        let g = &sys.gearbox;
-        let ratio = match r.ratio_of.as_str() {
-            "bevel_split_ratio" => g.bevel_split_ratio,
-            "kingpin_bevel_ratio" => g.kingpin_bevel_ratio,
-            "rear_transfer_ratio" if !sys.requirements.modes.contains(&Mode::FourWheel) => {
-                return Err(ctx.err(
-                    &path("ratio_of"),
-                    "\"rear_transfer_ratio\" in a design without 4WS (no rear transfer)",
-                    "\"bevel_split_ratio\" or \"kingpin_bevel_ratio\" (or \"4ws\" in steering.modes)",
-                ))
-            }
-            "rear_transfer_ratio" => g.rear_transfer_ratio,
-            other => {
-                return Err(ctx.err(
-                    &path("ratio_of"),
-                    format!("{other:?}"),
-                    "\"bevel_split_ratio\", \"kingpin_bevel_ratio\" or \"rear_transfer_ratio\"",
-                ))
-            }
-        };
+        let ratio = gearbox_ratio(ctx, &path("ratio_of"), &r.ratio_of, sys)?;
         let counts = crate::design::limits::BEVEL_TEETH;
         if r.teeth.len() != 2 || r.teeth.iter().any(|&z| !counts.contains(z)) {
             return Err(ctx.err(
@@ -110,4 +91,30 @@ pub(super) fn validate(
         });
     }
     Ok(out)
+}
+
+/// The gearbox ratio named `ratio_of` (at `at`) that a bevel pair realises.
+fn gearbox_ratio(
+    ctx: &Ctx<'_>,
+    at: &[Step<'_>],
+    ratio_of: &str,
+    sys: &SteeringSystem,
+) -> Result<f64> {
+    let g = &sys.gearbox;
+    match ratio_of {
+        "bevel_split_ratio" => Ok(g.bevel_split_ratio),
+        "kingpin_bevel_ratio" => Ok(g.kingpin_bevel_ratio),
+        "rear_transfer_ratio" if !sys.requirements.modes.contains(&Mode::FourWheel) => Err(ctx
+            .err(
+                at,
+                "\"rear_transfer_ratio\" in a design without 4WS (no rear transfer)",
+                "\"bevel_split_ratio\" or \"kingpin_bevel_ratio\" (or \"4ws\" in steering.modes)",
+            )),
+        "rear_transfer_ratio" => Ok(g.rear_transfer_ratio),
+        other => Err(ctx.err(
+            at,
+            format!("{other:?}"),
+            "\"bevel_split_ratio\", \"kingpin_bevel_ratio\" or \"rear_transfer_ratio\"",
+        )),
+    }
 }

@@ -132,16 +132,30 @@ pub(super) fn validate(ctx: &Ctx<'_>, n: &RawNoncircular) -> Result<PairSpec> {
             Range::closed(0.0, 1.0, "(x module)"),
         )?,
     };
-    let mut spec = spec;
+    let spec = with_tip_radius(ctx, n.tip_radius_coefficient, spec)?;
+    if spec.keyway_width >= spec.bore_diameter {
+        return Err(ctx.err(
+            &np("keyway_width_mm"),
+            format!("{} mm", spec.keyway_width),
+            format!("less than the bore diameter {} mm", spec.bore_diameter),
+        ));
+    }
+    Ok(spec)
+}
+
+/// `spec` with its rack's tip radius: the `given` coefficient if its tooth
+/// carries it, else 90 % of the largest where that is below 0.38
+/// ([`crate::gears::rack::tip_radius_for`]).
+fn with_tip_radius(ctx: &Ctx<'_>, given: Option<f64>, mut spec: PairSpec) -> Result<PairSpec> {
     let largest_tip_radius =
         crate::gears::rack::largest_tip_radius(spec.pressure_angle, spec.dedendum);
-    match n.tip_radius_coefficient {
+    match given {
         None => {
             spec.tip_radius = crate::gears::rack::tip_radius_for(spec.pressure_angle, spec.dedendum)
         }
         Some(given) if given > largest_tip_radius => {
             return Err(ctx.err(
-                &np("tip_radius_coefficient"),
+                &[K("noncircular"), K("tip_radius_coefficient")],
                 crate::error::number(given),
                 format!(
                     "at most {largest_tip_radius:.4} for a {} deg rack of dedendum {} \
@@ -152,13 +166,6 @@ pub(super) fn validate(ctx: &Ctx<'_>, n: &RawNoncircular) -> Result<PairSpec> {
             ))
         }
         Some(_) => {}
-    }
-    if spec.keyway_width >= spec.bore_diameter {
-        return Err(ctx.err(
-            &np("keyway_width_mm"),
-            format!("{} mm", spec.keyway_width),
-            format!("less than the bore diameter {} mm", spec.bore_diameter),
-        ));
     }
     Ok(spec)
 }
