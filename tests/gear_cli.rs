@@ -445,3 +445,31 @@ fn spur_rolled_and_closed_form_contact_ratios_agree_on_large_and_shifted_gears()
         }
     }
 }
+
+#[test]
+fn a_small_module_spur_gets_a_tolerance_that_keeps_its_transmission_error() {
+    // m 0.05, 30 teeth: base radius 0.705 mm; the 1e-5 mm default would
+    // turn the mate by about 7e-4 deg, seven times the limit.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("small");
+    let (code, _, err) = gear("spur", "--module 0.05 --teeth 30 --face-width 10", &out);
+    assert_eq!(code, 0, "{err}");
+    let tolerance = sheet(&out, "spur")["outline_tolerance_mm"]
+        .as_f64()
+        .unwrap();
+    let base_radius = 0.5 * 0.05 * 30.0 * 20f64.to_radians().cos();
+    let expected = 0.5 * 1e-4f64.to_radians() * base_radius;
+    assert!(
+        (tolerance - expected).abs() < 1e-15,
+        "{tolerance} against {expected}"
+    );
+    // A given tolerance is kept, and fails the limit it cannot meet.
+    let loose = dir.path().join("loose");
+    let (code, stdout, _) = gear(
+        "spur",
+        "--module 0.05 --teeth 30 --face-width 10 --tolerance 0.00001",
+        &loose,
+    );
+    assert_eq!(code, 1);
+    assert!(stdout.contains("FAIL  mesh-te-drive-side-spur"), "{stdout}");
+}

@@ -32,9 +32,10 @@ pub struct Args {
     /// Module, mm, in [0.05, 50].
     #[arg(long, default_value_t = 1.5)]
     pub module: f64,
-    /// Normal backlash of the pair, mm, in [0, 2] and at most 0.3 x module.
-    #[arg(long, default_value_t = limits::DEFAULT_BACKLASH)]
-    pub backlash: f64,
+    /// Normal backlash of the pair, mm, in [0, 2] and at most 0.3 x module
+    /// [default: 0.05, or 0.1 x module where that is smaller].
+    #[arg(long)]
+    pub backlash: Option<f64>,
     /// Bore diameter, mm, in (0, 5000].
     #[arg(long, default_value_t = limits::DEFAULT_BORE)]
     pub bore: f64,
@@ -67,7 +68,12 @@ fn gear(args: &Args) -> Result<PairSpec, Error> {
     let mut p = PairSpec::with_defaults(0.0, within("--module", args.module, limits::MODULE)?);
     p.pressure_angle = limits::DEFAULT_PRESSURE_ANGLE_DEG.to_radians();
     p.face_width = limits::DEFAULT_FACE_WIDTH;
-    p.normal_backlash = within("--backlash", args.backlash, limits::backlash(p.module))?;
+    p.normal_backlash = within(
+        "--backlash",
+        args.backlash
+            .unwrap_or_else(|| limits::default_backlash(p.module)),
+        limits::backlash(p.module),
+    )?;
     p.bore_diameter = within("--bore", args.bore, limits::BORE)?;
     p.outline_tolerance = within("--tolerance", args.tolerance, limits::OUTLINE_TOLERANCE)?;
     p.max_transmission_error_deg = within(
@@ -221,6 +227,19 @@ mod tests {
         let args = <Args as clap::FromArgMatches>::from_arg_matches(&matches).unwrap();
         let p = gear(&args).unwrap();
         assert_eq!(p.normal_backlash, limits::DEFAULT_BACKLASH);
+        let small = Args::augment_args(clap::Command::new("closed-pair"))
+            .try_get_matches_from([
+                "closed-pair",
+                "--law",
+                "phi",
+                "--teeth",
+                "24",
+                "--module",
+                "0.05",
+            ])
+            .unwrap();
+        let small = <Args as clap::FromArgMatches>::from_arg_matches(&small).unwrap();
+        assert_eq!(gear(&small).unwrap().normal_backlash, 0.005);
         assert_eq!(p.bore_diameter, limits::DEFAULT_BORE);
         assert_eq!([p.keyway_width, p.keyway_depth], limits::DEFAULT_KEYWAY);
         assert_eq!(p.outline_tolerance, limits::DEFAULT_OUTLINE_TOLERANCE);

@@ -136,7 +136,8 @@ pub struct Tooth {
     #[arg(long, default_value_t = 0.0)]
     pub backlash: f64,
     /// Arc-fit tolerance of the outline, mm, in [1e-9, 0.01] [default:
-    /// spur 1e-5, internal 4e-6].
+    /// spur 1e-5, or less for small gears (half the transmission-error
+    /// limit times the smaller base radius), internal 4e-6].
     #[arg(long)]
     pub tolerance: Option<f64>,
     /// Output directory [default: outputs/gear-<kind>].
@@ -303,6 +304,7 @@ fn spur_params(args: &SpurArgs) -> Result<SpurParams, Error> {
         None => crate::gears::rack::tip_radius_for(alpha, dedendum),
     };
     let z = teeth("--teeth", t.teeth)?;
+    let mate_teeth = teeth("--mate-teeth", args.mate_teeth.unwrap_or(z))?;
     Ok(SpurParams {
         teeth: z,
         module: c.module,
@@ -319,8 +321,16 @@ fn spur_params(args: &SpurArgs) -> Result<SpurParams, Error> {
             c.backlash,
             crate::design::limits::closed_pair::backlash(c.module),
         )?,
-        mate_teeth: teeth("--mate-teeth", args.mate_teeth.unwrap_or(z))?,
-        tolerance: c.tolerance,
+        mate_teeth,
+        tolerance: match t.tolerance {
+            Some(_) => c.tolerance,
+            None => crate::pipeline::single_gear::spur::default_tolerance(
+                c.tolerance,
+                c.module,
+                (z, mate_teeth),
+                alpha,
+            ),
+        },
     })
 }
 

@@ -198,6 +198,13 @@ pub mod closed_pair {
     pub const DEFAULT_PRESSURE_ANGLE_DEG: f64 = 20.0;
     /// Default normal backlash, mm.
     pub const DEFAULT_BACKLASH: f64 = 0.05;
+
+    /// Default normal backlash of a pair of module `module`, mm:
+    /// [`DEFAULT_BACKLASH`], or a tenth of the module where that is smaller
+    /// (a third of the largest [`backlash`] allows).
+    pub fn default_backlash(module: f64) -> f64 {
+        DEFAULT_BACKLASH.min((0.1 * module * 1e6).round() / 1e6)
+    }
     /// Default bore diameter, mm.
     pub const DEFAULT_BORE: f64 = 8.0;
     /// Default keyway [width, depth], mm.

@@ -181,7 +181,11 @@ pub fn build(
     let pair = closed_pair(law, p, teeth).map_err(|e| {
         locate(
             format!("{}: {e}", crate::error::excerpt(&law_text)),
-            "a law that gives two convex closed gears with these teeth",
+            if e.to_string().contains("bore radius + keyway depth") {
+                "a bore and keyway (`--bore`, `--keyway`; bore_diameter_mm, keyway_*_mm) that leave one module of wall on both gears"
+            } else {
+                "a law that gives two convex closed gears with these teeth"
+            },
         )
     })?;
     let a = pair.center_distance;

@@ -92,7 +92,7 @@ fn gear<'p>(
     gear.normal_backlash = opt(
         "normal_backlash_mm",
         r.normal_backlash_mm,
-        limits::DEFAULT_BACKLASH,
+        limits::default_backlash(module),
         limits::backlash(module),
     )?;
     gear.bore_diameter = opt(

@@ -32,6 +32,21 @@ pub const MIN_TIP_THICKNESS: f64 = 0.25;
 pub const MIN_CONTACT_RATIO: f64 = 1.1;
 /// Largest transmission error of the roll with the mate, deg.
 pub const MAX_TE_DEG: f64 = 1e-4;
+
+/// The outline's arc-fit tolerance where none is given, mm: `default`, or
+/// less for small gears. A flank off its involute by e turns the mate by
+/// about e / rb, so the tolerance is held to half of [`MAX_TE_DEG`] times
+/// the smaller base radius of the gear (`teeth`) and its mate
+/// (`mate_teeth`) of module `module` and pressure angle `alpha` (rad).
+pub fn default_tolerance(
+    default: f64,
+    module: f64,
+    (teeth, mate_teeth): (usize, usize),
+    alpha: f64,
+) -> f64 {
+    let base_radius = 0.5 * module * teeth.min(mate_teeth) as f64 * alpha.cos();
+    default.min(0.5 * MAX_TE_DEG.to_radians() * base_radius)
+}
 /// Smallest normal backlash of the roll with the mate, in modules (the
 /// mate is thinned by what the gear's own thinning leaves of it).
 pub const ROLL_BACKLASH: f64 = 0.02;
