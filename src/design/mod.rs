@@ -342,6 +342,9 @@ pub struct SpecLimits {
     pub track_change_mm: Option<f64>,
     /// Kingpin offset at the ground over the travel, [lo, hi] mm.
     pub kingpin_offset_mm: Option<[f64; 2]>,
+    /// Bump steer: toe change from the design pose over the spatial
+    /// sweep, [lo, hi] deg, positive toe-in.
+    pub bump_steer_deg: Option<[f64; 2]>,
     /// Largest Ackermann error of the inner wheel, deg.
     pub ackermann_error_deg: Option<f64>,
     /// Largest transmission error of a gear pair, deg.

@@ -96,6 +96,7 @@ pub struct RawLimits {
     pub camber_deg: Option<Vec<f64>>,
     pub track_change_mm: Option<f64>,
     pub kingpin_offset_mm: Option<Vec<f64>>,
+    pub bump_steer_deg: Option<Vec<f64>>,
     pub ackermann_error_deg: Option<f64>,
     pub transmission_error_deg: Option<f64>,
     pub backlash_deg: Option<Vec<f64>>,

@@ -162,9 +162,14 @@ fn clearance_checks(ca: &ClearanceAnalysis, out: &mut Vec<Check>) {
     }
 }
 
-/// The suspension's camber, track-change and kingpin-offset limits over
-/// the travel.
-fn suspension_checks(l: &SpecLimits, sa: &SuspensionAnalysis, out: &mut Vec<Check>) {
+/// The suspension's camber, track-change, kingpin-offset and bump-steer
+/// limits over the travel.
+fn suspension_checks(
+    l: &SpecLimits,
+    sa: &SuspensionAnalysis,
+    spatial_given: bool,
+    out: &mut Vec<Check>,
+) {
     let f = &sa.sweep.figures;
     let range = |v: &mut dyn Iterator<Item = f64>| {
         v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
@@ -185,6 +190,15 @@ fn suspension_checks(l: &SpecLimits, sa: &SuspensionAnalysis, out: &mut Vec<Chec
             t,
             "mm",
         ));
+    }
+    if let Some([lo, hi]) = l.bump_steer_deg {
+        let (a, b) = range(&mut sa.spatial.figures.iter().map(|x| x.toe_change.to_degrees()));
+        let what = if spatial_given {
+            "bump steer (toe change from the design pose, positive toe-in) of the [suspension.spatial] linkage"
+        } else {
+            "bump steer (toe change from the design pose, positive toe-in) of the front view in space (no [suspension.spatial]: every pivot axis along x, no tie rod)"
+        };
+        band_checks(("bump-steer", what), (a, b), [lo, hi], "deg", out);
     }
     if let Some([lo, hi]) = l.kingpin_offset_mm {
         let (a, b) = range(&mut f.iter().filter_map(|x| x.kingpin_offset));
@@ -262,7 +276,8 @@ pub fn checks(
         clearance_checks(ca, &mut out);
     }
     if let Some(sa) = &analysis.suspension {
-        suspension_checks(l, sa, &mut out);
+        let given = design.suspension.as_ref().is_some_and(|s| s.spatial.given);
+        suspension_checks(l, sa, given, &mut out);
     }
     if let Some(e) = l.ackermann_error_deg {
         ackermann_checks(e, analysis, &mut out);

@@ -362,6 +362,11 @@ pub(super) fn spec(ctx: &Ctx<'_>, base: &[Step<'_>], r: &RawSpec, source: String
                 &l.kingpin_offset_mm,
                 Range::closed(-500.0, 500.0, "mm"),
             )?,
+            bump_steer_deg: pair_of(
+                "bump_steer_deg",
+                &l.bump_steer_deg,
+                Range::closed(-45.0, 45.0, "deg"),
+            )?,
             ackermann_error_deg: one(
                 "ackermann_error_deg",
                 l.ackermann_error_deg,
