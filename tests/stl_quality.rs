@@ -3,7 +3,8 @@
 //! of self-intersections (parry's triangle-triangle test on the re-read
 //! mesh).
 
-use ackerforge::export::stl::audit_facets;
+use ackerforge::export::stl::{audit_facets, prism, Mesh};
+use ackerforge::geometry::arcfit::BulgePolyline;
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query;
 use parry3d_f64::shape::Triangle;
@@ -108,4 +109,126 @@ fn toothed_bevels_do_not_cross_themselves() {
         }
     }
     assert_eq!(toothed, 2 * design.bevels.len());
+}
+
+/// A 100 mm patch of a part 2000 mm from the origin: one side a polyline
+/// through points every 0.15 mm of a circle of radius 2000 mm (a middle
+/// point lies 6e-6 mm off its neighbours' chord, below single precision's
+/// 1.2e-4 mm spacing there), with pairs of points single precision stores
+/// as one, the rest straight, round a bore.
+fn far_patch() -> (BulgePolyline, BulgePolyline) {
+    let r = 2000.0;
+    let step = 0.15 / r;
+    let mut points: Vec<[f64; 2]> = (0..=666)
+        .flat_map(|k| {
+            let t = -0.025 + k as f64 * step;
+            let p = [r * t.cos(), r * t.sin()];
+            // Its neighbour stored at the same point.
+            let twin = p.map(|x| f64::from(x as f32));
+            if k % 50 == 25 {
+                vec![p, twin]
+            } else {
+                vec![p]
+            }
+        })
+        .collect();
+    let last = *points.last().unwrap();
+    points.push([last[0] - 60.0, last[1]]);
+    points.push([points[0][0] - 60.0, points[0][1]]);
+    let bulges = vec![0.0; points.len()];
+    let outline = BulgePolyline { points, bulges };
+    let bore = BulgePolyline::circle([1970.0, 0.0], 8.0).reversed();
+    (outline, bore)
+}
+
+/// The STL as read back (stl_io merges equal vertices) and its check.
+fn reread(bytes: &[u8]) -> (Mesh, ackerforge::export::stl::MeshFindings) {
+    let read = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).unwrap();
+    let mesh = Mesh {
+        positions: read
+            .vertices
+            .iter()
+            .map(|v| [v[0], v[1], v[2]].map(f64::from))
+            .collect(),
+        triangles: read.faces.iter().map(|f| f.vertices).collect(),
+    };
+    let findings = mesh.check();
+    (mesh, findings)
+}
+
+#[test]
+fn a_part_far_from_the_origin_stays_watertight_in_single_precision() {
+    let (outline, bore) = far_patch();
+    let thickness = 20.0;
+    let mesh = prism(&outline, &[&bore], thickness, 0.001);
+    let bytes = mesh.stl_bytes();
+    let (read, findings) = reread(&bytes);
+    assert_eq!(
+        (findings.open_or_bad_edges, findings.degenerate),
+        (0, 0),
+        "{findings:?}"
+    );
+    // The volume of the sampled contours (shoelace), before rounding.
+    let shoelace = |ring: Vec<[f64; 2]>| {
+        let n = ring.len();
+        (0..n)
+            .map(|i| {
+                let (a, b) = (ring[i], ring[(i + 1) % n]);
+                a[0] * b[1] - b[0] * a[1]
+            })
+            .sum::<f64>()
+            / 2.0
+    };
+    let exact =
+        (shoelace(outline.sample_closed(0.001)) + shoelace(bore.sample_closed(0.001))) * thickness;
+    assert!(
+        ((findings.volume - exact) / exact).abs() < 1e-6,
+        "{} against {exact}",
+        findings.volume
+    );
+    // Each cap facet faces its own side as stored: none folded over.
+    for t in &read.triangles {
+        let [a, b, c] = t.map(|i| read.positions[i]);
+        let nz = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        if [a, b, c].iter().all(|p| p[2] == 0.0) {
+            assert!(nz < 0.0, "bottom facet {a:?} {b:?} {c:?}");
+        } else if [a, b, c].iter().all(|p| p[2] == thickness) {
+            assert!(nz > 0.0, "top facet {a:?} {b:?} {c:?}");
+        }
+    }
+    let audit = audit_facets(&bytes).unwrap();
+    assert_eq!(
+        (audit.normal_mismatches, audit.needles),
+        (0, 0),
+        "{audit:?}"
+    );
+    // Every sampled point of the contours lies within the sagitta of the
+    // stored contours: the walls' bottom edges.
+    let walls: Vec<([f64; 3], [f64; 3])> = read
+        .triangles
+        .iter()
+        .filter(|t| t.iter().any(|&i| read.positions[i][2] == thickness))
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+        .map(|(p, q)| (read.positions[p], read.positions[q]))
+        .filter(|(p, q)| p[2] == 0.0 && q[2] == 0.0)
+        .collect();
+    let off = |p: [f64; 2], (a, b): ([f64; 3], [f64; 3])| {
+        let (u, v) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+        let f = ((u[0] * v[0] + u[1] * v[1]) / (u[0] * u[0] + u[1] * u[1])).clamp(0.0, 1.0);
+        (v[0] - f * u[0]).hypot(v[1] - f * u[1])
+    };
+    let samples = outline.sample_closed(0.001);
+    let bore_samples = bore.sample_closed(0.001);
+    assert!(
+        walls.len() >= samples.len() / 2,
+        "{} wall edges",
+        walls.len()
+    );
+    for p in samples.into_iter().chain(bore_samples) {
+        let near = walls
+            .iter()
+            .map(|&w| off(p, w))
+            .fold(f64::INFINITY, f64::min);
+        assert!(near < 0.001, "{p:?} is {near} mm off the stored contours");
+    }
 }

@@ -29,8 +29,12 @@ pub fn prism(
     thickness: f64,
     sagitta: f64,
 ) -> Mesh {
-    let mut rings: Vec<Vec<[f64; 2]>> = vec![outline.sample_closed(sagitta)];
-    rings.extend(holes.iter().map(|h| h.sample_closed(sagitta)));
+    let mut rings: Vec<Vec<[f64; 2]>> = vec![single_precision_ring(outline.sample_closed(sagitta))];
+    rings.extend(
+        holes
+            .iter()
+            .map(|h| single_precision_ring(h.sample_closed(sagitta))),
+    );
     let flat: Vec<[f64; 2]> = rings.iter().flatten().copied().collect();
     let mut hole_starts = Vec::new();
     let mut at = rings[0].len();
@@ -84,6 +88,45 @@ pub fn prism(
         positions,
         triangles,
     }
+}
+
+/// Twice the area of a triangle below which the mesh check counts it as
+/// degenerate, mm^2.
+pub const DEGENERATE_AREA: f64 = 1e-12;
+
+/// The point `p` as the binary STL stores it (single precision).
+fn stored(p: [f64; 2]) -> [f64; 2] {
+    p.map(|x| f64::from(x as f32))
+}
+
+/// `ring` without the points that single precision makes redundant: a
+/// point stored equal to the last one kept, or stored on the straight line
+/// between the last one kept and the next (between them), so that no cap
+/// or wall triangle collapses when the STL rounds its vertices. A dropped
+/// point's stored position lies on the chord that replaces it, so the
+/// ring moves by no more than the rounding itself.
+fn single_precision_ring(ring: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    let redundant = |a: [f64; 2], m: [f64; 2], b: [f64; 2]| {
+        let [a, m, b] = [a, m, b].map(stored);
+        let (u, v) = ([m[0] - a[0], m[1] - a[1]], [b[0] - a[0], b[1] - a[1]]);
+        let cross = u[0] * v[1] - u[1] * v[0];
+        let along = u[0] * v[0] + u[1] * v[1];
+        m == a
+            || (cross.abs() < DEGENERATE_AREA && along >= 0.0 && along <= v[0] * v[0] + v[1] * v[1])
+    };
+    let mut kept: Vec<[f64; 2]> = Vec::with_capacity(ring.len());
+    let n = ring.len();
+    for (k, &p) in ring.iter().enumerate() {
+        match kept.last() {
+            Some(&last) if redundant(last, p, ring[(k + 1) % n]) => {}
+            _ => kept.push(p),
+        }
+    }
+    // The ring closes: its first point against the last kept and the second.
+    while kept.len() > 3 && redundant(kept[kept.len() - 1], kept[0], kept[1]) {
+        kept.remove(0);
+    }
+    kept
 }
 
 /// Mesh the solid of revolution of a closed polygon `profile` of (r, z)
@@ -149,7 +192,7 @@ impl Mesh {
         for t in &self.triangles {
             let [a, b, c] = t.map(|i| self.positions[i]);
             let n = area_normal(a, b, c);
-            if (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() < 1e-12 {
+            if (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() < DEGENERATE_AREA {
                 degenerate += 1;
             }
             volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
