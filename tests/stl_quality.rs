@@ -187,15 +187,7 @@ fn a_part_far_from_the_origin_stays_watertight_in_single_precision() {
         findings.volume
     );
     // Each cap facet faces its own side as stored: none folded over.
-    for t in &read.triangles {
-        let [a, b, c] = t.map(|i| read.positions[i]);
-        let nz = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-        if [a, b, c].iter().all(|p| p[2] == 0.0) {
-            assert!(nz < 0.0, "bottom facet {a:?} {b:?} {c:?}");
-        } else if [a, b, c].iter().all(|p| p[2] == thickness) {
-            assert!(nz > 0.0, "top facet {a:?} {b:?} {c:?}");
-        }
-    }
+    assert_eq!(folded_cap_facets(&bytes), 0);
     let audit = audit_facets(&bytes).unwrap();
     assert_eq!(
         (audit.normal_mismatches, audit.needles),
@@ -231,4 +223,94 @@ fn a_part_far_from_the_origin_stays_watertight_in_single_precision() {
             .fold(f64::INFINITY, f64::min);
         assert!(near < 0.001, "{p:?} is {near} mm off the stored contours");
     }
+}
+
+/// Cap facets of the binary STL `bytes` (all three vertices on its lowest
+/// or highest z) that face the wrong way as stored: folded over, or flat.
+fn folded_cap_facets(bytes: &[u8]) -> usize {
+    let facets: Vec<[[f64; 3]; 3]> = bytes[84..]
+        .chunks_exact(50)
+        .map(|f| {
+            let value =
+                |k: usize| f64::from(f32::from_le_bytes(f[4 * k..4 * k + 4].try_into().unwrap()));
+            [1, 2, 3].map(|v| [value(3 * v), value(3 * v + 1), value(3 * v + 2)])
+        })
+        .collect();
+    let zs = facets.iter().flatten().map(|p| p[2]);
+    let (low, high) = zs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), z| {
+        (l.min(z), h.max(z))
+    });
+    facets
+        .iter()
+        .filter(|[a, b, c]| {
+            let nz = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+            let on = |z: f64| [a, b, c].iter().all(|p| p[2] == z);
+            (on(low) && nz >= 0.0) || (on(high) && nz <= 0.0)
+        })
+        .count()
+}
+
+#[test]
+fn gears_3000_mm_apart_keep_their_caps_unfolded_in_single_precision() {
+    // The small vehicle's pair at 3000 mm centre distance, module 2.
+    let text = r#"schema_version = 1
+name = "small"
+description = "small vehicle"
+
+[vehicle]
+track_mm = 1200
+wheelbase_mm = 1800
+front_axle_to_cg_mm = 900
+rear_axle_to_cg_mm = 900
+tyre_diameter_mm = 560
+tyre_width_mm = 180
+wheel_travel_mm = 120
+min_turning_radius_mm = 2000
+
+[steering]
+wheel_lock_deg = 540
+modes = ["2ws", "4ws"]
+
+[steering.law]
+kind = "mean-linear"
+
+[gearbox]
+planetary_ratio = 6.0
+bevel_split_ratio = 2.5
+kingpin_bevel_ratio = 1.0
+rear_transfer_ratio = 1.0
+
+[noncircular]
+center_distance_mm = 3000
+module_mm = 2
+max_pressure_angle_deg = 55
+body_radius_mm = 20
+bore_diameter_mm = 15
+keyway_width_mm = 5
+keyway_depth_mm = 2.3
+
+[trapezoid]
+arm_length_mm = 200
+base_angles_deg = [18, 22]
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cd-3000.toml");
+    std::fs::write(&path, text).unwrap();
+    let design = ackerforge::design::Design::load(&path).unwrap();
+    let build = ackerforge::pipeline::run(&design).unwrap();
+    let mut stls = 0;
+    for (path, bytes) in build.files.files() {
+        if path.extension().is_some_and(|e| e == "stl") {
+            stls += 1;
+            let (_, findings) = reread(bytes);
+            let folded = folded_cap_facets(bytes);
+            assert_eq!(
+                (findings.open_or_bad_edges, findings.degenerate, folded),
+                (0, 0, 0),
+                "{}: {findings:?}",
+                path.display()
+            );
+        }
+    }
+    assert_eq!(stls, 6);
 }

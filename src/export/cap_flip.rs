@@ -11,7 +11,7 @@
 use rustc_hash::FxHashMap as HashMap;
 
 /// Twice the signed area of (a, b, c): positive when counter-clockwise.
-fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+pub fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
 

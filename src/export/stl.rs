@@ -8,7 +8,10 @@
 //! per contour with the side walls, so the mesh is closed by construction;
 //! the caps are triangulated by earcut, then flipped to the constrained
 //! Delaunay triangulation ([`super::cap_flip`]) so that no needle is left
-//! where the contour points allow a better triangle.
+//! where the contour points allow a better triangle. The file stores
+//! single precision: contour points it would make coincident or collinear
+//! are dropped first, and a cap it would fold is triangulated on the stored
+//! points.
 
 use crate::geometry::arcfit::BulgePolyline;
 
@@ -42,30 +45,19 @@ pub fn prism(
         hole_starts.push(at as u32);
         at += ring.len();
     }
-    let mut cap: Vec<u32> = Vec::new();
-    earcut::Earcut::new().earcut(flat.iter().copied(), &hole_starts, &mut cap);
     let n = flat.len();
     let mut positions: Vec<[f64; 3]> = flat.iter().map(|p| [p[0], p[1], 0.0]).collect();
     positions.extend(flat.iter().map(|p| [p[0], p[1], thickness]));
-    // Each cap triangle counter-clockwise, then flipped to the constrained
-    // Delaunay triangulation (no needles where the points allow better).
-    let mut caps: Vec<[usize; 3]> = cap
-        .chunks(3)
-        .map(|t| {
-            let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
-            let (p, q, r) = (flat[a], flat[b], flat[c]);
-            let ccw = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) > 0.0;
-            if ccw {
-                [a, b, c]
-            } else {
-                [b, a, c]
-            }
-        })
-        .collect();
-    let ring_starts: Vec<usize> = std::iter::once(0)
-        .chain(hole_starts.iter().map(|&s| s as usize))
-        .collect();
-    super::cap_flip::delaunay_flips(&flat, &ring_starts, &mut caps);
+    // A cap triangle that single precision turns clockwise or flat is
+    // triangulated again on the points as stored.
+    let grid: Vec<[f64; 2]> = flat.iter().map(|&p| stored(p)).collect();
+    let mut caps = cap_triangles(&flat, &hole_starts);
+    if caps
+        .iter()
+        .any(|t| super::cap_flip::orient(grid[t[0]], grid[t[1]], grid[t[2]]) <= 0.0)
+    {
+        caps = cap_triangles(&grid, &hole_starts);
+    }
     let mut triangles = Vec::with_capacity(2 * caps.len() + 2 * n);
     for [a, b, c] in caps {
         // Bottom faces -z, top faces +z.
@@ -88,6 +80,31 @@ pub fn prism(
         positions,
         triangles,
     }
+}
+
+/// The cap of the rings laid end to end in `flat` (holes from
+/// `hole_starts`) by earcut, each triangle counter-clockwise, then flipped
+/// to the constrained Delaunay triangulation (no needles where the points
+/// allow better).
+fn cap_triangles(flat: &[[f64; 2]], hole_starts: &[u32]) -> Vec<[usize; 3]> {
+    let mut cap: Vec<u32> = Vec::new();
+    earcut::Earcut::new().earcut(flat.iter().copied(), hole_starts, &mut cap);
+    let mut caps: Vec<[usize; 3]> = cap
+        .chunks(3)
+        .map(|t| {
+            let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
+            if super::cap_flip::orient(flat[a], flat[b], flat[c]) > 0.0 {
+                [a, b, c]
+            } else {
+                [b, a, c]
+            }
+        })
+        .collect();
+    let ring_starts: Vec<usize> = std::iter::once(0)
+        .chain(hole_starts.iter().map(|&s| s as usize))
+        .collect();
+    super::cap_flip::delaunay_flips(flat, &ring_starts, &mut caps);
+    caps
 }
 
 /// Twice the area of a triangle below which the mesh check counts it as
