@@ -8,7 +8,10 @@
 //! per contour with the side walls, so the mesh is closed by construction;
 //! the caps are triangulated by earcut, then flipped to the constrained
 //! Delaunay triangulation ([`super::cap_flip`]) so that no needle is left
-//! where the contour points allow a better triangle.
+//! where the contour points allow a better triangle. The file stores
+//! single precision: contour points it would make coincident or collinear
+//! are dropped first, and a cap it would fold is triangulated on the stored
+//! points.
 
 use crate::geometry::arcfit::BulgePolyline;
 
@@ -29,8 +32,12 @@ pub fn prism(
     thickness: f64,
     sagitta: f64,
 ) -> Mesh {
-    let mut rings: Vec<Vec<[f64; 2]>> = vec![outline.sample_closed(sagitta)];
-    rings.extend(holes.iter().map(|h| h.sample_closed(sagitta)));
+    let mut rings: Vec<Vec<[f64; 2]>> = vec![single_precision_ring(outline.sample_closed(sagitta))];
+    rings.extend(
+        holes
+            .iter()
+            .map(|h| single_precision_ring(h.sample_closed(sagitta))),
+    );
     let flat: Vec<[f64; 2]> = rings.iter().flatten().copied().collect();
     let mut hole_starts = Vec::new();
     let mut at = rings[0].len();
@@ -38,30 +45,19 @@ pub fn prism(
         hole_starts.push(at as u32);
         at += ring.len();
     }
-    let mut cap: Vec<u32> = Vec::new();
-    earcut::Earcut::new().earcut(flat.iter().copied(), &hole_starts, &mut cap);
     let n = flat.len();
     let mut positions: Vec<[f64; 3]> = flat.iter().map(|p| [p[0], p[1], 0.0]).collect();
     positions.extend(flat.iter().map(|p| [p[0], p[1], thickness]));
-    // Each cap triangle counter-clockwise, then flipped to the constrained
-    // Delaunay triangulation (no needles where the points allow better).
-    let mut caps: Vec<[usize; 3]> = cap
-        .chunks(3)
-        .map(|t| {
-            let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
-            let (p, q, r) = (flat[a], flat[b], flat[c]);
-            let ccw = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) > 0.0;
-            if ccw {
-                [a, b, c]
-            } else {
-                [b, a, c]
-            }
-        })
-        .collect();
-    let ring_starts: Vec<usize> = std::iter::once(0)
-        .chain(hole_starts.iter().map(|&s| s as usize))
-        .collect();
-    super::cap_flip::delaunay_flips(&flat, &ring_starts, &mut caps);
+    // A cap triangle that single precision turns clockwise or flat is
+    // triangulated again on the points as stored.
+    let grid: Vec<[f64; 2]> = flat.iter().map(|&p| stored(p)).collect();
+    let mut caps = cap_triangles(&flat, &hole_starts);
+    if caps
+        .iter()
+        .any(|t| super::cap_flip::orient(grid[t[0]], grid[t[1]], grid[t[2]]) <= 0.0)
+    {
+        caps = cap_triangles(&grid, &hole_starts);
+    }
     let mut triangles = Vec::with_capacity(2 * caps.len() + 2 * n);
     for [a, b, c] in caps {
         // Bottom faces -z, top faces +z.
@@ -84,6 +80,70 @@ pub fn prism(
         positions,
         triangles,
     }
+}
+
+/// The cap of the rings laid end to end in `flat` (holes from
+/// `hole_starts`) by earcut, each triangle counter-clockwise, then flipped
+/// to the constrained Delaunay triangulation (no needles where the points
+/// allow better).
+fn cap_triangles(flat: &[[f64; 2]], hole_starts: &[u32]) -> Vec<[usize; 3]> {
+    let mut cap: Vec<u32> = Vec::new();
+    earcut::Earcut::new().earcut(flat.iter().copied(), hole_starts, &mut cap);
+    let mut caps: Vec<[usize; 3]> = cap
+        .chunks(3)
+        .map(|t| {
+            let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
+            if super::cap_flip::orient(flat[a], flat[b], flat[c]) > 0.0 {
+                [a, b, c]
+            } else {
+                [b, a, c]
+            }
+        })
+        .collect();
+    let ring_starts: Vec<usize> = std::iter::once(0)
+        .chain(hole_starts.iter().map(|&s| s as usize))
+        .collect();
+    super::cap_flip::delaunay_flips(flat, &ring_starts, &mut caps);
+    caps
+}
+
+/// Twice the area of a triangle below which the mesh check counts it as
+/// degenerate, mm^2.
+pub const DEGENERATE_AREA: f64 = 1e-12;
+
+/// The point `p` as the binary STL stores it (single precision).
+fn stored(p: [f64; 2]) -> [f64; 2] {
+    p.map(|x| f64::from(x as f32))
+}
+
+/// `ring` without the points that single precision makes redundant: a
+/// point stored equal to the last one kept, or stored on the straight line
+/// between the last one kept and the next (between them), so that no cap
+/// or wall triangle collapses when the STL rounds its vertices. A dropped
+/// point's stored position lies on the chord that replaces it, so the
+/// ring moves by no more than the rounding itself.
+fn single_precision_ring(ring: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    let redundant = |a: [f64; 2], m: [f64; 2], b: [f64; 2]| {
+        let [a, m, b] = [a, m, b].map(stored);
+        let (u, v) = ([m[0] - a[0], m[1] - a[1]], [b[0] - a[0], b[1] - a[1]]);
+        let cross = u[0] * v[1] - u[1] * v[0];
+        let along = u[0] * v[0] + u[1] * v[1];
+        m == a
+            || (cross.abs() < DEGENERATE_AREA && along >= 0.0 && along <= v[0] * v[0] + v[1] * v[1])
+    };
+    let mut kept: Vec<[f64; 2]> = Vec::with_capacity(ring.len());
+    let n = ring.len();
+    for (k, &p) in ring.iter().enumerate() {
+        match kept.last() {
+            Some(&last) if redundant(last, p, ring[(k + 1) % n]) => {}
+            _ => kept.push(p),
+        }
+    }
+    // The ring closes: its first point against the last kept and the second.
+    while kept.len() > 3 && redundant(kept[kept.len() - 1], kept[0], kept[1]) {
+        kept.remove(0);
+    }
+    kept
 }
 
 /// Mesh the solid of revolution of a closed polygon `profile` of (r, z)
@@ -149,7 +209,7 @@ impl Mesh {
         for t in &self.triangles {
             let [a, b, c] = t.map(|i| self.positions[i]);
             let n = area_normal(a, b, c);
-            if (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() < 1e-12 {
+            if (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() < DEGENERATE_AREA {
                 degenerate += 1;
             }
             volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
