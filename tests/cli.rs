@@ -546,7 +546,7 @@ fn assert_table_refused(table: &std::path::Path, out: &std::path::Path, expect: 
 
 #[test]
 fn closed_pair_backlash_is_bounded_by_the_module() {
-    // At m 0.1 the default 0.05 mm is half a module: the thinned teeth's
+    // At m 0.1 a backlash of 0.05 mm is half a module: the thinned teeth's
     // tip corners would set the clearance at psi (0.0233 mm, not jn/2 =
     // 0.025), so it is refused naming the bound; at the bound (0.3 m) every
     // check passes with the clearance at jn/2.
@@ -572,7 +572,7 @@ fn closed_pair_backlash_is_bounded_by_the_module() {
     };
     let call = |v: Vec<String>| run(&v.iter().map(String::as_str).collect::<Vec<_>>());
     let refused = dir.path().join("refused");
-    let (code, _, stderr) = call(args(&refused, &[]));
+    let (code, _, stderr) = call(args(&refused, &["--backlash", "0.05"]));
     assert_eq!(code, 2, "{stderr}");
     assert!(
         stderr.contains("--backlash") && stderr.contains("0.3 x module"),
