@@ -191,10 +191,15 @@ fn outline_points(outline: &BulgePolyline, spacing: f64) -> Vec<(f64, Point)> {
     let segments = Segments::new(outline, true);
     let mut points = Vec::new();
     let mut along = 0.0;
+    // The chord from each segment's last point to the next one's first
+    // counts too: `prev` runs on across the segments.
+    let Some(&first) = outline.points.first() else {
+        return points;
+    };
+    let mut prev = first;
     for i in 0..n {
         let (a, b) = (outline.points[i], outline.points[(i + 1) % n]);
         let pieces = (norm(sub(b, a)) / spacing).ceil().clamp(1.0, 10_000.0) as usize;
-        let mut prev = a;
         for k in 0..pieces {
             let q = segments.point(i, k as f64 / pieces as f64);
             along += norm(sub(q, prev));
@@ -586,6 +591,25 @@ mod tests {
     use crate::gears::noncircular::machining::program::AxisRow;
     use crate::gears::rack::BasicRack;
     use std::f64::consts::TAU;
+
+    #[test]
+    fn outline_points_measure_the_whole_way_round() {
+        // A 10 x 4 rectangle at 3 mm spacing: every step is a chord of the
+        // outline, and the last point plus the closing chord is the
+        // perimeter (a point per segment start: the corners count).
+        let rect = BulgePolyline {
+            points: vec![[0.0, 0.0], [10.0, 0.0], [10.0, 4.0], [0.0, 4.0]],
+            bulges: vec![0.0; 4],
+        };
+        let points = outline_points(&rect, 3.0);
+        for w in points.windows(2) {
+            let step = norm(sub(w[1].1, w[0].1));
+            assert!((w[1].0 - w[0].0 - step).abs() < 1e-12, "{w:?}");
+        }
+        let (last_along, last) = *points.last().unwrap();
+        let closing = norm(sub([0.0, 0.0], last));
+        assert!((last_along + closing - 28.0).abs() < 1e-12, "{last_along}");
+    }
 
     #[test]
     fn remembered_rows_give_the_smallest_distance_over_the_window() {
