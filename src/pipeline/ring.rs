@@ -11,7 +11,7 @@ use crate::design::{Design, Step};
 use crate::error::Result;
 use crate::export::OutputSet;
 use crate::gears::internal::{
-    generate, largest_cutter_tip_radius, InternalError, InternalGear, InternalSpec, LineOfAction,
+    cut_reaching, CutterSearch, InternalError, InternalGear, InternalSpec, LineOfAction,
 };
 use crate::gears::noncircular::verify::OffsetRoll;
 use crate::gears::planetary::{cutting_rack, PlanetarySpec};
@@ -29,10 +29,12 @@ pub const CUTTER_TEETH: usize = 24;
 /// its tooth carries where that is smaller (high pressure angles).
 pub const CUTTER_TIP_RADIUS: f64 = 0.25;
 /// The cutter tip roundings tried, in modules, standard first.
-const CUTTER_TIP_STEPS: [f64; 4] = [CUTTER_TIP_RADIUS, 0.2, 0.15, 0.1];
+pub(crate) const CUTTER_TIP_STEPS: [f64; 4] = [CUTTER_TIP_RADIUS, 0.2, 0.15, 0.1];
 /// Share of the largest tip rounding a cutter tooth carries that is used
 /// where [`CUTTER_TIP_RADIUS`] does not fit (as for the rack cutters).
-const CUTTER_TIP_SHARE: f64 = 0.9;
+pub(crate) const CUTTER_TIP_SHARE: f64 = 0.9;
+/// The cutter search stops this many teeth below the ring's.
+pub(crate) const CUTTER_TEETH_BELOW_RING: usize = 12;
 /// Pin diameter for the measurement between pins, in modules (1.44 m, a
 /// common choice for internal gears at 20 deg: the pins touch mid-flank).
 pub const PIN_MODULES: f64 = 1.44;
@@ -240,44 +242,15 @@ fn cut_ring(
     std::result::Result<InternalGear, InternalError>,
     InternalSpec,
 ) {
-    let largest = (spec.teeth.saturating_sub(12)).max(CUTTER_TEETH);
-    let cutter_spec = |cutter_teeth: usize, tip_cap: f64| {
-        let sharp = InternalSpec {
-            cutter_teeth,
-            ..*spec
-        };
-        let tip_radius = tip_cap.min(CUTTER_TIP_SHARE * largest_cutter_tip_radius(&sharp));
-        InternalSpec {
-            tip_radius,
-            ..sharp
-        }
+    let search = CutterSearch {
+        teeth: (
+            CUTTER_TEETH,
+            spec.teeth.saturating_sub(CUTTER_TEETH_BELOW_RING),
+        ),
+        tip_caps: &CUTTER_TIP_STEPS,
+        tip_share: Some(CUTTER_TIP_SHARE),
     };
-    let mut best: Option<(
-        std::result::Result<InternalGear, InternalError>,
-        InternalSpec,
-    )> = None;
-    'search: for tip_cap in CUTTER_TIP_STEPS {
-        for cutter_teeth in (CUTTER_TEETH..=largest).step_by(2) {
-            let cutter = cutter_spec(cutter_teeth, tip_cap);
-            let cut = generate(&cutter);
-            let form = cut.as_ref().map_or(f64::NEG_INFINITY, |g| g.form_radius);
-            let better = match &best {
-                None => true,
-                Some((Ok(g), _)) => form > g.form_radius,
-                Some((Err(_), _)) => cut.is_ok(),
-            };
-            if better {
-                best = Some((cut, cutter));
-            }
-            if form >= active {
-                break 'search;
-            }
-        }
-    }
-    let Some(best) = best else {
-        unreachable!("CUTTER_TIP_STEPS and the cutter teeth are not empty")
-    };
-    best
+    cut_reaching(spec, active, &search)
 }
 
 /// The measurement between two pins in an internal gear's spaces.

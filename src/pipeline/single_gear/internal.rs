@@ -22,7 +22,10 @@ use crate::pipeline::analysis::Check;
 use crate::pipeline::datasheet::{check_rows, figure_rows, INTERNAL_GEAR_FIGURES};
 use crate::pipeline::mesh_check::MeshCheck;
 use crate::pipeline::planetary::{involute_deviation, ExactTooth};
-use crate::pipeline::ring::{pins_check, roll_in_ring, Pins, CUTTER_TEETH, RIM_MODULES};
+use crate::pipeline::ring::{
+    pins_check, roll_in_ring, Pins, CUTTER_TEETH, CUTTER_TEETH_BELOW_RING, CUTTER_TIP_SHARE,
+    CUTTER_TIP_STEPS, RIM_MODULES,
+};
 use crate::pipeline::Solids;
 use std::f64::consts::PI;
 
@@ -31,14 +34,6 @@ pub const ID: &str = "internal";
 /// Radial margin of the default tip over the lowest that meets the pinion
 /// on its involute, in modules.
 const TIP_MARGIN: f64 = 0.01;
-/// The cutter tip roundings the default cutter search tries, in modules,
-/// the ring's standard first (as the gearbox's ring is cut).
-const CUTTER_TIP_STEPS: [f64; 4] = [crate::pipeline::ring::CUTTER_TIP_RADIUS, 0.2, 0.15, 0.1];
-/// Share of the largest tip rounding a cutter tooth carries used where a
-/// step is larger.
-const CUTTER_TIP_SHARE: f64 = 0.9;
-/// The default cutter search stops this many teeth below the ring's.
-const CUTTER_TEETH_BELOW_RING: usize = 12;
 /// Poses of the scan for crossings over the whole overlapping arc (over
 /// the roll's two ring pitches).
 const OVERLAP_POSES: usize = 201;
